@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(kinvis VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(KINVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KINVIS_BUILD_RENDER "Build the OpenGL renderer and the commands that use it" ON)
+option(KINVIS_BUILD_VOLUME_IO "Build the ITK volume readers" ON)
+option(KINVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(KINVIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -fno-math-errno)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(KINVIS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(OpenMP REQUIRED)
+
+include(cmake/kinvis_layer.cmake)
+
+# The core layers: a compiler, Eigen and OpenMP only (STYLE.md point 1).
+kinvis_add_layer(core DEPS Eigen3::Eigen OpenMP::OpenMP_CXX)
+kinvis_add_layer(mesh DEPS kinvis_core)
+kinvis_add_layer(volume DEPS kinvis_core)
+kinvis_add_layer(particles DEPS kinvis_mesh kinvis_volume)
+kinvis_add_layer(look DEPS kinvis_particles)
+kinvis_add_layer(data DEPS kinvis_mesh kinvis_volume)
+
+# Layers on top, each with its own libraries.
+add_subdirectory(src/kinvis/io)
+if(KINVIS_BUILD_RENDER)
+  add_subdirectory(src/kinvis/render)
+endif()
+add_subdirectory(apps/kinvis)
+
+if(KINVIS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KINVIS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

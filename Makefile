@@ -1,0 +1,31 @@
+# Thin wrapper: the real build is CMake. `make demo` runs the main job, `make test` the tests.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: deps configure build test demo bench sanitize clean
+
+deps:
+	scripts/install-deps
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+demo: build
+	$(BUILD)/apps/kinvis/kinvis demo -o kinvis-demo.mp4
+
+bench: build
+	$(BUILD)/apps/kinvis/kinvis bench --out $(BUILD)/bench.json
+
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+sanitize:
+	$(MAKE) test BUILD=build-asan CMAKE_FLAGS="-DKINVIS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINVIS_BUILD_BENCH=OFF"
+
+clean:
+	rm -rf $(BUILD)

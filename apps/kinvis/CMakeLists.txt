@@ -1,0 +1,15 @@
+# The command-line program. Every command is one cmd_*.cpp registered in commands.cpp.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.2 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT KINVIS_BUILD_RENDER)
+  list(FILTER app_sources EXCLUDE REGEX "/render_.*\\.cpp$|/cmd_(render|demo|view|bake|play|gallery)\\.cpp$")
+endif()
+add_executable(kinvis ${app_sources})
+target_link_libraries(kinvis PRIVATE kinvis_particles kinvis_look kinvis_io kinvis_data
+  CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+if(KINVIS_BUILD_RENDER)
+  target_link_libraries(kinvis PRIVATE kinvis_render)
+  target_compile_definitions(kinvis PRIVATE KINVIS_HAVE_RENDER=1)
+endif()

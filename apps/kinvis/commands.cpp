@@ -1,0 +1,15 @@
+#include "commands.hpp"
+
+namespace kinvis::app {
+
+void addCommands(CLI::App& app) {
+  addSimulateCommand(app);
+  addCurvatureCommand(app);
+  addBenchCommand(app);
+#ifdef KINVIS_HAVE_RENDER
+  addRenderCommand(app);
+  addDemoCommand(app);
+#endif
+}
+
+}  // namespace kinvis::app

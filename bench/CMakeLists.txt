@@ -1,0 +1,11 @@
+# Google Benchmark programs: one executable per bench/*_bench.cpp.
+find_package(benchmark CONFIG REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE kinvis_particles kinvis_data kinvis_io benchmark::benchmark)
+  if(KINVIS_BUILD_RENDER AND TARGET kinvis_render)
+    target_link_libraries(${name} PRIVATE kinvis_render)
+  endif()
+endforeach()

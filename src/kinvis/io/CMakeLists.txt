@@ -1,0 +1,18 @@
+# Readers and writers for mesh and volume files: the only layer that sees file-format libraries.
+find_package(assimp CONFIG REQUIRED)
+file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp)
+if(KINVIS_BUILD_VOLUME_IO)
+  find_package(ITK CONFIG REQUIRED COMPONENTS
+    ITKCommon ITKIOImageBase ITKIONRRD ITKIONIFTI ITKIOMeta ITKIOGDCM ITKIOVTK)
+  file(GLOB io_volume_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/volume/*.cpp)
+  list(APPEND io_sources ${io_volume_sources})
+endif()
+add_library(kinvis_io STATIC ${io_sources})
+target_include_directories(kinvis_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(kinvis_io PUBLIC kinvis_data kinvis_mesh kinvis_volume PRIVATE assimp::assimp)
+if(KINVIS_BUILD_VOLUME_IO)
+  target_link_libraries(kinvis_io PRIVATE ${ITK_LIBRARIES})
+  target_include_directories(kinvis_io SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
+  target_compile_definitions(kinvis_io PUBLIC KINVIS_HAVE_VOLUME_IO=1)
+endif()

@@ -1,0 +1,126 @@
+#include "kinvis/mesh/tri_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <unordered_map>
+
+#include "kinvis/core/error.hpp"
+
+namespace kinvis {
+
+Box3 TriMesh::bounds() const {
+  Box3 box;
+  for (const Vec3f& p : positions) box.extend(p);
+  return box;
+}
+
+Vec3f TriMesh::faceNormal(int32_t f) const {
+  const auto& t = triangles[f];
+  const Vec3f n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+  const float len = n.norm();
+  return len > 0 ? Vec3f(n / len) : Vec3f(0, 0, 1);
+}
+
+float TriMesh::faceArea(int32_t f) const {
+  const auto& t = triangles[f];
+  return 0.5f * (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]).norm();
+}
+
+double TriMesh::area() const {
+  double a = 0;
+  for (int32_t f = 0; f < faceCount(); ++f) a += faceArea(f);
+  return a;
+}
+
+namespace {
+struct PositionHash {
+  size_t operator()(const Vec3f& p) const {
+    size_t h = 0;
+    for (int i = 0; i < 3; ++i) {
+      float v = p[i] == 0.f ? 0.f : p[i];  // +0 and -0 weld together
+      uint32_t bits;
+      std::memcpy(&bits, &v, 4);
+      h = h * 0x9e3779b97f4a7c15ull + bits;
+    }
+    return h;
+  }
+};
+struct PositionEqual {
+  bool operator()(const Vec3f& a, const Vec3f& b) const { return a == b; }
+};
+}  // namespace
+
+CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
+  CleanReport report;
+  if (options.weld) {
+    std::unordered_map<Vec3f, int32_t, PositionHash, PositionEqual> first;
+    first.reserve(mesh.positions.size());
+    std::vector<int32_t> remap(mesh.positions.size());
+    std::vector<Vec3f> kept;
+    kept.reserve(mesh.positions.size());
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      auto [it, inserted] = first.try_emplace(mesh.positions[v], int32_t(kept.size()));
+      if (inserted) kept.push_back(mesh.positions[v]);
+      remap[v] = it->second;
+    }
+    report.weldedVertices = int32_t(mesh.positions.size() - kept.size());
+    if (report.weldedVertices > 0) {
+      mesh.positions = std::move(kept);
+      for (auto& t : mesh.triangles)
+        for (auto& i : t) i = remap[i];
+    }
+  }
+
+  double meanEdge2 = 0;
+  for (int32_t f = 0; f < mesh.faceCount(); ++f) {
+    const auto& t = mesh.triangles[f];
+    meanEdge2 += (mesh.positions[t[1]] - mesh.positions[t[0]]).squaredNorm();
+  }
+  meanEdge2 /= std::max<int32_t>(1, mesh.faceCount());
+  const double minArea = options.degenerateArea * meanEdge2;
+  auto degenerate = [&](const std::array<int32_t, 3>& t) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
+    const Vec3d a = mesh.positions[t[0]].cast<double>(), b = mesh.positions[t[1]].cast<double>(),
+                c = mesh.positions[t[2]].cast<double>();
+    return 0.5 * (b - a).cross(c - a).norm() <= minArea;
+  };
+  const size_t before = mesh.triangles.size();
+  std::erase_if(mesh.triangles, degenerate);
+  report.droppedDegenerate = int32_t(before - mesh.triangles.size());
+
+  if (options.dropUnused) {
+    std::vector<int32_t> remap(mesh.positions.size(), -1);
+    std::vector<Vec3f> kept;
+    for (auto& t : mesh.triangles)
+      for (auto& i : t) {
+        if (remap[i] < 0) {
+          remap[i] = int32_t(kept.size());
+          kept.push_back(mesh.positions[i]);
+        }
+        i = remap[i];
+      }
+    report.droppedUnusedVertices = int32_t(mesh.positions.size() - kept.size());
+    mesh.positions = std::move(kept);
+  }
+  return report;
+}
+
+void validateMesh(const TriMesh& mesh, const std::string& source) {
+  if (mesh.positions.empty() || mesh.triangles.empty())
+    throw InputError(source, "", "no triangles found; expected a triangle mesh");
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    if (!mesh.positions[v].allFinite())
+      throw InputError(source, "vertex " + std::to_string(v),
+                       "coordinate is NaN or infinite; expected finite numbers");
+  const auto n = mesh.vertexCount();
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int32_t i : mesh.triangles[f])
+      if (i < 0 || i >= n)
+        throw InputError(source, "face " + std::to_string(f),
+                         "vertex index " + std::to_string(i) + " out of range; expected 0.." +
+                             std::to_string(n - 1));
+}
+
+}  // namespace kinvis

@@ -1,0 +1,51 @@
+#pragma once
+// A triangle mesh as plain data: the Dataset of DESIGN.md for surfaces.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "kinvis/core/types.hpp"
+
+namespace kinvis {
+
+/// Indexed triangle mesh. positions: #V world-space points (the file's own units);
+/// triangles: #F counter-clockwise vertex index triples.
+struct TriMesh {
+  std::vector<Vec3f> positions;
+  std::vector<std::array<int32_t, 3>> triangles;
+
+  /// Number of vertices.
+  int32_t vertexCount() const { return int32_t(positions.size()); }
+  /// Number of triangles.
+  int32_t faceCount() const { return int32_t(triangles.size()); }
+  /// Bounding box of all vertices.
+  Box3 bounds() const;
+  /// Area-weighted unit normal of face f.
+  Vec3f faceNormal(int32_t f) const;
+  /// Area of face f, world units squared.
+  float faceArea(int32_t f) const;
+  /// Total surface area.
+  double area() const;
+};
+
+/// What cleanMesh changed, for the warnings the loader prints.
+struct CleanReport {
+  int32_t weldedVertices = 0;        ///< vertices merged into an equal-position vertex
+  int32_t droppedDegenerate = 0;     ///< zero-area or repeated-index triangles removed
+  int32_t droppedUnusedVertices = 0; ///< vertices no triangle referenced (only when asked)
+};
+
+/// Options for cleanMesh.
+struct CleanOptions {
+  bool weld = true;            ///< merge vertices with identical positions
+  bool dropUnused = false;     ///< remove vertices that no triangle uses (renumbers vertices)
+  double degenerateArea = 0.0; ///< triangles with area <= this * mean edge length^2 are dropped
+};
+
+/// Welds equal vertices and drops degenerate triangles in place; keeps vertex order otherwise.
+CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options = {});
+
+/// Throws InputError(source, ...) unless every index is in range and every coordinate finite.
+void validateMesh(const TriMesh& mesh, const std::string& source);
+
+}  // namespace kinvis

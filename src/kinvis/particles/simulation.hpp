@@ -1,0 +1,96 @@
+#pragma once
+// The particle system of Sec. IV: a fixed budget of particles on a Domain, the neighbour
+// structure rebuilt each step, and the rule pipeline. Deterministic for a given seed on any
+// number of threads.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kinvis/particles/domain.hpp"
+#include "kinvis/particles/neighbor_grid.hpp"
+#include "kinvis/particles/particle_set.hpp"
+#include "kinvis/particles/rule.hpp"
+
+namespace kinvis {
+
+/// Settings of a Simulation that are not rule parameters.
+struct SimulationOptions {
+  size_t particles = 10000;  ///< the budget (constant)
+  uint64_t seed = 1;
+  float speed = 0;           ///< world units per step; <= 0: 0.25 x the mean spacing... see resolveSpeed
+  float flockRadius = 2.5f;  ///< flocking / density radius, in mean spacings
+  float repelRadius = 1.5f;  ///< repulsion radius, in mean spacings
+  float lifetime = 400;      ///< mean lifetime in steps (uniform in [0.5, 1.5] x this); 0 = forever
+};
+
+/// The particle system.
+class Simulation {
+ public:
+  /// Places `options.particles` particles uniformly on the domain. Rules start at their defaults,
+  /// with pcd, flock, repel and density on and prefer off.
+  Simulation(std::shared_ptr<const Domain> domain, SimulationOptions options);
+  ~Simulation();
+
+  /// Runs one step: neighbours, rules in order, move, density control.
+  void step();
+
+  /// The rule objects in application order; change `enabled` or parameters at any time.
+  std::vector<std::unique_ptr<Rule>>& rules() { return rules_; }
+  /// The rule with that name, or nullptr.
+  Rule* rule(const std::string& name);
+  /// Enables exactly the named rules (comma list; "none" = constraint only).
+  void setEnabledRules(const std::vector<std::string>& names);
+
+  /// Current particles (slots may be reordered by each step; use id to follow one).
+  const ParticleSet& particles() const { return particles_; }
+  /// Local frames at the current positions.
+  const LocalFrames& frames() const { return frames_; }
+  /// Neighbour sums at the current positions (refreshed by refreshNeighbors or a step).
+  const NeighborSums& neighbors() const { return sums_; }
+  /// Recomputes frames and neighbour sums for the current positions (for metrics or rendering).
+  void refresh();
+
+  /// Steps run so far.
+  uint64_t stepCount() const { return step_; }
+  /// Mean particle spacing sqrt(area / N), world units.
+  float spacing() const { return spacing_; }
+  /// World units moved per step.
+  float speed() const { return speed_; }
+  /// Sets the world units moved per step.
+  void setSpeed(float speed) { speed_ = speed; }
+  /// The options in force.
+  const SimulationOptions& options() const { return options_; }
+  /// The domain.
+  const Domain& domain() const { return *domain_; }
+  /// Particles respawned by density control or lifetime over the whole run.
+  uint64_t respawnCount() const { return respawns_; }
+
+  /// Extra removal weight per particle for density control (e.g. 0 inside the view, large
+  /// outside; Sec. IV-D's visibility factor). Called with the world position; empty = 1.
+  void setRemovalWeight(std::function<float(const Vec3f&)> weight) { removalWeight_ = std::move(weight); }
+  /// Marks slot i to be respawned at the end of the current step (used by density control).
+  void markForRespawn(size_t i) { respawn_[i] = 1; }
+
+ private:
+  friend class DensityRule;
+  void computeNeighbors();
+  void respawnMarked();
+
+  std::shared_ptr<const Domain> domain_;
+  SimulationOptions options_;
+  std::vector<std::unique_ptr<Rule>> rules_;
+  ParticleSet particles_;
+  LocalFrames frames_;
+  NeighborSums sums_;
+  NeighborGrid grid_;
+  std::vector<uint32_t> labels_;
+  std::vector<uint8_t> respawn_;
+  std::vector<SpawnSite> sites_;
+  std::function<float(const Vec3f&)> removalWeight_;
+  float spacing_ = 0, speed_ = 0;
+  uint64_t step_ = 0, respawns_ = 0;
+  uint32_t nextId_ = 0;
+};
+
+}  // namespace kinvis

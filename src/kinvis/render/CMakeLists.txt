@@ -1,0 +1,15 @@
+# The OpenGL 4.5 renderer: contexts (EGL headless, GLFW window), passes, shaders, sinks.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
+if(render_sources)
+  add_library(kinvis_render STATIC ${render_sources})
+else()
+  add_library(kinvis_render INTERFACE)
+endif()
+if(render_sources)
+  target_include_directories(kinvis_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(kinvis_render PUBLIC kinvis_look kinvis_particles PkgConfig::EPOXY PRIVATE PkgConfig::STB)
+endif()

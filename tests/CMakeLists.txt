@@ -1,0 +1,30 @@
+# One GoogleTest executable per layer directory; every *_test.cpp in it is part of it.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# kinvis_add_tests(DIR LIBS ...): builds tests/DIR/*_test.cpp into kinvis_DIR_tests.
+function(kinvis_add_tests dir)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(kinvis_${dir}_tests ${sources})
+  target_include_directories(kinvis_${dir}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kinvis_${dir}_tests PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(kinvis_${dir}_tests PRIVATE
+    KINVIS_EXE="$<TARGET_FILE:kinvis>" KINVIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(kinvis_${dir}_tests kinvis)
+  gtest_discover_tests(kinvis_${dir}_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${dir} ENVIRONMENT "KINVIS_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+kinvis_add_tests(core LIBS kinvis_core)
+kinvis_add_tests(mesh LIBS kinvis_mesh kinvis_data)
+kinvis_add_tests(particles LIBS kinvis_particles kinvis_data)
+kinvis_add_tests(io LIBS kinvis_io)
+kinvis_add_tests(volume LIBS kinvis_volume kinvis_particles kinvis_data)
+kinvis_add_tests(cli LIBS kinvis_core)
+if(KINVIS_BUILD_RENDER)
+  kinvis_add_tests(render LIBS kinvis_render kinvis_data)
+endif()
