@@ -1,0 +1,44 @@
+#pragma once
+// The options every command that runs particles shares (DESIGN.md "Shared options"), and how
+// they become a Domain and a Simulation. `simulate`, `render`, `view`, `bake` all use this.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "kinvis/particles/domain.hpp"
+#include "kinvis/particles/simulation.hpp"
+
+namespace kinvis::app {
+
+/// Values of the shared options as parsed.
+struct SimulationCli {
+  std::string input;        ///< mesh file, volume file or builtin:NAME?k=v
+  size_t particles = 10000;
+  uint64_t seed = 1;
+  float speed = 0;          ///< world units per step; 0 = relative to the mean spacing
+  std::optional<float> pcd, flock, repel;  ///< rule weights (giving one enables the rule)
+  std::string prefer;       ///< "X,Y,Z:K"
+  std::string density;      ///< "on" | "off" | "" (default)
+  std::string rules;        ///< comma list or "none"; "" = defaults
+  float lifetime = -1;      ///< mean lifetime in steps; < 0 = default
+  int threads = 0;
+  std::string preset;       ///< TOML file; command line wins
+  // Volume inputs (raw reader and particle transfer function).
+  std::string dims, type, spacingText, endian = "little";
+  size_t headerBytes = 0;
+  std::optional<float> iso;
+  std::string ptf;
+  float scale = 1.0f;       ///< derivative kernel scale, voxels
+};
+
+/// Adds the shared options (and the positional INPUT) to a command.
+void addSimulationOptions(CLI::App& command, SimulationCli& cli);
+/// Loads the input and builds its domain (mesh: SurfaceDomain; volume: VolumeDomain).
+/// Throws InputError for bad files or options.
+std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli);
+/// Builds the simulation with the rules and parameters the options ask for.
+std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli,
+                                           std::shared_ptr<const Domain> domain);
+
+}  // namespace kinvis::app
