@@ -1,0 +1,71 @@
+#pragma once
+// Builtin triangle meshes (no file-format library): the paper's distorted sphere (Sec. VI), a torus
+// with known curvature, open cylinder, plane, two parallel sheets, and the user-study height
+// field (Sec. VII). Closed shapes are welded, consistently oriented, with outward normals.
+//
+// Frames (world units): sphere at the origin, radius ~1; torus around the z axis in the xy plane;
+// cylinder along z from -h/2 to h/2; plane, sheets and heightfield over the square
+// [-size/2, size/2]^2 in xy with normals towards +z.
+#include <string>
+#include <vector>
+
+#include "kinvis/core/types.hpp"
+#include "kinvis/data/builtin_spec.hpp"
+#include "kinvis/mesh/tri_mesh.hpp"
+
+namespace kinvis {
+
+/// Names makeBuiltinMesh accepts: sphere, torus, cylinder, plane, sheets, heightfield.
+const std::vector<std::string>& builtinMeshNames();
+
+/// True when name is one of builtinMeshNames().
+bool isBuiltinMeshName(const std::string& name);
+
+/// Builds the builtin mesh spec.name with its parameters; unknown names, unknown keys and
+/// out-of-range values throw InputError. Deterministic for a given spec (seed= where random).
+/// Keys: sphere n=28 (icosahedron frequency, 20 n^2 triangles) seed=1 amp=0.12 bumps=14;
+/// torus R=1 r=0.4 n=96 (segments around z) jitter=0 seed=1; cylinder r=0.5 h=2 n=64;
+/// plane size=2 n=64; sheets size=2 gap=0.5 n=32; heightfield size=2 n=128 seed=1
+/// peaks=4 valleys=4 height=0.5.
+TriMesh makeBuiltinMesh(const BuiltinSpec& spec);
+
+/// Exact principal curvatures of a torus at a point (1/world units), sign convention: positive
+/// where the surface bends away from the outward normal (a sphere of radius a has +1/a).
+/// k1 is the curvature of larger magnitude; dir1/dir2 are unit tangent directions.
+struct TorusCurvature {
+  double k1 = 0, k2 = 0;
+  Vec3d dir1{Vec3d::Zero()}, dir2{Vec3d::Zero()};
+  Vec3d normal{Vec3d::Zero()};  ///< outward unit normal
+};
+
+/// Principal curvatures and directions of the torus (major radius R, minor radius r, axis z)
+/// at the surface point closest to p (p need not lie exactly on the torus; p off the z axis).
+TorusCurvature torusCurvatureAt(const Vec3d& p, double R, double r);
+
+/// Distance from p to the torus surface (major R, minor r, axis z), world units.
+double torusDistance(const Vec3d& p, double R, double r);
+
+/// One Gaussian bump of the height field: z += height * exp(-|xy - centre|^2 / (2 sigma^2)).
+struct HeightfieldBump {
+  Vec2f center{Vec2f::Zero()};  ///< world xy
+  float sigma = 0;              ///< world units
+  float height = 0;             ///< world units; > 0 peak, < 0 valley
+};
+
+/// The height field's ground truth for the user study (Sec. VII): bumps[0] is the tallest peak,
+/// bumps[1] the deepest valley; every other peak/valley is at most half as high/deep.
+struct HeightfieldInfo {
+  std::vector<HeightfieldBump> bumps;
+  float size = 2;  ///< side of the square domain, world units
+  /// Index of the tallest peak in bumps (always 0).
+  int tallestPeak() const { return 0; }
+  /// Index of the deepest valley in bumps (always 1).
+  int deepestValley() const { return 1; }
+  /// Height z of the surface at world (x, y).
+  double heightAt(double x, double y) const;
+};
+
+/// The bumps that makeBuiltinMesh builds for the same heightfield spec (name must be heightfield).
+HeightfieldInfo makeHeightfieldInfo(const BuiltinSpec& spec);
+
+}  // namespace kinvis
