@@ -1,0 +1,136 @@
+#include "kinvis/io/load_mesh.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
+#include "kinvis/data/builtin_meshes.hpp"
+#include "kinvis/io/mesh/preflight.hpp"
+
+namespace kinvis {
+
+namespace {
+
+const std::vector<std::string> kMeshExtensions = {".obj", ".ply", ".off", ".stl", ".gltf", ".glb"};
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+std::string readAll(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(path, "", "file not found; expected a mesh file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, "", "not a regular file; expected a mesh file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.empty()) throw InputError(path, "", "file is empty; expected a mesh");
+  return bytes;
+}
+
+// Appends the triangles of every mesh under node, in world space (node transforms composed).
+void collect(const std::string& path, const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, TriMesh& out,
+             size_t& skippedPrimitives) {
+  const aiMatrix4x4 world = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
+    const int32_t base = out.vertexCount();
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = world * mesh.mVertices[v];
+      out.positions.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) {  // points and lines carry no surface
+        ++skippedPrimitives;
+        continue;
+      }
+      std::array<int32_t, 3> t;
+      for (int k = 0; k < 3; ++k) {
+        const unsigned i = face.mIndices[k];
+        if (i >= mesh.mNumVertices)
+          throw InputError(path, "face " + std::to_string(f),
+                           "vertex index " + std::to_string(i) + " out of range");
+        t[k] = base + int32_t(i);
+      }
+      out.triangles.push_back(t);
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c)
+    collect(path, scene, *node.mChildren[c], world, out, skippedPrimitives);
+}
+
+}  // namespace
+
+bool isMeshPath(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return std::find(kMeshExtensions.begin(), kMeshExtensions.end(), ext) != kMeshExtensions.end();
+}
+
+TriMesh loadMeshFile(const std::string& path) {
+  if (!isMeshPath(path))
+    throw InputError(path, "", "unknown mesh file extension '" + lowerExtension(path) +
+                                   "'; expected .obj, .ply, .off, .stl, .gltf or .glb");
+  const std::string bytes = readAll(path);
+  const std::string ext = lowerExtension(path);
+  if (ext == ".ply") meshio::checkPlyLength(path, bytes);
+  if (ext == ".stl") meshio::checkStlLength(path, bytes);
+
+  Assimp::Importer importer;
+  // Positions only: normals and UVs would keep STL facets (and seams) from welding (trap 6).
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+                                                         aiComponent_COLORS | aiComponent_TEXCOORDS |
+                                                         aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+                                                         aiComponent_TEXTURES | aiComponent_LIGHTS |
+                                                         aiComponent_CAMERAS | aiComponent_MATERIALS);
+  const unsigned flags = aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                         aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices;
+  // From the path, not memory, so a .gltf's external buffers and an .obj's .mtl resolve.
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (!scene) {
+    std::string why = importer.GetErrorString();
+    if (why.empty()) why = "unreadable";
+    throw InputError(path, "", "cannot read mesh: " + why);
+  }
+  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
+    throw InputError(path, "", "incomplete scene; expected a triangle mesh");
+
+  TriMesh mesh;
+  size_t skipped = 0;
+  collect(path, *scene, *scene->mRootNode, aiMatrix4x4(), mesh, skipped);
+  if (skipped > 0) log::debug(path + ": ignored " + std::to_string(skipped) + " points/lines");
+  validateMesh(mesh, path);
+
+  CleanOptions options;
+  options.dropUnused = true;
+  options.degenerateArea = 1e-12;
+  const CleanReport report = cleanMesh(mesh, options);
+  if (report.droppedDegenerate > 0)
+    log::warning(path + ": dropped " + std::to_string(report.droppedDegenerate) +
+                 " degenerate triangle(s)");
+  if (mesh.triangles.empty())
+    throw InputError(path, "", "no non-degenerate triangles; expected a triangle mesh");
+  log::debug(path + ": " + std::to_string(mesh.vertexCount()) + " vertices, " +
+             std::to_string(mesh.faceCount()) + " triangles");
+  return mesh;
+}
+
+TriMesh loadMesh(const std::string& spec) {
+  if (isBuiltinSpec(spec)) return makeBuiltinMesh(parseBuiltinSpec(spec));
+  return loadMeshFile(spec);
+}
+
+}  // namespace kinvis
