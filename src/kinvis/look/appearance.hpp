@@ -1,0 +1,66 @@
+#pragma once
+// The Appearance stage of DESIGN.md: particle state + view -> per-particle colour, size and
+// orientation (Sec. IV-E, IV-F). No OpenGL: the output is a compact array the renderer uploads.
+#include <cstdint>
+#include <vector>
+
+#include "kinvis/core/types.hpp"
+#include "kinvis/look/id_index.hpp"
+#include "kinvis/look/particle_style.hpp"
+#include "kinvis/particles/particle_set.hpp"
+
+namespace kinvis {
+
+/// What appearance needs to know about the view, all in the world frame.
+struct ViewInfo {
+  Vec3f eye{0, 0, 1};           ///< camera position
+  Vec3f lightDir{0, 0, 1};      ///< unit vector toward the particles' light
+  float worldPerPixel = 0.01f;  ///< world size of one pixel at the camera's target distance
+};
+
+/// One particle as the particle pass draws it (32 bytes, uploaded every frame).
+struct ParticleInstance {
+  float x, y, z;     ///< world position
+  float size;        ///< diameter: pixels (point, density, stroke) or world units (perspective, disc)
+  float ax, ay, az;  ///< disc: unit normal facing the eye; stroke: world position of the tail
+  uint32_t rgba;     ///< colour, 8 bits per channel, red in the low byte, alpha 255
+};
+static_assert(sizeof(ParticleInstance) == 32);
+
+/// Packs a colour in [0,1]^3 as ParticleInstance::rgba.
+uint32_t packRgba(const Vec3f& color);
+/// Unpacks ParticleInstance::rgba to [0,1]^3.
+Vec3f unpackRgba(uint32_t rgba);
+
+/// Per-particle appearance with history keyed by particle id (slots are reordered every step).
+class Appearance {
+ public:
+  /// Starts with no history.
+  explicit Appearance(ParticleStyle style = {});
+
+  /// The style in force.
+  const ParticleStyle& style() const { return style_; }
+  /// Changes the style; history is kept so colours still blend smoothly.
+  void setStyle(const ParticleStyle& style) { style_ = style; }
+  /// Forgets all history (the next frame starts fresh).
+  void reset();
+
+  /// Computes one instance per slot. frames may be empty (no normals: particles face the eye);
+  /// density (optional, one value per slot, e.g. NeighborSums::density) drives the density size.
+  /// New colours are averaged with each particle's previous colour (no flicker, Sec. IV-E).
+  void update(const ParticleSet& particles, const LocalFrames& frames, const ViewInfo& view,
+              std::vector<ParticleInstance>& out, const float* density = nullptr);
+
+  /// Top of the scalar colour-map range in use (0 until the first frame with a scalar mode).
+  float scalarMax() const { return scalarMax_; }
+
+ private:
+  float scalarOf(const LocalFrames& frames, size_t i) const;
+
+  ParticleStyle style_;
+  float scalarMax_ = 0;
+  IdIndex previous_;
+  std::vector<Vec3f> prevColor_, prevTail_, color_, tail_;
+};
+
+}  // namespace kinvis

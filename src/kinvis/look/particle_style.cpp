@@ -1,0 +1,96 @@
+#include "kinvis/look/particle_style.hpp"
+
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "kinvis/core/error.hpp"
+
+namespace kinvis {
+
+namespace {
+std::vector<std::string> splitAny(const std::string& text, const std::string& separators) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : text) {
+    if (separators.find(c) != std::string::npos) {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+}  // namespace
+
+ParticleShape parseParticleShape(const std::string& text, const std::string& option) {
+  static const std::map<std::string, ParticleShape> names{
+      {"point", ParticleShape::Point},     {"perspective", ParticleShape::Perspective},
+      {"density", ParticleShape::Density}, {"disc", ParticleShape::Disc},
+      {"disk", ParticleShape::Disc},       {"stroke", ParticleShape::Stroke}};
+  auto it = names.find(text);
+  if (it == names.end())
+    throw InputError(option, "", "unknown shape '" + text +
+                                     "'; expected point, perspective, density, disc or stroke");
+  return it->second;
+}
+
+std::string particleShapeName(ParticleShape shape) {
+  switch (shape) {
+    case ParticleShape::Point: return "point";
+    case ParticleShape::Perspective: return "perspective";
+    case ParticleShape::Density: return "density";
+    case ParticleShape::Disc: return "disc";
+    case ParticleShape::Stroke: return "stroke";
+  }
+  return "point";
+}
+
+uint32_t parseColorModes(const std::string& text, const std::string& option) {
+  static const std::map<std::string, uint32_t> names{
+      {"constant", kColorConstant}, {"lighting", kColorLighting}, {"gooch", kColorLighting},
+      {"direction", kColorDirection}, {"curvature", kColorCurvature},
+      {"gradient", kColorGradient}};
+  uint32_t modes = 0;
+  for (const std::string& part : splitAny(text, "+,")) {
+    auto it = names.find(part);
+    if (it == names.end())
+      throw InputError(option, "", "unknown colour mode '" + part +
+                                       "'; expected constant, lighting, direction, curvature or "
+                                       "gradient, combined with '+'");
+    modes |= it->second;
+  }
+  return modes;
+}
+
+Vec3f parseColor(const std::string& text, const std::string& option) {
+  static const std::map<std::string, Vec3f> names{
+      {"orange", {1.0f, 0.52f, 0.08f}}, {"white", {1, 1, 1}},          {"black", {0, 0, 0}},
+      {"red", {0.9f, 0.1f, 0.1f}},      {"green", {0.1f, 0.8f, 0.2f}}, {"blue", {0.15f, 0.35f, 1.0f}},
+      {"yellow", {1.0f, 0.9f, 0.1f}},   {"grey", {0.5f, 0.5f, 0.5f}},  {"gray", {0.5f, 0.5f, 0.5f}},
+      {"cyan", {0.1f, 0.85f, 0.9f}},    {"magenta", {0.9f, 0.2f, 0.8f}}};
+  const std::string expected = "expected #rrggbb, R,G,B in [0,1] or a colour name";
+  if (auto it = names.find(text); it != names.end()) return it->second;
+  if (text.size() == 7 && text[0] == '#') {
+    char* end = nullptr;
+    const unsigned long v = std::strtoul(text.c_str() + 1, &end, 16);
+    if (*end != '\0') throw InputError(option, "", "bad colour '" + text + "'; " + expected);
+    return Vec3f(float((v >> 16) & 255), float((v >> 8) & 255), float(v & 255)) / 255.0f;
+  }
+  const auto parts = splitAny(text, ",");
+  if (parts.size() == 3) {
+    Vec3f c;
+    for (int k = 0; k < 3; ++k) {
+      char* end = nullptr;
+      c[k] = std::strtof(parts[k].c_str(), &end);
+      if (parts[k].empty() || *end != '\0' || !(c[k] >= 0.0f && c[k] <= 1.0f))
+        throw InputError(option, "", "bad colour '" + text + "'; " + expected);
+    }
+    return c;
+  }
+  throw InputError(option, "", "bad colour '" + text + "'; " + expected);
+}
+
+}  // namespace kinvis

@@ -1,0 +1,33 @@
+#pragma once
+// An offscreen render target with colour and depth, read back for the sinks.
+#include <epoxy/gl.h>
+
+#include "kinvis/render/image.hpp"
+
+namespace kinvis {
+
+/// Framebuffer object: RGBA8 colour + 24-bit depth, width x height pixels.
+class Framebuffer {
+ public:
+  /// Allocates the attachments; throws InputError("--size", ...) for sizes GL cannot hold.
+  Framebuffer(int width, int height);
+  ~Framebuffer();
+  Framebuffer(const Framebuffer&) = delete;
+  Framebuffer& operator=(const Framebuffer&) = delete;
+
+  /// Binds it for drawing and sets the viewport to the whole target.
+  void bind() const;
+  /// Reads the colour attachment into `image` (top row first: GL's rows are bottom-up).
+  void read(Image& image) const;
+  /// Width in pixels.
+  int width() const { return width_; }
+  /// Height in pixels.
+  int height() const { return height_; }
+
+ private:
+  int width_, height_;
+  GLuint fbo_ = 0, color_ = 0, depth_ = 0;
+  mutable std::vector<uint8_t> rows_;
+};
+
+}  // namespace kinvis

@@ -1,0 +1,38 @@
+#pragma once
+// Particle pass (Sec. IV-F): instanced quads, one per particle, so that every shape works: round
+// points of constant screen size, perspective billboards, density-sized points, tangent-plane
+// discs and motion-blurred strokes. Per frame only the 32-byte instances are uploaded.
+#include <epoxy/gl.h>
+
+#include <memory>
+#include <vector>
+
+#include "kinvis/look/appearance.hpp"
+#include "kinvis/look/particle_style.hpp"
+#include "kinvis/render/camera.hpp"
+#include "kinvis/render/gl_program.hpp"
+
+namespace kinvis {
+
+/// Draws ParticleInstance arrays; needs a current OpenGL 4.5 context for its whole life.
+class ParticlePass {
+ public:
+  /// Compiles the shaders and makes the quad and instance buffers.
+  ParticlePass();
+  ~ParticlePass();
+  ParticlePass(const ParticlePass&) = delete;
+  ParticlePass& operator=(const ParticlePass&) = delete;
+
+  /// Uploads `instances` and draws them over what is in the bound framebuffer, depth-tested
+  /// against it so the shape hides particles behind it. depthBias: world units each particle is
+  /// moved toward the eye (disc: along its normal) so it is not lost in the surface (z-fighting).
+  void draw(const CameraView& view, ParticleShape shape,
+            const std::vector<ParticleInstance>& instances, float depthBias);
+
+ private:
+  std::unique_ptr<GlProgram> program_;
+  GLuint vao_ = 0, quad_ = 0, instances_ = 0;
+  size_t capacity_ = 0;
+};
+
+}  // namespace kinvis

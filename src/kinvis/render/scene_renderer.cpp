@@ -1,0 +1,35 @@
+#include "kinvis/render/scene_renderer.hpp"
+
+namespace kinvis {
+
+SceneRenderer::SceneRenderer(const TriMesh* mesh) {
+  if (mesh) surface_ = std::make_unique<SurfacePass>(*mesh);
+  particles_ = std::make_unique<ParticlePass>();
+}
+
+void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
+                         const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
+  glClearColor(settings.background.x(), settings.background.y(), settings.background.z(), 1.0f);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (surface_) surface_->draw(view, settings.surface);
+  const float bias = settings.depthBias > 0 ? settings.depthBias : 0.003f * sceneDiagonal;
+  particles_->draw(view, settings.shape, instances, bias);
+}
+
+OffscreenRenderer::OffscreenRenderer(int width, int height, const TriMesh* mesh) {
+  context_ = std::make_unique<EglContext>();
+  target_ = std::make_unique<Framebuffer>(width, height);
+  scene_ = std::make_unique<SceneRenderer>(mesh);
+}
+
+void OffscreenRenderer::render(const CameraView& view, const SceneSettings& settings,
+                               const std::vector<ParticleInstance>& instances,
+                               float sceneDiagonal, Image& image) {
+  target_->bind();
+  scene_->draw(view, settings, instances, sceneDiagonal);
+  target_->read(image);
+}
+
+}  // namespace kinvis

@@ -1,0 +1,57 @@
+#pragma once
+// One frame of kinetic visualization: the shaded surface, then the particles over it. Passes draw
+// into whatever framebuffer is bound, so the same code serves the headless batch renderer here
+// and a window in the viewer; OffscreenRenderer adds an EGL context and an FBO read back to memory.
+#include <memory>
+#include <vector>
+
+#include "kinvis/look/appearance.hpp"
+#include "kinvis/mesh/tri_mesh.hpp"
+#include "kinvis/render/camera.hpp"
+#include "kinvis/render/egl_context.hpp"
+#include "kinvis/render/framebuffer.hpp"
+#include "kinvis/render/particle_pass.hpp"
+#include "kinvis/render/surface_pass.hpp"
+
+namespace kinvis {
+
+/// Per-frame settings of the whole scene.
+struct SceneSettings {
+  Vec3f background{0.10f, 0.11f, 0.13f};  ///< clear colour, linear RGB [0,1]
+  SurfaceStyle surface;
+  ParticleShape shape = ParticleShape::Point;
+  float depthBias = 0.0f;  ///< world units particles sit in front of the surface; 0 = 0.3% of the box
+};
+
+/// The surface and particle passes, in a current context.
+class SceneRenderer {
+ public:
+  /// mesh may be null (particles only, e.g. volumes until the volume pass exists).
+  explicit SceneRenderer(const TriMesh* mesh);
+  /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.
+  void draw(const CameraView& view, const SceneSettings& settings,
+            const std::vector<ParticleInstance>& instances, float sceneDiagonal);
+
+ private:
+  std::unique_ptr<SurfacePass> surface_;
+  std::unique_ptr<ParticlePass> particles_;
+};
+
+/// Headless renderer: its own EGL context and framebuffer, frames read back as Images.
+class OffscreenRenderer {
+ public:
+  /// Creates the context (InputError when there is no OpenGL) and uploads the mesh (may be null).
+  OffscreenRenderer(int width, int height, const TriMesh* mesh);
+  /// Renders one frame and reads it back into `image`.
+  void render(const CameraView& view, const SceneSettings& settings,
+              const std::vector<ParticleInstance>& instances, float sceneDiagonal, Image& image);
+  /// GL_RENDERER of the context.
+  std::string rendererName() const { return context_->renderer(); }
+
+ private:
+  std::unique_ptr<EglContext> context_;
+  std::unique_ptr<Framebuffer> target_;
+  std::unique_ptr<SceneRenderer> scene_;
+};
+
+}  // namespace kinvis
