@@ -68,7 +68,7 @@ void rotateFrame(Vec3d& u, Vec3d& v, const Vec3d& n) {
 
 void faceTensorCurvature(const TriMesh& mesh, VertexCurvature& out) {
   const int32_t nv = mesh.vertexCount();
-  const std::vector<Vec3d> normals = areaWeightedNormals(mesh);
+  const std::vector<Vec3d> normals = maxWeightedNormals(mesh);
   std::vector<Vec3d> frameU(static_cast<size_t>(nv)), frameV(static_cast<size_t>(nv));
   for (int32_t v = 0; v < nv; ++v) tangentFrame(normals[v], frameU[v], frameV[v]);
   std::vector<Vec3d> tensor(size_t(nv), Vec3d::Zero());  // (kuu, kuv, kvv) in the vertex frame

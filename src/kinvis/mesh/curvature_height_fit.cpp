@@ -14,63 +14,71 @@
 namespace kinvis::curvature_detail {
 namespace {
 
-constexpr int kMaxUnknowns = 9;
+/// Exponents (of x, of y) of the height-function monomials: quadric first, then cubic terms.
+constexpr int kExpX[9] = {2, 1, 0, 1, 0, 3, 2, 1, 0};
+constexpr int kExpY[9] = {0, 1, 2, 0, 1, 0, 1, 2, 3};
 
-/// Monomials of the height function at scaled (x, y): quadric first, then cubic terms.
-inline void monomials(double x, double y, double* m) {
-  m[0] = x * x;
-  m[1] = x * y;
-  m[2] = y * y;
-  m[3] = x;
-  m[4] = y;
-  m[5] = x * x * x;
-  m[6] = x * x * y;
-  m[7] = x * y * y;
-  m[8] = y * y * y;
-}
-
-/// Weighted least squares with N unknowns by normal equations and Cholesky (coordinates are
-/// scaled to the neighbourhood size, so the system is well conditioned in double). Writes the
-/// first five coefficients; false if the points do not determine the fit.
+/// Weighted least squares z ~ sum c_j x^ax_j y^ay_j with N unknowns, by normal equations and
+/// LDL^T. The normal matrix is assembled from the moments sum w x^a y^b (2 <= a+b <= 2*degree),
+/// each a dot product over the points (vectorises), rather than N(N+1)/2 products per point.
+/// Coordinates are scaled to the neighbourhood size, so the system is well conditioned in
+/// double. px/py are scratch of (2*degree+1)*count doubles. Writes the first five coefficients;
+/// false if the points do not determine the fit.
 template <int N>
 bool fitHeight(const double* x, const double* y, const double* z, const double* w, int count,
-               double* coef) {
-  double a[N][N] = {};
-  double r[N] = {};
+               double* px, double* py, double* coef) {
+  constexpr int kPow = N > 5 ? 7 : 5;  // powers 0 .. 2*degree
+  // px[k*count + i] = w_i x_i^k, py[k*count + i] = y_i^k.
   for (int i = 0; i < count; ++i) {
-    double m[kMaxUnknowns];
-    monomials(x[i], y[i], m);
-    for (int j = 0; j < N; ++j) {
-      const double wm = w[i] * m[j];
-      r[j] += wm * z[i];
-      for (int k = 0; k <= j; ++k) a[j][k] += wm * m[k];
-    }
+    px[i] = w[i];
+    py[i] = 1;
   }
-  // In-place Cholesky a = L L^T (lower triangle); a pivot that loses almost all of its diagonal
-  // means the neighbourhood does not determine that coefficient.
+  for (int k = 1; k < kPow; ++k)
+    for (int i = 0; i < count; ++i) {
+      px[k * count + i] = px[(k - 1) * count + i] * x[i];
+      py[k * count + i] = py[(k - 1) * count + i] * y[i];
+    }
+  double mom[kPow][kPow] = {};
+  for (int a = 0; a < kPow; ++a)
+    for (int b = 0; a + b < kPow; ++b) {
+      if (a + b < 2) continue;
+      const double* pa = px + a * count;
+      const double* pb = py + b * count;
+      double s = 0;
+      for (int i = 0; i < count; ++i) s += pa[i] * pb[i];
+      mom[a][b] = s;
+    }
+  double r[N];
   for (int j = 0; j < N; ++j) {
-    double d = a[j][j];
-    for (int k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
-    if (!(d > 1e-9 * a[j][j]) || !(a[j][j] > 0)) return false;
-    const double l = std::sqrt(d);
-    a[j][j] = l;
-    const double inv = 1.0 / l;
+    const double* pa = px + kExpX[j] * count;
+    const double* pb = py + kExpY[j] * count;
+    double s = 0;
+    for (int i = 0; i < count; ++i) s += pa[i] * pb[i] * z[i];
+    r[j] = s;
+  }
+  double m[N][N];
+  for (int j = 0; j < N; ++j)
+    for (int k = 0; k <= j; ++k) m[j][k] = mom[kExpX[j] + kExpX[k]][kExpY[j] + kExpY[k]];
+  // In-place LDL^T (unit lower L below the diagonal, D kept as reciprocals); a pivot that loses
+  // almost all of its diagonal means the neighbourhood does not determine that coefficient.
+  double dinv[N];
+  for (int j = 0; j < N; ++j) {
+    double d = m[j][j];
+    for (int k = 0; k < j; ++k) d -= m[j][k] * m[j][k] * m[k][k];
+    if (!(m[j][j] > 0) || !(d > 1e-9 * m[j][j])) return false;
+    m[j][j] = d;
+    dinv[j] = 1.0 / d;
     for (int i = j + 1; i < N; ++i) {
-      double s = a[i][j];
-      for (int k = 0; k < j; ++k) s -= a[i][k] * a[j][k];
-      a[i][j] = s * inv;
+      double s = m[i][j];
+      for (int k = 0; k < j; ++k) s -= m[i][k] * m[j][k] * m[k][k];
+      m[i][j] = s * dinv[j];
     }
   }
-  for (int j = 0; j < N; ++j) {
-    double s = r[j];
-    for (int k = 0; k < j; ++k) s -= a[j][k] * r[k];
-    r[j] = s / a[j][j];
-  }
-  for (int j = N - 1; j >= 0; --j) {
-    double s = r[j];
-    for (int k = j + 1; k < N; ++k) s -= a[k][j] * r[k];
-    r[j] = s / a[j][j];
-  }
+  for (int j = 0; j < N; ++j)
+    for (int k = 0; k < j; ++k) r[j] -= m[j][k] * r[k];
+  for (int j = 0; j < N; ++j) r[j] *= dinv[j];
+  for (int j = N - 1; j >= 0; --j)
+    for (int k = j + 1; k < N; ++k) r[j] -= m[k][j] * r[k];
   for (int j = 0; j < 5; ++j) coef[j] = r[j];
   return true;
 }
@@ -94,29 +102,40 @@ bool fitUmbilic(const double* x, const double* y, const double* z, const double*
 struct Workspace {
   std::vector<int32_t> stamp;  ///< last vertex whose neighbourhood included each vertex
   std::vector<int32_t> hood;   ///< neighbourhood of the current vertex
+  std::vector<Vec3d> d;         ///< neighbour minus vertex, world units
   std::vector<double> x, y, z, w;
+  std::vector<double> px, py;   ///< powers for fitHeight
 };
 
-/// Collects the k-ring of v (without v) into ws.hood.
-void gatherRing(const VertexRings& rings, int32_t v, int ringCount, Workspace& ws) {
-  ws.hood.clear();
-  ws.stamp[v] = v;
-  for (int32_t i = rings.offset[v]; i < rings.offset[v + 1]; ++i) {
-    const int32_t q = rings.index[i];
-    ws.stamp[q] = v;
-    ws.hood.push_back(q);
+/// Collects the k-ring of v (without v) into ws.hood[0 .. count-1]; returns count.
+int gatherRing(const VertexRings& rings, int32_t v, int ringCount, Workspace& ws) {
+  const int32_t* index = rings.index.data();
+  const int32_t* offset = rings.offset.data();
+  size_t bound = size_t(offset[v + 1] - offset[v]);
+  if (ringCount >= 2)
+    for (int32_t i = offset[v]; i < offset[v + 1]; ++i)
+      bound += size_t(offset[index[i] + 1] - offset[index[i]]);
+  if (ws.hood.size() < bound) ws.hood.resize(2 * bound);
+  int32_t* hood = ws.hood.data();
+  int32_t* stamp = ws.stamp.data();
+  stamp[v] = v;
+  int count = 0;
+  for (int32_t i = offset[v]; i < offset[v + 1]; ++i) {
+    stamp[index[i]] = v;
+    hood[count++] = index[i];
   }
-  if (ringCount < 2) return;
-  const size_t first = ws.hood.size();
-  for (size_t i = 0; i < first; ++i) {
-    const int32_t q = ws.hood[i];
-    for (int32_t j = rings.offset[q]; j < rings.offset[q + 1]; ++j) {
-      const int32_t s = rings.index[j];
-      if (ws.stamp[s] == v) continue;
-      ws.stamp[s] = v;
-      ws.hood.push_back(s);
+  if (ringCount < 2) return count;
+  const int first = count;
+  for (int i = 0; i < first; ++i) {
+    const int32_t q = hood[i];
+    for (int32_t j = offset[q]; j < offset[q + 1]; ++j) {  // branch-free: keep s if not seen
+      const int32_t s = index[j];
+      hood[count] = s;
+      count += stamp[s] != v;
+      stamp[s] = v;
     }
   }
+  return count;
 }
 
 }  // namespace
@@ -130,37 +149,49 @@ void heightFitCurvature(const TriMesh& mesh, const CurvatureOptions& options, in
 #pragma omp parallel num_threads(threads)
   {
     Workspace ws;
-    ws.stamp.assign(size_t(nv), -1);
+    resizeLarge(ws.stamp, size_t(nv));
+    std::fill(ws.stamp.begin(), ws.stamp.end(), -1);
 #pragma omp for schedule(static, 1024)
     for (int32_t v = 0; v < nv; ++v) {
       const Vec3d p = mesh.positions[v].cast<double>();
       Vec3d n = normals[v];
       Vec3d t1, t2;
       tangentFrame(n, t1, t2);
-      gatherRing(rings, v, options.rings, ws);
-      const int count = int(ws.hood.size());
-      ws.x.resize(size_t(count));
-      ws.y.resize(size_t(count));
-      ws.z.resize(size_t(count));
-      ws.w.resize(size_t(count));
+      const int count = gatherRing(rings, v, options.rings, ws);
+      if (ws.d.size() < size_t(count)) {
+        ws.d.resize(size_t(count));
+        ws.x.resize(size_t(count));
+        ws.y.resize(size_t(count));
+        ws.z.resize(size_t(count));
+        ws.w.resize(size_t(count));
+        ws.px.resize(7 * size_t(count));
+        ws.py.resize(7 * size_t(count));
+      }
       double h2 = 0;
-      for (int i = 0; i < count; ++i) h2 += (mesh.positions[ws.hood[i]].cast<double>() - p).squaredNorm();
-      const double h = count > 0 ? std::sqrt(h2 / count) : 0.0;
+      for (int i = 0; i < count; ++i) {
+        ws.d[i] = mesh.positions[ws.hood[i]].cast<double>() - p;
+        h2 += ws.d[i].squaredNorm();
+      }
+      const double h = count > 0 ? std::sqrt(h2 / count) : 0.0;  // RMS neighbour distance
       double coef[5] = {0, 0, 0, 0, 0};
       bool fitted = false;
       for (int pass = 0; h > 0 && pass <= options.normalIterations; ++pass) {
         const double inv = 1.0 / h;
+        const Vec3d s1 = t1 * inv, s2 = t2 * inv, sn = n * inv;
         for (int i = 0; i < count; ++i) {
-          const Vec3d d = (mesh.positions[ws.hood[i]].cast<double>() - p) * inv;
-          ws.x[i] = d.dot(t1);
-          ws.y[i] = d.dot(t2);
-          ws.z[i] = d.dot(n);
-          ws.w[i] = 1.0 / (0.25 + d.squaredNorm());
+          const Vec3d& d = ws.d[i];
+          ws.x[i] = d.dot(s1);
+          ws.y[i] = d.dot(s2);
+          ws.z[i] = d.dot(sn);
+          // Nearer points weigh more: the fit's truncation error grows with distance.
+          ws.w[i] = 1.0 / (0.25 + ws.x[i] * ws.x[i] + ws.y[i] * ws.y[i] + ws.z[i] * ws.z[i]);
         }
         fitted = (options.degree >= 3 && count >= 12 &&
-                  fitHeight<9>(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count, coef)) ||
+                  fitHeight<9>(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count,
+                               ws.px.data(), ws.py.data(), coef)) ||
                  (count >= 5 &&
-                  fitHeight<5>(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count, coef)) ||
+                  fitHeight<5>(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count,
+                               ws.px.data(), ws.py.data(), coef)) ||
                  fitUmbilic(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count, coef);
         if (!fitted) break;
         if (pass < options.normalIterations) {
