@@ -1,0 +1,107 @@
+// Reading a unit cube from every supported mesh format: welded counts, closedness, orientation.
+#include <gtest/gtest.h>
+
+#include "io/mesh_files.hpp"
+#include "kinvis/io/load_mesh.hpp"
+#include "kinvis/mesh/topology.hpp"
+
+namespace kinvis {
+namespace {
+
+using namespace testfiles;
+
+double signedVolume(const TriMesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles)
+    v += m.positions[t[0]].cast<double>().dot(
+        m.positions[t[1]].cast<double>().cross(m.positions[t[2]].cast<double>()));
+  return v / 6;
+}
+
+// The cube must come back as 8 welded corners, 12 triangles, closed, outward, area 6, volume 1.
+void expectCube(const TriMesh& mesh) {
+  EXPECT_EQ(mesh.vertexCount(), 8);
+  EXPECT_EQ(mesh.faceCount(), 12);
+  const MeshTopology topo = MeshTopology::build(mesh);
+  EXPECT_EQ(topo.boundaryEdges, 0);
+  EXPECT_EQ(topo.nonManifoldEdges, 0);
+  EXPECT_EQ(topo.componentCount, 1);
+  EXPECT_NEAR(mesh.area(), 6.0, 1e-5);
+  EXPECT_NEAR(signedVolume(mesh), 1.0, 1e-5);
+  EXPECT_NEAR(mesh.bounds().diagonal(), std::sqrt(3.0), 1e-5);
+}
+
+TEST(MeshFormats, ObjQuadsAreTriangulated) { expectCube(loadMeshFile(writeFile("cube.obj", cubeObj()))); }
+
+TEST(MeshFormats, OffQuadsAreTriangulated) { expectCube(loadMeshFile(writeFile("cube.off", cubeOff()))); }
+
+TEST(MeshFormats, PlyAscii) { expectCube(loadMeshFile(writeFile("cube_ascii.ply", cubePlyAscii()))); }
+
+TEST(MeshFormats, PlyBinaryLittleEndian) {
+  expectCube(loadMeshFile(writeFile("cube_le.ply", cubePlyBinary(false))));
+}
+
+TEST(MeshFormats, PlyBinaryBigEndian) {
+  expectCube(loadMeshFile(writeFile("cube_be.ply", cubePlyBinary(true))));
+}
+
+TEST(MeshFormats, StlAsciiIsWelded) {
+  expectCube(loadMeshFile(writeFile("cube_ascii.stl", cubeStlAscii())));
+}
+
+TEST(MeshFormats, StlBinaryIsWelded) { expectCube(loadMeshFile(writeFile("cube_bin.stl", cubeStlBinary()))); }
+
+TEST(MeshFormats, StlBinaryWhoseHeaderStartsWithSolid) {
+  std::string bytes = cubeStlBinary();
+  bytes.replace(0, 6, "solid ");
+  expectCube(loadMeshFile(writeFile("cube_solid_bin.stl", bytes)));
+}
+
+TEST(MeshFormats, UpperCaseExtension) { expectCube(loadMeshFile(writeFile("CUBE2.OBJ", cubeObj()))); }
+
+// Two instances: translated by (5,0,0), and scaled by 2 under a parent translated by (0,0,-10).
+void expectTwoCubes(const TriMesh& mesh) {
+  EXPECT_EQ(mesh.vertexCount(), 16);
+  EXPECT_EQ(mesh.faceCount(), 24);
+  const MeshTopology topo = MeshTopology::build(mesh);
+  EXPECT_EQ(topo.boundaryEdges, 0);
+  EXPECT_EQ(topo.componentCount, 2);
+  EXPECT_NEAR(mesh.area(), 6.0 + 24.0, 1e-4);
+  EXPECT_NEAR(signedVolume(mesh), 1.0 + 8.0, 1e-4);
+  const Box3 box = mesh.bounds();
+  EXPECT_NEAR(box.lo.x(), 0.f, 1e-6);
+  EXPECT_NEAR(box.hi.x(), 6.f, 1e-6);
+  EXPECT_NEAR(box.lo.z(), -10.f, 1e-6);
+  EXPECT_NEAR(box.hi.z(), 1.f, 1e-6);
+}
+
+TEST(MeshFormats, GltfEmbeddedBufferWithNodeTransforms) {
+  expectTwoCubes(loadMeshFile(writeFile("cubes.gltf", cubeGltf())));
+}
+
+TEST(MeshFormats, GlbWithNodeTransforms) { expectTwoCubes(loadMeshFile(writeFile("cubes.glb", cubeGlb()))); }
+
+TEST(MeshFormats, PointsAndLinesAreIgnored) {
+  const std::string obj = cubeObj() + "v 3 3 3\nv 4 4 4\nl 9 10\np 9\n";
+  expectCube(loadMeshFile(writeFile("cube_lines.obj", obj)));
+}
+
+TEST(MeshFormats, DegenerateTrianglesAreDropped) {
+  // A zero-area sliver on the bottom edge and a triangle with a repeated corner.
+  const std::string obj = cubeObj() + "v 0.5 0 0\nf 1 9 2\nf 1 1 2\n";
+  expectCube(loadMeshFile(writeFile("cube_degenerate.obj", obj)));
+}
+
+TEST(MeshFormats, LoadMeshDispatchesBuiltinAndFiles) {
+  const TriMesh torus = loadMesh("builtin:torus?n=12");
+  EXPECT_GT(torus.faceCount(), 0);
+  expectCube(loadMesh(writeFile("cube3.obj", cubeObj())));
+}
+
+TEST(MeshFormats, IsMeshPathByExtension) {
+  for (const char* p : {"a.obj", "b.PLY", "dir/c.off", "d.stl", "e.gltf", "f.GLB"}) EXPECT_TRUE(isMeshPath(p)) << p;
+  for (const char* p : {"a.nrrd", "b.nii.gz", "c", "d.obj.bak", "builtin:torus"}) EXPECT_FALSE(isMeshPath(p)) << p;
+}
+
+}  // namespace
+}  // namespace kinvis
