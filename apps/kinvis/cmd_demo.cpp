@@ -1,0 +1,50 @@
+// kinvis demo [-o FILE] [--gif]: the embedded default, the paper's distorted sphere (Sec. VI) with
+// all rules and a slow orbit, to MP4 (and a small GIF for READMEs and slides).
+#include <filesystem>
+
+#include "commands.hpp"
+#include "render_job.hpp"
+
+namespace kinvis::app {
+
+void addDemoCommand(CLI::App& app) {
+  struct State {
+    RenderCli render;
+    std::string output = "kinvis-demo.mp4";
+    bool gif = false;
+    size_t particles = 8000;
+    uint64_t seed = 1;
+    int gifWidth = 360;
+    double gifFps = 15;
+  };
+  auto state = std::make_shared<State>();
+  state->render.frames = 300;
+  state->render.orbit = 90;
+  state->render.warmup = 150;
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "render the builtin distorted sphere with all rules to kinvis-demo.mp4");
+  cmd->add_option("-o,--output", state->output, "output video (default kinvis-demo.mp4)");
+  cmd->add_flag("--gif", state->gif, "also write a small GIF beside it (same name, .gif)");
+  cmd->add_option("--gif-width", state->gifWidth, "GIF width in pixels (default 360)")
+      ->check(CLI::Range(16, 4096));
+  cmd->add_option("--gif-fps", state->gifFps, "GIF frame rate (default 15)")->check(CLI::Range(1.0, 60.0));
+  cmd->add_option("--particles", state->particles, "particle budget (default 8000)")
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_option("--seed", state->seed, "random seed");
+  addRenderOptions(*cmd, state->render);
+  cmd->callback([state] {
+    SimulationCli sim;
+    sim.input = "builtin:sphere";
+    sim.particles = state->particles;
+    sim.seed = state->seed;
+    std::vector<RenderOutput> outputs{RenderOutput{state->output}};
+    if (state->gif) {
+      std::filesystem::path gif(state->output);
+      gif.replace_extension(".gif");
+      outputs.push_back(RenderOutput{gif.string(), state->gifFps, state->gifWidth});
+    }
+    runRenderJob(state->render, sim, outputs);
+  });
+}
+
+}  // namespace kinvis::app

@@ -1,0 +1,159 @@
+#include "render_job.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
+#include "kinvis/core/timer.hpp"
+#include "kinvis/look/appearance.hpp"
+#include "kinvis/particles/surface_domain.hpp"
+#include "kinvis/render/batch_control.hpp"
+#include "kinvis/render/scene_renderer.hpp"
+
+namespace kinvis::app {
+
+void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
+  cmd.add_option("--frames", cli.frames, "frames to render (default: 1 for .png, else 150)")
+      ->check(CLI::Range(1, 1000000));
+  cmd.add_option("--fps", cli.fps, "frames per second of the video")->check(CLI::Range(1.0, 240.0));
+  cmd.add_option("--size", cli.size, "image size WxH in pixels (default 1024x768)");
+  cmd.add_option("--warmup", cli.warmup, "steps simulated before the first frame (default 60)")
+      ->check(CLI::Range(0, 100000000));
+  cmd.add_option("--steps-per-frame", cli.stepsPerFrame, "simulation steps between frames (default 1)")
+      ->check(CLI::Range(1, 10000));
+  cmd.add_option("--camera", cli.camera,
+                 "az=DEG,el=DEG,dist=SCALE,fov=DEG,up=X,Y,Z or eye=X,Y,Z,target=X,Y,Z");
+  cmd.add_option("--orbit", cli.orbit, "degrees the camera turns about the up axis over the sequence");
+  cmd.add_option("--color", cli.color,
+                 "particle colour modes, combined with '+': constant, lighting (Gooch warm/cool), "
+                 "direction (toward the viewer warmer), curvature, gradient");
+  cmd.add_option("--particle-color", cli.particleColor, "base particle colour: #rrggbb, R,G,B or a name");
+  cmd.add_option("--shape", cli.shape, "particle shape: point, perspective, density, disc, stroke");
+  cmd.add_option("--particle-size", cli.particleSize, "particle diameter in pixels (world shapes: at the target)")
+      ->check(CLI::Range(0.5, 200.0));
+  cmd.add_option("--background", cli.background, "background colour: #rrggbb, R,G,B or a name");
+  cmd.add_option("--surface-color", cli.surfaceColor, "surface colour: #rrggbb, R,G,B or a name");
+  cmd.add_flag("--gooch", cli.gooch, "Gooch warm/cool tone shading of the surface");
+}
+
+void parseSize(const std::string& text, int& width, int& height) {
+  const size_t x = text.find('x');
+  char* end1 = nullptr;
+  char* end2 = nullptr;
+  if (x != std::string::npos) {
+    const std::string w = text.substr(0, x), h = text.substr(x + 1);
+    width = int(std::strtol(w.c_str(), &end1, 10));
+    height = int(std::strtol(h.c_str(), &end2, 10));
+    if (!w.empty() && !h.empty() && *end1 == '\0' && *end2 == '\0' && width >= 8 &&
+        height >= 8 && width <= 8192 && height <= 8192)
+      return;
+  }
+  throw InputError("--size", "", "'" + text + "' is not WxH with 8..8192 pixels each (e.g. 1024x768)");
+}
+
+namespace {
+
+void runFrames(const RenderCli& cli, const SimulationCli& simCli,
+               std::vector<std::unique_ptr<FrameSink>>& sinks, int width, int height, int frames,
+               const ParticleStyle& style, const SceneSettings& settings) {
+  auto domain = loadDomain(simCli);
+  auto sim = makeSimulation(simCli, domain);
+  const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
+  const TriMesh* mesh = surface ? &surface->mesh() : nullptr;
+  if (!mesh) log::warning("no surface to draw for this input: rendering the particles only");
+
+  const Box3 box = domain->bounds();
+  const float aspect = float(width) / float(height);
+  Camera camera;
+  camera.fitToBox(box, aspect);
+  applyCameraSpec(camera, cli.camera, box, aspect);
+
+  OffscreenRenderer renderer(width, height, mesh);
+  log::debug("rendering with " + renderer.rendererName());
+  Appearance appearance(style);
+  std::vector<ParticleInstance> instances;
+  const bool wantDensity = style.shape == ParticleShape::Density;
+  auto look = [&](const CameraView& view) {
+    sim->refreshFrames();
+    const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+    appearance.update(sim->particles(), sim->frames(), info, instances,
+                      wantDensity ? sim->neighbors().density.data() : nullptr);
+  };
+
+  // Warm up so the first frame already shows the flow; strokes also collect their tails.
+  const int tailSteps = style.shape == ParticleShape::Stroke ? int(2 * style.strokeFrames) : 0;
+  const CameraView firstView = camera.view(width, height);
+  for (int s = 0; s < cli.warmup; ++s) {
+    checkInterrupted();
+    sim->step();
+    if (s >= cli.warmup - tailSteps) look(firstView);
+  }
+
+  ProgressBar progress(frames);
+  Image image;
+  Stopwatch clock;
+  for (int f = 0; f < frames; ++f) {
+    checkInterrupted();
+    if (f > 0)
+      for (int s = 0; s < cli.stepsPerFrame; ++s) sim->step();
+    Camera c = camera;
+    c.azimuthDeg += cli.orbit * float(f) / float(frames);
+    const CameraView view = c.view(width, height);
+    look(view);
+    renderer.render(view, settings, instances, box.diagonal(), image);
+    for (auto& sink : sinks) sink->write(image);
+    progress.update(f + 1);
+  }
+  progress.finish();
+  for (auto& sink : sinks) sink->finish();
+  char line[160];
+  std::snprintf(line, sizeof line, "%d frames of %dx%d with %zu particles in %.1f s", frames,
+                width, height, sim->particles().size(), clock.seconds());
+  log::info(line);
+}
+
+}  // namespace
+
+void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
+                  const std::vector<RenderOutput>& outputs) {
+  // Every option and output is checked before any work, so a typo fails at once.
+  int width = 0, height = 0;
+  parseSize(cli.size, width, height);
+  ParticleStyle style;
+  style.shape = parseParticleShape(cli.shape, "--shape");
+  style.colorModes = parseColorModes(cli.color, "--color");
+  if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
+  style.sizePixels = cli.particleSize;
+  SceneSettings settings;
+  settings.shape = style.shape;
+  if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
+  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+  settings.surface.gooch = cli.gooch;
+
+  if (outputs.empty()) throw InputError("-o", "", "no output file given");
+  const SinkKind firstKind = sinkKindOf(outputs[0].path);
+  const int frames = cli.frames > 0 ? cli.frames : (firstKind == SinkKind::Png ? 1 : 150);
+  installInterruptHandler();
+  std::vector<std::unique_ptr<FrameSink>> sinks;
+  try {
+    for (const RenderOutput& out : outputs) {
+      SinkOptions options;
+      options.width = width;
+      options.height = height;
+      options.frames = frames;
+      options.fps = cli.fps;
+      options.gifFps = out.gifFps;
+      options.gifWidth = out.gifWidth;
+      sinks.push_back(makeFrameSink(out.path, options));
+    }
+    runFrames(cli, simCli, sinks, width, height, frames, style, settings);
+  } catch (const Interrupted&) {
+    sinks.clear();  // stops ffmpeg and removes the temporary files
+    std::fprintf(stderr, "\nkinvis: interrupted; no output written\n");
+    std::exit(130);
+  }
+}
+
+}  // namespace kinvis::app

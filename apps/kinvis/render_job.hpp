@@ -1,0 +1,47 @@
+#pragma once
+// Batch rendering shared by `kinvis render` and `kinvis demo`: the render options, and the loop
+// simulate -> appearance -> renderer -> sinks (the paper's "offline batch mode", Sec. IV-G).
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "kinvis/render/frame_sink.hpp"
+#include "sim_options.hpp"
+
+namespace kinvis::app {
+
+/// Values of the render options as parsed.
+struct RenderCli {
+  int frames = 0;                  ///< 0 = default: 1 for a .png, else 150
+  double fps = 30;
+  std::string size = "1024x768";   ///< WxH pixels
+  int warmup = 60;                 ///< steps simulated before the first frame
+  int stepsPerFrame = 1;           ///< simulation steps between frames
+  std::string camera;              ///< --camera spec (see applyCameraSpec)
+  float orbit = 0;                 ///< degrees the camera turns over the sequence
+  std::string color = "constant";  ///< colour modes, '+'-combined
+  std::string particleColor;       ///< base particle colour ("" = orange)
+  std::string shape = "point";
+  float particleSize = 4;          ///< pixels
+  std::string background;          ///< "" = dark blue-grey
+  std::string surfaceColor;        ///< "" = neutral grey
+  bool gooch = false;              ///< Gooch tone shading of the surface
+};
+
+/// One output of a job: a path and, for GIFs, its frame rate and width.
+struct RenderOutput {
+  std::string path;
+  double gifFps = 0;
+  int gifWidth = 0;
+};
+
+/// Adds the render options to a command (the shared simulation options are added separately).
+void addRenderOptions(CLI::App& command, RenderCli& cli);
+/// Parses "WxH"; throws InputError("--size", ...).
+void parseSize(const std::string& text, int& width, int& height);
+/// Runs the whole job: checks every option and output first, then simulates and renders.
+/// Ctrl-C stops it, removes unfinished outputs and exits with code 130.
+void runRenderJob(const RenderCli& render, const SimulationCli& sim,
+                  const std::vector<RenderOutput>& outputs);
+
+}  // namespace kinvis::app
