@@ -88,6 +88,7 @@ TriMesh loadMeshFile(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext == ".ply") meshio::checkPlyLength(path, bytes);
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
+  if (ext == ".off") meshio::checkOff(path, bytes);
 
   Assimp::Importer importer;
   // Positions only: normals and UVs would keep STL facets (and seams) from welding (trap 6).
@@ -103,6 +104,8 @@ TriMesh loadMeshFile(const std::string& path) {
   if (!scene) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unreadable";
+    if (why.find("mNumMeshes is 0") != std::string::npos)
+      throw InputError(path, "", "no triangles found; expected a triangle mesh");
     throw InputError(path, "", "cannot read mesh: " + why);
   }
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)

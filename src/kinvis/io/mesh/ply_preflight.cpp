@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/io/mesh/text_scanner.hpp"
 
 namespace kinvis::meshio {
 
@@ -44,6 +45,29 @@ int64_t readCount(const unsigned char* p, int size, bool isSigned, bool bigEndia
   }
   if (isSigned && size < 8 && (v >> (8 * size - 1)) & 1) return -1;
   return int64_t(v);
+}
+
+// Walks the ASCII body token by token: every row must have its properties and list items.
+void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bodyStart,
+                    int firstLine, const std::vector<PlyElement>& elements) {
+  TextScanner scan(bytes, bodyStart, firstLine);
+  std::string_view token;
+  for (const PlyElement& e : elements)
+    for (uint64_t row = 0; row < e.count; ++row)
+      for (const PlyProperty& p : e.properties) {
+        auto fail = [&](const std::string& what) {
+          return InputError(path, "line " + std::to_string(scan.line()),
+                            "ASCII PLY element '" + e.name + "' row " + std::to_string(row + 1) +
+                                " of " + std::to_string(e.count) + ": " + what);
+        };
+        if (!scan.next(token)) throw fail("truncated: the file ends early");
+        if (!p.countSize) continue;
+        int64_t n = 0;
+        if (!TextScanner::toInt(token, n) || n < 0)
+          throw fail("list length '" + std::string(token) + "' is not a non-negative integer");
+        for (int64_t k = 0; k < n; ++k)
+          if (!scan.next(token)) throw fail("truncated: the file ends inside a list");
+      }
 }
 
 }  // namespace
@@ -97,7 +121,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
       elements.back().properties.push_back(p);
     }
   }
-  if (format == "ascii") return;
+  if (format == "ascii") return checkAsciiBody(path, bytes, bodyStart, lineNo + 2, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
     throw InputError(path, "header", "unknown PLY format '" + format +
@@ -108,7 +132,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
   uint64_t pos = bodyStart;
   auto truncated = [&](const PlyElement& e, uint64_t row) {
     return InputError(path, "byte " + std::to_string(size),
-                      "truncated binary PLY: element '" + e.name + "' row " + std::to_string(row) +
+                      "truncated binary PLY: element '" + e.name + "' row " + std::to_string(row + 1) +
                           " of " + std::to_string(e.count) + " ends past the end of the file (" +
                           std::to_string(size) + " bytes)");
   };
@@ -144,32 +168,6 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
     }
   }
   if (pos > size) throw truncated(elements.back(), elements.back().count);
-}
-
-bool isAsciiStl(const std::string& bytes) {
-  if (bytes.compare(0, 5, "solid") != 0) return false;
-  // Binary files may also begin with "solid" in their 80-byte comment: ASCII ones have text
-  // facets and no control bytes in the first few hundred bytes.
-  const size_t n = std::min<size_t>(bytes.size(), 512);
-  for (size_t i = 0; i < n; ++i) {
-    const unsigned char c = bytes[i];
-    if (c < 9 || (c > 13 && c < 32) || c > 126) return false;
-  }
-  return bytes.find("facet", 5) != std::string::npos || bytes.find("endsolid") != std::string::npos;
-}
-
-void checkStlLength(const std::string& path, const std::string& bytes) {
-  if (isAsciiStl(bytes)) return;
-  if (bytes.size() < 84)
-    throw InputError(path, "byte " + std::to_string(bytes.size()),
-                     "truncated binary STL: expected at least an 84-byte header");
-  uint32_t n = 0;
-  for (int i = 3; i >= 0; --i) n = (n << 8) | uint8_t(bytes[80 + i]);
-  const uint64_t need = 84 + 50 * uint64_t(n);
-  if (bytes.size() < need)
-    throw InputError(path, "byte " + std::to_string(bytes.size()),
-                     "truncated binary STL: header declares " + std::to_string(n) +
-                         " triangles, expected " + std::to_string(need) + " bytes");
 }
 
 }  // namespace kinvis::meshio

@@ -1,0 +1,74 @@
+#include "kinvis/io/mesh/preflight.hpp"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/io/mesh/text_scanner.hpp"
+
+namespace kinvis::meshio {
+
+bool isAsciiStl(const std::string& bytes) {
+  if (bytes.compare(0, 5, "solid") != 0) return false;
+  // Binary files may also begin with "solid" in their 80-byte comment: ASCII ones have text
+  // facets and no control bytes in the first few hundred bytes.
+  const size_t n = std::min<size_t>(bytes.size(), 512);
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char c = bytes[i];
+    if (c < 9 || (c > 13 && c < 32) || c > 126) return false;
+  }
+  return bytes.find("facet", 5) != std::string::npos || bytes.find("endsolid") != std::string::npos;
+}
+
+namespace {
+// ASCII STL: every facet has three vertices and an endfacet, and the solid ends with endsolid
+// (assimp silently keeps the complete facets of a cut file).
+void checkAsciiStl(const std::string& path, const std::string& bytes) {
+  TextScanner scan(bytes, 0, 1);
+  std::string_view token;
+  int64_t facets = 0, vertices = 0;
+  bool inFacet = false, ended = false;
+  auto fail = [&](const std::string& what) {
+    return InputError(path, "line " + std::to_string(scan.line()), "ASCII STL: " + what);
+  };
+  while (scan.next(token)) {
+    if (token == "facet") {
+      if (inFacet) throw fail("facet inside a facet; expected endfacet");
+      inFacet = true, ended = false, vertices = 0, ++facets;
+    } else if (token == "vertex") {
+      if (!inFacet) throw fail("vertex outside a facet");
+      ++vertices;
+    } else if (token == "endfacet") {
+      if (!inFacet || vertices != 3)
+        throw fail("facet " + std::to_string(facets) + " has " + std::to_string(vertices) +
+                   " vertices; expected 3");
+      inFacet = false;
+    } else if (token == "endsolid") {
+      if (inFacet) throw fail("endsolid inside a facet");
+      ended = true;
+      scan.skipLine();  // the solid's name
+    } else if (token == "solid") {
+      ended = false;
+      scan.skipLine();
+    }
+  }
+  if (inFacet || !ended)
+    throw fail("truncated: the file ends " + std::string(inFacet ? "inside a facet" : "before endsolid"));
+}
+}  // namespace
+
+void checkStlLength(const std::string& path, const std::string& bytes) {
+  if (isAsciiStl(bytes)) return checkAsciiStl(path, bytes);
+  if (bytes.size() < 84)
+    throw InputError(path, "byte " + std::to_string(bytes.size()),
+                     "truncated binary STL: expected at least an 84-byte header");
+  uint32_t n = 0;
+  for (int i = 3; i >= 0; --i) n = (n << 8) | uint8_t(bytes[80 + i]);
+  const uint64_t need = 84 + 50 * uint64_t(n);
+  if (bytes.size() < need)
+    throw InputError(path, "byte " + std::to_string(bytes.size()),
+                     "truncated binary STL: header declares " + std::to_string(n) +
+                         " triangles, expected " + std::to_string(need) + " bytes");
+}
+
+}  // namespace kinvis::meshio

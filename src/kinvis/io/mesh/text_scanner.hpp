@@ -1,0 +1,56 @@
+#pragma once
+// Whitespace-separated tokens of a text mesh file, with line numbers for error messages.
+#include <charconv>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace kinvis::meshio {
+
+/// Reads tokens from bytes[start..]; line() is the 1-based line of the last token read.
+class TextScanner {
+ public:
+  /// bytes: the whole file; start: byte offset to begin at, on line firstLine.
+  TextScanner(const std::string& bytes, size_t start, int firstLine)
+      : s_(bytes), pos_(start), line_(firstLine) {}
+
+  /// Next token, or false at the end of the file. With sameLine, stops (false) at a newline.
+  bool next(std::string_view& token, bool sameLine = false) {
+    while (pos_ < s_.size() && isSpace(s_[pos_])) {
+      if (s_[pos_] == '\n') {
+        if (sameLine) return false;
+        ++line_;
+      }
+      ++pos_;
+    }
+    if (pos_ < s_.size() && s_[pos_] == '#') {  // comment to the end of the line
+      while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
+      return next(token, sameLine);
+    }
+    if (pos_ >= s_.size()) return false;
+    const size_t begin = pos_;
+    while (pos_ < s_.size() && !isSpace(s_[pos_])) ++pos_;
+    token = std::string_view(s_).substr(begin, pos_ - begin);
+    return true;
+  }
+  /// Skips the rest of the current line.
+  void skipLine() {
+    while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
+  }
+  /// Line of the last token (1-based).
+  int line() const { return line_; }
+
+  /// Parses token as a whole integer; false when it is not one.
+  static bool toInt(std::string_view token, int64_t& value) {
+    auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return ec == std::errc() && p == token.data() + token.size();
+  }
+
+ private:
+  static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+  const std::string& s_;
+  size_t pos_;
+  int line_;
+};
+
+}  // namespace kinvis::meshio

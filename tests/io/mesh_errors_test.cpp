@@ -1,0 +1,156 @@
+// Bad mesh files: each must give one InputError that names the file and the problem, never a
+// crash (assimp itself crashes on a truncated binary PLY, so the reader checks lengths first).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "io/mesh_files.hpp"
+#include "kinvis/core/error.hpp"
+#include "kinvis/io/load_mesh.hpp"
+
+namespace kinvis {
+namespace {
+
+using namespace testfiles;
+
+// Loads path and expects an InputError whose message names the file and contains `what`.
+void expectInputError(const std::string& path, const std::string& what) {
+  try {
+    loadMeshFile(path);
+    ADD_FAILURE() << path << ": expected InputError containing '" << what << "'";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(e.source(), path);
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << "message: " << msg << "\nexpected: " << what;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+  }
+}
+
+TEST(MeshErrors, MissingFile) { expectInputError((tmpDir() / "no_such_file.obj").string(), "not found"); }
+
+TEST(MeshErrors, DirectoryIsNotAFile) {
+  std::filesystem::create_directories(tmpDir() / "dir.obj");
+  expectInputError((tmpDir() / "dir.obj").string(), "not a regular file");
+}
+
+TEST(MeshErrors, EmptyFileInEveryFormat) {
+  for (const char* ext : {"obj", "ply", "off", "stl", "gltf", "glb"})
+    expectInputError(writeFile(std::string("empty.") + ext, ""), "empty");
+}
+
+TEST(MeshErrors, UnknownExtension) {
+  expectInputError(writeFile("cube.xyz", cubeObj()), "unknown mesh file extension '.xyz'");
+  expectInputError(writeFile("cube_noext", cubeObj()), "unknown mesh file extension");
+}
+
+TEST(MeshErrors, TruncatedBinaryPlyAtEveryLength) {
+  for (bool big : {false, true}) {
+    const std::string full = cubePlyBinary(big);
+    const size_t body = plyHeader("binary_little_endian").size() + (big ? 3 : 0);
+    // Every cut from the end of the header to one byte short of the full file.
+    for (size_t cut = body; cut < full.size(); ++cut)
+      expectInputError(writeFile("trunc.ply", full.substr(0, cut)), "truncated binary PLY");
+  }
+}
+
+TEST(MeshErrors, BinaryPlyDeclaringHugeCounts) {
+  std::string s = plyHeader("binary_little_endian", 8, 2000000000);
+  for (auto& v : kCubeVertices)
+    for (float c : v) put(s, c);
+  expectInputError(writeFile("huge.ply", s), "truncated binary PLY: element 'face'");
+}
+
+TEST(MeshErrors, PlyWithoutEndHeader) {
+  expectInputError(writeFile("nohead.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"),
+                   "end_header");
+}
+
+TEST(MeshErrors, PlyUnknownFormat) {
+  std::string s = cubePlyBinary(false);
+  s.replace(s.find("binary_little_endian"), 20, "binary_middle_endian");
+  expectInputError(writeFile("middle.ply", s), "unknown PLY format");
+}
+
+TEST(MeshErrors, TruncatedAsciiPly) {
+  const std::string full = cubePlyAscii();
+  expectInputError(writeFile("trunc_ascii.ply", full.substr(0, full.size() - 20)),
+                   "ASCII PLY element 'face' row 10 of 12: truncated");
+  expectInputError(writeFile("trunc_ascii2.ply", full.substr(0, full.size() - 3)), "truncated");
+}
+
+TEST(MeshErrors, TruncatedOff) {
+  const std::string full = cubeOff();
+  expectInputError(writeFile("trunc.off", full.substr(0, full.rfind("4 1 2"))),
+                   "truncated: expected 6 faces, found 5");
+  expectInputError(writeFile("trunc2.off", full.substr(0, full.size() - 3)), "fewer than 4 indices");
+  expectInputError(writeFile("trunc3.off", "OFF\n8 6\n"), "expected vertex, face and edge counts");
+}
+
+TEST(MeshErrors, TruncatedAsciiStl) {
+  const std::string full = cubeStlAscii();
+  expectInputError(writeFile("trunc_ascii.stl", full.substr(0, full.find("endloop", full.size() / 2))),
+                   "ASCII STL: truncated: the file ends inside a facet");
+  expectInputError(writeFile("trunc_ascii2.stl", full.substr(0, full.rfind("endsolid"))),
+                   "ASCII STL: truncated: the file ends before endsolid");
+  std::string twoVertices = full;
+  twoVertices.erase(twoVertices.find("   vertex"), twoVertices.find("\n", twoVertices.find("   vertex")) + 1 - twoVertices.find("   vertex"));
+  expectInputError(writeFile("two_vertices.stl", twoVertices), "facet 1 has 2 vertices; expected 3");
+}
+
+TEST(MeshErrors, TruncatedBinaryStl) {
+  const std::string full = cubeStlBinary();
+  expectInputError(writeFile("trunc.stl", full.substr(0, full.size() - 1)),
+                   "header declares 12 triangles, expected 684 bytes");
+  expectInputError(writeFile("trunc2.stl", full.substr(0, 90)), "truncated binary STL");
+  expectInputError(writeFile("short.stl", full.substr(0, 40)), "84-byte header");
+}
+
+TEST(MeshErrors, NotAMesh) {
+  const std::string text = "hello, this is a shopping list\nmilk\neggs\n";
+  expectInputError(writeFile("text.ply", text), "not a PLY file");
+  expectInputError(writeFile("text.obj", text), "no triangles");
+  expectInputError(writeFile("text.off", text), "not an OFF file");
+  expectInputError(writeFile("text.gltf", text), "cannot read mesh");
+  expectInputError(writeFile("text.glb", text), "cannot read mesh");
+  expectInputError(writeFile("text.stl", text), "truncated binary STL");
+}
+
+TEST(MeshErrors, NanCoordinates) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::string ply = plyHeader("binary_little_endian");
+  for (int v = 0; v < 8; ++v)
+    for (int k = 0; k < 3; ++k) put(ply, v == 5 && k == 1 ? nan : kCubeVertices[v][k]);
+  for (auto& t : kCubeTriangles) {
+    put<uint8_t>(ply, 3);
+    for (int i : t) put<int32_t>(ply, i);
+  }
+  expectInputError(writeFile("nan.ply", ply), "NaN");
+
+  std::string stl = cubeStlBinary();
+  std::memcpy(&stl[84 + 12], &nan, 4);  // first corner of the first facet
+  expectInputError(writeFile("nan.stl", stl), "NaN");
+}
+
+TEST(MeshErrors, IndexOutOfRange) {
+  expectInputError(writeFile("range.obj", cubeObj() + "f 1 2 99\n"), "cannot read mesh");
+  std::string off = cubeOff();
+  off.replace(off.rfind("4 1 2 6 5"), 9, "4 1 2 6 50");
+  expectInputError(writeFile("range.off", off), "face 5: vertex index '50' out of range; expected 0..7");
+  std::string ply = cubePlyAscii();
+  ply.replace(ply.rfind("3 1 6 5"), 7, "3 1 6 55");
+  expectInputError(writeFile("range.ply", ply), "cannot read mesh");
+}
+
+TEST(MeshErrors, OnlyDegenerateTriangles) {
+  expectInputError(writeFile("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"),
+                   "no non-degenerate triangles");
+}
+
+TEST(MeshErrors, OnlyPointsAndLines) {
+  expectInputError(writeFile("lines.obj", "v 0 0 0\nv 1 0 0\nv 2 1 0\nl 1 2\nl 2 3\np 1\n"), "no triangles");
+}
+
+}  // namespace
+}  // namespace kinvis
