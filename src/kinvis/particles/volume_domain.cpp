@@ -1,0 +1,258 @@
+#include "kinvis/particles/volume_domain.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/volume/level_set_curvature.hpp"
+
+namespace kinvis {
+namespace {
+
+constexpr float kProjectTolerance = 1e-3f;  // voxels: Newton stops within this of the level set
+constexpr int kAdvanceIterations = 6;
+
+Vec3f randomUnit(Rng& rng) {
+  const float z = 2 * rng.uniform() - 1, phi = 6.2831853f * rng.uniform();
+  const float s = std::sqrt(std::max(0.f, 1 - z * z));
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+/// The component of d tangent to unit normal n, normalised (a perpendicular of n if degenerate).
+Vec3f tangentUnit(const Vec3f& d, const Vec3f& n) {
+  Vec3f t = d - n.dot(d) * n;  // Sec. IV-A, Eq. 1
+  const float len = t.norm();
+  return len > 1e-6f ? Vec3f(t / len) : anyPerpendicular(n);
+}
+
+uint32_t axisClass(const Vec3f& g) {
+  const Vec3f a = g.cwiseAbs();
+  const int axis = (a.x() >= a.y() && a.x() >= a.z()) ? 0 : (a.y() >= a.z() ? 1 : 2);
+  return uint32_t(2 * axis + (g[axis] < 0 ? 1 : 0));
+}
+
+}  // namespace
+
+VolumeDomain::VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf,
+                           const FieldOptions& fieldOptions)
+    : fields_(volume, fieldOptions), ptf_(std::move(ptf)), bounds_(volume.bounds()) {
+  eps_ = 1e-3f / fields_.voxel();
+  if (ptf_.empty())
+    throw InputError(volume.source, "", "expected a particle transfer function with a non-zero weight");
+  const Vec3i d = fields_.dims();
+  const int nx = d.x(), ny = d.y(), nz = d.z();
+  const size_t nb = ptf_.bands().size();
+  const auto [slo, shi] = ptf_.support();
+  const double cellVolume = fields_.cellVolume();
+
+  // Coarea weights: a cell with corner values in [lo, hi] holds on average
+  // (integral of |grad f| over the cell) / (hi - lo) of level-set area per unit of scalar.
+  std::vector<std::vector<uint32_t>> cells(nz - 1);
+  std::vector<std::vector<double>> weights(nz - 1);
+  std::vector<std::vector<double>> bandSums(nz - 1, std::vector<double>(nb, 0.0));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < nz - 1; ++k)
+    for (int j = 0; j < ny - 1; ++j)
+      for (int i = 0; i < nx - 1; ++i) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo, gsum = 0;
+        for (int c = 0; c < 8; ++c) {
+          const int ii = i + (c & 1), jj = j + ((c >> 1) & 1), kk = k + (c >> 2);
+          const float f = fields_.valueAt(ii, jj, kk);
+          lo = std::min(lo, f), hi = std::max(hi, f);
+          gsum += fields_.gradientAt(ii, jj, kk).norm();
+        }
+        if (!(hi > lo) || hi < slo || lo > shi) continue;
+        const double areaPerScalar = gsum / 8.0 * cellVolume / (double(hi) - double(lo));
+        double w = 0;
+        for (size_t b = 0; b < nb; ++b) {
+          const auto& band = ptf_.bands()[b];
+          const double a = std::max<double>(lo, band.first), e = std::min<double>(hi, band.second);
+          if (!(e > a)) continue;
+          const double wb = ptf_.integral(a, e) * areaPerScalar;
+          bandSums[k][b] += wb;
+          w += wb;
+        }
+        if (w > 0) {
+          cells[k].push_back(uint32_t((size_t(k) * ny + j) * nx + i));
+          weights[k].push_back(w);
+        }
+      }
+  double total = 0;
+  std::vector<double> bandTotal(nb, 0.0);
+  for (int k = 0; k < nz - 1; ++k) {
+    for (size_t c = 0; c < cells[k].size(); ++c) {
+      total += weights[k][c];
+      spawnCells_.push_back(cells[k][c]);
+      spawnCdf_.push_back(total);
+    }
+    for (size_t b = 0; b < nb; ++b) bandTotal[b] += bandSums[k][b];
+  }
+  for (size_t b = 0; b < nb; ++b) {
+    const double norm = ptf_.integral(ptf_.bands()[b].first, ptf_.bands()[b].second);
+    if (norm > 0) area_ += bandTotal[b] / norm;
+  }
+  if (spawnCells_.empty() || !(area_ > 0))
+    throw InputError(volume.source, "", "expected the particle transfer function to select a level set "
+                                        "of the volume (no cell crosses its non-zero values)");
+}
+
+bool VolumeDomain::insideGrid(const Vec3f& p) const {
+  const Vec3f q = fields_.indexFromWorld(p);
+  const Vec3i& d = fields_.dims();
+  for (int a = 0; a < 3; ++a)
+    if (!(q[a] >= 0.f && q[a] <= float(d[a] - 1))) return false;
+  return true;
+}
+
+bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float tolerance) const {
+  const float maxStep = 2 * fields_.voxel();
+  for (int it = 0; it <= maxIterations; ++it) {
+    float f;
+    Vec3f g;
+    fields_.sample(p, f, g);
+    const float g2 = g.squaredNorm();
+    if (!(g2 > 0)) return false;
+    const float r = f - iso;
+    if (std::fabs(r) <= tolerance * std::sqrt(g2)) return insideGrid(p);
+    if (it == maxIterations) break;
+    Vec3f step = (r / g2) * g;
+    const float len = step.norm();
+    if (len > maxStep) step *= maxStep / len;
+    p -= step;
+  }
+  return false;
+}
+
+std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) const {
+  std::vector<SpawnSite> sites(count);
+  const Vec3i d = fields_.dims();
+  const size_t nx = size_t(d.x()), nxy = nx * size_t(d.y());
+  const float tol = kProjectTolerance * fields_.voxel();
+  const double total = spawnCdf_.back();
+#pragma omp parallel for schedule(static)
+  for (size_t s = 0; s < count; ++s) {
+    Rng rng(seed, s, 0x5ba3);
+    bool placed = false;
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      const double u = rng.uniformDouble() * total;
+      const size_t c = std::min(size_t(std::upper_bound(spawnCdf_.begin(), spawnCdf_.end(), u) - spawnCdf_.begin()),
+                                spawnCells_.size() - 1);
+      const size_t lin = spawnCells_[c];
+      const int i = int(lin % nx), j = int((lin / nx) % size_t(d.y())), k = int(lin / nxy);
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (int q = 0; q < 8; ++q) {
+        const float f = fields_.valueAt(i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2));
+        lo = std::min(lo, f), hi = std::max(hi, f);
+      }
+      const float iso = float(ptf_.sampleIn(lo, hi, rng.uniformDouble()));
+      Vec3f p = fields_.worldFromIndex(Vec3f(float(i) + rng.uniform(), float(j) + rng.uniform(), float(k) + rng.uniform()));
+      if (!project(p, iso, 12, tol)) continue;
+      sites[s] = SpawnSite{p, -1, iso, 0.f};
+      placed = true;
+      break;
+    }
+    // After 64 failed attempts (pathological fields) the site stays at a cell corner of its own.
+    if (!placed) {
+      const size_t lin = spawnCells_[s % spawnCells_.size()];
+      const Vec3f q(float(lin % nx), float((lin / nx) % size_t(d.y())), float(lin / nxy));
+      const Vec3f p = fields_.worldFromIndex(q);
+      float f;
+      Vec3f g;
+      fields_.sample(p, f, g);
+      sites[s] = SpawnSite{p, -1, f, 0.f};
+    }
+  }
+  return sites;
+}
+
+void VolumeDomain::place(ParticleSet& particles, size_t i, const SpawnSite& site, Rng& rng) const {
+  float f;
+  Vec3f g;
+  fields_.sample(site.position, f, g);
+  const float gn = g.norm();
+  const Vec3f n = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
+  particles.setPosition(i, site.position);
+  particles.setDirection(i, tangentUnit(randomUnit(rng), n));
+  particles.face[i] = -1;
+  particles.u[i] = site.u;
+  particles.v[i] = 0;
+  particles.iso[i] = site.u;
+}
+
+void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frames) const {
+  const size_t n = particles.size();
+  frames.resize(n);
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3f p = particles.position(i);
+    float f, h[6];
+    Vec3f g;
+    fields_.sample(p, f, g);
+    fields_.sampleHessian(p, h);
+    const LevelSetFrame fr = levelSetFrame(g, h, eps_);
+    frames.nx[i] = fr.normal.x(), frames.ny[i] = fr.normal.y(), frames.nz[i] = fr.normal.z();
+    frames.cx[i] = fr.dir1.x(), frames.cy[i] = fr.dir1.y(), frames.cz[i] = fr.dir1.z();
+    frames.anisotropy[i] = fr.anisotropy;
+    frames.k1[i] = fr.k1, frames.k2[i] = fr.k2;
+    frames.gradientMagnitude[i] = fr.gradientMagnitude;
+  }
+}
+
+void VolumeDomain::advance(ParticleSet& particles, float distance) const {
+  const size_t n = particles.size();
+  const float tol = kProjectTolerance * fields_.voxel();
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3f p0 = particles.position(i);
+    const float iso = particles.iso[i];
+    float f;
+    Vec3f g;
+    fields_.sample(p0, f, g);
+    float gn = g.norm();
+    Vec3f nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
+    Vec3f d = tangentUnit(particles.direction(i), nrm);
+    Vec3f p = p0 + distance * d;
+    if (!project(p, iso, kAdvanceIterations, tol)) {
+      // Off the grid or no gradient: stay, turn around (a reflecting boundary).
+      p = p0;
+      d = -d;
+    }
+    fields_.sample(p, f, g);
+    gn = g.norm();
+    nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
+    d = tangentUnit(d, nrm);
+    particles.setPosition(i, p);
+    particles.setDirection(i, d);
+  }
+}
+
+void VolumeDomain::sheetLabels(const ParticleSet& particles, float, std::vector<uint32_t>& labels) const {
+  const size_t n = particles.size();
+  labels.resize(n);
+  const uint32_t outside = uint32_t(ptf_.bands().size());
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    float f;
+    Vec3f g;
+    fields_.sample(particles.position(i), f, g);
+    const int band = ptf_.bandOf(particles.iso[i]);
+    labels[i] = (band < 0 ? outside : uint32_t(band)) * 6 + axisClass(g);
+  }
+}
+
+bool VolumeDomain::sheetsTouch(uint32_t a, uint32_t b) const {
+  if (a / 6 != b / 6) return false;         // different PTF bands: different level sets
+  return (a % 6) != ((b % 6) ^ 1u);         // opposite gradient classes: two sides of a fold
+}
+
+double VolumeDomain::surfaceDistance(const ParticleSet& particles, size_t i) const {
+  float f;
+  Vec3f g;
+  fields_.sample(particles.position(i), f, g);
+  const double gn = g.norm();
+  const double r = std::fabs(double(f) - double(particles.iso[i]));
+  if (!(gn > 0)) return r > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+  return r / gn;
+}
+
+}  // namespace kinvis
