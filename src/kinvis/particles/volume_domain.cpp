@@ -11,6 +11,7 @@ namespace {
 
 constexpr float kProjectTolerance = 1e-3f;  // voxels: Newton stops within this of the level set
 constexpr int kAdvanceIterations = 6;
+constexpr size_t kSerialBelow = 2048;  // particle loops this small are not worth waking threads
 
 Vec3f randomUnit(Rng& rng) {
   const float z = 2 * rng.uniform() - 1, phi = 6.2831853f * rng.uniform();
@@ -129,7 +130,7 @@ std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) con
   const size_t nx = size_t(d.x()), nxy = nx * size_t(d.y());
   const float tol = kProjectTolerance * fields_.voxel();
   const double total = spawnCdf_.back();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (count > kSerialBelow)
   for (size_t s = 0; s < count; ++s) {
     Rng rng(seed, s, 0x5ba3);
     bool placed = false;
@@ -182,7 +183,7 @@ void VolumeDomain::place(ParticleSet& particles, size_t i, const SpawnSite& site
 void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frames) const {
   const size_t n = particles.size();
   frames.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f p = particles.position(i);
     float f, h[6];
@@ -201,7 +202,7 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
 void VolumeDomain::advance(ParticleSet& particles, float distance) const {
   const size_t n = particles.size();
   const float tol = kProjectTolerance * fields_.voxel();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f p0 = particles.position(i);
     const float iso = particles.iso[i];
@@ -230,7 +231,7 @@ void VolumeDomain::sheetLabels(const ParticleSet& particles, float, std::vector<
   const size_t n = particles.size();
   labels.resize(n);
   const uint32_t outside = uint32_t(ptf_.bands().size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (size_t i = 0; i < n; ++i) {
     float f;
     Vec3f g;
