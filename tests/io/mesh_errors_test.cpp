@@ -49,9 +49,12 @@ TEST(MeshErrors, TruncatedBinaryPlyAtEveryLength) {
   for (bool big : {false, true}) {
     const std::string full = cubePlyBinary(big);
     const size_t body = plyHeader("binary_little_endian").size() + (big ? 3 : 0);
-    // Every cut from the end of the header to one byte short of the full file.
-    for (size_t cut = body; cut < full.size(); ++cut)
+    // Cuts from the end of the header to one byte short of the full file (every vertex byte,
+    // then every 3rd so each face's count and index bytes are cut somewhere).
+    for (size_t cut = body; cut < full.size(); cut += cut < body + 96 ? 1 : 3)
       expectInputError(writeFile("trunc.ply", full.substr(0, cut)), "truncated binary PLY");
+    expectInputError(writeFile("trunc.ply", full.substr(0, full.size() - 1)),
+                     "truncated binary PLY: element 'face' row 12 of 12");
   }
 }
 

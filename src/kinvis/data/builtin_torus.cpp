@@ -27,8 +27,9 @@ TriMesh makeTorus(const BuiltinSpec& spec) {
   const uint64_t seed = spec.getUint("seed", 1);
   const int nv = std::max(3, int(std::lround(nu * r / R)));
 
-  // Offsets below half a cell keep every quad convex in (u, v), so no triangle folds over.
-  const double reach = 0.35 * jitter;
+  // Corner offsets below a quarter cell keep every quad convex in (u, v), so either diagonal
+  // gives unfolded triangles (0.35 was measured to fold some).
+  const double reach = 0.2 * jitter;
   const double du = 2 * std::numbers::pi / nu, dv = 2 * std::numbers::pi / nv;
   auto pos = [&](int i, int j) {
     double oi = 0, oj = 0;
