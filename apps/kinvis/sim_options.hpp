@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kinvis/particles/domain.hpp"
 #include "kinvis/particles/simulation.hpp"
@@ -21,7 +22,10 @@ struct SimulationCli {
   std::string prefer;       ///< "X,Y,Z:K"
   std::string density;      ///< "on" | "off" | "" (default)
   std::string rules;        ///< comma list or "none"; "" = defaults
+  std::vector<std::string> sets;  ///< --set RULE.PARAM=VALUE
   float lifetime = -1;      ///< mean lifetime in steps; < 0 = default
+  float flockRadius = 2.5f; ///< in mean spacings
+  float repelRadius = 1.5f; ///< in mean spacings
   int threads = 0;
   std::string preset;       ///< TOML file; command line wins
   // Volume inputs (raw reader and particle transfer function).

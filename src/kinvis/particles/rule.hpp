@@ -2,6 +2,7 @@
 // A motion rule of Sec. IV: a small object with named parameters and one apply over all particles.
 // The Simulation runs the enabled rules in the paper's order; the list is data, so rules can be
 // switched and tuned while the simulation runs.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,7 +33,15 @@ struct RuleContext {
   float spacing;       ///< mean particle spacing sqrt(area / N), world units
   uint64_t step;       ///< step number, for random draws
   uint64_t seed;       ///< the simulation seed
+  float expectedDensity;  ///< NeighborSums::density of a uniform distribution at this budget
+  float lifetime;         ///< mean lifetime in steps (0 = forever)
+  std::vector<uint8_t>& respawn;  ///< set to 1 to respawn a slot at the end of the step
+  const std::function<float(const Vec3f&)>& removalWeight;  ///< may be empty (= 1)
 };
+
+/// Sets slot i's direction to d projected on the tangent plane of normal n, unit length; keeps
+/// the old direction if the projection vanishes.
+void setTangentDirection(ParticleSet& particles, size_t i, Vec3f d, const Vec3f& n);
 
 /// One tunable number of a rule, for the command line, presets and the viewer panel.
 struct RuleParam {

@@ -18,7 +18,7 @@ namespace kinvis {
 struct SimulationOptions {
   size_t particles = 10000;  ///< the budget (constant)
   uint64_t seed = 1;
-  float speed = 0;           ///< world units per step; <= 0: 0.25 x the mean spacing... see resolveSpeed
+  float speed = 0;           ///< world units per step; <= 0: 0.002 x the bounding-box diagonal
   float flockRadius = 2.5f;  ///< flocking / density radius, in mean spacings
   float repelRadius = 1.5f;  ///< repulsion radius, in mean spacings
   float lifetime = 400;      ///< mean lifetime in steps (uniform in [0.5, 1.5] x this); 0 = forever
@@ -48,8 +48,15 @@ class Simulation {
   const LocalFrames& frames() const { return frames_; }
   /// Neighbour sums at the current positions (refreshed by refreshNeighbors or a step).
   const NeighborSums& neighbors() const { return sums_; }
-  /// Recomputes frames and neighbour sums for the current positions (for metrics or rendering).
+  /// Rebins and recomputes frames and neighbour sums for the current positions (for metrics).
   void refresh();
+  /// Recomputes only the local frames for the current positions (cheap; for rendering).
+  void refreshFrames();
+  /// Mutable particles, for tests and tools that set up a state by hand (keep directions
+  /// tangent and unit; call refresh() afterwards).
+  ParticleSet& mutableParticles() { return particles_; }
+  /// NeighborSums::density of a uniform distribution at this budget.
+  float expectedDensity() const;
 
   /// Steps run so far.
   uint64_t stepCount() const { return step_; }
@@ -69,13 +76,13 @@ class Simulation {
   /// Extra removal weight per particle for density control (e.g. 0 inside the view, large
   /// outside; Sec. IV-D's visibility factor). Called with the world position; empty = 1.
   void setRemovalWeight(std::function<float(const Vec3f&)> weight) { removalWeight_ = std::move(weight); }
-  /// Marks slot i to be respawned at the end of the current step (used by density control).
-  void markForRespawn(size_t i) { respawn_[i] = 1; }
 
  private:
-  friend class DensityRule;
+  void bin();
   void computeNeighbors();
   void respawnMarked();
+  void indexSites();
+  float drawLifetime(Rng& rng) const;
 
   std::shared_ptr<const Domain> domain_;
   SimulationOptions options_;
@@ -86,7 +93,10 @@ class Simulation {
   NeighborGrid grid_;
   std::vector<uint32_t> labels_;
   std::vector<uint8_t> respawn_;
-  std::vector<SpawnSite> sites_;
+  std::vector<SpawnSite> sites_;          // sorted by grid cell
+  std::vector<uint64_t> siteCellKey_;     // grid key of each cell that has sites
+  std::vector<uint32_t> siteCellStart_;   // sites of cell c: [start[c], start[c+1])
+  std::vector<uint32_t> order_;
   std::function<float(const Vec3f&)> removalWeight_;
   float spacing_ = 0, speed_ = 0;
   uint64_t step_ = 0, respawns_ = 0;

@@ -1,0 +1,130 @@
+#include "sim_options.hpp"
+
+#include <sstream>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
+#include "kinvis/core/parallel.hpp"
+#include "kinvis/io/load_mesh.hpp"
+#include "kinvis/mesh/tri_mesh.hpp"
+#include "kinvis/particles/rules/rules.hpp"
+#include "kinvis/particles/surface_domain.hpp"
+
+namespace kinvis::app {
+
+void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
+  cmd.add_option("input", cli.input, "mesh file, volume file, or builtin:NAME[?key=value&...]")
+      ->required();
+  cmd.add_option("--particles", cli.particles, "particle budget (constant)")->check(CLI::Range(1, 100000000));
+  cmd.add_option("--seed", cli.seed, "random seed; the same seed gives the same run on any thread count");
+  cmd.add_option("--speed", cli.speed, "world units moved per step (default: 0.002 x bounding-box diagonal)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--pcd", cli.pcd, "principal-curvature-direction weight k_c (Eq. 2), enables the rule")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--flock", cli.flock, "flocking weight k_f (Eq. 3), enables the rule")->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--prefer", cli.prefer, "preferred direction X,Y,Z:K (Eq. 4), enables the rule");
+  cmd.add_option("--repel", cli.repel, "magnetic repulsion weight (Sec. IV-D), enables the rule")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--density", cli.density, "density control by lifetimes: on|off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--rules", cli.rules, "exactly these rules: comma list of pcd,flock,prefer,repel,density, or none");
+  cmd.add_option("--set", cli.sets, "a rule parameter RULE.PARAM=VALUE (e.g. density.rate=0.01); repeatable");
+  cmd.add_option("--lifetime", cli.lifetime, "mean particle lifetime in steps (0 = forever)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--flock-radius", cli.flockRadius, "flocking and density radius, in mean spacings")
+      ->check(CLI::Range(0.5, 10.0));
+  cmd.add_option("--repel-radius", cli.repelRadius, "repulsion radius, in mean spacings")
+      ->check(CLI::Range(0.5, 10.0));
+  cmd.add_option("--threads", cli.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+}
+
+std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli) {
+  setThreadCount(cli.threads);
+  TriMesh mesh = loadMesh(cli.input);
+  return std::make_shared<SurfaceDomain>(std::move(mesh));
+}
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, sep);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+float parseFloat(const std::string& text, const std::string& option, const std::string& expected) {
+  try {
+    size_t used = 0;
+    const float v = std::stof(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(option, "", "'" + text + "' is not a number; expected " + expected);
+}
+
+void applyPrefer(Simulation& sim, const std::string& text) {
+  const std::string expected = "X,Y,Z:K, e.g. 0,0,-1:0.1";
+  const auto colon = text.find(':');
+  const auto xyz = splitList(text.substr(0, colon), ',');
+  if (xyz.size() != 3) throw InputError("--prefer", "", "'" + text + "': expected " + expected);
+  auto* rule = static_cast<PreferRule*>(sim.rule("prefer"));
+  rule->x = parseFloat(xyz[0], "--prefer", expected);
+  rule->y = parseFloat(xyz[1], "--prefer", expected);
+  rule->z = parseFloat(xyz[2], "--prefer", expected);
+  if (Vec3f(rule->x, rule->y, rule->z).norm() == 0)
+    throw InputError("--prefer", "", "the preferred direction is zero; expected " + expected);
+  if (colon != std::string::npos) {
+    rule->k = parseFloat(text.substr(colon + 1), "--prefer", expected);
+    if (rule->k < 0 || rule->k > 1) throw InputError("--prefer", "", "K must be in [0, 1]");
+  }
+}
+
+void applySet(Simulation& sim, const std::string& assignment) {
+  const std::string expected = "RULE.PARAM=VALUE, e.g. density.rate=0.01";
+  const auto dot = assignment.find('.'), eq = assignment.find('=');
+  if (dot == std::string::npos || eq == std::string::npos || eq < dot)
+    throw InputError("--set", "", "'" + assignment + "': expected " + expected);
+  const std::string ruleName = assignment.substr(0, dot), param = assignment.substr(dot + 1, eq - dot - 1);
+  Rule* rule = sim.rule(ruleName);
+  if (!rule) throw InputError("--set", "", "unknown rule '" + ruleName + "' in '" + assignment + "'");
+  std::string known;
+  for (RuleParam& p : rule->params()) {
+    known += (known.empty() ? "" : ", ") + p.name;
+    if (p.name != param) continue;
+    const float v = parseFloat(assignment.substr(eq + 1), "--set", expected);
+    if (v < p.min || v > p.max)
+      throw InputError("--set", "", assignment + ": out of range [" + std::to_string(p.min) + ", " +
+                                        std::to_string(p.max) + "]");
+    *p.value = v;
+    return;
+  }
+  throw InputError("--set", "", "rule '" + ruleName + "' has no parameter '" + param + "'; it has " + known);
+}
+
+}  // namespace
+
+std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli, std::shared_ptr<const Domain> domain) {
+  SimulationOptions options;
+  options.particles = cli.particles;
+  options.seed = cli.seed;
+  options.speed = cli.speed;
+  if (cli.lifetime >= 0) options.lifetime = cli.lifetime;
+  options.flockRadius = cli.flockRadius;
+  options.repelRadius = cli.repelRadius;
+  auto sim = std::make_unique<Simulation>(std::move(domain), options);
+
+  // DESIGN.md: with no rule options, pcd, flock, repel and density are on, prefer only with
+  // --prefer; --rules names exactly the rules to run; a weight option turns its rule on.
+  if (!cli.rules.empty()) sim->setEnabledRules(splitList(cli.rules, ','));
+  if (cli.pcd) static_cast<PcdRule*>(sim->rule("pcd"))->k = *cli.pcd, sim->rule("pcd")->enabled = true;
+  if (cli.flock) static_cast<FlockRule*>(sim->rule("flock"))->k = *cli.flock, sim->rule("flock")->enabled = true;
+  if (cli.repel) static_cast<RepelRule*>(sim->rule("repel"))->k = *cli.repel, sim->rule("repel")->enabled = true;
+  if (!cli.prefer.empty()) applyPrefer(*sim, cli.prefer), sim->rule("prefer")->enabled = true;
+  if (!cli.density.empty()) sim->rule("density")->enabled = cli.density == "on";
+  for (const std::string& s : cli.sets) applySet(*sim, s);
+  return sim;
+}
+
+}  // namespace kinvis::app

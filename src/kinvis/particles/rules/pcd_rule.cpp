@@ -1,0 +1,23 @@
+#include "kinvis/particles/rules/rules.hpp"
+
+namespace kinvis {
+
+void PcdRule::apply(RuleContext& ctx) {
+  ParticleSet& p = ctx.particles;
+  const LocalFrames& fr = ctx.frames;
+  const size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3f d = p.direction(i);
+    Vec3f c = fr.pcd(i);
+    if (c.dot(d) < 0) c = -c;  // a principal direction is the same forward and backward
+    const float w = k * fr.anisotropy[i];
+    setTangentDirection(p, i, (1 - w) * d + w * c, fr.normal(i));
+  }
+}
+
+std::vector<RuleParam> PcdRule::params() {
+  return {{"k", &k, 0, 1, "k_c: blend toward the first principal direction per step"}};
+}
+
+}  // namespace kinvis

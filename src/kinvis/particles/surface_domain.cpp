@@ -1,0 +1,231 @@
+#include "kinvis/particles/surface_domain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/particles/tangent_frame.hpp"
+
+namespace kinvis {
+
+SurfaceDomain::SurfaceDomain(TriMesh mesh) : mesh_(std::move(mesh)) {
+  curvature_ = computeCurvature(mesh_);
+  init();
+}
+
+SurfaceDomain::SurfaceDomain(TriMesh mesh, const VertexCurvature& curvature)
+    : mesh_(std::move(mesh)), curvature_(curvature) {
+  KINVIS_CHECK(curvature_.size() == mesh_.vertexCount(), "curvature arrays must be #V long");
+  init();
+}
+
+void SurfaceDomain::init() {
+  KINVIS_CHECK(mesh_.faceCount() > 0, "mesh has no triangles");
+  topology_ = MeshTopology::build(mesh_);
+  bounds_ = mesh_.bounds();
+  area_ = mesh_.area();
+  // Curvatures far below the shape's own scale are noise: treat them as flat (c_m -> 0).
+  flatCurvature_ = 0.05f / std::max(bounds_.diagonal(), 1e-30f);
+  const int32_t nf = mesh_.faceCount();
+  grad1_.resize(nf);
+  grad2_.resize(nf);
+  faceNormal_.resize(nf);
+  for (int32_t f = 0; f < nf; ++f) {
+    const auto& t = mesh_.triangles[f];
+    const Vec3d a = mesh_.positions[t[0]].cast<double>();
+    const Vec3d e1 = mesh_.positions[t[1]].cast<double>() - a;
+    const Vec3d e2 = mesh_.positions[t[2]].cast<double>() - a;
+    const Vec3d c = e1.cross(e2);
+    const double twiceArea = c.norm();
+    const Vec3d n = twiceArea > 0 ? Vec3d(c / twiceArea) : Vec3d(0, 0, 1);
+    // grad b1 = (e2 x n) / 2A and grad b2 = (n x e1) / 2A: b1 grows toward vertex 1, b2 toward 2.
+    const double inv = twiceArea > 0 ? 1.0 / twiceArea : 0.0;
+    grad1_[f] = (e2.cross(n) * inv).cast<float>();
+    grad2_[f] = (n.cross(e1) * inv).cast<float>();
+    faceNormal_[f] = n.cast<float>();
+  }
+  const int32_t nv = mesh_.vertexCount();
+  tensor_.resize(nv);
+  vertexNormal_.resize(nv);
+  for (int32_t v = 0; v < nv; ++v) {
+    // Second fundamental form as a 3x3 tensor in world coordinates: k1 d1 d1^T + k2 d2 d2^T.
+    const Vec3d& d1 = curvature_.d1[v];
+    const Vec3d& d2 = curvature_.d2[v];
+    const Mat3d t = curvature_.k1[v] * d1 * d1.transpose() + curvature_.k2[v] * d2 * d2.transpose();
+    tensor_[v] = {float(t(0, 0)), float(t(0, 1)), float(t(0, 2)),
+                  float(t(1, 1)), float(t(1, 2)), float(t(2, 2))};
+    vertexNormal_[v] = curvature_.normal[v].cast<float>();
+  }
+}
+
+Vec3f SurfaceDomain::pointOn(int32_t f, float u, float v) const {
+  const auto& t = mesh_.triangles[f];
+  return (1 - u - v) * mesh_.positions[t[0]] + u * mesh_.positions[t[1]] + v * mesh_.positions[t[2]];
+}
+
+std::vector<SpawnSite> SurfaceDomain::spawnSites(size_t count, uint64_t seed) const {
+  const int32_t nf = mesh_.faceCount();
+  std::vector<double> cumulative(nf);
+  double sum = 0;
+  for (int32_t f = 0; f < nf; ++f) cumulative[f] = (sum += mesh_.faceArea(f));
+  std::vector<SpawnSite> sites(count);
+#pragma omp parallel for schedule(static)
+  for (size_t k = 0; k < count; ++k) {
+    Rng rng(seed, k, 0x5173);
+    const double target = rng.uniformDouble() * sum;
+    const int32_t f = int32_t(std::min<ptrdiff_t>(
+        std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin(), nf - 1));
+    // Uniform point in a triangle: fold the unit square onto it.
+    float a = rng.uniform(), b = rng.uniform();
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    sites[k] = {pointOn(f, a, b), f, a, b};
+  }
+  return sites;
+}
+
+void SurfaceDomain::place(ParticleSet& particles, size_t i, const SpawnSite& site, Rng& rng) const {
+  const int32_t f = site.face;
+  particles.face[i] = f;
+  particles.u[i] = site.u;
+  particles.v[i] = site.v;
+  particles.iso[i] = 0;
+  particles.setPosition(i, pointOn(f, site.u, site.v));
+  const auto& t = mesh_.triangles[f];
+  const Vec3f t1 = (mesh_.positions[t[1]] - mesh_.positions[t[0]]).normalized();
+  const Vec3f t2 = faceNormal_[f].cross(t1);
+  const float angle = rng.uniform() * 2 * std::numbers::pi_v<float>;
+  particles.setDirection(i, std::cos(angle) * t1 + std::sin(angle) * t2);
+}
+
+void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) const {
+  const size_t n = p.size();
+  frames.resize(n);
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    const auto& t = mesh_.triangles[p.face[i]];
+    const float w[3] = {1 - p.u[i] - p.v[i], p.u[i], p.v[i]};
+    Vec3f normal = Vec3f::Zero();
+    std::array<float, 6> s{};
+    for (int k = 0; k < 3; ++k) {
+      normal += w[k] * vertexNormal_[t[k]];
+      for (int c = 0; c < 6; ++c) s[c] += w[k] * tensor_[t[k]][c];
+    }
+    const float len = normal.norm();
+    normal = len > 1e-12f ? Vec3f(normal / len) : faceNormal_[p.face[i]];
+    const PrincipalFrame pf = principalFrame(s, normal, flatCurvature_);
+    frames.nx[i] = normal.x(), frames.ny[i] = normal.y(), frames.nz[i] = normal.z();
+    frames.cx[i] = pf.d1.x(), frames.cy[i] = pf.d1.y(), frames.cz[i] = pf.d1.z();
+    frames.k1[i] = pf.k1, frames.k2[i] = pf.k2;
+    frames.anisotropy[i] = pf.anisotropy;
+    frames.gradientMagnitude[i] = 1.f;
+  }
+}
+
+SurfaceWalk SurfaceDomain::walk(int32_t f, float u, float v, Vec3f d, float distance) const {
+  SurfaceWalk result{f, u, v, d};
+  float b[3] = {1 - u - v, u, v};
+  float remaining = distance;
+  constexpr int kMaxCrossings = 256;
+  for (int iter = 0; iter < kMaxCrossings && remaining > 0; ++iter) {
+    const Vec3f g1 = grad1_[f], g2 = grad2_[f];
+    const Vec3f g0 = -g1 - g2;
+    const float db[3] = {g0.dot(d), g1.dot(d), g2.dot(d)};
+    float t = remaining;
+    int exit = -1;
+    for (int k = 0; k < 3; ++k)
+      if (db[k] < 0) {
+        const float tk = std::max(0.f, -b[k] / db[k]);
+        if (tk < t) t = tk, exit = k;
+      }
+    for (int k = 0; k < 3; ++k) b[k] = std::max(0.f, b[k] + t * db[k]);
+    remaining -= t;
+    if (exit < 0) break;
+    b[exit] = 0;
+    const Vec3f inward = (exit == 0 ? g0 : exit == 1 ? g1 : g2).normalized();
+    const int edge = (exit + 1) % 3;  // edge from vertex `edge` to vertex `edge+1`, opposite `exit`
+    const int32_t g = topology_.across[f][edge];
+    if (g < 0) {
+      // Boundary or non-manifold edge: reflect inside the plane of f (Sec. IV-A keeps particles on).
+      d -= 2 * d.dot(inward) * inward;
+      result.hitBoundary = true;
+      continue;
+    }
+    const auto& tf = mesh_.triangles[f];
+    const auto& tg = mesh_.triangles[g];
+    const int32_t va = tf[edge], vb = tf[(edge + 1) % 3];
+    const Vec3f along = (mesh_.positions[vb] - mesh_.positions[va]).normalized();
+    // Unfold: keep the component along the shared edge, turn the across-edge component from
+    // "out of f" to "into g".
+    const int eg = topology_.acrossEdge[f][edge];
+    const int oppositeG = (eg + 2) % 3;
+    const Vec3f gradOpp =
+        oppositeG == 0 ? Vec3f(-grad1_[g] - grad2_[g]) : oppositeG == 1 ? grad1_[g] : grad2_[g];
+    const Vec3f intoG = gradOpp.normalized();
+    const float a = d.dot(along), across = std::max(0.f, -d.dot(inward));
+    d = a * along + across * intoG;
+    const float wa = b[edge], wb = b[(edge + 1) % 3];
+    float nb[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      if (tg[k] == va) nb[k] = wa;
+      if (tg[k] == vb) nb[k] = wb;
+    }
+    b[0] = nb[0], b[1] = nb[1], b[2] = nb[2];
+    f = g;
+    ++result.edgesCrossed;
+  }
+  // Keep the direction exactly tangent to the final face and unit length.
+  const Vec3f n = faceNormal_[f];
+  d -= d.dot(n) * n;
+  const float len = d.norm();
+  if (len > 1e-20f) d /= len;
+  else {
+    const auto& t = mesh_.triangles[f];
+    d = (mesh_.positions[t[1]] - mesh_.positions[t[0]]).normalized();
+  }
+  const float sum = b[0] + b[1] + b[2];
+  result.face = f;
+  result.u = b[1] / sum;
+  result.v = b[2] / sum;
+  result.direction = d;
+  return result;
+}
+
+void SurfaceDomain::advance(ParticleSet& p, float distance) const {
+  const size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; ++i) {
+    Vec3f d = p.direction(i);
+    const Vec3f fn = faceNormal_[p.face[i]];
+    d -= d.dot(fn) * fn;  // the rules' directions are tangent to the smooth normal: use the face's
+    const SurfaceWalk w = walk(p.face[i], p.u[i], p.v[i], d.normalized(), distance);
+    p.face[i] = w.face;
+    p.u[i] = w.u;
+    p.v[i] = w.v;
+    p.setDirection(i, w.direction);
+    p.setPosition(i, pointOn(w.face, w.u, w.v));
+  }
+}
+
+double SurfaceDomain::surfaceDistance(const ParticleSet& p, size_t i) const {
+  // Distance from the particle to its own triangle: an upper bound of the distance to the mesh.
+  const auto& t = mesh_.triangles[p.face[i]];
+  const Vec3d q = p.position(i).cast<double>();
+  const Vec3d a = mesh_.positions[t[0]].cast<double>(), b = mesh_.positions[t[1]].cast<double>(),
+              c = mesh_.positions[t[2]].cast<double>();
+  const Vec3d n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  if (nn <= 0) return (q - a).norm();
+  const Vec3d proj = q - (q - a).dot(n) / nn * n;
+  const double w1 = (proj - a).cross(c - a).dot(n) / nn;  // weight of b
+  const double w2 = (b - a).cross(proj - a).dot(n) / nn;
+  if (w1 >= 0 && w2 >= 0 && w1 + w2 <= 1) return std::abs((q - a).dot(n)) / std::sqrt(nn);
+  auto segment = [&](const Vec3d& s0, const Vec3d& s1) {
+    const Vec3d e = s1 - s0;
+    const double h = std::clamp((q - s0).dot(e) / std::max(e.squaredNorm(), 1e-300), 0.0, 1.0);
+    return (q - s0 - h * e).norm();
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+}  // namespace kinvis

@@ -1,0 +1,78 @@
+#pragma once
+// Particles on a triangle mesh (DESIGN.md "Domain", Sec. IV-A): a particle is (face, barycentric
+// u, v) and moves by walking across edges, its direction unfolded into the next triangle;
+// boundary and non-manifold edges reflect it. Curvature is a per-vertex tensor, interpolated
+// inside a triangle (so the first principal direction is never averaged with a flipped sign).
+#include <memory>
+#include <vector>
+
+#include "kinvis/mesh/curvature.hpp"
+#include "kinvis/mesh/topology.hpp"
+#include "kinvis/mesh/tri_mesh.hpp"
+#include "kinvis/particles/domain.hpp"
+
+namespace kinvis {
+
+/// Result of walking one particle along the surface.
+struct SurfaceWalk {
+  int32_t face;
+  float u, v;          ///< barycentric weights of the face's vertices 1 and 2
+  Vec3f direction;     ///< unit, in the final face's plane
+  int32_t edgesCrossed = 0;
+  bool hitBoundary = false;
+};
+
+/// The mesh domain.
+class SurfaceDomain final : public Domain {
+ public:
+  /// Takes a cleaned, validated mesh and computes its curvature.
+  explicit SurfaceDomain(TriMesh mesh);
+  /// Uses curvature computed elsewhere (arrays #V long).
+  SurfaceDomain(TriMesh mesh, const VertexCurvature& curvature);
+
+  Box3 bounds() const override { return bounds_; }
+  double area() const override { return area_; }
+  std::vector<SpawnSite> spawnSites(size_t count, uint64_t seed) const override;
+  void place(ParticleSet& particles, size_t i, const SpawnSite& site, Rng& rng) const override;
+  void sampleFrames(const ParticleSet& particles, LocalFrames& frames) const override;
+  void advance(ParticleSet& particles, float distance) const override;
+  void sheetLabels(const ParticleSet& particles, float radius,
+                   std::vector<uint32_t>& labels) const override;
+  bool sheetsTouch(uint32_t a, uint32_t b) const override;
+  double surfaceDistance(const ParticleSet& particles, size_t i) const override;
+
+  /// Walks from (face, u, v) `distance` world units along `direction` (tangent to the face).
+  SurfaceWalk walk(int32_t face, float u, float v, Vec3f direction, float distance) const;
+  /// World position of barycentric (u, v) in face f.
+  Vec3f pointOn(int32_t f, float u, float v) const;
+
+  /// The mesh.
+  const TriMesh& mesh() const { return mesh_; }
+  /// Its edge adjacency.
+  const MeshTopology& topology() const { return topology_; }
+  /// Per-vertex curvature.
+  const VertexCurvature& curvature() const { return curvature_; }
+
+ private:
+  void init();
+  void buildPatches(float radius) const;
+
+  TriMesh mesh_;
+  MeshTopology topology_;
+  VertexCurvature curvature_;
+  Box3 bounds_;
+  double area_ = 0;
+  float flatCurvature_ = 0;
+  // Per face: gradients of barycentric weights 1 and 2 (1/world units) and the unit normal.
+  std::vector<Vec3f> grad1_, grad2_, faceNormal_;
+  // Per vertex, float copies for the particle loop: tensor (xx, xy, xz, yy, yz, zz), normal.
+  std::vector<std::array<float, 6>> tensor_;
+  std::vector<Vec3f> vertexNormal_;
+
+  // Geodesic patches for the surface-neighbour test, rebuilt when the radius changes.
+  mutable float patchRadius_ = -1;
+  mutable std::vector<uint32_t> facePatch_;
+  mutable std::vector<std::vector<uint32_t>> patchTouches_;  // sorted
+};
+
+}  // namespace kinvis
