@@ -1,0 +1,237 @@
+// Every ITK call of kinvis lives in this file (ITK headers cost ~17 s per translation unit).
+// The IO factories are registered here in code (DEPENDENCIES.md trap 1).
+#include <itkGDCMImageIO.h>
+#include <itkGDCMImageIOFactory.h>
+#include <itkGDCMSeriesFileNames.h>
+#include <itkImageFileReader.h>
+#include <itkImageFileWriter.h>
+#include <itkImageIOFactory.h>
+#include <itkImageSeriesReader.h>
+#include <itkImageSeriesWriter.h>
+#include <itkMetaDataObject.h>
+#include <itkMetaImageIOFactory.h>
+#include <itkNiftiImageIOFactory.h>
+#include <itkNrrdImageIOFactory.h>
+#include <itkNumericSeriesFileNames.h>
+#include <itkVTKImageIOFactory.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
+
+namespace kinvis {
+namespace {
+
+using FloatImage = itk::Image<float, 3>;
+
+void registerFactories() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    itk::NrrdImageIOFactory::RegisterOneFactory();
+    itk::NiftiImageIOFactory::RegisterOneFactory();
+    itk::MetaImageIOFactory::RegisterOneFactory();
+    itk::GDCMImageIOFactory::RegisterOneFactory();
+    itk::VTKImageIOFactory::RegisterOneFactory();
+  });
+}
+
+/// ITK's messages span lines and name ITK source files; keep the description's first line.
+std::string shortMessage(const itk::ExceptionObject& e) {
+  std::string d = e.GetDescription();
+  std::replace(d.begin(), d.end(), '\n', ' ');
+  while (!d.empty() && (d.back() == ' ' || d.back() == '\r')) d.pop_back();
+  return d.empty() ? std::string("read failed") : d;
+}
+
+ScalarVolume fromImage(const FloatImage* image, const std::string& source) {
+  ScalarVolume v;
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  v.dims = Vec3i(int(size[0]), int(size[1]), int(size[2]));
+  for (int a = 0; a < 3; ++a) {
+    v.spacing[a] = image->GetSpacing()[a];
+    v.origin[a] = image->GetOrigin()[a];
+    for (int b = 0; b < 3; ++b) v.direction(a, b) = image->GetDirection()(a, b);
+  }
+  v.source = source;
+  const float* p = image->GetBufferPointer();
+  v.values.assign(p, p + v.voxelCount());
+  v.validate();
+  return v;
+}
+
+FloatImage::Pointer toImage(const ScalarVolume& v) {
+  auto image = FloatImage::New();
+  FloatImage::SizeType size;
+  FloatImage::SpacingType spacing;
+  FloatImage::PointType origin;
+  FloatImage::DirectionType direction;
+  for (int a = 0; a < 3; ++a) {
+    size[a] = itk::SizeValueType(v.dims[a]);
+    spacing[a] = v.spacing[a];
+    origin[a] = v.origin[a];
+    for (int b = 0; b < 3; ++b) direction(a, b) = v.direction(a, b);
+  }
+  image->SetRegions(FloatImage::RegionType(size));
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  std::copy(v.values.begin(), v.values.end(), image->GetBufferPointer());
+  return image;
+}
+
+ScalarVolume readDicomDirectory(const std::string& dir) {
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(true);
+  names->SetDirectory(dir);
+  const auto& uids = names->GetSeriesUIDs();
+  if (uids.empty()) throw InputError(dir, "", "no DICOM series found in the directory");
+  const std::vector<std::string> files = names->GetFileNames(uids.front());
+  if (files.size() < 2) throw InputError(dir, "", "expected a DICOM series of at least 2 slices");
+  auto reader = itk::ImageSeriesReader<FloatImage>::New();
+  reader->SetImageIO(itk::GDCMImageIO::New());
+  reader->SetFileNames(files);
+  reader->Update();
+  return fromImage(reader->GetOutput(), dir);
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+bool endsWith(const std::string& s, const std::string& e) {
+  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+}  // namespace
+
+ScalarVolume readImageVolume(const std::string& path) {
+  registerFactories();
+  std::error_code ec;
+  try {
+    if (std::filesystem::is_directory(path, ec)) return readDicomDirectory(path);
+    auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+    if (!io)
+      throw InputError(path, "", "not a volume format kinvis reads (NRRD, NIfTI, MetaImage, DICOM, VTK legacy; "
+                                 "raw files need --dims and --type)");
+    io->SetFileName(path);
+    io->ReadImageInformation();
+    if (io->GetNumberOfComponents() != 1)
+      throw InputError(path, "", "expected scalar samples, the file has " +
+                                     std::to_string(io->GetNumberOfComponents()) + " components per voxel");
+    if (io->GetNumberOfDimensions() != 3)
+      throw InputError(path, "", "expected a 3-D volume, the file has " +
+                                     std::to_string(io->GetNumberOfDimensions()) + " dimensions");
+    preflightVolumeFile(path, size_t(io->GetImageSizeInBytes()));
+    auto reader = itk::ImageFileReader<FloatImage>::New();
+    reader->SetFileName(path);
+    reader->SetImageIO(io);
+    reader->Update();
+    return fromImage(reader->GetOutput(), path);
+  } catch (const itk::ExceptionObject& e) {
+    throw InputError(path, "", "cannot read the volume: " + shortMessage(e));
+  }
+}
+
+void writeImageVolume(const std::string& path, const ScalarVolume& volume, bool compress) {
+  registerFactories();
+  const std::string l = lower(path);
+  std::string ext;
+  for (const char* e : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".vtk"})
+    if (endsWith(l, e)) {
+      ext = e;
+      break;
+    }
+  if (ext.empty()) throw InputError(path, "", "expected a .nrrd .nhdr .nii .nii.gz .mha .mhd or .vtk output name");
+  // Detached-data formats write a second file next to the header, so they cannot go through a
+  // temporary name; the single-file formats are written atomically.
+  const bool detached = ext == ".nhdr" || ext == ".mhd";
+  const std::filesystem::path target(path);
+  const std::string tmp = detached ? path
+                                   : (target.parent_path() / (".tmp-" + target.filename().string())).string();
+  try {
+    auto writer = itk::ImageFileWriter<FloatImage>::New();
+    writer->SetFileName(tmp);
+    writer->SetInput(toImage(volume));
+    writer->SetUseCompression(compress);
+    writer->Update();
+  } catch (const itk::ExceptionObject& e) {
+    std::error_code ec;
+    if (!detached) std::filesystem::remove(tmp, ec);
+    throw InputError(path, "", "cannot write the volume: " + shortMessage(e));
+  }
+  if (!detached) std::filesystem::rename(tmp, path);
+}
+
+void writeDicomSeries(const std::string& dir, const ScalarVolume& volume) {
+  registerFactories();
+  using U16 = itk::Image<uint16_t, 3>;
+  using U16Slice = itk::Image<uint16_t, 2>;
+  std::filesystem::create_directories(dir);
+  const FloatImage::Pointer f = toImage(volume);
+  auto image = U16::New();
+  image->SetRegions(f->GetLargestPossibleRegion());
+  image->CopyInformation(f);
+  image->Allocate();
+  for (size_t i = 0; i < volume.voxelCount(); ++i)
+    image->GetBufferPointer()[i] = uint16_t(std::clamp(std::lround(volume.values[i]), 0l, 65535l));
+  auto names = itk::NumericSeriesFileNames::New();
+  names->SetStartIndex(0);
+  names->SetEndIndex(itk::SizeValueType(volume.dims.z() - 1));
+  names->SetIncrementIndex(1);
+  names->SetSeriesFormat((std::filesystem::path(dir) / "slice%04d.dcm").string());
+  // Per-slice position, orientation and spacing, one study and series (ITK takes the slice
+  // geometry from these tags when writing a 3-D image as 2-D slices).
+  using Writer = itk::ImageSeriesWriter<U16, U16Slice>;
+  std::vector<itk::MetaDataDictionary> dicts(size_t(volume.dims.z()));
+  Writer::DictionaryArrayType dictPointers;
+  const std::string study = "1.2.826.0.1.3680043.2.1125.7." + std::to_string(volume.voxelCount());
+  const std::string series = study + ".2";
+  const auto triple = [](const Vec3d& a) {
+    std::ostringstream s;
+    s.precision(10);
+    s << a.x() << '\\' << a.y() << '\\' << a.z();
+    return s.str();
+  };
+  for (int z = 0; z < volume.dims.z(); ++z) {
+    auto& d = dicts[size_t(z)];
+    itk::EncapsulateMetaData<std::string>(d, "0020|000d", study);
+    itk::EncapsulateMetaData<std::string>(d, "0020|000e", series);
+    itk::EncapsulateMetaData<std::string>(d, "0008|0018", series + "." + std::to_string(z + 1));
+    // CT Image Storage: GDCM ignores the image position of secondary-capture slices.
+    itk::EncapsulateMetaData<std::string>(d, "0008|0016", "1.2.840.10008.5.1.4.1.1.2");
+    itk::EncapsulateMetaData<std::string>(d, "0008|0060", "CT");
+    itk::EncapsulateMetaData<std::string>(d, "0028|0004", "MONOCHROME2");
+    itk::EncapsulateMetaData<std::string>(d, "0020|0013", std::to_string(z + 1));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0032", triple(volume.worldFromIndex(Vec3d(0, 0, z))));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0037",
+                                          triple(volume.direction.col(0)) + "\\" + triple(volume.direction.col(1)));
+    std::ostringstream spacing;
+    spacing.precision(10);
+    spacing << volume.spacing.y() << '\\' << volume.spacing.x();
+    itk::EncapsulateMetaData<std::string>(d, "0028|0030", spacing.str());
+    itk::EncapsulateMetaData<std::string>(d, "0018|0050", std::to_string(volume.spacing.z()));
+    dictPointers.push_back(&d);
+  }
+  auto io = itk::GDCMImageIO::New();
+  io->KeepOriginalUIDOn();
+  auto writer = Writer::New();
+  writer->SetInput(image);
+  writer->SetImageIO(io);
+  writer->SetFileNames(names->GetFileNames());
+  writer->SetMetaDataDictionaryArray(&dictPointers);
+  try {
+    writer->Update();
+  } catch (const itk::ExceptionObject& e) {
+    throw InputError(dir, "", "cannot write the DICOM series: " + shortMessage(e));
+  }
+}
+
+}  // namespace kinvis

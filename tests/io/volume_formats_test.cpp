@@ -1,0 +1,184 @@
+// Volume readers: every format round-trips a small volume written by the test (through ITK, or
+// byte by byte for raw) with the same values, spacing, origin and direction; bad input is an
+// InputError (exit 2), never a crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/io/load_volume.hpp"
+
+namespace kinvis {
+namespace {
+
+std::filesystem::path volumeDir() {
+  const char* env = std::getenv("KINVIS_TEST_TMP");
+  auto dir = (env ? std::filesystem::path(env) : std::filesystem::temp_directory_path() / "kinvis-test") / "volumes";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+ScalarVolume testVolume(bool rotated) {
+  ScalarVolume v;
+  v.dims = Vec3i(7, 5, 4);
+  v.spacing = Vec3d(0.5, 0.75, 2.0);
+  v.origin = Vec3d(-3.0, 1.5, 10.0);
+  if (rotated) v.direction = Eigen::AngleAxisd(0.4, Vec3d(0, 0, 1)).toRotationMatrix();
+  v.source = "test";
+  for (size_t i = 0; i < v.voxelCount(); ++i) v.values.push_back(float((i * 37) % 251));
+  return v;
+}
+
+void expectSame(const ScalarVolume& a, const ScalarVolume& b, bool direction, const std::string& what) {
+  EXPECT_EQ(a.dims, b.dims) << what;
+  EXPECT_LT((a.spacing - b.spacing).norm(), 1e-5) << what;
+  EXPECT_LT((a.origin - b.origin).norm(), 1e-4) << what;
+  if (direction) {
+    EXPECT_LT((a.direction - b.direction).norm(), 1e-5) << what;
+  }
+  ASSERT_EQ(a.values.size(), b.values.size()) << what;
+  for (size_t i = 0; i < a.values.size(); ++i) ASSERT_EQ(a.values[i], b.values[i]) << what << " sample " << i;
+}
+
+TEST(VolumeFormats, ItkFormatsRoundTrip) {
+  struct Case { std::string name; bool compress, direction; };
+  for (const Case& c : {Case{"v.nrrd", false, true}, Case{"vz.nrrd", true, true}, Case{"v.nhdr", true, true},
+                        Case{"v.nii", false, true}, Case{"v.nii.gz", false, true}, Case{"v.mha", false, true},
+                        Case{"v.mhd", false, true}, Case{"v.vtk", false, false}}) {
+    const ScalarVolume v = testVolume(c.direction);
+    const std::string path = (volumeDir() / c.name).string();
+    writeImageVolume(path, v, c.compress);
+    EXPECT_TRUE(isVolumeInput(path));
+    expectSame(v, loadVolume(path), c.direction, c.name);
+  }
+}
+
+TEST(VolumeFormats, DicomSeriesRoundTrips) {
+  const ScalarVolume v = testVolume(false);
+  const auto dir = volumeDir() / "dicom";
+  std::filesystem::remove_all(dir);
+  writeDicomSeries(dir.string(), v);
+  EXPECT_TRUE(isVolumeInput(dir.string()));
+  const ScalarVolume r = loadVolume(dir.string());
+  EXPECT_EQ(r.dims, v.dims);
+  EXPECT_NEAR(r.spacing.x(), v.spacing.x(), 1e-4);
+  EXPECT_NEAR(r.spacing.y(), v.spacing.y(), 1e-4);
+  EXPECT_NEAR(r.spacing.z(), v.spacing.z(), 1e-3);
+  EXPECT_LT((r.origin - v.origin).norm(), 1e-3);
+  EXPECT_EQ(r.values, v.values);
+}
+
+RawVolumeOptions rawOpts(const std::string& dims, const std::string& type, const std::string& spacing = "",
+                         size_t header = 0, const std::string& endian = "little") {
+  RawVolumeOptions r;
+  r.dims = dims, r.type = type, r.spacing = spacing, r.headerBytes = header, r.endian = endian;
+  return r;
+}
+
+void writeBytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+TEST(VolumeFormats, RawBigEndianWithHeaderAndSpacing) {
+  const std::string path = (volumeDir() / "v.raw").string();
+  std::vector<unsigned char> bytes(16, 0xAB);  // header
+  const int nx = 3, ny = 2, nz = 2;
+  for (int i = 0; i < nx * ny * nz; ++i) {
+    const int16_t value = int16_t(i * 300 - 1000);
+    const uint16_t u = uint16_t(value);
+    bytes.push_back(uint8_t(u >> 8)), bytes.push_back(uint8_t(u & 0xff));
+  }
+  writeBytes(path, bytes);
+  const RawVolumeOptions raw = rawOpts("3,2,2", "i16", "1,2,3.5", 16, "big");
+  EXPECT_TRUE(isVolumeInput(path, raw));
+  const ScalarVolume v = loadVolume(path, raw);
+  EXPECT_EQ(v.dims, Vec3i(3, 2, 2));
+  EXPECT_EQ(v.spacing, Vec3d(1, 2, 3.5));
+  for (int i = 0; i < nx * ny * nz; ++i) EXPECT_EQ(v.values[i], float(i * 300 - 1000));
+
+  // f32 little-endian, every type size is checked against the file size.
+  const std::string fpath = (volumeDir() / "f.raw").string();
+  std::vector<unsigned char> fb(8 * 4);
+  for (int i = 0; i < 8; ++i) {
+    const float x = 0.25f * i;
+    std::memcpy(&fb[4 * i], &x, 4);
+  }
+  writeBytes(fpath, fb);
+  const ScalarVolume f = loadVolume(fpath, rawOpts("2,2,2", "f32"));
+  EXPECT_EQ(f.values[7], 1.75f);
+}
+
+std::string errorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("wrong exception type: ") + e.what();
+  }
+  return "no error";
+}
+
+TEST(VolumeFormats, RawRejectsSizeMismatchTypeAndNaN) {
+  const std::string path = (volumeDir() / "m.raw").string();
+  writeBytes(path, std::vector<unsigned char>(100, 1));
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,4,4", "u8")); }).find("expected 0 header + 4,4,4"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "", 1)); }).find("expected"), std::string::npos);
+  EXPECT_EQ(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8")); }), "no error");
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u12")); }).find("--type"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5", "u8")); }).find("--dims"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "1,0,1")); }).find("--spacing"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "", 0, "middle")); }).find("--endian"), std::string::npos);
+  // A NaN sample names its voxel.
+  const std::string npath = (volumeDir() / "nan.raw").string();
+  std::vector<unsigned char> nb(8 * 4, 0);
+  const float nan = std::nanf("");
+  std::memcpy(&nb[4 * 5], &nan, 4);
+  writeBytes(npath, nb);
+  EXPECT_NE(errorOf([&] { loadVolume(npath, rawOpts("2,2,2", "f32")); }).find("voxel 1,0,1"), std::string::npos);
+  // A .raw without --dims says what it needs.
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("--dims"), std::string::npos);
+}
+
+TEST(VolumeFormats, TruncatedAndMalformedFilesAreInputErrors) {
+  const ScalarVolume v = testVolume(false);
+  for (const std::string name : {"t.nrrd", "t.mha", "t.nii", "t.vtk"}) {
+    const std::string path = (volumeDir() / name).string();
+    writeImageVolume(path, v);
+    const auto size = std::filesystem::file_size(path);
+    std::filesystem::resize_file(path, size - 40);
+    const std::string err = errorOf([&] { loadVolume(path); });
+    EXPECT_NE(err, "no error") << name;
+    EXPECT_EQ(err.find("wrong exception"), std::string::npos) << name << ": " << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << name << ": " << err;
+  }
+  const std::string garbage = (volumeDir() / "g.nrrd").string();
+  writeBytes(garbage, std::vector<unsigned char>(64, 'x'));
+  EXPECT_NE(errorOf([&] { loadVolume(garbage); }), "no error");
+  EXPECT_NE(errorOf([&] { loadVolume((volumeDir() / "missing.nii").string()); }).find("not found"), std::string::npos);
+  // A 2-D image is not a volume.
+  ScalarVolume flat = v;
+  flat.dims.z() = 1;
+  flat.values.resize(flat.voxelCount());
+  const std::string fpath = (volumeDir() / "flat.nrrd").string();
+  writeImageVolume(fpath, flat);
+  EXPECT_NE(errorOf([&] { loadVolume(fpath); }), "no error");
+}
+
+TEST(VolumeFormats, BuiltinsAndDispatch) {
+  EXPECT_TRUE(isVolumeInput("builtin:orbital"));
+  EXPECT_FALSE(isVolumeInput("builtin:torus"));  // the mesh
+  EXPECT_FALSE(isVolumeInput("bunny.ply"));
+  EXPECT_TRUE(isVolumeInput("CT.NII.GZ"));
+  const ScalarVolume v = loadVolume("builtin:sphere-field?n=12");
+  EXPECT_EQ(v.dims, Vec3i(12, 12, 12));
+  EXPECT_THROW(writeImageVolume((volumeDir() / "x.png").string(), v), InputError);
+}
+
+}  // namespace
+}  // namespace kinvis
