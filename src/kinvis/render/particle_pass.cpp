@@ -44,8 +44,13 @@ void main() {
     return;
   }
   if (u_shape == 4) {
+    // The straight chord from tail to head cuts under a curved surface by up to about half its
+    // length: lift both ends toward the eye by that much more.
+    float lift = 0.5 * length(a_axis - p);
+    pv.xyz += lift * normalize(-pv.xyz);
+    clip = u_clipFromView * pv;
     vec4 tv = u_viewFromWorld * vec4(a_axis, 1.0);
-    tv.xyz += u_depthBias * normalize(-tv.xyz);
+    tv.xyz += (u_depthBias + lift) * normalize(-tv.xyz);
     vec4 tclip = u_clipFromView * tv;
     if (clip.w <= 0.0 || tclip.w <= 0.0) { gl_Position = vec4(2.0, 2.0, 2.0, 1.0); return; }
     vec2 half_vp = 0.5 * u_viewport;

@@ -1,0 +1,84 @@
+// `kinvis render` end to end: output types, frame count and size, exit codes for bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result runKinvis(const std::string& args, const std::string& env = "") {
+  const std::string command = env + " '" KINVIS_EXE "' " + args + " 2>&1";
+  Result r{-1, ""};
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path tempDir(const std::string& name) {
+  const char* base = std::getenv("KINVIS_TEST_TMP");
+  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("cli_render_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+const std::string kSmall =
+    "render builtin:sphere?n=8 --particles 300 --warmup 3 --size 64x48 ";
+
+TEST(CliRender, Mp4HasTheRequestedFramesAndSize) {
+  const fs::path out = tempDir("mp4") / "run.mp4";
+  const Result r = runKinvis(kSmall + "--frames 6 --orbit 30 --shape stroke -o '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                      "stream=width,height,nb_read_frames -of csv=p=0 '" + out.string() + "'").c_str(), "r");
+  char line[128] = {0};
+  ASSERT_TRUE(pipe && std::fgets(line, sizeof line, pipe));
+  pclose(pipe);
+  EXPECT_STREQ(line, "64,48,6\n");
+  for (const auto& entry : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(entry.path().filename(), "run.mp4");  // no temporary left behind
+}
+
+TEST(CliRender, PngIsOneFrameOfTheShadedShape) {
+  const fs::path out = tempDir("png") / "one.png";
+  const Result r = runKinvis(kSmall + "--color direction+lighting -o '" + out.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(fs::file_size(out), 500u);
+}
+
+TEST(CliRender, BadOutputPathOrExtensionExitsTwo) {
+  const fs::path dir = tempDir("bad");
+  for (const std::string& out : {(dir / "clip.avi").string(), (dir / "missing" / "clip.mp4").string(),
+                                 (dir / "many.png").string() + "' --frames '3"}) {
+    const Result r = runKinvis(kSmall + "-o '" + out + "'");
+    EXPECT_EQ(r.code, 2) << out << ": " << r.output;
+    EXPECT_NE(r.output.find("kinvis: "), std::string::npos);
+  }
+  EXPECT_EQ(runKinvis(kSmall + "--size 12by4 -o '" + (dir / "a.mp4").string() + "'").code, 2);
+  EXPECT_EQ(runKinvis(kSmall + "--shape cube -o '" + (dir / "a.mp4").string() + "'").code, 2);
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(CliRender, MissingFfmpegExitsTwoSayingWhatToInstall) {
+  const fs::path dir = tempDir("noffmpeg");
+  const Result r = runKinvis(kSmall + "-o '" + (dir / "a.mp4").string() + "'",
+                             "KINVIS_FFMPEG=/nonexistent/ffmpeg");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("install ffmpeg"), std::string::npos) << r.output;
+}
+
+}  // namespace
