@@ -89,6 +89,7 @@ TriMesh loadMeshFile(const std::string& path) {
   if (ext == ".ply") meshio::checkPlyLength(path, bytes);
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
   if (ext == ".off") meshio::checkOff(path, bytes);
+  if (ext == ".glb") meshio::checkGlb(path, bytes);
 
   Assimp::Importer importer;
   // Positions only: normals and UVs would keep STL facets (and seams) from welding (trap 6).

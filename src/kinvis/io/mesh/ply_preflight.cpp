@@ -47,27 +47,38 @@ int64_t readCount(const unsigned char* p, int size, bool isSigned, bool bigEndia
   return int64_t(v);
 }
 
-// Walks the ASCII body token by token: every row must have its properties and list items.
+// Walks the ASCII body: one row per line (assimp reads lines, and aborts on a row split across
+// two), each with exactly its properties and list items.
 void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bodyStart,
                     int firstLine, const std::vector<PlyElement>& elements) {
   TextScanner scan(bytes, bodyStart, firstLine);
   std::string_view token;
   for (const PlyElement& e : elements)
-    for (uint64_t row = 0; row < e.count; ++row)
+    for (uint64_t row = 0; row < e.count; ++row) {
+      auto fail = [&](const std::string& what) {
+        return InputError(path, "line " + std::to_string(scan.line()),
+                          "ASCII PLY element '" + e.name + "' row " + std::to_string(row + 1) +
+                              " of " + std::to_string(e.count) + ": " + what);
+      };
+      bool first = true;
+      auto nextOnRow = [&]() {
+        const bool got = scan.next(token, !first);
+        if (!got && first) throw fail("truncated: the file ends early");
+        if (!got) throw fail("too few values on the line");
+        first = false;
+      };
       for (const PlyProperty& p : e.properties) {
-        auto fail = [&](const std::string& what) {
-          return InputError(path, "line " + std::to_string(scan.line()),
-                            "ASCII PLY element '" + e.name + "' row " + std::to_string(row + 1) +
-                                " of " + std::to_string(e.count) + ": " + what);
-        };
-        if (!scan.next(token)) throw fail("truncated: the file ends early");
+        nextOnRow();
         if (!p.countSize) continue;
         int64_t n = 0;
         if (!TextScanner::toInt(token, n) || n < 0)
           throw fail("list length '" + std::string(token) + "' is not a non-negative integer");
-        for (int64_t k = 0; k < n; ++k)
-          if (!scan.next(token)) throw fail("truncated: the file ends inside a list");
+        if (n == 0 && e.name == "face") throw fail("face with no vertices");
+        for (int64_t k = 0; k < n; ++k) nextOnRow();
       }
+      if (!e.properties.empty() && scan.next(token, true))
+        throw fail("unexpected value '" + std::string(token) + "' after the row's properties");
+    }
 }
 
 }  // namespace
@@ -75,25 +86,30 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
 void checkPlyLength(const std::string& path, const std::string& bytes) {
   if (bytes.compare(0, 3, "ply") != 0)
     throw InputError(path, "byte 0", "not a PLY file; expected it to start with 'ply'");
-  const size_t endTag = bytes.find("end_header");
-  if (endTag == std::string::npos)
-    throw InputError(path, "header", "PLY header has no end_header line");
-  size_t bodyStart = bytes.find('\n', endTag);
-  if (bodyStart == std::string::npos)
-    throw InputError(path, "header", "PLY header is not terminated by a newline after end_header");
-  ++bodyStart;
-
-  std::istringstream header(bytes.substr(0, endTag));
+  // The header is the lines up to one that is exactly "end_header" (a substring is not enough:
+  // assimp loops forever on a header without that line).
   std::string line, format;
   std::vector<PlyElement> elements;
   int lineNo = 0;
-  while (std::getline(header, line)) {
+  size_t bodyStart = std::string::npos;
+  for (size_t pos = 0; pos < bytes.size() && bodyStart == std::string::npos;) {
+    size_t eol = bytes.find('\n', pos);
+    if (eol == std::string::npos)
+      throw InputError(path, "header line " + std::to_string(lineNo + 1),
+                       "PLY header has no end_header line");
+    line = bytes.substr(pos, eol - pos);
+    pos = eol + 1;
     ++lineNo;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+      line.pop_back();
     std::istringstream words(line);
     std::string word;
     words >> word;
     const std::string where = "header line " + std::to_string(lineNo);
-    if (word == "format") {
+    if (word == "end_header") {
+      if (line != "end_header") throw InputError(path, where, "expected 'end_header' alone on its line");
+      bodyStart = pos;
+    } else if (word == "format") {
       words >> format;
     } else if (word == "element") {
       PlyElement e;
@@ -119,9 +135,13 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
         if (p.itemSize == 0) throw InputError(path, where, "unknown PLY type '" + type + "'");
       }
       elements.back().properties.push_back(p);
+    } else if (word != "ply" && word != "comment" && word != "obj_info" && !word.empty()) {
+      throw InputError(path, where, "unknown PLY header keyword '" + word + "'");
     }
   }
-  if (format == "ascii") return checkAsciiBody(path, bytes, bodyStart, lineNo + 2, elements);
+  if (bodyStart == std::string::npos)
+    throw InputError(path, "header", "PLY header has no end_header line");
+  if (format == "ascii") return checkAsciiBody(path, bytes, bodyStart, lineNo + 1, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
     throw InputError(path, "header", "unknown PLY format '" + format +
@@ -161,6 +181,9 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
         if (n < 0)
           throw InputError(path, "byte " + std::to_string(pos),
                            "negative list length in element '" + e.name + "'");
+        if (n == 0 && e.name == "face")  // assimp aborts on an empty face
+          throw InputError(path, "byte " + std::to_string(pos), "face " + std::to_string(row + 1) +
+                                                                    " has no vertices");
         pos += p.countSize + uint64_t(n) * p.itemSize;
         if (pos > size) throw truncated(e, row);
       }

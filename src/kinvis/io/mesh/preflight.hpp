@@ -19,6 +19,10 @@ void checkStlLength(const std::string& path, const std::string& bytes);
 /// vertices or faces, or a face index is out of range. bytes: the whole file.
 void checkOff(const std::string& path, const std::string& bytes);
 
+/// Throws InputError when a GLB's header or chunk lengths do not fit the file, or it is not
+/// glTF 2.0 with a JSON first chunk. bytes: the whole file.
+void checkGlb(const std::string& path, const std::string& bytes);
+
 /// True when bytes look like an ASCII STL ("solid" followed by text facets).
 bool isAsciiStl(const std::string& bytes);
 
