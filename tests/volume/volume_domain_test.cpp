@@ -38,12 +38,15 @@ TEST(VolumeDomain, ParticlesStayOnTheirLevelSetOver10kSteps) {
   const float voxel = domain.fields().voxel();
   const float speed = 0.5f * voxel;
   double worst = maxSurfaceDistance(domain, ps);
+  LocalFrames frames;
   for (int step = 0; step < 10000; ++step) {
     const ParticleSet before = ps;
-    // Turn directions a little each step so particles cover the surface, not one geodesic.
+    // Turn directions a little about the normal each step (as the rules do: they keep D tangent)
+    // so particles cover the surface, not one geodesic.
+    domain.sampleFrames(ps, frames);
     for (size_t i = 0; i < ps.size(); ++i) {
-      const Vec3f d = ps.direction(i), p = ps.position(i);
-      ps.setDirection(i, (d + 0.2f * p.cross(d)).normalized());
+      const Vec3f d = ps.direction(i);
+      ps.setDirection(i, (d + 0.05f * frames.normal(i).cross(d)).normalized());
     }
     domain.advance(ps, speed);
     if (step % 500 == 0 || step == 9999) {
@@ -115,7 +118,8 @@ TEST(VolumeDomain, SheetLabelsSeparateLevelSetsAndOppositeSides) {
   ps.resize(4);
   const Vec3f pts[4] = {{0.3f, 0, 0}, {0.6f, 0, 0}, {0.6f, 0.05f, 0}, {-0.6f, 0, 0}};
   const float isos[4] = {0.3f, 0.6f, 0.6f, 0.6f};
-  for (int i = 0; i < 4; ++i) ps.setPosition(i, pts[i]), ps.iso[i] = isos[i];
+  for (int i = 0; i < 4; ++i) ps.setPosition(i, pts[i]), ps.setDirection(i, Vec3f::UnitZ()), ps.iso[i] = isos[i];
+  domain.advance(ps, 0.f);  // projects onto the level sets and records the gradient classes
   std::vector<uint32_t> labels;
   domain.sheetLabels(ps, 0.1f, labels);
   EXPECT_FALSE(domain.sheetsTouch(labels[0], labels[1]));  // nested level sets
@@ -125,6 +129,7 @@ TEST(VolumeDomain, SheetLabelsSeparateLevelSetsAndOppositeSides) {
   // Neighbouring gradient classes on one level set still touch (+x and +y near the diagonal).
   ps.setPosition(0, Vec3f(0.43f, 0.42f, 0)), ps.setPosition(1, Vec3f(0.42f, 0.43f, 0));
   ps.iso[0] = ps.iso[1] = 0.6f;
+  domain.advance(ps, 0.f);
   domain.sheetLabels(ps, 0.1f, labels);
   EXPECT_NE(labels[0], labels[1]);
   EXPECT_TRUE(domain.sheetsTouch(labels[0], labels[1]));

@@ -9,7 +9,7 @@
 namespace kinvis {
 namespace {
 
-constexpr float kProjectTolerance = 1e-3f;  // voxels: Newton stops within this of the level set
+constexpr float kProjectTolerance = 5e-3f;  // voxels: Newton stops within this of the level set
 constexpr int kAdvanceIterations = 6;
 constexpr size_t kSerialBelow = 2048;  // particle loops this small are not worth waking threads
 
@@ -105,7 +105,7 @@ bool VolumeDomain::insideGrid(const Vec3f& p) const {
   return true;
 }
 
-bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float tolerance) const {
+bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient) const {
   const float maxStep = 2 * fields_.voxel();
   for (int it = 0; it <= maxIterations; ++it) {
     float f;
@@ -114,7 +114,10 @@ bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float toleran
     const float g2 = g.squaredNorm();
     if (!(g2 > 0)) return false;
     const float r = f - iso;
-    if (std::fabs(r) <= tolerance * std::sqrt(g2)) return insideGrid(p);
+    if (std::fabs(r) <= tolerance * std::sqrt(g2)) {
+      if (gradient) *gradient = g;
+      return insideGrid(p);
+    }
     if (it == maxIterations) break;
     Vec3f step = (r / g2) * g;
     const float len = step.norm();
@@ -176,7 +179,7 @@ void VolumeDomain::place(ParticleSet& particles, size_t i, const SpawnSite& site
   particles.setDirection(i, tangentUnit(randomUnit(rng), n));
   particles.face[i] = -1;
   particles.u[i] = site.u;
-  particles.v[i] = 0;
+  particles.v[i] = float(axisClass(g));
   particles.iso[i] = site.u;
 }
 
@@ -205,25 +208,24 @@ void VolumeDomain::advance(ParticleSet& particles, float distance) const {
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f p0 = particles.position(i);
-    const float iso = particles.iso[i];
-    float f;
-    Vec3f g;
-    fields_.sample(p0, f, g);
-    float gn = g.norm();
-    Vec3f nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
-    Vec3f d = tangentUnit(particles.direction(i), nrm);
+    // The rules leave D tangent at p0 (they blend tangent vectors), so the move needs no field
+    // sample at p0; the projection removes what normal component is left.
+    Vec3f d = particles.direction(i);
     Vec3f p = p0 + distance * d;
-    if (!project(p, iso, kAdvanceIterations, tol)) {
+    Vec3f g;
+    if (!project(p, particles.iso[i], kAdvanceIterations, tol, &g)) {
       // Off the grid or no gradient: stay, turn around (a reflecting boundary).
       p = p0;
       d = -d;
+      float f;
+      fields_.sample(p, f, g);
     }
-    fields_.sample(p, f, g);
-    gn = g.norm();
-    nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
-    d = tangentUnit(d, nrm);
+    const float gn = g.norm();
+    const Vec3f nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
+    d = tangentUnit(d, nrm);  // Sec. IV-A, Eq. 1 at the new position
     particles.setPosition(i, p);
     particles.setDirection(i, d);
+    particles.v[i] = float(axisClass(g));  // gradient class for sheetLabels
   }
 }
 
@@ -233,11 +235,8 @@ void VolumeDomain::sheetLabels(const ParticleSet& particles, float, std::vector<
   const uint32_t outside = uint32_t(ptf_.bands().size());
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (size_t i = 0; i < n; ++i) {
-    float f;
-    Vec3f g;
-    fields_.sample(particles.position(i), f, g);
     const int band = ptf_.bandOf(particles.iso[i]);
-    labels[i] = (band < 0 ? outside : uint32_t(band)) * 6 + axisClass(g);
+    labels[i] = (band < 0 ? outside : uint32_t(band)) * 6 + uint32_t(particles.v[i]) % 6u;
   }
 }
 

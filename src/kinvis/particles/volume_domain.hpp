@@ -30,15 +30,16 @@ class VolumeDomain : public Domain {
   void sampleFrames(const ParticleSet& particles, LocalFrames& frames) const override;
   void advance(ParticleSet& particles, float distance) const override;
   /// Label = PTF band x 6 + the signed dominant axis of the gradient: different bands never touch,
-  /// and neither do opposite gradient classes (the two sides of a thin fold).
+  /// and neither do opposite gradient classes (the two sides of a thin fold). The class is the
+  /// one advance/place stored in particles.v (volume particles have no barycentric v).
   void sheetLabels(const ParticleSet& particles, float radius, std::vector<uint32_t>& labels) const override;
   bool sheetsTouch(uint32_t a, uint32_t b) const override;
   /// |f(p) - iso| / |grad f(p)|, world units.
   double surfaceDistance(const ParticleSet& particles, size_t i) const override;
 
   /// Moves p along the gradient onto the level set f = iso (Newton); true when it ends within
-  /// `tolerance` world units of it and inside the grid.
-  bool project(Vec3f& p, float iso, int maxIterations, float tolerance) const;
+  /// `tolerance` world units of it and inside the grid; *gradient (if given) gets grad f there.
+  bool project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient = nullptr) const;
   /// The precomputed fields.
   const VolumeFields& fields() const { return fields_; }
   /// The particle transfer function.

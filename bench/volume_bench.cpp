@@ -1,0 +1,66 @@
+// Volume performance (issue 4): derived-field precompute of a 256^3 volume, and volume simulation
+// steps with all rules (target 100k particles at >= 30 steps/s on 2 cores).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "kinvis/data/builtin_volumes.hpp"
+#include "kinvis/particles/simulation.hpp"
+#include "kinvis/particles/volume_domain.hpp"
+
+namespace kinvis {
+namespace {
+
+void BM_VolumeFieldsPrecompute(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=" + std::to_string(n)));
+  size_t bytes = 0;
+  for (auto _ : state) {
+    const VolumeFields fields(v, {});
+    bytes = fields.bytes();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["field_MiB"] = double(bytes) / (1 << 20);
+  state.counters["voxels"] = double(v.voxelCount());
+}
+BENCHMARK(BM_VolumeFieldsPrecompute)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_VolumeSimulationStep(benchmark::State& state) {
+  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:orbital?n=128"));
+  auto domain = std::make_shared<VolumeDomain>(v, ParticleTransferFunction::narrow({0.2, 0.5}, 1e-5));
+  SimulationOptions opt;
+  opt.particles = size_t(state.range(0));
+  Simulation sim(domain, opt);
+  for (int s = 0; s < 5; ++s) sim.step();
+  for (auto _ : state) sim.step();
+  state.counters["steps_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(double(state.iterations()) * double(opt.particles), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_VolumeSimulationStep)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_VolumeAdvance(benchmark::State& state) {
+  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:orbital?n=128"));
+  const VolumeDomain domain(v, ParticleTransferFunction::narrow({0.2, 0.5}, 1e-5));
+  const size_t n = size_t(state.range(0));
+  ParticleSet ps;
+  ps.resize(n);
+  const auto sites = domain.spawnSites(n, 1);
+  for (size_t i = 0; i < n; ++i) {
+    Rng rng(1, i);
+    domain.place(ps, i, sites[i], rng);
+  }
+  LocalFrames frames;
+  for (auto _ : state) {
+    domain.advance(ps, 0.5f * domain.fields().voxel());
+    domain.sampleFrames(ps, frames);
+  }
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(double(state.iterations()) * double(n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_VolumeAdvance)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace kinvis
+
+BENCHMARK_MAIN();
