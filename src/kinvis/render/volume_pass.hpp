@@ -1,0 +1,54 @@
+#pragma once
+// Volume pass (issue 4, Fig. 1, 2, 13): a fragment-shader ray caster over a 3-D texture with an
+// RGBA transfer function, gradient Blinn-Phong shading, opacity corrected for the step size and
+// early ray termination. It runs after the surface and particle passes: each ray stops at the
+// depth already in the framebuffer (particles, opaque geometry) and the volume in front of that
+// depth is composited over it, so particles inside semi-transparent tissue look inside it.
+#include <epoxy/gl.h>
+
+#include <memory>
+
+#include "kinvis/render/camera.hpp"
+#include "kinvis/render/gl_program.hpp"
+#include "kinvis/volume/scalar_volume.hpp"
+#include "kinvis/volume/transfer_function.hpp"
+
+namespace kinvis {
+
+/// Ray-casting settings.
+struct VolumeStyle {
+  float stepVoxels = 0.5f;   ///< ray step, in units of the smallest spacing
+  bool shading = true;       ///< gradient Blinn-Phong (else emission-absorption only)
+  float ambient = 0.35f, diffuse = 0.65f, specular = 0.25f;
+  float shininess = 30.0f;   ///< Blinn-Phong exponent
+  float opacityScale = 1.0f; ///< multiplies every TF opacity (per voxel of the smallest spacing)
+};
+
+/// Ray-casts one ScalarVolume; needs a current OpenGL 4.5 context for its whole life.
+class VolumePass {
+ public:
+  /// Uploads the volume as a 16-bit normalised 3-D texture and the TF (relative TFs are resolved
+  /// on the volume's value range) as a 256-entry RGBA table.
+  VolumePass(const ScalarVolume& volume, const TransferFunction& tf);
+  ~VolumePass();
+  VolumePass(const VolumePass&) = delete;
+  VolumePass& operator=(const VolumePass&) = delete;
+
+  /// Replaces the transfer function.
+  void setTransferFunction(const TransferFunction& tf);
+  /// Composites the volume over the bound framebuffer (width x height of `view`), stopping each
+  /// ray at the depth already there. Leaves depth untouched.
+  void draw(const CameraView& view, const VolumeStyle& style);
+
+ private:
+  void ensureDepthCopy(int width, int height);
+
+  std::unique_ptr<GlProgram> program_;
+  GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0;
+  int depthW_ = 0, depthH_ = 0;
+  Mat4f texFromWorld_;
+  Vec3f texel_;
+  float minSpacing_ = 1, lo_ = 0, hi_ = 1;
+};
+
+}  // namespace kinvis

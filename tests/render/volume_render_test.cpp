@@ -1,0 +1,102 @@
+// Volume pass on llvmpipe: a sphere field ray-cast where the camera says it is; particles in front
+// of an opaque volume occlude it, particles behind it are hidden, particles inside semi-transparent
+// volume show through it, tinted.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "kinvis/data/builtin_volumes.hpp"
+#include "kinvis/render/scene_renderer.hpp"
+#include "kinvis/render/volume_pass.hpp"
+#include "render/render_test_util.hpp"
+
+namespace kinvis {
+namespace {
+
+constexpr int kW = 160, kH = 120;
+
+class VolumeRenderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    volume_ = makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=40&R=0.6"));
+    context_ = std::make_unique<EglContext>();
+    target_ = std::make_unique<Framebuffer>(kW, kH);
+    scene_ = std::make_unique<SceneRenderer>(nullptr);
+    camera_.azimuthDeg = 0;
+    camera_.elevationDeg = 0;
+    camera_.fitToBox(volume_.bounds(), float(kW) / kH);
+    view_ = camera_.view(kW, kH);
+  }
+  /// Inside the sphere (|x| < 0.6) red with the given opacity per voxel, outside transparent.
+  TransferFunction sphereTf(float alpha) {
+    return TransferFunction({{0.0, {0.9f, 0.15f, 0.1f, alpha}}, {0.58, {0.9f, 0.15f, 0.1f, alpha}},
+                             {0.62, {0, 0, 0, 0}}, {3.0, {0, 0, 0, 0}}});
+  }
+  Image render(const std::vector<ParticleInstance>& instances, VolumePass* pass) {
+    target_->bind();
+    scene_->draw(view_, SceneSettings{}, instances, volume_.bounds().diagonal());
+    if (pass) pass->draw(view_, VolumeStyle{});
+    Image image;
+    target_->read(image);
+    return image;
+  }
+  Vec3f pixelOf(const Image& image, const Vec3f& world) {
+    const Vec2f px = test::project(view_, world);
+    return image.at(int(px.x()), int(px.y()));
+  }
+  ParticleInstance particle(const Vec3f& p) {
+    return ParticleInstance{p.x(), p.y(), p.z(), 10.f, 0, 0, 1, packRgba(Vec3f(0.1f, 0.95f, 0.2f))};
+  }
+
+  ScalarVolume volume_;
+  std::unique_ptr<EglContext> context_;
+  std::unique_ptr<Framebuffer> target_;
+  std::unique_ptr<SceneRenderer> scene_;
+  Camera camera_;
+  CameraView view_;
+};
+
+TEST_F(VolumeRenderTest, SphereFieldAppearsWhereTheCameraSaysItIs) {
+  VolumePass pass(volume_, sphereTf(1.0f));
+  const Image image = render({}, &pass);
+  const Vec3f bg = SceneSettings{}.background;
+  const Vec3f right = view_.viewFromWorld.block<1, 3>(0, 0).transpose();  // image x, world
+  const Vec3f up = view_.viewFromWorld.block<1, 3>(1, 0).transpose();
+  for (const Vec3f& dir : {right, Vec3f(-right), up, Vec3f(-up)}) {
+    const Vec3f inside = pixelOf(image, 0.5f * dir), outside = pixelOf(image, 0.8f * dir);
+    EXPECT_GT(inside.x(), 0.2f);
+    EXPECT_GT(inside.x(), 2 * inside.y());  // red
+    EXPECT_NEAR(outside.x(), bg.x(), 0.02f);
+    EXPECT_NEAR(outside.z(), bg.z(), 0.02f);
+  }
+  // Shaded: the centre faces the eye and is brighter than near the rim.
+  EXPECT_GT(pixelOf(image, Vec3f::Zero()).x(), pixelOf(image, 0.56f * right).x());
+}
+
+TEST_F(VolumeRenderTest, ParticlesInFrontOccludeParticlesBehindAreHidden) {
+  VolumePass pass(volume_, sphereTf(1.0f));
+  const Vec3f toEye = (view_.eye - Vec3f::Zero()).normalized();
+  const Vec3f right = view_.viewFromWorld.block<1, 3>(0, 0).transpose();
+  const Vec3f front = 0.8f * toEye + 0.25f * right, back = -0.8f * toEye - 0.25f * right;
+  const Image image = render({particle(front), particle(back)}, &pass);
+  const Vec3f cf = pixelOf(image, front), cb = pixelOf(image, back);
+  EXPECT_GT(cf.y(), 0.6f);  // green particle over the sphere
+  EXPECT_LT(cf.x(), 0.3f);
+  EXPECT_GT(cb.x(), 2 * cb.y());  // the sphere hides the particle behind it
+  // Without the volume the particle behind is visible there, so the test can fail.
+  const Image bare = render({particle(back)}, nullptr);
+  EXPECT_GT(pixelOf(bare, back).y(), 0.6f);
+}
+
+TEST_F(VolumeRenderTest, ParticleInsideSemiTransparentVolumeShowsTinted) {
+  VolumePass pass(volume_, sphereTf(0.04f));
+  const Image with = render({particle(Vec3f::Zero())}, &pass);
+  const Image without = render({}, &pass);
+  const Vec3f c = pixelOf(with, Vec3f::Zero()), v = pixelOf(without, Vec3f::Zero());
+  EXPECT_GT(c.y(), v.y() + 0.2f);  // the particle shows through
+  EXPECT_GT(c.x(), 0.15f);         // tinted by the tissue in front of it
+  EXPECT_LT(c.y(), 0.9f);
+}
+
+}  // namespace
+}  // namespace kinvis
