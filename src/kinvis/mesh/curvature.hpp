@@ -26,8 +26,12 @@ struct CurvatureOptions {
   int rings = 2;
   /// HeightFit: polynomial degree of the height function (2 = quadric, 3 = cubic).
   int degree = 3;
-  /// HeightFit: how many times the fit is redone in the frame of the fitted normal (0..3).
-  int normalIterations = 1;
+  /// HeightFit: also fit a z^2 term (exact on circles and spheres; removes the
+  /// (edge/radius)^2 bias of |k|, docs/curvature.md).
+  bool circleTerm = true;
+  /// HeightFit: how many times the fit is redone in the frame of the fitted normal (0..3; the
+  /// exact graph formulas already account for the fitted slope, so 0 loses nothing measurable).
+  int normalIterations = 0;
   /// Worker threads (0 = kinvis::threadCount()); results do not depend on it.
   int threads = 0;
 };

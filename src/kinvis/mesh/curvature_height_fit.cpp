@@ -18,16 +18,20 @@ namespace {
 constexpr int kExpX[9] = {2, 1, 0, 1, 0, 3, 2, 1, 0};
 constexpr int kExpY[9] = {0, 1, 2, 0, 1, 0, 1, 2, 3};
 
-/// Weighted least squares z ~ sum c_j x^ax_j y^ay_j with N unknowns, by normal equations and
-/// LDL^T. The normal matrix is assembled from the moments sum w x^a y^b (2 <= a+b <= 2*degree),
-/// each a dot product over the points (vectorises), rather than N(N+1)/2 products per point.
-/// Coordinates are scaled to the neighbourhood size, so the system is well conditioned in
-/// double. px/py are scratch of (2*degree+1)*count doubles. Writes the first five coefficients;
-/// false if the points do not determine the fit.
-template <int N>
+/// Weighted least squares z ~ sum_j c_j x^ax_j y^ay_j (+ c_N z^2 when ZZ) with N polynomial
+/// unknowns, by normal equations and LDL^T. The z^2 regressor turns the graph into an implicit
+/// quadric-like model that is exact on circles and spheres (x^2 + z^2 = 2 r z): it absorbs the
+/// quartic truncation term k^3 x^4 / 8 that otherwise biases k by ~(edge / radius)^2, and leaves
+/// the derivatives at the vertex unchanged (z^2 is of fourth order there). The polynomial block
+/// of the normal matrix comes from the moments sum w x^a y^b (2 <= a+b <= 2*degree), each a dot
+/// product over the points (vectorises). Coordinates are scaled to the neighbourhood size, so the
+/// system is well conditioned in double. px/py are scratch of 7*count doubles. Writes the first
+/// five coefficients; false if the points do not determine the fit.
+template <int N, bool ZZ>
 bool fitHeight(const double* x, const double* y, const double* z, const double* w, int count,
                double* px, double* py, double* coef) {
   constexpr int kPow = N > 5 ? 7 : 5;  // powers 0 .. 2*degree
+  constexpr int M = N + (ZZ ? 1 : 0);
   // px[k*count + i] = w_i x_i^k, py[k*count + i] = y_i^k.
   for (int i = 0; i < count; ++i) {
     px[i] = w[i];
@@ -48,37 +52,59 @@ bool fitHeight(const double* x, const double* y, const double* z, const double* 
       for (int i = 0; i < count; ++i) s += pa[i] * pb[i];
       mom[a][b] = s;
     }
-  double r[N];
+  double m[M][M];
+  double r[M];
   for (int j = 0; j < N; ++j) {
     const double* pa = px + kExpX[j] * count;
     const double* pb = py + kExpY[j] * count;
-    double s = 0;
-    for (int i = 0; i < count; ++i) s += pa[i] * pb[i] * z[i];
+    double s = 0, sz = 0;
+    for (int i = 0; i < count; ++i) {
+      const double t = pa[i] * pb[i] * z[i];
+      s += t;
+      sz += t * z[i];
+    }
     r[j] = s;
+    if constexpr (ZZ) m[N][j] = sz;
   }
-  double m[N][N];
+  if constexpr (ZZ) {
+    double s3 = 0, s4 = 0;
+    for (int i = 0; i < count; ++i) {
+      const double z3 = w[i] * z[i] * z[i] * z[i];
+      s3 += z3;
+      s4 += z3 * z[i];
+    }
+    r[N] = s3;
+    m[N][N] = s4;
+  }
   for (int j = 0; j < N; ++j)
     for (int k = 0; k <= j; ++k) m[j][k] = mom[kExpX[j] + kExpX[k]][kExpY[j] + kExpY[k]];
   // In-place LDL^T (unit lower L below the diagonal, D kept as reciprocals); a pivot that loses
   // almost all of its diagonal means the neighbourhood does not determine that coefficient.
-  double dinv[N];
-  for (int j = 0; j < N; ++j) {
+  // The z^2 unknown comes last, so when it is undetermined (a flat neighbourhood has z = 0) the
+  // polynomial block's factors stand and it is simply left out.
+  double dinv[M];
+  int used = M;
+  for (int j = 0; j < M; ++j) {
     double d = m[j][j];
     for (int k = 0; k < j; ++k) d -= m[j][k] * m[j][k] * m[k][k];
-    if (!(m[j][j] > 0) || !(d > 1e-9 * m[j][j])) return false;
+    if (!(m[j][j] > 0) || !(d > 1e-9 * m[j][j])) {
+      if (j < N) return false;
+      used = N;
+      break;
+    }
     m[j][j] = d;
     dinv[j] = 1.0 / d;
-    for (int i = j + 1; i < N; ++i) {
+    for (int i = j + 1; i < M; ++i) {
       double s = m[i][j];
       for (int k = 0; k < j; ++k) s -= m[i][k] * m[j][k] * m[k][k];
       m[i][j] = s * dinv[j];
     }
   }
-  for (int j = 0; j < N; ++j)
+  for (int j = 0; j < used; ++j)
     for (int k = 0; k < j; ++k) r[j] -= m[j][k] * r[k];
-  for (int j = 0; j < N; ++j) r[j] *= dinv[j];
-  for (int j = N - 1; j >= 0; --j)
-    for (int k = j + 1; k < N; ++k) r[j] -= m[k][j] * r[k];
+  for (int j = 0; j < used; ++j) r[j] *= dinv[j];
+  for (int j = used - 1; j >= 0; --j)
+    for (int k = j + 1; k < used; ++k) r[j] -= m[k][j] * r[k];
   for (int j = 0; j < 5; ++j) coef[j] = r[j];
   return true;
 }
@@ -138,6 +164,21 @@ int gatherRing(const VertexRings& rings, int32_t v, int ringCount, Workspace& ws
   return count;
 }
 
+/// Fits the richest model the neighbourhood determines: cubic, then quadric, then umbilic; the
+/// circle term only with the cubic (a quadric leaves odd terms it would alias) and where there
+/// are at least 1.6 times as many points as unknowns.
+bool fitNeighbourhood(Workspace& ws, int count, const CurvatureOptions& options, double* coef) {
+  const double *x = ws.x.data(), *y = ws.y.data(), *z = ws.z.data(), *w = ws.w.data();
+  double *px = ws.px.data(), *py = ws.py.data();
+  const bool zz = options.circleTerm;
+  if (options.degree >= 3) {
+    if (zz && count >= 16 && fitHeight<9, true>(x, y, z, w, count, px, py, coef)) return true;
+    if (count >= 12 && fitHeight<9, false>(x, y, z, w, count, px, py, coef)) return true;
+  }
+  if (count >= 5 && fitHeight<5, false>(x, y, z, w, count, px, py, coef)) return true;
+  return fitUmbilic(x, y, z, w, count, coef);
+}
+
 }  // namespace
 
 void heightFitCurvature(const TriMesh& mesh, const CurvatureOptions& options, int threads,
@@ -186,13 +227,7 @@ void heightFitCurvature(const TriMesh& mesh, const CurvatureOptions& options, in
           // Nearer points weigh more: the fit's truncation error grows with distance.
           ws.w[i] = 1.0 / (0.25 + ws.x[i] * ws.x[i] + ws.y[i] * ws.y[i] + ws.z[i] * ws.z[i]);
         }
-        fitted = (options.degree >= 3 && count >= 12 &&
-                  fitHeight<9>(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count,
-                               ws.px.data(), ws.py.data(), coef)) ||
-                 (count >= 5 &&
-                  fitHeight<5>(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count,
-                               ws.px.data(), ws.py.data(), coef)) ||
-                 fitUmbilic(ws.x.data(), ws.y.data(), ws.z.data(), ws.w.data(), count, coef);
+        fitted = fitNeighbourhood(ws, count, options, coef);
         if (!fitted) break;
         if (pass < options.normalIterations) {
           // Refit in the frame of the fitted normal.
