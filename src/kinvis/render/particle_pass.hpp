@@ -1,9 +1,11 @@
 #pragma once
 // Particle pass (Sec. IV-F): instanced quads, one per particle, so that every shape works: round
 // points of constant screen size, perspective billboards, density-sized points, tangent-plane
-// discs and motion-blurred strokes. Per frame only the 32-byte instances are uploaded.
+// discs and motion-blurred strokes. Per frame only the 32-byte instances are uploaded; the
+// vertex shader pulls them from a storage buffer.
 #include <epoxy/gl.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -30,9 +32,11 @@ class ParticlePass {
             const std::vector<ParticleInstance>& instances, float depthBias);
 
  private:
-  std::unique_ptr<GlProgram> program_;
-  GLuint vao_ = 0, quad_ = 0, instances_ = 0;
-  size_t capacity_ = 0;
+  static constexpr int kShapeCount = 5;
+  std::array<std::unique_ptr<GlProgram>, kShapeCount> programs_;
+  GLuint vao_ = 0, instances_ = 0, indices_ = 0;
+  size_t capacity_ = 0;          ///< bytes allocated for instances
+  size_t indexedParticles_ = 0;  ///< particles the index buffer covers
 };
 
 }  // namespace kinvis

@@ -18,6 +18,9 @@ const char* kFragment = R"(#version 450 core
 uniform sampler3D u_volume;
 uniform sampler1D u_tf;
 uniform sampler2D u_depth;
+uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the brick (empty-space skipping)
+uniform vec3 u_dims;         // samples per axis
+uniform float u_brick;       // voxels per brick edge
 uniform mat4 u_worldFromClip;
 uniform mat4 u_texFromWorld;
 uniform vec2 u_viewport;
@@ -52,9 +55,21 @@ void main() {
   mat3 gradWorldFromTex = transpose(mat3(u_texFromWorld));
   vec4 acc = vec4(0.0);
   float expo = u_step / u_refStep;
-  for (float t = tNear; t < tFar; t += u_step) {
-    float len = min(u_step, tFar - t);  // the last step ends at the stop depth
+  ivec3 brickMax = ivec3(textureSize(u_bricks, 0)) - 1;
+  float t = tNear;
+  for (int guard = 0; guard < 65536 && t < tFar; ++guard) {
     vec3 p = ta + t * td;
+    vec3 voxel = p * u_dims - 0.5;
+    ivec3 b = clamp(ivec3(floor(voxel / u_brick)), ivec3(0), brickMax);
+    if (texelFetch(u_bricks, b, 0).r < 0.5) {
+      // Empty brick: jump to where the ray leaves it.
+      vec3 lo = (vec3(b) * u_brick + 0.5) / u_dims, hi = (vec3(b + 1) * u_brick + 0.5) / u_dims;
+      vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
+      t = max(min(min(exitT.x, exitT.y), exitT.z), t) + 0.01 * u_step;
+      continue;
+    }
+    float len = min(u_step, tFar - t);  // the last step ends at the stop depth
+    t += u_step;
     vec4 c = texture(u_tf, texture(u_volume, p).r);
     float alphaVoxel = clamp(c.a * u_opacityScale, 0.0, 1.0);
     if (alphaVoxel <= 0.001) continue;  // empty sample: no shading, no compositing
@@ -102,6 +117,32 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   glTextureParameteri(volume_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
     glTextureParameteri(volume_, w, GL_CLAMP_TO_EDGE);
+  // Value range of every brick, one voxel of overlap for trilinear filtering.
+  dims_ = d.cast<float>();
+  for (int a = 0; a < 3; ++a) brickDims_[a] = std::max(1, (d[a] - 1 + kBrick - 1) / kBrick);
+  const size_t nb = size_t(brickDims_.prod());
+  brickMin_.assign(nb, 65535);
+  brickMax_.assign(nb, 0);
+  for (int k = 0; k < d.z(); ++k)
+    for (int j = 0; j < d.y(); ++j)
+      for (int i = 0; i < d.x(); ++i) {
+        const uint16_t t = texels[volume.linear(i, j, k)];
+        // A voxel on a brick boundary belongs to the bricks on both sides.
+        const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
+        const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
+        const int k0 = std::max(0, (k - 1) / kBrick), k1 = std::min(brickDims_.z() - 1, k / kBrick);
+        for (int bk = k0; bk <= k1; ++bk)
+          for (int bj = j0; bj <= j1; ++bj)
+            for (int bi = i0; bi <= i1; ++bi) {
+              const size_t b = (size_t(bk) * brickDims_.y() + bj) * brickDims_.x() + bi;
+              brickMin_[b] = std::min(brickMin_[b], t);
+              brickMax_[b] = std::max(brickMax_[b], t);
+            }
+      }
+  glCreateTextures(GL_TEXTURE_3D, 1, &bricks_);
+  glTextureStorage3D(bricks_, 1, GL_R8, brickDims_.x(), brickDims_.y(), brickDims_.z());
+  glTextureParameteri(bricks_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(bricks_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   // tex = (index + 0.5) / dims, index = S^-1 D^T (world - origin).
   const Mat3d indexFromWorld = (volume.direction * volume.spacing.asDiagonal()).inverse();
   const Vec3d invDims = d.cast<double>().cwiseInverse();
@@ -123,6 +164,7 @@ VolumePass::~VolumePass() {
   glDeleteVertexArrays(1, &vao_);
   glDeleteTextures(1, &volume_);
   glDeleteTextures(1, &tf_);
+  glDeleteTextures(1, &bricks_);
   if (depthTex_) glDeleteTextures(1, &depthTex_);
   if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
 }
@@ -135,6 +177,18 @@ void VolumePass::setTransferFunction(const TransferFunction& tf) {
     for (int k = 0; k < 4; ++k) table[4 * i + k] = uint8_t(std::lround(std::clamp(c[k], 0.f, 1.f) * 255));
   }
   glTextureSubImage1D(tf_, 0, 0, 256, GL_RGBA, GL_UNSIGNED_BYTE, table.data());
+  // Brick occupancy: does any table entry in the brick's value range have opacity?
+  std::vector<int> opaqueBelow(257, 0);
+  for (int i = 0; i < 256; ++i) opaqueBelow[i + 1] = opaqueBelow[i] + (table[4 * i + 3] > 0 ? 1 : 0);
+  std::vector<uint8_t> occupied(brickMin_.size());
+  for (size_t b = 0; b < occupied.size(); ++b) {
+    const int lo = std::clamp(int(brickMin_[b]) * 255 / 65535, 0, 255);
+    const int hi = std::clamp((int(brickMax_[b]) * 255 + 65534) / 65535, 0, 255);
+    occupied[b] = brickMin_[b] <= brickMax_[b] && opaqueBelow[hi + 1] - opaqueBelow[lo] > 0 ? 255 : 0;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(bricks_, 0, 0, 0, 0, brickDims_.x(), brickDims_.y(), brickDims_.z(), GL_RED,
+                      GL_UNSIGNED_BYTE, occupied.data());
 }
 
 void VolumePass::ensureDepthCopy(int width, int height) {
@@ -179,9 +233,13 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program_->set("u_volume", 0);
   program_->set("u_tf", 1);
   program_->set("u_depth", 2);
+  program_->set("u_bricks", 3);
+  program_->set("u_dims", dims_);
+  program_->set("u_brick", float(kBrick));
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(2, depthTex_);
+  glBindTextureUnit(3, bricks_);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

@@ -1,12 +1,14 @@
 #pragma once
 // Volume pass (issue 4, Fig. 1, 2, 13): a fragment-shader ray caster over a 3-D texture with an
 // RGBA transfer function, gradient Blinn-Phong shading, opacity corrected for the step size and
-// early ray termination. It runs after the surface and particle passes: each ray stops at the
+// early ray termination, and empty-space skipping over 8^3 bricks whose value range the TF
+// maps to zero opacity. It runs after the surface and particle passes: each ray stops at the
 // depth already in the framebuffer (particles, opaque geometry) and the volume in front of that
 // depth is composited over it, so particles inside semi-transparent tissue look inside it.
 #include <epoxy/gl.h>
 
 #include <memory>
+#include <vector>
 
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/gl_program.hpp"
@@ -17,7 +19,7 @@ namespace kinvis {
 
 /// Ray-casting settings.
 struct VolumeStyle {
-  float stepVoxels = 0.5f;   ///< ray step, in units of the smallest spacing
+  float stepVoxels = 1.0f;   ///< ray step, in units of the smallest spacing
   bool shading = true;       ///< gradient Blinn-Phong (else emission-absorption only)
   float ambient = 0.35f, diffuse = 0.65f, specular = 0.25f;
   float shininess = 30.0f;   ///< Blinn-Phong exponent
@@ -44,7 +46,11 @@ class VolumePass {
   void ensureDepthCopy(int width, int height);
 
   std::unique_ptr<GlProgram> program_;
-  GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0;
+  GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0;
+  static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
+  Vec3i brickDims_{1, 1, 1};
+  std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)
+  Vec3f dims_{1, 1, 1};
   int depthW_ = 0, depthH_ = 0;
   Mat4f texFromWorld_;
   Vec3f texel_;
