@@ -7,6 +7,11 @@
 #include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/particles/simulation.hpp"
 #include "kinvis/particles/volume_domain.hpp"
+#ifdef KINVIS_BENCH_RENDER
+#include "kinvis/render/egl_context.hpp"
+#include "kinvis/render/framebuffer.hpp"
+#include "kinvis/render/volume_pass.hpp"
+#endif
 
 namespace kinvis {
 namespace {
@@ -59,6 +64,31 @@ void BM_VolumeAdvance(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * double(n), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_VolumeAdvance)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+#ifdef KINVIS_BENCH_RENDER
+// Ray casting a 256^3 volume into 512 x 512 (issue 4 compares with VTK 9.1 on llvmpipe).
+void BM_VolumeRaycast(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=" + std::to_string(n)));
+  EglContext context;
+  Framebuffer target(512, 512);
+  VolumePass pass(v, TransferFunction::preset("tissue"));
+  Camera camera;
+  camera.fitToBox(v.bounds(), 1.0f);
+  const CameraView view = camera.view(512, 512);
+  Image image;
+  for (auto _ : state) {
+    target.bind();
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    pass.draw(view, VolumeStyle{});
+    target.read(image);  // waits for the frame
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(context.renderer());
+}
+BENCHMARK(BM_VolumeRaycast)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+#endif
 
 }  // namespace
 }  // namespace kinvis
