@@ -15,7 +15,8 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+	# Passive OpenMP waits: parallel test processes share the cores without spinning each other out.
+	cd $(BUILD) && OMP_WAIT_POLICY=PASSIVE ctest --output-on-failure -j $(JOBS) --timeout 600
 
 demo: build
 	$(BUILD)/apps/kinvis/kinvis demo -o kinvis-demo.mp4

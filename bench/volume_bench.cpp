@@ -72,7 +72,9 @@ void BM_VolumeRaycast(benchmark::State& state) {
   const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=" + std::to_string(n)));
   EglContext context;
   Framebuffer target(512, 512);
-  VolumePass pass(v, TransferFunction::preset("tissue"));
+  VolumePass pass(v, TransferFunction::preset(state.range(2) ? "tissue" : "bone"));
+  VolumeStyle style;
+  style.stepVoxels = float(state.range(1)) / 10.0f;
   Camera camera;
   camera.fitToBox(v.bounds(), 1.0f);
   const CameraView view = camera.view(512, 512);
@@ -81,13 +83,15 @@ void BM_VolumeRaycast(benchmark::State& state) {
     target.bind();
     glClearColor(0, 0, 0, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    pass.draw(view, VolumeStyle{});
+    pass.draw(view, style);
     target.read(image);  // waits for the frame
   }
   state.counters["frames_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(context.renderer());
 }
-BENCHMARK(BM_VolumeRaycast)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: volume size, step in tenths of a voxel, TF (0 = sparse "bone", 1 = dense "tissue").
+BENCHMARK(BM_VolumeRaycast)->Args({256, 5, 0})->Args({256, 5, 1})->Args({256, 10, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
 
 }  // namespace

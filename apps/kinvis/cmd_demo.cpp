@@ -14,20 +14,23 @@ void addDemoCommand(CLI::App& app) {
     bool gif = false;
     size_t particles = 8000;
     uint64_t seed = 1;
-    int gifWidth = 360;
-    double gifFps = 15;
+    int gifWidth = 320;
+    double gifFps = 10;
   };
   auto state = std::make_shared<State>();
   state->render.frames = 300;
   state->render.orbit = 90;
-  state->render.warmup = 150;
+  state->render.warmup = 100;
+  state->render.camera = "dist=0.72";  // the sphere fills the frame (the fit allows any rotation)
+  state->render.color = "direction";   // Sec. IV-E: toward the viewer warm, receding cool
+  state->render.particleSize = 5;
   CLI::App* cmd = app.add_subcommand(
       "demo", "render the builtin distorted sphere with all rules to kinvis-demo.mp4");
   cmd->add_option("-o,--output", state->output, "output video (default kinvis-demo.mp4)");
   cmd->add_flag("--gif", state->gif, "also write a small GIF beside it (same name, .gif)");
-  cmd->add_option("--gif-width", state->gifWidth, "GIF width in pixels (default 360)")
+  cmd->add_option("--gif-width", state->gifWidth, "GIF width in pixels (default 320)")
       ->check(CLI::Range(16, 4096));
-  cmd->add_option("--gif-fps", state->gifFps, "GIF frame rate (default 15)")->check(CLI::Range(1.0, 60.0));
+  cmd->add_option("--gif-fps", state->gifFps, "GIF frame rate (default 10)")->check(CLI::Range(1.0, 60.0));
   cmd->add_option("--particles", state->particles, "particle budget (default 8000)")
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", state->seed, "random seed");

@@ -70,6 +70,31 @@ TEST(MeshErrors, PlyWithoutEndHeader) {
                    "end_header");
 }
 
+TEST(MeshErrors, PlyEndHeaderMustBeALine) {
+  // "end_header" only inside another word: assimp would loop forever on this.
+  std::string s = cubePlyAscii();
+  s.replace(s.find("vertex_indices\nend_header"), 25, "vertex_end_header");
+  expectInputError(writeFile("noend.ply", s), "header line 10: unknown PLY header keyword '0.000000'");
+}
+
+TEST(MeshErrors, PlyRowSplitOverTwoLines) {
+  // Same token count, but assimp reads rows by line (and aborts on this one).
+  std::string s = cubePlyAscii();
+  s.replace(s.find("1.000000 0.000000 0.000000\n"), 9, "1.000\n000 ");
+  expectInputError(writeFile("split.ply", s), "ASCII PLY element 'vertex' row 2 of 8: too few values");
+  std::string extra = cubePlyAscii();
+  extra.replace(extra.find("3 0 2 1\n"), 8, "3 0 2 1 7\n");
+  expectInputError(writeFile("extra.ply", extra), "unexpected value '7'");
+}
+
+TEST(MeshErrors, PlyFaceWithNoVertices) {
+  const std::string ascii = replaceLast(cubePlyAscii(), "3 1 6 5", "0");
+  expectInputError(writeFile("noverts.ply", ascii), "face with no vertices");
+  std::string binary = cubePlyBinary(false);
+  binary[plyHeader("binary_little_endian").size() + 96] = 0;  // first face's count byte
+  expectInputError(writeFile("noverts_bin.ply", binary), "face 1 has no vertices");
+}
+
 TEST(MeshErrors, PlyUnknownFormat) {
   std::string s = cubePlyBinary(false);
   s.replace(s.find("binary_little_endian"), 20, "binary_middle_endian");
@@ -110,13 +135,24 @@ TEST(MeshErrors, TruncatedBinaryStl) {
   expectInputError(writeFile("short.stl", full.substr(0, 40)), "84-byte header");
 }
 
+TEST(MeshErrors, GlbChunkLengthsMustFit) {
+  const std::string glb = cubeGlb();
+  expectInputError(writeFile("trunc.glb", glb.substr(0, glb.size() - 4)), "truncated GLB");
+  std::string hugeJson = glb;
+  hugeJson[12 + 3] = char(0x60);  // JSON chunk length ~1.6 GB: assimp would try to allocate it
+  expectInputError(writeFile("hugejson.glb", hugeJson), "GLB chunk 0 declares");
+  std::string v1 = glb;
+  v1[4] = 1;
+  expectInputError(writeFile("v1.glb", v1), "expected 2 (glTF 2.0)");
+}
+
 TEST(MeshErrors, NotAMesh) {
   const std::string text = "hello, this is a shopping list\nmilk\neggs\n";
   expectInputError(writeFile("text.ply", text), "not a PLY file");
   expectInputError(writeFile("text.obj", text), "no triangles");
   expectInputError(writeFile("text.off", text), "not an OFF file");
   expectInputError(writeFile("text.gltf", text), "cannot read mesh");
-  expectInputError(writeFile("text.glb", text), "cannot read mesh");
+  expectInputError(writeFile("text.glb", text), "not a GLB file");
   expectInputError(writeFile("text.stl", text), "truncated binary STL");
 }
 

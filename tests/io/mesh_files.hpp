@@ -41,6 +41,14 @@ inline std::string writeFile(const std::string& name, const std::string& bytes) 
   return path;
 }
 
+/// s with the last occurrence of what replaced by with (built by concatenation: GCC 12 warns
+/// falsely, -Wrestrict, on std::string::replace with a short literal).
+inline std::string replaceLast(const std::string& s, const std::string& what, const std::string& with) {
+  const size_t at = s.rfind(what);
+  if (at == std::string::npos) return s;
+  return s.substr(0, at) + with + s.substr(at + what.size());
+}
+
 /// Appends a value's bytes, little-endian (or big-endian when big).
 template <class T>
 void put(std::string& s, T value, bool big = false) {

@@ -4,6 +4,7 @@
 
 #include <numbers>
 
+#include "kinvis/core/error.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 #include "sim_fixture.hpp"
 
@@ -72,10 +73,12 @@ TEST(Rules, PreferredDirectionMakesParticlesFlowDown) {
   EXPECT_GT(sum / count, 0.9);
 }
 
-TEST(Rules, DensityControlPrefersRemovingParticlesWhereTheyAreDense) {
-  // Visibility weight (Sec. IV-D): particles in the upper half are pruned, so the lower half fills.
+TEST(Rules, VisibilityWeightsMoveTheBudgetWhereItIsWanted) {
+  // Visibility (Sec. IV-D, VIII): particles in the upper half are pruned and the budget is wanted
+  // in the lower half only, so the particles move there.
   auto sim = makeSim("builtin:sphere", 3000, {"density"});
   sim->setRemovalWeight([](const Vec3f& p) { return p.z() > 0 ? 20.f : 0.f; });
+  sim->setSpawnWeight([](const Vec3f& p) { return p.z() > 0 ? 0.f : 1.f; });
   runFor(*sim, 300);
   int upper = 0;
   for (size_t i = 0; i < sim->particles().size(); ++i) upper += sim->particles().pz[i] > 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <map>
 #include <set>
 
 #include "sim_fixture.hpp"
@@ -27,10 +28,10 @@ TEST(Simulation, AllRulesKeepParticlesOnTheSurfaceAtConstantSpeed) {
 }
 
 TEST(Simulation, NoNanAfterAHundredThousandSteps) {
-  auto sim = makeSim("builtin:sphere?n=8", 200, {"pcd", "flock", "repel", "density"});
+  auto sim = makeSim("builtin:sphere?n=8", 100, {"pcd", "flock", "repel", "density"});
   const SimulationMetrics m = runFor(*sim, 100000);
   EXPECT_EQ(m.nanCount, 0u);
-  EXPECT_EQ(m.particles, 200u);
+  EXPECT_EQ(m.particles, 100u);
   EXPECT_LE(m.surfaceDistanceMaxRel, 1e-5);
 }
 

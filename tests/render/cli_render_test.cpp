@@ -1,11 +1,15 @@
 // `kinvis render` end to end: output types, frame count and size, exit codes for bad input.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 namespace {
 
@@ -79,6 +83,29 @@ TEST(CliRender, MissingFfmpegExitsTwoSayingWhatToInstall) {
                              "KINVIS_FFMPEG=/nonexistent/ffmpeg");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("install ffmpeg"), std::string::npos) << r.output;
+}
+
+TEST(CliRender, CtrlCLeavesNoPartialFile) {
+  const fs::path dir = tempDir("sigint");
+  const std::string out = (dir / "long.mp4").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 2);
+    execl(KINVIS_EXE, KINVIS_EXE, "render", "builtin:sphere?n=8", "--particles", "300", "--warmup",
+          "0", "--size", "64x48", "--frames", "100000", "-o", out.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  // Wait until the temporary video exists, i.e. frames are being written.
+  for (int k = 0; k < 200 && fs::is_empty(dir); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(fs::is_empty(dir));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_TRUE(fs::is_empty(dir));
 }
 
 }  // namespace

@@ -63,6 +63,14 @@ TEST(VolumeFields, MemoryBudgetIsEnforced) {
   EXPECT_THROW(VolumeFields(v, opt), InputError);
 }
 
+TEST(VolumeFields, ParsesMemorySizes) {
+  EXPECT_EQ(parseByteSize("800M"), size_t(800) << 20);
+  EXPECT_EQ(parseByteSize("1.5G"), size_t(3) << 29);
+  EXPECT_EQ(parseByteSize("2GiB"), size_t(2) << 30);
+  EXPECT_EQ(parseByteSize("4096"), size_t(4096));
+  for (const char* bad : {"", "0", "-1G", "12Q", "G", "1.5GG"}) EXPECT_THROW(parseByteSize(bad), InputError) << bad;
+}
+
 TEST(LevelSetCurvature, SphereFieldIsUmbilicWithCurvatureOneOverR) {
   const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=64"));
   const VolumeFields fields(v, {});

@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/neighbor_grid.hpp"
 
 #include <algorithm>
@@ -61,7 +62,7 @@ void NeighborGrid::build(const float* x, const float* y, const float* z, size_t 
   particleKey_.resize(n);
   particleCell_.resize(n);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) particleKey_[i] = keyOf(x[i], y[i], z[i]);
   // Sequential insertion keeps cell numbering independent of the thread count.
   for (size_t i = 0; i < n; ++i) particleCell_[i] = insert(particleKey_[i]);
@@ -78,7 +79,7 @@ void NeighborGrid::build(const float* x, const float* y, const float* z, size_t 
 
   neighbors_.resize(cells);
   constexpr uint64_t kAxis = (1ull << 21) - 1;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (cells >= kParallelMin)
   for (size_t c = 0; c < cells; ++c) {
     const uint64_t key = cellKey_[c];
     const int64_t ix = int64_t(key & kAxis), iy = int64_t((key >> 21) & kAxis),

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/simulation.hpp"
 
 namespace kinvis {
@@ -36,7 +37,7 @@ void Simulation::computeNeighbors() {
   const float soft2 = 1e-4f * s2;  // keeps 1/r^3 finite for coincident particles
   const size_t cells = grid_.cellCount();
 
-#pragma omp parallel
+#pragma omp parallel if (particles_.size() >= kParallelMin)
   {
     Block block;
     std::vector<uint32_t> distinct;
@@ -54,7 +55,12 @@ void Simulation::computeNeighbors() {
         }
       }
       const size_t m = block.x.size();
-      block.mask.assign(m, 1.f);
+      // Pad to whole vectors with masked-out entries, so no scalar remainder loop runs.
+      constexpr size_t kLanes = 16;
+      const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
+      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz}) a->resize(padded, 0.f);
+      block.mask.assign(padded, 1.f);
+      std::fill(block.mask.begin() + m, block.mask.end(), 0.f);
 
       // Do the labels of this cell touch every label in the block? Then no per-pair surface
       // test is needed (the common case away from thin sheets and folds).
@@ -90,13 +96,13 @@ void Simulation::computeNeighbors() {
       for (uint32_t i = grid_.cellBegin(c); i < grid_.cellEnd(c); ++i) {
         if (!allTouch) {
           const size_t li = std::find(distinct.begin(), distinct.end(), labels_[i]) - distinct.begin();
-          for (size_t j = 0; j < m; ++j) mask[j] = touch[li * nd + labelIndex[j]];
+          for (size_t j = 0; j < m; ++j) mask[j] = touch[li * nd + labelIndex[j]];  // padding stays 0
         }
         const float xi = p.px[i], yi = p.py[i], zi = p.pz[i];
         float fx = 0, fy = 0, fz = 0, ws = 0, rx = 0, ry = 0, rz = 0, dens = 0;
         float nearest2 = std::numeric_limits<float>::infinity();
 #pragma omp simd reduction(+ : fx, fy, fz, ws, rx, ry, rz, dens) reduction(min : nearest2)
-        for (size_t j = 0; j < m; ++j) {
+        for (size_t j = 0; j < padded; ++j) {
           const float ex = bx[j] - xi, ey = by[j] - yi, ez = bz[j] - zi;
           const float d2 = ex * ex + ey * ey + ez * ez;
           const float live = (d2 > 0.f) ? mask[j] : 0.f;  // excludes the particle itself

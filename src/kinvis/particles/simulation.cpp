@@ -131,12 +131,18 @@ void Simulation::respawnMarked() {
   // Sec. IV-D: reborn where the density was lowest in the previous step. The grid still holds
   // that step's counts; a cell's deficit is its share of the budget (by area) minus its count.
   const size_t cells = siteCellKey_.size();
-  const double perSite = double(particles_.size()) / double(sites_.size());
+  std::vector<double> share(cells);
+  double shareSum = 0;
+  for (size_t c = 0; c < cells; ++c) {
+    const double sites = siteCellStart_[c + 1] - siteCellStart_[c];
+    const double weight = spawnWeight_ ? std::max(0.f, spawnWeight_(sites_[siteCellStart_[c]].position)) : 1.0;
+    shareSum += share[c] = sites * weight;
+  }
   std::vector<double> cumulative(cells);
   double total = 0;
+  const double perShare = shareSum > 0 ? double(particles_.size()) / shareSum : 0.0;
   for (size_t c = 0; c < cells; ++c) {
-    const double expected = perSite * (siteCellStart_[c + 1] - siteCellStart_[c]);
-    total += std::max(0.0, expected - grid_.countAt(siteCellKey_[c]));
+    total += std::max(0.0, perShare * share[c] - grid_.countAt(siteCellKey_[c]));
     cumulative[c] = total;
   }
   Rng rng(options_.seed, step_, 0x4e5b);
@@ -147,7 +153,7 @@ void Simulation::respawnMarked() {
       const size_t c = std::min<size_t>(
           std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin(), cells - 1);
       site = siteCellStart_[c] + rng.below(siteCellStart_[c + 1] - siteCellStart_[c]);
-    } else {
+    } else {  // no cell short of its share: anywhere by area
       site = rng.below(sites_.size());
     }
     domain_->place(particles_, i, sites_[site], rng);

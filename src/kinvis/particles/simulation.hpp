@@ -76,6 +76,9 @@ class Simulation {
   /// Extra removal weight per particle for density control (e.g. 0 inside the view, large
   /// outside; Sec. IV-D's visibility factor). Called with the world position; empty = 1.
   void setRemovalWeight(std::function<float(const Vec3f&)> weight) { removalWeight_ = std::move(weight); }
+  /// Relative share of the budget wanted at a world position (e.g. 1 inside the view, 0 outside:
+  /// Sec. VIII's zoom-aware budget); respawns go where the count falls short of it. Empty = 1.
+  void setSpawnWeight(std::function<float(const Vec3f&)> weight) { spawnWeight_ = std::move(weight); }
 
  private:
   void bin();
@@ -97,7 +100,7 @@ class Simulation {
   std::vector<uint64_t> siteCellKey_;     // grid key of each cell that has sites
   std::vector<uint32_t> siteCellStart_;   // sites of cell c: [start[c], start[c+1])
   std::vector<uint32_t> order_;
-  std::function<float(const Vec3f&)> removalWeight_;
+  std::function<float(const Vec3f&)> removalWeight_, spawnWeight_;
   float spacing_ = 0, speed_ = 0;
   uint64_t step_ = 0, respawns_ = 0;
   uint32_t nextId_ = 0;

@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 
 #include <algorithm>
@@ -70,7 +71,7 @@ std::vector<SpawnSite> SurfaceDomain::spawnSites(size_t count, uint64_t seed) co
   double sum = 0;
   for (int32_t f = 0; f < nf; ++f) cumulative[f] = (sum += mesh_.faceArea(f));
   std::vector<SpawnSite> sites(count);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (count >= kParallelMin)
   for (size_t k = 0; k < count; ++k) {
     Rng rng(seed, k, 0x5173);
     const double target = rng.uniformDouble() * sum;
@@ -101,7 +102,7 @@ void SurfaceDomain::place(ParticleSet& particles, size_t i, const SpawnSite& sit
 void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) const {
   const size_t n = p.size();
   frames.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     const auto& t = mesh_.triangles[p.face[i]];
     const float w[3] = {1 - p.u[i] - p.v[i], p.u[i], p.v[i]};
@@ -193,7 +194,7 @@ SurfaceWalk SurfaceDomain::walk(int32_t f, float u, float v, Vec3f d, float dist
 
 void SurfaceDomain::advance(ParticleSet& p, float distance) const {
   const size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     Vec3f d = p.direction(i);
     const Vec3f fn = faceNormal_[p.face[i]];

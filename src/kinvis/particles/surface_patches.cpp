@@ -3,6 +3,7 @@
 // sheets never flock or repel each other. The mesh is cut into patches about two radii across; two patches "touch" when a chain of adjacent patches joins them inside a ball of a few
 // radii. Particles carry their patch as the label; within a grid block whose labels all touch,
 // the neighbour kernel needs no per-pair test at all.
+#include "kinvis/core/parallel.hpp"
 #include <algorithm>
 #include <deque>
 
@@ -112,7 +113,7 @@ void SurfaceDomain::sheetLabels(const ParticleSet& particles, float radius,
   buildPatches(radius);
   const size_t n = particles.size();
   labels.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) labels[i] = facePatch_[particles.face[i]];
 }
 

@@ -25,7 +25,7 @@ uniform mat4 u_worldFromClip;
 uniform mat4 u_texFromWorld;
 uniform vec2 u_viewport;
 uniform vec3 u_light;      // toward the light, world
-uniform vec3 u_texel;      // 1 / dims
+uniform sampler3D u_normals;  // world gradient direction per voxel
 uniform float u_step;      // world units
 uniform float u_refStep;   // world units the TF opacity is given for
 uniform float u_opacityScale;
@@ -52,7 +52,6 @@ void main() {
   float tFar = min(min(min(tmax.x, tmax.y), tmax.z), tStop);
   if (tNear >= tFar) discard;
   vec3 toEye = -dir;
-  mat3 gradWorldFromTex = transpose(mat3(u_texFromWorld));
   vec4 acc = vec4(0.0);
   float expo = u_step / u_refStep;
   ivec3 brickMax = ivec3(textureSize(u_bricks, 0)) - 1;
@@ -76,12 +75,10 @@ void main() {
     float alpha = 1.0 - pow(1.0 - min(alphaVoxel, 0.9999), expo * len / u_step);  // opacity correction
     vec3 col = c.rgb;
     if (u_shading != 0) {
-      vec3 g = vec3(texture(u_volume, p + vec3(u_texel.x, 0, 0)).r - texture(u_volume, p - vec3(u_texel.x, 0, 0)).r,
-                    texture(u_volume, p + vec3(0, u_texel.y, 0)).r - texture(u_volume, p - vec3(0, u_texel.y, 0)).r,
-                    texture(u_volume, p + vec3(0, 0, u_texel.z)).r - texture(u_volume, p - vec3(0, 0, u_texel.z)).r);
-      g = gradWorldFromTex * (g / (2.0 * u_texel));
+      vec4 gn = texture(u_normals, p);  // unit world gradient * 0.5 + 0.5, precomputed
+      vec3 g = gn.xyz * 2.0 - 1.0;
       float gl = length(g);
-      if (gl > 1e-6) {
+      if (gl > 0.05) {
         vec3 n = g / gl;
         if (dot(n, toEye) < 0.0) n = -n;  // two-sided
         float nl = max(dot(n, u_light), 0.0);
@@ -150,7 +147,33 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   m.topLeftCorner<3, 3>() = invDims.asDiagonal() * indexFromWorld;
   m.topRightCorner<3, 1>() = -(invDims.asDiagonal() * indexFromWorld * volume.origin) + 0.5 * invDims;
   texFromWorld_ = m.cast<float>();
-  texel_ = invDims.cast<float>();
+  // Unit world-frame gradient per voxel (central differences), so shading costs one fetch.
+  {
+    const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
+    std::vector<uint8_t> normals(4 * volume.voxelCount());
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < d.z(); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
+          const auto at = [&](int x, int y, int z) {
+            return volume.at(std::clamp(x, 0, d.x() - 1), std::clamp(y, 0, d.y() - 1), std::clamp(z, 0, d.z() - 1));
+          };
+          const Vec3f gi(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
+                         at(i, j, k + 1) - at(i, j, k - 1));
+          const Vec3f gw = M * gi;
+          const float len = gw.norm();
+          const Vec3f n = len > 0 ? Vec3f(gw / len) : Vec3f::Zero();
+          uint8_t* o = &normals[4 * volume.linear(i, j, k)];
+          for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255));
+          o[3] = 255;
+        }
+    glCreateTextures(GL_TEXTURE_3D, 1, &normals_);
+    glTextureStorage3D(normals_, 1, GL_RGBA8, d.x(), d.y(), d.z());
+    glTextureSubImage3D(normals_, 0, 0, 0, 0, d.x(), d.y(), d.z(), GL_RGBA, GL_UNSIGNED_BYTE, normals.data());
+    for (GLenum p : {GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER}) glTextureParameteri(normals_, p, GL_LINEAR);
+    for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      glTextureParameteri(normals_, w, GL_CLAMP_TO_EDGE);
+  }
   minSpacing_ = float(volume.minSpacing());
   glCreateTextures(GL_TEXTURE_1D, 1, &tf_);
   glTextureStorage1D(tf_, 1, GL_RGBA8, 256);
@@ -165,6 +188,7 @@ VolumePass::~VolumePass() {
   glDeleteTextures(1, &volume_);
   glDeleteTextures(1, &tf_);
   glDeleteTextures(1, &bricks_);
+  glDeleteTextures(1, &normals_);
   if (depthTex_) glDeleteTextures(1, &depthTex_);
   if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
 }
@@ -221,7 +245,6 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program_->set("u_texFromWorld", texFromWorld_);
   program_->set("u_viewport", Vec2f(float(view.width), float(view.height)));
   program_->set("u_light", view.lightDirWorld);
-  program_->set("u_texel", texel_);
   program_->set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
   program_->set("u_refStep", minSpacing_);
   program_->set("u_opacityScale", style.opacityScale);
@@ -234,12 +257,14 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program_->set("u_tf", 1);
   program_->set("u_depth", 2);
   program_->set("u_bricks", 3);
+  program_->set("u_normals", 4);
   program_->set("u_dims", dims_);
   program_->set("u_brick", float(kBrick));
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(2, depthTex_);
   glBindTextureUnit(3, bricks_);
+  glBindTextureUnit(4, normals_);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

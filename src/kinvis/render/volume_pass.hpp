@@ -29,7 +29,8 @@ struct VolumeStyle {
 /// Ray-casts one ScalarVolume; needs a current OpenGL 4.5 context for its whole life.
 class VolumePass {
  public:
-  /// Uploads the volume as a 16-bit normalised 3-D texture and the TF (relative TFs are resolved
+  /// Uploads the volume as a 16-bit normalised 3-D texture (+ an RGBA8 texture of unit world
+  /// gradients for shading, 4 bytes per voxel) and the TF (relative TFs are resolved
   /// on the volume's value range) as a 256-entry RGBA table.
   VolumePass(const ScalarVolume& volume, const TransferFunction& tf);
   ~VolumePass();
@@ -46,14 +47,13 @@ class VolumePass {
   void ensureDepthCopy(int width, int height);
 
   std::unique_ptr<GlProgram> program_;
-  GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0;
+  GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
   static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
   Vec3i brickDims_{1, 1, 1};
   std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)
   Vec3f dims_{1, 1, 1};
   int depthW_ = 0, depthH_ = 0;
   Mat4f texFromWorld_;
-  Vec3f texel_;
   float minSpacing_ = 1, lo_ = 0, hi_ = 1;
 };
 

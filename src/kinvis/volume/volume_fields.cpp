@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 
 #include "kinvis/core/error.hpp"
 
@@ -54,6 +56,24 @@ size_t chunkBytes(const Vec3i& dims, int rz) {
 }
 
 }  // namespace
+
+size_t parseByteSize(const std::string& text, const std::string& option) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  std::string unit(end ? end : "");
+  for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
+  if (unit.size() >= 2 && unit.substr(unit.size() - 2) == "IB") unit.resize(unit.size() - 2);
+  else if (!unit.empty() && unit.back() == 'B') unit.pop_back();
+  double scale = 0;
+  if (unit.empty()) scale = 1;
+  else if (unit == "K") scale = 1024.0;
+  else if (unit == "M") scale = 1024.0 * 1024;
+  else if (unit == "G") scale = 1024.0 * 1024 * 1024;
+  else if (unit == "T") scale = 1024.0 * 1024 * 1024 * 1024;
+  if (end == text.c_str() || scale == 0 || !(v > 0) || !std::isfinite(v) || v * scale > 1.8e19)
+    throw InputError(option, "", "expected a memory size such as 1.5G, 800M or 2147483648, got '" + text + "'");
+  return size_t(v * scale);
+}
 
 size_t VolumeFields::bytesNeeded(size_t voxels, const Vec3i& dims, bool hessian) {
   // Worst case kernel radius for scale <= 1 is 3; the chunk buffers are small next to the fields.

@@ -6,6 +6,7 @@
 // frame (1/world units, 1/world units^2), so callers never see index space.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "kinvis/core/types.hpp"
@@ -19,6 +20,11 @@ struct FieldOptions {
   size_t maxMemoryBytes = size_t(3) << 30;  ///< budget for the derived fields (--max-memory)
   bool hessian = true;                     ///< store the Hessian when it fits the budget
 };
+
+/// Parses a memory size for --max-memory: a number with an optional K, M, G or T suffix (powers
+/// of 1024, optional trailing "B" or "iB"), e.g. "1.5G", "800M", "2147483648". InputError(option, ...)
+/// for anything else or a size of 0.
+size_t parseByteSize(const std::string& text, const std::string& option = "--max-memory");
 
 /// Precomputed value + gradient (+ Hessian) of a volume, sampled at world positions.
 class VolumeFields {

@@ -64,7 +64,9 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
       auto nextOnRow = [&]() {
         const bool got = scan.next(token, !first);
         if (!got && first) throw fail("truncated: the file ends early");
-        if (!got) throw fail("too few values on the line");
+        if (!got)
+          throw fail(scan.atEnd() ? "truncated: the file ends inside the row"
+                                  : "too few values on the line");
         first = false;
       };
       for (const PlyProperty& p : e.properties) {

@@ -37,6 +37,12 @@ class TextScanner {
   void skipLine() {
     while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
   }
+  /// True when only whitespace is left.
+  bool atEnd() const {
+    for (size_t p = pos_; p < s_.size(); ++p)
+      if (!isSpace(s_[p])) return false;
+    return true;
+  }
   /// Line of the last token (1-based).
   int line() const { return line_; }
 

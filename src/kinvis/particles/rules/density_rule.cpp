@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include <cmath>
 
 #include "kinvis/particles/rules/rules.hpp"
@@ -8,7 +9,7 @@ void DensityRule::apply(RuleContext& ctx) {
   const ParticleSet& p = ctx.particles;
   const size_t n = p.size();
   const float invExpected = 1.f / ctx.expectedDensity;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     if (ctx.lifetime > 0 && p.age[i] >= p.lifetime[i]) {
       ctx.respawn[i] = 1;

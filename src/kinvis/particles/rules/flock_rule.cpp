@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 
 namespace kinvis {
@@ -6,7 +7,7 @@ void FlockRule::apply(RuleContext& ctx) {
   ParticleSet& p = ctx.particles;
   const NeighborSums& s = ctx.neighbors;
   const size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     if (s.wsum[i] <= 0) continue;  // no neighbours: nothing to match
     const Vec3f f = Vec3f(s.fx[i], s.fy[i], s.fz[i]) / s.wsum[i];

@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 
 namespace kinvis {
@@ -6,7 +7,7 @@ void PcdRule::apply(RuleContext& ctx) {
   ParticleSet& p = ctx.particles;
   const LocalFrames& fr = ctx.frames;
   const size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f d = p.direction(i);
     Vec3f c = fr.pcd(i);

@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 
 namespace kinvis {
@@ -7,7 +8,7 @@ void PreferRule::apply(RuleContext& ctx) {
   const Vec3f preferred = Vec3f(x, y, z).normalized();
   if (!preferred.allFinite()) return;
   const size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f normal = ctx.frames.normal(i);
     const Vec3f tangent = preferred - preferred.dot(normal) * normal;

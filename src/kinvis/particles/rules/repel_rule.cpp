@@ -1,3 +1,4 @@
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 
 namespace kinvis {
@@ -6,7 +7,7 @@ void RepelRule::apply(RuleContext& ctx) {
   ParticleSet& p = ctx.particles;
   const NeighborSums& s = ctx.neighbors;
   const size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f normal = ctx.frames.normal(i);
     Vec3f force(s.rx[i], s.ry[i], s.rz[i]);
