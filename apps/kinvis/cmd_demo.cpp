@@ -12,6 +12,7 @@ void addDemoCommand(CLI::App& app) {
     RenderCli render;
     std::string output = "kinvis-demo.mp4";
     bool gif = false;
+    bool volume = false;
     size_t particles = 8000;
     uint64_t seed = 1;
     int gifWidth = 320;
@@ -25,9 +26,11 @@ void addDemoCommand(CLI::App& app) {
   state->render.color = "direction";   // Sec. IV-E: toward the viewer warm, receding cool
   state->render.particleSize = 5;
   CLI::App* cmd = app.add_subcommand(
-      "demo", "render the builtin distorted sphere with all rules to kinvis-demo.mp4");
+      "demo", "render the builtin distorted sphere (or with --volume, an orbital field) with all rules to kinvis-demo.mp4");
   cmd->add_option("-o,--output", state->output, "output video (default kinvis-demo.mp4)");
   cmd->add_flag("--gif", state->gif, "also write a small GIF beside it (same name, .gif)");
+  cmd->add_flag("--volume", state->volume,
+                "builtin:orbital instead: particles on two nested level sets over direct volume rendering");
   cmd->add_option("--gif-width", state->gifWidth, "GIF width in pixels (default 320)")
       ->check(CLI::Range(16, 4096));
   cmd->add_option("--gif-fps", state->gifFps, "GIF frame rate (default 10)")->check(CLI::Range(1.0, 60.0));
@@ -38,6 +41,11 @@ void addDemoCommand(CLI::App& app) {
   cmd->callback([state] {
     SimulationCli sim;
     sim.input = "builtin:sphere";
+    if (state->volume) {
+      // Fig. 9: two PTF peaks give particles on two nested level sets, over the DVR context.
+      sim.input = "builtin:orbital";
+      sim.iso = "0.2,0.45";
+    }
     sim.particles = state->particles;
     sim.seed = state->seed;
     std::vector<RenderOutput> outputs{RenderOutput{state->output}};

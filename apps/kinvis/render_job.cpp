@@ -36,6 +36,21 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--background", cli.background, "background colour: #rrggbb, R,G,B or a name");
   cmd.add_option("--surface-color", cli.surfaceColor, "surface colour: #rrggbb, R,G,B or a name");
   cmd.add_flag("--gooch", cli.gooch, "Gooch warm/cool tone shading of the surface");
+  const std::string volume = "Volume rendering";
+  cmd.add_option("--tf", cli.tf,
+                 "volume rendering transfer function: a file (docs/volumes.md) or a preset "
+                 "(grey, bone, tissue, hot, orbital)")->group(volume);
+  cmd.add_option("--volume-step", cli.volumeStep, "ray step in voxels (default 1; smaller is finer)")
+      ->check(CLI::Range(0.1, 4.0))->group(volume);
+  cmd.add_option("--volume-opacity", cli.volumeOpacity, "multiplies every TF opacity (default 1)")
+      ->check(CLI::Range(0.0, 100.0))->group(volume);
+}
+
+TransferFunction renderingTf(const std::string& spec, const std::string& input) {
+  if (!spec.empty()) return TransferFunction::loadOrPreset(spec);
+  if (input.rfind("builtin:orbital", 0) == 0) return TransferFunction::preset("orbital");
+  if (input.rfind("builtin:jet", 0) == 0) return TransferFunction::preset("hot");
+  return TransferFunction::preset("grey");
 }
 
 void parseSize(const std::string& text, int& width, int& height) {
@@ -58,11 +73,14 @@ namespace {
 void runFrames(const RenderCli& cli, const SimulationCli& simCli,
                std::vector<std::unique_ptr<FrameSink>>& sinks, int width, int height, int frames,
                const ParticleStyle& style, const SceneSettings& settings) {
-  auto domain = loadDomain(simCli);
+  const LoadedInput input = loadInput(simCli);
+  const auto& domain = input.domain;
   auto sim = makeSimulation(simCli, domain);
   const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
-  const TriMesh* mesh = surface ? &surface->mesh() : nullptr;
-  if (!mesh) log::warning("no surface to draw for this input: rendering the particles only");
+  SceneContent content;
+  content.mesh = surface ? &surface->mesh() : nullptr;
+  content.volume = input.volume.get();
+  if (content.volume) content.tf = renderingTf(cli.tf, simCli.input);
 
   const Box3 box = domain->bounds();
   const float aspect = float(width) / float(height);
@@ -70,7 +88,7 @@ void runFrames(const RenderCli& cli, const SimulationCli& simCli,
   camera.fitToBox(box, aspect);
   applyCameraSpec(camera, cli.camera, box, aspect);
 
-  OffscreenRenderer renderer(width, height, mesh);
+  OffscreenRenderer renderer(width, height, content);
   log::debug("rendering with " + renderer.rendererName());
   Appearance appearance(style);
   std::vector<ParticleInstance> instances;
@@ -131,6 +149,9 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
   if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
   if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
   settings.surface.gooch = cli.gooch;
+  settings.volume.stepVoxels = cli.volumeStep;
+  settings.volume.opacityScale = cli.volumeOpacity;
+  if (!cli.tf.empty()) (void)TransferFunction::loadOrPreset(cli.tf);  // a bad --tf fails before any work
 
   if (outputs.empty()) throw InputError("-o", "", "no output file given");
   const SinkKind firstKind = sinkKindOf(outputs[0].path);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "kinvis/render/frame_sink.hpp"
+#include "kinvis/volume/transfer_function.hpp"
 #include "sim_options.hpp"
 
 namespace kinvis::app {
@@ -26,7 +27,14 @@ struct RenderCli {
   std::string background;          ///< "" = dark blue-grey
   std::string surfaceColor;        ///< "" = neutral grey
   bool gooch = false;              ///< Gooch tone shading of the surface
+  std::string tf;                  ///< volume rendering TF: file or preset; "" = by input
+  float volumeStep = 1.0f;         ///< ray step in voxels
+  float volumeOpacity = 1.0f;      ///< multiplies the TF's opacity
 };
+
+/// The rendering TF for `spec` (a file or preset name), or when empty the preset that suits the
+/// input (builtin:orbital -> orbital, builtin:jet -> hot, anything else -> grey).
+TransferFunction renderingTf(const std::string& spec, const std::string& input);
 
 /// One output of a job: a path and, for GIFs, its frame rate and width.
 struct RenderOutput {

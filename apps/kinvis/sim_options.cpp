@@ -6,9 +6,13 @@
 #include "kinvis/core/log.hpp"
 #include "kinvis/core/parallel.hpp"
 #include "kinvis/io/load_mesh.hpp"
+#include "kinvis/io/load_volume.hpp"
 #include "kinvis/mesh/tri_mesh.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 #include "kinvis/particles/surface_domain.hpp"
+#include "kinvis/particles/volume_domain.hpp"
+#include "kinvis/volume/particle_tf.hpp"
+#include "kinvis/volume/volume_fields.hpp"
 
 namespace kinvis::app {
 
@@ -36,12 +40,24 @@ void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
   cmd.add_option("--repel-radius", cli.repelRadius, "repulsion radius, in mean spacings")
       ->check(CLI::Range(0.5, 10.0));
   cmd.add_option("--threads", cli.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-}
 
-std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli) {
-  setThreadCount(cli.threads);
-  TriMesh mesh = loadMesh(cli.input);
-  return std::make_shared<SurfaceDomain>(std::move(mesh));
+  const std::string volume = "Volume input";
+  cmd.add_option("--iso", cli.iso, "volume: particles on these level sets, V[,V2...] (a narrow PTF)")
+      ->group(volume);
+  cmd.add_option("--ptf", cli.ptf, "volume: particle transfer function file (Sec. IV-D, docs/volumes.md)")
+      ->group(volume);
+  cmd.add_option("--scale", cli.scale, "volume: derivative kernel sigma, in voxels (default 1)")
+      ->check(CLI::Range(0.25, 16.0))->group(volume);
+  cmd.add_option("--max-memory", cli.maxMemory, "volume: budget for derived fields, e.g. 1.5G (default 3G)")
+      ->group(volume);
+  cmd.add_option("--dims", cli.dims, "raw volume: samples X,Y,Z")->group(volume);
+  cmd.add_option("--type", cli.type, "raw volume: u8 i8 u16 i16 u32 i32 f32 f64")->group(volume);
+  cmd.add_option("--spacing", cli.spacingText, "raw volume: voxel size SX,SY,SZ (default 1,1,1)")
+      ->group(volume);
+  cmd.add_option("--header-bytes", cli.headerBytes, "raw volume: bytes to skip before the samples")
+      ->group(volume);
+  cmd.add_option("--endian", cli.endian, "raw volume: little|big (default little)")
+      ->check(CLI::IsMember({"little", "big"}))->group(volume);
 }
 
 namespace {
@@ -63,6 +79,49 @@ float parseFloat(const std::string& text, const std::string& option, const std::
   }
   throw InputError(option, "", "'" + text + "' is not a number; expected " + expected);
 }
+
+/// Volume-only options given for a mesh are a mistake worth one clear line, not silence.
+void rejectVolumeOptions(const SimulationCli& cli) {
+  const char* given = !cli.iso.empty()         ? "--iso"
+                      : !cli.ptf.empty()       ? "--ptf"
+                      : !cli.type.empty()      ? "--type"
+                      : !cli.spacingText.empty() ? "--spacing"
+                                               : nullptr;
+  if (given)
+    throw InputError(given, "", std::string("applies to volumes only, and '") + cli.input +
+                                    "' is a mesh");
+}
+
+}  // namespace
+
+LoadedInput loadInput(const SimulationCli& cli) {
+  setThreadCount(cli.threads);
+  const RawVolumeOptions raw{cli.dims, cli.type, cli.spacingText, cli.headerBytes, cli.endian};
+  LoadedInput in;
+  if (!isVolumeInput(cli.input, raw)) {
+    rejectVolumeOptions(cli);
+    in.domain = std::make_shared<SurfaceDomain>(loadMesh(cli.input));
+    return in;
+  }
+  auto volume = std::make_shared<ScalarVolume>(loadVolume(cli.input, raw));
+  std::vector<double> isos;
+  for (const std::string& v : splitList(cli.iso, ','))
+    isos.push_back(parseFloat(v, "--iso", "isovalues V[,V2...]"));
+  if (!cli.iso.empty() && isos.empty())
+    throw InputError("--iso", "", "'" + cli.iso + "': expected isovalues V[,V2...]");
+  if (!isos.empty() && !cli.ptf.empty())
+    throw InputError("--iso", "", "give --iso or --ptf, not both");
+  FieldOptions fields;
+  fields.scale = cli.scale;
+  fields.maxMemoryBytes = parseByteSize(cli.maxMemory, "--max-memory");
+  in.domain = std::make_shared<VolumeDomain>(*volume, makeParticleTf(*volume, isos, cli.ptf), fields);
+  in.volume = std::move(volume);
+  return in;
+}
+
+std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli) { return loadInput(cli).domain; }
+
+namespace {
 
 void applyPrefer(Simulation& sim, const std::string& text) {
   const std::string expected = "X,Y,Z:K, e.g. 0,0,-1:0.1";

@@ -9,6 +9,7 @@
 
 #include "kinvis/particles/domain.hpp"
 #include "kinvis/particles/simulation.hpp"
+#include "kinvis/volume/scalar_volume.hpp"
 
 namespace kinvis::app {
 
@@ -28,18 +29,28 @@ struct SimulationCli {
   float repelRadius = 1.5f; ///< in mean spacings
   int threads = 0;
   std::string preset;       ///< TOML file; command line wins
-  // Volume inputs (raw reader and particle transfer function).
+  // Volume inputs (raw reader, particle transfer function, derived fields).
   std::string dims, type, spacingText, endian = "little";
   size_t headerBytes = 0;
-  std::optional<float> iso;
-  std::string ptf;
-  float scale = 1.0f;       ///< derivative kernel scale, voxels
+  std::string iso;            ///< --iso V[,V2...]: narrow PTF peaks
+  std::string ptf;            ///< --ptf FILE
+  float scale = 1.0f;         ///< derivative kernel sigma, in smallest spacings
+  std::string maxMemory = "3G";  ///< budget for the derived fields
+};
+
+/// What an input became: the domain particles live on, and for volumes the volume itself (the
+/// renderer ray-casts it). Meshes are in the SurfaceDomain.
+struct LoadedInput {
+  std::shared_ptr<const Domain> domain;
+  std::shared_ptr<const ScalarVolume> volume;  ///< null for meshes
 };
 
 /// Adds the shared options (and the positional INPUT) to a command.
 void addSimulationOptions(CLI::App& command, SimulationCli& cli);
-/// Loads the input and builds its domain (mesh: SurfaceDomain; volume: VolumeDomain).
-/// Throws InputError for bad files or options.
+/// Loads the input and builds its domain (mesh: SurfaceDomain; volume: VolumeDomain with the
+/// PTF of --iso / --ptf). Throws InputError for bad files or options.
+LoadedInput loadInput(const SimulationCli& cli);
+/// loadInput(cli).domain.
 std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli);
 /// Builds the simulation with the rules and parameters the options ask for.
 std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli,

@@ -2,9 +2,16 @@
 
 namespace kinvis {
 
-SceneRenderer::SceneRenderer(const TriMesh* mesh) {
-  if (mesh) surface_ = std::make_unique<SurfacePass>(*mesh);
+SceneRenderer::SceneRenderer(const TriMesh* mesh) : SceneRenderer(SceneContent{mesh, nullptr, {}}) {}
+
+SceneRenderer::SceneRenderer(const SceneContent& content) {
+  if (content.mesh) surface_ = std::make_unique<SurfacePass>(*content.mesh);
   particles_ = std::make_unique<ParticlePass>();
+  if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf);
+}
+
+void SceneRenderer::setTransferFunction(const TransferFunction& tf) {
+  if (volume_) volume_->setTransferFunction(tf);
 }
 
 void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
@@ -16,12 +23,16 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   if (surface_) surface_->draw(view, settings.surface);
   const float bias = settings.depthBias > 0 ? settings.depthBias : 0.003f * sceneDiagonal;
   particles_->draw(view, settings.shape, instances, bias);
+  if (volume_) volume_->draw(view, settings.volume);
 }
 
-OffscreenRenderer::OffscreenRenderer(int width, int height, const TriMesh* mesh) {
+OffscreenRenderer::OffscreenRenderer(int width, int height, const TriMesh* mesh)
+    : OffscreenRenderer(width, height, SceneContent{mesh, nullptr, {}}) {}
+
+OffscreenRenderer::OffscreenRenderer(int width, int height, const SceneContent& content) {
   context_ = std::make_unique<EglContext>();
   target_ = std::make_unique<Framebuffer>(width, height);
-  scene_ = std::make_unique<SceneRenderer>(mesh);
+  scene_ = std::make_unique<SceneRenderer>(content);
 }
 
 void OffscreenRenderer::render(const CameraView& view, const SceneSettings& settings,

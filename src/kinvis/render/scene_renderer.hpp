@@ -1,5 +1,7 @@
 #pragma once
-// One frame of kinetic visualization: the shaded surface, then the particles over it. Passes draw
+// One frame of kinetic visualization: the shaded surface, then the particles over it, then the
+// volume (its rays stop at the depth of what is already drawn, so particles inside semi-transparent
+// material look inside it). Passes draw
 // into whatever framebuffer is bound, so the same code serves the headless batch renderer here
 // and a window in the viewer; OffscreenRenderer adds an EGL context and an FBO read back to memory.
 #include <memory>
@@ -12,6 +14,7 @@
 #include "kinvis/render/framebuffer.hpp"
 #include "kinvis/render/particle_pass.hpp"
 #include "kinvis/render/surface_pass.hpp"
+#include "kinvis/render/volume_pass.hpp"
 
 namespace kinvis {
 
@@ -21,13 +24,25 @@ struct SceneSettings {
   SurfaceStyle surface;
   ParticleShape shape = ParticleShape::Point;
   float depthBias = 0.0f;  ///< world units particles sit in front of the surface; 0 = 0.3% of the box
+  VolumeStyle volume;      ///< ray casting, when the scene has a volume
+};
+
+/// What a scene shows besides the particles: a mesh, a volume with its rendering TF, or neither.
+struct SceneContent {
+  const TriMesh* mesh = nullptr;
+  const ScalarVolume* volume = nullptr;
+  TransferFunction tf;  ///< rendering TF of the volume (relative scalars are resolved on its range)
 };
 
 /// The surface and particle passes, in a current context.
 class SceneRenderer {
  public:
-  /// mesh may be null (particles only, e.g. volumes until the volume pass exists).
+  /// mesh may be null (particles only).
   explicit SceneRenderer(const TriMesh* mesh);
+  /// A mesh and/or a volume (each may be null); uploads them once.
+  explicit SceneRenderer(const SceneContent& content);
+  /// Replaces the volume's rendering TF (no-op without a volume).
+  void setTransferFunction(const TransferFunction& tf);
   /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.
   void draw(const CameraView& view, const SceneSettings& settings,
             const std::vector<ParticleInstance>& instances, float sceneDiagonal);
@@ -35,6 +50,7 @@ class SceneRenderer {
  private:
   std::unique_ptr<SurfacePass> surface_;
   std::unique_ptr<ParticlePass> particles_;
+  std::unique_ptr<VolumePass> volume_;
 };
 
 /// Headless renderer: its own EGL context and framebuffer, frames read back as Images.
@@ -42,6 +58,8 @@ class OffscreenRenderer {
  public:
   /// Creates the context (InputError when there is no OpenGL) and uploads the mesh (may be null).
   OffscreenRenderer(int width, int height, const TriMesh* mesh);
+  /// The same for any scene content (mesh and/or volume).
+  OffscreenRenderer(int width, int height, const SceneContent& content);
   /// Renders one frame and reads it back into `image`.
   void render(const CameraView& view, const SceneSettings& settings,
               const std::vector<ParticleInstance>& instances, float sceneDiagonal, Image& image);
