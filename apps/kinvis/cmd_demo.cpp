@@ -38,13 +38,17 @@ void addDemoCommand(CLI::App& app) {
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", state->seed, "random seed");
   addRenderOptions(*cmd, state->render);
-  cmd->callback([state] {
+  cmd->callback([state, cmd] {
     SimulationCli sim;
     sim.input = "builtin:sphere";
     if (state->volume) {
       // Fig. 9: two PTF peaks give particles on two nested level sets, over the DVR context.
       sim.input = "builtin:orbital";
       sim.iso = "0.2,0.45";
+      // Ray casting costs per pixel: a smaller default frame keeps the demo near a minute.
+      if (cmd->count("--size") == 0) state->render.size = "800x600";
+      if (cmd->count("--frames") == 0) state->render.frames = 240;
+      if (cmd->count("--camera") == 0) state->render.camera = "dist=0.8";
     }
     sim.particles = state->particles;
     sim.seed = state->seed;
