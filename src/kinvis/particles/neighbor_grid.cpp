@@ -52,20 +52,27 @@ int32_t NeighborGrid::insert(uint64_t key) {
 
 void NeighborGrid::build(const float* x, const float* y, const float* z, size_t n,
                          std::vector<uint32_t>& order) {
-  // Table at most half full even if every particle has its own cell.
+  particleKey_.resize(n);
+  particleCell_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (size_t i = 0; i < n; ++i) particleKey_[i] = keyOf(x[i], y[i], z[i]);
+
+  // Particles arrive mostly sorted by cell (the previous step's order), so the number of runs of
+  // equal keys bounds the cell count tightly: the table stays small (cache-resident) and is at
+  // most half full.
+  size_t runs = n > 0 ? 1 : 0;
+  for (size_t i = 1; i < n; ++i) runs += particleKey_[i] != particleKey_[i - 1];
   size_t capacity = 64;
-  while (capacity < 2 * n) capacity *= 2;
+  while (capacity < 2 * runs) capacity *= 2;
   mask_ = capacity - 1;
   tableKey_.assign(capacity, kEmpty);
   tableCell_.resize(capacity);
   cellKey_.clear();
-  particleKey_.resize(n);
-  particleCell_.resize(n);
-
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (size_t i = 0; i < n; ++i) particleKey_[i] = keyOf(x[i], y[i], z[i]);
-  // Sequential insertion keeps cell numbering independent of the thread count.
-  for (size_t i = 0; i < n; ++i) particleCell_[i] = insert(particleKey_[i]);
+  // Sequential insertion keeps cell numbering independent of the thread count; a run of equal
+  // keys needs one lookup.
+  for (size_t i = 0; i < n; ++i)
+    particleCell_[i] = (i > 0 && particleKey_[i] == particleKey_[i - 1]) ? particleCell_[i - 1]
+                                                                          : insert(particleKey_[i]);
 
   const size_t cells = cellKey_.size();
   cellStart_.assign(cells + 1, 0);

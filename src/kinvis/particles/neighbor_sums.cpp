@@ -16,13 +16,9 @@ void NeighborSums::resize(size_t n) {
 
 namespace {
 
+// One thread's gather buffers for a 27-cell block (grown as needed, never shrunk).
 struct Block {
   std::vector<float> x, y, z, dx, dy, dz, mask;
-  std::vector<uint32_t> label;
-  void clear() {
-    for (auto* a : {&x, &y, &z, &dx, &dy, &dz}) a->clear();
-    label.clear();
-  }
 };
 
 }  // namespace
@@ -37,54 +33,92 @@ void Simulation::computeNeighbors() {
   const float soft2 = 1e-4f * s2;  // keeps 1/r^3 finite for coincident particles
   const size_t cells = grid_.cellCount();
 
+  // The distinct labels of each cell, once per step (particles of a cell mostly share one or two
+  // patches), so the per-block label work below is over a few labels, not every particle.
+  cellLabelStart_.resize(cells + 1);
+  cellLabels_.clear();
+  for (size_t c = 0; c < cells; ++c) {
+    cellLabelStart_[c] = uint32_t(cellLabels_.size());
+    uint32_t last = ~0u;
+    for (uint32_t j = grid_.cellBegin(c); j < grid_.cellEnd(c); ++j) {
+      const uint32_t l = labels_[j];
+      if (l == last) continue;
+      last = l;
+      if (std::find(cellLabels_.begin() + cellLabelStart_[c], cellLabels_.end(), l) == cellLabels_.end())
+        cellLabels_.push_back(l);
+    }
+  }
+  cellLabelStart_[cells] = uint32_t(cellLabels_.size());
+
 #pragma omp parallel if (particles_.size() >= kParallelMin)
   {
     Block block;
     std::vector<uint32_t> distinct;
     std::vector<uint8_t> touch;
     std::vector<uint16_t> labelIndex;
+    // Direct-mapped cache of sheetsTouch answers: neighbouring cells ask about the same pairs.
+    constexpr size_t kCache = 4096;
+    std::vector<uint64_t> cacheKey(kCache, ~0ull);
+    std::vector<uint8_t> cacheValue(kCache);
+    auto touches = [&](uint32_t a, uint32_t b) {
+      if (a == b) return true;
+      const uint64_t key = (uint64_t(a) << 32) | b;
+      const size_t slot = (a * 0x9E3779B1u ^ b * 0x85EBCA77u) & (kCache - 1);
+      if (cacheKey[slot] != key) cacheKey[slot] = key, cacheValue[slot] = domain_->sheetsTouch(a, b);
+      return bool(cacheValue[slot]);
+    };
+    constexpr size_t kLanes = 16;  // blocks are padded to whole vectors: no scalar remainder loop
 #pragma omp for schedule(dynamic, 16)
     for (size_t c = 0; c < cells; ++c) {
-      block.clear();
+      // Labels of the block, and whether every label of this cell touches all of them: then no
+      // per-pair surface test is needed (the common case away from thin sheets and folds).
+      distinct.clear();
+      size_t m = 0;
       for (int32_t nc : grid_.neighborCells(c)) {
         if (nc < 0) continue;
-        for (uint32_t j = grid_.cellBegin(nc); j < grid_.cellEnd(nc); ++j) {
-          block.x.push_back(p.px[j]), block.y.push_back(p.py[j]), block.z.push_back(p.pz[j]);
-          block.dx.push_back(p.dx[j]), block.dy.push_back(p.dy[j]), block.dz.push_back(p.dz[j]);
-          block.label.push_back(labels_[j]);
-        }
+        m += grid_.cellEnd(nc) - grid_.cellBegin(nc);
+        for (uint32_t k = cellLabelStart_[nc]; k < cellLabelStart_[nc + 1]; ++k)
+          if (std::find(distinct.begin(), distinct.end(), cellLabels_[k]) == distinct.end())
+            distinct.push_back(cellLabels_[k]);
       }
-      const size_t m = block.x.size();
-      // Pad to whole vectors with masked-out entries, so no scalar remainder loop runs.
-      constexpr size_t kLanes = 16;
-      const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
-      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz}) a->resize(padded, 0.f);
-      block.mask.assign(padded, 1.f);
-      std::fill(block.mask.begin() + m, block.mask.end(), 0.f);
-
-      // Do the labels of this cell touch every label in the block? Then no per-pair surface
-      // test is needed (the common case away from thin sheets and folds).
-      distinct.clear();
-      for (uint32_t l : block.label)
-        if (std::find(distinct.begin(), distinct.end(), l) == distinct.end()) distinct.push_back(l);
       const size_t nd = distinct.size();
       touch.assign(nd * nd, 2);  // 2 = not asked
       bool allTouch = true;
-      for (uint32_t i = grid_.cellBegin(c); i < grid_.cellEnd(c); ++i) {
-        const size_t a = std::find(distinct.begin(), distinct.end(), labels_[i]) - distinct.begin();
-        if (touch[a * nd + a] != 2) continue;
+      for (uint32_t k = cellLabelStart_[c]; k < cellLabelStart_[c + 1]; ++k) {
+        const size_t a = std::find(distinct.begin(), distinct.end(), cellLabels_[k]) - distinct.begin();
         for (size_t b = 0; b < nd; ++b) {
-          const bool t = a == b || domain_->sheetsTouch(distinct[a], distinct[b]);
+          const bool t = touches(distinct[a], distinct[b]);
           touch[a * nd + b] = t;
           allTouch = allTouch && t;
         }
       }
-      if (!allTouch) {
-        labelIndex.resize(m);
-        for (size_t j = 0; j < m; ++j)
-          labelIndex[j] = uint16_t(std::find(distinct.begin(), distinct.end(), block.label[j]) -
-                                   distinct.begin());
+
+      // Gather the block's particles into contiguous, padded arrays: cells are contiguous slot
+      // ranges, so this is a few short copies.
+      const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
+      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz, &block.mask})
+        if (a->size() < padded) a->resize(padded);
+      size_t at = 0;
+      for (int32_t nc : grid_.neighborCells(c)) {
+        if (nc < 0) continue;
+        const uint32_t b0 = grid_.cellBegin(nc), len = grid_.cellEnd(nc) - b0;
+        // Plain loops: the spans are a few particles long, too short for a memmove call each.
+        for (uint32_t j = 0; j < len; ++j) {
+          block.x[at + j] = p.px[b0 + j], block.y[at + j] = p.py[b0 + j], block.z[at + j] = p.pz[b0 + j];
+          block.dx[at + j] = p.dx[b0 + j], block.dy[at + j] = p.dy[b0 + j], block.dz[at + j] = p.dz[b0 + j];
+        }
+        if (!allTouch) {
+          labelIndex.resize(at + len);
+          for (uint32_t j = 0; j < len; ++j)
+            labelIndex[at + j] = uint16_t(std::find(distinct.begin(), distinct.end(), labels_[b0 + j]) -
+                                          distinct.begin());
+        }
+        at += len;
       }
+      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz})
+        std::fill(a->begin() + m, a->begin() + padded, 0.f);
+      std::fill(block.mask.begin(), block.mask.begin() + m, 1.f);
+      std::fill(block.mask.begin() + m, block.mask.begin() + padded, 0.f);
 
       const float* bx = block.x.data();
       const float* by = block.y.data();
@@ -108,13 +142,17 @@ void Simulation::computeNeighbors() {
           const float live = (d2 > 0.f) ? mask[j] : 0.f;  // excludes the particle itself
           const float inFlock = d2 < flockR2 ? live : 0.f;
           const float inRepel = d2 < repelR2 ? live : 0.f;
+          // One square root serves both kernels: with soft = d2 + soft2, d2 / sqrt(soft) is the
+          // distance to within soft2 / (2 d2) relative (5e-5 at one spacing), and s2 / soft^1.5
+          // is the softened inverse-square force.
+          const float soft = d2 + soft2;
+          const float invRoot = 1.f / std::sqrt(soft);
           const float dist = std::sqrt(d2);
           const float w = inFlock * (1.f - dist * invFlockR);
           fx += w * bdx[j], fy += w * bdy[j], fz += w * bdz[j], ws += w;
           const float q = 1.f - d2 * invFlockR2;
           dens += inFlock * q * q;
-          const float soft = d2 + soft2;
-          const float inv = inRepel * s2 / (soft * std::sqrt(soft));
+          const float inv = inRepel * s2 * invRoot * invRoot * invRoot;
           rx -= inv * ex, ry -= inv * ey, rz -= inv * ez;
           const float cand = live > 0.f ? d2 : std::numeric_limits<float>::infinity();
           nearest2 = std::min(nearest2, cand);
