@@ -28,7 +28,7 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--orbit", cli.orbit, "degrees the camera turns about the up axis over the sequence");
   cmd.add_option("--color", cli.color,
                  "particle colour modes, combined with '+': constant, lighting (Gooch warm/cool), "
-                 "direction (toward the viewer warmer), curvature, gradient");
+                 "direction (toward the viewer warmer), curvature, gradient, view (dark toward silhouettes)");
   cmd.add_option("--particle-color", cli.particleColor, "base particle colour: #rrggbb, R,G,B or a name");
   cmd.add_option("--shape", cli.shape, "particle shape: point, perspective, density, disc, stroke");
   cmd.add_option("--particle-size", cli.particleSize, "particle diameter in pixels (world shapes: at the target)")

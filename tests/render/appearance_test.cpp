@@ -72,6 +72,29 @@ TEST(Appearance, GoochLightingIsWarmWhereLitAndCoolInShadow) {
   EXPECT_GT(warmth(out[0].rgba), warmth(out[1].rgba) + 0.1f);
 }
 
+TEST(Appearance, ViewColouringDarkensParticlesTowardTheSilhouette) {
+  // Both particles are lit the same (the light is perpendicular to both normals); only the angle
+  // between the normal and the view vector differs.
+  ParticleSet p = test::particles(2);
+  p.setPosition(0, Vec3f(0, 0, 1));                   // facing the eye
+  p.setPosition(1, Vec3f(1, 0, 0.1f).normalized());   // near the silhouette
+  const ViewInfo sideLight{Vec3f(0, 0, 5), Vec3f(0, 1, 0), 0.01f};
+  for (const uint32_t modes : {uint32_t(kColorConstant), uint32_t(kColorView)}) {
+    ParticleStyle style;
+    style.colorModes = modes;
+    style.colorBlend = 1;
+    Appearance a(style);
+    std::vector<ParticleInstance> out;
+    a.update(p, test::sphereFrames(p), sideLight, out);
+    const float facing = unpackRgba(out[0].rgba).sum(), grazing = unpackRgba(out[1].rgba).sum();
+    if (modes == kColorView) {
+      EXPECT_GT(facing, 1.8f * grazing);
+    } else {
+      EXPECT_NEAR(facing, grazing, 0.02f);
+    }
+  }
+}
+
 TEST(Appearance, ParticlesStayBrightInShadow) {
   // Sec. IV-E: particles have their own light so they are not lost in dark regions.
   ParticleSet p = test::particles(1);

@@ -10,6 +10,7 @@ namespace kinvis {
 namespace {
 const Vec3f kWarm(1.0f, 0.22f, 0.04f);  // colour temperature: approaching
 const Vec3f kCool(0.12f, 0.42f, 1.0f);  // colour temperature: receding
+const Vec3f kSilhouette(0.04f, 0.06f, 0.18f);  // view colouring: where the surface turns away
 
 inline Vec3f clamp01(const Vec3f& c) { return c.cwiseMax(0.0f).cwiseMin(1.0f); }
 }  // namespace
@@ -85,6 +86,12 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
       // Sec. IV-E: moving toward the viewer warmer, receding cooler.
       const float t = particles.direction(i).dot(toEye);
       c += std::min(1.0f, 1.2f * std::abs(t)) * 0.85f * ((t > 0 ? kWarm : kCool) - c);
+    }
+    if (style_.colorModes & kColorView) {
+      // Sec. IV-E, the view vector: particles where the surface faces the viewer keep their
+      // colour, those toward a silhouette darken, so each sheet's outline stands out.
+      const float facing = std::clamp(normal.dot(toEye), 0.0f, 1.0f);
+      c = kSilhouette + (0.25f + 0.75f * facing) * (c - kSilhouette);
     }
     const float nl = normal.dot(view.lightDir);
     if (style_.colorModes & kColorLighting) {

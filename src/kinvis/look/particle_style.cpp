@@ -52,14 +52,14 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
   static const std::map<std::string, uint32_t> names{
       {"constant", kColorConstant}, {"lighting", kColorLighting}, {"gooch", kColorLighting},
       {"direction", kColorDirection}, {"curvature", kColorCurvature},
-      {"gradient", kColorGradient}};
+      {"gradient", kColorGradient}, {"view", kColorView}};
   uint32_t modes = 0;
   for (const std::string& part : splitAny(text, "+,")) {
     auto it = names.find(part);
     if (it == names.end())
       throw InputError(option, "", "unknown colour mode '" + part +
-                                       "'; expected constant, lighting, direction, curvature or "
-                                       "gradient, combined with '+'");
+                                       "'; expected constant, lighting, direction, curvature, "
+                                       "gradient or view, combined with '+'");
     modes |= it->second;
   }
   return modes;

@@ -24,6 +24,7 @@ enum ColorModeBits : uint32_t {
   kColorDirection = 1u << 1,  ///< colour temperature by direction: toward the viewer warmer
   kColorCurvature = 1u << 2,  ///< colour map of the curvature magnitude sqrt(k1^2 + k2^2)
   kColorGradient = 1u << 3,   ///< colour map of the gradient magnitude (volumes)
+  kColorView = 1u << 4,       ///< by the view vector: full colour facing the viewer, dark toward silhouettes
 };
 
 /// Appearance settings for every particle.
