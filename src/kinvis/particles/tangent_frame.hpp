@@ -35,15 +35,31 @@ inline PrincipalFrame principalFrame(const std::array<float, 6>& s, const Vec3f&
   const float a = t1.dot(st1), b = t2.dot(st1), c = t2.dot(apply(t2));
   const float mean = 0.5f * (a + c), half = 0.5f * (a - c);
   const float radius = std::sqrt(half * half + b * b);
-  const float hi = mean + radius, lo = mean - radius;  // hi belongs to angle theta
-  float theta = 0.5f * std::atan2(2 * b, a - c);
+  const float hi = mean + radius, lo = mean - radius;
+  // Eigenvector of [[a, b], [b, c]] for hi, without trigonometry: (half + radius, b) when a >= c,
+  // else (b, radius - half). Both solve (A - hi) v = 0, and the one chosen is at least radius
+  // long, so it is well conditioned. Umbilic (radius = 0): any direction.
+  float vx, vy;
+  if (half >= 0) {
+    vx = half + radius, vy = b;
+  } else {
+    vx = b, vy = radius - half;
+  }
+  const float len2 = vx * vx + vy * vy;
+  if (len2 > 0) {
+    const float inv = 1.0f / std::sqrt(len2);
+    vx *= inv, vy *= inv;
+  } else {
+    vx = 1, vy = 0;
+  }
   float k1 = hi, k2 = lo;
-  if (std::abs(lo) > std::abs(hi)) {
+  if (std::abs(lo) > std::abs(hi)) {  // the larger magnitude is first: lo's vector is hi's turned 90°
     k1 = lo, k2 = hi;
-    theta += 0.5f * float(M_PI);
+    const float t = vx;
+    vx = -vy, vy = t;
   }
   PrincipalFrame f;
-  f.d1 = std::cos(theta) * t1 + std::sin(theta) * t2;
+  f.d1 = vx * t1 + vy * t2;
   f.k1 = k1;
   f.k2 = k2;
   f.anisotropy = (std::abs(k1) - std::abs(k2)) / (std::abs(k1) + std::abs(k2) + flat);
