@@ -26,6 +26,7 @@ bench: build
 
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
 sanitize:
+	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp:print_suppressions=0 \
 	$(MAKE) test BUILD=build-asan CMAKE_FLAGS="-DKINVIS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINVIS_BUILD_BENCH=OFF"
 
 clean:

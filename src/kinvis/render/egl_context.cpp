@@ -75,9 +75,10 @@ EGLContext createContext(EGLDisplay display) {
 
 EglContext::EglContext() {
   // libepoxy aborts the process when libEGL is missing; check first so the user gets one line.
-  void* lib = dlopen("libEGL.so.1", RTLD_LAZY | RTLD_LOCAL);
+  // The handle stays open: libepoxy loads the same library next, and unloading it here would
+  // throw away what its constructors allocated (LeakSanitizer reports that as a leak).
+  static void* const lib = dlopen("libEGL.so.1", RTLD_LAZY | RTLD_LOCAL);
   if (!lib) throw InputError("OpenGL", "", std::string("no libEGL.so.1 found; ") + kInstall);
-  dlclose(lib);
   for (EGLDisplay display : candidateDisplays()) {
     EGLContext context = createContext(display);
     if (context != EGL_NO_CONTEXT) {
@@ -95,7 +96,8 @@ EglContext::~EglContext() {
   if (!display_) return;
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+  // The display stays initialised until the process ends (the next context reuses it):
+  // eglTerminate would unload Mesa's driver, which then loses allocations of its own.
 }
 
 void EglContext::makeCurrent() {
