@@ -40,6 +40,7 @@ kinvis_add_layer(volume DEPS kinvis_core)
 kinvis_add_layer(particles DEPS kinvis_mesh kinvis_volume)
 kinvis_add_layer(look DEPS kinvis_particles)
 kinvis_add_layer(data DEPS kinvis_mesh kinvis_volume)
+kinvis_add_layer(study DEPS kinvis_data)
 
 # Layers on top, each with its own libraries.
 add_subdirectory(src/kinvis/io)

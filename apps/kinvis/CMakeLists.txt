@@ -7,9 +7,22 @@ if(NOT KINVIS_BUILD_RENDER)
   list(FILTER app_sources EXCLUDE REGEX "/render_.*\\.cpp$|/cmd_(render|demo|view|bake|play|gallery)\\.cpp$")
 endif()
 add_executable(kinvis ${app_sources})
-target_link_libraries(kinvis PRIVATE kinvis_particles kinvis_look kinvis_io kinvis_data
+target_link_libraries(kinvis PRIVATE kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 if(KINVIS_BUILD_RENDER)
   target_link_libraries(kinvis PRIVATE kinvis_render)
   target_compile_definitions(kinvis PRIVATE KINVIS_HAVE_RENDER=1)
 endif()
+
+# The study page (web/study) is compiled into the program; `kinvis study generate` writes it out.
+set(study_web_dir ${PROJECT_SOURCE_DIR}/web/study)
+set(study_web_files index.html study.js study.css)
+list(TRANSFORM study_web_files PREPEND ${study_web_dir}/ OUTPUT_VARIABLE study_web_paths)
+list(JOIN study_web_files ":" study_web_list)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp -DSRC=${study_web_dir}
+          -DFILES=${study_web_list} -P ${study_web_dir}/embed.cmake
+  DEPENDS ${study_web_paths} ${study_web_dir}/embed.cmake VERBATIM)
+target_sources(kinvis PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp)
+target_include_directories(kinvis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+

@@ -6,6 +6,7 @@ void addCommands(CLI::App& app) {
   addSimulateCommand(app);
   addCurvatureCommand(app);
   addBenchCommand(app);
+  addStudyCommand(app);
 #ifdef KINVIS_HAVE_RENDER
   addRenderCommand(app);
   addDemoCommand(app);

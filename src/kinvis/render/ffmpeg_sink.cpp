@@ -29,7 +29,7 @@ class FfmpegSink final : public FrameSink {
     const std::string ffmpeg = findFfmpeg();
     if (ffmpeg.empty())
       throw InputError("ffmpeg", "", "not found on PATH; install ffmpeg (Debian: apt-get install "
-                                     "ffmpeg) to write " + std::string(kind == SinkKind::Mp4 ? "MP4" : "GIF"));
+                                     "ffmpeg) to write " + std::string(kind == SinkKind::Mp4 ? "MP4" : kind == SinkKind::Webm ? "WebM" : "GIF"));
     std::vector<std::string> args{ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s",
                                   std::to_string(options.width) + "x" + std::to_string(options.height),
@@ -37,6 +37,11 @@ class FfmpegSink final : public FrameSink {
     if (kind == SinkKind::Mp4) {
       for (const char* a : {"-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt",
                             "yuv420p", "-movflags", "+faststart"})
+        args.push_back(a);
+    } else if (kind == SinkKind::Webm) {
+      // VP9 in WebM plays in every browser, Debian's Chromium included (it may lack H.264).
+      for (const char* a : {"-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "30",
+                            "-deadline", "good", "-cpu-used", "4", "-row-mt", "1"})
         args.push_back(a);
     } else {
       std::string filter;
@@ -117,8 +122,9 @@ class FfmpegSink final : public FrameSink {
 
 std::unique_ptr<FrameSink> makeFfmpegSink(const std::string& path, const SinkOptions& options,
                                           SinkKind kind) {
-  if (kind == SinkKind::Mp4 && (options.width % 2 || options.height % 2))
-    throw InputError("--size", "", "MP4 (H.264 yuv420p) needs an even width and height, got " +
+  if ((kind == SinkKind::Mp4 || kind == SinkKind::Webm) && (options.width % 2 || options.height % 2))
+    throw InputError("--size", "", std::string(kind == SinkKind::Mp4 ? "MP4 (H.264" : "WebM (VP9") +
+                                       " yuv420p) needs an even width and height, got " +
                                        std::to_string(options.width) + "x" +
                                        std::to_string(options.height));
   return std::make_unique<FfmpegSink>(path, options, kind);

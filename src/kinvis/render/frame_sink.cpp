@@ -23,7 +23,7 @@ std::string lowerExtension(const std::string& path) {
 
 SinkKind sinkKindOf(const std::string& path) {
   const std::string expected =
-      "expected an output ending in .mp4, .gif, .png or a pattern like frames/%04d.png";
+      "expected an output ending in .mp4, .webm, .gif, .png or a pattern like frames/%04d.png";
   if (path.empty()) throw InputError("-o", "", "no output file given; " + expected);
   const std::string ext = lowerExtension(path);
   const size_t percents = size_t(std::count(path.begin(), path.end(), '%'));
@@ -36,6 +36,7 @@ SinkKind sinkKindOf(const std::string& path) {
   if (percents != 0) throw InputError(path, "", "'%' is only allowed in a .png frame pattern");
   if (ext == ".mp4") return SinkKind::Mp4;
   if (ext == ".gif") return SinkKind::Gif;
+  if (ext == ".webm") return SinkKind::Webm;
   throw InputError(path, "", "unknown output type '" + ext + "'; " + expected);
 }
 
@@ -65,6 +66,7 @@ std::unique_ptr<FrameSink> makeFrameSink(const std::string& path, const SinkOpti
     case SinkKind::Png: return makePngSink(path, options, false);
     case SinkKind::PngSequence: return makePngSink(path, options, true);
     case SinkKind::Mp4:
+    case SinkKind::Webm:
     case SinkKind::Gif: return makeFfmpegSink(path, options, kind);
   }
   return nullptr;

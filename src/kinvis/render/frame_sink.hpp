@@ -1,6 +1,6 @@
 #pragma once
 // Sinks: where rendered frames go (DESIGN.md "Sink"). PNG files or an ffmpeg process (MP4 H.264
-// yuv420p, GIF with a generated palette) fed raw frames on stdin. Every output file is written
+// yuv420p, WebM VP9 for browsers without H.264, GIF with a generated palette) fed raw frames on stdin. Every output file is written
 // under a temporary name and renamed by finish(), so a failure or Ctrl-C leaves no half file.
 #include <memory>
 #include <string>
@@ -20,7 +20,7 @@ class FrameSink {
 };
 
 /// Kinds of output, chosen by the file name.
-enum class SinkKind { Png, PngSequence, Mp4, Gif };
+enum class SinkKind { Png, PngSequence, Mp4, Gif, Webm };
 
 /// Settings of a sink.
 struct SinkOptions {
@@ -32,11 +32,11 @@ struct SinkOptions {
 };
 
 /// The kind of output `path` names: .png (one frame), a pattern with one %d / %0Nd and .png,
-/// .mp4 or .gif. Throws InputError(path, ...) for anything else.
+/// .mp4, .webm or .gif. Throws InputError(path, ...) for anything else.
 SinkKind sinkKindOf(const std::string& path);
 
 /// Makes the sink for `path`, checking everything it can before any frame is rendered: the
-/// extension, the directory, the frame count (one for a single .png), even sizes for MP4,
+/// extension, the directory, the frame count (one for a single .png), even sizes for MP4/WebM,
 /// and that ffmpeg is installed. Throws InputError with what to change.
 std::unique_ptr<FrameSink> makeFrameSink(const std::string& path, const SinkOptions& options);
 
