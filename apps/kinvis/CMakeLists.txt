@@ -26,3 +26,13 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp
 target_sources(kinvis PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp)
 target_include_directories(kinvis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The interactive viewer (kinvis view): a GLFW window and a Dear ImGui panel. Debian's
+# libimgui-dev is a static library that already holds the GLFW and OpenGL3 backends.
+if(KINVIS_BUILD_RENDER)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  file(GLOB viewer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*.cpp)
+  target_sources(kinvis PRIVATE ${viewer_sources})
+  target_include_directories(kinvis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kinvis PRIVATE PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+endif()

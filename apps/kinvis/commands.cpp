@@ -10,6 +10,7 @@ void addCommands(CLI::App& app) {
 #ifdef KINVIS_HAVE_RENDER
   addRenderCommand(app);
   addDemoCommand(app);
+  addViewCommand(app);
 #endif
 }
 

@@ -13,6 +13,7 @@ void addCurvatureCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
+void addViewCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 
 }  // namespace kinvis::app

@@ -13,6 +13,7 @@
 #include "kinvis/particles/volume_domain.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/volume_fields.hpp"
+#include "preset.hpp"
 
 namespace kinvis::app {
 
@@ -58,6 +59,7 @@ void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
       ->group(volume);
   cmd.add_option("--endian", cli.endian, "raw volume: little|big (default little)")
       ->check(CLI::IsMember({"little", "big"}))->group(volume);
+  addPresetOption(cmd, cli.preset);
 }
 
 namespace {

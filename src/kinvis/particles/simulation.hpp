@@ -66,6 +66,8 @@ class Simulation {
   float speed() const { return speed_; }
   /// Sets the world units moved per step.
   void setSpeed(float speed) { speed_ = speed; }
+  /// Sets the mean lifetime in steps (0 = forever) for the lifetime check and new particles.
+  void setLifetime(float steps) { options_.lifetime = steps; }
   /// The options in force.
   const SimulationOptions& options() const { return options_; }
   /// The domain.

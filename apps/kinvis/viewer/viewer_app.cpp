@@ -1,0 +1,340 @@
+#include "viewer/viewer_app.hpp"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "kinvis/core/atomic_file.hpp"
+#include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
+#include "kinvis/core/timer.hpp"
+#include "kinvis/particles/metrics.hpp"
+#include "kinvis/particles/surface_domain.hpp"
+#include "metrics_json.hpp"
+#include "viewer/view_budget.hpp"
+
+namespace kinvis::app {
+
+namespace {
+// Parses the appearance options exactly as batch rendering does (render_job.cpp).
+void parseLook(const RenderCli& cli, ParticleStyle& style, SceneSettings& settings) {
+  style = ParticleStyle{};
+  settings = SceneSettings{};
+  style.shape = parseParticleShape(cli.shape, "--shape");
+  style.colorModes = parseColorModes(cli.color, "--color");
+  if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
+  style.sizePixels = cli.particleSize;
+  settings.shape = style.shape;
+  if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
+  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+  settings.surface.gooch = cli.gooch;
+  settings.volume.stepVoxels = cli.volumeStep;
+  settings.volume.opacityScale = cli.volumeOpacity;
+}
+
+void checkWritable(const std::string& path) {
+  if (!path.empty()) AtomicFile probe(path);  // throws InputError for a missing directory
+}
+}  // namespace
+
+Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(command) {
+  // Everything that can be checked is checked before the window opens.
+  if (!cli.script.empty()) script_ = readScript(cli.script);
+  int width = 0, height = 0;
+  parseSize(cli.render.size, width, height);
+  parseLook(cli.render, live_.style, live_.scene);
+  if (!cli.render.tf.empty()) (void)TransferFunction::loadOrPreset(cli.render.tf);
+  checkWritable(cli.screenshot);
+  checkWritable(cli.metrics);
+  if (!cli.record.empty() && sinkKindOf(cli.record) != SinkKind::Mp4)
+    throw InputError(cli.record, "", "--record writes MP4: expected a name ending in .mp4");
+  frameLimit_ = cli.render.frames;
+  showPanel_ = !cli.hidePanel;
+  WindowContext::requireDisplay();
+  input_ = loadInput(cli.sim);  // before the window: a bad file fails without a flash
+  box_ = input_.domain->bounds();
+
+  window_ = std::make_unique<WindowContext>(width, height, "kinvis view - " + cli.sim.input,
+                                            /*vsync=*/frameLimit_ == 0);
+  log::debug("viewer OpenGL: " + window_->renderer());
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working directory
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 4.0f;
+  if (!ImGui_ImplGlfw_InitForOpenGL(window_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450 core"))
+    throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
+
+  openSession(cli, /*reuseInput=*/true);
+  if (!cli.record.empty()) startRecording(cli.record);
+}
+
+Viewer::~Viewer() {
+  worker_.reset();
+  recorder_.reset();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  scene_.reset();  // GL objects go before the context
+}
+
+void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
+  worker_.reset();
+  if (!reuseInput) {
+    scene_.reset();
+    input_ = loadInput(cli.sim);
+    box_ = input_.domain->bounds();
+  }
+  std::unique_ptr<Simulation> sim = makeSimulation(cli.sim, input_.domain);
+
+  live_.rules.clear();
+  for (auto& r : sim->rules()) {
+    auto mirror = makeRule(r->name());
+    mirror->enabled = r->enabled;
+    auto from = r->params();
+    auto to = mirror->params();
+    for (size_t k = 0; k < from.size() && k < to.size(); ++k) *to[k].value = *from[k].value;
+    live_.rules.push_back(std::move(mirror));
+  }
+  const SimulationOptions& o = sim->options();
+  live_.budget = o.particles;
+  live_.seed = o.seed;
+  live_.speed = sim->speed();
+  live_.lifetime = o.lifetime;
+  live_.flockRadius = o.flockRadius;
+  live_.repelRadius = o.repelRadius;
+  live_.viewBudget = cli.viewBudget == "on";
+  live_.lockStep = cli.lockStep;
+  live_.stepsPerFrame = cli.render.stepsPerFrame;
+  parseLook(cli.render, live_.style, live_.scene);
+  live_.tf = cli.render.tf;
+
+  if (!scene_) {
+    SceneContent content;
+    const auto* surface = dynamic_cast<const SurfaceDomain*>(input_.domain.get());
+    content.mesh = surface ? &surface->mesh() : nullptr;
+    content.volume = input_.volume.get();
+    if (content.volume) content.tf = renderingTf(live_.tf, cli.sim.input);
+    scene_ = std::make_unique<SceneRenderer>(content);
+  } else if (input_.volume) {
+    scene_->setTransferFunction(renderingTf(live_.tf, cli.sim.input));
+  }
+  int w = 0, h = 0;
+  window_->framebufferSize(w, h);
+  width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
+  camera_ = std::make_unique<CameraControl>(box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f);
+  appearance_.reset();
+  appearance_.setStyle(live_.style);
+  styleChanged_ = true;
+  front_.reset();
+  instances_.clear();
+  budgetViewValid_ = false;
+  worker_ = std::make_unique<SimulationWorker>(std::move(sim), cli.sim.threads, paused_ || live_.lockStep);
+}
+
+void Viewer::status(const std::string& message) {
+  status_ = message;
+  log::info(message);
+}
+
+void Viewer::run() {
+  Stopwatch clock;
+  long framesAtStart = frame_;
+  double rateStart = 0;
+  long rateFrames = 0;
+  uint64_t rateSteps = 0;
+  bool shotTaken = false;
+  while (!quit_ && !window_->shouldClose()) {
+    const bool last = frameLimit_ > 0 && frame_ + 1 >= frameLimit_;
+    if (last && !cli_.screenshot.empty()) screenshots_.push_back(cli_.screenshot), shotTaken = true;
+    frame();
+    ++rateFrames;
+    const double now = clock.seconds();
+    if (now - rateStart >= 0.5) {
+      // Steps/s from the step count: right in lock step too, where the worker idles between frames.
+      const uint64_t steps = worker_->steps();
+      framesPerSecond_ = double(rateFrames) / (now - rateStart);
+      stepsPerSecond_ = steps >= rateSteps ? double(steps - rateSteps) / (now - rateStart) : 0.0;
+      rateStart = now;
+      rateFrames = 0;
+      rateSteps = steps;
+    }
+    if (frameLimit_ > 0 && frame_ >= frameLimit_) break;
+  }
+  if (!cli_.screenshot.empty() && !shotTaken) {  // closed by hand or by `quit`: one more frame
+    screenshots_.push_back(cli_.screenshot);
+    frame();
+  }
+  const double seconds = clock.seconds();
+  stopRecording();
+  const long frames = frame_ - framesAtStart;
+  char line[256];
+  std::snprintf(line, sizeof line, "viewer: %ld frames in %.2f s (%.1f frames/s), %llu steps (%.1f steps/s), %zu particles",
+                frames, seconds, seconds > 0 ? double(frames) / seconds : 0.0,
+                (unsigned long long)worker_->steps(),
+                worker_->steppingSeconds() > 0 ? double(worker_->steps()) / seconds : 0.0,
+                front_ ? front_->particles.size() : size_t(0));
+  log::info(line);
+  overallFps_ = seconds > 0 ? double(frames) / seconds : 0.0;
+  writeMetrics();
+}
+
+void Viewer::frame() {
+  window_->pollEvents();
+  while (nextAction_ < script_.size() && script_[nextAction_].frame <= frame_) runAction(script_[nextAction_++]);
+  int w = 0, h = 0;
+  window_->framebufferSize(w, h);
+  if (w <= 0 || h <= 0) {  // minimised: nothing to draw
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ++frame_;
+    return;
+  }
+  width_ = w, height_ = h;
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  handleInput();
+
+  const CameraView view = camera_->view(w, h);
+  lastView_ = view;
+  if (live_.lockStep) {
+    if (!paused_) worker_->requestSteps(live_.stepsPerFrame);
+    worker_->waitIdle();
+  }
+  const bool fresh = worker_->takeLatest(front_);
+  updateInstances(view, fresh);
+  if (std::string e = worker_->takeError(); !e.empty()) status("simulation: " + e);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, w, h);
+  scene_->draw(view, live_.scene, instances_, box_.diagonal());
+  // What is visible depends only on the view (the shape is static): read the depth when it moved.
+  const Mat4f clip = view.clipFromWorld();
+  if (!depth_ || clip != depthView_) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    depth_ = readDepth(w, h);
+    depthView_ = clip;
+  }
+  if (live_.viewBudget) {
+    pushViewBudget(view);
+  } else if (budgetViewValid_) {
+    worker_->post([](std::unique_ptr<Simulation>& sim) { setViewBudget(*sim, nullptr); });
+    budgetViewValid_ = false;
+  }
+  if (front_) inView_ = fractionInView(front_->particles, visibleRegion(view));
+  if (recorder_) {
+    if (w < recordWidth_ || h < recordHeight_) {
+      status("recording stopped: the window became smaller than the video");
+      stopRecording();
+    } else {
+      Image image;
+      readWindow(image, recordWidth_, recordHeight_);
+      recorder_->write(image);
+      ++recordedFrames_;
+    }
+  }
+  if (showPanel_) drawPanel();
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  for (const std::string& path : screenshots_) {
+    try {
+      Image image;
+      readWindow(image, w, h);
+      writePng(image, path);
+      status("screenshot: " + path);
+    } catch (const InputError& e) {
+      status(e.what());
+    }
+  }
+  screenshots_.clear();
+  window_->swapBuffers();
+  ++frame_;
+}
+
+void Viewer::handleInput() {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!io.WantCaptureMouse) {
+    const ImVec2 d = io.MouseDelta;
+    const bool moved = d.x != 0 || d.y != 0;
+    const bool panDrag = ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2) ||
+                         (ImGui::IsMouseDown(0) && io.KeyShift);
+    if (moved && panDrag) camera_->pan(d.x, d.y, height_);
+    else if (moved && ImGui::IsMouseDown(0)) camera_->orbit(d.x, d.y);
+    if (io.MouseWheel != 0) camera_->zoom(std::pow(1.15f, io.MouseWheel));
+  }
+  if (io.WantTextInput) return;
+  if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) setPaused(!paused_);
+  if (ImGui::IsKeyPressed(GLFW_KEY_N)) singleStep(1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) requestScreenshot(shotPath_);
+  if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) camera_->reset(height_ > 0 ? float(width_) / float(height_) : 1.0f);
+  if (ImGui::IsKeyPressed(GLFW_KEY_H, false)) showPanel_ = !showPanel_;
+  if (ImGui::IsKeyPressed(GLFW_KEY_V, false)) recorder_ ? stopRecording() : startRecording(videoPath_);
+  if (ImGui::IsKeyPressed(GLFW_KEY_B, false)) live_.viewBudget = !live_.viewBudget;
+  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) || ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
+  int count = 0;
+  const char* const* names = standardViewNames(count);
+  for (int k = 0; k < count && k < 9; ++k)
+    if (ImGui::IsKeyPressed(GLFW_KEY_1 + k, false)) camera_->standardView(names[k]);
+}
+
+void Viewer::updateInstances(const CameraView& view, bool fresh) {
+  if (!front_) return;
+  const bool viewChanged = view.viewFromWorld != instancesView_;
+  const bool strokes = live_.style.shape == ParticleShape::Stroke;
+  // Strokes keep their tails in the appearance history: update them once per new state only.
+  if (!(fresh || styleChanged_ || (viewChanged && !strokes))) return;
+  instancesView_ = view.viewFromWorld;
+  styleChanged_ = false;
+  const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+  const bool density = live_.style.shape == ParticleShape::Density;
+  appearance_.update(front_->particles, front_->frames, info, instances_,
+                     density ? front_->density.data() : nullptr);
+}
+
+void Viewer::readWindow(Image& image, int width, int height) const {
+  image.width = width;
+  image.height = height;
+  const size_t row = size_t(width) * 3;
+  std::vector<uint8_t> rows(row * size_t(height));
+  image.rgb.resize(rows.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, height_ - height, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&image.rgb[size_t(y) * row], &rows[size_t(height - 1 - y) * row], row);
+}
+
+ViewRegion Viewer::visibleRegion(const CameraView& view) const {
+  return ViewRegion(view, 0.0f, depth_, 0.01f * box_.diagonal());
+}
+
+void Viewer::writeMetrics() {
+  if (cli_.metrics.empty()) return;
+  const double seconds = worker_->steppingSeconds();
+  std::unique_ptr<Simulation> sim = worker_->stop();
+  const SimulationMetrics m = measure(*sim);
+  nlohmann::json j = metricsJson(m, *sim, seconds);
+  j["frames"] = frame_;
+  j["frames_per_second"] = overallFps_;
+  j["in_view_fraction"] = fractionInView(sim->particles(), visibleRegion(lastView_));
+  j["view_budget"] = live_.viewBudget;
+  writeFileAtomic(cli_.metrics, j.dump(2) + "\n");
+  worker_ = std::make_unique<SimulationWorker>(std::move(sim), cli_.sim.threads, true);
+}
+
+void runViewer(const ViewCli& cli, CLI::App& command) {
+  Viewer viewer(cli, command);
+  viewer.run();
+}
+
+}  // namespace kinvis::app

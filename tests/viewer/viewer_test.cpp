@@ -1,0 +1,206 @@
+// `kinvis view` end to end under Xvfb: the window shows the shape and the particles, the panel is
+// drawn, scripted actions change what the simulation does (metrics), the zoom-aware budget moves
+// particles into the view, and a preset saved by the viewer reproduces its settings in batch mode.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& command) {
+  Result r{-1, ""};
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+
+// The viewer under its own virtual X server.
+Result view(const std::string& args) {
+  return run("xvfb-run -a -s '-screen 0 1024x768x24' '" KINVIS_EXE "' view " + args);
+}
+
+Result kinvis(const std::string& args) { return run("'" KINVIS_EXE "' " + args); }
+
+fs::path tempDir(const std::string& name) {
+  const char* base = std::getenv("KINVIS_TEST_TMP");
+  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("viewer_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+nlohmann::json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+void writeText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+// A PNG decoded to RGB through ffmpeg (already a dependency), so the test needs no image library.
+struct Rgb {
+  int width = 0, height = 0;
+  std::vector<unsigned char> data;
+  const unsigned char* at(int x, int y) const { return &data[(size_t(y) * width + x) * 3]; }
+};
+
+Rgb readPng(const fs::path& png, int width, int height) {
+  Rgb img;
+  const fs::path raw = png.string() + ".rgb";
+  const Result r = run("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" + raw.string() + "'");
+  if (r.code != 0) return img;
+  std::ifstream in(raw, std::ios::binary);
+  img.data.assign(std::istreambuf_iterator<char>(in), {});
+  if (img.data.size() == size_t(width) * height * 3) img.width = width, img.height = height;
+  return img;
+}
+
+// Mean absolute difference of two images over a rectangle, in 0..255.
+double meanDifference(const Rgb& a, const Rgb& b, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c]));
+  return sum / (3.0 * (x1 - x0) * (y1 - y0));
+}
+
+const std::string kSphere = "'builtin:sphere?n=16' --particles 1500 --size 640x360 --lock-step ";
+
+#define REQUIRE_XVFB() \
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps)"
+
+TEST(Viewer, NoDisplayExitsTwoPointingToBatchRendering) {
+  const Result r = run("env -u DISPLAY -u WAYLAND_DISPLAY '" KINVIS_EXE "' view builtin:sphere --frames 1");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("kinvis render"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
+TEST(Viewer, BadScriptExitsTwoWithTheLine) {
+  const fs::path dir = tempDir("bad_script");
+  writeText(dir / "s.txt", "# comment\n0 zoom 2\n3 rule pcd sideways\n");
+  Result r = run("env -u DISPLAY '" KINVIS_EXE "' view builtin:sphere --script '" + (dir / "s.txt").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("s.txt:line 3"), std::string::npos) << r.output;
+  writeText(dir / "t.txt", "0 set flock.weight 0.3\n");
+  r = run("env -u DISPLAY '" KINVIS_EXE "' view builtin:sphere --script '" + (dir / "t.txt").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no parameter 'weight'"), std::string::npos) << r.output;
+}
+
+TEST(Viewer, WindowShowsTheShapeAndTheParticles) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("shape");
+  const Result r = view(kSphere + "--frames 4 --hide-panel --screenshot '" + (dir / "shot.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Rgb img = readPng(dir / "shot.png", 640, 360);
+  ASSERT_EQ(img.width, 640);
+  // Corners: the background (0.10, 0.11, 0.13). Centre: the grey surface, not the background.
+  const unsigned char* corner = img.at(2, 2);
+  EXPECT_NEAR(corner[0], 26, 3);
+  EXPECT_NEAR(corner[2], 33, 3);
+  int surface = 0, orange = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const unsigned char* p = img.at(x, y);
+      if (p[0] > p[1] + 60 && p[1] > p[2] + 30) ++orange;  // the default particle orange
+      else if (std::abs(int(p[0]) - 26) + std::abs(int(p[2]) - 33) > 30) ++surface;  // not background
+    }
+  EXPECT_GT(surface + orange, 640 * 360 / 10) << "the sphere covers a good part of the image";
+  const unsigned char* centre = img.at(320, 180);
+  EXPECT_GT(centre[0], 80) << "the lit surface is in the middle";
+  EXPECT_GT(orange, 300) << "particles are drawn";
+}
+
+TEST(Viewer, PanelIsDrawnOverTheLeftOfTheView) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("panel");
+  const std::string common = kSphere + "--frames 4 --view-budget off --screenshot ";
+  ASSERT_EQ(view(common + "'" + (dir / "with.png").string() + "'").code, 0);
+  ASSERT_EQ(view(common + "'" + (dir / "without.png").string() + "' --hide-panel").code, 0);
+  const Rgb with = readPng(dir / "with.png", 640, 360), without = readPng(dir / "without.png", 640, 360);
+  ASSERT_EQ(with.width, 640);
+  ASSERT_EQ(without.width, 640);
+  // The panel sits at x 8..348; lock step makes the two runs' scenes identical elsewhere.
+  EXPECT_GT(meanDifference(with, without, 10, 10, 340, 340), 8.0);
+  EXPECT_LT(meanDifference(with, without, 360, 0, 640, 360), 1.0);
+}
+
+TEST(Viewer, ScriptedRuleToggleChangesTheMetrics) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("toggle");
+  writeText(dir / "pcd_on.txt", "0 rule pcd on\n");
+  const std::string common = "'builtin:torus' --particles 3000 --size 320x240 --lock-step --frames 150 "
+                             "--rules none --view-budget off --hide-panel ";
+  ASSERT_EQ(view(common + "--metrics '" + (dir / "off.json").string() + "'").code, 0);
+  const Result r = view(common + "--script '" + (dir / "pcd_on.txt").string() + "' --metrics '" +
+                        (dir / "on.json").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json off = readJson(dir / "off.json"), on = readJson(dir / "on.json");
+  EXPECT_EQ(off["steps"], 150);
+  EXPECT_EQ(on["steps"], 150);
+  EXPECT_NEAR(off["pcd_alignment"].get<double>(), 2 / M_PI, 0.05);  // random directions
+  EXPECT_GT(on["pcd_alignment"].get<double>(), 0.9);
+  EXPECT_EQ(on["rules"]["enabled"], nlohmann::json::array({"pcd"}));
+}
+
+TEST(Viewer, ScriptedZoomMovesParticlesIntoTheView) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("zoom");
+  writeText(dir / "zoom.txt", "0 zoom 3\n");
+  const std::string common = kSphere + "--frames 200 --hide-panel --script '" + (dir / "zoom.txt").string() + "' ";
+  ASSERT_EQ(view(common + "--view-budget off --metrics '" + (dir / "off.json").string() + "'").code, 0);
+  ASSERT_EQ(view(common + "--view-budget on --metrics '" + (dir / "on.json").string() + "'").code, 0);
+  const double off = readJson(dir / "off.json")["in_view_fraction"], on = readJson(dir / "on.json")["in_view_fraction"];
+  EXPECT_LT(off, 0.35);
+  EXPECT_GT(on, off + 0.25) << "the budget follows the view";
+  EXPECT_GT(on, 2 * off);
+}
+
+TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("preset");
+  const fs::path preset = dir / "saved.toml";
+  writeText(dir / "s.txt", "0 set flock.k 0.3\n0 rule repel off\n0 speed 0.0125\n0 lifetime 250\n"
+                           "0 set density.curvature 1.5\n0 orbit 40 10\n0 zoom 1.5\n2 save-preset " +
+                               preset.string() + "\n");
+  const Result r = view(kSphere + "--frames 3 --seed 7 --script '" + (dir / "s.txt").string() + "' --metrics '" +
+                        (dir / "view.json").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(preset)) << r.output;
+  // simulate and render read the same preset; no INPUT on the command line: it is in the preset.
+  const Result s = kinvis("simulate --preset '" + preset.string() + "' --steps 0 --metrics '" +
+                          (dir / "sim.json").string() + "'");
+  ASSERT_EQ(s.code, 0) << s.output;
+  const nlohmann::json v = readJson(dir / "view.json"), m = readJson(dir / "sim.json");
+  for (const char* key : {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
+    EXPECT_EQ(v[key], m[key]) << key;
+  EXPECT_FLOAT_EQ(m["rules"]["parameters"]["flock"]["k"].get<float>(), 0.3f);
+  EXPECT_FLOAT_EQ(m["speed"].get<float>(), 0.0125f);
+  const Result b = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" + (dir / "batch.png").string() + "'");
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_EQ(readPng(dir / "batch.png", 640, 360).width, 640) << "the window size came with the preset";
+}
+
+}  // namespace
