@@ -12,18 +12,17 @@ void addViewOptions(CLI::App& cmd, ViewCli& cli) {
   if (CLI::Option* frames = cmd.get_option_no_throw("--frames"))
     frames->description("stop after N frames (unattended; default: run until the window closes)")
         ->configurable(false);
+  if (CLI::Option* metrics = cmd.get_option_no_throw("--metrics"))
+    metrics->description("write the metrics JSON of the final state when the window closes")->configurable(false);
+  if (CLI::Option* budget = cmd.get_option_no_throw("--view-budget"))
+    budget->description("zoom-aware budget (Sec. VIII): particles outside the view move into it: on|off (default on)");
   const std::string group = "Viewer";
   cmd.add_option("--screenshot", cli.screenshot, "write a PNG of the window after the last frame")
       ->configurable(false)->group(group);
   cmd.add_option("--script", cli.script, "timed actions, one 'FRAME ACTION ARGS' per line (docs/viewer.md)")
       ->configurable(false)->group(group);
-  cmd.add_option("--metrics", cli.metrics, "write the metrics JSON of the final state (as `simulate` does)")
-      ->configurable(false)->group(group);
   cmd.add_option("--record", cli.record, "record the view (without the panel) to this MP4 from the first frame")
       ->configurable(false)->group(group);
-  cmd.add_option("--view-budget", cli.viewBudget,
-                 "zoom-aware budget (Sec. VIII): particles outside the view move into it: on|off (default on)")
-      ->check(CLI::IsMember({"on", "off"}))->group(group);
   cmd.add_flag("--hide-panel", cli.hidePanel, "start with the panel hidden (key h shows it)")
       ->configurable(false)->group(group);
   cmd.add_flag("--lock-step", cli.lockStep,

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include "kinvis/core/atomic_file.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/core/timer.hpp"
@@ -11,6 +12,8 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "kinvis/render/scene_renderer.hpp"
+#include "metrics_json.hpp"
+#include "viewer/view_budget.hpp"
 
 namespace kinvis::app {
 
@@ -44,6 +47,10 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
       ->check(CLI::Range(0.1, 4.0))->group(volume);
   cmd.add_option("--volume-opacity", cli.volumeOpacity, "multiplies every TF opacity (default 1)")
       ->check(CLI::Range(0.0, 100.0))->group(volume);
+  cmd.add_option("--view-budget", cli.viewBudget,
+                 "zoom-aware budget (Sec. VIII): particles outside the view are moved into it: on|off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--metrics", cli.metrics, "write the metrics JSON of the final state (as `simulate` does)");
 }
 
 TransferFunction renderingTf(const std::string& spec, const std::string& input) {
@@ -103,29 +110,44 @@ void runFrames(const RenderCli& cli, const SimulationCli& simCli,
   // Warm up so the first frame already shows the flow; strokes also collect their tails.
   const int tailSteps = style.shape == ParticleShape::Stroke ? int(2 * style.strokeFrames) : 0;
   const CameraView firstView = camera.view(width, height);
+  const bool viewBudget = cli.viewBudget == "on";
+  Image image;
+  auto budget = [&](const CameraView& view) {  // after a render: its depth says what is hidden
+    const ViewRegion region = budgetRegion(view, box.diagonal(), readDepth(width, height));
+    setViewBudget(*sim, &region);
+  };
+  if (viewBudget) renderer.render(firstView, settings, {}, box.diagonal(), image), budget(firstView);
+  double stepSeconds = 0;
+  auto step = [&] {
+    Stopwatch watch;
+    sim->step();
+    stepSeconds += watch.seconds();
+  };
   for (int s = 0; s < cli.warmup; ++s) {
     checkInterrupted();
-    sim->step();
+    step();
     if (s >= cli.warmup - tailSteps) look(firstView);
   }
 
   ProgressBar progress(frames);
-  Image image;
   Stopwatch clock;
   for (int f = 0; f < frames; ++f) {
     checkInterrupted();
     if (f > 0)
-      for (int s = 0; s < cli.stepsPerFrame; ++s) sim->step();
+      for (int s = 0; s < cli.stepsPerFrame; ++s) step();
     Camera c = camera;
     c.azimuthDeg += cli.orbit * float(f) / float(frames);
     const CameraView view = c.view(width, height);
     look(view);
     renderer.render(view, settings, instances, box.diagonal(), image);
+    if (viewBudget) budget(view);
     for (auto& sink : sinks) sink->write(image);
     progress.update(f + 1);
   }
   progress.finish();
   for (auto& sink : sinks) sink->finish();
+  if (!cli.metrics.empty())
+    writeFileAtomic(cli.metrics, metricsJson(measure(*sim), *sim, stepSeconds).dump(2) + "\n");
   char line[160];
   std::snprintf(line, sizeof line, "%d frames of %dx%d with %zu particles in %.1f s", frames,
                 width, height, sim->particles().size(), clock.seconds());
@@ -154,6 +176,7 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
   if (!cli.tf.empty()) (void)TransferFunction::loadOrPreset(cli.tf);  // a bad --tf fails before any work
 
   if (outputs.empty()) throw InputError("-o", "", "no output file given");
+  if (!cli.metrics.empty()) AtomicFile probe(cli.metrics);  // a bad --metrics path fails before any work
   const SinkKind firstKind = sinkKindOf(outputs[0].path);
   const int frames = cli.frames > 0 ? cli.frames : (firstKind == SinkKind::Png ? 1 : 150);
   installInterruptHandler();

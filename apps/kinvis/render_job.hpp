@@ -30,6 +30,8 @@ struct RenderCli {
   std::string tf;                  ///< volume rendering TF: file or preset; "" = by input
   float volumeStep = 1.0f;         ///< ray step in voxels
   float volumeOpacity = 1.0f;      ///< multiplies the TF's opacity
+  std::string viewBudget = "off";  ///< zoom-aware budget (Sec. VIII): on|off
+  std::string metrics;             ///< metrics JSON of the final state ("" = none)
 };
 
 /// The rendering TF for `spec` (a file or preset name), or when empty the preset that suits the

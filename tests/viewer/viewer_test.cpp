@@ -147,6 +147,21 @@ TEST(Viewer, PanelIsDrawnOverTheLeftOfTheView) {
   EXPECT_LT(meanDifference(with, without, 360, 0, 640, 360), 1.0);
 }
 
+TEST(Viewer, RecordsTheViewWithoutThePanelToMp4) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("record");
+  const fs::path video = dir / "view.mp4";
+  writeText(dir / "s.txt", "2 record " + video.string() + "\n8 stop-record\n");
+  const Result r = view("'builtin:sphere?n=16' --particles 800 --size 321x240 --lock-step --frames 10 --script '" +
+                        (dir / "s.txt").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Result probe = run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                           "stream=width,height,nb_read_frames -of csv=p=0 '" + video.string() + "'");
+  EXPECT_EQ(probe.output, "320,240,6\n") << "frames 2..7, cropped to an even width";
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_TRUE(entry.path().filename() == "view.mp4" || entry.path().filename() == "s.txt") << entry.path();
+}
+
 TEST(Viewer, ScriptedRuleToggleChangesTheMetrics) {
   REQUIRE_XVFB();
   const fs::path dir = tempDir("toggle");
@@ -198,9 +213,13 @@ TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
     EXPECT_EQ(v[key], m[key]) << key;
   EXPECT_FLOAT_EQ(m["rules"]["parameters"]["flock"]["k"].get<float>(), 0.3f);
   EXPECT_FLOAT_EQ(m["speed"].get<float>(), 0.0125f);
-  const Result b = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" + (dir / "batch.png").string() + "'");
+  const Result b = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" + (dir / "batch.png").string() +
+                          "' --metrics '" + (dir / "render.json").string() + "'");
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_EQ(readPng(dir / "batch.png", 640, 360).width, 640) << "the window size came with the preset";
+  const nlohmann::json rendered = readJson(dir / "render.json");
+  for (const char* key : {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
+    EXPECT_EQ(v[key], rendered[key]) << key;
 }
 
 }  // namespace

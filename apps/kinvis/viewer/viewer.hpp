@@ -10,15 +10,20 @@
 
 namespace kinvis::app {
 
+/// The render options' defaults in the viewer: those of `render`, with --view-budget on.
+inline RenderCli viewerDefaults() {
+  RenderCli cli;
+  cli.viewBudget = "on";
+  return cli;
+}
+
 /// Values of the `view` options as parsed.
 struct ViewCli {
   SimulationCli sim;
-  RenderCli render;             ///< the render options: same defaults as `render`
+  RenderCli render = viewerDefaults();  ///< the render options: as `render`, but the budget follows the view
   std::string screenshot;       ///< PNG of the window after the last frame
   std::string script;           ///< timed actions (viewer_script.hpp)
-  std::string metrics;          ///< metrics JSON of the final state (as `simulate` writes)
   std::string record;           ///< MP4 recorded from the first frame
-  std::string viewBudget = "on";  ///< zoom-aware budget: on|off
   bool hidePanel = false;       ///< start with the panel hidden
   bool lockStep = false;        ///< exactly --steps-per-frame steps per frame (deterministic)
 };

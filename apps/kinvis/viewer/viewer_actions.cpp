@@ -221,7 +221,6 @@ void Viewer::savePreset(const std::string& path) {
   if (!live_.tf.empty()) w.value("tf", live_.tf);
   w.value("volume-step", live_.scene.volume.stepVoxels);
   w.value("volume-opacity", live_.scene.volume.opacityScale);
-  w.table("view");
   w.value("view-budget", live_.viewBudget ? "on" : "off");
   // Every other option the viewer was given, as it was given.
   bool header = false;
@@ -263,7 +262,7 @@ void Viewer::loadPreset(const std::string& path) {
   // Outputs and unattended settings stay as this run was started.
   next.screenshot = cli_.screenshot;
   next.script = cli_.script;
-  next.metrics = cli_.metrics;
+  next.render.metrics = cli_.render.metrics;
   next.record = cli_.record;
   next.render.frames = cli_.render.frames;
   next.lockStep = cli_.lockStep;

@@ -53,7 +53,7 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   parseLook(cli.render, live_.style, live_.scene);
   if (!cli.render.tf.empty()) (void)TransferFunction::loadOrPreset(cli.render.tf);
   checkWritable(cli.screenshot);
-  checkWritable(cli.metrics);
+  checkWritable(cli.render.metrics);
   if (!cli.record.empty() && sinkKindOf(cli.record) != SinkKind::Mp4)
     throw InputError(cli.record, "", "--record writes MP4: expected a name ending in .mp4");
   frameLimit_ = cli.render.frames;
@@ -111,7 +111,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   live_.lifetime = o.lifetime;
   live_.flockRadius = o.flockRadius;
   live_.repelRadius = o.repelRadius;
-  live_.viewBudget = cli.viewBudget == "on";
+  live_.viewBudget = cli.render.viewBudget == "on";
   live_.lockStep = cli.lockStep;
   live_.stepsPerFrame = cli.render.stepsPerFrame;
   parseLook(cli.render, live_.style, live_.scene);
@@ -319,7 +319,7 @@ ViewRegion Viewer::visibleRegion(const CameraView& view) const {
 }
 
 void Viewer::writeMetrics() {
-  if (cli_.metrics.empty()) return;
+  if (cli_.render.metrics.empty()) return;
   const double seconds = worker_->steppingSeconds();
   std::unique_ptr<Simulation> sim = worker_->stop();
   const SimulationMetrics m = measure(*sim);
@@ -328,7 +328,7 @@ void Viewer::writeMetrics() {
   j["frames_per_second"] = overallFps_;
   j["in_view_fraction"] = fractionInView(sim->particles(), visibleRegion(lastView_));
   j["view_budget"] = live_.viewBudget;
-  writeFileAtomic(cli_.metrics, j.dump(2) + "\n");
+  writeFileAtomic(cli_.render.metrics, j.dump(2) + "\n");
   worker_ = std::make_unique<SimulationWorker>(std::move(sim), cli_.sim.threads, true);
 }
 
