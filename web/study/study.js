@@ -54,9 +54,9 @@
     }
     $("seconds").textContent = String(study.seconds);
     const practiceTrials = study.practice ? study.conditions.length : 0;
-    $("practice-count").textContent = practiceTrials === 0 ? "surface counts already (no practice)"
-      : practiceTrials === 1 ? "surface is a practice trial"
-      : practiceTrials + " surfaces are practice trials";
+    $("practice-line").textContent = practiceTrials === 0 ? "Every surface counts (there is no practice)."
+      : practiceTrials === 1 ? "The first surface is a practice trial; it does not count."
+      : "The first " + practiceTrials + " surfaces are practice trials; they do not count.";
     const params = new URLSearchParams(location.search);
     if (params.get("participant")) $("participant").value = params.get("participant");
     const update = () => {

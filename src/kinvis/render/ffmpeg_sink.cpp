@@ -40,8 +40,10 @@ class FfmpegSink final : public FrameSink {
         args.push_back(a);
     } else if (kind == SinkKind::Webm) {
       // VP9 in WebM plays in every browser, Debian's Chromium included (it may lack H.264).
-      for (const char* a : {"-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "30",
-                            "-deadline", "good", "-cpu-used", "4", "-row-mt", "1"})
+      // Realtime speed 8 encodes ~55 frames/s at 512x512 on two cores; "good" was ten times slower
+      // for the same look (moving particles are costly to code whatever the preset).
+      for (const char* a : {"-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "28",
+                            "-deadline", "realtime", "-cpu-used", "8", "-row-mt", "1"})
         args.push_back(a);
     } else {
       std::string filter;
