@@ -1,6 +1,6 @@
 // kinvis study serve DIR: a tiny HTTP server on localhost for a study directory. It serves the
 // page and stimuli (GET/HEAD, byte ranges for the videos) and stores the answers the page POSTs
-// to /results as DIR/results/pNNN-SESSION.csv. One request at a time; Ctrl-C stops it.
+// to /results as DIR/results/pNNN-SESSION.csv. One thread per connection; Ctrl-C stops it.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -18,7 +18,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "cmd_study.hpp"
 #include "kinvis/core/atomic_file.hpp"
@@ -222,6 +224,8 @@ void storeResults(int fd, const Request& r, const fs::path& root) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   try {
+    static std::mutex writing;  // temporary names are per process: one results write at a time
+    const std::lock_guard<std::mutex> lock(writing);
     writeFileAtomic((dir / name).string(), r.body);
   } catch (const std::exception& e) {
     return respondError(fd, 500, "Internal Server Error", e.what());
@@ -279,12 +283,16 @@ void runServe(const ServeCli& cli) {
     if (::poll(&p, 1, 200) <= 0) continue;
     const int client = ::accept4(server, nullptr, nullptr, SOCK_CLOEXEC);
     if (client < 0) continue;
-    timeval timeout{10, 0};  // a stalled client must not hold the server
+    timeval timeout{10, 0};  // a stalled client gives up after 10 s
     setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
     setsockopt(client, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
-    handle(client, root);
-    ::shutdown(client, SHUT_WR);
-    ::close(client);
+    // One thread per connection: a browser's idle preconnection must not hold up the others.
+    // Requests share nothing but the file system (each session stores its own results file).
+    std::thread([client, root] {
+      handle(client, root);
+      ::shutdown(client, SHUT_WR);
+      ::close(client);
+    }).detach();
   }
   ::close(server);
   std::printf("kinvis study: stopped\n");
