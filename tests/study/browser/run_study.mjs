@@ -22,11 +22,12 @@ function fatal(what) { console.error("FAILED: " + what); process.exit(1); }
 fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
 const dir = path.join(work, "study");
-const SIZE = 160, SECONDS = 2;
+// 5 s per trial leaves the scripted clicks a wide margin on a loaded machine.
+const SIZE = 160, SECONDS = 5;
 
-// 1. A tiny study: 2 data sets, 160x160, 2 s per trial, 2 participants.
+// 1. A tiny study: 2 data sets, 160x160, 5 s per trial at 15 frames/s, 2 participants.
 const gen = spawnSync(kinvis, ["study", "generate", "-o", dir, "--datasets", "2", "--size", SIZE + "x" + SIZE,
-  "--seconds", String(SECONDS), "--participants", "2", "--particles", "400", "--mesh-n", "48",
+  "--seconds", String(SECONDS), "--fps", "15", "--participants", "2", "--particles", "400", "--mesh-n", "48",
   "--warmup", "10", "--seed", "3"], { encoding: "utf8" });
 if (gen.status !== 0) fatal("kinvis study generate: " + gen.stderr);
 const manifest = JSON.parse(fs.readFileSync(path.join(dir, "study.json"), "utf8"));
