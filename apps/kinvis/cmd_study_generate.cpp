@@ -200,12 +200,19 @@ void runGenerate(const GenerateCli& cli) {
   const bool videos = conditions.size() > 1 || conditions[0] != "static";
   if (videos && findFfmpeg().empty())
     throw InputError("ffmpeg", "", "not found on PATH; install ffmpeg (Debian: apt-get install ffmpeg) to write the study videos");
-  const fs::path target = fs::absolute(cli.output).lexically_normal();
+  fs::path target = fs::absolute(cli.output).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "DIR/" names DIR
   std::error_code ec;
   if (fs::exists(target, ec)) {
     if (!fs::is_directory(target)) throw InputError(cli.output, "", "exists and is not a directory");
     if (!fs::is_empty(target) && !cli.force)
       throw InputError(cli.output, "", "exists and is not empty; choose a new directory or add --force to replace it");
+    // --force replaces an earlier study only, never an arbitrary directory.
+    if (!fs::is_empty(target) && !fs::exists(target / kStudyManifestName))
+      throw InputError(cli.output, "", "is not empty and holds no study.json; --force only replaces an earlier study");
+    const std::string cwd = fs::current_path().lexically_normal().string() + "/";
+    if (cwd.rfind(target.string() + "/", 0) == 0)
+      throw InputError(cli.output, "", "is the current directory or contains it; choose another directory");
   }
   if (!fs::is_directory(target.parent_path()))
     throw InputError(cli.output, "", "its parent directory " + target.parent_path().string() + " does not exist");

@@ -214,6 +214,13 @@ TEST_F(StudyCli, BadInputExitsWithTwoAndOneLine) {
   }
   // Nothing half-made was left behind.
   for (const auto& e : fs::directory_iterator(base)) ADD_FAILURE() << "left behind: " << e.path();
+  // --force replaces an earlier study, never a directory with other things in it.
+  const fs::path other = tempDir("other");
+  std::ofstream(other / "notes.txt") << "keep me";
+  const Result force = kinvis(kGenerate + "--force -o '" + other.string() + "'");
+  EXPECT_EQ(force.code, 2) << force.output;
+  EXPECT_NE(force.output.find("holds no study.json"), std::string::npos) << force.output;
+  EXPECT_TRUE(fs::exists(other / "notes.txt"));
   // A bad row in a results file names its line.
   const fs::path bad = base / "bad.csv";
   std::ofstream(bad) << "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n"
