@@ -14,7 +14,7 @@ namespace kinvis::app {
 
 /// One file of the study page (web/study), compiled into the program.
 struct StudyWebFile {
-  const char* name;           ///< file name, e.g. "index.html"
+  const char* name;  ///< file name, e.g. "index.html"
   std::string_view contents;
 };
 /// The page files, in the order of web/study/embed.cmake (generated at build time).
@@ -25,8 +25,9 @@ inline constexpr const char* kStudyManifestName = "study.json";
 
 /// The manifest as JSON: the analysis fields plus what the page needs (stimulus paths per data
 /// set and condition, task texts). `stimuli(datasetId, condition)` gives a path relative to DIR.
-nlohmann::json manifestToJson(const StudyManifest& manifest,
-                              const std::function<std::string(const std::string&, const std::string&)>& stimuli);
+nlohmann::json manifestToJson(
+    const StudyManifest& manifest,
+    const std::function<std::string(const std::string&, const std::string&)>& stimuli);
 /// Reads a manifest back; InputError(path, field, ...) when a field is missing or wrong.
 StudyManifest manifestFromJson(const nlohmann::json& j, const std::string& path);
 /// Reads DIR/study.json or a .json path.

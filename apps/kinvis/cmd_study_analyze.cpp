@@ -28,7 +28,7 @@ struct AnalyzeCli {
   std::string rule;      // "" = the manifest's
   std::string treatment = "kinetic", control = "static";
   std::string pairBy = "dataset-task";
-  std::string plot;      // "" = DIR/accuracy.png; "none" = no plot
+  std::string plot;  // "" = DIR/accuracy.png; "none" = no plot
   std::string json;
 };
 
@@ -59,30 +59,43 @@ nlohmann::json analysisJson(const StudyAnalysis& a) {
     conditions[a.conditions[c]] = counts(a.byCondition[c]);
     for (int t = 0; t < 2; ++t) {
       const TimeStats& s = a.times[c][size_t(t)];
-      conditions[a.conditions[c]][t == 0 ? "max" : "min"]["time_s"] = {
-          {"median", s.median}, {"mean", s.mean}, {"answered", s.answered}, {"timed_out", s.timedOut}};
+      conditions[a.conditions[c]][t == 0 ? "max" : "min"]["time_s"] = {{"median", s.median},
+                                                                       {"mean", s.mean},
+                                                                       {"answered", s.answered},
+                                                                       {"timed_out", s.timedOut}};
     }
   }
   nlohmann::json datasets = nlohmann::json::object();
   for (size_t d = 0; d < a.datasetIds.size(); ++d)
-    for (size_t c = 0; c < a.conditions.size(); ++c) datasets[a.datasetIds[d]][a.conditions[c]] = counts(a.byDataset[d][c]);
-  nlohmann::json j{{"participants", a.participants}, {"sessions", a.sessions}, {"answers", a.answers},
-                   {"rule", a.rule.text()},         {"conditions", conditions}, {"datasets", datasets},
+    for (size_t c = 0; c < a.conditions.size(); ++c)
+      datasets[a.datasetIds[d]][a.conditions[c]] = counts(a.byDataset[d][c]);
+  nlohmann::json j{{"participants", a.participants}, {"sessions", a.sessions},
+                   {"answers", a.answers},           {"rule", a.rule.text()},
+                   {"conditions", conditions},       {"datasets", datasets},
                    {"warnings", a.warnings}};
   if (a.hasTest) {
-    auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-    j["t_test"] = {{"treatment", a.treatment}, {"control", a.control},
+    auto finite = [](double x) {
+      return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+    };
+    j["t_test"] = {{"treatment", a.treatment},
+                   {"control", a.control},
                    {"pairs", a.pairBy == PairBy::DatasetTask ? "dataset-task" : "participant"},
-                   {"n", a.test.n}, {"t", finite(a.test.t)}, {"df", a.test.df},
-                   {"p_one_sided", finite(a.test.pOneSided)}, {"p_two_sided", finite(a.test.pTwoSided)},
-                   {"mean_difference", a.test.meanDiff}, {"defined", a.test.defined}};
+                   {"n", a.test.n},
+                   {"t", finite(a.test.t)},
+                   {"df", a.test.df},
+                   {"p_one_sided", finite(a.test.pOneSided)},
+                   {"p_two_sided", finite(a.test.pTwoSided)},
+                   {"mean_difference", a.test.meanDiff},
+                   {"defined", a.test.defined}};
   }
   return j;
 }
 
 void runAnalyze(const AnalyzeCli& cli) {
-  if (cli.files.empty()) throw InputError("FILES", "", "no results file given (expected DIR/results/*.csv)");
-  const fs::path studyDir = cli.manifest.empty() ? studyDirOf(cli.files[0]) : fs::path(cli.manifest);
+  if (cli.files.empty())
+    throw InputError("FILES", "", "no results file given (expected DIR/results/*.csv)");
+  const fs::path studyDir =
+      cli.manifest.empty() ? studyDirOf(cli.files[0]) : fs::path(cli.manifest);
   const StudyManifest manifest = readManifest(studyDir.string());
   AnalysisOptions options;
   options.rule = cli.rule.empty() ? manifest.scoring : parseScoringRule(cli.rule, "--scoring");
@@ -112,7 +125,8 @@ void runAnalyze(const AnalyzeCli& cli) {
   writePng(image, plotPath);
   log::info("plot written to " + plotPath);
 #else
-  if (!cli.plot.empty()) throw InputError("--plot", "", "this kinvis was built without the renderer's PNG writer");
+  if (!cli.plot.empty())
+    throw InputError("--plot", "", "this kinvis was built without the renderer's PNG writer");
 #endif
 }
 
@@ -121,17 +135,23 @@ void runAnalyze(const AnalyzeCli& cli) {
 void addStudyAnalyzeCommand(CLI::App& study) {
   auto cli = std::make_shared<AnalyzeCli>();
   CLI::App* cmd = study.add_subcommand(
-      "analyze", "score a study's results: Table I, paired t-test, accuracy by data set, time, plot");
+      "analyze",
+      "score a study's results: Table I, paired t-test, accuracy by data set, time, plot");
   cmd->add_option("files", cli->files, "results CSV files (DIR/results/*.csv)")->required();
-  cmd->add_option("--manifest", cli->manifest, "the study directory or its study.json (default: found from the files)");
-  cmd->add_option("--scoring", cli->rule,
-                  "correctness: basin (closer to the true extremum than to any other peak or valley), "
-                  "radius=R (world units) or sigma=K (bump widths); default: the manifest's");
-  cmd->add_option("--treatment", cli->treatment, "condition of the one-sided alternative (default kinetic)");
+  cmd->add_option("--manifest", cli->manifest,
+                  "the study directory or its study.json (default: found from the files)");
+  cmd->add_option(
+      "--scoring", cli->rule,
+      "correctness: basin (closer to the true extremum than to any other peak or valley), "
+      "radius=R (world units) or sigma=K (bump widths); default: the manifest's");
+  cmd->add_option("--treatment", cli->treatment,
+                  "condition of the one-sided alternative (default kinetic)");
   cmd->add_option("--control", cli->control, "condition it is compared with (default static)");
-  cmd->add_option("--pair-by", cli->pairBy,
-                  "t-test pairs: dataset-task (the paper's, one per data set and task) or participant");
-  cmd->add_option("--plot", cli->plot, "PNG plot of accuracy by condition (default DIR/accuracy.png; none = no plot)");
+  cmd->add_option(
+      "--pair-by", cli->pairBy,
+      "t-test pairs: dataset-task (the paper's, one per data set and task) or participant");
+  cmd->add_option("--plot", cli->plot,
+                  "PNG plot of accuracy by condition (default DIR/accuracy.png; none = no plot)");
   cmd->add_option("--json", cli->json, "also write the numbers as JSON");
   cmd->callback([cli] { runAnalyze(*cli); });
 }

@@ -61,13 +61,15 @@ std::vector<std::string> parseConditions(const std::string& text) {
   std::stringstream ss(text);
   for (std::string c; std::getline(ss, c, ',');) {
     if (!kConditions.count(c))
-      throw InputError("--conditions", "", "unknown condition '" + c +
-                                               "'; expected a comma list of static, kinetic, particles");
+      throw InputError(
+          "--conditions", "",
+          "unknown condition '" + c + "'; expected a comma list of static, kinetic, particles");
     for (const std::string& seen : out)
       if (seen == c) throw InputError("--conditions", "", "'" + c + "' is given twice");
     out.push_back(c);
   }
-  if (out.empty()) throw InputError("--conditions", "", "expected at least one of static, kinetic, particles");
+  if (out.empty())
+    throw InputError("--conditions", "", "expected at least one of static, kinetic, particles");
   return out;
 }
 
@@ -79,7 +81,8 @@ std::string stimulusPath(const std::string& dataset, const std::string& conditio
 // downward"): eye far above the centre, so view directions are within a degree of vertical.
 CameraView topDownView(const StudyFraming& f, const Box3& box) {
   const float diag = std::max(box.diagonal(), 1e-3f);
-  const Vec3f eye(0.5f * float(f.xMin + f.xMax), 0.5f * float(f.yMin + f.yMax), box.hi.z() + 20 * diag);
+  const Vec3f eye(0.5f * float(f.xMin + f.xMax), 0.5f * float(f.yMin + f.yMax),
+                  box.hi.z() + 20 * diag);
   CameraView v;
   v.width = f.width;
   v.height = f.height;
@@ -113,11 +116,13 @@ Styles parseStyles(const GenerateCli& cli) {
   Styles s;
   s.particles.shape = parseParticleShape(cli.shape, "--shape");
   s.particles.colorModes = parseColorModes(cli.color, "--color");
-  if (!cli.particleColor.empty()) s.particles.color = parseColor(cli.particleColor, "--particle-color");
+  if (!cli.particleColor.empty())
+    s.particles.color = parseColor(cli.particleColor, "--particle-color");
   s.particles.sizePixels = cli.particleSize;
   s.scene.shape = s.particles.shape;
   if (!cli.background.empty()) s.scene.background = parseColor(cli.background, "--background");
-  if (!cli.surfaceColor.empty()) s.scene.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+  if (!cli.surfaceColor.empty())
+    s.scene.surface.color = parseColor(cli.surfaceColor, "--surface-color");
   s.scene.surface.gooch = cli.gooch;
   return s;
 }
@@ -151,9 +156,12 @@ void renderDataset(const GenerateCli& cli, const Styles& styles, const StudyMani
       simulation->refreshFrames();
       appearance.update(simulation->particles(), simulation->frames(), info, instances,
                         styles.particles.shape == ParticleShape::Density
-                            ? simulation->neighbors().density.data() : nullptr);
+                            ? simulation->neighbors().density.data()
+                            : nullptr);
     };
-    const int tail = styles.particles.shape == ParticleShape::Stroke ? int(2 * styles.particles.strokeFrames) : 0;
+    const int tail = styles.particles.shape == ParticleShape::Stroke
+                         ? int(2 * styles.particles.strokeFrames)
+                         : 0;
     for (int s = 0; s < cli.warmup; ++s) {
       simulation->step();
       if (s >= cli.warmup - tail) look();
@@ -186,36 +194,49 @@ struct TempTree {
   }
 };
 
-void writeText(const fs::path& path, std::string_view text) { writeFileAtomic(path.string(), std::string(text)); }
+void writeText(const fs::path& path, std::string_view text) {
+  writeFileAtomic(path.string(), std::string(text));
+}
 
 void runGenerate(const GenerateCli& cli) {
   // Check everything before any work.
   int width = 0, height = 0;
   parseSize(cli.size, width, height);
   if (width % 2 || height % 2)
-    throw InputError("--size", "", "the study videos (WebM VP9 yuv420p) need an even width and height, got " + cli.size);
+    throw InputError(
+        "--size", "",
+        "the study videos (WebM VP9 yuv420p) need an even width and height, got " + cli.size);
   const std::vector<std::string> conditions = parseConditions(cli.conditions);
   const Styles styles = parseStyles(cli);
   const ScoringRule scoring = parseScoringRule(cli.scoring, "--scoring");
   const bool videos = conditions.size() > 1 || conditions[0] != "static";
   if (videos && findFfmpeg().empty())
-    throw InputError("ffmpeg", "", "not found on PATH; install ffmpeg (Debian: apt-get install ffmpeg) to write the study videos");
+    throw InputError("ffmpeg", "",
+                     "not found on PATH; install ffmpeg (Debian: apt-get install ffmpeg) to write "
+                     "the study videos");
   fs::path target = fs::absolute(cli.output).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // "DIR/" names DIR
   std::error_code ec;
   if (fs::exists(target, ec)) {
-    if (!fs::is_directory(target)) throw InputError(cli.output, "", "exists and is not a directory");
+    if (!fs::is_directory(target))
+      throw InputError(cli.output, "", "exists and is not a directory");
     if (!fs::is_empty(target) && !cli.force)
-      throw InputError(cli.output, "", "exists and is not empty; choose a new directory or add --force to replace it");
+      throw InputError(
+          cli.output, "",
+          "exists and is not empty; choose a new directory or add --force to replace it");
     // --force replaces an earlier study only, never an arbitrary directory.
     if (!fs::is_empty(target) && !fs::exists(target / kStudyManifestName))
-      throw InputError(cli.output, "", "is not empty and holds no study.json; --force only replaces an earlier study");
+      throw InputError(
+          cli.output, "",
+          "is not empty and holds no study.json; --force only replaces an earlier study");
     const std::string cwd = fs::current_path().lexically_normal().string() + "/";
     if (cwd.rfind(target.string() + "/", 0) == 0)
-      throw InputError(cli.output, "", "is the current directory or contains it; choose another directory");
+      throw InputError(cli.output, "",
+                       "is the current directory or contains it; choose another directory");
   }
   if (!fs::is_directory(target.parent_path()))
-    throw InputError(cli.output, "", "its parent directory " + target.parent_path().string() + " does not exist");
+    throw InputError(cli.output, "",
+                     "its parent directory " + target.parent_path().string() + " does not exist");
   setThreadCount(cli.sim.threads);
   // A dry run of the rule options, so a bad --set fails before any rendering.
   {
@@ -236,7 +257,8 @@ void runGenerate(const GenerateCli& cli) {
   m.assignment = makeAssignment(cli.participants, cli.datasets, int(conditions.size()), cli.seed);
 
   installInterruptHandler();
-  TempTree temp{target.parent_path() / ("." + target.filename().string() + ".partial-" + std::to_string(getpid()))};
+  TempTree temp{target.parent_path() /
+                ("." + target.filename().string() + ".partial-" + std::to_string(getpid()))};
   fs::remove_all(temp.path, ec);
   fs::create_directories(temp.path / "stimuli");
   fs::create_directories(temp.path / "results");
@@ -248,8 +270,8 @@ void runGenerate(const GenerateCli& cli) {
     for (size_t k = 0; k < all.size(); ++k) {
       renderDataset(cli, styles, m, *all[k], Rng(cli.seed, k, 0x5133).next() >> 16, temp.path);
       char line[160];
-      std::snprintf(line, sizeof line, "study: data set %s done (%zu of %zu, %.0f s)", all[k]->id.c_str(),
-                    k + 1, all.size(), clock.seconds());
+      std::snprintf(line, sizeof line, "study: data set %s done (%zu of %zu, %.0f s)",
+                    all[k]->id.c_str(), k + 1, all.size(), clock.seconds());
       log::info(line);
     }
   } catch (const Interrupted&) {
@@ -278,8 +300,9 @@ void runGenerate(const GenerateCli& cli) {
   if (fs::exists(target)) fs::remove_all(target);
   fs::rename(temp.path, target);
   temp.keep = true;
-  log::info("study written to " + target.string() + ": open index.html there, or run `kinvis study serve " +
-            cli.output + "` to collect results");
+  log::info("study written to " + target.string() +
+            ": open index.html there, or run `kinvis study serve " + cli.output +
+            "` to collect results");
 }
 
 }  // namespace
@@ -289,9 +312,11 @@ void addStudyGenerateCommand(CLI::App& study) {
   cli->sim.particles = 3000;
   cli->sim.rules = "pcd,flock,repel";  // Sec. VII: PCD following, flocking and magnetic repulsion
   CLI::App* cmd = study.add_subcommand(
-      "generate", "make a depth study: height fields, static and kinetic stimuli, assignment, page");
+      "generate",
+      "make a depth study: height fields, static and kinetic stimuli, assignment, page");
   cmd->add_option("-o,--output", cli->output, "study directory to create")->required();
-  cmd->add_option("--datasets", cli->datasets, "height fields in the study (default 14, as in the paper)")
+  cmd->add_option("--datasets", cli->datasets,
+                  "height fields in the study (default 14, as in the paper)")
       ->check(CLI::Range(1, 500));
   cmd->add_option("--seed", cli->seed, "seed of the data sets, assignment and particles");
   cmd->add_option("--size", cli->size, "stimulus size WxH in pixels, even (default 512x512)");
@@ -300,42 +325,64 @@ void addStudyGenerateCommand(CLI::App& study) {
   cmd->add_option("--conditions", cli->conditions,
                   "comma list of static (Phong image), kinetic (particles over the Phong surface, "
                   "video), particles (particles only, video); default static,kinetic");
-  cmd->add_option("--participants", cli->participants, "rows of the counterbalanced assignment (default 22)")
+  cmd->add_option("--participants", cli->participants,
+                  "rows of the counterbalanced assignment (default 22)")
       ->check(CLI::Range(1, 100000));
-  cmd->add_option("--fps", cli->fps, "video frame rate (default 30)")->check(CLI::Range(1.0, 120.0));
-  cmd->add_option("--practice", cli->practice, "a practice data set before the trials: true|false (default true)");
-  cmd->add_option("--scoring", cli->scoring, "correctness rule recorded for analyze: basin, radius=R or sigma=K");
+  cmd->add_option("--fps", cli->fps, "video frame rate (default 30)")
+      ->check(CLI::Range(1.0, 120.0));
+  cmd->add_option("--practice", cli->practice,
+                  "a practice data set before the trials: true|false (default true)");
+  cmd->add_option("--scoring", cli->scoring,
+                  "correctness rule recorded for analyze: basin, radius=R or sigma=K");
   cmd->add_flag("--force", cli->force, "replace an existing, non-empty output directory");
-  cmd->add_option("--peaks", cli->heightfield.peaks, "peaks per height field, the tallest included (default 3)")
+  cmd->add_option("--peaks", cli->heightfield.peaks,
+                  "peaks per height field, the tallest included (default 3)")
       ->check(CLI::Range(1, 16));
-  cmd->add_option("--valleys", cli->heightfield.valleys, "valleys per height field (default 3)")->check(CLI::Range(1, 16));
-  cmd->add_option("--height", cli->heightfield.height, "height of the tallest peak on the 2x2 square (default 0.25)")
+  cmd->add_option("--valleys", cli->heightfield.valleys, "valleys per height field (default 3)")
+      ->check(CLI::Range(1, 16));
+  cmd->add_option("--height", cli->heightfield.height,
+                  "height of the tallest peak on the 2x2 square (default 0.25)")
       ->check(CLI::Range(0.01, 10.0));
-  cmd->add_option("--mesh-n", cli->heightfield.meshN, "mesh cells per side (default 128)")->check(CLI::Range(8, 2048));
+  cmd->add_option("--mesh-n", cli->heightfield.meshN, "mesh cells per side (default 128)")
+      ->check(CLI::Range(8, 2048));
   cmd->add_option("--warmup", cli->warmup, "steps simulated before the first frame (default 60)")
       ->check(CLI::Range(0, 100000));
-  cmd->add_option("--steps-per-frame", cli->stepsPerFrame, "simulation steps between frames (default 1)")
+  cmd->add_option("--steps-per-frame", cli->stepsPerFrame,
+                  "simulation steps between frames (default 1)")
       ->check(CLI::Range(1, 1000));
-  // The shared rule options (DESIGN.md), without the INPUT argument: the inputs are the height fields.
+  // The shared rule options (DESIGN.md), without the INPUT argument: the inputs are the height
+  // fields.
   SimulationCli& s = cli->sim;
-  cmd->add_option("--particles", s.particles, "particle budget (default 3000)")->check(CLI::Range(1, 10000000));
-  cmd->add_option("--speed", s.speed, "world units moved per step (default: 0.002 x bounding-box diagonal)")
+  cmd->add_option("--particles", s.particles, "particle budget (default 3000)")
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_option("--speed", s.speed,
+                  "world units moved per step (default: 0.002 x bounding-box diagonal)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--pcd", s.pcd, "principal-curvature-direction weight (Eq. 2)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--pcd", s.pcd, "principal-curvature-direction weight (Eq. 2)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--flock", s.flock, "flocking weight (Eq. 3)")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--repel", s.repel, "magnetic repulsion weight (Sec. IV-D)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--repel", s.repel, "magnetic repulsion weight (Sec. IV-D)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--prefer", s.prefer, "preferred direction X,Y,Z:K (Eq. 4)");
-  cmd->add_option("--density", s.density, "density control: on|off")->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--rules", s.rules, "exactly these rules (default pcd,flock,repel, the paper's study)");
+  cmd->add_option("--density", s.density, "density control: on|off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--rules", s.rules,
+                  "exactly these rules (default pcd,flock,repel, the paper's study)");
   cmd->add_option("--set", s.sets, "a rule parameter RULE.PARAM=VALUE; repeatable");
-  cmd->add_option("--lifetime", s.lifetime, "mean particle lifetime in steps (0 = forever)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--flock-radius", s.flockRadius, "flocking radius, mean spacings")->check(CLI::Range(0.5, 10.0));
-  cmd->add_option("--repel-radius", s.repelRadius, "repulsion radius, mean spacings")->check(CLI::Range(0.5, 10.0));
-  cmd->add_option("--threads", s.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--lifetime", s.lifetime, "mean particle lifetime in steps (0 = forever)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--flock-radius", s.flockRadius, "flocking radius, mean spacings")
+      ->check(CLI::Range(0.5, 10.0));
+  cmd->add_option("--repel-radius", s.repelRadius, "repulsion radius, mean spacings")
+      ->check(CLI::Range(0.5, 10.0));
+  cmd->add_option("--threads", s.threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   // Appearance (as in `kinvis render`).
   cmd->add_option("--color", cli->color, "particle colour modes, '+'-combined (default constant)");
-  cmd->add_option("--particle-color", cli->particleColor, "base particle colour: #rrggbb, R,G,B or a name");
-  cmd->add_option("--shape", cli->shape, "particle shape: point, perspective, density, disc, stroke");
+  cmd->add_option("--particle-color", cli->particleColor,
+                  "base particle colour: #rrggbb, R,G,B or a name");
+  cmd->add_option("--shape", cli->shape,
+                  "particle shape: point, perspective, density, disc, stroke");
   cmd->add_option("--particle-size", cli->particleSize, "particle diameter in pixels (default 3)")
       ->check(CLI::Range(0.5, 200.0));
   cmd->add_option("--background", cli->background, "background colour");

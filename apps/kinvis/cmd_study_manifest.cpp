@@ -13,22 +13,27 @@ namespace {
 
 using nlohmann::json;
 
-json datasetToJson(const StudyDataset& d, const std::vector<std::string>& conditions,
-                   const std::function<std::string(const std::string&, const std::string&)>& stimuli) {
+json datasetToJson(
+    const StudyDataset& d, const std::vector<std::string>& conditions,
+    const std::function<std::string(const std::string&, const std::string&)>& stimuli) {
   json bumps = json::array();
   for (const HeightfieldBump& b : d.info.bumps)
-    bumps.push_back({{"x", b.center.x()}, {"y", b.center.y()}, {"sigma", b.sigma}, {"height", b.height}});
+    bumps.push_back(
+        {{"x", b.center.x()}, {"y", b.center.y()}, {"sigma", b.sigma}, {"height", b.height}});
   json files = json::object();
   for (const std::string& c : conditions) files[c] = stimuli(d.id, c);
-  return {{"id", d.id},
-          {"spec", d.spec},
-          {"size", d.info.size},
-          {"bumps", bumps},
-          {"max", {{"x", d.max.at.x}, {"y", d.max.at.y}, {"z", d.max.z}, {"bump", d.info.tallestPeak()}}},
-          {"min", {{"x", d.min.at.x}, {"y", d.min.at.y}, {"z", d.min.z}, {"bump", d.info.deepestValley()}}},
-          {"peak_ratio", d.peakRatio},
-          {"valley_ratio", d.valleyRatio},
-          {"stimuli", files}};
+  return {
+      {"id", d.id},
+      {"spec", d.spec},
+      {"size", d.info.size},
+      {"bumps", bumps},
+      {"max",
+       {{"x", d.max.at.x}, {"y", d.max.at.y}, {"z", d.max.z}, {"bump", d.info.tallestPeak()}}},
+      {"min",
+       {{"x", d.min.at.x}, {"y", d.min.at.y}, {"z", d.min.z}, {"bump", d.info.deepestValley()}}},
+      {"peak_ratio", d.peakRatio},
+      {"valley_ratio", d.valleyRatio},
+      {"stimuli", files}};
 }
 
 // Typed access that names the field in the error.
@@ -63,10 +68,12 @@ StudyDataset datasetFromJson(const json& j, const Reader& r, const std::string& 
   const json& bumps = r.array(j, "bumps", where);
   for (size_t k = 0; k < bumps.size(); ++k) {
     const std::string w = where + "bumps[" + std::to_string(k) + "].";
-    d.info.bumps.push_back({Vec2f(float(r.number(bumps[k], "x", w)), float(r.number(bumps[k], "y", w))),
-                            float(r.number(bumps[k], "sigma", w)), float(r.number(bumps[k], "height", w))});
+    d.info.bumps.push_back(
+        {Vec2f(float(r.number(bumps[k], "x", w)), float(r.number(bumps[k], "y", w))),
+         float(r.number(bumps[k], "sigma", w)), float(r.number(bumps[k], "height", w))});
   }
-  if (d.info.bumps.size() < 2) throw InputError(r.path, where + "bumps", "expected at least a peak and a valley");
+  if (d.info.bumps.size() < 2)
+    throw InputError(r.path, where + "bumps", "expected at least a peak and a valley");
   for (const char* task : {"max", "min"}) {
     const json& e = r.at(j, task, where);
     const std::string w = where + task + ".";
@@ -81,11 +88,13 @@ StudyDataset datasetFromJson(const json& j, const Reader& r, const std::string& 
 
 }  // namespace
 
-json manifestToJson(const StudyManifest& m,
-                    const std::function<std::string(const std::string&, const std::string&)>& stimuli) {
+json manifestToJson(
+    const StudyManifest& m,
+    const std::function<std::string(const std::string&, const std::string&)>& stimuli) {
   const StudyFraming& f = m.framing;
   json datasets = json::array();
-  for (const StudyDataset& d : m.datasets) datasets.push_back(datasetToJson(d, m.conditions, stimuli));
+  for (const StudyDataset& d : m.datasets)
+    datasets.push_back(datasetToJson(d, m.conditions, stimuli));
   json participants = json::array();
   for (size_t p = 0; p < m.assignment.participants.size(); ++p) {
     json trials = json::array();
@@ -114,7 +123,8 @@ json manifestToJson(const StudyManifest& m,
         {"y_max", f.yMax},
         {"pixel_to_ground",
          "x = x_min + px / width * (x_max - x_min); y = y_max - py / height * (y_max - y_min); "
-         "(px, py) in image pixels from the top-left corner, pixel (i, j) covers [i, i+1) x [j, j+1)"}}},
+         "(px, py) in image pixels from the top-left corner, pixel (i, j) covers [i, i+1) x [j, "
+         "j+1)"}}},
       {"heightfield",
        {{"peaks", m.datasetOptions.peaks},
         {"valleys", m.datasetOptions.valleys},
@@ -130,7 +140,8 @@ json manifestToJson(const StudyManifest& m,
 StudyManifest manifestFromJson(const json& j, const std::string& path) {
   const Reader r{path};
   if (!j.is_object() || j.value("format", "") != "kinvis-study")
-    throw InputError(path, "format", "not a kinvis study manifest (expected \"format\": \"kinvis-study\")");
+    throw InputError(path, "format",
+                     "not a kinvis study manifest (expected \"format\": \"kinvis-study\")");
   StudyManifest m;
   m.seed = uint64_t(r.number(j, "seed", ""));
   m.seconds = r.number(j, "seconds", "");
@@ -151,7 +162,8 @@ StudyManifest manifestFromJson(const json& j, const std::string& path) {
   m.framing.yMax = r.number(map, "y_max", "mapping.");
   if (!(m.framing.width > 0 && m.framing.height > 0 && m.framing.xMax > m.framing.xMin &&
         m.framing.yMax > m.framing.yMin))
-    throw InputError(path, "mapping", "expected a positive image size and x_max > x_min, y_max > y_min");
+    throw InputError(path, "mapping",
+                     "expected a positive image size and x_max > x_min, y_max > y_min");
   m.scoring = parseScoringRule(j.value("scoring", std::string("basin")), path + ": scoring");
   const json& datasets = r.array(j, "datasets", "");
   for (size_t k = 0; k < datasets.size(); ++k)
@@ -164,7 +176,8 @@ StudyManifest readManifest(const std::string& given) {
   std::filesystem::path path(given);
   if (std::filesystem::is_directory(path)) path /= kStudyManifestName;
   std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "cannot read the study manifest (expected DIR/study.json)");
+  if (!in)
+    throw InputError(path.string(), "", "cannot read the study manifest (expected DIR/study.json)");
   std::stringstream text;
   text << in.rdbuf();
   json j;

@@ -6,9 +6,8 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
-#include <unistd.h>
-
 #include <sys/time.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
@@ -34,7 +33,9 @@ namespace {
 namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t gStop = 0;
-void onSignal(int) { gStop = 1; }
+void onSignal(int) {
+  gStop = 1;
+}
 
 constexpr size_t kMaxHeader = 64 * 1024;
 constexpr size_t kMaxBody = 16 * 1024 * 1024;
@@ -61,12 +62,14 @@ bool sendAll(int fd, const char* data, size_t size) {
   return true;
 }
 
-void respond(int fd, int status, const std::string& reason, const std::string& type, const std::string& body,
-             const std::string& extraHeaders = "", bool headOnly = false, size_t contentLength = std::string::npos) {
-  std::string head = "HTTP/1.1 " + std::to_string(status) + " " + reason + "\r\nContent-Type: " + type +
-                     "\r\nContent-Length: " +
-                     std::to_string(contentLength == std::string::npos ? body.size() : contentLength) +
-                     "\r\nCache-Control: no-store\r\nConnection: close\r\n" + extraHeaders + "\r\n";
+void respond(int fd, int status, const std::string& reason, const std::string& type,
+             const std::string& body, const std::string& extraHeaders = "", bool headOnly = false,
+             size_t contentLength = std::string::npos) {
+  std::string head =
+      "HTTP/1.1 " + std::to_string(status) + " " + reason + "\r\nContent-Type: " + type +
+      "\r\nContent-Length: " +
+      std::to_string(contentLength == std::string::npos ? body.size() : contentLength) +
+      "\r\nCache-Control: no-store\r\nConnection: close\r\n" + extraHeaders + "\r\n";
   sendAll(fd, head.data(), head.size());
   if (!headOnly) sendAll(fd, body.data(), body.size());
 }
@@ -153,11 +156,16 @@ std::map<std::string, std::string> parseQuery(const std::string& query) {
 
 std::string contentType(const fs::path& p) {
   static const std::map<std::string, std::string> types = {
-      {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
-      {".css", "text/css; charset=utf-8"},   {".json", "application/json"},
-      {".png", "image/png"},                 {".webm", "video/webm"},
-      {".mp4", "video/mp4"},                 {".gif", "image/gif"},
-      {".csv", "text/csv; charset=utf-8"},   {".txt", "text/plain; charset=utf-8"}};
+      {".html", "text/html; charset=utf-8"},
+      {".js", "text/javascript; charset=utf-8"},
+      {".css", "text/css; charset=utf-8"},
+      {".json", "application/json"},
+      {".png", "image/png"},
+      {".webm", "video/webm"},
+      {".mp4", "video/mp4"},
+      {".gif", "image/gif"},
+      {".csv", "text/csv; charset=utf-8"},
+      {".txt", "text/plain; charset=utf-8"}};
   auto it = types.find(lower(p.extension().string()));
   return it == types.end() ? "application/octet-stream" : it->second;
 }
@@ -171,20 +179,24 @@ void serveFile(int fd, const Request& r, const fs::path& root) {
   for (const fs::path& part : relPath) safe = safe && !part.empty() && part.string()[0] != '.';
   const fs::path file = root / relPath;
   std::error_code ec;
-  if (!safe || !fs::is_regular_file(file, ec)) return respondError(fd, 404, "Not Found", "no such file: /" + rel);
+  if (!safe || !fs::is_regular_file(file, ec))
+    return respondError(fd, 404, "Not Found", "no such file: /" + rel);
   std::ifstream in(file, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string data = ss.str();
   const bool head = r.method == "HEAD";
   // Byte ranges (bytes=A-B or bytes=A-), which browsers use to stream and loop videos.
-  if (auto it = r.headers.find("range"); it != r.headers.end() && it->second.rfind("bytes=", 0) == 0) {
+  if (auto it = r.headers.find("range");
+      it != r.headers.end() && it->second.rfind("bytes=", 0) == 0) {
     const std::string spec = it->second.substr(6);
     const size_t dash = spec.find('-');
     char* end = nullptr;
     const unsigned long long first = std::strtoull(spec.substr(0, dash).c_str(), &end, 10);
     unsigned long long last = data.empty() ? 0 : data.size() - 1;
-    if (dash != std::string::npos && dash + 1 < spec.size()) last = std::min<unsigned long long>(last, std::strtoull(spec.c_str() + dash + 1, nullptr, 10));
+    if (dash != std::string::npos && dash + 1 < spec.size())
+      last =
+          std::min<unsigned long long>(last, std::strtoull(spec.c_str() + dash + 1, nullptr, 10));
     if (dash == std::string::npos || dash == 0 || first >= data.size() || last < first) {
       return respond(fd, 416, "Range Not Satisfiable", "text/plain", "",
                      "Content-Range: bytes */" + std::to_string(data.size()) + "\r\n");
@@ -195,7 +207,8 @@ void serveFile(int fd, const Request& r, const fs::path& root) {
                        std::to_string(last) + "/" + std::to_string(data.size()) + "\r\n",
                    head, part.size());
   }
-  respond(fd, 200, "OK", contentType(file), head ? "" : data, "Accept-Ranges: bytes\r\n", head, data.size());
+  respond(fd, 200, "OK", contentType(file), head ? "" : data, "Accept-Ranges: bytes\r\n", head,
+          data.size());
 }
 
 bool isSessionName(const std::string& s) {
@@ -210,7 +223,8 @@ void storeResults(int fd, const Request& r, const fs::path& root) {
   const std::string session = q["session"];
   char* end = nullptr;
   const long participant = std::strtol(q["participant"].c_str(), &end, 10);
-  if (q["participant"].empty() || *end != '\0' || participant < 0 || participant > 1000000000 || !isSessionName(session))
+  if (q["participant"].empty() || *end != '\0' || participant < 0 || participant > 1000000000 ||
+      !isSessionName(session))
     return respondError(fd, 400, "Bad Request", "expected /results?participant=N&session=ID");
   std::vector<StudyAnswer> answers;
   try {
@@ -230,9 +244,12 @@ void storeResults(int fd, const Request& r, const fs::path& root) {
   } catch (const std::exception& e) {
     return respondError(fd, 500, "Internal Server Error", e.what());
   }
-  log::info(std::string("study: stored results/") + name + " (" + std::to_string(answers.size()) + " answers)");
+  log::info(std::string("study: stored results/") + name + " (" + std::to_string(answers.size()) +
+            " answers)");
   respond(fd, 200, "OK", "application/json",
-          nlohmann::json{{"saved", std::string("results/") + name}, {"answers", answers.size()}}.dump() + "\n");
+          nlohmann::json{{"saved", std::string("results/") + name}, {"answers", answers.size()}}
+                  .dump() +
+              "\n");
 }
 
 void handle(int fd, const fs::path& root) {
@@ -253,7 +270,8 @@ struct ServeCli {
 void runServe(const ServeCli& cli) {
   const fs::path root = fs::absolute(cli.dir);
   if (!fs::is_regular_file(root / kStudyManifestName))
-    throw InputError(cli.dir, "", "not a study directory (no study.json; make one with kinvis study generate)");
+    throw InputError(cli.dir, "",
+                     "not a study directory (no study.json; make one with kinvis study generate)");
   readManifest(root.string());  // a broken manifest fails now, not in the participant's browser
   in_addr address{};
   if (inet_pton(AF_INET, cli.host.c_str(), &address) != 1)
@@ -266,7 +284,8 @@ void runServe(const ServeCli& cli) {
   sa.sin_family = AF_INET;
   sa.sin_port = htons(uint16_t(cli.port));
   sa.sin_addr = address;
-  if (::bind(server, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0 || ::listen(server, 16) != 0) {
+  if (::bind(server, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0 ||
+      ::listen(server, 16) != 0) {
     const std::string why = std::strerror(errno);
     ::close(server);
     throw InputError("--port", "", std::to_string(cli.port) + " on " + cli.host + ": " + why);
@@ -304,9 +323,12 @@ void addStudyServeCommand(CLI::App& study) {
   auto cli = std::make_shared<ServeCli>();
   CLI::App* cmd = study.add_subcommand(
       "serve", "serve a study directory on localhost and store the answers the page posts");
-  cmd->add_option("dir", cli->dir, "the study directory (made by kinvis study generate)")->required();
-  cmd->add_option("--port", cli->port, "TCP port (default 8000; 0 = any free port, printed)")->check(CLI::Range(0, 65535));
-  cmd->add_option("--host", cli->host, "IPv4 address to listen on (default 127.0.0.1, this machine only)");
+  cmd->add_option("dir", cli->dir, "the study directory (made by kinvis study generate)")
+      ->required();
+  cmd->add_option("--port", cli->port, "TCP port (default 8000; 0 = any free port, printed)")
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--host", cli->host,
+                  "IPv4 address to listen on (default 127.0.0.1, this machine only)");
   cmd->callback([cli] { runServe(*cli); });
 }
 

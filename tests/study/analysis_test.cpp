@@ -1,12 +1,13 @@
 // Analysis of synthetic results with a known effect: Table I counts, the t statistic of a
 // hand-worked example, per-data-set accuracy, timeouts, duplicates, CSV errors and the plot.
+#include "kinvis/study/analysis.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 
 #include "kinvis/core/error.hpp"
-#include "kinvis/study/analysis.hpp"
 #include "kinvis/study/plot.hpp"
 
 namespace kinvis {
@@ -27,9 +28,10 @@ StudyManifest smallStudy() {
 // sqrt(0.5 / 3) = 0.408248, se = sd / 2 = 0.204124, t = 0.5 / se = sqrt(6) = 2.449490, df = 3;
 // one-sided p (df 3: P(|T| < t) = 2/pi (th + sin th cos th), th = atan(t / sqrt 3)) = 0.045858.
 std::vector<StudyAnswer> knownEffect(const StudyManifest& m) {
-  const std::map<std::string, double> want = {{"d01/kinetic/max", 1}, {"d01/kinetic/min", 1}, {"d02/kinetic/max", 1},
-                                              {"d02/kinetic/min", 0.5}, {"d01/static/max", 0.5}, {"d01/static/min", 0},
-                                              {"d02/static/max", 1}, {"d02/static/min", 0}};
+  const std::map<std::string, double> want = {{"d01/kinetic/max", 1},  {"d01/kinetic/min", 1},
+                                              {"d02/kinetic/max", 1},  {"d02/kinetic/min", 0.5},
+                                              {"d01/static/max", 0.5}, {"d01/static/min", 0},
+                                              {"d02/static/max", 1},   {"d02/static/min", 0}};
   std::map<std::string, int> seen;
   std::vector<StudyAnswer> out;
   int line = 2;
@@ -39,7 +41,8 @@ std::vector<StudyAnswer> knownEffect(const StudyManifest& m) {
       const StudyDataset& d = m.datasets[size_t(t.dataset)];
       ++trial;
       for (StudyTask task : {StudyTask::Max, StudyTask::Min}) {
-        const std::string key = d.id + "/" + m.conditions[size_t(t.condition)] + "/" + (task == StudyTask::Max ? "max" : "min");
+        const std::string key = d.id + "/" + m.conditions[size_t(t.condition)] + "/" +
+                                (task == StudyTask::Max ? "max" : "min");
         const int k = seen[key]++;  // 0 or 1: the first / second participant with this cell
         const bool correct = want.at(key) == 1 || (want.at(key) == 0.5 && k == 0);
         StudyAnswer a;
@@ -57,7 +60,8 @@ std::vector<StudyAnswer> knownEffect(const StudyManifest& m) {
         a.answered = true;
         a.click = m.framing.pixelFromGround(correct ? right.at : wrong.at);
         a.timeMs = 1000.0 * (task == StudyTask::Max ? 2 + p : 5 + p);
-        if (!correct && key == "d02/kinetic/min") a.answered = false, a.timeMs = 30000;  // a timeout
+        if (!correct && key == "d02/kinetic/min")
+          a.answered = false, a.timeMs = 30000;  // a timeout
         out.push_back(a);
       }
     }
@@ -127,8 +131,9 @@ TEST(StudyAnalysis, PairByParticipantDuplicatesAndUnknownNames) {
 
 TEST(StudyAnswers, CsvRoundTripAndErrorsNameTheLine) {
   const std::string header = answersCsvHeader() + "\n";
-  const auto ok = parseAnswersCsv(header + "3,abc123,1,0,d01,kinetic,max,10.5,20.25,0.1,0.2,1234,0\n"
-                                           "3,abc123,1,0,d01,kinetic,min,,,,,30000,1\r\n\n",
+  const auto ok = parseAnswersCsv(header +
+                                      "3,abc123,1,0,d01,kinetic,max,10.5,20.25,0.1,0.2,1234,0\n"
+                                      "3,abc123,1,0,d01,kinetic,min,,,,,30000,1\r\n\n",
                                   "r.csv");
   ASSERT_EQ(ok.size(), 2u);
   EXPECT_EQ(ok[0].participant, 3);
@@ -136,9 +141,10 @@ TEST(StudyAnswers, CsvRoundTripAndErrorsNameTheLine) {
   EXPECT_DOUBLE_EQ(ok[0].click.py, 20.25);
   EXPECT_EQ(ok[1].task, StudyTask::Min);
   EXPECT_FALSE(ok[1].answered);
-  const char* bad[] = {"3,abc,1,0,d01,kinetic,middle,1,1,0,0,10,0\n", "3,abc,1,0,d01,kinetic,max,1,1,0,0,10\n",
-                       "x,abc,1,0,d01,kinetic,max,1,1,0,0,10,0\n",    "3,a b,1,0,d01,kinetic,max,1,1,0,0,10,0\n",
-                       "3,abc,1,0,d01,kinetic,max,,,,,10,0\n",        "3,abc,1,0,d01,kinetic,max,1,1,0,0,-5,0\n"};
+  const char* bad[] = {
+      "3,abc,1,0,d01,kinetic,middle,1,1,0,0,10,0\n", "3,abc,1,0,d01,kinetic,max,1,1,0,0,10\n",
+      "x,abc,1,0,d01,kinetic,max,1,1,0,0,10,0\n",    "3,a b,1,0,d01,kinetic,max,1,1,0,0,10,0\n",
+      "3,abc,1,0,d01,kinetic,max,,,,,10,0\n",        "3,abc,1,0,d01,kinetic,max,1,1,0,0,-5,0\n"};
   for (const char* row : bad) {
     try {
       parseAnswersCsv(header + "3,abc,1,0,d01,kinetic,max,1,1,0,0,10,0\n" + row, "r.csv");
@@ -158,7 +164,8 @@ TEST(StudyPlot, BarHeightsFollowTheShares) {
   ASSERT_EQ(plot.bars.size(), 6u);
   const int full = plot.baselineY - plot.fullY;
   for (const PlotBar& bar : plot.bars) {
-    SCOPED_TRACE("condition " + std::to_string(bar.condition) + " task " + std::to_string(bar.task));
+    SCOPED_TRACE("condition " + std::to_string(bar.condition) + " task " +
+                 std::to_string(bar.task));
     EXPECT_NEAR(bar.share, a.byCondition[size_t(bar.condition)].share(bar.task), 1e-12);
     EXPECT_NEAR(double(bar.y1 - bar.y0) / full, bar.share, 1.0 / full);
     const int x = (bar.x0 + bar.x1) / 2 - 4;  // left of the data-set dots of the Combined bars

@@ -41,7 +41,9 @@ Result run(const std::string& command) {
   return r;
 }
 
-Result kinvis(const std::string& args) { return run("'" KINVIS_EXE "' " + args); }
+Result kinvis(const std::string& args) {
+  return run("'" KINVIS_EXE "' " + args);
+}
 
 fs::path tempDir(const std::string& name) {
   const char* base = std::getenv("KINVIS_TEST_TMP");
@@ -60,8 +62,9 @@ std::string readFile(const fs::path& p) {
 
 // Frame `index` of an image or video as RGB bytes, decoded by ffmpeg.
 std::vector<uint8_t> decodeFrame(const fs::path& file, int index) {
-  const Result r = run("ffmpeg -v error -i '" + file.string() + "' -vf 'select=eq(n\\," + std::to_string(index) +
-                       ")' -frames:v 1 -f rawvideo -pix_fmt rgb24 - 2>/dev/null");
+  const Result r =
+      run("ffmpeg -v error -i '" + file.string() + "' -vf 'select=eq(n\\," + std::to_string(index) +
+          ")' -frames:v 1 -f rawvideo -pix_fmt rgb24 - 2>/dev/null");
   return std::vector<uint8_t>(r.output.begin(), r.output.end());
 }
 
@@ -73,8 +76,9 @@ double jsonNumber(const std::string& text, const std::string& key, size_t from =
 }
 
 constexpr int kSize = 160;
-const std::string kGenerate = "study generate --datasets 2 --size 160x160 --seconds 1 --fps 10 --participants 2 "
-                              "--particles 300 --mesh-n 48 --warmup 5 --seed 4 ";
+const std::string kGenerate =
+    "study generate --datasets 2 --size 160x160 --seconds 1 --fps 10 --participants 2 "
+    "--particles 300 --mesh-n 48 --warmup 5 --seed 4 ";
 
 class StudyCli : public ::testing::Test {
  protected:
@@ -106,12 +110,14 @@ TEST_F(StudyCli, GenerateWritesTheWholeKit) {
     EXPECT_GT(fs::file_size(dir / "stimuli" / (std::string(id) + "-kinetic.webm")), 100u) << id;
   }
   // WebM VP9 of the requested size and length (1 s at 10 frames/s).
-  const Result probe = run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                           "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" +
-                           (dir / "stimuli/d01-kinetic.webm").string() + "'");
+  const Result probe =
+      run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+          "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" +
+          (dir / "stimuli/d01-kinetic.webm").string() + "'");
   EXPECT_EQ(probe.output, "vp9,160,160,10\n");
   // No temporary left beside the study.
-  for (const auto& e : fs::directory_iterator(dir.parent_path())) EXPECT_EQ(e.path().filename(), "study");
+  for (const auto& e : fs::directory_iterator(dir.parent_path()))
+    EXPECT_EQ(e.path().filename(), "study");
   const std::string manifest = readFile(dir / "study.json");
   EXPECT_NE(manifest.find("\"projection\": \"orthographic\""), std::string::npos);
   EXPECT_EQ(readFile(dir / "study-data.js").rfind("window.KINVIS_STUDY = {", 0), 0u);
@@ -162,7 +168,8 @@ TEST_F(StudyCli, AnalyzeScoresPostedStyleResults) {
   const std::string m = readFile(dir / "study.json");
   const double xMin = jsonNumber(m, "x_min"), xMax = jsonNumber(m, "x_max");
   const double yMin = jsonNumber(m, "y_min"), yMax = jsonNumber(m, "y_max");
-  std::string csv = "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n";
+  std::string csv =
+      "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n";
   for (const std::string id : {"d01", "d02"})
     for (const std::string condition : {"static", "kinetic"})
       for (const std::string task : {"max", "min"}) {
@@ -172,38 +179,57 @@ TEST_F(StudyCli, AnalyzeScoresPostedStyleResults) {
         const size_t at = m.find(wrong ? "\"max\":" : "\"" + task + "\":", dataset);
         const double x = jsonNumber(m, "x", at), y = jsonNumber(m, "y", at);
         char row[256];
-        std::snprintf(row, sizeof row, "%d,%s,1,0,%s,%s,%s,%.3f,%.3f,0,0,1500,0\n", condition == "static" ? 1 : 2,
-                      condition == "static" ? "sa" : "sb", id.c_str(), condition.c_str(), task.c_str(),
+        std::snprintf(row, sizeof row, "%d,%s,1,0,%s,%s,%s,%.3f,%.3f,0,0,1500,0\n",
+                      condition == "static" ? 1 : 2, condition == "static" ? "sa" : "sb",
+                      id.c_str(), condition.c_str(), task.c_str(),
                       (x - xMin) / (xMax - xMin) * kSize, (yMax - y) / (yMax - yMin) * kSize);
         csv += row;
       }
   const fs::path results = dir.parent_path() / "mine.csv";
   std::ofstream(results) << csv;
   const fs::path plot = dir.parent_path() / "plot.png";
-  const Result r = kinvis("study analyze '" + results.string() + "' --manifest '" + dir.string() + "' --plot '" +
-                          plot.string() + "' --json '" + (dir.parent_path() / "a.json").string() + "'");
+  const Result r =
+      kinvis("study analyze '" + results.string() + "' --manifest '" + dir.string() + "' --plot '" +
+             plot.string() + "' --json '" + (dir.parent_path() / "a.json").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("Find Max\\s+2 \\(100%\\)\\s+2 \\(100%\\)"))) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex("Find Min\\s+2 \\(100%\\)\\s+0 \\(0%\\)"))) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("Find Max\\s+2 \\(100%\\)\\s+2 \\(100%\\)")))
+      << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("Find Min\\s+2 \\(100%\\)\\s+0 \\(0%\\)")))
+      << r.output;
   EXPECT_TRUE(std::regex_search(r.output, std::regex("df = 3"))) << r.output;
   EXPECT_GT(fs::file_size(plot), 500u);
   EXPECT_NE(readFile(dir.parent_path() / "a.json").find("\"p_one_sided\""), std::string::npos);
   // A stricter rule changes nothing for exact clicks; a bad rule is exit 2.
-  EXPECT_EQ(kinvis("study analyze '" + results.string() + "' --manifest '" + dir.string() + "' --plot none --scoring radius=0.05").code, 0);
-  EXPECT_EQ(kinvis("study analyze '" + results.string() + "' --manifest '" + dir.string() + "' --scoring nearest").code, 2);
+  EXPECT_EQ(kinvis("study analyze '" + results.string() + "' --manifest '" + dir.string() +
+                   "' --plot none --scoring radius=0.05")
+                .code,
+            0);
+  EXPECT_EQ(kinvis("study analyze '" + results.string() + "' --manifest '" + dir.string() +
+                   "' --scoring nearest")
+                .code,
+            2);
 }
 
 TEST_F(StudyCli, BadInputExitsWithTwoAndOneLine) {
   const fs::path base = tempDir("bad");
-  struct Case { std::string args, expect; };
+  struct Case {
+    std::string args, expect;
+  };
   const std::vector<Case> cases = {
-      {std::regex_replace(kGenerate, std::regex("160x160"), "161x160") + "-o '" + (base / "a").string() + "'", "even"},
-      {kGenerate + "--conditions static,sound -o '" + (base / "b").string() + "'", "unknown condition"},
+      {std::regex_replace(kGenerate, std::regex("160x160"), "161x160") + "-o '" +
+           (base / "a").string() + "'",
+       "even"},
+      {kGenerate + "--conditions static,sound -o '" + (base / "b").string() + "'",
+       "unknown condition"},
       {kGenerate + "--scoring nearest -o '" + (base / "c").string() + "'", "--scoring"},
       {kGenerate + "--set pcd.nothing=1 -o '" + (base / "d").string() + "'", "no parameter"},
       {kGenerate + "-o '" + dir_->string() + "'", "not empty"},
-      {"study analyze '" + (base / "missing.csv").string() + "' --manifest '" + dir_->string() + "'", "cannot read"},
-      {"study analyze '" + (dir_->string() + "/study.json") + "' --manifest '" + dir_->string() + "'", "not a kinvis study results file"},
+      {"study analyze '" + (base / "missing.csv").string() + "' --manifest '" + dir_->string() +
+           "'",
+       "cannot read"},
+      {"study analyze '" + (dir_->string() + "/study.json") + "' --manifest '" + dir_->string() +
+           "'",
+       "not a kinvis study results file"},
       {"study serve '" + base.string() + "'", "not a study directory"},
   };
   for (const Case& c : cases) {
@@ -223,9 +249,11 @@ TEST_F(StudyCli, BadInputExitsWithTwoAndOneLine) {
   EXPECT_TRUE(fs::exists(other / "notes.txt"));
   // A bad row in a results file names its line.
   const fs::path bad = base / "bad.csv";
-  std::ofstream(bad) << "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n"
-                        "1,s,1,0,d01,static,max,1,1,0,0,10,0\n1,s,1,0,d01,static,highest,1,1,0,0,10,0\n";
-  const Result r = kinvis("study analyze '" + bad.string() + "' --manifest '" + dir_->string() + "'");
+  std::ofstream(bad)
+      << "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n"
+         "1,s,1,0,d01,static,max,1,1,0,0,10,0\n1,s,1,0,d01,static,highest,1,1,0,0,10,0\n";
+  const Result r =
+      kinvis("study analyze '" + bad.string() + "' --manifest '" + dir_->string() + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("bad.csv:line 3: task 'highest'"), std::string::npos) << r.output;
 }
@@ -258,7 +286,8 @@ TEST_F(StudyCli, ServeGivesFilesRangesAndStoresPostedAnswers) {
   if (pid == 0) {
     dup2(out[1], 1);
     close(out[0]);
-    execl(KINVIS_EXE, KINVIS_EXE, "study", "serve", dir_->c_str(), "--port", "0", static_cast<char*>(nullptr));
+    execl(KINVIS_EXE, KINVIS_EXE, "study", "serve", dir_->c_str(), "--port", "0",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);
@@ -274,20 +303,33 @@ TEST_F(StudyCli, ServeGivesFilesRangesAndStoresPostedAnswers) {
   EXPECT_NE(index.find("text/html"), std::string::npos);
   EXPECT_EQ(http(port, "GET /../study.json HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 404", 0), 0u);
   EXPECT_EQ(http(port, "GET /%2e%2e/x HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 404", 0), 0u);
-  const std::string range = http(port, "GET /stimuli/d01-kinetic.webm HTTP/1.1\r\nRange: bytes=0-9\r\n\r\n");
+  const std::string range =
+      http(port, "GET /stimuli/d01-kinetic.webm HTTP/1.1\r\nRange: bytes=0-9\r\n\r\n");
   EXPECT_EQ(range.rfind("HTTP/1.1 206", 0), 0u) << range.substr(0, 200);
   EXPECT_NE(range.find("Content-Length: 10\r\n"), std::string::npos);
-  EXPECT_EQ(range.substr(range.find("\r\n\r\n") + 4), readFile(*dir_ / "stimuli/d01-kinetic.webm").substr(0, 10));
+  EXPECT_EQ(range.substr(range.find("\r\n\r\n") + 4),
+            readFile(*dir_ / "stimuli/d01-kinetic.webm").substr(0, 10));
 
-  const std::string csv = "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n"
-                          "7,abc,1,0,d01,static,max,1,1,0,0,10,0\n";
-  const std::string post = http(port, "POST /results?participant=7&session=abc HTTP/1.1\r\nContent-Type: text/csv\r\n"
-                                      "Content-Length: " + std::to_string(csv.size()) + "\r\n\r\n" + csv);
+  const std::string csv =
+      "participant,session,trial,practice,dataset,condition,task,px,py,x,y,time_ms,timed_out\n"
+      "7,abc,1,0,d01,static,max,1,1,0,0,10,0\n";
+  const std::string post =
+      http(port,
+           "POST /results?participant=7&session=abc HTTP/1.1\r\nContent-Type: text/csv\r\n"
+           "Content-Length: " +
+               std::to_string(csv.size()) + "\r\n\r\n" + csv);
   EXPECT_EQ(post.rfind("HTTP/1.1 200", 0), 0u) << post;
   EXPECT_EQ(readFile(*dir_ / "results/p007-abc.csv"), csv);
   const std::string junk = "hello";
-  EXPECT_EQ(http(port, "POST /results?participant=7&session=abd HTTP/1.1\r\nContent-Length: 5\r\n\r\n" + junk).rfind("HTTP/1.1 400", 0), 0u);
-  EXPECT_EQ(http(port, "POST /results?participant=7&session=../x HTTP/1.1\r\nContent-Length: 0\r\n\r\n").rfind("HTTP/1.1 400", 0), 0u);
+  EXPECT_EQ(
+      http(port,
+           "POST /results?participant=7&session=abd HTTP/1.1\r\nContent-Length: 5\r\n\r\n" + junk)
+          .rfind("HTTP/1.1 400", 0),
+      0u);
+  EXPECT_EQ(
+      http(port, "POST /results?participant=7&session=../x HTTP/1.1\r\nContent-Length: 0\r\n\r\n")
+          .rfind("HTTP/1.1 400", 0),
+      0u);
   EXPECT_FALSE(fs::exists(*dir_ / "results/p007-abd.csv"));
   fs::remove(*dir_ / "results/p007-abc.csv");
 

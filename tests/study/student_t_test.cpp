@@ -1,9 +1,9 @@
 // The Student t CDF through the regularized incomplete beta, against closed forms and tables.
+#include "kinvis/study/student_t.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "kinvis/study/student_t.hpp"
 
 namespace kinvis {
 namespace {
@@ -33,12 +33,14 @@ double twoSidedInner(double t, int df) {
 }
 
 TEST(StudentT, IncompleteBetaKnownValues) {
-  for (double a : {0.5, 1.0, 2.5, 13.5}) EXPECT_NEAR(regularizedIncompleteBeta(a, a, 0.5), 0.5, 1e-12);
+  for (double a : {0.5, 1.0, 2.5, 13.5})
+    EXPECT_NEAR(regularizedIncompleteBeta(a, a, 0.5), 0.5, 1e-12);
   for (double x : {0.01, 0.3, 0.77, 0.999}) {
     EXPECT_NEAR(regularizedIncompleteBeta(1, 3.5, x), 1 - std::pow(1 - x, 3.5), 1e-12);
     EXPECT_NEAR(regularizedIncompleteBeta(2.5, 1, x), std::pow(x, 2.5), 1e-12);
     // I_x(a, b) = 1 - I_{1-x}(b, a)
-    EXPECT_NEAR(regularizedIncompleteBeta(3.2, 0.7, x), 1 - regularizedIncompleteBeta(0.7, 3.2, 1 - x), 1e-12);
+    EXPECT_NEAR(regularizedIncompleteBeta(3.2, 0.7, x),
+                1 - regularizedIncompleteBeta(0.7, 3.2, 1 - x), 1e-12);
   }
   EXPECT_EQ(regularizedIncompleteBeta(2, 3, 0), 0);
   EXPECT_EQ(regularizedIncompleteBeta(2, 3, 1), 1);
@@ -46,7 +48,7 @@ TEST(StudentT, IncompleteBetaKnownValues) {
 
 TEST(StudentT, CdfMatchesClosedForms) {
   for (double t : {-3.0, -0.7, 0.0, 0.4, 1.0, 2.5, 12.0}) {
-    EXPECT_NEAR(studentTCdf(t, 1), 0.5 + std::atan(t) / M_PI, 1e-12);           // Cauchy
+    EXPECT_NEAR(studentTCdf(t, 1), 0.5 + std::atan(t) / M_PI, 1e-12);             // Cauchy
     EXPECT_NEAR(studentTCdf(t, 2), 0.5 + t / (2 * std::sqrt(t * t + 2)), 1e-12);  // df = 2
   }
   for (int df : {3, 4, 5, 10, 27, 28, 61})
@@ -81,12 +83,13 @@ TEST(StudentT, PairedTestHandWorked) {
   EXPECT_NEAR(r.pOneSided, 0.01202, 2e-5);
   EXPECT_NEAR(r.pTwoSided, 2 * r.pOneSided, 1e-12);
   // The other direction has p near 1.
-  EXPECT_NEAR(pairedTTest({0.4, 0.5, 0.5, 0.6, 0.3}, {0.6, 0.8, 0.5, 0.9, 0.7}).pOneSided, 1 - 0.01202, 2e-5);
+  EXPECT_NEAR(pairedTTest({0.4, 0.5, 0.5, 0.6, 0.3}, {0.6, 0.8, 0.5, 0.9, 0.7}).pOneSided,
+              1 - 0.01202, 2e-5);
 }
 
 TEST(StudentT, PairedTestDegenerateCases) {
   EXPECT_FALSE(pairedTTest({1}, {0}).defined);                 // one pair
-  EXPECT_FALSE(pairedTTest({0.5, 0.5}, {0.5, 0.5}).defined);  // no difference at all
+  EXPECT_FALSE(pairedTTest({0.5, 0.5}, {0.5, 0.5}).defined);   // no difference at all
   const PairedTTest same = pairedTTest({1, 1, 1}, {0, 0, 0});  // constant positive difference
   EXPECT_TRUE(same.defined);
   EXPECT_TRUE(std::isinf(same.t) && same.t > 0);

@@ -54,7 +54,9 @@ TEST(StudyDatasets, TallestAndDeepestAreTwiceEveryOtherAndAreTheTrueExtremes) {
       EXPECT_NEAR(d.max.z, d.info.heightAt(d.max.at.x, d.max.at.y), 1e-12);
       EXPECT_GT(d.max.z, 0);
       EXPECT_LT(d.min.z, 0);
-      EXPECT_LT(std::hypot(d.max.at.x - d.info.bumps[0].center.x(), d.max.at.y - d.info.bumps[0].center.y()), 0.01);
+      EXPECT_LT(std::hypot(d.max.at.x - d.info.bumps[0].center.x(),
+                           d.max.at.y - d.info.bumps[0].center.y()),
+                0.01);
     }
     EXPECT_EQ(specs.size(), 14u);  // all different
   }
@@ -65,9 +67,13 @@ TEST(StudyDatasets, TallestAndDeepestAreTwiceEveryOtherAndAreTheTrueExtremes) {
 }
 
 TEST(StudyAssignment, CounterbalancedLatinSquare) {
-  struct Case { int participants, datasets, conditions; };
-  for (const Case c : {Case{22, 14, 2}, Case{6, 5, 3}, Case{4, 2, 2}, Case{7, 9, 2}, Case{3, 1, 3}}) {
-    SCOPED_TRACE(std::to_string(c.participants) + " x " + std::to_string(c.datasets) + " x " + std::to_string(c.conditions));
+  struct Case {
+    int participants, datasets, conditions;
+  };
+  for (const Case c :
+       {Case{22, 14, 2}, Case{6, 5, 3}, Case{4, 2, 2}, Case{7, 9, 2}, Case{3, 1, 3}}) {
+    SCOPED_TRACE(std::to_string(c.participants) + " x " + std::to_string(c.datasets) + " x " +
+                 std::to_string(c.conditions));
     const StudyAssignment a = makeAssignment(c.participants, c.datasets, c.conditions, 11);
     ASSERT_EQ(int(a.participants.size()), c.participants);
     std::set<std::vector<int>> orders;
@@ -83,7 +89,7 @@ TEST(StudyAssignment, CounterbalancedLatinSquare) {
         perCondition[size_t(t.condition)] += 1;
       }
       EXPECT_EQ(int(seen.size()), c.datasets);  // every data set exactly once
-      for (int n : perCondition) {               // conditions balanced within the session
+      for (int n : perCondition) {              // conditions balanced within the session
         EXPECT_GE(n, c.datasets / c.conditions);
         EXPECT_LE(n, (c.datasets + c.conditions - 1) / c.conditions);
       }
@@ -109,7 +115,8 @@ TEST(StudyAssignment, CounterbalancedLatinSquare) {
     for (const AssignedTrial& t : trials) kinetic += t.condition == 1;
   EXPECT_EQ(kinetic, 154);
   // Deterministic per seed.
-  EXPECT_EQ(makeAssignment(5, 6, 2, 9).participants[3][2].dataset, makeAssignment(5, 6, 2, 9).participants[3][2].dataset);
+  EXPECT_EQ(makeAssignment(5, 6, 2, 9).participants[3][2].dataset,
+            makeAssignment(5, 6, 2, 9).participants[3][2].dataset);
 }
 
 TEST(StudyFraming, PixelGroundRoundTripAndOrientation) {
@@ -148,7 +155,8 @@ TEST(StudyScoring, BasinRadiusAndSigmaRules) {
     // nearPeak is closer to the peak than to bump k; it is correct unless a third bump is nearer.
     bool otherNearer = false;
     for (size_t j = 1; j < d.info.bumps.size(); ++j)
-      otherNearer = otherNearer || std::hypot(nearPeak.x - d.info.bumps[j].center.x(), nearPeak.y - d.info.bumps[j].center.y()) <
+      otherNearer = otherNearer || std::hypot(nearPeak.x - d.info.bumps[j].center.x(),
+                                              nearPeak.y - d.info.bumps[j].center.y()) <
                                        std::hypot(nearPeak.x - d.max.at.x, nearPeak.y - d.max.at.y);
     EXPECT_EQ(isCorrectClick(d, StudyTask::Max, nearPeak, basin), !otherNearer);
   }
@@ -161,7 +169,8 @@ TEST(StudyScoring, BasinRadiusAndSigmaRules) {
   EXPECT_FALSE(isCorrectClick(d, StudyTask::Min, {d.min.at.x, d.min.at.y + 1.02 * s}, sigma));
   EXPECT_EQ(radius.text(), "radius=0.1");
   EXPECT_EQ(parseScoringRule("basin", "--rule").text(), "basin");
-  for (const char* bad : {"", "radius", "radius=0", "radius=-1", "sigma=x", "nearest", "radius=1e999"})
+  for (const char* bad :
+       {"", "radius", "radius=0", "radius=-1", "sigma=x", "nearest", "radius=1e999"})
     EXPECT_THROW(parseScoringRule(bad, "--rule"), InputError) << bad;
 }
 

@@ -13,7 +13,8 @@
 namespace kinvis {
 
 double TaskCounts::share(int task) const {
-  return total[task] > 0 ? double(correct[task]) / total[task] : std::numeric_limits<double>::quiet_NaN();
+  return total[task] > 0 ? double(correct[task]) / total[task]
+                         : std::numeric_limits<double>::quiet_NaN();
 }
 
 namespace {
@@ -63,9 +64,13 @@ StudyAnalysis analyzeStudy(const StudyManifest& manifest, const std::vector<Stud
     if (a.practice) continue;
     const std::string where = "line " + std::to_string(a.line);
     const int d = manifest.datasetIndex(a.dataset);
-    if (d < 0) throw InputError(a.source, where, "data set '" + a.dataset + "' is not in the study manifest");
+    if (d < 0)
+      throw InputError(a.source, where,
+                       "data set '" + a.dataset + "' is not in the study manifest");
     const int c = manifest.conditionIndex(a.condition);
-    if (c < 0) throw InputError(a.source, where, "condition '" + a.condition + "' is not in the study manifest");
+    if (c < 0)
+      throw InputError(a.source, where,
+                       "condition '" + a.condition + "' is not in the study manifest");
     const int task = a.task == StudyTask::Max ? 0 : 1;
     if (!seen.insert({a.session, a.dataset, task}).second) {
       ++duplicates;
@@ -87,16 +92,19 @@ StudyAnalysis analyzeStudy(const StudyManifest& manifest, const std::vector<Stud
     ++r.answers;
   }
   if (duplicates > 0)
-    r.warnings.push_back(std::to_string(duplicates) +
-                         " answers repeated for the same session, data set and task were counted once "
-                         "(was a results file given twice?)");
+    r.warnings.push_back(
+        std::to_string(duplicates) +
+        " answers repeated for the same session, data set and task were counted once "
+        "(was a results file given twice?)");
   r.participants = int(byParticipant.size());
   r.sessions = int(sessions.size());
   r.times.assign(nc, std::vector<TimeStats>(2));
   for (size_t c = 0; c < nc; ++c)
-    for (int t = 0; t < 2; ++t) r.times[c][size_t(t)] = timeStats(seconds[c][size_t(t)], timeouts[c][size_t(t)]);
+    for (int t = 0; t < 2; ++t)
+      r.times[c][size_t(t)] = timeStats(seconds[c][size_t(t)], timeouts[c][size_t(t)]);
 
-  const int ct = manifest.conditionIndex(options.treatment), cc = manifest.conditionIndex(options.control);
+  const int ct = manifest.conditionIndex(options.treatment),
+            cc = manifest.conditionIndex(options.control);
   r.hasTest = ct >= 0 && cc >= 0 && ct != cc;
   if (!r.hasTest) return r;
   std::vector<double> treated, control;
@@ -111,13 +119,16 @@ StudyAnalysis analyzeStudy(const StudyManifest& manifest, const std::vector<Stud
   };
   if (options.pairBy == PairBy::DatasetTask) {
     for (size_t d = 0; d < nd; ++d)
-      for (int task = 0; task < 2; ++task) addPair(r.byDataset[d][size_t(ct)], r.byDataset[d][size_t(cc)], task);
+      for (int task = 0; task < 2; ++task)
+        addPair(r.byDataset[d][size_t(ct)], r.byDataset[d][size_t(cc)], task);
   } else {
-    for (const auto& [participant, counts] : byParticipant) addPair(counts[size_t(ct)], counts[size_t(cc)], 2);
+    for (const auto& [participant, counts] : byParticipant)
+      addPair(counts[size_t(ct)], counts[size_t(cc)], 2);
   }
   if (dropped > 0)
-    r.warnings.push_back(std::to_string(dropped) + " pairs without answers in both " + options.treatment +
-                         " and " + options.control + " were left out of the t-test");
+    r.warnings.push_back(std::to_string(dropped) + " pairs without answers in both " +
+                         options.treatment + " and " + options.control +
+                         " were left out of the t-test");
   r.test = pairedTTest(treated, control);
   return r;
 }
@@ -150,18 +161,20 @@ std::string pValue(double p) {
 std::string formatAnalysis(const StudyAnalysis& a) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line,
-                "%d participants (%d sessions), %zu data sets, %d answers; correct = %s\n\n",
-                a.participants, a.sessions, a.datasetIds.size(), a.answers,
-                a.rule.kind == ScoringRule::Kind::Basin
-                    ? "in the basin of the true extremum (closer to it than to any other peak or valley)"
-                    : ("within " + a.rule.text() + " of the true extremum").c_str());
+  std::snprintf(
+      line, sizeof line,
+      "%d participants (%d sessions), %zu data sets, %d answers; correct = %s\n\n", a.participants,
+      a.sessions, a.datasetIds.size(), a.answers,
+      a.rule.kind == ScoringRule::Kind::Basin
+          ? "in the basin of the true extremum (closer to it than to any other peak or valley)"
+          : ("within " + a.rule.text() + " of the true extremum").c_str());
   out += line;
 
   // Table I: the paper's layout when the study is kinetic vs static, else one column per condition.
   std::vector<int> order;
   std::vector<std::string> headers;
-  const bool paperLayout = a.conditions.size() == 2 && a.hasTest && a.treatment == "kinetic" && a.control == "static";
+  const bool paperLayout =
+      a.conditions.size() == 2 && a.hasTest && a.treatment == "kinetic" && a.control == "static";
   if (paperLayout) {
     const bool kineticFirst = a.conditions[0] == "kinetic";
     order = {kineticFirst ? 0 : 1, kineticFirst ? 1 : 0};
@@ -182,33 +195,40 @@ std::string formatAnalysis(const StudyAnalysis& a) {
   out += "\n";
 
   if (a.hasTest) {
-    std::snprintf(line, sizeof line,
-                  "Paired t-test, %s vs %s, pairs = %s (n = %d): t = %.2f, df = %d, one-sided p = %s "
-                  "(two-sided p = %s; mean difference %+.3f)\n\n",
-                  a.treatment.c_str(), a.control.c_str(),
-                  a.pairBy == PairBy::DatasetTask ? "data set x task" : "participant", a.test.n, a.test.t,
-                  int(a.test.df), pValue(a.test.pOneSided).c_str(), pValue(a.test.pTwoSided).c_str(),
-                  a.test.meanDiff);
+    std::snprintf(
+        line, sizeof line,
+        "Paired t-test, %s vs %s, pairs = %s (n = %d): t = %.2f, df = %d, one-sided p = %s "
+        "(two-sided p = %s; mean difference %+.3f)\n\n",
+        a.treatment.c_str(), a.control.c_str(),
+        a.pairBy == PairBy::DatasetTask ? "data set x task" : "participant", a.test.n, a.test.t,
+        int(a.test.df), pValue(a.test.pOneSided).c_str(), pValue(a.test.pTwoSided).c_str(),
+        a.test.meanDiff);
     out += line;
   } else {
-    out += "No t-test: the study does not have both conditions '" + a.treatment + "' and '" + a.control + "'\n\n";
+    out += "No t-test: the study does not have both conditions '" + a.treatment + "' and '" +
+           a.control + "'\n\n";
   }
 
   out += "Accuracy by data set (correct / answers)\n" + pad("data set", 10);
-  for (int c : order) out += pad(a.conditions[size_t(c)] + " max", 13) + pad("min", 9) + pad("all", 8);
+  for (int c : order)
+    out += pad(a.conditions[size_t(c)] + " max", 13) + pad("min", 9) + pad("all", 8);
   out += "\n";
   for (size_t d = 0; d < a.datasetIds.size(); ++d) {
     out += pad(a.datasetIds[d], 10);
     for (int c : order) {
       const TaskCounts& k = a.byDataset[d][size_t(c)];
-      auto frac = [&](int t) { return std::to_string(k.correct[t]) + "/" + std::to_string(k.total[t]); };
+      auto frac = [&](int t) {
+        return std::to_string(k.correct[t]) + "/" + std::to_string(k.total[t]);
+      };
       char pct[16] = "-";
       if (k.total[2] > 0) std::snprintf(pct, sizeof pct, "%.0f%%", 100.0 * k.share(2));
       out += pad(frac(0), 13) + pad(frac(1), 9) + pad(pct, 8);
     }
     out += "\n";
   }
-  out += "\nTime to answer (seconds from stimulus onset: median / mean of answered clicks, timeouts)\n";
+  out +=
+      "\nTime to answer (seconds from stimulus onset: median / mean of answered clicks, "
+      "timeouts)\n";
   out += pad("condition", 12) + pad("max", 22) + pad("min", 22) + "\n";
   for (int c : order) {
     out += pad(a.conditions[size_t(c)], 12);

@@ -12,14 +12,16 @@ namespace kinvis {
 
 /// What the paired t-test pairs.
 enum class PairBy {
-  DatasetTask,  ///< the paper's "matching shape": one pair per data set and task (14 x 2 = 28, df 27)
+  DatasetTask,  ///< the paper's "matching shape": one pair per data set and task (14 x 2 = 28, df
+                ///< 27)
   Participant,  ///< one pair per participant: their share correct in each condition
 };
 
 /// Settings of analyzeStudy.
 struct AnalysisOptions {
-  ScoringRule rule;                 ///< correctness rule
-  std::string treatment = "kinetic";///< condition expected to be better (the one-sided alternative)
+  ScoringRule rule;  ///< correctness rule
+  std::string treatment =
+      "kinetic";  ///< condition expected to be better (the one-sided alternative)
   std::string control = "static";
   PairBy pairBy = PairBy::DatasetTask;
 };
@@ -40,11 +42,11 @@ struct TimeStats {
 
 /// The whole result.
 struct StudyAnalysis {
-  std::vector<std::string> conditions;           ///< the manifest's, in its order
-  std::vector<TaskCounts> byCondition;           ///< [condition]
+  std::vector<std::string> conditions;  ///< the manifest's, in its order
+  std::vector<TaskCounts> byCondition;  ///< [condition]
   std::vector<std::string> datasetIds;
-  std::vector<std::vector<TaskCounts>> byDataset;///< [dataset][condition]
-  std::vector<std::vector<TimeStats>> times;     ///< [condition][task 0 max, 1 min]
+  std::vector<std::vector<TaskCounts>> byDataset;  ///< [dataset][condition]
+  std::vector<std::vector<TimeStats>> times;       ///< [condition][task 0 max, 1 min]
   int participants = 0, sessions = 0, answers = 0;
   bool hasTest = false;  ///< treatment and control are both conditions of the study
   std::string treatment, control;

@@ -22,7 +22,8 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   size_t start = 0;
   while (true) {
     const size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    fields.push_back(
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -32,7 +33,8 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 bool isName(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) return false;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+      return false;
   return true;
 }
 
@@ -51,20 +53,23 @@ std::vector<StudyAnswer> parseAnswersCsv(const std::string& text, const std::str
     const std::string where = "line " + std::to_string(lineNo);
     if (!headerSeen) {
       if (line != answersCsvHeader())
-        throw InputError(source, where, "not a kinvis study results file; expected the header '" +
-                                            answersCsvHeader() + "'");
+        throw InputError(
+            source, where,
+            "not a kinvis study results file; expected the header '" + answersCsvHeader() + "'");
       headerSeen = true;
       continue;
     }
     const std::vector<std::string> f = splitCsvLine(line);
     if (f.size() != 13)
-      throw InputError(source, where, "expected 13 comma-separated fields, found " + std::to_string(f.size()));
+      throw InputError(source, where,
+                       "expected 13 comma-separated fields, found " + std::to_string(f.size()));
     auto integer = [&](const std::string& s, const char* column, long lo, long hi) {
       char* end = nullptr;
       const long v = std::strtol(s.c_str(), &end, 10);
       if (s.empty() || *end != '\0' || v < lo || v > hi)
-        throw InputError(source, where, std::string(column) + " '" + s + "' is not an integer in [" +
-                                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        throw InputError(source, where,
+                         std::string(column) + " '" + s + "' is not an integer in [" +
+                             std::to_string(lo) + ", " + std::to_string(hi) + "]");
       return int(v);
     };
     auto number = [&](const std::string& s, const char* column) {
@@ -76,8 +81,9 @@ std::vector<StudyAnswer> parseAnswersCsv(const std::string& text, const std::str
     };
     auto name = [&](const std::string& s, const char* column) {
       if (!isName(s))
-        throw InputError(source, where, std::string(column) + " '" + s +
-                                            "' is not a name of letters, digits, '-', '_' or '.'");
+        throw InputError(
+            source, where,
+            std::string(column) + " '" + s + "' is not a name of letters, digits, '-', '_' or '.'");
       return s;
     };
     StudyAnswer a;

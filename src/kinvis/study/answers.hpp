@@ -22,8 +22,8 @@ const std::string& answersCsvHeader();
 
 /// One row of a results CSV.
 struct StudyAnswer {
-  std::string source;    ///< file it came from
-  int line = 0;          ///< line in that file
+  std::string source;  ///< file it came from
+  int line = 0;        ///< line in that file
   int participant = 0;
   std::string session;
   int trial = 0;
@@ -48,7 +48,7 @@ struct StudyManifest {
   std::vector<StudyDataset> datasets;
   StudyDataset practice;
   StudyAssignment assignment;
-  ScoringRule scoring;                  ///< the rule analyze uses unless told otherwise
+  ScoringRule scoring;  ///< the rule analyze uses unless told otherwise
   /// Index of the data set with that id, or -1.
   int datasetIndex(const std::string& id) const;
   /// Index of the condition with that name, or -1.

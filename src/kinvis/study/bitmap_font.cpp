@@ -1,8 +1,8 @@
 // The 5x7 bitmap font of RgbCanvas::drawText: the classic column-major glyphs (bit 0 = top row)
 // for ASCII ' ' to 'Z'; lower-case letters are drawn as upper-case.
-#include "kinvis/study/plot.hpp"
-
 #include <cctype>
+
+#include "kinvis/study/plot.hpp"
 
 namespace kinvis {
 
@@ -41,7 +41,9 @@ const uint8_t* glyph(char c) {
 }
 }  // namespace
 
-int RgbCanvas::textWidth(const std::string& text, int scale) { return int(text.size()) * 6 * scale; }
+int RgbCanvas::textWidth(const std::string& text, int scale) {
+  return int(text.size()) * 6 * scale;
+}
 
 int RgbCanvas::drawText(int x, int y, const std::string& text, Rgb8 color, int scale) {
   int cx = x;
@@ -50,7 +52,8 @@ int RgbCanvas::drawText(int x, int y, const std::string& text, Rgb8 color, int s
     for (int col = 0; col < 5; ++col)
       for (int row = 0; row < 7; ++row)
         if (g[col] >> row & 1)
-          fillRect(cx + col * scale, y + row * scale, cx + (col + 1) * scale, y + (row + 1) * scale, color);
+          fillRect(cx + col * scale, y + row * scale, cx + (col + 1) * scale, y + (row + 1) * scale,
+                   color);
     cx += 6 * scale;
   }
   return cx - x;

@@ -20,9 +20,9 @@ struct PixelPoint {
 
 /// The orthographic top-down frame of every stimulus of a study.
 struct StudyFraming {
-  int width = 512, height = 512;         ///< image size, pixels
-  double xMin = -1, xMax = 1;            ///< world x at the left / right image edge
-  double yMin = -1, yMax = 1;            ///< world y at the bottom / top image edge
+  int width = 512, height = 512;  ///< image size, pixels
+  double xMin = -1, xMax = 1;     ///< world x at the left / right image edge
+  double yMin = -1, yMax = 1;     ///< world y at the bottom / top image edge
 
   /// x = xMin + px / width * (xMax - xMin); y = yMax - py / height * (yMax - yMin).
   GroundPoint groundFromPixel(const PixelPoint& p) const;

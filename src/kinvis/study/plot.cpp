@@ -6,7 +6,8 @@
 
 namespace kinvis {
 
-RgbCanvas::RgbCanvas(int w, int h, Rgb8 background) : width(w), height(h), rgb(size_t(w) * size_t(h) * 3) {
+RgbCanvas::RgbCanvas(int w, int h, Rgb8 background)
+    : width(w), height(h), rgb(size_t(w) * size_t(h) * 3) {
   fillRect(0, 0, w, h, background);
 }
 
@@ -26,7 +27,8 @@ void RgbCanvas::fillRect(int x0, int y0, int x1, int y1, Rgb8 color) {
 
 namespace {
 // Condition colours (kinetic orange, static blue when in the paper's order), then more.
-const Rgb8 kPalette[] = {{222, 110, 36}, {58, 108, 196}, {64, 160, 90}, {150, 80, 170}, {120, 120, 120}};
+const Rgb8 kPalette[] = {
+    {222, 110, 36}, {58, 108, 196}, {64, 160, 90}, {150, 80, 170}, {120, 120, 120}};
 const Rgb8 kInk{30, 30, 34}, kGrid{215, 215, 220}, kPaper{255, 255, 255}, kDot{20, 20, 20};
 
 Rgb8 conditionColor(const StudyAnalysis& a, size_t c) {
@@ -64,7 +66,8 @@ AccuracyPlot plotAccuracy(const StudyAnalysis& a, int width, int height) {
   for (int t = 0; t < 3; ++t) {
     const int gx = left + t * groupWidth;
     const int barsX = gx + (groupWidth - barWidth * int(nc)) / 2;
-    cv.drawText(gx + (groupWidth - RgbCanvas::textWidth(groupNames[t])) / 2, bottom + 8, groupNames[t], kInk);
+    cv.drawText(gx + (groupWidth - RgbCanvas::textWidth(groupNames[t])) / 2, bottom + 8,
+                groupNames[t], kInk);
     for (size_t c = 0; c < nc; ++c) {
       const TaskCounts& counts = a.byCondition[c];
       if (counts.total[t] == 0) continue;
@@ -85,7 +88,8 @@ AccuracyPlot plotAccuracy(const StudyAnalysis& a, int width, int height) {
         for (size_t d = 0; d < a.byDataset.size(); ++d) {
           const TaskCounts& k = a.byDataset[d][c];
           if (k.total[2] == 0) continue;
-          const int x = bar.x0 + 3 + int((bar.x1 - bar.x0 - 6) * (d + 0.5) / double(a.byDataset.size()));
+          const int x =
+              bar.x0 + 3 + int((bar.x1 - bar.x0 - 6) * (d + 0.5) / double(a.byDataset.size()));
           const int y = yOf(k.share(2));
           cv.fillRect(x - 1, y - 1, x + 2, y + 2, kDot);
         }

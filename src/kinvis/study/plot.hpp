@@ -35,8 +35,8 @@ struct RgbCanvas {
 
 /// One bar of the accuracy plot, for callers (and tests) that want the geometry.
 struct PlotBar {
-  int condition = 0, task = 0;  ///< task 0 max, 1 min, 2 combined
-  double share = 0;             ///< correct / answers
+  int condition = 0, task = 0;         ///< task 0 max, 1 min, 2 combined
+  double share = 0;                    ///< correct / answers
   int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  ///< pixels; y1 is the baseline (0%), y0 the top
   Rgb8 color;
 };

@@ -32,15 +32,19 @@ ScoringRule parseScoringRule(const std::string& text, const std::string& option)
   return rule;
 }
 
-bool isCorrectClick(const StudyDataset& d, StudyTask task, const GroundPoint& g, const ScoringRule& rule) {
+bool isCorrectClick(const StudyDataset& d, StudyTask task, const GroundPoint& g,
+                    const ScoringRule& rule) {
   if (!std::isfinite(g.x) || !std::isfinite(g.y)) return false;
   const SurfaceExtremum& target = task == StudyTask::Max ? d.max : d.min;
   const int targetBump = task == StudyTask::Max ? d.info.tallestPeak() : d.info.deepestValley();
   const double toTarget = std::hypot(g.x - target.at.x, g.y - target.at.y);
   switch (rule.kind) {
-    case ScoringRule::Kind::Radius: return toTarget <= rule.value;
-    case ScoringRule::Kind::Sigma: return toTarget <= rule.value * d.info.bumps[size_t(targetBump)].sigma;
-    case ScoringRule::Kind::Basin: break;
+    case ScoringRule::Kind::Radius:
+      return toTarget <= rule.value;
+    case ScoringRule::Kind::Sigma:
+      return toTarget <= rule.value * d.info.bumps[size_t(targetBump)].sigma;
+    case ScoringRule::Kind::Basin:
+      break;
   }
   // Basin: the nearest of all peaks and valleys (the true extremum stands for its own bump).
   for (size_t k = 0; k < d.info.bumps.size(); ++k) {

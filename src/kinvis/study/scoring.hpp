@@ -25,6 +25,7 @@ struct ScoringRule {
 ScoringRule parseScoringRule(const std::string& text, const std::string& option);
 
 /// True when a click at ground point g answers `task` correctly on data set d.
-bool isCorrectClick(const StudyDataset& d, StudyTask task, const GroundPoint& g, const ScoringRule& rule);
+bool isCorrectClick(const StudyDataset& d, StudyTask task, const GroundPoint& g,
+                    const ScoringRule& rule);
 
 }  // namespace kinvis

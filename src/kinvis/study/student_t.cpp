@@ -44,8 +44,8 @@ double betaContinuedFraction(double a, double b, double x) {
 double regularizedIncompleteBeta(double a, double b, double x) {
   KINVIS_CHECK(a > 0 && b > 0 && x >= 0 && x <= 1, "incomplete beta outside its domain");
   if (x == 0 || x == 1) return x;
-  const double logFront = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
-                          b * std::log1p(-x);
+  const double logFront =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   const double front = std::exp(logFront);
   // The fraction converges fast for x < (a + 1) / (a + b + 2); use the symmetry otherwise.
   if (x < (a + 1) / (a + b + 2)) return front * betaContinuedFraction(a, b, x) / a;
@@ -73,7 +73,8 @@ PairedTTest pairedTTest(const std::vector<double>& a, const std::vector<double>&
   r.meanDiff = sum / r.n;
   if (r.n < 2) return r;
   double ss = 0;
-  for (size_t i = 0; i < a.size(); ++i) ss += (a[i] - b[i] - r.meanDiff) * (a[i] - b[i] - r.meanDiff);
+  for (size_t i = 0; i < a.size(); ++i)
+    ss += (a[i] - b[i] - r.meanDiff) * (a[i] - b[i] - r.meanDiff);
   r.sdDiff = std::sqrt(ss / (r.n - 1));
   r.df = r.n - 1;
   if (r.sdDiff == 0 && r.meanDiff == 0) return r;
@@ -81,9 +82,11 @@ PairedTTest pairedTTest(const std::vector<double>& a, const std::vector<double>&
   r.t = r.sdDiff == 0 ? std::copysign(std::numeric_limits<double>::infinity(), r.meanDiff)
                       : r.meanDiff / (r.sdDiff / std::sqrt(double(r.n)));
   r.pOneSided = 1 - studentTCdf(r.t, r.df);
-  if (r.t > 0) r.pOneSided = 0.5 * regularizedIncompleteBeta(0.5 * r.df, 0.5, r.df / (r.df + r.t * r.t));
+  if (r.t > 0)
+    r.pOneSided = 0.5 * regularizedIncompleteBeta(0.5 * r.df, 0.5, r.df / (r.df + r.t * r.t));
   if (std::isinf(r.t)) r.pOneSided = r.t > 0 ? 0.0 : 1.0;
-  r.pTwoSided = std::isinf(r.t) ? 0.0 : regularizedIncompleteBeta(0.5 * r.df, 0.5, r.df / (r.df + r.t * r.t));
+  r.pTwoSided =
+      std::isinf(r.t) ? 0.0 : regularizedIncompleteBeta(0.5 * r.df, 0.5, r.df / (r.df + r.t * r.t));
   return r;
 }
 

@@ -50,7 +50,8 @@ SurfaceExtremum refine(const HeightfieldInfo& info, GroundPoint start, double ra
 }
 
 // Largest |z| among extrema farther than `exclude` from `top`, divided by |top.z|.
-double secondRatio(const std::vector<SurfaceExtremum>& list, const SurfaceExtremum& top, double exclude) {
+double secondRatio(const std::vector<SurfaceExtremum>& list, const SurfaceExtremum& top,
+                   double exclude) {
   double second = 0;
   for (const SurfaceExtremum& e : list)
     if (std::hypot(e.at.x - top.at.x, e.at.y - top.at.y) > exclude && e.z * top.z > 0)
@@ -65,7 +66,8 @@ StudyDataset makeStudyDataset(const std::string& id, uint64_t heightfieldSeed,
   StudyDataset d;
   d.id = id;
   char spec[256];
-  std::snprintf(spec, sizeof spec, "builtin:heightfield?seed=%llu&peaks=%d&valleys=%d&height=%.9g&n=%d",
+  std::snprintf(spec, sizeof spec,
+                "builtin:heightfield?seed=%llu&peaks=%d&valleys=%d&height=%.9g&n=%d",
                 static_cast<unsigned long long>(heightfieldSeed), options.peaks, options.valleys,
                 options.height, options.meshN);
   d.spec = spec;
@@ -80,13 +82,17 @@ StudyDataset makeStudyDataset(const std::string& id, uint64_t heightfieldSeed,
   d.peakRatio = secondRatio(maxima, d.max, peak.sigma);
   d.valleyRatio = secondRatio(minima, d.min, valley.sigma);
   // Sec. VII: the tallest and the deepest are at least twice as high / deep as all others.
-  KINVIS_CHECK(d.peakRatio <= 0.5 && d.valleyRatio <= 0.5, "height field " + d.spec + " breaks the 2x rule");
-  for (const SurfaceExtremum& e : maxima) KINVIS_CHECK(e.z <= d.max.z, "refined maximum is not the highest");
-  for (const SurfaceExtremum& e : minima) KINVIS_CHECK(e.z >= d.min.z, "refined minimum is not the lowest");
+  KINVIS_CHECK(d.peakRatio <= 0.5 && d.valleyRatio <= 0.5,
+               "height field " + d.spec + " breaks the 2x rule");
+  for (const SurfaceExtremum& e : maxima)
+    KINVIS_CHECK(e.z <= d.max.z, "refined maximum is not the highest");
+  for (const SurfaceExtremum& e : minima)
+    KINVIS_CHECK(e.z >= d.min.z, "refined minimum is not the lowest");
   return d;
 }
 
-std::vector<StudyDataset> makeStudyDatasets(int count, uint64_t seed, const StudyDatasetOptions& options) {
+std::vector<StudyDataset> makeStudyDatasets(int count, uint64_t seed,
+                                            const StudyDatasetOptions& options) {
   std::vector<StudyDataset> out;
   for (int k = 0; k < count; ++k) {
     char id[16];

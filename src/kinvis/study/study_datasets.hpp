@@ -13,10 +13,10 @@ namespace kinvis {
 
 /// Shape of the generated height fields (the keys of builtin:heightfield).
 struct StudyDatasetOptions {
-  int peaks = 3;        ///< peaks per data set, the tallest included
-  int valleys = 3;      ///< valleys per data set, the deepest included
-  double height = 0.25; ///< height of the tallest peak, world units (the square is 2 wide)
-  int meshN = 128;      ///< grid cells per side of the rendered mesh
+  int peaks = 3;         ///< peaks per data set, the tallest included
+  int valleys = 3;       ///< valleys per data set, the deepest included
+  double height = 0.25;  ///< height of the tallest peak, world units (the square is 2 wide)
+  int meshN = 128;       ///< grid cells per side of the rendered mesh
 };
 
 /// A local extremum of the surface found on a sampling grid.
@@ -32,8 +32,8 @@ struct StudyDataset {
   HeightfieldInfo info;  ///< bumps; bumps[0] the tallest peak, bumps[1] the deepest valley
   SurfaceExtremum max;   ///< the highest point (closest to a viewer above), refined on the surface
   SurfaceExtremum min;   ///< the lowest point (farthest from the viewer)
-  double peakRatio = 0;   ///< second-highest local maximum / highest (the 2x rule: <= 0.5)
-  double valleyRatio = 0; ///< second-deepest local minimum / deepest (the 2x rule: <= 0.5)
+  double peakRatio = 0;  ///< second-highest local maximum / highest (the 2x rule: <= 0.5)
+  double valleyRatio = 0;  ///< second-deepest local minimum / deepest (the 2x rule: <= 0.5)
 };
 
 /// Local maxima and minima of the surface on an (n+1) x (n+1) grid over the square, strict
@@ -47,7 +47,8 @@ StudyDataset makeStudyDataset(const std::string& id, uint64_t heightfieldSeed,
                               const StudyDatasetOptions& options);
 
 /// `count` data sets d01..dNN for a study seed; the same seed gives the same data sets.
-std::vector<StudyDataset> makeStudyDatasets(int count, uint64_t seed, const StudyDatasetOptions& options);
+std::vector<StudyDataset> makeStudyDatasets(int count, uint64_t seed,
+                                            const StudyDatasetOptions& options);
 
 /// The practice data set of a study seed (never one of the study's data sets).
 StudyDataset makePracticeDataset(uint64_t seed, const StudyDatasetOptions& options);
