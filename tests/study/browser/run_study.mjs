@@ -51,7 +51,7 @@ function toPixel(g) {
 }
 
 const browser = await chromium.launch({ executablePath: chromiumPath, headless: true,
-  args: ["--no-sandbox", "--autoplay-policy=no-user-gesture-required"] });
+  args: ["--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu", "--autoplay-policy=no-user-gesture-required"] });
 const downloads = [];
 try {
   for (const participant of [1, 2]) {
