@@ -193,6 +193,33 @@ TEST(Viewer, ScriptedZoomMovesParticlesIntoTheView) {
   EXPECT_GT(on, 2 * off);
 }
 
+TEST(Viewer, EditedVolumeTfIsSavedBesideThePresetAndRendered) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("tf");
+  const fs::path preset = dir / "vol.toml";
+  writeText(dir / "s.txt", "0 tf-point 0.3 1\n1 save-preset " + preset.string() + "\n");
+  const std::string common = "'builtin:orbital?n=32' --particles 500 --size 200x150 --lock-step --hide-panel ";
+  Result r = view(common + "--frames 2 --script '" + (dir / "s.txt").string() + "' --screenshot '" +
+                  (dir / "edited.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(view(common + "--frames 2 --screenshot '" + (dir / "plain.png").string() + "'").code, 0);
+  std::ifstream in(preset);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("tf = \"" + (dir / "vol.tf").string() + "\""), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(dir / "vol.tf"));
+  const Rgb edited = readPng(dir / "edited.png", 200, 150), plain = readPng(dir / "plain.png", 200, 150);
+  ASSERT_EQ(edited.width, 200);
+  ASSERT_EQ(plain.width, 200);
+  int changed = 0;
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 200; ++x)
+      changed += std::abs(int(edited.at(x, y)[0]) - int(plain.at(x, y)[0])) +
+                     std::abs(int(edited.at(x, y)[2]) - int(plain.at(x, y)[2])) > 24;
+  EXPECT_GT(changed, 200) << "the new opaque point shows";
+  r = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" + (dir / "batch.png").string() + "'");
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
 TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
   REQUIRE_XVFB();
   const fs::path dir = tempDir("preset");

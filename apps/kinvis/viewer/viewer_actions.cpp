@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "commands.hpp"
 #include "kinvis/core/atomic_file.hpp"
@@ -218,7 +219,17 @@ void Viewer::savePreset(const std::string& path) {
   w.table("render");
   w.value("size", std::to_string(width_) + "x" + std::to_string(height_));
   w.value("steps-per-frame", (long long)live_.stepsPerFrame);
-  if (!live_.tf.empty()) w.value("tf", live_.tf);
+  std::string tf = live_.tf;
+  if (tfEdited_) {  // the edited TF goes in a file beside the preset
+    tf = std::filesystem::absolute(std::filesystem::path(path).replace_extension(".tf")).string();
+    try {
+      writeFileAtomic(tf, TransferFunction(tfPoints_).toText());
+    } catch (const InputError& e) {
+      status(e.what());
+      return;
+    }
+  }
+  if (!tf.empty()) w.value("tf", tf);
   w.value("volume-step", live_.scene.volume.stepVoxels);
   w.value("volume-opacity", live_.scene.volume.opacityScale);
   w.value("view-budget", live_.viewBudget ? "on" : "off");
@@ -344,6 +355,14 @@ void Viewer::runAction(const ScriptAction& a) {
     savePreset(a.args[0]);
   } else if (a.verb == "load-preset") {
     loadPreset(a.args[0]);
+  } else if (a.verb == "tf-point") {
+    if (!input_.volume) {
+      status("tf-point: the input is not a volume");
+      return;
+    }
+    prepareTfEditor();
+    const auto [lo, hi] = input_.volume->valueRange();
+    addTfPoint(lo + std::clamp(a.numbers[0], 0.0, 1.0) * (double(hi) - double(lo)), float(a.numbers[1]));
   } else if (a.verb == "quit") {
     quit_ = true;
   }

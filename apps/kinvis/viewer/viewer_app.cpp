@@ -144,6 +144,8 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   styleChanged_ = true;
   front_.reset();
   instances_.clear();
+  resetTfEditor();
+  if (!reuseInput) histogram_.clear();
   budgetViewValid_ = false;
   worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli.sim.threads), paused_ || live_.lockStep);
 }

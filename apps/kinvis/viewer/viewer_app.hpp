@@ -67,6 +67,11 @@ class Viewer {
   void frame();
   void handleInput();
   void drawPanel();
+  void drawTfEditor();   ///< viewer_tf_editor.cpp
+  void resetTfEditor();
+  void prepareTfEditor();  ///< histogram and the TF's points in absolute scalars
+  /// Adds a TF control point (absolute scalar, opacity in [0,1]) and applies the TF; its index.
+  int addTfPoint(double scalar, float opacity);
   void updateInstances(const CameraView& view, bool newState);
   void readWindow(Image& image, int width, int height) const;
   void writeMetrics();
@@ -90,6 +95,11 @@ class Viewer {
   Mat4f budgetView_ = Mat4f::Zero();
   std::shared_ptr<const DepthMap> depth_;   // depth of the frame drawn for depthView_
   Mat4f depthView_ = Mat4f::Zero();
+
+  std::vector<float> histogram_;                  // of the volume's values, log counts in [0, 1]
+  std::vector<TransferFunction::Point> tfPoints_; // the TF being edited, absolute scalars
+  bool tfEditValid_ = false, tfEdited_ = false;
+  int tfSelected_ = -1;
 
   std::vector<ScriptAction> script_;
   size_t nextAction_ = 0;

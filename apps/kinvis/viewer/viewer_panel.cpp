@@ -74,7 +74,7 @@ void Viewer::drawPanel() {
     }
   }
 
-  if (ImGui::CollapsingHeader("Appearance")) {
+  if (ImGui::CollapsingHeader("Appearance", input_.volume ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
     bool changed = false;
     ImGui::TextUnformatted("colour modes (combined)");
     int modes = int(live_.style.colorModes);
@@ -101,13 +101,17 @@ void Viewer::drawPanel() {
     ImGui::Checkbox("Gooch surface", &live_.scene.surface.gooch);
     ImGui::ColorEdit3("background", live_.scene.background.data());
     if (input_.volume) {
-      int tf = -1;
-      for (int k = 0; k < int(std::size(kTfPresets)); ++k)
-        if (live_.tf == kTfPresets[k]) tf = k;
-      if (ImGui::Combo("volume TF", &tf, kTfPresets, int(std::size(kTfPresets)))) {
-        live_.tf = kTfPresets[tf];
-        scene_->setTransferFunction(TransferFunction::preset(live_.tf));
+      const std::string preview = tfEdited_ ? "edited" : live_.tf.empty() ? "default for the input" : live_.tf;
+      if (ImGui::BeginCombo("volume TF", preview.c_str())) {
+        for (const char* name : kTfPresets)
+          if (ImGui::Selectable(name, live_.tf == name && !tfEdited_)) {
+            live_.tf = name;
+            scene_->setTransferFunction(TransferFunction::preset(live_.tf));
+            resetTfEditor();
+          }
+        ImGui::EndCombo();
       }
+      drawTfEditor();
       ImGui::SliderFloat("volume opacity", &live_.scene.volume.opacityScale, 0, 5, "%.2f");
       ImGui::SliderFloat("volume step", &live_.scene.volume.stepVoxels, 0.1f, 4, "%.2f voxels");
     }

@@ -24,7 +24,7 @@ const std::map<std::string, std::string>& signatures() {
       {"pan", "nn"},        {"view", "w"},        {"reset", ""},         {"pause", ""},
       {"resume", ""},       {"step", "n"},        {"panel", "o"},        {"shape", "w"},
       {"color", "w"},       {"particle-size", "n"}, {"screenshot", "f"}, {"record", "f"},
-      {"stop-record", ""},  {"save-preset", "f"}, {"load-preset", "f"},  {"quit", ""}};
+      {"stop-record", ""},  {"tf-point", "nn"},  {"save-preset", "f"}, {"load-preset", "f"},  {"quit", ""}};
   return s;
 }
 
@@ -77,6 +77,8 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
   if (a.verb == "set") checkRuleParam(path, where, a.args[0], a.numbers[0]);
   if (a.verb == "rule" && !makeRule(a.args[0])) throw InputError(path, where, "rule: unknown rule '" + a.args[0] + "'");
   if (a.verb == "zoom") positive(a.numbers[0], "the factor");
+  if (a.verb == "tf-point" && !(a.numbers[0] >= 0 && a.numbers[0] <= 1 && a.numbers[1] >= 0 && a.numbers[1] <= 1))
+    throw InputError(path, where, "tf-point: expected FRACTION OPACITY, both in [0, 1]");
   if (a.verb == "speed" && !(a.numbers[0] >= 0)) throw InputError(path, where, "speed: must be >= 0");
   if (a.verb == "lifetime" && !(a.numbers[0] >= 0)) throw InputError(path, where, "lifetime: must be >= 0");
   if (a.verb == "budget" && !(a.numbers[0] >= 1 && a.numbers[0] <= 1e8 && std::floor(a.numbers[0]) == a.numbers[0]))

@@ -5,6 +5,7 @@
 //   set RULE.PARAM V | rule NAME on|off | speed V | lifetime V | budget N | view-budget on|off
 //   orbit DAZ DEL | zoom F | pan DX DY | view NAME | reset
 //   pause | resume | step N | panel on|off | shape NAME | color MODES | particle-size PX
+//   tf-point FRACTION OPACITY (volumes: a rendering TF point at that fraction of the value range)
 //   screenshot FILE | record FILE.mp4 | stop-record | save-preset FILE | load-preset FILE | quit
 #include <string>
 #include <vector>
