@@ -17,7 +17,7 @@ struct StudyWebFile {
   const char* name;  ///< file name, e.g. "index.html"
   std::string_view contents;
 };
-/// The page files, in the order of web/study/embed.cmake (generated at build time).
+/// The page files (the list is in apps/kinvis/CMakeLists.txt; web/study/embed.cmake writes them).
 const std::vector<StudyWebFile>& studyWebFiles();
 
 /// Manifest file name inside a study directory.
