@@ -1,10 +1,11 @@
 #include "preset.hpp"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <toml++/toml.h>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rule.hpp"
@@ -31,7 +32,8 @@ std::string scalarText(const toml::node& node, const std::string& path, const st
   if (auto s = node.as_string()) return s->get();
   if (auto i = node.as_integer()) return std::to_string(i->get());
   if (auto f = node.as_floating_point()) {
-    if (!std::isfinite(f->get())) throw InputError(path, lineOf(node), key + ": expected a finite number");
+    if (!std::isfinite(f->get()))
+      throw InputError(path, lineOf(node), key + ": expected a finite number");
     return shortestDouble(f->get());
   }
   if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
@@ -39,7 +41,8 @@ std::string scalarText(const toml::node& node, const std::string& path, const st
 }
 
 // A scalar, or an array of scalars (one result each), as option texts.
-std::vector<std::string> valueTexts(const toml::node& node, const std::string& path, const std::string& key) {
+std::vector<std::string> valueTexts(const toml::node& node, const std::string& path,
+                                    const std::string& key) {
   if (auto a = node.as_array()) {
     std::vector<std::string> out;
     for (const toml::node& item : *a) {
@@ -49,7 +52,8 @@ std::vector<std::string> valueTexts(const toml::node& node, const std::string& p
     }
     return out;
   }
-  if (node.is_table()) throw InputError(path, lineOf(node), key + ": expected a value, not a table");
+  if (node.is_table())
+    throw InputError(path, lineOf(node), key + ": expected a value, not a table");
   return {scalarText(node, path, key)};
 }
 
@@ -66,16 +70,21 @@ class PresetApplier {
     try {
       root = toml::parse_file(path_);
     } catch (const toml::parse_error& e) {
-      throw InputError(path_, "line " + std::to_string(e.source().begin.line) + ", column " +
-                                  std::to_string(e.source().begin.column),
+      throw InputError(path_,
+                       "line " + std::to_string(e.source().begin.line) + ", column " +
+                           std::to_string(e.source().begin.column),
                        std::string(e.description()));
     }
     for (auto&& [key, node] : root) {
       const std::string name(key.str());
-      if (name == "rules" && node.is_table()) rules(*node.as_table());
-      else if (name == "camera" && node.is_table()) camera(*node.as_table());
-      else if (auto t = node.as_table()) flat(*t, name + ".");
-      else option(name, valueTexts(node, path_, name), node);
+      if (name == "rules" && node.is_table())
+        rules(*node.as_table());
+      else if (name == "camera" && node.is_table())
+        camera(*node.as_table());
+      else if (auto t = node.as_table())
+        flat(*t, name + ".");
+      else
+        option(name, valueTexts(node, path_, name), node);
     }
     // Preset parameters first, then the command line's, so the command line wins.
     if (!sets_.empty()) {
@@ -96,8 +105,10 @@ class PresetApplier {
     for (auto&& [key, node] : table) {
       const std::string name(key.str());
       if (node.is_table())
-        throw InputError(path_, lineOf(node), "[" + prefix + name + "]: tables inside tables are "
-                                                  "only for [rules.NAME]");
+        throw InputError(path_, lineOf(node),
+                         "[" + prefix + name +
+                             "]: tables inside tables are "
+                             "only for [rules.NAME]");
       option(name, valueTexts(node, path_, name), node);
     }
   }
@@ -110,14 +121,16 @@ class PresetApplier {
         std::vector<std::string> list = valueTexts(node, path_, "rules.enabled");
         std::string joined;
         for (const std::string& r : list) {
-          if (!makeRule(r)) throw InputError(path_, lineOf(node), "rules.enabled: unknown rule '" + r + "'");
+          if (!makeRule(r))
+            throw InputError(path_, lineOf(node), "rules.enabled: unknown rule '" + r + "'");
           joined += (joined.empty() ? "" : ",") + r;
         }
         option("rules", {joined.empty() ? "none" : joined}, node);
       } else if (auto params = node.as_table()) {
         ruleParams(name, *params);
       } else {
-        throw InputError(path_, lineOf(node), "rules." + name + ": expected enabled = [...] or a [rules.NAME] table");
+        throw InputError(path_, lineOf(node),
+                         "rules." + name + ": expected enabled = [...] or a [rules.NAME] table");
       }
     }
   }
@@ -127,7 +140,8 @@ class PresetApplier {
     if (!rule) {
       std::string known;
       for (const auto& r : ruleNames()) known += (known.empty() ? "" : ", ") + r;
-      throw InputError(path_, lineOf(table), "[rules." + ruleName + "]: unknown rule; expected one of " + known);
+      throw InputError(path_, lineOf(table),
+                       "[rules." + ruleName + "]: unknown rule; expected one of " + known);
     }
     const std::vector<RuleParam> params = rule->params();
     for (auto&& [key, node] : table) {
@@ -139,13 +153,15 @@ class PresetApplier {
         known += (known.empty() ? "" : ", ") + p.name;
         if (p.name == name) param = &p;
       }
-      if (!param) throw InputError(path_, lineOf(node), full + ": unknown parameter; the rule has " + known);
+      if (!param)
+        throw InputError(path_, lineOf(node), full + ": unknown parameter; the rule has " + known);
       const auto number = node.value<double>();
       if (!number || node.is_boolean())
         throw InputError(path_, lineOf(node), full + ": expected a number");
       if (!(*number >= param->min && *number <= param->max))
-        throw InputError(path_, lineOf(node), full + " = " + shortestDouble(*number) + ": out of range [" +
-                                                  shortestDouble(param->min) + ", " + shortestDouble(param->max) + "]");
+        throw InputError(path_, lineOf(node),
+                         full + " = " + shortestDouble(*number) + ": out of range [" +
+                             shortestDouble(param->min) + ", " + shortestDouble(param->max) + "]");
       if (overriddenByWeightOption(ruleName, name)) continue;
       sets_.push_back(full + "=" + shortestDouble(*number));
       if (!setNode_) setNode_ = &node;
@@ -173,18 +189,22 @@ class PresetApplier {
       const std::vector<std::string> texts = valueTexts(*node, path_, "camera." + part);
       const size_t want = (part == "up" || part == "eye" || part == "target") ? 3 : 1;
       if (texts.size() != want)
-        throw InputError(path_, lineOf(*node), "camera." + part + ": expected " +
-                                                   (want == 3 ? "[x, y, z]" : "one number"));
+        throw InputError(
+            path_, lineOf(*node),
+            "camera." + part + ": expected " + (want == 3 ? "[x, y, z]" : "one number"));
       spec += (spec.empty() ? "" : ",") + part + "=";
       for (size_t k = 0; k < texts.size(); ++k) spec += (k ? "," : "") + texts[k];
       if (!first) first = node;
     }
     for (auto&& [key, node] : table) {
       const std::string name(key.str());
-      if (name == "orbit") option("orbit", valueTexts(node, path_, "camera.orbit"), node);
+      if (name == "orbit")
+        option("orbit", valueTexts(node, path_, "camera.orbit"), node);
       else if (std::find(kCameraKeys.begin(), kCameraKeys.end(), name) == kCameraKeys.end())
-        throw InputError(path_, lineOf(node), "camera." + name + ": unknown key; expected eye, target, up, "
-                                                  "fov, az, el, dist or orbit");
+        throw InputError(path_, lineOf(node),
+                         "camera." + name +
+                             ": unknown key; expected eye, target, up, "
+                             "fov, az, el, dist or orbit");
     }
     if (first) option("camera", {spec}, *first);
   }
@@ -204,7 +224,8 @@ class PresetApplier {
     return positional && positional->get_positional() ? positional : nullptr;
   }
 
-  void option(const std::string& name, const std::vector<std::string>& texts, const toml::node& node) {
+  void option(const std::string& name, const std::vector<std::string>& texts,
+              const toml::node& node) {
     if (name == "preset" || name == "help")
       throw InputError(path_, lineOf(node), name + ": not allowed in a preset");
     if (name == "set") {  // merged with the command line's --set, see run()
@@ -215,8 +236,11 @@ class PresetApplier {
     CLI::Option* opt = const_cast<CLI::Option*>(findIn(command_, name));
     if (!opt) {
       if (knownElsewhere(name)) return;
-      throw InputError(path_, lineOf(node), "unknown key '" + name + "'; keys are the long option names "
-                                                "of `kinvis " + command_.get_name() + " --help`");
+      throw InputError(path_, lineOf(node),
+                       "unknown key '" + name +
+                           "'; keys are the long option names "
+                           "of `kinvis " +
+                           command_.get_name() + " --help`");
     }
     if (!opt->get_configurable() || opt->count() > 0) return;  // the command line wins
     opt->add_result(texts);
@@ -240,14 +264,18 @@ class PresetApplier {
 std::string quoted(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
     else if (static_cast<unsigned char>(c) < 0x20) {
       char buffer[8];
       std::snprintf(buffer, sizeof buffer, "\\u%04x", unsigned(c));
       out += buffer;
-    } else out += c;
+    } else
+      out += c;
   }
   return out + "\"";
 }
@@ -255,15 +283,18 @@ std::string quoted(const std::string& text) {
 }  // namespace
 
 void addPresetOption(CLI::App& command, std::string& path) {
-  command.add_option("--preset", path,
-                     "TOML file with option values (keys = long option names); the command line wins")
+  command
+      .add_option("--preset", path,
+                  "TOML file with option values (keys = long option names); the command line wins")
       ->each([&command, &path](const std::string& file) {
         path = file;  // each() replaces the callback that would have stored it
         applyPreset(command, file);
       });
 }
 
-void applyPreset(CLI::App& command, const std::string& path) { PresetApplier(command, path).run(); }
+void applyPreset(CLI::App& command, const std::string& path) {
+  PresetApplier(command, path).run();
+}
 
 std::string shortestFloat(float x) {
   char buffer[64];
@@ -276,13 +307,18 @@ std::string shortestFloat(float x) {
 }
 
 PresetWriter::PresetWriter() {
-  text_ = "# kinvis preset: read by `kinvis render|simulate|view --preset FILE`.\n"
-          "# Keys are the long option names; options on the command line win.\n";
+  text_ =
+      "# kinvis preset: read by `kinvis render|simulate|view --preset FILE`.\n"
+      "# Keys are the long option names; options on the command line win.\n";
 }
 
-void PresetWriter::comment(const std::string& text) { text_ += "# " + text + "\n"; }
+void PresetWriter::comment(const std::string& text) {
+  text_ += "# " + text + "\n";
+}
 
-void PresetWriter::table(const std::string& name) { text_ += "\n[" + name + "]\n"; }
+void PresetWriter::table(const std::string& name) {
+  text_ += "\n[" + name + "]\n";
+}
 
 void PresetWriter::value(const std::string& key, const std::string& text) {
   text_ += key + " = " + quoted(text) + "\n";

@@ -1,7 +1,6 @@
 // --preset FILE.toml on `simulate` and `render`: values fill the options the command line left
 // unset, the command line wins, and mistakes are one line naming the file and line, exit code 2.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace {
@@ -35,8 +35,9 @@ class Preset : public ::testing::Test {
  protected:
   void SetUp() override {
     const char* base = std::getenv("KINVIS_TEST_TMP");
-    dir_ = fs::path(base ? base : fs::temp_directory_path().string()) /
-           ("preset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        fs::path(base ? base : fs::temp_directory_path().string()) /
+        ("preset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -59,7 +60,7 @@ const std::string kPreset =
     "[simulation]\nparticles = 500\nseed = 3\nspeed = 0.02\nlifetime = 120\n"
     "[rules]\nenabled = [\"flock\", \"density\"]\n"
     "[rules.flock]\nk = 0.4\n[rules.density]\nrate = 0.01\n"
-    "[render]\nsize = \"64x48\"\nwarmup = 2\n"           // render keys: simulate skips them
+    "[render]\nsize = \"64x48\"\nwarmup = 2\n"  // render keys: simulate skips them
     "[camera]\naz = 60\nel = 15\nfov = 40\n";
 
 TEST_F(Preset, FillsEveryOptionAndCarriesTheInput) {
@@ -74,8 +75,9 @@ TEST_F(Preset, FillsEveryOptionAndCarriesTheInput) {
 }
 
 TEST_F(Preset, CommandLineWins) {
-  const nlohmann::json m = simulate("builtin:torus --particles 300 --set flock.k=0.2 --rules flock,repel --preset " +
-                                    file("p.toml", kPreset));
+  const nlohmann::json m =
+      simulate("builtin:torus --particles 300 --set flock.k=0.2 --rules flock,repel --preset " +
+               file("p.toml", kPreset));
   EXPECT_EQ(m["particles"], 300);
   EXPECT_EQ(m["seed"], 3);  // not on the command line: from the preset
   EXPECT_FLOAT_EQ(m["rules"]["parameters"]["flock"]["k"].get<float>(), 0.2f);
@@ -98,11 +100,14 @@ TEST_F(Preset, MistakesNameTheFileAndLine) {
     std::string text, expected;
   };
   const Case cases[] = {
-      {"input = \"builtin:sphere\"\n[simulation]\nparticels = 5\n", "line 3: unknown key 'particels'"},
+      {"input = \"builtin:sphere\"\n[simulation]\nparticels = 5\n",
+       "line 3: unknown key 'particels'"},
       {"input = \"builtin:sphere\"\n\n[simulation]\nparticles = 0\n", "line 4: particles"},
       {"input = \"builtin:sphere\"\n[rules.flock]\nk = 3\n", "line 3: flock.k = 3: out of range"},
-      {"input = \"builtin:sphere\"\n[rules.flock]\nweight = 0.1\n", "line 3: flock.weight: unknown parameter"},
-      {"input = \"builtin:sphere\"\n[rules]\nenabled = [\"swirl\"]\n", "line 3: rules.enabled: unknown rule"},
+      {"input = \"builtin:sphere\"\n[rules.flock]\nweight = 0.1\n",
+       "line 3: flock.weight: unknown parameter"},
+      {"input = \"builtin:sphere\"\n[rules]\nenabled = [\"swirl\"]\n",
+       "line 3: rules.enabled: unknown rule"},
       {"input = \"builtin:sphere\"\nparticles = [1, \n", "line "},
       {"input = \"builtin:sphere\"\n[camera]\nzoom = 2\n", "line 3: camera.zoom: unknown key"},
   };
@@ -110,10 +115,12 @@ TEST_F(Preset, MistakesNameTheFileAndLine) {
     const std::string path = file("bad.toml", c.text);
     const Result r = kinvis("simulate --steps 1 --preset " + path);
     EXPECT_EQ(r.code, 2) << c.text << r.output;
-    EXPECT_NE(r.output.find("bad.toml:" + c.expected), std::string::npos) << c.text << "\n" << r.output;
+    EXPECT_NE(r.output.find("bad.toml:" + c.expected), std::string::npos) << c.text << "\n"
+                                                                          << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }
-  const Result missing = kinvis("simulate builtin:sphere --preset '" + (dir_ / "none.toml").string() + "'");
+  const Result missing =
+      kinvis("simulate builtin:sphere --preset '" + (dir_ / "none.toml").string() + "'");
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("none.toml: cannot open"), std::string::npos) << missing.output;
 }

@@ -2,7 +2,6 @@
 // drawn, scripted actions change what the simulation does (metrics), the zoom-aware budget moves
 // particles into the view, and a preset saved by the viewer reproduces its settings in batch mode.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -34,14 +34,18 @@ Result run(const std::string& command) {
   return r;
 }
 
-bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+bool haveXvfb() {
+  return std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
+}
 
 // The viewer under its own virtual X server.
 Result view(const std::string& args) {
   return run("xvfb-run -a -s '-screen 0 1024x768x24' '" KINVIS_EXE "' view " + args);
 }
 
-Result kinvis(const std::string& args) { return run("'" KINVIS_EXE "' " + args); }
+Result kinvis(const std::string& args) {
+  return run("'" KINVIS_EXE "' " + args);
+}
 
 fs::path tempDir(const std::string& name) {
   const char* base = std::getenv("KINVIS_TEST_TMP");
@@ -56,7 +60,9 @@ nlohmann::json readJson(const fs::path& path) {
   return nlohmann::json::parse(in);
 }
 
-void writeText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 // A PNG decoded to RGB through ffmpeg (already a dependency), so the test needs no image library.
 struct Rgb {
@@ -68,7 +74,8 @@ struct Rgb {
 Rgb readPng(const fs::path& png, int width, int height) {
   Rgb img;
   const fs::path raw = png.string() + ".rgb";
-  const Result r = run("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" + raw.string() + "'");
+  const Result r = run("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" +
+                       raw.string() + "'");
   if (r.code != 0) return img;
   std::ifstream in(raw, std::ios::binary);
   img.data.assign(std::istreambuf_iterator<char>(in), {});
@@ -91,7 +98,8 @@ const std::string kSphere = "'builtin:sphere?n=16' --particles 1500 --size 640x3
   if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps)"
 
 TEST(Viewer, NoDisplayExitsTwoPointingToBatchRendering) {
-  const Result r = run("env -u DISPLAY -u WAYLAND_DISPLAY '" KINVIS_EXE "' view builtin:sphere --frames 1");
+  const Result r =
+      run("env -u DISPLAY -u WAYLAND_DISPLAY '" KINVIS_EXE "' view builtin:sphere --frames 1");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("kinvis render"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
@@ -100,11 +108,13 @@ TEST(Viewer, NoDisplayExitsTwoPointingToBatchRendering) {
 TEST(Viewer, BadScriptExitsTwoWithTheLine) {
   const fs::path dir = tempDir("bad_script");
   writeText(dir / "s.txt", "# comment\n0 zoom 2\n3 rule pcd sideways\n");
-  Result r = run("env -u DISPLAY '" KINVIS_EXE "' view builtin:sphere --script '" + (dir / "s.txt").string() + "'");
+  Result r = run("env -u DISPLAY '" KINVIS_EXE "' view builtin:sphere --script '" +
+                 (dir / "s.txt").string() + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("s.txt:line 3"), std::string::npos) << r.output;
   writeText(dir / "t.txt", "0 set flock.weight 0.3\n");
-  r = run("env -u DISPLAY '" KINVIS_EXE "' view builtin:sphere --script '" + (dir / "t.txt").string() + "'");
+  r = run("env -u DISPLAY '" KINVIS_EXE "' view builtin:sphere --script '" +
+          (dir / "t.txt").string() + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no parameter 'weight'"), std::string::npos) << r.output;
 }
@@ -112,7 +122,8 @@ TEST(Viewer, BadScriptExitsTwoWithTheLine) {
 TEST(Viewer, WindowShowsTheShapeAndTheParticles) {
   REQUIRE_XVFB();
   const fs::path dir = tempDir("shape");
-  const Result r = view(kSphere + "--frames 4 --hide-panel --screenshot '" + (dir / "shot.png").string() + "'");
+  const Result r =
+      view(kSphere + "--frames 4 --hide-panel --screenshot '" + (dir / "shot.png").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   const Rgb img = readPng(dir / "shot.png", 640, 360);
   ASSERT_EQ(img.width, 640);
@@ -124,8 +135,10 @@ TEST(Viewer, WindowShowsTheShapeAndTheParticles) {
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
       const unsigned char* p = img.at(x, y);
-      if (p[0] > p[1] + 60 && p[1] > p[2] + 30) ++orange;  // the default particle orange
-      else if (std::abs(int(p[0]) - 26) + std::abs(int(p[2]) - 33) > 30) ++surface;  // not background
+      if (p[0] > p[1] + 60 && p[1] > p[2] + 30)
+        ++orange;  // the default particle orange
+      else if (std::abs(int(p[0]) - 26) + std::abs(int(p[2]) - 33) > 30)
+        ++surface;  // not background
     }
   EXPECT_GT(surface + orange, 640 * 360 / 10) << "the sphere covers a good part of the image";
   const unsigned char* centre = img.at(320, 180);
@@ -139,7 +152,8 @@ TEST(Viewer, PanelIsDrawnOverTheLeftOfTheView) {
   const std::string common = kSphere + "--frames 4 --view-budget off --screenshot ";
   ASSERT_EQ(view(common + "'" + (dir / "with.png").string() + "'").code, 0);
   ASSERT_EQ(view(common + "'" + (dir / "without.png").string() + "' --hide-panel").code, 0);
-  const Rgb with = readPng(dir / "with.png", 640, 360), without = readPng(dir / "without.png", 640, 360);
+  const Rgb with = readPng(dir / "with.png", 640, 360),
+            without = readPng(dir / "without.png", 640, 360);
   ASSERT_EQ(with.width, 640);
   ASSERT_EQ(without.width, 640);
   // The panel sits at x 8..348; lock step makes the two runs' scenes identical elsewhere.
@@ -152,22 +166,27 @@ TEST(Viewer, RecordsTheViewWithoutThePanelToMp4) {
   const fs::path dir = tempDir("record");
   const fs::path video = dir / "view.mp4";
   writeText(dir / "s.txt", "2 record " + video.string() + "\n8 stop-record\n");
-  const Result r = view("'builtin:sphere?n=16' --particles 800 --size 321x240 --lock-step --frames 10 --script '" +
-                        (dir / "s.txt").string() + "'");
+  const Result r = view(
+      "'builtin:sphere?n=16' --particles 800 --size 321x240 --lock-step --frames 10 --script '" +
+      (dir / "s.txt").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  const Result probe = run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                           "stream=width,height,nb_read_frames -of csv=p=0 '" + video.string() + "'");
+  const Result probe =
+      run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+          "stream=width,height,nb_read_frames -of csv=p=0 '" +
+          video.string() + "'");
   EXPECT_EQ(probe.output, "320,240,6\n") << "frames 2..7, cropped to an even width";
   for (const auto& entry : fs::directory_iterator(dir))
-    EXPECT_TRUE(entry.path().filename() == "view.mp4" || entry.path().filename() == "s.txt") << entry.path();
+    EXPECT_TRUE(entry.path().filename() == "view.mp4" || entry.path().filename() == "s.txt")
+        << entry.path();
 }
 
 TEST(Viewer, ScriptedRuleToggleChangesTheMetrics) {
   REQUIRE_XVFB();
   const fs::path dir = tempDir("toggle");
   writeText(dir / "pcd_on.txt", "0 rule pcd on\n");
-  const std::string common = "'builtin:torus' --particles 3000 --size 320x240 --lock-step --frames 150 "
-                             "--rules none --view-budget off --hide-panel ";
+  const std::string common =
+      "'builtin:torus' --particles 3000 --size 320x240 --lock-step --frames 150 "
+      "--rules none --view-budget off --hide-panel ";
   ASSERT_EQ(view(common + "--metrics '" + (dir / "off.json").string() + "'").code, 0);
   const Result r = view(common + "--script '" + (dir / "pcd_on.txt").string() + "' --metrics '" +
                         (dir / "on.json").string() + "'");
@@ -184,10 +203,14 @@ TEST(Viewer, ScriptedZoomMovesParticlesIntoTheView) {
   REQUIRE_XVFB();
   const fs::path dir = tempDir("zoom");
   writeText(dir / "zoom.txt", "0 zoom 3\n");
-  const std::string common = kSphere + "--frames 200 --hide-panel --script '" + (dir / "zoom.txt").string() + "' ";
-  ASSERT_EQ(view(common + "--view-budget off --metrics '" + (dir / "off.json").string() + "'").code, 0);
-  ASSERT_EQ(view(common + "--view-budget on --metrics '" + (dir / "on.json").string() + "'").code, 0);
-  const double off = readJson(dir / "off.json")["in_view_fraction"], on = readJson(dir / "on.json")["in_view_fraction"];
+  const std::string common =
+      kSphere + "--frames 200 --hide-panel --script '" + (dir / "zoom.txt").string() + "' ";
+  ASSERT_EQ(view(common + "--view-budget off --metrics '" + (dir / "off.json").string() + "'").code,
+            0);
+  ASSERT_EQ(view(common + "--view-budget on --metrics '" + (dir / "on.json").string() + "'").code,
+            0);
+  const double off = readJson(dir / "off.json")["in_view_fraction"],
+               on = readJson(dir / "on.json")["in_view_fraction"];
   EXPECT_LT(off, 0.35);
   EXPECT_GT(on, off + 0.25) << "the budget follows the view";
   EXPECT_GT(on, 2 * off);
@@ -198,25 +221,30 @@ TEST(Viewer, EditedVolumeTfIsSavedBesideThePresetAndRendered) {
   const fs::path dir = tempDir("tf");
   const fs::path preset = dir / "vol.toml";
   writeText(dir / "s.txt", "0 tf-point 0.3 1\n1 save-preset " + preset.string() + "\n");
-  const std::string common = "'builtin:orbital?n=32' --particles 500 --size 200x150 --lock-step --hide-panel ";
+  const std::string common =
+      "'builtin:orbital?n=32' --particles 500 --size 200x150 --lock-step --hide-panel ";
   Result r = view(common + "--frames 2 --script '" + (dir / "s.txt").string() + "' --screenshot '" +
                   (dir / "edited.png").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  ASSERT_EQ(view(common + "--frames 2 --screenshot '" + (dir / "plain.png").string() + "'").code, 0);
+  ASSERT_EQ(view(common + "--frames 2 --screenshot '" + (dir / "plain.png").string() + "'").code,
+            0);
   std::ifstream in(preset);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("tf = \"" + (dir / "vol.tf").string() + "\""), std::string::npos) << text;
   EXPECT_TRUE(fs::exists(dir / "vol.tf"));
-  const Rgb edited = readPng(dir / "edited.png", 200, 150), plain = readPng(dir / "plain.png", 200, 150);
+  const Rgb edited = readPng(dir / "edited.png", 200, 150),
+            plain = readPng(dir / "plain.png", 200, 150);
   ASSERT_EQ(edited.width, 200);
   ASSERT_EQ(plain.width, 200);
   int changed = 0;
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 200; ++x)
       changed += std::abs(int(edited.at(x, y)[0]) - int(plain.at(x, y)[0])) +
-                     std::abs(int(edited.at(x, y)[2]) - int(plain.at(x, y)[2])) > 24;
+                     std::abs(int(edited.at(x, y)[2]) - int(plain.at(x, y)[2])) >
+                 24;
   EXPECT_GT(changed, 200) << "the new opaque point shows";
-  r = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" + (dir / "batch.png").string() + "'");
+  r = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" +
+             (dir / "batch.png").string() + "'");
   EXPECT_EQ(r.code, 0) << r.output;
 }
 
@@ -224,11 +252,12 @@ TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
   REQUIRE_XVFB();
   const fs::path dir = tempDir("preset");
   const fs::path preset = dir / "saved.toml";
-  writeText(dir / "s.txt", "0 set flock.k 0.3\n0 rule repel off\n0 speed 0.0125\n0 lifetime 250\n"
-                           "0 set density.curvature 1.5\n0 orbit 40 10\n0 zoom 1.5\n2 save-preset " +
-                               preset.string() + "\n");
-  const Result r = view(kSphere + "--frames 3 --seed 7 --script '" + (dir / "s.txt").string() + "' --metrics '" +
-                        (dir / "view.json").string() + "'");
+  writeText(dir / "s.txt",
+            "0 set flock.k 0.3\n0 rule repel off\n0 speed 0.0125\n0 lifetime 250\n"
+            "0 set density.curvature 1.5\n0 orbit 40 10\n0 zoom 1.5\n2 save-preset " +
+                preset.string() + "\n");
+  const Result r = view(kSphere + "--frames 3 --seed 7 --script '" + (dir / "s.txt").string() +
+                        "' --metrics '" + (dir / "view.json").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(preset)) << r.output;
   // simulate and render read the same preset; no INPUT on the command line: it is in the preset.
@@ -236,16 +265,20 @@ TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
                           (dir / "sim.json").string() + "'");
   ASSERT_EQ(s.code, 0) << s.output;
   const nlohmann::json v = readJson(dir / "view.json"), m = readJson(dir / "sim.json");
-  for (const char* key : {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
+  for (const char* key :
+       {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
     EXPECT_EQ(v[key], m[key]) << key;
   EXPECT_FLOAT_EQ(m["rules"]["parameters"]["flock"]["k"].get<float>(), 0.3f);
   EXPECT_FLOAT_EQ(m["speed"].get<float>(), 0.0125f);
-  const Result b = kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" + (dir / "batch.png").string() +
-                          "' --metrics '" + (dir / "render.json").string() + "'");
+  const Result b =
+      kinvis("render --preset '" + preset.string() + "' --warmup 0 -o '" +
+             (dir / "batch.png").string() + "' --metrics '" + (dir / "render.json").string() + "'");
   ASSERT_EQ(b.code, 0) << b.output;
-  EXPECT_EQ(readPng(dir / "batch.png", 640, 360).width, 640) << "the window size came with the preset";
+  EXPECT_EQ(readPng(dir / "batch.png", 640, 360).width, 640)
+      << "the window size came with the preset";
   const nlohmann::json rendered = readJson(dir / "render.json");
-  for (const char* key : {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
+  for (const char* key :
+       {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
     EXPECT_EQ(v[key], rendered[key]) << key;
 }
 

@@ -32,7 +32,9 @@ void CameraControl::orbitDegrees(float azimuth, float elevation) {
   updatePlanes();
 }
 
-void CameraControl::orbit(float dxPixels, float dyPixels) { orbitDegrees(-0.3f * dxPixels, 0.3f * dyPixels); }
+void CameraControl::orbit(float dxPixels, float dyPixels) {
+  orbitDegrees(-0.3f * dxPixels, 0.3f * dyPixels);
+}
 
 void CameraControl::pan(float dxPixels, float dyPixels, int heightPixels) {
   const CameraView v = camera_.view(std::max(heightPixels, 1), std::max(heightPixels, 1));
@@ -52,14 +54,22 @@ void CameraControl::zoom(float factor) {
 
 bool CameraControl::standardView(const std::string& name) {
   float az = 0, el = 0;
-  if (name == "front") az = 0, el = 0;
-  else if (name == "back") az = 180, el = 0;
-  else if (name == "left") az = -90, el = 0;
-  else if (name == "right") az = 90, el = 0;
-  else if (name == "top") az = 0, el = 89.5f;
-  else if (name == "bottom") az = 0, el = -89.5f;
-  else if (name == "iso") az = 30, el = 20;
-  else return false;
+  if (name == "front")
+    az = 0, el = 0;
+  else if (name == "back")
+    az = 180, el = 0;
+  else if (name == "left")
+    az = -90, el = 0;
+  else if (name == "right")
+    az = 90, el = 0;
+  else if (name == "top")
+    az = 0, el = 89.5f;
+  else if (name == "bottom")
+    az = 0, el = -89.5f;
+  else if (name == "iso")
+    az = 30, el = 20;
+  else
+    return false;
   camera_.azimuthDeg = az;
   camera_.elevationDeg = el;
   updatePlanes();
@@ -75,6 +85,8 @@ void CameraControl::updatePlanes() {
   camera_.nearPlane = std::max(0.001f * far, far - 3.0f * radius);
 }
 
-CameraView CameraControl::view(int width, int height) const { return camera_.view(width, height); }
+CameraView CameraControl::view(int width, int height) const {
+  return camera_.view(width, height);
+}
 
 }  // namespace kinvis::app

@@ -8,13 +8,18 @@
 namespace kinvis::app {
 
 SimulationWorker::SimulationWorker(std::unique_ptr<Simulation> sim, int threads, bool paused)
-    : sim_(std::move(sim)), threads_(threads), paused_(paused),
-      back_(std::make_unique<SimSnapshot>()), ready_(std::make_unique<SimSnapshot>()) {
+    : sim_(std::move(sim)),
+      threads_(threads),
+      paused_(paused),
+      back_(std::make_unique<SimSnapshot>()),
+      ready_(std::make_unique<SimSnapshot>()) {
   publish();  // the first frame has something to draw
   thread_ = std::thread([this] { run(); });
 }
 
-SimulationWorker::~SimulationWorker() { stop(); }
+SimulationWorker::~SimulationWorker() {
+  stop();
+}
 
 std::unique_ptr<Simulation> SimulationWorker::stop() {
   {
@@ -112,7 +117,8 @@ void SimulationWorker::run() {
       }
       isIdle_ = true;
       idle_.notify_all();
-      wake_.wait(lock, [&] { return stopping_ || !changes_.empty() || pendingSteps_ > 0 || !paused_; });
+      wake_.wait(lock,
+                 [&] { return stopping_ || !changes_.empty() || pendingSteps_ > 0 || !paused_; });
       isIdle_ = false;
       continue;
     }

@@ -20,9 +20,9 @@ namespace kinvis::app {
 /// One complete simulation state, as the renderer needs it.
 struct SimSnapshot {
   ParticleSet particles;
-  LocalFrames frames;            ///< at the snapshot's positions
-  std::vector<float> density;    ///< NeighborSums::density per slot (the density size mode)
-  uint64_t step = 0;             ///< steps run when it was taken
+  LocalFrames frames;          ///< at the snapshot's positions
+  std::vector<float> density;  ///< NeighborSums::density per slot (the density size mode)
+  uint64_t step = 0;           ///< steps run when it was taken
 };
 
 /// Runs a Simulation on its own thread.

@@ -19,7 +19,9 @@ std::shared_ptr<const DepthMap> readDepth(int width, int height) {
 
 ViewRegion::ViewRegion(const CameraView& view, float margin, std::shared_ptr<const DepthMap> depth,
                        float tolerance)
-    : clipFromWorld_(view.clipFromWorld()), scale_(1.0f + margin), tolerance_(tolerance),
+    : clipFromWorld_(view.clipFromWorld()),
+      scale_(1.0f + margin),
+      tolerance_(tolerance),
       depth_(std::move(depth)) {
   // Near and far from the projection (GL conventions): p22 = -(f+n)/(f-n), p23 = -2fn/(f-n).
   const float a = view.clipFromView(2, 2), b = view.clipFromView(2, 3);
@@ -32,7 +34,8 @@ bool ViewRegion::contains(const Vec3f& p) const {
   const Vec4f c = clipFromWorld_ * Vec4f(p.x(), p.y(), p.z(), 1.0f);
   if (!(c.w() > 0)) return false;
   const float limit = scale_ * c.w();
-  if (!(std::abs(c.x()) <= limit && std::abs(c.y()) <= limit && std::abs(c.z()) <= c.w())) return false;
+  if (!(std::abs(c.x()) <= limit && std::abs(c.y()) <= limit && std::abs(c.z()) <= c.w()))
+    return false;
   if (!depth_) return true;
   const float x = c.x() / c.w(), y = c.y() / c.w();
   if (std::abs(x) > 1 || std::abs(y) > 1) return true;  // in the margin: no depth there
@@ -53,11 +56,13 @@ void setViewBudget(Simulation& sim, const ViewRegion* region) {
     return;
   }
   // The rules call these from parallel loops: they only read the captured region.
-  sim.setRemovalWeight([r = *region](const Vec3f& p) { return r.contains(p) ? 1.0f : kOutsideRemovalWeight; });
+  sim.setRemovalWeight(
+      [r = *region](const Vec3f& p) { return r.contains(p) ? 1.0f : kOutsideRemovalWeight; });
   sim.setSpawnWeight([r = *region](const Vec3f& p) { return r.contains(p) ? 1.0f : 0.0f; });
 }
 
-ViewRegion budgetRegion(const CameraView& view, float sceneDiagonal, std::shared_ptr<const DepthMap> depth) {
+ViewRegion budgetRegion(const CameraView& view, float sceneDiagonal,
+                        std::shared_ptr<const DepthMap> depth) {
   return ViewRegion(view, 0.05f, std::move(depth), 0.01f * sceneDiagonal);
 }
 

@@ -47,7 +47,8 @@ void setViewBudget(Simulation& sim, const ViewRegion* region);
 
 /// The region setViewBudget uses for a view: 5% margin, hidden beyond 1% of the scene diagonal
 /// behind the drawn depth (if any).
-ViewRegion budgetRegion(const CameraView& view, float sceneDiagonal, std::shared_ptr<const DepthMap> depth);
+ViewRegion budgetRegion(const CameraView& view, float sceneDiagonal,
+                        std::shared_ptr<const DepthMap> depth);
 
 /// Fraction of the particles inside the region, in [0, 1] (0 for no particles).
 double fractionInView(const ParticleSet& particles, const ViewRegion& region);

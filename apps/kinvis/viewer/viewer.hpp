@@ -20,12 +20,13 @@ inline RenderCli viewerDefaults() {
 /// Values of the `view` options as parsed.
 struct ViewCli {
   SimulationCli sim;
-  RenderCli render = viewerDefaults();  ///< the render options: as `render`, but the budget follows the view
-  std::string screenshot;       ///< PNG of the window after the last frame
-  std::string script;           ///< timed actions (viewer_script.hpp)
-  std::string record;           ///< MP4 recorded from the first frame
-  bool hidePanel = false;       ///< start with the panel hidden
-  bool lockStep = false;        ///< exactly --steps-per-frame steps per frame (deterministic)
+  RenderCli render =
+      viewerDefaults();    ///< the render options: as `render`, but the budget follows the view
+  std::string screenshot;  ///< PNG of the window after the last frame
+  std::string script;      ///< timed actions (viewer_script.hpp)
+  std::string record;      ///< MP4 recorded from the first frame
+  bool hidePanel = false;  ///< start with the panel hidden
+  bool lockStep = false;   ///< exactly --steps-per-frame steps per frame (deterministic)
 };
 
 /// Adds every `view` option (shared simulation options, render options, viewer options).

@@ -1,7 +1,6 @@
 // The viewer's actions, shared by the panel, the keyboard and scripts: live changes pushed to the
 // simulation thread, outputs (screenshot, recording) and presets.
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <filesystem>
 
@@ -39,7 +38,8 @@ void applyRuleValues(Simulation& sim, const std::vector<RuleValues>& values) {
     if (!rule) continue;
     rule->enabled = v.enabled;
     std::vector<RuleParam> params = rule->params();
-    for (size_t k = 0; k < params.size() && k < v.values.size(); ++k) *params[k].value = v.values[k];
+    for (size_t k = 0; k < params.size() && k < v.values.size(); ++k)
+      *params[k].value = v.values[k];
   }
 }
 
@@ -50,9 +50,9 @@ std::string colorText(const Vec3f& c) {
 std::string colorModesText(uint32_t modes) {
   std::string out;
   const std::pair<uint32_t, const char*> names[] = {{kColorLighting, "lighting"},
-                                                   {kColorDirection, "direction"},
-                                                   {kColorCurvature, "curvature"},
-                                                   {kColorGradient, "gradient"}};
+                                                    {kColorDirection, "direction"},
+                                                    {kColorCurvature, "curvature"},
+                                                    {kColorGradient, "gradient"}};
   for (const auto& [bit, name] : names)
     if (modes & bit) out += (out.empty() ? "" : "+") + std::string(name);
   return out.empty() ? "constant" : out;
@@ -60,10 +60,11 @@ std::string colorModesText(uint32_t modes) {
 
 // The keys savePreset writes from the live state; other options given to `view` are copied.
 const std::vector<std::string> kLiveKeys{
-    "input", "particles", "seed", "speed", "lifetime", "flock-radius", "repel-radius", "rules",
-    "pcd", "flock", "prefer", "repel", "density", "set", "camera", "color", "particle-color",
-    "shape", "particle-size", "background", "surface-color", "gooch", "size", "steps-per-frame",
-    "view-budget", "tf", "preset", "help"};
+    "input",         "particles",  "seed",          "speed", "lifetime",       "flock-radius",
+    "repel-radius",  "rules",      "pcd",           "flock", "prefer",         "repel",
+    "density",       "set",        "camera",        "color", "particle-color", "shape",
+    "particle-size", "background", "surface-color", "gooch", "size",           "steps-per-frame",
+    "view-budget",   "tf",         "preset",        "help"};
 
 }  // namespace
 
@@ -131,9 +132,8 @@ void Viewer::pushViewBudget(const CameraView& view) {
   if (budgetViewValid_ && clip == budgetView_) return;
   budgetView_ = clip;
   budgetViewValid_ = true;
-  worker_->post([region = budgetRegion(view, box_.diagonal(), depth_)](std::unique_ptr<Simulation>& sim) {
-    setViewBudget(*sim, &region);
-  });
+  worker_->post([region = budgetRegion(view, box_.diagonal(), depth_)](
+                    std::unique_ptr<Simulation>& sim) { setViewBudget(*sim, &region); });
 }
 
 void Viewer::setPaused(bool paused) {
@@ -146,7 +146,9 @@ void Viewer::singleStep(int steps) {
   worker_->requestSteps(steps);
 }
 
-void Viewer::requestScreenshot(const std::string& path) { screenshots_.push_back(path); }
+void Viewer::requestScreenshot(const std::string& path) {
+  screenshots_.push_back(path);
+}
 
 void Viewer::startRecording(const std::string& path) {
   if (recorder_) stopRecording();
@@ -154,11 +156,13 @@ void Viewer::startRecording(const std::string& path) {
     SinkOptions options;
     options.width = width_ > 0 ? width_ & ~1 : 0;
     options.height = height_ > 0 ? height_ & ~1 : 0;
-    if (options.width == 0) window_->framebufferSize(options.width, options.height), options.width &= ~1,
-                            options.height &= ~1;
+    if (options.width == 0)
+      window_->framebufferSize(options.width, options.height), options.width &= ~1,
+          options.height &= ~1;
     options.frames = 1;
     options.fps = cli_.render.fps;
-    if (sinkKindOf(path) != SinkKind::Mp4) throw InputError(path, "", "recordings are MP4: expected a .mp4 name");
+    if (sinkKindOf(path) != SinkKind::Mp4)
+      throw InputError(path, "", "recordings are MP4: expected a .mp4 name");
     recorder_ = makeFrameSink(path, options);
     recordPath_ = path;
     recordWidth_ = options.width;
@@ -241,8 +245,10 @@ void Viewer::savePreset(const std::string& path) {
     if (std::find(kLiveKeys.begin(), kLiveKeys.end(), name) != kLiveKeys.end()) continue;
     if (!header) w.table("options"), header = true;
     const std::vector<std::string>& results = opt->results();
-    if (results.size() == 1) w.value(name, results[0]);
-    else w.value(name, results);
+    if (results.size() == 1)
+      w.value(name, results[0]);
+    else
+      w.value(name, results);
   }
   try {
     writeFileAtomic(path, w.text());
@@ -320,7 +326,8 @@ void Viewer::runAction(const ScriptAction& a) {
     camera_->zoom(float(a.numbers[0]));
   } else if (a.verb == "pan") {
     // Fractions of the view height.
-    camera_->pan(float(a.numbers[0]) * float(height_), float(a.numbers[1]) * float(height_), height_);
+    camera_->pan(float(a.numbers[0]) * float(height_), float(a.numbers[1]) * float(height_),
+                 height_);
   } else if (a.verb == "view") {
     camera_->standardView(a.args[0]);
   } else if (a.verb == "reset") {
@@ -362,7 +369,8 @@ void Viewer::runAction(const ScriptAction& a) {
     }
     prepareTfEditor();
     const auto [lo, hi] = input_.volume->valueRange();
-    addTfPoint(lo + std::clamp(a.numbers[0], 0.0, 1.0) * (double(hi) - double(lo)), float(a.numbers[1]));
+    addTfPoint(lo + std::clamp(a.numbers[0], 0.0, 1.0) * (double(hi) - double(lo)),
+               float(a.numbers[1]));
   } else if (a.verb == "quit") {
     quit_ = true;
   }

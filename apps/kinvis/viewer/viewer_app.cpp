@@ -35,7 +35,8 @@ void parseLook(const RenderCli& cli, ParticleStyle& style, SceneSettings& settin
   style.sizePixels = cli.particleSize;
   settings.shape = style.shape;
   if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
-  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+  if (!cli.surfaceColor.empty())
+    settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
   settings.surface.gooch = cli.gooch;
   settings.volume.stepVoxels = cli.volumeStep;
   settings.volume.opacityScale = cli.volumeOpacity;
@@ -78,8 +79,10 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working directory
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 4.0f;
-  if (!ImGui_ImplGlfw_InitForOpenGL(window_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450 core"))
-    throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
+  if (!ImGui_ImplGlfw_InitForOpenGL(window_->window(), true) ||
+      !ImGui_ImplOpenGL3_Init("#version 450 core"))
+    throw InputError("display", "",
+                     "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
 
   openSession(cli, /*reuseInput=*/true);
   if (!cli.record.empty()) startRecording(cli.record);
@@ -138,7 +141,8 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   int w = 0, h = 0;
   window_->framebufferSize(w, h);
   width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
-  camera_ = std::make_unique<CameraControl>(box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f);
+  camera_ =
+      std::make_unique<CameraControl>(box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f);
   appearance_.reset();
   appearance_.setStyle(live_.style);
   styleChanged_ = true;
@@ -147,7 +151,8 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   resetTfEditor();
   if (!reuseInput) histogram_.clear();
   budgetViewValid_ = false;
-  worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli.sim.threads), paused_ || live_.lockStep);
+  worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli.sim.threads),
+                                               paused_ || live_.lockStep);
 }
 
 void Viewer::status(const std::string& message) {
@@ -187,11 +192,13 @@ void Viewer::run() {
   stopRecording();
   const long frames = frame_ - framesAtStart;
   char line[256];
-  std::snprintf(line, sizeof line, "viewer: %ld frames in %.2f s (%.1f frames/s), %llu steps (%.1f steps/s), %zu particles",
-                frames, seconds, seconds > 0 ? double(frames) / seconds : 0.0,
-                (unsigned long long)worker_->steps(),
-                worker_->steppingSeconds() > 0 ? double(worker_->steps()) / seconds : 0.0,
-                front_ ? front_->particles.size() : size_t(0));
+  std::snprintf(
+      line, sizeof line,
+      "viewer: %ld frames in %.2f s (%.1f frames/s), %llu steps (%.1f steps/s), %zu particles",
+      frames, seconds, seconds > 0 ? double(frames) / seconds : 0.0,
+      (unsigned long long)worker_->steps(),
+      worker_->steppingSeconds() > 0 ? double(worker_->steps()) / seconds : 0.0,
+      front_ ? front_->particles.size() : size_t(0));
   log::info(line);
   overallFps_ = seconds > 0 ? double(frames) / seconds : 0.0;
   writeMetrics();
@@ -199,7 +206,8 @@ void Viewer::run() {
 
 void Viewer::frame() {
   window_->pollEvents();
-  while (nextAction_ < script_.size() && script_[nextAction_].frame <= frame_) runAction(script_[nextAction_++]);
+  while (nextAction_ < script_.size() && script_[nextAction_].frame <= frame_)
+    runAction(script_[nextAction_++]);
   int w = 0, h = 0;
   window_->framebufferSize(w, h);
   if (w <= 0 || h <= 0) {  // minimised: nothing to draw
@@ -275,21 +283,26 @@ void Viewer::handleInput() {
   if (!io.WantCaptureMouse) {
     const ImVec2 d = io.MouseDelta;
     const bool moved = d.x != 0 || d.y != 0;
-    const bool panDrag = ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2) ||
-                         (ImGui::IsMouseDown(0) && io.KeyShift);
-    if (moved && panDrag) camera_->pan(d.x, d.y, height_);
-    else if (moved && ImGui::IsMouseDown(0)) camera_->orbit(d.x, d.y);
+    const bool panDrag =
+        ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2) || (ImGui::IsMouseDown(0) && io.KeyShift);
+    if (moved && panDrag)
+      camera_->pan(d.x, d.y, height_);
+    else if (moved && ImGui::IsMouseDown(0))
+      camera_->orbit(d.x, d.y);
     if (io.MouseWheel != 0) camera_->zoom(std::pow(1.15f, io.MouseWheel));
   }
   if (io.WantTextInput) return;
   if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) setPaused(!paused_);
   if (ImGui::IsKeyPressed(GLFW_KEY_N)) singleStep(1);
   if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) requestScreenshot(shotPath_);
-  if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) camera_->reset(height_ > 0 ? float(width_) / float(height_) : 1.0f);
+  if (ImGui::IsKeyPressed(GLFW_KEY_R, false))
+    camera_->reset(height_ > 0 ? float(width_) / float(height_) : 1.0f);
   if (ImGui::IsKeyPressed(GLFW_KEY_H, false)) showPanel_ = !showPanel_;
-  if (ImGui::IsKeyPressed(GLFW_KEY_V, false)) recorder_ ? stopRecording() : startRecording(videoPath_);
+  if (ImGui::IsKeyPressed(GLFW_KEY_V, false))
+    recorder_ ? stopRecording() : startRecording(videoPath_);
   if (ImGui::IsKeyPressed(GLFW_KEY_B, false)) live_.viewBudget = !live_.viewBudget;
-  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) || ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit_ = true;
+  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) || ImGui::IsKeyPressed(GLFW_KEY_Q, false))
+    quit_ = true;
   int count = 0;
   const char* const* names = standardViewNames(count);
   for (int k = 0; k < count && k < 9; ++k)
@@ -339,7 +352,8 @@ void Viewer::writeMetrics() {
   j["in_view_fraction"] = fractionInView(sim->particles(), visibleRegion(lastView_));
   j["view_budget"] = live_.viewBudget;
   writeFileAtomic(cli_.render.metrics, j.dump(2) + "\n");
-  worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli_.sim.threads), true);
+  worker_ =
+      std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli_.sim.threads), true);
 }
 
 void runViewer(const ViewCli& cli, CLI::App& command) {

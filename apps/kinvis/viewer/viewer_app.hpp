@@ -25,15 +25,15 @@ struct LiveSettings {
   std::vector<std::unique_ptr<Rule>> rules;
   size_t budget = 0;
   uint64_t seed = 1;
-  float speed = 0;          ///< world units per step
-  float lifetime = 0;       ///< mean lifetime, steps (0 = forever)
+  float speed = 0;                               ///< world units per step
+  float lifetime = 0;                            ///< mean lifetime, steps (0 = forever)
   float flockRadius = 2.5f, repelRadius = 1.5f;  ///< mean spacings
   bool viewBudget = true;
   bool lockStep = false;
   int stepsPerFrame = 1;
   ParticleStyle style;
   SceneSettings scene;
-  std::string tf;           ///< volume rendering TF (file or preset), "" = by input
+  std::string tf;  ///< volume rendering TF (file or preset), "" = by input
 };
 
 /// The rule called `name` in `rules`, or nullptr.
@@ -48,10 +48,10 @@ class Viewer {
   void run();
 
   // Actions shared by the panel, the keyboard and scripts (viewer_actions.cpp).
-  void pushRules();                      ///< copies the rule mirror to the simulation
+  void pushRules();  ///< copies the rule mirror to the simulation
   void pushSpeed();
   void pushLifetime();
-  void rebuildSimulation();              ///< budget, seed or radii changed: new particles
+  void rebuildSimulation();  ///< budget, seed or radii changed: new particles
   void pushViewBudget(const CameraView& view);
   void setPaused(bool paused);
   void singleStep(int steps);
@@ -67,7 +67,7 @@ class Viewer {
   void frame();
   void handleInput();
   void drawPanel();
-  void drawTfEditor();   ///< viewer_tf_editor.cpp
+  void drawTfEditor();  ///< viewer_tf_editor.cpp
   void resetTfEditor();
   void prepareTfEditor();  ///< histogram and the TF's points in absolute scalars
   /// Adds a TF control point (absolute scalar, opacity in [0,1]) and applies the TF; its index.
@@ -93,11 +93,11 @@ class Viewer {
   bool paused_ = false, showPanel_ = true, styleChanged_ = true;
   bool budgetViewValid_ = false;
   Mat4f budgetView_ = Mat4f::Zero();
-  std::shared_ptr<const DepthMap> depth_;   // depth of the frame drawn for depthView_
+  std::shared_ptr<const DepthMap> depth_;  // depth of the frame drawn for depthView_
   Mat4f depthView_ = Mat4f::Zero();
 
-  std::vector<float> histogram_;                  // of the volume's values, log counts in [0, 1]
-  std::vector<TransferFunction::Point> tfPoints_; // the TF being edited, absolute scalars
+  std::vector<float> histogram_;                   // of the volume's values, log counts in [0, 1]
+  std::vector<TransferFunction::Point> tfPoints_;  // the TF being edited, absolute scalars
   bool tfEditValid_ = false, tfEdited_ = false;
   int tfSelected_ = -1;
 
@@ -106,19 +106,19 @@ class Viewer {
   long frame_ = 0, frameLimit_ = 0;
   bool quit_ = false;
 
-  std::vector<std::string> screenshots_;   // written after this frame's panel is drawn
+  std::vector<std::string> screenshots_;  // written after this frame's panel is drawn
   std::unique_ptr<FrameSink> recorder_;
   std::string recordPath_;
   int recordWidth_ = 0, recordHeight_ = 0;
   long recordedFrames_ = 0;
 
   double framesPerSecond_ = 0, stepsPerSecond_ = 0, overallFps_ = 0, inView_ = 0;
-  CameraView lastView_{};                  // the view of the last frame drawn
-  Mat4f instancesView_ = Mat4f::Zero();    // the view the instances were computed for
+  CameraView lastView_{};                // the view of the last frame drawn
+  Mat4f instancesView_ = Mat4f::Zero();  // the view the instances were computed for
   std::string status_;
   std::string presetPath_ = "kinvis-preset.toml", shotPath_ = "kinvis-view.png",
               videoPath_ = "kinvis-view.mp4";
-  int width_ = 0, height_ = 0;             // framebuffer size of the last frame
+  int width_ = 0, height_ = 0;  // framebuffer size of the last frame
 };
 
 }  // namespace kinvis::app

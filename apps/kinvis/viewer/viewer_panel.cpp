@@ -27,7 +27,8 @@ void Viewer::drawPanel() {
 
   // Live numbers.
   ImGui::Text("%.1f frames/s   %.1f steps/s", framesPerSecond_, stepsPerSecond_);
-  ImGui::Text("%zu particles   step %llu   %.0f%% in view", front_ ? front_->particles.size() : size_t(0),
+  ImGui::Text("%zu particles   step %llu   %.0f%% in view",
+              front_ ? front_->particles.size() : size_t(0),
               (unsigned long long)(front_ ? front_->step : 0), 100.0 * inView_);
   if (ImGui::Button(paused_ ? "Run (space)" : "Pause (space)")) setPaused(!paused_);
   ImGui::SameLine();
@@ -36,13 +37,15 @@ void Viewer::drawPanel() {
 
   if (ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) {
     int budget = int(live_.budget);
-    if (ImGui::InputInt("budget", &budget, 1000, 10000, ImGuiInputTextFlags_EnterReturnsTrue) && budget >= 1) {
+    if (ImGui::InputInt("budget", &budget, 1000, 10000, ImGuiInputTextFlags_EnterReturnsTrue) &&
+        budget >= 1) {
       live_.budget = size_t(budget);
       rebuildSimulation();
     }
     tooltip("particles (Enter applies: new particles are placed)");
     const float diag = std::max(box_.diagonal(), 1e-6f);
-    if (ImGui::SliderFloat("speed", &live_.speed, 1e-5f * diag, 0.05f * diag, "%.5f", ImGuiSliderFlags_Logarithmic))
+    if (ImGui::SliderFloat("speed", &live_.speed, 1e-5f * diag, 0.05f * diag, "%.5f",
+                           ImGuiSliderFlags_Logarithmic))
       pushSpeed();
     tooltip("world units per step");
     if (ImGui::SliderFloat("lifetime", &live_.lifetime, 0, 3000, "%.0f steps")) pushLifetime();
@@ -101,7 +104,9 @@ void Viewer::drawPanel() {
     ImGui::Checkbox("Gooch surface", &live_.scene.surface.gooch);
     ImGui::ColorEdit3("background", live_.scene.background.data());
     if (input_.volume) {
-      const std::string preview = tfEdited_ ? "edited" : live_.tf.empty() ? "default for the input" : live_.tf;
+      const std::string preview = tfEdited_          ? "edited"
+                                  : live_.tf.empty() ? "default for the input"
+                                                     : live_.tf;
       if (ImGui::BeginCombo("volume TF", preview.c_str())) {
         for (const char* name : kTfPresets)
           if (ImGui::Selectable(name, live_.tf == name && !tfEdited_)) {
@@ -118,7 +123,8 @@ void Viewer::drawPanel() {
   }
 
   if (ImGui::CollapsingHeader("Camera")) {
-    if (ImGui::Button("reset (r)")) camera_->reset(height_ > 0 ? float(width_) / float(height_) : 1.0f);
+    if (ImGui::Button("reset (r)"))
+      camera_->reset(height_ > 0 ? float(width_) / float(height_) : 1.0f);
     int count = 0;
     const char* const* names = standardViewNames(count);
     for (int k = 0; k < count; ++k) {
@@ -134,7 +140,8 @@ void Viewer::drawPanel() {
     if (ImGui::Button("screenshot (s)")) requestScreenshot(shotPath_);
     ImGui::InputText("##video", &videoPath_);
     ImGui::SameLine();
-    if (ImGui::Button(recorder_ ? "stop (v)" : "record (v)")) recorder_ ? stopRecording() : startRecording(videoPath_);
+    if (ImGui::Button(recorder_ ? "stop (v)" : "record (v)"))
+      recorder_ ? stopRecording() : startRecording(videoPath_);
     if (recorder_) ImGui::Text("recording: %ld frames", recordedFrames_);
     ImGui::InputText("##preset", &presetPath_);
     ImGui::SameLine();

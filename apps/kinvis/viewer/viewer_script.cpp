@@ -19,12 +19,13 @@ namespace {
 // Argument kinds: n = number, w = word, o = on|off, f = file path.
 const std::map<std::string, std::string>& signatures() {
   static const std::map<std::string, std::string> s{
-      {"set", "wn"},        {"rule", "wo"},       {"speed", "n"},        {"lifetime", "n"},
-      {"budget", "n"},      {"view-budget", "o"}, {"orbit", "nn"},       {"zoom", "n"},
-      {"pan", "nn"},        {"view", "w"},        {"reset", ""},         {"pause", ""},
-      {"resume", ""},       {"step", "n"},        {"panel", "o"},        {"shape", "w"},
-      {"color", "w"},       {"particle-size", "n"}, {"screenshot", "f"}, {"record", "f"},
-      {"stop-record", ""},  {"tf-point", "nn"},  {"save-preset", "f"}, {"load-preset", "f"},  {"quit", ""}};
+      {"set", "wn"},       {"rule", "wo"},         {"speed", "n"},       {"lifetime", "n"},
+      {"budget", "n"},     {"view-budget", "o"},   {"orbit", "nn"},      {"zoom", "n"},
+      {"pan", "nn"},       {"view", "w"},          {"reset", ""},        {"pause", ""},
+      {"resume", ""},      {"step", "n"},          {"panel", "o"},       {"shape", "w"},
+      {"color", "w"},      {"particle-size", "n"}, {"screenshot", "f"},  {"record", "f"},
+      {"stop-record", ""}, {"tf-point", "nn"},     {"save-preset", "f"}, {"load-preset", "f"},
+      {"quit", ""}};
   return s;
 }
 
@@ -34,19 +35,24 @@ bool parseNumber(const std::string& text, double& out) {
   return in && in.peek() == EOF && std::isfinite(out);
 }
 
-void checkRuleParam(const std::string& path, const std::string& where, const std::string& target, double value) {
+void checkRuleParam(const std::string& path, const std::string& where, const std::string& target,
+                    double value) {
   const size_t dot = target.find('.');
-  const std::unique_ptr<Rule> rule = dot == std::string::npos ? nullptr : makeRule(target.substr(0, dot));
-  if (!rule) throw InputError(path, where, "set: expected RULE.PARAM (e.g. flock.k), got '" + target + "'");
+  const std::unique_ptr<Rule> rule =
+      dot == std::string::npos ? nullptr : makeRule(target.substr(0, dot));
+  if (!rule)
+    throw InputError(path, where, "set: expected RULE.PARAM (e.g. flock.k), got '" + target + "'");
   const std::string param = target.substr(dot + 1);
   for (const RuleParam& p : rule->params())
     if (p.name == param) {
       if (value < p.min || value > p.max)
-        throw InputError(path, where, "set " + target + ": " + std::to_string(value) + " is outside [" +
-                                          std::to_string(p.min) + ", " + std::to_string(p.max) + "]");
+        throw InputError(path, where,
+                         "set " + target + ": " + std::to_string(value) + " is outside [" +
+                             std::to_string(p.min) + ", " + std::to_string(p.max) + "]");
       return;
     }
-  throw InputError(path, where, "set: rule '" + rule->name() + "' has no parameter '" + param + "'");
+  throw InputError(path, where,
+                   "set: rule '" + rule->name() + "' has no parameter '" + param + "'");
 }
 
 void checkAction(const std::string& path, const std::string& where, ScriptAction& a) {
@@ -59,13 +65,15 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
   }
   const std::string& kinds = it->second;
   if (a.args.size() != kinds.size())
-    throw InputError(path, where, a.verb + ": expected " + std::to_string(kinds.size()) + " argument(s), got " +
-                                      std::to_string(a.args.size()));
+    throw InputError(path, where,
+                     a.verb + ": expected " + std::to_string(kinds.size()) + " argument(s), got " +
+                         std::to_string(a.args.size()));
   for (size_t k = 0; k < kinds.size(); ++k) {
     const std::string& arg = a.args[k];
     if (kinds[k] == 'n') {
       double v = 0;
-      if (!parseNumber(arg, v)) throw InputError(path, where, a.verb + ": '" + arg + "' is not a number");
+      if (!parseNumber(arg, v))
+        throw InputError(path, where, a.verb + ": '" + arg + "' is not a number");
       a.numbers.push_back(v);
     } else if (kinds[k] == 'o' && arg != "on" && arg != "off") {
       throw InputError(path, where, a.verb + ": expected on or off, got '" + arg + "'");
@@ -75,13 +83,18 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
     if (!(v > 0)) throw InputError(path, where, a.verb + ": " + what + " must be > 0");
   };
   if (a.verb == "set") checkRuleParam(path, where, a.args[0], a.numbers[0]);
-  if (a.verb == "rule" && !makeRule(a.args[0])) throw InputError(path, where, "rule: unknown rule '" + a.args[0] + "'");
+  if (a.verb == "rule" && !makeRule(a.args[0]))
+    throw InputError(path, where, "rule: unknown rule '" + a.args[0] + "'");
   if (a.verb == "zoom") positive(a.numbers[0], "the factor");
-  if (a.verb == "tf-point" && !(a.numbers[0] >= 0 && a.numbers[0] <= 1 && a.numbers[1] >= 0 && a.numbers[1] <= 1))
+  if (a.verb == "tf-point" &&
+      !(a.numbers[0] >= 0 && a.numbers[0] <= 1 && a.numbers[1] >= 0 && a.numbers[1] <= 1))
     throw InputError(path, where, "tf-point: expected FRACTION OPACITY, both in [0, 1]");
-  if (a.verb == "speed" && !(a.numbers[0] >= 0)) throw InputError(path, where, "speed: must be >= 0");
-  if (a.verb == "lifetime" && !(a.numbers[0] >= 0)) throw InputError(path, where, "lifetime: must be >= 0");
-  if (a.verb == "budget" && !(a.numbers[0] >= 1 && a.numbers[0] <= 1e8 && std::floor(a.numbers[0]) == a.numbers[0]))
+  if (a.verb == "speed" && !(a.numbers[0] >= 0))
+    throw InputError(path, where, "speed: must be >= 0");
+  if (a.verb == "lifetime" && !(a.numbers[0] >= 0))
+    throw InputError(path, where, "lifetime: must be >= 0");
+  if (a.verb == "budget" &&
+      !(a.numbers[0] >= 1 && a.numbers[0] <= 1e8 && std::floor(a.numbers[0]) == a.numbers[0]))
     throw InputError(path, where, "budget: expected a whole number of particles in 1..100000000");
   if (a.verb == "step" && !(a.numbers[0] >= 1 && std::floor(a.numbers[0]) == a.numbers[0]))
     throw InputError(path, where, "step: expected a whole number of steps >= 1");
@@ -96,7 +109,8 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
       throw InputError(path, where, a.verb + ": " + e.what());
     }
   }
-  if (a.verb == "record" && (a.args[0].size() < 4 || a.args[0].substr(a.args[0].size() - 4) != ".mp4"))
+  if (a.verb == "record" &&
+      (a.args[0].size() < 4 || a.args[0].substr(a.args[0].size() - 4) != ".mp4"))
     throw InputError(path, where, "record: expected a file name ending in .mp4");
   if (a.verb == "view") {
     CameraControl probe(Box3{}, "", 1.0f);
@@ -123,7 +137,9 @@ std::vector<ScriptAction> readScript(const std::string& path) {
     a.line = line;
     double f = 0;
     if (!parseNumber(frame, f) || f < 0 || std::floor(f) != f)
-      throw InputError(path, where, "expected FRAME ACTION ARGS..., with FRAME a whole number >= 0; got '" + frame + "'");
+      throw InputError(
+          path, where,
+          "expected FRAME ACTION ARGS..., with FRAME a whole number >= 0; got '" + frame + "'");
     a.frame = long(f);
     if (!(words >> a.verb)) throw InputError(path, where, "frame " + frame + " has no action");
     for (std::string w; words >> w;) a.args.push_back(w);

@@ -14,11 +14,11 @@ namespace kinvis::app {
 
 /// One scripted action.
 struct ScriptAction {
-  long frame = 0;                  ///< frame at whose start it runs
-  std::string verb;                ///< the action name
-  std::vector<std::string> args;   ///< its arguments, checked by readScript
-  std::vector<double> numbers;     ///< numeric arguments, parsed (where the verb takes numbers)
-  int line = 0;                    ///< line in the script, for messages
+  long frame = 0;                 ///< frame at whose start it runs
+  std::string verb;               ///< the action name
+  std::vector<std::string> args;  ///< its arguments, checked by readScript
+  std::vector<double> numbers;    ///< numeric arguments, parsed (where the verb takes numbers)
+  int line = 0;                   ///< line in the script, for messages
 };
 
 /// Reads and checks a script; actions come out sorted by frame (stable: same frame keeps order).

@@ -23,7 +23,8 @@ void Viewer::prepareTfEditor() {
   if (histogram_.empty()) {  // log counts: the few voxels of the interesting material still show
     histogram_.assign(96, 0.0f);
     for (float v : volume.values) {
-      const int bin = std::clamp(int((double(v) - lo) / range * double(histogram_.size())), 0, int(histogram_.size()) - 1);
+      const int bin = std::clamp(int((double(v) - lo) / range * double(histogram_.size())), 0,
+                                 int(histogram_.size()) - 1);
       histogram_[size_t(bin)] += 1.0f;
     }
     float top = 0;
@@ -41,8 +42,9 @@ void Viewer::prepareTfEditor() {
 int Viewer::addTfPoint(double scalar, float opacity) {
   TransferFunction::Point p{scalar, TransferFunction(tfPoints_).at(scalar)};
   p.rgba.w() = std::clamp(opacity, 0.0f, 1.0f);
-  const auto at = std::upper_bound(tfPoints_.begin(), tfPoints_.end(), scalar,
-                                   [](double s, const TransferFunction::Point& q) { return s < q.scalar; });
+  const auto at =
+      std::upper_bound(tfPoints_.begin(), tfPoints_.end(), scalar,
+                       [](double s, const TransferFunction::Point& q) { return s < q.scalar; });
   const int index = int(tfPoints_.insert(at, p) - tfPoints_.begin());
   scene_->setTransferFunction(TransferFunction(tfPoints_));
   tfEdited_ = true;
@@ -57,19 +59,22 @@ void Viewer::drawTfEditor() {
   ImGui::TextUnformatted("rendering TF over the histogram");
   const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 100.0f), 90.0f);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  ImGui::PlotHistogram("##histogram", histogram_.data(), int(histogram_.size()), 0, nullptr, 0.0f, 1.0f, size);
+  ImGui::PlotHistogram("##histogram", histogram_.data(), int(histogram_.size()), 0, nullptr, 0.0f,
+                       1.0f, size);
   auto toScreen = [&](const TransferFunction::Point& p) {
     return ImVec2(origin.x + float((p.scalar - lo) / range) * size.x,
                   origin.y + (1.0f - std::clamp(p.rgba.w(), 0.0f, 1.0f)) * size.y);
   };
   ImDrawList* draw = ImGui::GetWindowDrawList();
   for (size_t k = 1; k < tfPoints_.size(); ++k)
-    draw->AddLine(toScreen(tfPoints_[k - 1]), toScreen(tfPoints_[k]), IM_COL32(255, 255, 255, 200), 1.5f);
+    draw->AddLine(toScreen(tfPoints_[k - 1]), toScreen(tfPoints_[k]), IM_COL32(255, 255, 255, 200),
+                  1.5f);
   for (size_t k = 0; k < tfPoints_.size(); ++k) {
     const Vec4f& c = tfPoints_[k].rgba;
     const ImU32 fill = IM_COL32(int(255 * c.x()), int(255 * c.y()), int(255 * c.z()), 255);
     draw->AddCircleFilled(toScreen(tfPoints_[k]), 5.0f, fill);
-    draw->AddCircle(toScreen(tfPoints_[k]), 5.0f, int(k) == tfSelected_ ? IM_COL32(255, 255, 0, 255) : IM_COL32(0, 0, 0, 255));
+    draw->AddCircle(toScreen(tfPoints_[k]), 5.0f,
+                    int(k) == tfSelected_ ? IM_COL32(255, 255, 0, 255) : IM_COL32(0, 0, 0, 255));
   }
 
   // Interaction over the plot.

@@ -16,23 +16,29 @@ std::string& lastGlfwError() {
   static std::string message;
   return message;
 }
-void onGlfwError(int, const char* description) { lastGlfwError() = description ? description : ""; }
+void onGlfwError(int, const char* description) {
+  lastGlfwError() = description ? description : "";
+}
 
-const char* kBatchHint = "for output without a window use `kinvis render INPUT -o OUT.mp4` (or .png)";
+const char* kBatchHint =
+    "for output without a window use `kinvis render INPUT -o OUT.mp4` (or .png)";
 }  // namespace
 
 void WindowContext::requireDisplay() {
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
-    throw InputError("display", "", std::string("no display to open a window on (DISPLAY is not set); ") + kBatchHint);
+    throw InputError(
+        "display", "",
+        std::string("no display to open a window on (DISPLAY is not set); ") + kBatchHint);
 }
 
 WindowContext::WindowContext(int width, int height, const std::string& title, bool vsync) {
   glfwSetErrorCallback(onGlfwError);
   requireDisplay();
   if (!glfwInit())
-    throw InputError("display", "", "cannot open a window (" + lastGlfwError() + "); " + kBatchHint);
+    throw InputError("display", "",
+                     "cannot open a window (" + lastGlfwError() + "); " + kBatchHint);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);  // Mesa 22.3 refuses 4.6 on llvmpipe
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -42,7 +48,8 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
   if (!window_) {
     const std::string why = lastGlfwError();
     glfwTerminate();
-    throw InputError("display", "", "cannot open an OpenGL 4.5 core window (" + why + "); " + kBatchHint);
+    throw InputError("display", "",
+                     "cannot open an OpenGL 4.5 core window (" + why + "); " + kBatchHint);
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(vsync ? 1 : 0);
@@ -53,17 +60,25 @@ WindowContext::~WindowContext() {
   glfwTerminate();
 }
 
-bool WindowContext::shouldClose() const { return glfwWindowShouldClose(window_); }
+bool WindowContext::shouldClose() const {
+  return glfwWindowShouldClose(window_);
+}
 
-void WindowContext::requestClose() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
+void WindowContext::requestClose() {
+  glfwSetWindowShouldClose(window_, GLFW_TRUE);
+}
 
 void WindowContext::framebufferSize(int& width, int& height) const {
   glfwGetFramebufferSize(window_, &width, &height);
 }
 
-void WindowContext::swapBuffers() { glfwSwapBuffers(window_); }
+void WindowContext::swapBuffers() {
+  glfwSwapBuffers(window_);
+}
 
-void WindowContext::pollEvents() { glfwPollEvents(); }
+void WindowContext::pollEvents() {
+  glfwPollEvents();
+}
 
 std::string WindowContext::renderer() const {
   const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
