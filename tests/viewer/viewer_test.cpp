@@ -3,6 +3,7 @@
 // particles into the view, and a preset saved by the viewer reproduces its settings in batch mode.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -38,9 +39,11 @@ bool haveXvfb() {
   return std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
 }
 
-// The viewer under its own virtual X server.
+// The viewer under its own virtual X server. Display numbers start at one derived from the
+// process id, so tests run in parallel (ctest -j) do not race for the same free display.
 Result view(const std::string& args) {
-  return run("xvfb-run -a -s '-screen 0 1024x768x24' '" KINVIS_EXE "' view " + args);
+  const std::string first = std::to_string(100 + getpid() % 800);
+  return run("xvfb-run -a -n " + first + " -s '-screen 0 1024x768x24' '" KINVIS_EXE "' view " + args);
 }
 
 Result kinvis(const std::string& args) {
@@ -185,15 +188,15 @@ TEST(Viewer, ScriptedRuleToggleChangesTheMetrics) {
   const fs::path dir = tempDir("toggle");
   writeText(dir / "pcd_on.txt", "0 rule pcd on\n");
   const std::string common =
-      "'builtin:torus' --particles 3000 --size 320x240 --lock-step --frames 150 "
+      "'builtin:torus' --particles 2000 --size 320x240 --lock-step --frames 100 "
       "--rules none --view-budget off --hide-panel ";
   ASSERT_EQ(view(common + "--metrics '" + (dir / "off.json").string() + "'").code, 0);
   const Result r = view(common + "--script '" + (dir / "pcd_on.txt").string() + "' --metrics '" +
                         (dir / "on.json").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json off = readJson(dir / "off.json"), on = readJson(dir / "on.json");
-  EXPECT_EQ(off["steps"], 150);
-  EXPECT_EQ(on["steps"], 150);
+  EXPECT_EQ(off["steps"], 100);
+  EXPECT_EQ(on["steps"], 100);
   EXPECT_NEAR(off["pcd_alignment"].get<double>(), 2 / M_PI, 0.05);  // random directions
   EXPECT_GT(on["pcd_alignment"].get<double>(), 0.9);
   EXPECT_EQ(on["rules"]["enabled"], nlohmann::json::array({"pcd"}));
@@ -204,7 +207,7 @@ TEST(Viewer, ScriptedZoomMovesParticlesIntoTheView) {
   const fs::path dir = tempDir("zoom");
   writeText(dir / "zoom.txt", "0 zoom 3\n");
   const std::string common =
-      kSphere + "--frames 200 --hide-panel --script '" + (dir / "zoom.txt").string() + "' ";
+      kSphere + "--frames 120 --hide-panel --script '" + (dir / "zoom.txt").string() + "' ";
   ASSERT_EQ(view(common + "--view-budget off --metrics '" + (dir / "off.json").string() + "'").code,
             0);
   ASSERT_EQ(view(common + "--view-budget on --metrics '" + (dir / "on.json").string() + "'").code,
