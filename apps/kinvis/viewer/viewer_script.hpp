@@ -5,6 +5,7 @@
 //   set RULE.PARAM V | rule NAME on|off | speed V | lifetime V | budget N | view-budget on|off
 //   orbit DAZ DEL | zoom F | pan DX DY | view NAME | reset
 //   pause | resume | step N | panel on|off | shape NAME | color MODES | particle-size PX
+//   tf-point FRACTION OPACITY (volumes: a rendering TF point at that fraction of the value range)
 //   screenshot FILE | record FILE.mp4 | stop-record | save-preset FILE | load-preset FILE | quit
 #include <string>
 #include <vector>
@@ -13,11 +14,11 @@ namespace kinvis::app {
 
 /// One scripted action.
 struct ScriptAction {
-  long frame = 0;                  ///< frame at whose start it runs
-  std::string verb;                ///< the action name
-  std::vector<std::string> args;   ///< its arguments, checked by readScript
-  std::vector<double> numbers;     ///< numeric arguments, parsed (where the verb takes numbers)
-  int line = 0;                    ///< line in the script, for messages
+  long frame = 0;                 ///< frame at whose start it runs
+  std::string verb;               ///< the action name
+  std::vector<std::string> args;  ///< its arguments, checked by readScript
+  std::vector<double> numbers;    ///< numeric arguments, parsed (where the verb takes numbers)
+  int line = 0;                   ///< line in the script, for messages
 };
 
 /// Reads and checks a script; actions come out sorted by frame (stable: same frame keeps order).
