@@ -38,20 +38,15 @@ void Framebuffer::bind() const {
 void Framebuffer::read(Image& image) const {
   image.width = width_;
   image.height = height_;
-  const size_t w = size_t(width_), h = size_t(height_);
-  image.rgb.resize(w * h * 3);
-  rows_.resize(w * h * 4);
+  const size_t row = size_t(width_) * 3;
+  image.rgb.resize(row * size_t(height_));
+  rows_.resize(image.rgb.size());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  // RGBA matches the attachment, so the driver copies rows as they are (asking for RGB sends
-  // Mesa through its per-pixel conversion path); dropping alpha and flipping is one cheap loop.
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rows_.data());
-  for (size_t y = 0; y < h; ++y) {
-    const uint8_t* src = &rows_[(h - 1 - y) * w * 4];
-    uint8_t* dst = &image.rgb[y * w * 3];
-    for (size_t x = 0; x < w; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
-  }
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGB, GL_UNSIGNED_BYTE, rows_.data());
+  for (int y = 0; y < height_; ++y)
+    std::memcpy(&image.rgb[size_t(y) * row], &rows_[size_t(height_ - 1 - y) * row], row);
 }
 
 }  // namespace kinvis

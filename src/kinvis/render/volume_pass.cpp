@@ -16,7 +16,7 @@ void main() {  // one triangle covering the screen
 
 const char* kFragment = R"(#version 450 core
 uniform sampler3D u_volume;
-uniform sampler1D u_tf;       // RGB + opacity already corrected for u_step (see uploadTable)
+uniform sampler1D u_tf;
 uniform sampler2D u_depth;
 uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the brick (empty-space skipping)
 uniform vec3 u_dims;         // samples per axis
@@ -27,6 +27,8 @@ uniform vec2 u_viewport;
 uniform vec3 u_light;      // toward the light, world
 uniform sampler3D u_normals;  // world gradient direction per voxel
 uniform float u_step;      // world units
+uniform float u_refStep;   // world units the TF opacity is given for
+uniform float u_opacityScale;
 uniform int u_shading;
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
 out vec4 o_color;
@@ -51,19 +53,14 @@ void main() {
   if (tNear >= tFar) discard;
   vec3 toEye = -dir;
   vec4 acc = vec4(0.0);
+  float expo = u_step / u_refStep;
   ivec3 brickMax = ivec3(textureSize(u_bricks, 0)) - 1;
-  ivec3 brick = ivec3(-1);  // the brick of the last sample and whether the TF makes it visible
-  bool occupied = false;
   float t = tNear;
   for (int guard = 0; guard < 65536 && t < tFar; ++guard) {
     vec3 p = ta + t * td;
     vec3 voxel = p * u_dims - 0.5;
     ivec3 b = clamp(ivec3(floor(voxel / u_brick)), ivec3(0), brickMax);
-    if (b != brick) {  // consecutive samples mostly share a brick: one fetch per brick entered
-      brick = b;
-      occupied = texelFetch(u_bricks, b, 0).r >= 0.5;
-    }
-    if (!occupied) {
+    if (texelFetch(u_bricks, b, 0).r < 0.5) {
       // Empty brick: jump to where the ray leaves it.
       vec3 lo = (vec3(b) * u_brick + 0.5) / u_dims, hi = (vec3(b + 1) * u_brick + 0.5) / u_dims;
       vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
@@ -73,9 +70,9 @@ void main() {
     float len = min(u_step, tFar - t);  // the last step ends at the stop depth
     t += u_step;
     vec4 c = texture(u_tf, texture(u_volume, p).r);
-    float alpha = c.a;  // per u_step already
-    if (alpha <= 1e-4) continue;  // empty sample: no shading, no compositing
-    if (len < u_step) alpha = 1.0 - pow(1.0 - alpha, len / u_step);  // the shorter last step
+    float alphaVoxel = clamp(c.a * u_opacityScale, 0.0, 1.0);
+    if (alphaVoxel <= 0.001) continue;  // empty sample: no shading, no compositing
+    float alpha = 1.0 - pow(1.0 - min(alphaVoxel, 0.9999), expo * len / u_step);  // opacity correction
     vec3 col = c.rgb;
     if (u_shading != 0) {
       vec4 gn = texture(u_normals, p);  // unit world gradient * 0.5 + 0.5, precomputed
@@ -179,7 +176,7 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   }
   minSpacing_ = float(volume.minSpacing());
   glCreateTextures(GL_TEXTURE_1D, 1, &tf_);
-  glTextureStorage1D(tf_, 1, GL_RGBA16F, kTable);  // float: small corrected opacities keep precision
+  glTextureStorage1D(tf_, 1, GL_RGBA8, 256);
   glTextureParameteri(tf_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTextureParameteri(tf_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tf_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -198,37 +195,24 @@ VolumePass::~VolumePass() {
 
 void VolumePass::setTransferFunction(const TransferFunction& tf) {
   const TransferFunction abs = tf.resolve(lo_, hi_);
-  for (int i = 0; i < kTable; ++i) {
-    const Vec4f c = abs.at(lo_ + (hi_ - lo_) * (i / double(kTable - 1)));
-    table_[i] = c.cwiseMax(0.f).cwiseMin(1.f);
+  std::vector<uint8_t> table(256 * 4);
+  for (int i = 0; i < 256; ++i) {
+    const Vec4f c = abs.at(lo_ + (hi_ - lo_) * (i / 255.0));
+    for (int k = 0; k < 4; ++k) table[4 * i + k] = uint8_t(std::lround(std::clamp(c[k], 0.f, 1.f) * 255));
   }
-  uploadedStep_ = -1;  // the corrected table is rebuilt at the next draw
+  glTextureSubImage1D(tf_, 0, 0, 256, GL_RGBA, GL_UNSIGNED_BYTE, table.data());
   // Brick occupancy: does any table entry in the brick's value range have opacity?
-  std::vector<int> opaqueBelow(kTable + 1, 0);
-  for (int i = 0; i < kTable; ++i) opaqueBelow[i + 1] = opaqueBelow[i] + (table_[i].w() > 0 ? 1 : 0);
+  std::vector<int> opaqueBelow(257, 0);
+  for (int i = 0; i < 256; ++i) opaqueBelow[i + 1] = opaqueBelow[i] + (table[4 * i + 3] > 0 ? 1 : 0);
   std::vector<uint8_t> occupied(brickMin_.size());
   for (size_t b = 0; b < occupied.size(); ++b) {
-    const int lo = std::clamp(int(brickMin_[b]) * (kTable - 1) / 65535, 0, kTable - 1);
-    const int hi = std::clamp((int(brickMax_[b]) * (kTable - 1) + 65534) / 65535, 0, kTable - 1);
+    const int lo = std::clamp(int(brickMin_[b]) * 255 / 65535, 0, 255);
+    const int hi = std::clamp((int(brickMax_[b]) * 255 + 65534) / 65535, 0, 255);
     occupied[b] = brickMin_[b] <= brickMax_[b] && opaqueBelow[hi + 1] - opaqueBelow[lo] > 0 ? 255 : 0;
   }
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTextureSubImage3D(bricks_, 0, 0, 0, 0, brickDims_.x(), brickDims_.y(), brickDims_.z(), GL_RED,
                       GL_UNSIGNED_BYTE, occupied.data());
-}
-
-void VolumePass::uploadTable(float stepVoxels, float opacityScale) {
-  if (stepVoxels == uploadedStep_ && opacityScale == uploadedScale_) return;
-  // The TF's opacity is per smallest voxel spacing; each ray step of `stepVoxels` voxels
-  // composites 1 - (1 - a)^stepVoxels. Done once here instead of a pow() per sample.
-  std::vector<float> texels(4 * kTable);
-  for (int i = 0; i < kTable; ++i) {
-    const float a = std::min(table_[i].w() * opacityScale, 0.9999f);
-    texels[4 * i] = table_[i].x(), texels[4 * i + 1] = table_[i].y(), texels[4 * i + 2] = table_[i].z();
-    texels[4 * i + 3] = a > 0 ? 1.f - std::pow(1.f - a, stepVoxels) : 0.f;
-  }
-  glTextureSubImage1D(tf_, 0, 0, kTable, GL_RGBA, GL_FLOAT, texels.data());
-  uploadedStep_ = stepVoxels, uploadedScale_ = opacityScale;
 }
 
 void VolumePass::ensureDepthCopy(int width, int height) {
@@ -261,9 +245,9 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program_->set("u_texFromWorld", texFromWorld_);
   program_->set("u_viewport", Vec2f(float(view.width), float(view.height)));
   program_->set("u_light", view.lightDirWorld);
-  const float stepVoxels = std::max(0.05f, style.stepVoxels);
-  uploadTable(stepVoxels, style.opacityScale);
-  program_->set("u_step", stepVoxels * minSpacing_);
+  program_->set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
+  program_->set("u_refStep", minSpacing_);
+  program_->set("u_opacityScale", style.opacityScale);
   program_->set("u_shading", style.shading ? 1 : 0);
   program_->set("u_ambient", style.ambient);
   program_->set("u_diffuse", style.diffuse);

@@ -7,7 +7,6 @@
 // depth is composited over it, so particles inside semi-transparent tissue look inside it.
 #include <epoxy/gl.h>
 
-#include <array>
 #include <memory>
 #include <vector>
 
@@ -46,16 +45,12 @@ class VolumePass {
 
  private:
   void ensureDepthCopy(int width, int height);
-  void uploadTable(float stepVoxels, float opacityScale);
 
   std::unique_ptr<GlProgram> program_;
   GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
   static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
   Vec3i brickDims_{1, 1, 1};
   std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)
-  static constexpr int kTable = 256;           // TF table entries over the value range
-  std::array<Vec4f, kTable> table_;            // resolved TF, opacity per smallest spacing
-  float uploadedStep_ = -1, uploadedScale_ = -1;  // what the uploaded (corrected) table is for
   Vec3f dims_{1, 1, 1};
   int depthW_ = 0, depthH_ = 0;
   Mat4f texFromWorld_;
