@@ -26,7 +26,7 @@ bool isBuiltinMeshName(const std::string& name);
 /// Keys: sphere n=28 (icosahedron frequency, 20 n^2 triangles) seed=1 amp=0.12 bumps=14;
 /// torus R=1 r=0.4 n=96 (segments around z) jitter=0 seed=1; cylinder r=0.5 h=2 n=64;
 /// plane size=2 n=64; sheets size=2 gap=0.5 n=32; heightfield size=2 n=128 seed=1
-/// peaks=4 valleys=4 height=0.5.
+/// peaks=3 valleys=3 height=0.25.
 TriMesh makeBuiltinMesh(const BuiltinSpec& spec);
 
 /// Exact principal curvatures of a torus at a point (1/world units), sign convention: positive
