@@ -14,40 +14,19 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout + stderr
-};
+using ::kinvis::test::kinvis;
+using ::kinvis::test::readJson;
+using ::kinvis::test::run;
+using Result = ::kinvis::test::RunResult;
 
-Result run(const std::string& command) {
-  Result r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("volume_cli_" + name); }
 
-Result kinvis(const std::string& args) { return run(std::string("'") + KINVIS_EXE + "' " + args); }
-
-fs::path tempDir(const std::string& name) {
-  const char* base = std::getenv("KINVIS_TEST_TMP");
-  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("volume_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 // Distances from the origin of every particle in the last frame of a tracks CSV.
 std::vector<double> lastFrameRadii(const fs::path& tracks) {

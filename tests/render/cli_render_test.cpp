@@ -11,41 +11,23 @@
 #include <string>
 #include <thread>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;
-};
+using ::kinvis::test::kinvis;
+using Result = ::kinvis::test::RunResult;
 
-Result runKinvis(const std::string& args, const std::string& env = "") {
-  const std::string command = env + " '" KINVIS_EXE "' " + args + " 2>&1";
-  Result r{-1, ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path tempDir(const std::string& name) {
-  const char* base = std::getenv("KINVIS_TEST_TMP");
-  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("cli_render_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("cli_render_" + name); }
 
 const std::string kSmall =
     "render builtin:sphere?n=8 --particles 300 --warmup 3 --size 64x48 ";
 
 TEST(CliRender, Mp4HasTheRequestedFramesAndSize) {
   const fs::path out = tempDir("mp4") / "run.mp4";
-  const Result r = runKinvis(kSmall + "--frames 6 --orbit 30 --shape stroke -o '" + out.string() + "'");
+  const Result r = kinvis(kSmall + "--frames 6 --orbit 30 --shape stroke -o '" + out.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                       "stream=width,height,nb_read_frames -of csv=p=0 '" + out.string() + "'").c_str(), "r");
@@ -59,7 +41,7 @@ TEST(CliRender, Mp4HasTheRequestedFramesAndSize) {
 
 TEST(CliRender, PngIsOneFrameOfTheShadedShape) {
   const fs::path out = tempDir("png") / "one.png";
-  const Result r = runKinvis(kSmall + "--color direction+lighting -o '" + out.string() + "'");
+  const Result r = kinvis(kSmall + "--color direction+lighting -o '" + out.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_GT(fs::file_size(out), 500u);
 }
@@ -68,18 +50,18 @@ TEST(CliRender, BadOutputPathOrExtensionExitsTwo) {
   const fs::path dir = tempDir("bad");
   for (const std::string& out : {(dir / "clip.avi").string(), (dir / "missing" / "clip.mp4").string(),
                                  (dir / "many.png").string() + "' --frames '3"}) {
-    const Result r = runKinvis(kSmall + "-o '" + out + "'");
+    const Result r = kinvis(kSmall + "-o '" + out + "'");
     EXPECT_EQ(r.code, 2) << out << ": " << r.output;
     EXPECT_NE(r.output.find("kinvis: "), std::string::npos);
   }
-  EXPECT_EQ(runKinvis(kSmall + "--size 12by4 -o '" + (dir / "a.mp4").string() + "'").code, 2);
-  EXPECT_EQ(runKinvis(kSmall + "--shape cube -o '" + (dir / "a.mp4").string() + "'").code, 2);
+  EXPECT_EQ(kinvis(kSmall + "--size 12by4 -o '" + (dir / "a.mp4").string() + "'").code, 2);
+  EXPECT_EQ(kinvis(kSmall + "--shape cube -o '" + (dir / "a.mp4").string() + "'").code, 2);
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
 TEST(CliRender, MissingFfmpegExitsTwoSayingWhatToInstall) {
   const fs::path dir = tempDir("noffmpeg");
-  const Result r = runKinvis(kSmall + "-o '" + (dir / "a.mp4").string() + "'",
+  const Result r = kinvis(kSmall + "-o '" + (dir / "a.mp4").string() + "'",
                              "KINVIS_FFMPEG=/nonexistent/ffmpeg");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("install ffmpeg"), std::string::npos) << r.output;

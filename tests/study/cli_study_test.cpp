@@ -20,38 +20,19 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;
-};
+using ::kinvis::test::kinvis;
+using ::kinvis::test::readJson;
+using ::kinvis::test::run;
+using Result = ::kinvis::test::RunResult;
 
-Result run(const std::string& command) {
-  Result r{-1, ""};
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("study_" + name); }
 
-Result kinvis(const std::string& args) {
-  return run("'" KINVIS_EXE "' " + args);
-}
-
-fs::path tempDir(const std::string& name) {
-  const char* base = std::getenv("KINVIS_TEST_TMP");
-  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("study_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

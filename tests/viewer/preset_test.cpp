@@ -11,25 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result kinvis(const std::string& args) {
-  Result r{-1, ""};
-  FILE* pipe = popen(("'" KINVIS_EXE "' " + args + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ::kinvis::test::kinvis;
+using Result = ::kinvis::test::RunResult;
 
 class Preset : public ::testing::Test {
  protected:

@@ -15,25 +15,19 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;
-};
+using ::kinvis::test::kinvis;
+using ::kinvis::test::readJson;
+using ::kinvis::test::run;
+using Result = ::kinvis::test::RunResult;
 
-Result run(const std::string& command) {
-  Result r{-1, ""};
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("viewer_" + name); }
+
 
 bool haveXvfb() {
   return std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
@@ -44,23 +38,6 @@ bool haveXvfb() {
 Result view(const std::string& args) {
   const std::string first = std::to_string(100 + getpid() % 800);
   return run("xvfb-run -a -n " + first + " -s '-screen 0 1024x768x24' '" KINVIS_EXE "' view " + args);
-}
-
-Result kinvis(const std::string& args) {
-  return run("'" KINVIS_EXE "' " + args);
-}
-
-fs::path tempDir(const std::string& name) {
-  const char* base = std::getenv("KINVIS_TEST_TMP");
-  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("viewer_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
 }
 
 void writeText(const fs::path& path, const std::string& text) {
