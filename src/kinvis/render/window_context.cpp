@@ -56,8 +56,9 @@ WindowContext::WindowContext(int width, int height, const std::string& title, bo
 }
 
 WindowContext::~WindowContext() {
+  // GLFW stays initialised until the process ends, as the EGL display does (egl_context.cpp):
+  // glfwTerminate would unload the GL driver, which then loses allocations of its own.
   if (window_) glfwDestroyWindow(window_);
-  glfwTerminate();
 }
 
 bool WindowContext::shouldClose() const {
