@@ -79,7 +79,7 @@ namespace {
 
 void runFrames(const RenderCli& cli, const SimulationCli& simCli,
                std::vector<std::unique_ptr<FrameSink>>& sinks, int width, int height, int frames,
-               const ParticleStyle& style, const SceneSettings& settings) {
+               const ParticleStyle& style, const SceneSettings& settings, const TransferFunction& tf) {
   const LoadedInput input = loadInput(simCli);
   const auto& domain = input.domain;
   auto sim = makeSimulation(simCli, domain);
@@ -87,7 +87,7 @@ void runFrames(const RenderCli& cli, const SimulationCli& simCli,
   SceneContent content;
   content.mesh = surface ? &surface->mesh() : nullptr;
   content.volume = input.volume.get();
-  if (content.volume) content.tf = renderingTf(cli.tf, simCli.input);
+  if (content.volume) content.tf = tf;
 
   const Box3 box = domain->bounds();
   const float aspect = float(width) / float(height);
@@ -173,7 +173,7 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
   settings.surface.gooch = cli.gooch;
   settings.volume.stepVoxels = cli.volumeStep;
   settings.volume.opacityScale = cli.volumeOpacity;
-  if (!cli.tf.empty()) (void)TransferFunction::loadOrPreset(cli.tf);  // a bad --tf fails before any work
+  const TransferFunction tf = renderingTf(cli.tf, simCli.input);  // a bad --tf fails before any work
 
   if (outputs.empty()) throw InputError("-o", "", "no output file given");
   if (!cli.metrics.empty()) AtomicFile probe(cli.metrics);  // a bad --metrics path fails before any work
@@ -192,7 +192,7 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
       options.gifWidth = out.gifWidth;
       sinks.push_back(makeFrameSink(out.path, options));
     }
-    runFrames(cli, simCli, sinks, width, height, frames, style, settings);
+    runFrames(cli, simCli, sinks, width, height, frames, style, settings, tf);
   } catch (const Interrupted&) {
     sinks.clear();  // stops ffmpeg and removes the temporary files
     std::fprintf(stderr, "\nkinvis: interrupted; no output written\n");
