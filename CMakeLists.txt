@@ -41,6 +41,7 @@ kinvis_add_layer(particles DEPS kinvis_mesh kinvis_volume)
 kinvis_add_layer(look DEPS kinvis_particles)
 kinvis_add_layer(data DEPS kinvis_mesh kinvis_volume)
 kinvis_add_layer(study DEPS kinvis_data)
+kinvis_add_layer(bake DEPS kinvis_particles kinvis_look)
 
 # Layers on top, each with its own libraries.
 add_subdirectory(src/kinvis/io)
