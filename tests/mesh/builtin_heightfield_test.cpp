@@ -11,34 +11,6 @@
 namespace kinvis {
 namespace {
 
-// Local extrema of z on an n x n grid of the surface (8-neighbour), skipping the border.
-struct Extrema {
-  std::vector<std::pair<Vec2f, double>> maxima, minima;
-};
-
-Extrema findExtrema(const HeightfieldInfo& info, int n) {
-  std::vector<double> z(size_t(n + 1) * (n + 1));
-  auto at = [&](int i, int j) -> double& { return z[size_t(j) * (n + 1) + i]; };
-  auto xy = [&](int i) { return info.size * (double(i) / n - 0.5); };
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) at(i, j) = info.heightAt(xy(i), xy(j));
-  Extrema e;
-  for (int j = 1; j < n; ++j)
-    for (int i = 1; i < n; ++i) {
-      bool isMax = true, isMin = true;
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di)
-          if (di || dj) {
-            isMax = isMax && at(i, j) > at(i + di, j + dj);
-            isMin = isMin && at(i, j) < at(i + di, j + dj);
-          }
-      const Vec2f p(float(xy(i)), float(xy(j)));
-      if (isMax) e.maxima.push_back({p, at(i, j)});
-      if (isMin) e.minima.push_back({p, at(i, j)});
-    }
-  return e;
-}
-
 TEST(BuiltinHeightfield, TallestAndDeepestAreTwiceEveryOtherForManySeeds) {
   for (int seed = 1; seed <= 40; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -48,26 +20,27 @@ TEST(BuiltinHeightfield, TallestAndDeepestAreTwiceEveryOtherForManySeeds) {
     const HeightfieldBump& valley = info.bumps[info.deepestValley()];
     EXPECT_GT(peak.height, 0);
     EXPECT_LT(valley.height, 0);
-    const Extrema e = findExtrema(info, 200);
+    std::vector<Vec3d> maxima, minima;
+    info.localExtrema(200, maxima, minima);
     double top = -1e9, bottom = 1e9;
     Vec2f topAt = Vec2f::Zero(), bottomAt = Vec2f::Zero();
-    for (auto& [p, z] : e.maxima)
-      if (z > top) top = z, topAt = p;
-    for (auto& [p, z] : e.minima)
-      if (z < bottom) bottom = z, bottomAt = p;
+    for (const Vec3d& e : maxima)
+      if (e.z() > top) top = e.z(), topAt = Vec2f(float(e.x()), float(e.y()));
+    for (const Vec3d& e : minima)
+      if (e.z() < bottom) bottom = e.z(), bottomAt = Vec2f(float(e.x()), float(e.y()));
     // The global extremes sit on the reported centres (within a grid cell or two).
     EXPECT_LT((topAt - peak.center).norm(), 0.03f);
     EXPECT_LT((bottomAt - valley.center).norm(), 0.03f);
     // Every other significant local maximum / minimum is at most half as high / deep.
     int peaks = 0, valleys = 0;
-    for (auto& [p, z] : e.maxima)
-      if ((p - topAt).norm() > 0.03f && z > 0.01 * top) {
-        EXPECT_LE(z, 0.5 * top);
+    for (const Vec3d& e : maxima)
+      if ((Vec2f(float(e.x()), float(e.y())) - topAt).norm() > 0.03f && e.z() > 0.01 * top) {
+        EXPECT_LE(e.z(), 0.5 * top);
         ++peaks;
       }
-    for (auto& [p, z] : e.minima)
-      if ((p - bottomAt).norm() > 0.03f && z < 0.01 * bottom) {
-        EXPECT_GE(z, 0.5 * bottom);
+    for (const Vec3d& e : minima)
+      if ((Vec2f(float(e.x()), float(e.y())) - bottomAt).norm() > 0.03f && e.z() < 0.01 * bottom) {
+        EXPECT_GE(e.z(), 0.5 * bottom);
         ++valleys;
       }
     EXPECT_EQ(peaks, 2);

@@ -20,6 +20,28 @@ double HeightfieldInfo::heightAt(double x, double y) const {
   return z;
 }
 
+void HeightfieldInfo::localExtrema(int n, std::vector<Vec3d>& maxima, std::vector<Vec3d>& minima) const {
+  maxima.clear();
+  minima.clear();
+  std::vector<double> z(size_t(n + 1) * size_t(n + 1));
+  auto at = [&](int i, int j) -> double& { return z[size_t(j) * size_t(n + 1) + size_t(i)]; };
+  auto coord = [&](int i) { return size * (double(i) / n - 0.5); };
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) at(i, j) = heightAt(coord(i), coord(j));
+  for (int j = 1; j < n; ++j)
+    for (int i = 1; i < n; ++i) {
+      bool isMax = true, isMin = true;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di)
+          if (di || dj) {
+            isMax = isMax && at(i, j) > at(i + di, j + dj);
+            isMin = isMin && at(i, j) < at(i + di, j + dj);
+          }
+      if (isMax) maxima.emplace_back(coord(i), coord(j), at(i, j));
+      if (isMin) minima.emplace_back(coord(i), coord(j), at(i, j));
+    }
+}
+
 HeightfieldInfo makeHeightfieldInfo(const BuiltinSpec& spec) {
   if (spec.name != "heightfield")
     throw InputError(spec.text, "", "expected builtin:heightfield");

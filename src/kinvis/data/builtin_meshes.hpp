@@ -63,6 +63,9 @@ struct HeightfieldInfo {
   int deepestValley() const { return 1; }
   /// Height z of the surface at world (x, y).
   double heightAt(double x, double y) const;
+  /// Local maxima and minima (x, y, z) on an (n+1) x (n+1) grid over the square, strict against
+  /// all 8 neighbours, border excluded.
+  void localExtrema(int n, std::vector<Vec3d>& maxima, std::vector<Vec3d>& minima) const;
 };
 
 /// The bumps that makeBuiltinMesh builds for the same heightfield spec (name must be heightfield).

@@ -11,25 +11,14 @@ namespace kinvis {
 
 void findSurfaceExtrema(const HeightfieldInfo& info, int n, std::vector<SurfaceExtremum>& maxima,
                         std::vector<SurfaceExtremum>& minima) {
-  maxima.clear();
-  minima.clear();
-  std::vector<double> z(size_t(n + 1) * size_t(n + 1));
-  auto at = [&](int i, int j) -> double& { return z[size_t(j) * size_t(n + 1) + size_t(i)]; };
-  auto coord = [&](int i) { return info.size * (double(i) / n - 0.5); };
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) at(i, j) = info.heightAt(coord(i), coord(j));
-  for (int j = 1; j < n; ++j)
-    for (int i = 1; i < n; ++i) {
-      bool isMax = true, isMin = true;
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di)
-          if (di || dj) {
-            isMax = isMax && at(i, j) > at(i + di, j + dj);
-            isMin = isMin && at(i, j) < at(i + di, j + dj);
-          }
-      if (isMax) maxima.push_back({{coord(i), coord(j)}, at(i, j)});
-      if (isMin) minima.push_back({{coord(i), coord(j)}, at(i, j)});
-    }
+  std::vector<Vec3d> up, down;
+  info.localExtrema(n, up, down);
+  auto convert = [](const std::vector<Vec3d>& from, std::vector<SurfaceExtremum>& to) {
+    to.clear();
+    for (const Vec3d& e : from) to.push_back({{e.x(), e.y()}, e.z()});
+  };
+  convert(up, maxima);
+  convert(down, minima);
 }
 
 namespace {
