@@ -31,6 +31,12 @@ uniform float u_refStep;   // world units the TF opacity is given for
 uniform float u_opacityScale;
 uniform int u_shading;
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
+uniform int u_particles;           // 1 when a volume particle texture is shown (Sec. V-B)
+uniform sampler3D u_particleTex;   // splatted particles, R8
+uniform sampler1D u_ptf;           // particle TF over the value range, 256 entries
+uniform mat4 u_particleTexFromVolumeTex;
+uniform vec3 u_particleColor;
+uniform float u_particleOpacity;
 out vec4 o_color;
 
 void main() {
@@ -45,6 +51,8 @@ void main() {
   dir /= tStop;
   vec3 ta = (u_texFromWorld * vec4(a.xyz, 1.0)).xyz;
   vec3 td = mat3(u_texFromWorld) * dir;
+  vec3 pa = (u_particleTexFromVolumeTex * vec4(ta, 1.0)).xyz;  // the ray in particle texture space
+  vec3 pd = mat3(u_particleTexFromVolumeTex) * td;
   vec3 inv = 1.0 / td;
   vec3 t0 = (vec3(0.0) - ta) * inv, t1 = (vec3(1.0) - ta) * inv;
   vec3 tmin = min(t0, t1), tmax = max(t0, t1);
@@ -68,12 +76,23 @@ void main() {
       continue;
     }
     float len = min(u_step, tFar - t);  // the last step ends at the stop depth
+    vec3 q = pa + t * pd;
     t += u_step;
-    vec4 c = texture(u_tf, texture(u_volume, p).r);
+    float value = texture(u_volume, p).r;
+    vec4 c = texture(u_tf, value);
     float alphaVoxel = clamp(c.a * u_opacityScale, 0.0, 1.0);
-    if (alphaVoxel <= 0.001) continue;  // empty sample: no shading, no compositing
+    // Fig. 13's second layer: particle texel x PTF(scalar here) x opacity. The PTF table is read at
+    // texel centres (entry i <-> value i / 255), as the brick occupancy assumes.
+    float alphaParticleVoxel = 0.0;
+    if (u_particles != 0 && all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0))))
+      alphaParticleVoxel = clamp(texture(u_particleTex, q).r * texture(u_ptf, (value * 255.0 + 0.5) / 256.0).r *
+                                 u_particleOpacity, 0.0, 1.0);
+    if (alphaVoxel <= 0.001 && alphaParticleVoxel <= 0.001) continue;  // empty: no shading, no compositing
+    if (alphaVoxel <= 0.001) alphaVoxel = 0.0;  // as without particles, such DVR samples add nothing
     float alpha = 1.0 - pow(1.0 - min(alphaVoxel, 0.9999), expo * len / u_step);  // opacity correction
-    vec3 col = c.rgb;
+    float alphaP = alphaParticleVoxel <= 0.001 ? 0.0
+                 : 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), expo * len / u_step);
+    vec3 col = c.rgb, colP = u_particleColor;
     if (u_shading != 0) {
       vec4 gn = texture(u_normals, p);  // unit world gradient * 0.5 + 0.5, precomputed
       vec3 g = gn.xyz * 2.0 - 1.0;
@@ -83,11 +102,20 @@ void main() {
         if (dot(n, toEye) < 0.0) n = -n;  // two-sided
         float nl = max(dot(n, u_light), 0.0);
         vec3 h = normalize(u_light + toEye);
-        col = col * (u_ambient + u_diffuse * nl) + vec3(u_specular * pow(max(dot(n, h), 0.0), u_shininess));
+        float lit = u_ambient + u_diffuse * nl;
+        vec3 highlight = vec3(u_specular * pow(max(dot(n, h), 0.0), u_shininess));
+        col = col * lit + highlight;
+        colP = colP * lit + highlight;  // particles take the same gradient lighting (Fig. 13)
       }
     }
-    acc.rgb += (1.0 - acc.a) * alpha * min(col, vec3(1.0));
-    acc.a += (1.0 - acc.a) * alpha;
+    // One ray march composites both layers front to back, the particle over the tissue at the same
+    // sample. Fig. 13's two passes do the same per slice (the particle pass is blended onto each
+    // slice right after that slice's DVR), so tissue in front still hides particles behind it;
+    // two whole images laid one over the other would not.
+    vec3 rgb = alphaP * min(colP, vec3(1.0)) + (1.0 - alphaP) * alpha * min(col, vec3(1.0));
+    float a = alphaP + (1.0 - alphaP) * alpha;
+    acc.rgb += (1.0 - acc.a) * rgb;
+    acc.a += (1.0 - acc.a) * a;
     if (acc.a > 0.99) break;  // early ray termination
   }
   o_color = acc;  // premultiplied: blended with ONE, ONE_MINUS_SRC_ALPHA over what is there
@@ -180,6 +208,14 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   glTextureParameteri(tf_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTextureParameteri(tf_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tf_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glCreateTextures(GL_TEXTURE_1D, 1, &ptf_);
+  glTextureStorage1D(ptf_, 1, GL_R8, 256);
+  glTextureParameteri(ptf_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(ptf_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(ptf_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  ptfTable_.assign(256, 0);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage1D(ptf_, 0, 0, 256, GL_RED, GL_UNSIGNED_BYTE, ptfTable_.data());
   setTransferFunction(tf);
 }
 
@@ -189,6 +225,7 @@ VolumePass::~VolumePass() {
   glDeleteTextures(1, &tf_);
   glDeleteTextures(1, &bricks_);
   glDeleteTextures(1, &normals_);
+  glDeleteTextures(1, &ptf_);
   if (depthTex_) glDeleteTextures(1, &depthTex_);
   if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
 }
@@ -201,9 +238,46 @@ void VolumePass::setTransferFunction(const TransferFunction& tf) {
     for (int k = 0; k < 4; ++k) table[4 * i + k] = uint8_t(std::lround(std::clamp(c[k], 0.f, 1.f) * 255));
   }
   glTextureSubImage1D(tf_, 0, 0, 256, GL_RGBA, GL_UNSIGNED_BYTE, table.data());
-  // Brick occupancy: does any table entry in the brick's value range have opacity?
+  tfAlpha_.resize(256);
+  for (int i = 0; i < 256; ++i) tfAlpha_[i] = table[4 * i + 3];
+  uploadBrickOccupancy();
+}
+
+void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid) {
+  const bool changed = (texture3d != 0) != (particleTex_ != 0);
+  particleTex_ = texture3d;
+  // particle tex = ((world - origin) / voxelSize + 0.5) / dims, world = volume tex mapped back.
+  const Vec3f scale = (grid.voxelSize * grid.dims.cast<float>()).cwiseInverse();
+  Mat4f particleTexFromWorld = Mat4f::Identity();
+  particleTexFromWorld.topLeftCorner<3, 3>() = scale.asDiagonal();
+  particleTexFromWorld.topRightCorner<3, 1>() =
+      -scale.cwiseProduct(grid.origin) + 0.5f * grid.dims.cast<float>().cwiseInverse();
+  particleTexFromVolumeTex_ = particleTexFromWorld * texFromWorld_.inverse();
+  if (changed) uploadBrickOccupancy();  // the PTF counts for skipping only while particles show
+}
+
+void VolumePass::setParticleTransferFunction(const ParticleTransferFunction& ptf) {
+  // Entry i is the largest weight within half an entry of its scalar, so a PTF peak narrower than
+  // the table (an `--iso` PTF) still admits the values around it.
+  const double h = (hi_ - lo_) / 255.0;
+  for (int i = 0; i < 256; ++i) {
+    const double a = lo_ + h * (i - 0.5), b = lo_ + h * (i + 0.5);
+    double w = std::max(ptf.at(std::max(a, double(lo_))), ptf.at(std::min(b, double(hi_))));
+    for (double x : ptf.scalars())
+      if (x >= a && x <= b) w = std::max(w, ptf.at(x));
+    ptfTable_[i] = uint8_t(std::lround(std::clamp(w, 0.0, 1.0) * 255));
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage1D(ptf_, 0, 0, 256, GL_RED, GL_UNSIGNED_BYTE, ptfTable_.data());
+  uploadBrickOccupancy();
+}
+
+void VolumePass::uploadBrickOccupancy() {
+  // A brick is skipped only when neither the TF (opacity) nor, while particles show, the PTF
+  // admits any table entry in the brick's value range.
   std::vector<int> opaqueBelow(257, 0);
-  for (int i = 0; i < 256; ++i) opaqueBelow[i + 1] = opaqueBelow[i] + (table[4 * i + 3] > 0 ? 1 : 0);
+  for (int i = 0; i < 256; ++i)
+    opaqueBelow[i + 1] = opaqueBelow[i] + (tfAlpha_[i] > 0 || (particleTex_ != 0 && ptfTable_[i] > 0) ? 1 : 0);
   std::vector<uint8_t> occupied(brickMin_.size());
   for (size_t b = 0; b < occupied.size(); ++b) {
     const int lo = std::clamp(int(brickMin_[b]) * 255 / 65535, 0, 255);
@@ -260,11 +334,19 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program_->set("u_normals", 4);
   program_->set("u_dims", dims_);
   program_->set("u_brick", float(kBrick));
+  program_->set("u_particles", particleTex_ != 0 ? 1 : 0);
+  program_->set("u_particleTex", 5);
+  program_->set("u_ptf", 6);
+  program_->set("u_particleTexFromVolumeTex", particleTexFromVolumeTex_);
+  program_->set("u_particleColor", style.particleColor);
+  program_->set("u_particleOpacity", style.particleOpacity);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(2, depthTex_);
   glBindTextureUnit(3, bricks_);
   glBindTextureUnit(4, normals_);
+  glBindTextureUnit(5, particleTex_);
+  glBindTextureUnit(6, ptf_);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

@@ -5,13 +5,17 @@
 // maps to zero opacity. It runs after the surface and particle passes: each ray stops at the
 // depth already in the framebuffer (particles, opaque geometry) and the volume in front of that
 // depth is composited over it, so particles inside semi-transparent tissue look inside it.
+// Volume particle textures (Sec. V-B, Fig. 13): an optional R8 3-D texture of splatted particles is
+// sampled in the same ray march, shown only where the particle TF admits the scalar value there.
 #include <epoxy/gl.h>
 
 #include <memory>
 #include <vector>
 
+#include "kinvis/bake/volume_splat.hpp"
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/gl_program.hpp"
+#include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 #include "kinvis/volume/transfer_function.hpp"
 
@@ -24,6 +28,8 @@ struct VolumeStyle {
   float ambient = 0.35f, diffuse = 0.65f, specular = 0.25f;
   float shininess = 30.0f;   ///< Blinn-Phong exponent
   float opacityScale = 1.0f; ///< multiplies every TF opacity (per voxel of the smallest spacing)
+  Vec3f particleColor{1.0f, 0.5f, 0.05f};  ///< volume particle texture colour, linear RGB [0, 1]
+  float particleOpacity = 1.0f;  ///< opacity of a full (255) particle texel (per voxel of the smallest spacing)
 };
 
 /// Ray-casts one ScalarVolume; needs a current OpenGL 4.5 context for its whole life.
@@ -39,15 +45,27 @@ class VolumePass {
 
   /// Replaces the transfer function.
   void setTransferFunction(const TransferFunction& tf);
+  /// Shows a volume particle texture: `texture3d` is an R8 3-D texture (linear filtering) of
+  /// grid.dims texels spanning grid.textureBox() in world units; 0 hides particles. The caller
+  /// owns the texture and may rewrite its contents between draws (only the handle is kept).
+  void setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid);
+  /// Replaces the particle TF (absolute scalars), uploaded as a 256-entry table over the volume's
+  /// value range: particles show where it is > 0, with that weight (Sec. V-B). No re-bake needed.
+  void setParticleTransferFunction(const ParticleTransferFunction& ptf);
   /// Composites the volume over the bound framebuffer (width x height of `view`), stopping each
   /// ray at the depth already there. Leaves depth untouched.
   void draw(const CameraView& view, const VolumeStyle& style);
 
  private:
   void ensureDepthCopy(int width, int height);
+  void uploadBrickOccupancy();
 
   std::unique_ptr<GlProgram> program_;
   GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
+  GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
+  GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
+  Mat4f particleTexFromVolumeTex_ = Mat4f::Identity();
+  std::vector<uint8_t> tfAlpha_, ptfTable_;  // opacity / weight tables, for brick occupancy
   static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
   Vec3i brickDims_{1, 1, 1};
   std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)

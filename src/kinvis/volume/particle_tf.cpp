@@ -30,6 +30,17 @@ ParticleTransferFunction ParticleTransferFunction::narrow(std::vector<double> is
   return ParticleTransferFunction(std::move(x), std::move(w));
 }
 
+ParticleTransferFunction ParticleTransferFunction::everywhere(double lo, double hi) {
+  KINVIS_CHECK(lo < hi, "an all-values PTF needs a non-empty value range");
+  return ParticleTransferFunction({lo, hi}, {1.0, 1.0});
+}
+
+ParticleTransferFunction ParticleTransferFunction::everywhere(const ScalarVolume& volume) {
+  const auto [lo, hi] = volume.valueRange();
+  if (!(hi > lo)) throw InputError(volume.source, "", "expected a volume with more than one value");
+  return everywhere(lo, hi);
+}
+
 void ParticleTransferFunction::findBands() {
   bands_.clear();
   // A segment is in the support when either end is > 0; a zero-weight point splits bands.

@@ -24,6 +24,11 @@ class ParticleTransferFunction {
   static ParticleTransferFunction fromTransferFunction(const TransferFunction& tf);
   /// Narrow triangles of height 1 and half-width `halfWidth` around each isovalue (`--iso V`).
   static ParticleTransferFunction narrow(std::vector<double> isovalues, double halfWidth);
+  /// Weight 1 on every scalar in [lo, hi] (lo < hi): particles on all level sets, spread in
+  /// proportion to their area (Sec. V-B: volume particle textures are simulated for all values).
+  static ParticleTransferFunction everywhere(double lo, double hi);
+  /// everywhere() over the volume's value range.
+  static ParticleTransferFunction everywhere(const ScalarVolume& volume);
 
   /// Weight at scalar s.
   double at(double s) const;
