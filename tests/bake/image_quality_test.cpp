@@ -61,7 +61,8 @@ TEST(ImageQuality, MoreNoiseLowersBothMeasures) {
     const auto b = withNoise(a, amplitude);
     const double p = psnr(a.data(), b.data(), a.size()), s = ssim(a.data(), b.data(), kW, kH, 1);
     EXPECT_LT(p, lastPsnr - 1.0) << amplitude;
-    EXPECT_LT(s, lastSsim - 0.005) << amplitude;
+    EXPECT_LT(s, lastSsim) << amplitude;
+    EXPECT_GT(1 - s, 1.5 * (1 - lastSsim)) << amplitude;  // the loss grows with the noise
     // Uniform noise of amplitude A has variance A^2 / 3 (before rounding; clamping above 20).
     if (amplitude <= 20) {
       EXPECT_NEAR(p, 10 * std::log10(255.0 * 255.0 * 3 / (amplitude * amplitude)), 1.0) << amplitude;

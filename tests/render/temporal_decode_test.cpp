@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 
 #include "bake/particle_frames.hpp"
+#include "kinvis/core/timer.hpp"
 #include "kinvis/render/egl_context.hpp"
 
 namespace kinvis {
@@ -63,6 +65,37 @@ TEST_F(TemporalDecodeTest, ConstantSequenceWithNoPlanesDecodesToTheConstant) {
   TemporalVolumeDecoder decoder(sequence);
   decoder.decode(2);
   for (uint8_t v : readBack(decoder, dims)) ASSERT_EQ(v, 42);
+}
+
+}  // namespace
+}  // namespace kinvis
+
+namespace kinvis {
+namespace {
+
+// GPU decode time per 128^3 frame; slow on llvmpipe, so disabled by default. Run with
+//   build/tests/kinvis_render_tests --gtest_also_run_disabled_tests --gtest_filter='*DecodeTime*'
+TEST_F(TemporalDecodeTest, DISABLED_DecodeTime128Cubed) {
+  const Vec3i dims(128, 128, 128);
+  const auto frames = test::particleFrames(dims, 16, 1500);
+  std::printf("ratio  gpu_bytes/frame  decode_ms/frame\n");
+  for (int ratio : {1, 2, 4, 8}) {
+    const auto sequence = encodeVolumeSequence(frames.data(), dims, 16, {ratio, 8});
+    TemporalVolumeDecoder decoder(sequence);
+    decoder.decode(0);
+    glFinish();
+    Stopwatch time;
+    for (int f = 0; f < 16; ++f) decoder.decode(f);
+    glFinish();
+    const double ms = 1000 * time.seconds() / 16;
+    std::printf("%5d  %15.0f  %15.1f\n", ratio, double(decoder.gpuBytes()) / 16, ms);
+    // The last frame decoded at full size still matches the CPU decoder.
+    std::vector<uint8_t> gpu = readBack(decoder, dims), cpu(gpu.size());
+    decodeFrame(sequence, 15, cpu.data());
+    int worst = 0;
+    for (size_t v = 0; v < cpu.size(); ++v) worst = std::max(worst, std::abs(gpu[v] - cpu[v]));
+    EXPECT_LE(worst, 1) << "ratio " << ratio;
+  }
 }
 
 }  // namespace
