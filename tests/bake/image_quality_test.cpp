@@ -19,8 +19,8 @@ std::vector<uint8_t> pattern() {
   std::vector<uint8_t> image(size_t(kW) * kH);
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x)
-      image[size_t(y) * kW + x] =
-          uint8_t(120 + 60 * std::sin(0.2 * x) * std::cos(0.15 * y) + ((x / 8 + y / 8) % 2 ? 40 : -40));
+      image[size_t(y) * kW + x] = uint8_t(120 + 60 * std::sin(0.2 * x) * std::cos(0.15 * y) +
+                                          ((x / 8 + y / 8) % 2 ? 40 : -40));
   return image;
 }
 
@@ -28,8 +28,8 @@ std::vector<uint8_t> withNoise(const std::vector<uint8_t>& image, double amplitu
   std::vector<uint8_t> out(image.size());
   Rng rng(11);
   for (size_t i = 0; i < image.size(); ++i)
-    out[i] = uint8_t(std::clamp(std::lround(image[i] + amplitude * (2 * rng.uniformDouble() - 1)),
-                                0l, 255l));
+    out[i] = uint8_t(
+        std::clamp(std::lround(image[i] + amplitude * (2 * rng.uniformDouble() - 1)), 0l, 255l));
   return out;
 }
 
@@ -65,7 +65,8 @@ TEST(ImageQuality, MoreNoiseLowersBothMeasures) {
     EXPECT_GT(1 - s, 1.5 * (1 - lastSsim)) << amplitude;  // the loss grows with the noise
     // Uniform noise of amplitude A has variance A^2 / 3 (before rounding; clamping above 20).
     if (amplitude <= 20) {
-      EXPECT_NEAR(p, 10 * std::log10(255.0 * 255.0 * 3 / (amplitude * amplitude)), 1.0) << amplitude;
+      EXPECT_NEAR(p, 10 * std::log10(255.0 * 255.0 * 3 / (amplitude * amplitude)), 1.0)
+          << amplitude;
     }
     lastPsnr = p, lastSsim = s;
   }

@@ -21,7 +21,8 @@ inline std::vector<uint8_t> particleFrames(Vec3i dims, int frameCount, int parti
   std::vector<Vec3f> start(static_cast<size_t>(particles)), velocity(start.size());
   for (int p = 0; p < particles; ++p) {
     Rng rng(seed, uint64_t(p));
-    start[size_t(p)] = Vec3f(rng.uniform(), rng.uniform(), rng.uniform()).cwiseProduct(dims.cast<float>());
+    start[size_t(p)] =
+        Vec3f(rng.uniform(), rng.uniform(), rng.uniform()).cwiseProduct(dims.cast<float>());
     const Vec3f d(rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f);
     velocity[size_t(p)] = speed * d.normalized();
   }

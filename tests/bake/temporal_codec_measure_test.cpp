@@ -20,7 +20,9 @@ TEST(TemporalCodecMeasure, DISABLED_Particles128Cubed64Frames) {
   const int frameCount = 64;
   const size_t n = size_t(dims.prod());
   const auto frames = test::particleFrames(dims, frameCount, 6000);
-  std::printf("ratio  encode_s  encode_cpu_s  decode_ms/frame  bytes/frame  RMSE   PSNR_dB  SSIM(z slices)\n");
+  std::printf(
+      "ratio  encode_s  encode_cpu_s  decode_ms/frame  bytes/frame  RMSE   PSNR_dB  SSIM(z "
+      "slices)\n");
   double previous = -1;
   std::vector<uint8_t> decoded(n * frameCount);
   for (int ratio : {1, 2, 4, 8}) {
@@ -41,9 +43,9 @@ TEST(TemporalCodecMeasure, DISABLED_Particles128Cubed64Frames) {
         const size_t at = size_t(f) * n + size_t(z) * dims.x() * dims.y();
         s3 += ssim(frames.data() + at, decoded.data() + at, dims.x(), dims.y(), 1), ++slices;
       }
-    std::printf("%5d  %8.2f  %12.2f  %15.1f  %11.0f  %5.2f  %7.2f  %.4f\n", ratio, encodeSeconds, encodeCpu, decodeMs,
-                s.bytesPerFrame(), e, psnr(decoded.data(), frames.data(), decoded.size()),
-                s3 / slices);
+    std::printf("%5d  %8.2f  %12.2f  %15.1f  %11.0f  %5.2f  %7.2f  %.4f\n", ratio, encodeSeconds,
+                encodeCpu, decodeMs, s.bytesPerFrame(), e,
+                psnr(decoded.data(), frames.data(), decoded.size()), s3 / slices);
     EXPECT_GT(e, previous) << "ratio " << ratio;
     previous = e;
   }

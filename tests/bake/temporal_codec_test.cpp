@@ -31,8 +31,8 @@ double sequenceRmse(const EncodedVolumeSequence& s, const std::vector<uint8_t>& 
 
 TEST(TemporalCodec, RatioOneRoundTripIsByteExactForRandomAndParticleData) {
   const Vec3i dims(13, 7, 5);
-  for (const auto& frames : {randomFrames(size_t(dims.prod()) * 10, 3),
-                             test::particleFrames(dims, 10, 6)}) {
+  for (const auto& frames :
+       {randomFrames(size_t(dims.prod()) * 10, 3), test::particleFrames(dims, 10, 6)}) {
     const EncodedVolumeSequence s = encodeVolumeSequence(frames.data(), dims, 10, {1, 8});
     std::vector<uint8_t> out(size_t(dims.prod()));
     for (int f = 0; f < 10; ++f) {

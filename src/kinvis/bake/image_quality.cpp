@@ -64,9 +64,11 @@ double ssim(const uint8_t* a, const uint8_t* b, int width, int height, int chann
     total += weights[i] = std::exp(-d * d / (2 * kSigma * kSigma));
   }
   for (double& w : weights) w /= total;
-  const std::vector<double> x = luma(a, width, height, channels), y = luma(b, width, height, channels);
+  const std::vector<double> x = luma(a, width, height, channels),
+                            y = luma(b, width, height, channels);
   std::vector<double> xx(x.size()), yy(x.size()), xy(x.size());
-  for (size_t i = 0; i < x.size(); ++i) xx[i] = x[i] * x[i], yy[i] = y[i] * y[i], xy[i] = x[i] * y[i];
+  for (size_t i = 0; i < x.size(); ++i)
+    xx[i] = x[i] * x[i], yy[i] = y[i] * y[i], xy[i] = x[i] * y[i];
   const std::vector<double> mx = windowMean(x, width, height, weights),
                             my = windowMean(y, width, height, weights),
                             mxx = windowMean(xx, width, height, weights),

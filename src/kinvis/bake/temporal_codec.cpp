@@ -183,8 +183,8 @@ FrameDecodeTerms EncodedVolumeSequence::frameTerms(int frame) const {
     const double basis = alpha * std::cos(std::numbers::pi * (2 * t + 1) * k / (2.0 * n));
     base += double(plane.offset) * basis;
     if (plane.bits > 0)
-      terms.terms.push_back({plane.bits, float(double(plane.scale) * basis),
-                             block.wordOffset + plane.wordOffset});
+      terms.terms.push_back(
+          {plane.bits, float(double(plane.scale) * basis), block.wordOffset + plane.wordOffset});
   }
   terms.base = float(base);
   return terms;

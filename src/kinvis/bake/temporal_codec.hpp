@@ -119,6 +119,8 @@ void writeEncodedSequence(const EncodedVolumeSequence& sequence, std::ostream& o
 EncodedVolumeSequence readEncodedSequence(std::istream& in, const std::string& source);
 
 /// Words one bit-packed plane of `voxels` values of `bits` bits takes.
-inline size_t planeWords(size_t voxels, int bits) { return (voxels * size_t(bits) + 31) / 32; }
+inline size_t planeWords(size_t voxels, int bits) {
+  return (voxels * size_t(bits) + 31) / 32;
+}
 
 }  // namespace kinvis

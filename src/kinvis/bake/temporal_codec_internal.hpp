@@ -7,7 +7,9 @@ namespace kinvis::detail {
 /// Header bytes before the blocks: magic, version, dims, frames, ratio, blockFrames, blocks, words.
 inline constexpr size_t kSequenceHeaderBytes = 44;
 /// Header bytes of one block of L frames: first frame, L, then bits, offset, scale per coefficient.
-inline size_t blockHeaderBytes(int frames) { return 8 + 12 * size_t(frames); }
+inline size_t blockHeaderBytes(int frames) {
+  return 8 + 12 * size_t(frames);
+}
 
 /// Lays the blocks out one after another from word 0 (plane and block word offsets, block word
 /// counts, blocks aligned to kBlockAlignBytes); returns the total word count.
@@ -28,6 +30,8 @@ inline size_t layOutBlocks(std::vector<TemporalBlock>& blocks, size_t voxels) {
 }
 
 /// Words of raw frames at ratio 1.
-inline size_t rawWords(size_t voxels, int frames) { return (voxels * size_t(frames) + 3) / 4; }
+inline size_t rawWords(size_t voxels, int frames) {
+  return (voxels * size_t(frames) + 3) / 4;
+}
 
 }  // namespace kinvis::detail

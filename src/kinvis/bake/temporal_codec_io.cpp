@@ -104,8 +104,7 @@ EncodedVolumeSequence readEncodedSequence(std::istream& in, const std::string& s
   s.blockFrames_ = r.i32("the frames per block");
   const int32_t blockCount = r.i32("the block count");
   const uint64_t wordCount = r.u64("the word count");
-  if (s.dims_.minCoeff() < 1 ||
-      int64_t(s.dims_.x()) * s.dims_.y() * s.dims_.z() > kMaxVoxels)
+  if (s.dims_.minCoeff() < 1 || int64_t(s.dims_.x()) * s.dims_.y() * s.dims_.z() > kMaxVoxels)
     r.fail("inconsistent header: expected dimensions >= 1 and at most 2^28 voxels");
   if (s.frameCount_ < 1) r.fail("inconsistent header: expected at least one frame");
   if (s.ratio_ != 1 && s.ratio_ != 2 && s.ratio_ != 4 && s.ratio_ != 8)
@@ -145,8 +144,8 @@ EncodedVolumeSequence readEncodedSequence(std::istream& in, const std::string& s
              std::to_string(s.ratio_) + " allows");
     s.blocks_.push_back(std::move(block));
   }
-  const size_t expectedWords = s.ratio_ == 1 ? detail::rawWords(n, s.frameCount_)
-                                             : detail::layOutBlocks(s.blocks_, n);
+  const size_t expectedWords =
+      s.ratio_ == 1 ? detail::rawWords(n, s.frameCount_) : detail::layOutBlocks(s.blocks_, n);
   if (wordCount != expectedWords)
     r.fail("inconsistent header: expected " + std::to_string(expectedWords) + " data words, got " +
            std::to_string(wordCount));

@@ -113,8 +113,8 @@ TemporalVolumeDecoder::~TemporalVolumeDecoder() {
 }
 
 void TemporalVolumeDecoder::decode(int frame) {
-  KINVIS_CHECK(frame >= 0 && frame < frameCount_, "frame " + std::to_string(frame) + " of " +
-                                                      std::to_string(frameCount_));
+  KINVIS_CHECK(frame >= 0 && frame < frameCount_,
+               "frame " + std::to_string(frame) + " of " + std::to_string(frameCount_));
   const size_t voxels = size_t(dims_.x()) * size_t(dims_.y()) * size_t(dims_.z());
   glUseProgram(program_);
   auto uniform = [&](const char* name) { return glGetUniformLocation(program_, name); };
