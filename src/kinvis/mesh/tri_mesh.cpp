@@ -87,8 +87,18 @@ CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
     return 0.5 * (b - a).cross(c - a).norm() <= minArea;
   };
   const size_t before = mesh.triangles.size();
-  std::erase_if(mesh.triangles, degenerate);
-  report.droppedDegenerate = int32_t(before - mesh.triangles.size());
+  const bool hasUvs = !mesh.cornerUvs.empty();
+  KINVIS_CHECK(!hasUvs || mesh.cornerUvs.size() == before, "cornerUvs must have one entry per face");
+  size_t kept = 0;  // compacts triangles and their corner UVs together
+  for (size_t f = 0; f < before; ++f) {
+    if (degenerate(mesh.triangles[f])) continue;
+    mesh.triangles[kept] = mesh.triangles[f];
+    if (hasUvs) mesh.cornerUvs[kept] = mesh.cornerUvs[f];
+    ++kept;
+  }
+  mesh.triangles.resize(kept);
+  if (hasUvs) mesh.cornerUvs.resize(kept);
+  report.droppedDegenerate = int32_t(before - kept);
 
   if (options.dropUnused) {
     std::vector<int32_t> remap(mesh.positions.size(), -1);

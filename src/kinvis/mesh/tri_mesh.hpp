@@ -13,6 +13,7 @@ namespace kinvis {
 struct TriMesh {
   std::vector<Vec3f> positions;
   std::vector<std::array<int32_t, 3>> triangles;
+  std::vector<std::array<Vec2f, 3>> cornerUvs;  ///< per face: the file's texture coordinates of its corners; empty = none
 
   /// Number of vertices.
   int32_t vertexCount() const { return int32_t(positions.size()); }
@@ -42,7 +43,8 @@ struct CleanOptions {
   double degenerateArea = 0.0; ///< triangles with area <= this * mean edge length^2 are dropped
 };
 
-/// Welds equal vertices and drops degenerate triangles in place; keeps vertex order otherwise.
+/// Welds equal vertices and drops degenerate triangles in place (with their cornerUvs); keeps
+/// vertex order otherwise.
 CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options = {});
 
 /// Throws InputError(source, ...) unless every index is in range and every coordinate finite.

@@ -42,12 +42,15 @@ std::string readAll(const std::string& path) {
 }
 
 // Appends the triangles of every mesh under node, in world space (node transforms composed).
+// Corner UVs (channel 0) are kept only while every mesh met so far has them (uvsComplete).
 void collect(const std::string& path, const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, TriMesh& out,
-             size_t& skippedPrimitives) {
+             size_t& skippedPrimitives, bool& uvsComplete) {
   const aiMatrix4x4 world = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
     const int32_t base = out.vertexCount();
+    const aiVector3D* texcoords = mesh.mTextureCoords[0];
+    if (!texcoords) uvsComplete = false;
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = world * mesh.mVertices[v];
       out.positions.emplace_back(p.x, p.y, p.z);
@@ -67,10 +70,15 @@ void collect(const std::string& path, const aiScene& scene, const aiNode& node, 
         t[k] = base + int32_t(i);
       }
       out.triangles.push_back(t);
+      if (uvsComplete) {
+        std::array<Vec2f, 3> uv;
+        for (int k = 0; k < 3; ++k) uv[k] = Vec2f(texcoords[face.mIndices[k]].x, texcoords[face.mIndices[k]].y);
+        out.cornerUvs.push_back(uv);
+      }
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c)
-    collect(path, scene, *node.mChildren[c], world, out, skippedPrimitives);
+    collect(path, scene, *node.mChildren[c], world, out, skippedPrimitives, uvsComplete);
 }
 
 }  // namespace
@@ -92,9 +100,10 @@ TriMesh loadMeshFile(const std::string& path) {
   if (ext == ".glb") meshio::checkGlb(path, bytes);
 
   Assimp::Importer importer;
-  // Positions only: normals and UVs would keep STL facets (and seams) from welding (trap 6).
+  // Positions and UVs only: normals would keep STL facets from welding (trap 6). UV seams split
+  // vertices here, but cleanMesh welds positions afterwards and UVs stay per corner.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
-                                                         aiComponent_COLORS | aiComponent_TEXCOORDS |
+                                                         aiComponent_COLORS |
                                                          aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
                                                          aiComponent_TEXTURES | aiComponent_LIGHTS |
                                                          aiComponent_CAMERAS | aiComponent_MATERIALS);
@@ -114,7 +123,12 @@ TriMesh loadMeshFile(const std::string& path) {
 
   TriMesh mesh;
   size_t skipped = 0;
-  collect(path, *scene, *scene->mRootNode, aiMatrix4x4(), mesh, skipped);
+  bool uvsComplete = true;
+  collect(path, *scene, *scene->mRootNode, aiMatrix4x4(), mesh, skipped, uvsComplete);
+  if (!uvsComplete && !mesh.cornerUvs.empty()) {
+    log::debug(path + ": some parts have no texture coordinates; ignoring the file's UVs");
+  }
+  if (!uvsComplete) mesh.cornerUvs.clear();
   if (skipped > 0) log::debug(path + ": ignored " + std::to_string(skipped) + " points/lines");
   validateMesh(mesh, path);
 

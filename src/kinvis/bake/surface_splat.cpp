@@ -1,0 +1,155 @@
+#include "kinvis/bake/surface_splat.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "kinvis/core/error.hpp"
+
+namespace kinvis {
+
+namespace {
+
+// Squared distance from p to triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
+float distanceToTriangle2(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+  const Vec3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
+  const Vec3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).squaredNorm();
+  const Vec3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).squaredNorm();
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).squaredNorm();
+  const float denom = va + vb + vc;
+  if (!(std::abs(denom) > 0)) return std::min({ap.squaredNorm(), bp.squaredNorm(), cp.squaredNorm()});
+  const float v = vb / denom, w = vc / denom;
+  return (p - (a + ab * v + ac * w)).squaredNorm();
+}
+
+// Faces already visited by one splat: a short list, a hash set once the disc spans many faces.
+class VisitedFaces {
+ public:
+  bool insert(int32_t f) {
+    if (set_.empty()) {
+      if (std::find(list_.begin(), list_.end(), f) != list_.end()) return false;
+      list_.push_back(f);
+      if (list_.size() > 32) set_.insert(list_.begin(), list_.end());
+      return true;
+    }
+    return set_.insert(f).second;
+  }
+
+ private:
+  std::vector<int32_t> list_;
+  std::unordered_set<int32_t> set_;
+};
+
+}  // namespace
+
+float splatWeight(float distance, float radius) {
+  if (!(distance < radius)) return 0;
+  const float inner = kSplatSoftEdgeStart * radius;
+  if (distance <= inner) return 1;
+  const float t = (distance - inner) / (radius - inner);
+  return 1 - t * t * (3 - 2 * t);
+}
+
+SurfaceSplatter::SurfaceSplatter(const TriMesh& mesh, const MeshTopology& topology, const SurfaceAtlas& atlas)
+    : size_(atlas.size), across_(topology.across) {
+  KINVIS_CHECK(int32_t(topology.across.size()) == mesh.faceCount(), "topology built for another mesh");
+  const int32_t nf = mesh.faceCount();
+  corners_.resize(nf);
+  for (int32_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) corners_[f][k] = mesh.positions[mesh.triangles[f][k]];
+
+  AtlasTexels texels = rasterizeAtlas(mesh, atlas);
+  texelFace_ = std::move(texels.face);
+  faceStart_.assign(nf + 1, 0);
+  for (int32_t f : texelFace_)
+    if (f >= 0) ++faceStart_[f + 1];
+  for (int32_t f = 0; f < nf; ++f) faceStart_[f + 1] += faceStart_[f];
+  texel_.resize(faceStart_[nf]);
+  point_.resize(faceStart_[nf]);
+  std::vector<int32_t> cursor(faceStart_.begin(), faceStart_.end() - 1);
+  for (size_t t = 0; t < texelFace_.size(); ++t)
+    if (const int32_t f = texelFace_[t]; f >= 0) {
+      texel_[cursor[f]] = int32_t(t);
+      point_[cursor[f]++] = texels.point[t];
+    }
+
+  // Gutter sources: ring by ring outward from the owned texels, each empty texel copies the owned
+  // texel its first already-reached neighbour copies (edge neighbours before diagonal ones).
+  const int n = size_;
+  std::vector<int32_t> source(texelFace_.size(), -1);
+  std::vector<int32_t> frontier;
+  for (size_t t = 0; t < texelFace_.size(); ++t)
+    if (texelFace_[t] >= 0) source[t] = int32_t(t), frontier.push_back(int32_t(t));
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1}, kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  for (int ring = 0; ring < atlas.gutter && !frontier.empty(); ++ring) {
+    std::vector<int32_t> next;
+    for (int32_t t : frontier)
+      for (int d = 0; d < 8; ++d) {
+        const int i = t % n + kDx[d], j = t / n + kDy[d];
+        if (i < 0 || j < 0 || i >= n || j >= n) continue;
+        const int32_t q = j * n + i;
+        if (source[q] == -1) source[q] = -2, next.push_back(q);  // reached this ring
+      }
+    std::sort(next.begin(), next.end());
+    std::vector<std::array<int32_t, 2>> ringPairs;
+    for (int32_t q : next) {
+      for (int d = 0; d < 8; ++d) {
+        const int i = q % n + kDx[d], j = q / n + kDy[d];
+        if (i < 0 || j < 0 || i >= n || j >= n) continue;
+        const int32_t s = source[j * n + i];
+        if (s >= 0) {
+          ringPairs.push_back({q, s});
+          break;
+        }
+      }
+    }
+    for (const auto& [q, s] : ringPairs) source[q] = s;
+    dilation_.insert(dilation_.end(), ringPairs.begin(), ringPairs.end());
+    frontier = std::move(next);
+  }
+}
+
+void SurfaceSplatter::splat(int32_t face, float u, float v, float radius, float* coverage) const {
+  if (face < 0 || face >= int32_t(corners_.size()) || !(radius > 0)) return;
+  const auto& c0 = corners_[face];
+  const Vec3f centre = (1 - u - v) * c0[0] + u * c0[1] + v * c0[2];
+  const float r2 = radius * radius;
+  VisitedFaces visited;
+  visited.insert(face);
+  std::vector<int32_t> stack{face};
+  while (!stack.empty()) {
+    const int32_t f = stack.back();
+    stack.pop_back();
+    for (int32_t k = faceStart_[f]; k < faceStart_[f + 1]; ++k) {
+      const float d2 = (point_[k] - centre).squaredNorm();
+      if (d2 >= r2) continue;
+      float& cov = coverage[texel_[k]];
+      cov = std::max(cov, splatWeight(std::sqrt(d2), radius));
+    }
+    for (int e = 0; e < 3; ++e) {
+      const int32_t g = across_[f][e];
+      if (g < 0) continue;
+      const auto& c = corners_[g];
+      if (distanceToTriangle2(centre, c[0], c[1], c[2]) >= r2 || !visited.insert(g)) continue;
+      stack.push_back(g);
+    }
+  }
+}
+
+void SurfaceSplatter::dilate(float* coverage) const {
+  for (const auto& [to, from] : dilation_) coverage[to] = coverage[from];
+}
+
+}  // namespace kinvis
