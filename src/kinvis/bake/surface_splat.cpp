@@ -66,24 +66,36 @@ SurfaceSplatter::SurfaceSplatter(const TriMesh& mesh, const MeshTopology& topolo
     : size_(atlas.size), across_(topology.across) {
   KINVIS_CHECK(int32_t(topology.across.size()) == mesh.faceCount(), "topology built for another mesh");
   const int32_t nf = mesh.faceCount();
-  corners_.resize(nf);
-  for (int32_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) corners_[f][k] = mesh.positions[mesh.triangles[f][k]];
-
   AtlasTexels texels = rasterizeAtlas(mesh, atlas);
   texelFace_ = std::move(texels.face);
-  faceStart_.assign(nf + 1, 0);
-  for (int32_t f : texelFace_)
-    if (f >= 0) ++faceStart_[f + 1];
-  for (int32_t f = 0; f < nf; ++f) faceStart_[f + 1] += faceStart_[f];
-  texel_.resize(faceStart_[nf]);
-  point_.resize(faceStart_[nf]);
-  std::vector<int32_t> cursor(faceStart_.begin(), faceStart_.end() - 1);
+  faces_.resize(nf);
+  for (auto& m : faces_) m.box = {size_, size_, -1, -1};
   for (size_t t = 0; t < texelFace_.size(); ++t)
     if (const int32_t f = texelFace_[t]; f >= 0) {
-      texel_[cursor[f]] = int32_t(t);
-      point_[cursor[f]++] = texels.point[t];
+      auto& b = faces_[f].box;
+      const int i = int(t % size_), j = int(t / size_);
+      b = {std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j)};
     }
+  for (int32_t f = 0; f < nf; ++f) {
+    FaceMap& m = faces_[f];
+    for (int k = 0; k < 3; ++k) m.corner[k] = mesh.positions[mesh.triangles[f][k]], m.uv[k] = atlas.uv[f][k];
+    // toUv = T (E^T E)^-1 E^T with E the world edge vectors and T the texel edge vectors.
+    Eigen::Matrix<double, 3, 2> e;
+    e << (m.corner[1] - m.corner[0]).cast<double>(), (m.corner[2] - m.corner[0]).cast<double>();
+    Eigen::Matrix2d t;
+    t << (m.uv[1] - m.uv[0]).cast<double>(), (m.uv[2] - m.uv[0]).cast<double>();
+    const Eigen::Matrix2d g = e.transpose() * e;
+    if (std::abs(g.determinant()) > 1e-30) {
+      const Eigen::Matrix<double, 2, 3> j = t * g.inverse() * e.transpose();
+      m.toUv = j.cast<float>();
+      const Eigen::Matrix2d jj = j * j.transpose();
+      const double half = 0.5 * jj.trace(), disc = std::sqrt(std::max(0.0, half * half - jj.determinant()));
+      m.stretch = float(std::sqrt(half + disc));
+    } else {
+      m.toUv.setZero();
+      m.stretch = 0;
+    }
+  }
 
   // Gutter sources: ring by ring outward from the owned texels, each empty texel copies the owned
   // texel its first already-reached neighbour copies (edge neighbours before diagonal ones).
@@ -122,8 +134,8 @@ SurfaceSplatter::SurfaceSplatter(const TriMesh& mesh, const MeshTopology& topolo
 }
 
 void SurfaceSplatter::splat(int32_t face, float u, float v, float radius, float* coverage) const {
-  if (face < 0 || face >= int32_t(corners_.size()) || !(radius > 0)) return;
-  const auto& c0 = corners_[face];
+  if (face < 0 || face >= int32_t(faces_.size()) || !(radius > 0)) return;
+  const auto& c0 = faces_[face].corner;
   const Vec3f centre = (1 - u - v) * c0[0] + u * c0[1] + v * c0[2];
   const float r2 = radius * radius;
   VisitedFaces visited;
@@ -132,17 +144,40 @@ void SurfaceSplatter::splat(int32_t face, float u, float v, float radius, float*
   while (!stack.empty()) {
     const int32_t f = stack.back();
     stack.pop_back();
-    for (int32_t k = faceStart_[f]; k < faceStart_[f + 1]; ++k) {
-      const float d2 = (point_[k] - centre).squaredNorm();
-      if (d2 >= r2) continue;
-      float& cov = coverage[texel_[k]];
-      cov = std::max(cov, splatWeight(std::sqrt(d2), radius));
-    }
+    const FaceMap& m = faces_[f];
+    // Texels of f within the disc's texel-space bounds (the centre projected into f's plane; a
+    // degenerate map falls back to all of f's texels).
+    const Vec2f c = m.uv[0] + m.toUv * (centre - m.corner[0]);
+    const float reach = m.stretch > 0 ? radius * m.stretch + 1 : float(size_);
+    const int i0 = std::max(m.box[0], int(std::floor(c.x() - reach))), i1 = std::min(m.box[2], int(c.x() + reach));
+    const int j0 = std::max(m.box[1], int(std::floor(c.y() - reach))), j1 = std::min(m.box[3], int(c.y() + reach));
+    const Vec2f a = m.uv[0], b = m.uv[1], d = m.uv[2];
+    const float area2 = (b.x() - a.x()) * (d.y() - a.y()) - (b.y() - a.y()) * (d.x() - a.x());
+    const float inv = area2 != 0 ? 1 / area2 : 0.f;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const size_t t = size_t(j) * size_ + i;
+        if (texelFace_[t] != f) continue;
+        // The texel centre's surface point: barycentric weights clamped to the face (texels
+        // a tiny face took over lie just outside it).
+        const float px = i + 0.5f, py = j + 0.5f;
+        float w1 = area2 != 0 ? ((px - a.x()) * (d.y() - a.y()) - (py - a.y()) * (d.x() - a.x())) * inv : 1 / 3.f;
+        float w2 = area2 != 0 ? ((b.x() - a.x()) * (py - a.y()) - (b.y() - a.y()) * (px - a.x())) * inv : 1 / 3.f;
+        w1 = std::max(w1, 0.f), w2 = std::max(w2, 0.f);
+        float w0 = std::max(1 - w1 - w2, 0.f);
+        const float sum = w0 + w1 + w2;
+        w0 /= sum, w1 /= sum, w2 /= sum;
+        const Vec3f p = w0 * m.corner[0] + w1 * m.corner[1] + w2 * m.corner[2];
+        const float d2 = (p - centre).squaredNorm();
+        if (d2 >= r2) continue;
+        float& cov = coverage[t];
+        cov = std::max(cov, splatWeight(std::sqrt(d2), radius));
+      }
     for (int e = 0; e < 3; ++e) {
       const int32_t g = across_[f][e];
       if (g < 0) continue;
-      const auto& c = corners_[g];
-      if (distanceToTriangle2(centre, c[0], c[1], c[2]) >= r2 || !visited.insert(g)) continue;
+      const auto& cg = faces_[g].corner;
+      if (distanceToTriangle2(centre, cg[0], cg[1], cg[2]) >= r2 || !visited.insert(g)) continue;
       stack.push_back(g);
     }
   }

@@ -39,12 +39,17 @@ class SurfaceSplatter {
   size_t gutterTexelCount() const { return dilation_.size(); }
 
  private:
+  // Per face: what splat needs to visit the face's texels near a disc centre.
+  struct FaceMap {
+    std::array<Vec3f, 3> corner;     // world corner positions
+    std::array<Vec2f, 3> uv;         // texel-space corners
+    Eigen::Matrix<float, 2, 3> toUv; // world offset from corner 0 -> texel offset (in the face plane)
+    float stretch = 0;               // largest texels per world unit of toUv
+    std::array<int, 4> box{};        // texel bounds i0, j0, i1, j1 of the face's texels
+  };
   int size_ = 0;
-  std::vector<std::array<Vec3f, 3>> corners_;   // per face: world corner positions
+  std::vector<FaceMap> faces_;
   std::vector<std::array<int32_t, 3>> across_;  // per face and edge: neighbouring face or -1
-  std::vector<int32_t> faceStart_;              // texels of face f: [faceStart_[f], faceStart_[f+1]) in texel_
-  std::vector<int32_t> texel_;                  // texel indices (j * size + i), grouped by face
-  std::vector<Vec3f> point_;                    // world surface point of each entry of texel_
   std::vector<int32_t> texelFace_;              // per texel: owning face or -1
   std::vector<std::array<int32_t, 2>> dilation_;  // (gutter texel, owned texel it copies), nearest first
 };
