@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace kinvis {
@@ -14,7 +15,9 @@ void main() {  // one triangle covering the screen
 }
 )";
 
-const char* kFragment = R"(#version 450 core
+// The fragment shader, compiled twice: without the particle layer (KINVIS_PARTICLES 0, the plain
+// DVR, so a volume without particles renders and costs exactly as before) and with it.
+const char* kFragmentBody = R"(
 uniform sampler3D u_volume;
 uniform sampler1D u_tf;
 uniform sampler2D u_depth;
@@ -31,12 +34,13 @@ uniform float u_refStep;   // world units the TF opacity is given for
 uniform float u_opacityScale;
 uniform int u_shading;
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
-uniform int u_particles;           // 1 when a volume particle texture is shown (Sec. V-B)
+#if KINVIS_PARTICLES
 uniform sampler3D u_particleTex;   // splatted particles, R8
 uniform sampler1D u_ptf;           // particle TF over the value range, 256 entries
 uniform mat4 u_particleTexFromVolumeTex;
 uniform vec3 u_particleColor;
 uniform float u_particleOpacity;
+#endif
 out vec4 o_color;
 
 void main() {
@@ -51,8 +55,10 @@ void main() {
   dir /= tStop;
   vec3 ta = (u_texFromWorld * vec4(a.xyz, 1.0)).xyz;
   vec3 td = mat3(u_texFromWorld) * dir;
+#if KINVIS_PARTICLES
   vec3 pa = (u_particleTexFromVolumeTex * vec4(ta, 1.0)).xyz;  // the ray in particle texture space
   vec3 pd = mat3(u_particleTexFromVolumeTex) * td;
+#endif
   vec3 inv = 1.0 / td;
   vec3 t0 = (vec3(0.0) - ta) * inv, t1 = (vec3(1.0) - ta) * inv;
   vec3 tmin = min(t0, t1), tmax = max(t0, t1);
@@ -76,23 +82,30 @@ void main() {
       continue;
     }
     float len = min(u_step, tFar - t);  // the last step ends at the stop depth
+#if KINVIS_PARTICLES
     vec3 q = pa + t * pd;
+#endif
     t += u_step;
     float value = texture(u_volume, p).r;
     vec4 c = texture(u_tf, value);
     float alphaVoxel = clamp(c.a * u_opacityScale, 0.0, 1.0);
+#if KINVIS_PARTICLES
     // Fig. 13's second layer: particle texel x PTF(scalar here) x opacity. The PTF table is read at
     // texel centres (entry i <-> value i / 255), as the brick occupancy assumes.
     float alphaParticleVoxel = 0.0;
-    if (u_particles != 0 && all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0))))
+    if (all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0))))
       alphaParticleVoxel = clamp(texture(u_particleTex, q).r * texture(u_ptf, (value * 255.0 + 0.5) / 256.0).r *
                                  u_particleOpacity, 0.0, 1.0);
     if (alphaVoxel <= 0.001 && alphaParticleVoxel <= 0.001) continue;  // empty: no shading, no compositing
     if (alphaVoxel <= 0.001) alphaVoxel = 0.0;  // as without particles, such DVR samples add nothing
+    float alphaP = 0.0;
+    if (alphaParticleVoxel > 0.001) alphaP = 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), expo * len / u_step);
+    vec3 colP = u_particleColor;
+#else
+    if (alphaVoxel <= 0.001) continue;  // empty sample: no shading, no compositing
+#endif
     float alpha = 1.0 - pow(1.0 - min(alphaVoxel, 0.9999), expo * len / u_step);  // opacity correction
-    float alphaP = alphaParticleVoxel <= 0.001 ? 0.0
-                 : 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), expo * len / u_step);
-    vec3 col = c.rgb, colP = u_particleColor;
+    vec3 col = c.rgb;
     if (u_shading != 0) {
       vec4 gn = texture(u_normals, p);  // unit world gradient * 0.5 + 0.5, precomputed
       vec3 g = gn.xyz * 2.0 - 1.0;
@@ -105,9 +118,12 @@ void main() {
         float lit = u_ambient + u_diffuse * nl;
         vec3 highlight = vec3(u_specular * pow(max(dot(n, h), 0.0), u_shininess));
         col = col * lit + highlight;
+#if KINVIS_PARTICLES
         colP = colP * lit + highlight;  // particles take the same gradient lighting (Fig. 13)
+#endif
       }
     }
+#if KINVIS_PARTICLES
     // One ray march composites both layers front to back, the particle over the tissue at the same
     // sample. Fig. 13's two passes do the same per slice (the particle pass is blended onto each
     // slice right after that slice's DVR), so tissue in front still hides particles behind it;
@@ -116,16 +132,24 @@ void main() {
     float a = alphaP + (1.0 - alphaP) * alpha;
     acc.rgb += (1.0 - acc.a) * rgb;
     acc.a += (1.0 - acc.a) * a;
+#else
+    acc.rgb += (1.0 - acc.a) * alpha * min(col, vec3(1.0));
+    acc.a += (1.0 - acc.a) * alpha;
+#endif
     if (acc.a > 0.99) break;  // early ray termination
   }
   o_color = acc;  // premultiplied: blended with ONE, ONE_MINUS_SRC_ALPHA over what is there
 }
 )";
 
+std::string fragmentSource(bool particles) {
+  return std::string("#version 450 core\n#define KINVIS_PARTICLES ") + (particles ? "1" : "0") + kFragmentBody;
+}
+
 }  // namespace
 
 VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
-  program_ = std::make_unique<GlProgram>("volume pass", kVertex, kFragment);
+  program_ = std::make_unique<GlProgram>("volume pass", kVertex, fragmentSource(false).c_str());
   glCreateVertexArrays(1, &vao_);
   const auto [lo, hi] = volume.valueRange();
   lo_ = lo, hi_ = hi > lo ? hi : lo + 1;
@@ -246,6 +270,8 @@ void VolumePass::setTransferFunction(const TransferFunction& tf) {
 void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid) {
   const bool changed = (texture3d != 0) != (particleTex_ != 0);
   particleTex_ = texture3d;
+  if (texture3d && !particleProgram_)  // compiled on first use: volumes without particles never pay
+    particleProgram_ = std::make_unique<GlProgram>("volume pass with particles", kVertex, fragmentSource(true).c_str());
   // particle tex = ((world - origin) / voxelSize + 0.5) / dims, world = volume tex mapped back.
   const Vec3f scale = (grid.voxelSize * grid.dims.cast<float>()).cwiseInverse();
   Mat4f particleTexFromWorld = Mat4f::Identity();
@@ -313,33 +339,33 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   glDepthMask(GL_FALSE);
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  program_->use();
+  const GlProgram& program = particleTex_ ? *particleProgram_ : *program_;
+  program.use();
   const Mat4f worldFromClip = view.clipFromWorld().inverse();
-  program_->set("u_worldFromClip", worldFromClip);
-  program_->set("u_texFromWorld", texFromWorld_);
-  program_->set("u_viewport", Vec2f(float(view.width), float(view.height)));
-  program_->set("u_light", view.lightDirWorld);
-  program_->set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
-  program_->set("u_refStep", minSpacing_);
-  program_->set("u_opacityScale", style.opacityScale);
-  program_->set("u_shading", style.shading ? 1 : 0);
-  program_->set("u_ambient", style.ambient);
-  program_->set("u_diffuse", style.diffuse);
-  program_->set("u_specular", style.specular);
-  program_->set("u_shininess", style.shininess);
-  program_->set("u_volume", 0);
-  program_->set("u_tf", 1);
-  program_->set("u_depth", 2);
-  program_->set("u_bricks", 3);
-  program_->set("u_normals", 4);
-  program_->set("u_dims", dims_);
-  program_->set("u_brick", float(kBrick));
-  program_->set("u_particles", particleTex_ != 0 ? 1 : 0);
-  program_->set("u_particleTex", 5);
-  program_->set("u_ptf", 6);
-  program_->set("u_particleTexFromVolumeTex", particleTexFromVolumeTex_);
-  program_->set("u_particleColor", style.particleColor);
-  program_->set("u_particleOpacity", style.particleOpacity);
+  program.set("u_worldFromClip", worldFromClip);
+  program.set("u_texFromWorld", texFromWorld_);
+  program.set("u_viewport", Vec2f(float(view.width), float(view.height)));
+  program.set("u_light", view.lightDirWorld);
+  program.set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
+  program.set("u_refStep", minSpacing_);
+  program.set("u_opacityScale", style.opacityScale);
+  program.set("u_shading", style.shading ? 1 : 0);
+  program.set("u_ambient", style.ambient);
+  program.set("u_diffuse", style.diffuse);
+  program.set("u_specular", style.specular);
+  program.set("u_shininess", style.shininess);
+  program.set("u_volume", 0);
+  program.set("u_tf", 1);
+  program.set("u_depth", 2);
+  program.set("u_bricks", 3);
+  program.set("u_normals", 4);
+  program.set("u_dims", dims_);
+  program.set("u_brick", float(kBrick));
+  program.set("u_particleTex", 5);
+  program.set("u_ptf", 6);
+  program.set("u_particleTexFromVolumeTex", particleTexFromVolumeTex_);
+  program.set("u_particleColor", style.particleColor);
+  program.set("u_particleOpacity", style.particleOpacity);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(2, depthTex_);

@@ -7,6 +7,7 @@
 // depth is composited over it, so particles inside semi-transparent tissue look inside it.
 // Volume particle textures (Sec. V-B, Fig. 13): an optional R8 3-D texture of splatted particles is
 // sampled in the same ray march, shown only where the particle TF admits the scalar value there.
+// Without a particle texture the pass runs the plain DVR shader, so nothing changes for it.
 #include <epoxy/gl.h>
 
 #include <memory>
@@ -60,7 +61,8 @@ class VolumePass {
   void ensureDepthCopy(int width, int height);
   void uploadBrickOccupancy();
 
-  std::unique_ptr<GlProgram> program_;
+  std::unique_ptr<GlProgram> program_;          // plain DVR
+  std::unique_ptr<GlProgram> particleProgram_;  // DVR + particle layer, built by setParticleVolume
   GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
   GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
