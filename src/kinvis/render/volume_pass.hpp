@@ -48,10 +48,12 @@ class VolumePass {
   void setTransferFunction(const TransferFunction& tf);
   /// Shows a volume particle texture: `texture3d` is an R8 3-D texture (linear filtering) of
   /// grid.dims texels spanning grid.textureBox() in world units; 0 hides particles. The caller
-  /// owns the texture and may rewrite its contents between draws (only the handle is kept).
+  /// owns the texture and may rewrite its contents between draws (only the handle is kept);
+  /// samples outside the box count as 0 whatever its wrap mode. The first call builds the shader.
   void setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid);
   /// Replaces the particle TF (absolute scalars), uploaded as a 256-entry table over the volume's
   /// value range: particles show where it is > 0, with that weight (Sec. V-B). No re-bake needed.
+  /// Until it is called the PTF is all zero, so no particles show.
   void setParticleTransferFunction(const ParticleTransferFunction& ptf);
   /// Composites the volume over the bound framebuffer (width x height of `view`), stopping each
   /// ray at the depth already there. Leaves depth untouched.
