@@ -7,6 +7,7 @@
 // depth is composited over it, so particles inside semi-transparent tissue look inside it.
 // Volume particle textures (Sec. V-B, Fig. 13): an optional R8 3-D texture of splatted particles is
 // sampled in the same ray march, shown only where the particle TF admits the scalar value there.
+// Without a particle texture the pass runs the plain DVR shader, so nothing changes for it.
 #include <epoxy/gl.h>
 
 #include <memory>
@@ -47,10 +48,12 @@ class VolumePass {
   void setTransferFunction(const TransferFunction& tf);
   /// Shows a volume particle texture: `texture3d` is an R8 3-D texture (linear filtering) of
   /// grid.dims texels spanning grid.textureBox() in world units; 0 hides particles. The caller
-  /// owns the texture and may rewrite its contents between draws (only the handle is kept).
+  /// owns the texture and may rewrite its contents between draws (only the handle is kept);
+  /// samples outside the box count as 0 whatever its wrap mode. The first call builds the shader.
   void setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid);
   /// Replaces the particle TF (absolute scalars), uploaded as a 256-entry table over the volume's
   /// value range: particles show where it is > 0, with that weight (Sec. V-B). No re-bake needed.
+  /// Until it is called the PTF is all zero, so no particles show.
   void setParticleTransferFunction(const ParticleTransferFunction& ptf);
   /// Composites the volume over the bound framebuffer (width x height of `view`), stopping each
   /// ray at the depth already there. Leaves depth untouched.
@@ -60,7 +63,8 @@ class VolumePass {
   void ensureDepthCopy(int width, int height);
   void uploadBrickOccupancy();
 
-  std::unique_ptr<GlProgram> program_;
+  std::unique_ptr<GlProgram> program_;          // plain DVR
+  std::unique_ptr<GlProgram> particleProgram_;  // DVR + particle layer, built by setParticleVolume
   GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
   GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
