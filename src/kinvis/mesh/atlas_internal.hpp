@@ -34,7 +34,7 @@ inline double signedArea(const Vec2f& a, const Vec2f& b, const Vec2f& c) {
 
 /// Calls fn(i, j, w0, w1, w2) for every texel (i, j) of a size^2 atlas whose centre lies in the
 /// texel-space triangle (a, b, c) (either orientation); w are the centre's barycentric weights.
-/// inset > 0 keeps only centres at least inset * |2 area| inside every edge function (strict test);
+/// A centre counts when all three weights are >= inset: inset > 0 is a strict inside test,
 /// inset < 0 also takes centres just outside, so shared edges leave no gaps.
 template <class Fn>
 void forEachTexelIn(const Vec2f& a, const Vec2f& b, const Vec2f& c, int size, double inset, Fn&& fn) {
