@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace kinvis::test {
 
@@ -50,6 +51,28 @@ inline std::filesystem::path freshDir(const std::string& name) {
 inline nlohmann::json readJson(const std::filesystem::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
+}
+
+/// An 8-bit RGB image, rows top-down.
+struct Rgb {
+  int width = 0, height = 0;
+  std::vector<unsigned char> data;
+  /// The pixel at (x, y).
+  const unsigned char* at(int x, int y) const { return &data[(size_t(y) * width + x) * 3]; }
+};
+
+/// A PNG of known size decoded through ffmpeg (already a dependency), so tests need no image
+/// library; an empty image when it cannot be read or has another size.
+inline Rgb readPng(const std::filesystem::path& png, int width, int height) {
+  Rgb img;
+  const std::filesystem::path raw = png.string() + ".rgb";
+  const RunResult r = run("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" +
+                          raw.string() + "'");
+  if (r.code != 0) return img;
+  std::ifstream in(raw, std::ios::binary);
+  img.data.assign(std::istreambuf_iterator<char>(in), {});
+  if (img.data.size() == size_t(width) * height * 3) img.width = width, img.height = height;
+  return img;
 }
 
 }  // namespace kinvis::test

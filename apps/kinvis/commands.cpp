@@ -11,6 +11,8 @@ void addCommands(CLI::App& app) {
   addRenderCommand(app);
   addDemoCommand(app);
   addViewCommand(app);
+  addBakeCommand(app);
+  addPlayCommand(app);
 #endif
 }
 

@@ -15,5 +15,7 @@ void addRenderCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addViewCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
+void addBakeCommand(CLI::App& app);
+void addPlayCommand(CLI::App& app);
 
 }  // namespace kinvis::app

@@ -116,7 +116,9 @@ LoadedInput loadInput(const SimulationCli& cli) {
   FieldOptions fields;
   fields.scale = cli.scale;
   fields.maxMemoryBytes = parseByteSize(cli.maxMemory, "--max-memory");
-  in.domain = std::make_shared<VolumeDomain>(*volume, makeParticleTf(*volume, isos, cli.ptf), fields);
+  const bool byDefault = isos.empty() && cli.ptf.empty() && cli.defaultPtf;
+  in.domain = std::make_shared<VolumeDomain>(
+      *volume, byDefault ? cli.defaultPtf(*volume) : makeParticleTf(*volume, isos, cli.ptf), fields);
   in.volume = std::move(volume);
   return in;
 }

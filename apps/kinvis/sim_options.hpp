@@ -2,6 +2,7 @@
 // The options every command that runs particles shares (DESIGN.md "Shared options"), and how
 // they become a Domain and a Simulation. `simulate`, `render`, `view`, `bake` all use this.
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "kinvis/particles/domain.hpp"
 #include "kinvis/particles/simulation.hpp"
+#include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 
 namespace kinvis::app {
@@ -36,6 +38,8 @@ struct SimulationCli {
   std::string ptf;            ///< --ptf FILE
   float scale = 1.0f;         ///< derivative kernel sigma, in smallest spacings
   std::string maxMemory = "3G";  ///< budget for the derived fields
+  /// Volume PTF when neither --iso nor --ptf is given (empty: a peak at the default isovalue).
+  std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf;
 };
 
 /// What an input became: the domain particles live on, and for volumes the volume itself (the

@@ -20,10 +20,10 @@ class BinaryWriter {
     bytes_.append(magic, 8);
     put(version);
   }
-  /// Appends one trivially copyable value.
+  /// Appends one plain value (a number, an array of numbers, a fixed-size Eigen vector).
   template <class T>
   void put(const T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
+    static_assert(std::is_standard_layout_v<T> && !std::is_pointer_v<T>);
     bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
   }
   /// Appends an array as a 64-bit count followed by its elements.
@@ -63,7 +63,7 @@ class BinaryReader {
   /// Reads one value.
   template <class T>
   T get() {
-    static_assert(std::is_trivially_copyable_v<T>);
+    static_assert(std::is_standard_layout_v<T> && !std::is_pointer_v<T>);
     T value;
     getRaw(&value, sizeof(T));
     return value;

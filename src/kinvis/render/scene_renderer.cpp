@@ -2,10 +2,14 @@
 
 namespace kinvis {
 
-SceneRenderer::SceneRenderer(const TriMesh* mesh) : SceneRenderer(SceneContent{mesh, nullptr, {}}) {}
+SceneRenderer::SceneRenderer(const TriMesh* mesh) : SceneRenderer(SceneContent{mesh, nullptr, {}, nullptr}) {}
 
 SceneRenderer::SceneRenderer(const SceneContent& content) {
-  if (content.mesh) surface_ = std::make_unique<SurfacePass>(*content.mesh);
+  if (content.atlasMesh) {
+    surface_ = std::make_unique<SurfacePass>(*content.atlasMesh);
+  } else if (content.mesh) {
+    surface_ = std::make_unique<SurfacePass>(*content.mesh);
+  }
   particles_ = std::make_unique<ParticlePass>();
   if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf);
 }
@@ -20,14 +24,14 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   glClearDepth(1.0);
   glDepthMask(GL_TRUE);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (surface_) surface_->draw(view, settings.surface);
+  if (surface_) surface_->draw(view, settings.surface, settings.surfaceParticles);
   const float bias = settings.depthBias > 0 ? settings.depthBias : 0.003f * sceneDiagonal;
   particles_->draw(view, settings.shape, instances, bias);
   if (volume_) volume_->draw(view, settings.volume);
 }
 
 OffscreenRenderer::OffscreenRenderer(int width, int height, const TriMesh* mesh)
-    : OffscreenRenderer(width, height, SceneContent{mesh, nullptr, {}}) {}
+    : OffscreenRenderer(width, height, SceneContent{mesh, nullptr, {}, nullptr}) {}
 
 OffscreenRenderer::OffscreenRenderer(int width, int height, const SceneContent& content) {
   context_ = std::make_unique<EglContext>();

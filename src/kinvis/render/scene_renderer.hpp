@@ -25,6 +25,7 @@ struct SceneSettings {
   ParticleShape shape = ParticleShape::Point;
   float depthBias = 0.0f;  ///< world units particles sit in front of the surface; 0 = 0.3% of the box
   VolumeStyle volume;      ///< ray casting, when the scene has a volume
+  const SurfaceParticleTexture* surfaceParticles = nullptr;  ///< baked particle texture (needs an atlas mesh)
 };
 
 /// What a scene shows besides the particles: a mesh, a volume with its rendering TF, or neither.
@@ -32,6 +33,7 @@ struct SceneContent {
   const TriMesh* mesh = nullptr;
   const ScalarVolume* volume = nullptr;
   TransferFunction tf;  ///< rendering TF of the volume (relative scalars are resolved on its range)
+  const AtlasMesh* atlasMesh = nullptr;  ///< instead of `mesh`: a mesh with atlas coordinates (baked textures)
 };
 
 /// The surface and particle passes, in a current context.
@@ -43,6 +45,8 @@ class SceneRenderer {
   explicit SceneRenderer(const SceneContent& content);
   /// Replaces the volume's rendering TF (no-op without a volume).
   void setTransferFunction(const TransferFunction& tf);
+  /// The volume pass, or null when the scene has no volume (for its particle layer).
+  VolumePass* volumePass() { return volume_.get(); }
   /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.
   void draw(const CameraView& view, const SceneSettings& settings,
             const std::vector<ParticleInstance>& instances, float sceneDiagonal);
@@ -63,6 +67,8 @@ class OffscreenRenderer {
   /// Renders one frame and reads it back into `image`.
   void render(const CameraView& view, const SceneSettings& settings,
               const std::vector<ParticleInstance>& instances, float sceneDiagonal, Image& image);
+  /// The scene's passes (e.g. to give the volume pass a particle volume).
+  SceneRenderer& scene() { return *scene_; }
   /// GL_RENDERER of the context.
   std::string rendererName() const { return context_->renderer(); }
 

@@ -3,8 +3,11 @@
 // under the particles. The mesh is uploaded once; each frame only sets uniforms.
 #include <epoxy/gl.h>
 
+#include <array>
 #include <memory>
+#include <vector>
 
+#include "kinvis/mesh/atlas.hpp"
 #include "kinvis/mesh/tri_mesh.hpp"
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/gl_program.hpp"
@@ -19,21 +22,37 @@ struct SurfaceStyle {
   float shininess = 40.0f;           ///< Blinn-Phong exponent
 };
 
+/// A baked particle texture sequence on the surface (Sec. V-A): a GL_TEXTURE_2D_ARRAY of R8
+/// coverage layers in atlas space, owned by the caller; two layers are blended (density levels).
+struct SurfaceParticleTexture {
+  GLuint array = 0;         ///< the texture array; 0 = none
+  int layerA = 0, layerB = 0;
+  float blend = 0;          ///< 0 = layer A only, 1 = layer B only
+  Vec3f color{1.0f, 0.55f, 0.10f};  ///< particle colour, lit with the surface's light
+};
+
 /// Draws one TriMesh; needs a current OpenGL 4.5 context for its whole life.
 class SurfacePass {
  public:
   /// Uploads positions, area-weighted vertex normals and triangles to GPU buffers.
   explicit SurfacePass(const TriMesh& mesh);
+  /// Uploads a mesh split along atlas seams, with its texture coordinates (for baked textures).
+  explicit SurfacePass(const AtlasMesh& mesh);
   ~SurfacePass();
   SurfacePass(const SurfacePass&) = delete;
   SurfacePass& operator=(const SurfacePass&) = delete;
 
   /// Draws the mesh with depth test and depth writes into the bound framebuffer.
-  void draw(const CameraView& view, const SurfaceStyle& style) const;
+  /// `particles` (optional) lays a baked particle texture over the shading (needs an AtlasMesh).
+  void draw(const CameraView& view, const SurfaceStyle& style,
+            const SurfaceParticleTexture* particles = nullptr) const;
   /// Number of triangles uploaded.
   int triangleCount() const { return indexCount_ / 3; }
 
  private:
+  void upload(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
+              const std::vector<Vec2f>& uv, const std::vector<std::array<int32_t, 3>>& triangles);
+
   std::unique_ptr<GlProgram> program_;
   GLuint vao_ = 0, vbo_ = 0, ibo_ = 0;
   int indexCount_ = 0;

@@ -5,8 +5,11 @@
 #include <GLFW/glfw3.h>
 
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/render/image.hpp"
 
 namespace kinvis {
 
@@ -71,6 +74,22 @@ void WindowContext::requestClose() {
 
 void WindowContext::framebufferSize(int& width, int& height) const {
   glfwGetFramebufferSize(window_, &width, &height);
+}
+
+void WindowContext::readBackBuffer(Image& image, int width, int height) const {
+  int fbWidth = 0, fbHeight = 0;
+  framebufferSize(fbWidth, fbHeight);
+  image.width = width;
+  image.height = height;
+  const size_t row = size_t(width) * 3;
+  std::vector<uint8_t> rows(row * size_t(height));
+  image.rgb.resize(rows.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, fbHeight - height, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  for (int y = 0; y < height; ++y)  // GL rows run bottom-up, images top-down
+    std::memcpy(&image.rgb[size_t(y) * row], &rows[size_t(height - 1 - y) * row], row);
 }
 
 void WindowContext::swapBuffers() {

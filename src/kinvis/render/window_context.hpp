@@ -7,6 +7,8 @@ struct GLFWwindow;
 
 namespace kinvis {
 
+struct Image;
+
 /// Owns GLFW (initialised once per process) and one window with a current GL 4.5 core context.
 class WindowContext {
  public:
@@ -29,6 +31,8 @@ class WindowContext {
   void requestClose();
   /// Framebuffer size in pixels (differs from the window size on high-DPI screens).
   void framebufferSize(int& width, int& height) const;
+  /// Reads the top-left width x height pixels of the back buffer (call before swapBuffers).
+  void readBackBuffer(Image& image, int width, int height) const;
   /// Shows the frame drawn into the back buffer.
   void swapBuffers();
   /// Handles pending window and input events without waiting.

@@ -1,0 +1,194 @@
+#include "bake_player.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "kinvis/bake/binary_io.hpp"
+#include "kinvis/bake/track_file.hpp"
+#include "kinvis/core/error.hpp"
+
+namespace kinvis::app {
+
+namespace {
+
+std::string fileIn(const BakeData& data, const std::string& name) {
+  if (!data.manifest.files.count(name)) {
+    throw InputError(data.dir + "/manifest.json", "files", "'" + name + "' is not listed (incomplete bake)");
+  }
+  return (std::filesystem::path(data.dir) / name).string();
+}
+
+template <class T>
+T field(const BakeData& data, const nlohmann::json::json_pointer& where) {
+  try {
+    return data.manifest.info.at(where).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(data.dir + "/manifest.json", where.to_string(), "missing or of the wrong type");
+  }
+}
+
+}  // namespace
+
+BakeData loadBake(const std::string& dir, bool withTracks) {
+  BakeData data;
+  data.dir = dir;
+  data.manifest = readBakeManifest(dir);
+  using P = nlohmann::json::json_pointer;
+  data.frames = field<int>(data, P("/loop/frames"));
+  data.fps = field<double>(data, P("/loop/fps"));
+  data.levels = field<int>(data, P("/levels"));
+  const auto lo = field<std::vector<float>>(data, P("/bounds/0"));
+  const auto hi = field<std::vector<float>>(data, P("/bounds/1"));
+  if (lo.size() != 3 || hi.size() != 3 || data.frames < 1 || data.levels < 1 || !(data.fps > 0)) {
+    throw InputError(dir + "/manifest.json", "", "bounds, loop frames, levels or fps out of range");
+  }
+  data.bounds.extend(Vec3f(lo[0], lo[1], lo[2]));
+  data.bounds.extend(Vec3f(hi[0], hi[1], hi[2]));
+  const std::string manifest = dir + "/manifest.json";
+  if (data.isVolume()) {
+    data.volume = std::make_shared<ScalarVolume>(decodeScalarVolume(readFileBytes(fileIn(data, "volume.bin")), fileIn(data, "volume.bin")));
+    const std::string path = fileIn(data, "particles-volume.bin");
+    std::ifstream file(path, std::ios::binary);
+    data.particles = readEncodedSequence(file, path);
+    const auto dims = field<std::vector<int>>(data, P("/volume/grid"));
+    const auto origin = field<std::vector<float>>(data, P("/volume/grid_origin"));
+    if (dims.size() != 3 || origin.size() != 3) throw InputError(manifest, "/volume/grid", "expected three numbers");
+    data.grid.dims = Vec3i(dims[0], dims[1], dims[2]);
+    data.grid.origin = Vec3f(origin[0], origin[1], origin[2]);
+    data.grid.voxelSize = field<float>(data, P("/volume/voxel_size"));
+    if (data.particles->dims() != data.grid.dims || data.particles->frameCount() != data.frames) {
+      throw InputError(path, "", "particle volume does not match manifest.json (grid or frame count)");
+    }
+  } else {
+    data.mesh = decodeAtlasMesh(readFileBytes(fileIn(data, "atlas-mesh.bin")), fileIn(data, "atlas-mesh.bin"));
+    data.layers = readTextureLayers(fileIn(data, "surface-frames.bin"));
+    if (data.layers.frames != data.frames || data.layers.levels != data.levels) {
+      throw InputError(fileIn(data, "surface-frames.bin"), "", "frames or levels do not match manifest.json");
+    }
+  }
+  if (withTracks) {
+    data.tracks = decodeTracks(readFileBytes(fileIn(data, "tracks.bin")), fileIn(data, "tracks.bin"));
+    if (data.tracks.frames != data.frames) throw InputError(fileIn(data, "tracks.bin"), "", "frame count does not match manifest.json");
+  }
+  return data;
+}
+
+LevelBlend levelBlendFor(float density, int levels) {
+  LevelBlend blend;
+  const float lowest = levelDensity(levels - 1);
+  density = std::clamp(density, lowest, 1.0f);
+  // Coverage of sparse particles grows about linearly with their number, so blend linearly.
+  int a = 0;
+  while (a + 1 < levels && levelDensity(a + 1) >= density) ++a;
+  blend.a = a;
+  blend.b = std::min(a + 1, levels - 1);
+  if (blend.b != blend.a) {
+    blend.weight = (levelDensity(a) - density) / (levelDensity(a) - levelDensity(blend.b));
+  }
+  return blend;
+}
+
+BakePlayer::BakePlayer(const BakeData& data, const TransferFunction& tf) : data_(data) {
+  SceneContent content;
+  if (data.isVolume()) {
+    content.volume = data.volume.get();
+    content.tf = tf;
+  } else {
+    content.atlasMesh = &data.mesh;
+  }
+  scene_ = std::make_unique<SceneRenderer>(content);
+  if (data.isVolume()) {
+    decoder_ = std::make_unique<TemporalVolumeDecoder>(*data.particles);
+    gpuBytes_ = decoder_->gpuBytes();
+    scene_->volumePass()->setParticleVolume(decoder_->texture(), data.grid);
+  } else {
+    const TextureLayers& t = data.layers;
+    const int layers = t.frames * t.levels;
+    int mips = 1;
+    while ((t.size >> mips) >= 64 && mips < 4) ++mips;  // gutters hold a few texels: stop early
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &layers_);
+    glTextureStorage3D(layers_, mips, GL_R8, t.size, t.size, layers);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (int l = 0; l < layers; ++l) {
+      glTextureSubImage3D(layers_, 0, 0, 0, l, t.size, t.size, 1, GL_RED, GL_UNSIGNED_BYTE, t.data(l));
+    }
+    glGenerateTextureMipmap(layers_);
+    glTextureParameteri(layers_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(layers_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(layers_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(layers_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gpuBytes_ = t.texels.size() * 4 / 3;
+  }
+}
+
+BakePlayer::~BakePlayer() {
+  if (layers_) glDeleteTextures(1, &layers_);
+}
+
+void BakePlayer::buildInstances(const CameraView& view, int frame, const PlaySettings& play) {
+  const LoopedSequence& loop = data_.tracks;
+  const LoopSample* s = loop.frame(frame);
+  const size_t n = loop.frameSize(frame);
+  set_.resize(0);
+  frames_.resize(0);
+  for (size_t i = 0; i < n; ++i) {
+    if (levelRank(s[i].id) >= play.density) continue;  // the same nesting as the texture levels
+    if (data_.isVolume() && play.ptf && !(play.ptf->at(s[i].iso) > 0)) continue;
+    const size_t k = set_.size();
+    set_.resize(k + 1);
+    frames_.resize(k + 1);
+    set_.px[k] = s[i].x, set_.py[k] = s[i].y, set_.pz[k] = s[i].z;
+    set_.dx[k] = s[i].dx, set_.dy[k] = s[i].dy, set_.dz[k] = s[i].dz;
+    set_.face[k] = -1, set_.u[k] = set_.v[k] = 0;
+    set_.iso[k] = s[i].iso, set_.id[k] = s[i].id, set_.age[k] = s[i].age, set_.lifetime[k] = 0;
+    frames_.nx[k] = s[i].nx, frames_.ny[k] = s[i].ny, frames_.nz[k] = s[i].nz;
+    frames_.cx[k] = frames_.cy[k] = frames_.cz[k] = 0;
+    frames_.anisotropy[k] = frames_.k1[k] = frames_.k2[k] = 0;
+    frames_.gradientMagnitude[k] = 1;
+  }
+  ParticleStyle style = play.style;
+  style.color = play.particleColor;
+  appearance_.setStyle(style);
+  const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+  appearance_.update(set_, frames_, info, instances_);
+}
+
+void BakePlayer::draw(const CameraView& view, SceneSettings settings, int frame, const PlaySettings& play) {
+  frame = ((frame % data_.frames) + data_.frames) % data_.frames;
+  instances_.clear();
+  SurfaceParticleTexture texture;
+  if (play.tracks) {
+    buildInstances(view, frame, play);
+    settings.shape = play.style.shape;
+  } else if (!data_.isVolume()) {
+    const LevelBlend blend = levelBlendFor(play.density, data_.levels);
+    texture.array = layers_;
+    texture.layerA = data_.layers.layer(blend.a, frame);
+    texture.layerB = data_.layers.layer(blend.b, frame);
+    texture.blend = blend.weight;
+    texture.color = play.particleColor;
+    settings.surfaceParticles = &texture;
+  }
+  if (data_.isVolume()) {
+    VolumePass& volume = *scene_->volumePass();
+    const ParticleTransferFunction everywhere = ParticleTransferFunction::everywhere(*data_.volume);
+    const ParticleTransferFunction& ptf = play.ptf ? *play.ptf : everywhere;
+    if (!ptfSet_ || !ptfInUse_ || ptfInUse_->scalars() != ptf.scalars() || ptfInUse_->weights() != ptf.weights()) {
+      volume.setParticleTransferFunction(ptf);
+      ptfInUse_ = ptf;
+      ptfSet_ = true;
+    }
+    if (play.tracks) {
+      volume.setParticleVolume(0, data_.grid);
+    } else {
+      if (decoder_->frame() != frame) decoder_->decode(frame);
+      volume.setParticleVolume(decoder_->texture(), data_.grid);
+      settings.volume.particleColor = play.particleColor;
+    }
+  }
+  scene_->draw(view, settings, instances_, data_.bounds.diagonal());
+}
+
+}  // namespace kinvis::app

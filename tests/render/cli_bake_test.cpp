@@ -1,0 +1,187 @@
+// `kinvis bake` and `kinvis play` end to end (Sec. V): a surface bake loops without a visible
+// seam, density levels nest and blend, a volume bake's particle TF chosen at playback selects
+// particles, and damaged bakes are one line with exit code 2.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::kinvis::test::kinvis;
+using ::kinvis::test::readJson;
+using ::kinvis::test::readPng;
+using ::kinvis::test::Rgb;
+using Result = ::kinvis::test::RunResult;
+
+const std::string kSurfaceBake =
+    "bake 'builtin:sphere?n=16' --particles 1500 --loop 16 --levels 3 --atlas-size 256 --warmup 30 --radius 0.6 ";
+const std::string kVolumeBake =
+    "bake 'builtin:orbital?n=32' --particles 3000 --loop 12 --volume-size 48 --compression 4 --warmup 20 ";
+
+// Pixels drawn in the particle colour (pure red here), lit or not.
+int redPixels(const Rgb& img) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const unsigned char* p = img.at(x, y);
+      n += (p[0] > 90 && p[0] > 2 * p[1] + 30 && p[0] > 2 * p[2] + 30) ? 1 : 0;
+    }
+  return n;
+}
+
+double meanDifference(const Rgb& a, const Rgb& b) {
+  double sum = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) sum += std::abs(int(a.data[i]) - int(b.data[i]));
+  return sum / double(a.data.size());
+}
+
+// One surface bake shared by the tests (baking is the slow part).
+const fs::path& surfaceBake() {
+  static const fs::path dir = [] {
+    const fs::path d = ::kinvis::test::freshDir("cli_bake_surface") / "bake";
+    const Result r = kinvis(kSurfaceBake + "-o '" + d.string() + "'");
+    EXPECT_EQ(r.code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+TEST(CliBake, SurfaceBakeIsSelfDescribingAndItsLevelsNest) {
+  const fs::path& dir = surfaceBake();
+  const auto m = readJson(dir / "manifest.json");
+  EXPECT_EQ(m["format"], "kinvis-bake");
+  EXPECT_EQ(m["version"], 1);
+  EXPECT_EQ(m["kind"], "surface");
+  EXPECT_EQ(m["loop"]["frames"], 16);
+  for (const char* f : {"tracks.bin", "atlas-mesh.bin", "surface-frames.bin"}) {
+    ASSERT_TRUE(m["files"].contains(f)) << f;
+    EXPECT_EQ(m["files"][f].get<uint64_t>(), fs::file_size(dir / f)) << f;
+  }
+  EXPECT_EQ(fs::file_size(dir / "surface-frames.bin"), 32u + 256u * 256u * 16u * 3u);
+  // Each level keeps half the particles of the one before: coverage falls by about half.
+  const auto& levels = m["surface"]["levels"];
+  ASSERT_EQ(levels.size(), 3u);
+  for (int l = 1; l < 3; ++l) {
+    const double ratio = levels[l]["mean_coverage"].get<double>() / levels[l - 1]["mean_coverage"].get<double>();
+    EXPECT_GT(ratio, 0.35) << l;
+    EXPECT_LT(ratio, 0.65) << l;
+  }
+  // The atlas-space seam: the last frame differs from the first like any two consecutive frames.
+  EXPECT_LT(m["seam"]["ratio"].get<double>(), 1.3);
+  EXPECT_GT(m["seam"]["consecutive_difference_median"].get<double>(), 0.0);
+  for (const auto& entry : fs::directory_iterator(dir.parent_path())) {
+    EXPECT_EQ(entry.path().filename(), "bake");  // no partial directory left behind
+  }
+}
+
+TEST(CliBake, PlayedLoopHasNoSeamInTheImage) {
+  const fs::path out = ::kinvis::test::freshDir("cli_bake_seam");
+  const Result r = kinvis("play '" + surfaceBake().string() + "' --particle-color 1,0,0 --size 160x120 --frames 17 -o '" +
+                          (out / "%02d.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::vector<Rgb> frames;
+  for (int f = 0; f <= 16; ++f) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%02d.png", f);
+    frames.push_back(readPng(out / name, 160, 120));
+    ASSERT_EQ(frames.back().width, 160) << name;
+  }
+  EXPECT_EQ(frames[16].data, frames[0].data);  // frame 16 is loop frame 0 again
+  std::vector<double> steps;
+  for (int f = 0; f + 1 < 16; ++f) steps.push_back(meanDifference(frames[f], frames[f + 1]));
+  std::sort(steps.begin(), steps.end());
+  const double seam = meanDifference(frames[15], frames[16]);
+  EXPECT_GT(steps[7], 0.0);
+  EXPECT_LT(seam, 1.3 * steps[7]) << "seam " << seam << " vs median " << steps[7];
+  EXPECT_GT(redPixels(frames[0]), 40);
+}
+
+TEST(CliBake, DensitySliderBlendsBetweenLevels) {
+  const fs::path out = ::kinvis::test::freshDir("cli_bake_density");
+  std::vector<int> red;
+  for (const char* d : {"1", "0.75", "0.5", "0.25"}) {
+    const fs::path png = out / (std::string(d) + ".png");
+    const Result r = kinvis("play '" + surfaceBake().string() + "' --particle-color 1,0,0 --size 320x240 --density " + d +
+                            " -o '" + png.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.output;
+    red.push_back(redPixels(readPng(png, 320, 240)));
+  }
+  EXPECT_GT(red[0], red[1]);  // 0.75 lies strictly between levels 1 and 1/2
+  EXPECT_GT(red[1], red[2]);
+  EXPECT_GT(red[2], red[3]);
+  EXPECT_NEAR(double(red[2]) / red[0], 0.5, 0.15);
+}
+
+TEST(CliBake, TracksPlayAsParticles) {
+  const fs::path png = ::kinvis::test::freshDir("cli_bake_tracks") / "tracks.png";
+  const Result r = kinvis("play '" + surfaceBake().string() + "' --tracks --particle-color 1,0,0 --size 320x240 -o '" +
+                          png.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(redPixels(readPng(png, 320, 240)), 100);
+}
+
+TEST(CliBake, DamagedOrNewerBakesAreOneLineAndExitTwo) {
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_damaged") / "bake";
+  fs::copy(surfaceBake(), dir);
+  const fs::path png = dir.parent_path() / "x.png";
+  fs::resize_file(dir / "surface-frames.bin", fs::file_size(dir / "surface-frames.bin") - 100);
+  Result r = kinvis("play '" + dir.string() + "' -o '" + png.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("surface-frames.bin"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(png));
+
+  auto manifest = readJson(surfaceBake() / "manifest.json");
+  manifest["version"] = 99;
+  fs::copy_file(surfaceBake() / "surface-frames.bin", dir / "surface-frames.bin", fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "manifest.json") << manifest.dump();
+  r = kinvis("play '" + dir.string() + "' -o '" + png.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bake format 99"), std::string::npos) << r.output;
+
+  r = kinvis("play '" + dir.parent_path().string() + "' -o '" + png.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a bake directory"), std::string::npos) << r.output;
+
+  r = kinvis(kSurfaceBake + "--lifetime 400 -o '" + (dir.parent_path() / "b2").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--lifetime"), std::string::npos) << r.output;
+}
+
+TEST(CliBake, VolumeParticleTfChosenAtPlaybackSelectsParticles) {
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume") / "bake";
+  Result r = kinvis(kVolumeBake + "-o '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = readJson(dir / "manifest.json");
+  EXPECT_EQ(m["kind"], "volume");
+  EXPECT_EQ(m["volume"]["compression"], 4);
+  EXPECT_GT(m["volume"]["psnr_mean_db"].get<double>(), 25.0);
+  EXPECT_LT(m["volume"]["bytes_per_frame"].get<double>(), 0.3 * m["volume"]["raw_bytes_per_frame"].get<double>());
+  EXPECT_LT(m["seam"]["ratio"].get<double>(), 1.3);
+
+  auto shot = [&](const std::string& name, const std::string& options) {
+    const fs::path png = dir.parent_path() / (name + ".png");
+    const Result p = kinvis("play '" + dir.string() + "' --particle-color 1,0,0 --volume-opacity 0.3 --size 200x200 " +
+                            options + " -o '" + png.string() + "'");
+    EXPECT_EQ(p.code, 0) << p.output;
+    return readPng(png, 200, 200);
+  };
+  const Rgb all = shot("all", "");
+  const int everywhere = redPixels(all);
+  EXPECT_GT(everywhere, 200);
+  // A particle TF band far above every particle's value hides them all.
+  const Rgb high = shot("high", "--iso 1e6");
+  EXPECT_LT(redPixels(high), everywhere / 20 + 5);
+  const Rgb low = shot("low", "--iso 0.05"), mid = shot("mid", "--iso 0.3");
+  EXPECT_GT(redPixels(low), 20);
+  EXPECT_GT(meanDifference(low, mid), 0.5);  // different level sets show different particles
+}
+
+}  // namespace
