@@ -11,6 +11,7 @@ void addCommands(CLI::App& app) {
   addRenderCommand(app);
   addDemoCommand(app);
   addViewCommand(app);
+  addGalleryCommand(app);
 #endif
 }
 

@@ -14,6 +14,7 @@ void addBenchCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addViewCommand(CLI::App& app);
+void addGalleryCommand(CLI::App& app);
 void addStudyCommand(CLI::App& app);
 
 }  // namespace kinvis::app

@@ -75,19 +75,39 @@ void parseSize(const std::string& text, int& width, int& height) {
   throw InputError("--size", "", "'" + text + "' is not WxH with 8..8192 pixels each (e.g. 1024x768)");
 }
 
-namespace {
+RenderLook parseRenderLook(const RenderCli& cli, const std::string& input) {
+  RenderLook look;
+  ParticleStyle& style = look.style;
+  style.shape = parseParticleShape(cli.shape, "--shape");
+  style.colorModes = parseColorModes(cli.color, "--color");
+  if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
+  style.sizePixels = cli.particleSize;
+  SceneSettings& settings = look.settings;
+  settings.shape = style.shape;
+  if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
+  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+  settings.surface.gooch = cli.gooch;
+  settings.volume.stepVoxels = cli.volumeStep;
+  settings.volume.opacityScale = cli.volumeOpacity;
+  look.tf = renderingTf(cli.tf, input);  // a bad --tf fails before any work
+  return look;
+}
 
-void runFrames(const RenderCli& cli, const SimulationCli& simCli,
-               std::vector<std::unique_ptr<FrameSink>>& sinks, int width, int height, int frames,
-               const ParticleStyle& style, const SceneSettings& settings, const TransferFunction& tf) {
+SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, const SimulationCli& simCli,
+                              int width, int height, int frames,
+                              const std::function<void(const Image&)>& onFrame, bool drawParticles) {
+  const ParticleStyle& style = look.style;
+  const SceneSettings& settings = look.settings;
   const LoadedInput input = loadInput(simCli);
   const auto& domain = input.domain;
-  auto sim = makeSimulation(simCli, domain);
+  SequenceResult result;
+  result.simulation = makeSimulation(simCli, domain);
+  Simulation* sim = result.simulation.get();
   const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
   SceneContent content;
   content.mesh = surface ? &surface->mesh() : nullptr;
   content.volume = input.volume.get();
-  if (content.volume) content.tf = tf;
+  if (content.volume) content.tf = look.tf;
 
   const Box3 box = domain->bounds();
   const float aspect = float(width) / float(height);
@@ -100,7 +120,8 @@ void runFrames(const RenderCli& cli, const SimulationCli& simCli,
   Appearance appearance(style);
   std::vector<ParticleInstance> instances;
   const bool wantDensity = style.shape == ParticleShape::Density;
-  auto look = [&](const CameraView& view) {
+  auto lookAt = [&](const CameraView& view) {
+    if (!drawParticles) return;
     sim->refreshFrames();
     const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
     appearance.update(sim->particles(), sim->frames(), info, instances,
@@ -110,23 +131,23 @@ void runFrames(const RenderCli& cli, const SimulationCli& simCli,
   // Warm up so the first frame already shows the flow; strokes also collect their tails.
   const int tailSteps = style.shape == ParticleShape::Stroke ? int(2 * style.strokeFrames) : 0;
   const CameraView firstView = camera.view(width, height);
-  const bool viewBudget = cli.viewBudget == "on";
+  const bool viewBudget = cli.viewBudget == "on" && drawParticles;
   Image image;
   auto budget = [&](const CameraView& view) {  // after a render: its depth says what is hidden
     const ViewRegion region = budgetRegion(view, box.diagonal(), readDepth(width, height));
     setViewBudget(*sim, &region);
   };
   if (viewBudget) renderer.render(firstView, settings, {}, box.diagonal(), image), budget(firstView);
-  double stepSeconds = 0;
   auto step = [&] {
+    if (!drawParticles) return;
     Stopwatch watch;
     sim->step();
-    stepSeconds += watch.seconds();
+    result.stepSeconds += watch.seconds();
   };
-  for (int s = 0; s < cli.warmup; ++s) {
+  for (int s = 0; s < cli.warmup && drawParticles; ++s) {
     checkInterrupted();
     step();
-    if (s >= cli.warmup - tailSteps) look(firstView);
+    if (s >= cli.warmup - tailSteps) lookAt(firstView);
   }
 
   ProgressBar progress(frames);
@@ -138,42 +159,26 @@ void runFrames(const RenderCli& cli, const SimulationCli& simCli,
     Camera c = camera;
     c.azimuthDeg += cli.orbit * float(f) / float(frames);
     const CameraView view = c.view(width, height);
-    look(view);
+    lookAt(view);
     renderer.render(view, settings, instances, box.diagonal(), image);
     if (viewBudget) budget(view);
-    for (auto& sink : sinks) sink->write(image);
+    onFrame(image);
     progress.update(f + 1);
   }
   progress.finish();
-  for (auto& sink : sinks) sink->finish();
-  if (!cli.metrics.empty())
-    writeFileAtomic(cli.metrics, metricsJson(measure(*sim), *sim, stepSeconds).dump(2) + "\n");
   char line[160];
   std::snprintf(line, sizeof line, "%d frames of %dx%d with %zu particles in %.1f s", frames,
-                width, height, sim->particles().size(), clock.seconds());
+                width, height, drawParticles ? sim->particles().size() : size_t(0), clock.seconds());
   log::info(line);
+  return result;
 }
-
-}  // namespace
 
 void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
                   const std::vector<RenderOutput>& outputs) {
   // Every option and output is checked before any work, so a typo fails at once.
   int width = 0, height = 0;
   parseSize(cli.size, width, height);
-  ParticleStyle style;
-  style.shape = parseParticleShape(cli.shape, "--shape");
-  style.colorModes = parseColorModes(cli.color, "--color");
-  if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
-  style.sizePixels = cli.particleSize;
-  SceneSettings settings;
-  settings.shape = style.shape;
-  if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
-  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
-  settings.surface.gooch = cli.gooch;
-  settings.volume.stepVoxels = cli.volumeStep;
-  settings.volume.opacityScale = cli.volumeOpacity;
-  const TransferFunction tf = renderingTf(cli.tf, simCli.input);  // a bad --tf fails before any work
+  const RenderLook look = parseRenderLook(cli, simCli.input);
 
   if (outputs.empty()) throw InputError("-o", "", "no output file given");
   if (!cli.metrics.empty()) AtomicFile probe(cli.metrics);  // a bad --metrics path fails before any work
@@ -192,7 +197,14 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
       options.gifWidth = out.gifWidth;
       sinks.push_back(makeFrameSink(out.path, options));
     }
-    runFrames(cli, simCli, sinks, width, height, frames, style, settings, tf);
+    SequenceResult result = renderSequence(cli, look, simCli, width, height, frames,
+                                           [&](const Image& image) {
+                                             for (auto& sink : sinks) sink->write(image);
+                                           });
+    for (auto& sink : sinks) sink->finish();
+    if (!cli.metrics.empty())
+      writeFileAtomic(cli.metrics, metricsJson(measure(*result.simulation), *result.simulation,
+                                               result.stepSeconds).dump(2) + "\n");
   } catch (const Interrupted&) {
     sinks.clear();  // stops ffmpeg and removes the temporary files
     std::fprintf(stderr, "\nkinvis: interrupted; no output written\n");

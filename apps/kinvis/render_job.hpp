@@ -2,10 +2,13 @@
 // Batch rendering shared by `kinvis render` and `kinvis demo`: the render options, and the loop
 // simulate -> appearance -> renderer -> sinks (the paper's "offline batch mode", Sec. IV-G).
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "kinvis/render/frame_sink.hpp"
+#include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/volume/transfer_function.hpp"
 #include "sim_options.hpp"
 
@@ -49,6 +52,27 @@ struct RenderOutput {
 void addRenderOptions(CLI::App& command, RenderCli& cli);
 /// Parses "WxH"; throws InputError("--size", ...).
 void parseSize(const std::string& text, int& width, int& height);
+/// The look of a job as its options give it: particle style, scene settings, rendering TF.
+struct RenderLook {
+  ParticleStyle style;
+  SceneSettings settings;
+  TransferFunction tf;
+};
+/// Parses the look options of `cli` for `input`; throws InputError for a bad colour, shape or TF.
+RenderLook parseRenderLook(const RenderCli& cli, const std::string& input);
+
+/// What renderSequence leaves: the simulation in its final state and the time spent stepping it.
+struct SequenceResult {
+  std::unique_ptr<Simulation> simulation;
+  double stepSeconds = 0;  ///< wall time of stepping only
+};
+/// Simulates and renders `frames` frames of width x height pixels (warm-up, orbit, view budget as
+/// `cli` says), handing each to `onFrame`. With drawParticles false the scene is drawn alone and
+/// the simulation is not stepped (the still shaded image a comparison starts from).
+SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, const SimulationCli& sim,
+                              int width, int height, int frames,
+                              const std::function<void(const Image&)>& onFrame,
+                              bool drawParticles = true);
 /// Runs the whole job: checks every option and output first, then simulates and renders.
 /// Ctrl-C stops it, removes unfinished outputs and exits with code 130.
 void runRenderJob(const RenderCli& render, const SimulationCli& sim,

@@ -73,6 +73,17 @@ TEST(Rules, PreferredDirectionMakesParticlesFlowDown) {
   EXPECT_GT(sum / count, 0.9);
 }
 
+TEST(Rules, MeanDirectionAlongAnAxisIsZeroForRandomFlowAndHighWithPrefer) {
+  auto random = makeSim("builtin:sphere", 3000, {"none"});
+  runFor(*random, 20);
+  EXPECT_NEAR(meanDirectionAlong(random->particles(), Vec3f(0, 0, -1)), 0.0, 0.05);
+  auto down = makeSim("builtin:sphere", 3000, {"prefer"});
+  runFor(*down, 150);
+  // Away from the poles d follows the projected -z; averaged over the sphere that is about pi/4.
+  EXPECT_GT(meanDirectionAlong(down->particles(), Vec3f(0, 0, -2)), 0.6);
+  EXPECT_LT(meanDirectionAlong(down->particles(), Vec3f(0, 0, 1)), -0.6);
+}
+
 TEST(Rules, VisibilityWeightsMoveTheBudgetWhereItIsWanted) {
   // Visibility (Sec. IV-D, VIII): particles in the upper half are pruned and the budget is wanted
   // in the lower half only, so the particles move there.

@@ -50,4 +50,17 @@ SimulationMetrics measure(Simulation& sim) {
   return m;
 }
 
+double meanDirectionAlong(const ParticleSet& p, const Vec3f& axis) {
+  const Vec3f a = axis.normalized();
+  double sum = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3f d = p.direction(i);
+    if (!d.allFinite()) continue;
+    sum += d.dot(a);
+    ++count;
+  }
+  return count ? sum / double(count) : 0;
+}
+
 }  // namespace kinvis

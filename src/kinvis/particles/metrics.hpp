@@ -25,4 +25,8 @@ struct SimulationMetrics {
 /// Refreshes the simulation's frames and neighbour sums and measures the current state.
 SimulationMetrics measure(Simulation& simulation);
 
+/// Mean of d . a over the particles with finite directions, `a` a world direction (normalized
+/// here): how much the flow heads along a (Sec. IV-C, preferred direction; random: 0, all along a: 1).
+double meanDirectionAlong(const ParticleSet& particles, const Vec3f& axis);
+
 }  // namespace kinvis

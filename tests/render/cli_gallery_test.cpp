@@ -1,0 +1,164 @@
+// `kinvis gallery` end to end at a tiny size: every clip is a valid MP4 and GIF, each checked
+// clip's metric differs in the expected direction by a margin, the pages reference every clip,
+// and bad options or an unwritable directory exit 2 with one line.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using ::kinvis::test::kinvis;
+using Result = ::kinvis::test::RunResult;
+
+const std::vector<std::string> kClips = {"pcd", "flocking", "water", "density", "size",
+                                         "comparison", "view", "volume"};
+const int kWidth = 320, kHeight = 120, kFrames = 6;
+
+/// The clips with a check: metric, +1 (with must be higher) or -1 (lower), and the margin.
+struct Expected {
+  std::string clip, metric;
+  int sign;
+  double margin;
+};
+const std::vector<Expected> kChecked = {{"pcd", "pcd_alignment", +1, 0.15},
+                                        {"flocking", "direction_consistency", +1, 0.2},
+                                        {"water", "downward_flow", +1, 0.2},
+                                        {"density", "nn_distance_cv", -1, 0.1}};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string firstLine(const std::string& command) {
+  const Result r = ::kinvis::test::run(command);
+  return r.output.substr(0, r.output.find('\n'));
+}
+
+/// One gallery run shared by the tests that inspect its outputs.
+class CliGallery : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(::kinvis::test::freshDir("cli_gallery_full"));
+    result_ = new Result(kinvis("gallery -o '" + dir_->string() + "' --size " + std::to_string(kWidth) +
+                                "x" + std::to_string(kHeight) + " --frames " + std::to_string(kFrames) +
+                                " --particles 1500 --gif-width 160"));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete result_;
+  }
+  static fs::path* dir_;
+  static Result* result_;
+};
+fs::path* CliGallery::dir_ = nullptr;
+Result* CliGallery::result_ = nullptr;
+
+TEST_F(CliGallery, EveryClipIsAValidMp4AndGifWithTheRequestedFrames) {
+  ASSERT_EQ(result_->code, 0) << result_->output;
+  for (const std::string& clip : kClips) {
+    const std::string mp4 = readFile(*dir_ / (clip + ".mp4")), gif = readFile(*dir_ / (clip + ".gif"));
+    ASSERT_GT(mp4.size(), 2000u) << clip;
+    EXPECT_EQ(mp4.substr(4, 4), "ftyp") << clip;  // ISO base media file
+    ASSERT_GT(gif.size(), 1000u) << clip;
+    EXPECT_EQ(gif.substr(0, 6), "GIF89a") << clip;
+    EXPECT_EQ(firstLine("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                        "stream=width,height,nb_read_frames -of csv=p=0 '" +
+                        (*dir_ / (clip + ".mp4")).string() + "'"),
+              "320,120,6") << clip;
+  }
+  std::set<std::string> names;  // no temporary file left behind
+  for (const auto& entry : fs::directory_iterator(*dir_)) names.insert(entry.path().filename().string());
+  EXPECT_EQ(names.size(), 2 * kClips.size() + 3);
+}
+
+TEST_F(CliGallery, CheckedClipsDifferInTheExpectedDirectionByAMargin) {
+  ASSERT_EQ(result_->code, 0) << result_->output;
+  const nlohmann::json j = ::kinvis::test::readJson(*dir_ / "metrics.json");
+  ASSERT_EQ(j["clips"].size(), kClips.size());
+  EXPECT_TRUE(j["all_held"].get<bool>());
+  for (const nlohmann::json& c : j["clips"]) {
+    const std::string name = c["name"];
+    const auto expected = std::find_if(kChecked.begin(), kChecked.end(),
+                                       [&](const Expected& e) { return e.clip == name; });
+    EXPECT_EQ(c["checked"].get<bool>(), expected != kChecked.end()) << name;
+    for (const char* half : {"without", "with"})
+      if (c[half]["metrics"].is_object()) EXPECT_EQ(c[half]["metrics"]["nan_count"], 0) << name;
+    EXPECT_TRUE(c["with"]["metrics"].is_object()) << name;  // the right half always has particles
+    if (expected == kChecked.end()) continue;
+    EXPECT_EQ(c["metric"], expected->metric);
+    const double without = c["without"]["metrics"][expected->metric];
+    const double with = c["with"]["metrics"][expected->metric];
+    EXPECT_GT(expected->sign * (with - without), expected->margin)
+        << name << ": " << expected->metric << " with " << with << ", without " << without;
+    EXPECT_TRUE(c["held"].get<bool>()) << name;
+  }
+  // PCD random motion: alignment near 2/pi; with PCD well above it.
+  EXPECT_NEAR(j["clips"][0]["without"]["metrics"]["pcd_alignment"].get<double>(), 0.637, 0.06);
+}
+
+TEST_F(CliGallery, PagesReferenceEveryClipAndSayTheTextureClipIsMissing) {
+  ASSERT_EQ(result_->code, 0) << result_->output;
+  const std::string html = readFile(*dir_ / "index.html"), md = readFile(*dir_ / "gallery.md");
+  for (const std::string& clip : kClips) {
+    EXPECT_NE(html.find("src=\"" + clip + ".mp4\""), std::string::npos) << clip;
+    EXPECT_NE(html.find("href=\"" + clip + ".gif\""), std::string::npos) << clip;
+    EXPECT_NE(md.find("(" + clip + ".gif)"), std::string::npos) << clip;
+  }
+  EXPECT_NE(html.find("--surface-texture"), std::string::npos);
+  EXPECT_NE(md.find("--surface-texture"), std::string::npos);
+}
+
+TEST_F(CliGallery, CaptionAndHeldCheckAreDrawnIntoTheFrame) {
+  ASSERT_EQ(result_->code, 0) << result_->output;
+  // The first frame of pcd.mp4 as raw RGB.
+  const std::string raw = ::kinvis::test::run("ffmpeg -v error -i '" + (*dir_ / "pcd.mp4").string() +
+                                              "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -").output;
+  ASSERT_EQ(raw.size(), size_t(kWidth * kHeight * 3));
+  auto pixel = [&](int x, int y, int c) { return int(uint8_t(raw[size_t((y * kWidth + x) * 3 + c)])); };
+  int bright = 0, green = 0;
+  for (int y = 0; y < 13; ++y)  // caption band (scale 1: 13 pixels)
+    for (int x = 0; x < kWidth; ++x) bright += pixel(x, y, 0) > 150 && pixel(x, y, 1) > 150;
+  for (int y = kHeight - 34; y < kHeight; ++y)  // text under the right half: the held metric is green
+    for (int x = kWidth / 2; x < kWidth; ++x)
+      green += pixel(x, y, 1) > 140 && pixel(x, y, 1) > pixel(x, y, 0) + 50 && pixel(x, y, 1) > pixel(x, y, 2) + 50;
+  EXPECT_GT(bright, 100);
+  EXPECT_GT(green, 20);
+}
+
+TEST(CliGalleryInput, UnknownClipExitsTwoWithOneLine) {
+  const fs::path dir = ::kinvis::test::freshDir("cli_gallery_only");
+  const Result r = kinvis("gallery -o '" + dir.string() + "' --only pcd,nosuch");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.output.rfind("kinvis: --only: no clip 'nosuch'", 0), 0u) << r.output;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(CliGalleryInput, UnwritableDirectoryExitsTwoWithOneLine) {
+  const fs::path dir = ::kinvis::test::freshDir("cli_gallery_unwritable");
+  std::ofstream(dir / "file") << "not a directory";
+  const Result r = kinvis("gallery -o '" + (dir / "file" / "gallery").string() + "' --frames 2");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.output.rfind("kinvis: -o: ", 0), 0u) << r.output;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;
+}
+
+TEST(CliGalleryInput, FrameTooSmallForTheCaptionsExitsTwo) {
+  const fs::path dir = ::kinvis::test::freshDir("cli_gallery_small");
+  const Result r = kinvis("gallery -o '" + dir.string() + "' --size 64x40");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
+}
+
+}  // namespace
