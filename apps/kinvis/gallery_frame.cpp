@@ -19,6 +19,15 @@ std::string fit(const std::string& text, int pixels, int scale) {
   return text.size() <= chars ? text : text.substr(0, chars);
 }
 
+/// A "LABEL VALUE" item cut to fit, shortening the label so the value stays whole.
+std::string fitItem(const std::string& text, int pixels, int scale) {
+  const size_t chars = size_t(std::max(0, pixels / (6 * scale)));
+  const size_t space = text.rfind(' ');
+  if (text.size() <= chars || space == std::string::npos || text.size() - space >= chars)
+    return fit(text, pixels, scale);
+  return text.substr(0, chars - (text.size() - space)) + text.substr(space);
+}
+
 void drawHalfText(RgbCanvas& canvas, const GalleryLayout& l, int x0, int width,
                   const GalleryHalfText& text) {
   const int s = l.scale, pad = 3 * s;
@@ -29,7 +38,7 @@ void drawHalfText(RgbCanvas& canvas, const GalleryLayout& l, int x0, int width,
     if (i % 2 == 0) y += lineHeight(s);
     const GalleryText& item = text.items[i];
     const Rgb8 color = item.mark == 1 ? kHeld : item.mark == 2 ? kFailed : kText;
-    canvas.drawText(x0 + pad + int(i % 2) * column, y, fit(item.text, column - s, s), color, s);
+    canvas.drawText(x0 + pad + int(i % 2) * column, y, fitItem(item.text, column - s, s), color, s);
   }
 }
 }  // namespace

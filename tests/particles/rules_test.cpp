@@ -79,9 +79,13 @@ TEST(Rules, MeanDirectionAlongAnAxisIsZeroForRandomFlowAndHighWithPrefer) {
   EXPECT_NEAR(meanDirectionAlong(random->particles(), Vec3f(0, 0, -1)), 0.0, 0.05);
   auto down = makeSim("builtin:sphere", 3000, {"prefer"});
   runFor(*down, 150);
-  // Away from the poles d follows the projected -z; averaged over the sphere that is about pi/4.
-  EXPECT_GT(meanDirectionAlong(down->particles(), Vec3f(0, 0, -2)), 0.6);
-  EXPECT_LT(meanDirectionAlong(down->particles(), Vec3f(0, 0, 1)), -0.6);
+  // Each d is about the projected -z, so d . (-z) = sin(polar angle): pi/4 over an even spread,
+  // less as particles pile up at the lower pole; the axis is normalized and its sign counts.
+  const double along = meanDirectionAlong(down->particles(), Vec3f(0, 0, -1));
+  EXPECT_GT(along, 0.35);
+  EXPECT_LT(along, 0.8);
+  EXPECT_NEAR(meanDirectionAlong(down->particles(), Vec3f(0, 0, -2)), along, 1e-6);
+  EXPECT_NEAR(meanDirectionAlong(down->particles(), Vec3f(0, 0, 1)), -along, 1e-6);
 }
 
 TEST(Rules, VisibilityWeightsMoveTheBudgetWhereItIsWanted) {

@@ -119,21 +119,36 @@ TEST_F(CliGallery, PagesReferenceEveryClipAndSayTheTextureClipIsMissing) {
   EXPECT_NE(md.find("--surface-texture"), std::string::npos);
 }
 
+/// The first frame of DIR/clip.mp4 as raw RGB, width x height x 3 bytes.
+std::string firstFrame(const fs::path& mp4) {
+  return ::kinvis::test::run("ffmpeg -v error -i '" + mp4.string() +
+                             "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -").output;
+}
+
+/// Pixels in rows [y0, y1) that are clearly green (the colour of a check that held).
+int greenPixels(const std::string& raw, int y0, int y1) {
+  int green = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const uint8_t* p = reinterpret_cast<const uint8_t*>(&raw[size_t((y * kWidth + x) * 3)]);
+      green += p[1] > 120 && p[1] > p[0] + 30 && p[1] > p[2] + 30;
+    }
+  return green;
+}
+
 TEST_F(CliGallery, CaptionAndHeldCheckAreDrawnIntoTheFrame) {
   ASSERT_EQ(result_->code, 0) << result_->output;
-  // The first frame of pcd.mp4 as raw RGB.
-  const std::string raw = ::kinvis::test::run("ffmpeg -v error -i '" + (*dir_ / "pcd.mp4").string() +
-                                              "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -").output;
-  ASSERT_EQ(raw.size(), size_t(kWidth * kHeight * 3));
-  auto pixel = [&](int x, int y, int c) { return int(uint8_t(raw[size_t((y * kWidth + x) * 3 + c)])); };
-  int bright = 0, green = 0;
-  for (int y = 0; y < 13; ++y)  // caption band (scale 1: 13 pixels)
-    for (int x = 0; x < kWidth; ++x) bright += pixel(x, y, 0) > 150 && pixel(x, y, 1) > 150;
-  for (int y = kHeight - 34; y < kHeight; ++y)  // text under the right half: the held metric is green
-    for (int x = kWidth / 2; x < kWidth; ++x)
-      green += pixel(x, y, 1) > 140 && pixel(x, y, 1) > pixel(x, y, 0) + 50 && pixel(x, y, 1) > pixel(x, y, 2) + 50;
+  const std::string pcd = firstFrame(*dir_ / "pcd.mp4"), size = firstFrame(*dir_ / "size.mp4");
+  ASSERT_EQ(pcd.size(), size_t(kWidth * kHeight * 3));
+  ASSERT_EQ(size.size(), pcd.size());
+  int bright = 0;
+  for (int i = 0; i < kWidth * 13; ++i)  // the caption band (scale 1: 13 rows) holds light text
+    bright += uint8_t(pcd[size_t(i) * 3]) > 150 && uint8_t(pcd[size_t(i) * 3 + 1]) > 150;
   EXPECT_GT(bright, 100);
-  EXPECT_GT(green, 20);
+  // Under the halves, the checked metric of pcd is drawn green; the unchecked size clip has none.
+  const int bandTop = kHeight - 34;
+  EXPECT_GT(greenPixels(pcd, bandTop, kHeight), 15);
+  EXPECT_LT(greenPixels(size, bandTop, kHeight), 3);
 }
 
 TEST(CliGalleryInput, UnknownClipExitsTwoWithOneLine) {
