@@ -45,8 +45,8 @@ const std::vector<GalleryClip>& galleryClips() {
       {"comparison", "A still shaded image vs. the same with particles (shown, not checked)",
        "comparison.mpg: the height field of the user study (Sec. VII) seen from above is ambiguous "
        "as a still shaded image; the particles' motion adds the missing shape cues.",
-       {"still shaded image", "builtin:heightfield --camera el=70", false},
-       {"with particles, all rules", "builtin:heightfield --camera el=70"},
+       {"still shaded image", "builtin:heightfield --camera up=0,0,1,el=65", false},
+       {"with particles, all rules", "builtin:heightfield --camera up=0,0,1,el=65"},
        "", GalleryExpect::None, 0},
       {"view", "View change: the camera orbits while particles flow (shown, not checked)",
        "mouse2.mpg: the view turns half a circle during the clip; the flow stays on the shape and "
@@ -57,8 +57,8 @@ const std::vector<GalleryClip>& galleryClips() {
       {"volume", "Volume: two level sets of builtin:orbital over DVR (shown, not checked)",
        "neghip.mpg, Fig. 9: direct volume rendering gives the context, particles on the level sets "
        "0.2 and 0.45 (a particle transfer function with two peaks, Sec. IV-D) show their shape.",
-       {"direct volume rendering alone", "builtin:orbital --iso 0.2,0.45 --camera dist=0.8", false},
-       {"with particles on two level sets", "builtin:orbital --iso 0.2,0.45 --camera dist=0.8"},
+       {"direct volume rendering alone", "builtin:orbital --iso 0.2,0.45 --camera dist=0.8 --volume-step 2", false},
+       {"with particles on two level sets", "builtin:orbital --iso 0.2,0.45 --camera dist=0.8 --volume-step 2"},
        "", GalleryExpect::None, 0},
   };
   return clips;

@@ -66,6 +66,7 @@ nlohmann::json galleryMetricsJson(const std::vector<GalleryResult>& results, con
     nlohmann::json c;
     c["name"] = r.clip->name;
     c["caption"] = r.clip->caption;
+    c["about"] = r.clip->about;
     c["checked"] = r.checked;
     c["metric"] = r.clip->metric;
     c["expect"] = expectWord(r.clip->expect);
@@ -104,8 +105,8 @@ std::string galleryHtml(const std::vector<GalleryResult>& results, const Gallery
          "</p>\n<video src=\"" + c.name + ".mp4\" autoplay loop muted playsinline controls></video>\n"
          "<p><a href=\"" + c.name + ".mp4\">" + c.name + ".mp4</a> &middot; <a href=\"" + c.name +
          ".gif\">" + c.name + ".gif</a></p>\n<p>" + escapeHtml(c.about) + "</p>\n"
-         "<table><tr><th>metric</th><th>without: " + escapeHtml(c.left.label) +
-         "</th><th>with: " + escapeHtml(c.right.label) + "</th></tr>\n";
+         "<table><tr><th>metric</th><th>" + escapeHtml(c.left.label) + "</th><th>" +
+         escapeHtml(c.right.label) + "</th></tr>\n";
     for (const auto& [key, label] : galleryMetricLabels())
       h += "<tr><td>" + key + (key == c.metric ? " (checked)" : "") + "</td><td>" +
            cell(r.left, key) + "</td><td>" + cell(r.right, key) + "</td></tr>\n";
@@ -127,8 +128,8 @@ std::string galleryMarkdown(const std::vector<GalleryResult>& results, const Gal
   for (const GalleryResult& r : results) {
     const GalleryClip& c = *r.clip;
     m += "\n## " + c.name + "\n\n" + c.caption + "\n\n![" + c.name + "](" + c.name + ".gif)\n\n[" +
-         c.name + ".mp4](" + c.name + ".mp4). " + c.about + "\n\n| metric | without: " +
-         c.left.label + " | with: " + c.right.label + " |\n|---|---:|---:|\n";
+         c.name + ".mp4](" + c.name + ".mp4). " + c.about + "\n\n| metric | " + c.left.label +
+         " | " + c.right.label + " |\n|---|---:|---:|\n";
     for (const auto& [key, label] : galleryMetricLabels())
       m += "| " + key + (key == c.metric ? " (checked)" : "") + " | " + cell(r.left, key) + " | " +
            cell(r.right, key) + " |\n";
