@@ -77,9 +77,9 @@ HalfJob parseHalf(const GalleryHalf& half, const GalleryCli& g, int width, int h
 HalfRun runHalf(const HalfJob& job, int width, int height, int frames) {
   HalfRun run;
   run.frames.reserve(size_t(frames));
-  SequenceResult result = renderSequence(job.render, job.look, job.sim, width, height, frames,
-                                         [&](const Image& image) { run.frames.push_back(image); },
-                                         job.particles);
+  SequenceResult result = renderSequence(
+      job.render, job.look, job.sim, width, height, frames,
+      [&](const Image& image) { run.frames.push_back(image); }, job.particles);
   if (job.particles) {
     Simulation& sim = *result.simulation;
     run.metrics = metricsJson(measure(sim), sim, result.stepSeconds);
@@ -89,7 +89,8 @@ HalfRun runHalf(const HalfJob& job, int width, int height, int frames) {
   return run;
 }
 
-GalleryHalfText halfText(const GalleryHalf& half, const nlohmann::json& metrics, const GalleryResult& r) {
+GalleryHalfText halfText(const GalleryHalf& half, const nlohmann::json& metrics,
+                         const GalleryResult& r) {
   GalleryHalfText text{half.label, {}};
   if (!metrics.is_object()) {
     text.items.push_back({"no particles", 0});
@@ -128,8 +129,9 @@ void makeOutputDir(const std::string& dir) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error || !fs::is_directory(dir))
-    throw InputError("-o", "", "cannot create the directory '" + dir + "'" +
-                                   (error ? ": " + error.message() : ""));
+    throw InputError(
+        "-o", "",
+        "cannot create the directory '" + dir + "'" + (error ? ": " + error.message() : ""));
   AtomicFile probe((fs::path(dir) / "metrics.json").string());  // throws when not writable
 }
 
@@ -141,7 +143,8 @@ std::string utcNow() {
 }
 
 /// Renders one clip's halves, checks its metric and writes NAME.mp4 and NAME.gif.
-GalleryResult renderClip(const GalleryClip& clip, const GalleryCli& g, const GalleryLayout& layout) {
+GalleryResult renderClip(const GalleryClip& clip, const GalleryCli& g,
+                         const GalleryLayout& layout) {
   GalleryResult r;
   r.clip = &clip;
   const HalfJob leftJob = parseHalf(clip.left, g, layout.leftWidth, layout.halfHeight);
@@ -160,15 +163,17 @@ GalleryResult renderClip(const GalleryClip& clip, const GalleryCli& g, const Gal
     if (std::string(ext) == ".gif") options.gifFps = g.gifFps, options.gifWidth = g.gifWidth;
     sinks.push_back(makeFrameSink((fs::path(g.dir) / (clip.name + ext)).string(), options));
   }
-  GalleryFrame frame(layout, clip.caption, halfText(clip.left, r.left, r), halfText(clip.right, r.right, r));
+  GalleryFrame frame(layout, clip.caption, halfText(clip.left, r.left, r),
+                     halfText(clip.right, r.right, r));
   for (int f = 0; f < g.frames; ++f) {
     checkInterrupted();
     const Image& image = frame.compose(left.frames[size_t(f)], right.frames[size_t(f)]);
     for (auto& sink : sinks) sink->write(image);
   }
   for (auto& sink : sinks) sink->finish();
-  log::info("gallery: " + clip.name + ": " + (r.checked ? (r.held ? "held: " : "FAILED: ") + r.verdict
-                                                          : std::string("shown, not checked")));
+  log::info("gallery: " + clip.name + ": " +
+            (r.checked ? (r.held ? "held: " : "FAILED: ") + r.verdict
+                       : std::string("shown, not checked")));
   return r;
 }
 
@@ -179,7 +184,8 @@ void runGallery(const GalleryCli& g) {
   const GalleryLayout layout = GalleryLayout::of(width, height);
   const std::vector<const GalleryClip*> clips = selectClips(g.only);
   if (findFfmpeg().empty())
-    throw InputError("ffmpeg", "", "not found on PATH; install ffmpeg (Debian: apt-get install ffmpeg)");
+    throw InputError("ffmpeg", "",
+                     "not found on PATH; install ffmpeg (Debian: apt-get install ffmpeg)");
   makeOutputDir(g.dir);
   for (const GalleryClip* clip : clips) {  // a bad entry in the table fails before any work
     parseHalf(clip->left, g, layout.leftWidth, layout.halfHeight);
@@ -194,14 +200,15 @@ void runGallery(const GalleryCli& g) {
                 std::to_string(g.frames) + " --particles " + std::to_string(g.particles) +
                 (g.only.empty() ? "" : " --only " + g.only);
   run.date = utcNow();
-  run.settings = {{"size", g.size}, {"frames", g.frames}, {"particles", g.particles},
+  run.settings = {{"size", g.size}, {"frames", g.frames},      {"particles", g.particles},
                   {"seed", g.seed}, {"gif_width", g.gifWidth}, {"gif_fps", g.gifFps}};
   installInterruptHandler();
   std::vector<GalleryResult> results;
   try {
     for (const GalleryClip* clip : clips) results.push_back(renderClip(*clip, g, layout));
   } catch (const Interrupted&) {
-    std::fprintf(stderr, "\nkinvis: interrupted; the clips finished so far are kept, no pages written\n");
+    std::fprintf(stderr,
+                 "\nkinvis: interrupted; the clips finished so far are kept, no pages written\n");
     std::exit(130);
   }
   run.seconds = clock.seconds();
@@ -215,15 +222,17 @@ void runGallery(const GalleryCli& g) {
   bool failed = false;
   for (const GalleryResult& r : results)
     if (!r.held) {
-      std::fprintf(stderr, "kinvis: gallery check failed: %s: %s\n", r.clip->name.c_str(), r.verdict.c_str());
+      std::fprintf(stderr, "kinvis: gallery check failed: %s: %s\n", r.clip->name.c_str(),
+                   r.verdict.c_str());
       failed = true;
     }
   if (failed) std::exit(1);
 }
 
 std::string galleryHelp() {
-  std::string help = "render the demonstration clips of Sec. VI side by side (left without, right "
-                     "with) to DIR with metrics.json, index.html and gallery.md; clips:";
+  std::string help =
+      "render the demonstration clips of Sec. VI side by side (left without, right "
+      "with) to DIR with metrics.json, index.html and gallery.md; clips:";
   for (const GalleryClip& c : galleryClips()) help += " " + c.name;
   for (const std::string& m : galleryMissingClips()) help += ". Not yet: " + m;
   return help;
@@ -235,14 +244,18 @@ void addGalleryCommand(CLI::App& app) {
   auto g = std::make_shared<GalleryCli>();
   CLI::App* cmd = app.add_subcommand("gallery", galleryHelp());
   cmd->add_option("-o,--output", g->dir, "output directory (created if missing)")->required();
-  cmd->add_option("--size", g->size, "whole clip frame WxH in pixels, both halves and the text (default 960x480)");
-  cmd->add_option("--frames", g->frames, "frames per clip (default 90)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--size", g->size,
+                  "whole clip frame WxH in pixels, both halves and the text (default 960x480)");
+  cmd->add_option("--frames", g->frames, "frames per clip (default 90)")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--particles", g->particles, "particle budget of every half (default 4000)")
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", g->seed, "random seed of every half (both halves start alike)");
   cmd->add_option("--only", g->only, "only these clips, NAME[,NAME...]");
-  cmd->add_option("--gif-width", g->gifWidth, "GIF width in pixels (default 480)")->check(CLI::Range(16, 4096));
-  cmd->add_option("--gif-fps", g->gifFps, "GIF frame rate (default 10)")->check(CLI::Range(1.0, 60.0));
+  cmd->add_option("--gif-width", g->gifWidth, "GIF width in pixels (default 480)")
+      ->check(CLI::Range(16, 4096));
+  cmd->add_option("--gif-fps", g->gifFps, "GIF frame rate (default 10)")
+      ->check(CLI::Range(1.0, 60.0));
   cmd->callback([g] { runGallery(*g); });
 }
 

@@ -12,20 +12,20 @@ enum class GalleryExpect { None, Higher, Lower };
 
 /// One half of a clip.
 struct GalleryHalf {
-  std::string label;       ///< shown under the half, e.g. "without: random motion"
-  std::string args;        ///< `kinvis render` INPUT and options (no -o, --size, --frames)
-  bool particles = true;   ///< false: the shape alone, as a still image shows it (nothing simulated)
+  std::string label;      ///< shown under the half, e.g. "without: random motion"
+  std::string args;       ///< `kinvis render` INPUT and options (no -o, --size, --frames)
+  bool particles = true;  ///< false: the shape alone, as a still image shows it (nothing simulated)
 };
 
 /// One clip: its two halves and the metric that must differ between them.
 struct GalleryClip {
-  std::string name;        ///< file stem (NAME.mp4, NAME.gif) and the --only name
-  std::string caption;     ///< one line drawn above the frame
-  std::string about;       ///< what the clip shows, a few sentences for the pages
+  std::string name;     ///< file stem (NAME.mp4, NAME.gif) and the --only name
+  std::string caption;  ///< one line drawn above the frame
+  std::string about;    ///< what the clip shows, a few sentences for the pages
   GalleryHalf left, right;
-  std::string metric;      ///< key of the checked metric in metrics.json ("" = shown, not checked)
+  std::string metric;  ///< key of the checked metric in metrics.json ("" = shown, not checked)
   GalleryExpect expect = GalleryExpect::None;
-  double margin = 0;       ///< the right half must beat the left by at least this much
+  double margin = 0;  ///< the right half must beat the left by at least this much
 };
 
 /// The clips in page order.

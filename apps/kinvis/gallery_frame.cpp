@@ -11,7 +11,9 @@ namespace {
 const Rgb8 kBand{18, 19, 23}, kText{225, 225, 225}, kCaption{255, 214, 140};
 const Rgb8 kHeld{120, 220, 120}, kFailed{245, 95, 85}, kRule{60, 62, 70};
 
-int lineHeight(int scale) { return 10 * scale; }
+int lineHeight(int scale) {
+  return 10 * scale;
+}
 
 /// `text` cut to what fits in `pixels` at `scale`.
 std::string fit(const std::string& text, int pixels, int scale) {
@@ -52,9 +54,11 @@ GalleryLayout GalleryLayout::of(int width, int height) {
   l.leftWidth = width / 2, l.rightWidth = width - width / 2;
   l.halfHeight = height - l.top - l.bottom;
   if (l.halfHeight < 16 || l.leftWidth < 16)
-    throw InputError("--size", "", std::to_string(width) + "x" + std::to_string(height) +
-                                       " leaves no room for the two halves under the captions; "
-                                       "use at least 64x" + std::to_string(l.top + l.bottom + 16));
+    throw InputError("--size", "",
+                     std::to_string(width) + "x" + std::to_string(height) +
+                         " leaves no room for the two halves under the captions; "
+                         "use at least 64x" +
+                         std::to_string(l.top + l.bottom + 16));
   return l;
 }
 

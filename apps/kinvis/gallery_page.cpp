@@ -24,11 +24,16 @@ std::string cell(const nlohmann::json& half, const std::string& key) {
 std::string escapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -54,7 +59,8 @@ void checkGalleryResult(GalleryResult& r) {
               (r.held ? "" : " does not hold");
 }
 
-nlohmann::json galleryMetricsJson(const std::vector<GalleryResult>& results, const GalleryRun& run) {
+nlohmann::json galleryMetricsJson(const std::vector<GalleryResult>& results,
+                                  const GalleryRun& run) {
   nlohmann::json j;
   j["command"] = run.command;
   j["date"] = run.date;
@@ -97,16 +103,20 @@ std::string galleryHtml(const std::vector<GalleryResult>& results, const Gallery
       "<p>The demonstration clips of Lum, Stompel and Ma (IEEE TVCG 2003, Sec. VI), each left "
       "<em>without</em> and right <em>with</em> the rule or cue. The numbers come from the same "
       "run: each half's own simulation, measured at the end of the clip.</p>\n"
-      "<p class=\"note\">" + escapeHtml(run.command) + " &mdash; " + escapeHtml(run.date) +
-      ", " + number(run.seconds) + " s</p>\n";
+      "<p class=\"note\">" +
+      escapeHtml(run.command) + " &mdash; " + escapeHtml(run.date) + ", " + number(run.seconds) +
+      " s</p>\n";
   for (const GalleryResult& r : results) {
     const GalleryClip& c = *r.clip;
     h += "<section id=\"" + c.name + "\">\n<h2>" + c.name + "</h2>\n<p>" + escapeHtml(c.caption) +
-         "</p>\n<video src=\"" + c.name + ".mp4\" autoplay loop muted playsinline controls></video>\n"
-         "<p><a href=\"" + c.name + ".mp4\">" + c.name + ".mp4</a> &middot; <a href=\"" + c.name +
-         ".gif\">" + c.name + ".gif</a></p>\n<p>" + escapeHtml(c.about) + "</p>\n"
-         "<table><tr><th>metric</th><th>" + escapeHtml(c.left.label) + "</th><th>" +
-         escapeHtml(c.right.label) + "</th></tr>\n";
+         "</p>\n<video src=\"" + c.name +
+         ".mp4\" autoplay loop muted playsinline controls></video>\n"
+         "<p><a href=\"" +
+         c.name + ".mp4\">" + c.name + ".mp4</a> &middot; <a href=\"" + c.name + ".gif\">" +
+         c.name + ".gif</a></p>\n<p>" + escapeHtml(c.about) +
+         "</p>\n"
+         "<table><tr><th>metric</th><th>" +
+         escapeHtml(c.left.label) + "</th><th>" + escapeHtml(c.right.label) + "</th></tr>\n";
     for (const auto& [key, label] : galleryMetricLabels())
       h += "<tr><td>" + key + (key == c.metric ? " (checked)" : "") + "</td><td>" +
            cell(r.left, key) + "</td><td>" + cell(r.right, key) + "</td></tr>\n";
@@ -124,7 +134,8 @@ std::string galleryMarkdown(const std::vector<GalleryResult>& results, const Gal
       "# kinvis gallery\n\nThe demonstration clips of the paper (Sec. VI), each left *without* "
       "and right *with* the rule or cue; the numbers under each half come from its own "
       "simulation at the end of the clip (the metrics of `kinvis simulate --metrics`).\n\n"
-      "Made by `" + run.command + "` on " + run.date + " in " + number(run.seconds) + " s.\n";
+      "Made by `" +
+      run.command + "` on " + run.date + " in " + number(run.seconds) + " s.\n";
   for (const GalleryResult& r : results) {
     const GalleryClip& c = *r.clip;
     m += "\n## " + c.name + "\n\n" + c.caption + "\n\n![" + c.name + "](" + c.name + ".gif)\n\n[" +

@@ -14,9 +14,9 @@ struct GalleryResult {
   const GalleryClip* clip = nullptr;
   nlohmann::json left, right;  ///< metrics JSON of each half's final state; null without particles
   std::string leftCommand, rightCommand;  ///< the `kinvis render` line that repeats each half
-  bool checked = false;        ///< the clip has a metric to check
-  bool held = true;            ///< the expected difference held (true when not checked)
-  std::string verdict;         ///< one line, e.g. "pcd_alignment 0.972 (with) > 0.641 (without) + 0.15"
+  bool checked = false;                   ///< the clip has a metric to check
+  bool held = true;                       ///< the expected difference held (true when not checked)
+  std::string verdict;  ///< one line, e.g. "pcd_alignment 0.972 (with) > 0.641 (without) + 0.15"
 };
 
 /// Fills checked, held and verdict from the clip's metric and the two halves' numbers.
@@ -24,10 +24,10 @@ void checkGalleryResult(GalleryResult& result);
 
 /// How the gallery was run, recorded on every page.
 struct GalleryRun {
-  std::string command;  ///< the command line
-  std::string date;     ///< UTC, YYYY-MM-DD HH:MM
+  std::string command;      ///< the command line
+  std::string date;         ///< UTC, YYYY-MM-DD HH:MM
   nlohmann::json settings;  ///< size, frames, particles, ...
-  double seconds = 0;   ///< wall time of the whole run
+  double seconds = 0;       ///< wall time of the whole run
 };
 
 /// metrics.json: the run and, per clip, both halves' metrics and the check.

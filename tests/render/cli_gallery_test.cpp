@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 using ::kinvis::test::kinvis;
 using Result = ::kinvis::test::RunResult;
 
-const std::vector<std::string> kClips = {"pcd", "flocking", "water", "density", "size",
-                                         "comparison", "view", "volume"};
+const std::vector<std::string> kClips = {"pcd",  "flocking",   "water", "density",
+                                         "size", "comparison", "view",  "volume"};
 const int kWidth = 320, kHeight = 120, kFrames = 6;
 
 /// The clips with a check: metric, +1 (with must be higher) or -1 (lower), and the margin.
@@ -50,9 +50,10 @@ class CliGallery : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(::kinvis::test::freshDir("cli_gallery_full"));
-    result_ = new Result(kinvis("gallery -o '" + dir_->string() + "' --size " + std::to_string(kWidth) +
-                                "x" + std::to_string(kHeight) + " --frames " + std::to_string(kFrames) +
-                                " --particles 1500 --gif-width 160"));
+    result_ =
+        new Result(kinvis("gallery -o '" + dir_->string() + "' --size " + std::to_string(kWidth) +
+                          "x" + std::to_string(kHeight) + " --frames " + std::to_string(kFrames) +
+                          " --particles 1500 --gif-width 160"));
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -67,7 +68,8 @@ Result* CliGallery::result_ = nullptr;
 TEST_F(CliGallery, EveryClipIsAValidMp4AndGifWithTheRequestedFrames) {
   ASSERT_EQ(result_->code, 0) << result_->output;
   for (const std::string& clip : kClips) {
-    const std::string mp4 = readFile(*dir_ / (clip + ".mp4")), gif = readFile(*dir_ / (clip + ".gif"));
+    const std::string mp4 = readFile(*dir_ / (clip + ".mp4")),
+                      gif = readFile(*dir_ / (clip + ".gif"));
     ASSERT_GT(mp4.size(), 2000u) << clip;
     EXPECT_EQ(mp4.substr(4, 4), "ftyp") << clip;  // ISO base media file
     ASSERT_GT(gif.size(), 1000u) << clip;
@@ -75,10 +77,12 @@ TEST_F(CliGallery, EveryClipIsAValidMp4AndGifWithTheRequestedFrames) {
     EXPECT_EQ(firstLine("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                         "stream=width,height,nb_read_frames -of csv=p=0 '" +
                         (*dir_ / (clip + ".mp4")).string() + "'"),
-              "320,120,6") << clip;
+              "320,120,6")
+        << clip;
   }
   std::set<std::string> names;  // no temporary file left behind
-  for (const auto& entry : fs::directory_iterator(*dir_)) names.insert(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(*dir_))
+    names.insert(entry.path().filename().string());
   EXPECT_EQ(names.size(), 2 * kClips.size() + 3);
 }
 
@@ -92,8 +96,11 @@ TEST_F(CliGallery, CheckedClipsDifferInTheExpectedDirectionByAMargin) {
     const auto expected = std::find_if(kChecked.begin(), kChecked.end(),
                                        [&](const Expected& e) { return e.clip == name; });
     EXPECT_EQ(c["checked"].get<bool>(), expected != kChecked.end()) << name;
-    for (const char* half : {"without", "with"})
-      if (c[half]["metrics"].is_object()) EXPECT_EQ(c[half]["metrics"]["nan_count"], 0) << name;
+    for (const char* half : {"without", "with"}) {
+      if (c[half]["metrics"].is_object()) {
+        EXPECT_EQ(c[half]["metrics"]["nan_count"], 0) << name;
+      }
+    }
     EXPECT_TRUE(c["with"]["metrics"].is_object()) << name;  // the right half always has particles
     if (expected == kChecked.end()) continue;
     EXPECT_EQ(c["metric"], expected->metric);
@@ -122,7 +129,8 @@ TEST_F(CliGallery, PagesReferenceEveryClipAndSayTheTextureClipIsMissing) {
 /// The first frame of DIR/clip.mp4 as raw RGB, width x height x 3 bytes.
 std::string firstFrame(const fs::path& mp4) {
   return ::kinvis::test::run("ffmpeg -v error -i '" + mp4.string() +
-                             "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -").output;
+                             "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -")
+      .output;
 }
 
 /// Pixels in rows [y0, y1) that are clearly green (the colour of a check that held).
