@@ -246,8 +246,9 @@ void addGalleryCommand(CLI::App& app) {
   cmd->add_option("-o,--output", g->dir, "output directory (created if missing)")->required();
   cmd->add_option("--size", g->size,
                   "whole clip frame WxH in pixels, both halves and the text (default 960x480)");
-  cmd->add_option("--frames", g->frames, "frames per clip (default 90)")
-      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--frames", g->frames,
+                  "frames per clip (default 90; at least 3, so the GIF keeps one)")
+      ->check(CLI::Range(3, 100000));
   cmd->add_option("--particles", g->particles, "particle budget of every half (default 4000)")
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", g->seed, "random seed of every half (both halves start alike)");

@@ -171,7 +171,7 @@ TEST(CliGalleryInput, UnknownClipExitsTwoWithOneLine) {
 TEST(CliGalleryInput, UnwritableDirectoryExitsTwoWithOneLine) {
   const fs::path dir = ::kinvis::test::freshDir("cli_gallery_unwritable");
   std::ofstream(dir / "file") << "not a directory";
-  const Result r = kinvis("gallery -o '" + (dir / "file" / "gallery").string() + "' --frames 2");
+  const Result r = kinvis("gallery -o '" + (dir / "file" / "gallery").string() + "' --frames 3");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(r.output.rfind("kinvis: -o: ", 0), 0u) << r.output;
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;
