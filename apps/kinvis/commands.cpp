@@ -13,6 +13,7 @@ void addCommands(CLI::App& app) {
   addViewCommand(app);
   addBakeCommand(app);
   addPlayCommand(app);
+  addGalleryCommand(app);
 #endif
 }
 
