@@ -52,6 +52,9 @@ class Domain {
   /// Distance of slot i from its surface, world units (mesh: from its own triangle, an upper
   /// bound of the distance to the mesh; volume: |f(p) - iso| / |grad f|).
   virtual double surfaceDistance(const ParticleSet& particles, size_t i) const = 0;
+  /// Whether slot i may live on this domain where it is (volume: the PTF is > 0 at its
+  /// isovalue). Simulation::setDomain respawns the slots a new domain does not admit.
+  virtual bool admits(const ParticleSet& /*particles*/, size_t /*i*/) const { return true; }
 };
 
 }  // namespace kinvis

@@ -8,25 +8,21 @@
 
 namespace kinvis {
 
-namespace {
 // Spawn sites per particle: enough that respawns in one grid cell rarely reuse a point.
-size_t siteCount(size_t particles) {
+size_t Simulation::spawnSiteCount(size_t particles) {
   return std::clamp<size_t>(4 * particles, 20000, 4000000);
 }
-}  // namespace
 
 Simulation::Simulation(std::shared_ptr<const Domain> domain, SimulationOptions options)
     : domain_(std::move(domain)), options_(options) {
   KINVIS_CHECK(domain_ != nullptr, "simulation needs a domain");
   if (options_.particles == 0) throw InputError("--particles", "", "expected at least 1 particle");
   const size_t n = options_.particles;
-  spacing_ = float(std::sqrt(domain_->area() / double(n)));
-  if (!(spacing_ > 0)) throw InputError("input", "", "the surface has zero area; nothing to move on");
+  configureGrid();
   speed_ = options_.speed > 0 ? options_.speed : 0.002f * domain_->bounds().diagonal();
   for (const std::string& name : ruleNames()) rules_.push_back(makeRule(name));
 
-  grid_.configure(domain_->bounds(), std::max(options_.flockRadius, options_.repelRadius) * spacing_);
-  sites_ = domain_->spawnSites(siteCount(n), options_.seed);
+  sites_ = domain_->spawnSites(spawnSiteCount(n), options_.seed);
   if (sites_.empty()) throw InputError("input", "", "no place for particles (empty particle transfer function?)");
   indexSites();
 
@@ -43,6 +39,37 @@ Simulation::Simulation(std::shared_ptr<const Domain> domain, SimulationOptions o
 }
 
 Simulation::~Simulation() = default;
+
+void Simulation::configureGrid() {
+  spacing_ = float(std::sqrt(domain_->area() / double(options_.particles)));
+  if (!(spacing_ > 0)) throw InputError("input", "", "the surface has zero area; nothing to move on");
+  grid_.configure(domain_->bounds(), std::max(options_.flockRadius, options_.repelRadius) * spacing_);
+}
+
+size_t Simulation::setDomain(std::shared_ptr<const Domain> domain, std::vector<SpawnSite> sites) {
+  KINVIS_CHECK(domain != nullptr, "simulation needs a domain");
+  if (sites.empty()) sites = domain->spawnSites(spawnSiteCount(options_.particles), options_.seed);
+  if (sites.empty()) throw InputError("input", "", "no place for particles (empty particle transfer function?)");
+  // Everything that can throw is done: the swap itself leaves a consistent state.
+  domain_ = std::move(domain);
+  configureGrid();
+  sites_ = std::move(sites);
+  indexSites();
+  // The respawn stream depends on the step, so a swap at another step draws other sites.
+  Rng rng(options_.seed, step_, 0x5d0a);
+  size_t respawned = 0;
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    if (domain_->admits(particles_, i)) continue;
+    domain_->place(particles_, i, sites_[rng.below(sites_.size())], rng);
+    particles_.id[i] = nextId_++;
+    particles_.age[i] = 0;
+    particles_.lifetime[i] = drawLifetime(rng);
+    ++respawned;
+  }
+  respawns_ += respawned;
+  refresh();
+  return respawned;
+}
 
 float Simulation::drawLifetime(Rng& rng) const {
   return options_.lifetime > 0 ? options_.lifetime * (0.5f + rng.uniform()) : 0.f;

@@ -72,6 +72,18 @@ class Simulation {
   const SimulationOptions& options() const { return options_; }
   /// The domain.
   const Domain& domain() const { return *domain_; }
+  /// The domain, shared.
+  const std::shared_ptr<const Domain>& sharedDomain() const { return domain_; }
+  /// Swaps in another domain over the same bounds (e.g. the volume with an edited PTF) without
+  /// a restart: particles the new domain admits keep their place, id, age and direction; the
+  /// others are respawned at once at its spawn sites (uniformly by area, as at the start), so
+  /// no step ever moves a particle on a level set the PTF no longer selects. The spacing follows
+  /// the new area; the speed, rules and budget stay. `sites` are the new domain's spawn sites
+  /// when already drawn (spawnSiteCount(budget) of them, e.g. on another thread); empty = drawn
+  /// here. Returns the number of particles respawned.
+  size_t setDomain(std::shared_ptr<const Domain> domain, std::vector<SpawnSite> sites = {});
+  /// Spawn sites a simulation of `particles` draws from its domain.
+  static size_t spawnSiteCount(size_t particles);
   /// Particles respawned by density control or lifetime over the whole run.
   uint64_t respawnCount() const { return respawns_; }
 
@@ -87,6 +99,7 @@ class Simulation {
   void computeNeighbors();
   void respawnMarked();
   void indexSites();
+  void configureGrid();
   float drawLifetime(Rng& rng) const;
 
   std::shared_ptr<const Domain> domain_;

@@ -36,15 +36,38 @@ uint32_t axisClass(const Vec3f& g) {
 
 VolumeDomain::VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf,
                            const FieldOptions& fieldOptions)
-    : fields_(volume, fieldOptions), ptf_(std::move(ptf)), bounds_(volume.bounds()) {
-  eps_ = 1e-3f / fields_.voxel();
+    : fields_(std::make_shared<const VolumeFields>(volume, fieldOptions)),
+      source_(volume.source),
+      ptf_(std::move(ptf)),
+      bounds_(volume.bounds()) {
+  buildSpawnDistribution();
+}
+
+VolumeDomain::VolumeDomain(std::shared_ptr<const VolumeFields> fields, ParticleTransferFunction ptf,
+                           const Box3& bounds, std::string source)
+    : fields_(std::move(fields)), source_(std::move(source)), ptf_(std::move(ptf)), bounds_(bounds) {
+  KINVIS_CHECK(fields_ != nullptr, "a volume domain needs fields");
+  buildSpawnDistribution();
+}
+
+std::shared_ptr<VolumeDomain> VolumeDomain::withPtf(ParticleTransferFunction ptf) const {
+  return std::make_shared<VolumeDomain>(fields_, std::move(ptf), bounds_, source_);
+}
+
+bool VolumeDomain::admits(const ParticleSet& particles, size_t i) const {
+  return ptf_.at(particles.iso[i]) > 0;
+}
+
+void VolumeDomain::buildSpawnDistribution() {
+  const VolumeFields& fields = *fields_;
+  eps_ = 1e-3f / fields.voxel();
   if (ptf_.empty())
-    throw InputError(volume.source, "", "expected a particle transfer function with a non-zero weight");
-  const Vec3i d = fields_.dims();
+    throw InputError(source_, "", "expected a particle transfer function with a non-zero weight");
+  const Vec3i d = fields.dims();
   const int nx = d.x(), ny = d.y(), nz = d.z();
   const size_t nb = ptf_.bands().size();
   const auto [slo, shi] = ptf_.support();
-  const double cellVolume = fields_.cellVolume();
+  const double cellVolume = fields.cellVolume();
 
   // Coarea weights: a cell with corner values in [lo, hi] holds on average
   // (integral of |grad f| over the cell) / (hi - lo) of level-set area per unit of scalar.
@@ -58,9 +81,9 @@ VolumeDomain::VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction 
         float lo = std::numeric_limits<float>::infinity(), hi = -lo, gsum = 0;
         for (int c = 0; c < 8; ++c) {
           const int ii = i + (c & 1), jj = j + ((c >> 1) & 1), kk = k + (c >> 2);
-          const float f = fields_.valueAt(ii, jj, kk);
+          const float f = fields.valueAt(ii, jj, kk);
           lo = std::min(lo, f), hi = std::max(hi, f);
-          gsum += fields_.gradientAt(ii, jj, kk).norm();
+          gsum += fields.gradientAt(ii, jj, kk).norm();
         }
         if (!(hi > lo) || hi < slo || lo > shi) continue;
         const double areaPerScalar = gsum / 8.0 * cellVolume / (double(hi) - double(lo));
@@ -93,24 +116,24 @@ VolumeDomain::VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction 
     if (norm > 0) area_ += bandTotal[b] / norm;
   }
   if (spawnCells_.empty() || !(area_ > 0))
-    throw InputError(volume.source, "", "expected the particle transfer function to select a level set "
+    throw InputError(source_, "", "expected the particle transfer function to select a level set "
                                         "of the volume (no cell crosses its non-zero values)");
 }
 
 bool VolumeDomain::insideGrid(const Vec3f& p) const {
-  const Vec3f q = fields_.indexFromWorld(p);
-  const Vec3i& d = fields_.dims();
+  const Vec3f q = fields_->indexFromWorld(p);
+  const Vec3i& d = fields_->dims();
   for (int a = 0; a < 3; ++a)
     if (!(q[a] >= 0.f && q[a] <= float(d[a] - 1))) return false;
   return true;
 }
 
 bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient) const {
-  const float maxStep = 2 * fields_.voxel();
+  const float maxStep = 2 * fields_->voxel();
   for (int it = 0; it <= maxIterations; ++it) {
     float f;
     Vec3f g;
-    fields_.sample(p, f, g);
+    fields_->sample(p, f, g);
     const float g2 = g.squaredNorm();
     if (!(g2 > 0)) return false;
     const float r = f - iso;
@@ -129,9 +152,9 @@ bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float toleran
 
 std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) const {
   std::vector<SpawnSite> sites(count);
-  const Vec3i d = fields_.dims();
+  const Vec3i d = fields_->dims();
   const size_t nx = size_t(d.x()), nxy = nx * size_t(d.y());
-  const float tol = kProjectTolerance * fields_.voxel();
+  const float tol = kProjectTolerance * fields_->voxel();
   const double total = spawnCdf_.back();
 #pragma omp parallel for schedule(static) if (count > kSerialBelow)
   for (size_t s = 0; s < count; ++s) {
@@ -145,11 +168,11 @@ std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) con
       const int i = int(lin % nx), j = int((lin / nx) % size_t(d.y())), k = int(lin / nxy);
       float lo = std::numeric_limits<float>::infinity(), hi = -lo;
       for (int q = 0; q < 8; ++q) {
-        const float f = fields_.valueAt(i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2));
+        const float f = fields_->valueAt(i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2));
         lo = std::min(lo, f), hi = std::max(hi, f);
       }
       const float iso = float(ptf_.sampleIn(lo, hi, rng.uniformDouble()));
-      Vec3f p = fields_.worldFromIndex(Vec3f(float(i) + rng.uniform(), float(j) + rng.uniform(), float(k) + rng.uniform()));
+      Vec3f p = fields_->worldFromIndex(Vec3f(float(i) + rng.uniform(), float(j) + rng.uniform(), float(k) + rng.uniform()));
       if (!project(p, iso, 12, tol)) continue;
       sites[s] = SpawnSite{p, -1, iso, 0.f};
       placed = true;
@@ -159,10 +182,10 @@ std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) con
     if (!placed) {
       const size_t lin = spawnCells_[s % spawnCells_.size()];
       const Vec3f q(float(lin % nx), float((lin / nx) % size_t(d.y())), float(lin / nxy));
-      const Vec3f p = fields_.worldFromIndex(q);
+      const Vec3f p = fields_->worldFromIndex(q);
       float f;
       Vec3f g;
-      fields_.sample(p, f, g);
+      fields_->sample(p, f, g);
       sites[s] = SpawnSite{p, -1, f, 0.f};
     }
   }
@@ -172,7 +195,7 @@ std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) con
 void VolumeDomain::place(ParticleSet& particles, size_t i, const SpawnSite& site, Rng& rng) const {
   float f;
   Vec3f g;
-  fields_.sample(site.position, f, g);
+  fields_->sample(site.position, f, g);
   const float gn = g.norm();
   const Vec3f n = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
   particles.setPosition(i, site.position);
@@ -191,8 +214,8 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
     const Vec3f p = particles.position(i);
     float f, h[6];
     Vec3f g;
-    fields_.sample(p, f, g);
-    fields_.sampleHessian(p, h);
+    fields_->sample(p, f, g);
+    fields_->sampleHessian(p, h);
     const LevelSetFrame fr = levelSetFrame(g, h, eps_);
     frames.nx[i] = fr.normal.x(), frames.ny[i] = fr.normal.y(), frames.nz[i] = fr.normal.z();
     frames.cx[i] = fr.dir1.x(), frames.cy[i] = fr.dir1.y(), frames.cz[i] = fr.dir1.z();
@@ -204,7 +227,7 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
 
 void VolumeDomain::advance(ParticleSet& particles, float distance) const {
   const size_t n = particles.size();
-  const float tol = kProjectTolerance * fields_.voxel();
+  const float tol = kProjectTolerance * fields_->voxel();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (size_t i = 0; i < n; ++i) {
     const Vec3f p0 = particles.position(i);
@@ -218,7 +241,7 @@ void VolumeDomain::advance(ParticleSet& particles, float distance) const {
       p = p0;
       d = -d;
       float f;
-      fields_.sample(p, f, g);
+      fields_->sample(p, f, g);
     }
     const float gn = g.norm();
     const Vec3f nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
@@ -248,7 +271,7 @@ bool VolumeDomain::sheetsTouch(uint32_t a, uint32_t b) const {
 double VolumeDomain::surfaceDistance(const ParticleSet& particles, size_t i) const {
   float f;
   Vec3f g;
-  fields_.sample(particles.position(i), f, g);
+  fields_->sample(particles.position(i), f, g);
   const double gn = g.norm();
   const double r = std::fabs(double(f) - double(particles.iso[i]));
   if (!(gn > 0)) return r > 0 ? std::numeric_limits<double>::infinity() : 0.0;

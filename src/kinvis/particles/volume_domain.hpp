@@ -6,6 +6,7 @@
 // function by the coarea formula: density per volume ~ PTF(f) |grad f|, i.e. per unit level-set
 // area ~ PTF(iso). Curvature comes from the Hessian projected on the tangent plane (Kindlmann 2003).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "kinvis/particles/domain.hpp"
@@ -21,6 +22,13 @@ class VolumeDomain : public Domain {
   /// Precomputes the derived fields and the spawn distribution. Throws InputError for an invalid
   /// volume, a budget the fields do not fit, or a PTF that selects no level set of the volume.
   VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf, const FieldOptions& fieldOptions = {});
+  /// Reuses already computed fields (no gradient, Hessian or curvature work): only the spawn
+  /// distribution of `ptf` is computed. `bounds` is the volume's world box; `source` names the
+  /// volume in messages. Throws InputError for a PTF that selects no level set.
+  VolumeDomain(std::shared_ptr<const VolumeFields> fields, ParticleTransferFunction ptf, const Box3& bounds,
+               std::string source);
+  /// The same volume with another PTF, sharing this domain's fields (a live PTF edit).
+  std::shared_ptr<VolumeDomain> withPtf(ParticleTransferFunction ptf) const;
 
   Box3 bounds() const override { return bounds_; }
   /// Sum over PTF bands of the band's PTF-weighted mean level-set area, world units^2.
@@ -34,6 +42,8 @@ class VolumeDomain : public Domain {
   /// one advance/place stored in particles.v (volume particles have no barycentric v).
   void sheetLabels(const ParticleSet& particles, float radius, std::vector<uint32_t>& labels) const override;
   bool sheetsTouch(uint32_t a, uint32_t b) const override;
+  /// Whether the PTF is > 0 at the particle's isovalue.
+  bool admits(const ParticleSet& particles, size_t i) const override;
   /// |f(p) - iso| / |grad f(p)|, world units.
   double surfaceDistance(const ParticleSet& particles, size_t i) const override;
 
@@ -41,7 +51,9 @@ class VolumeDomain : public Domain {
   /// `tolerance` world units of it and inside the grid; *gradient (if given) gets grad f there.
   bool project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient = nullptr) const;
   /// The precomputed fields.
-  const VolumeFields& fields() const { return fields_; }
+  const VolumeFields& fields() const { return *fields_; }
+  /// The precomputed fields, shared with every domain made by withPtf.
+  const std::shared_ptr<const VolumeFields>& sharedFields() const { return fields_; }
   /// The particle transfer function.
   const ParticleTransferFunction& ptf() const { return ptf_; }
   /// Grid cells that can hold particles (PTF weight > 0).
@@ -49,8 +61,10 @@ class VolumeDomain : public Domain {
 
  private:
   bool insideGrid(const Vec3f& p) const;
+  void buildSpawnDistribution();
 
-  VolumeFields fields_;
+  std::shared_ptr<const VolumeFields> fields_;
+  std::string source_;
   ParticleTransferFunction ptf_;
   Box3 bounds_;
   double area_ = 0;

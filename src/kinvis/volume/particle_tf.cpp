@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
@@ -28,6 +29,14 @@ ParticleTransferFunction ParticleTransferFunction::narrow(std::vector<double> is
     w.insert(w.end(), {0.0, 1.0, 0.0});
   }
   return ParticleTransferFunction(std::move(x), std::move(w));
+}
+
+std::string ParticleTransferFunction::toText() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << "kinvis-tf 1\nabsolute\n# scalar weight: the particle transfer function (Sec. IV-D)\n";
+  for (size_t i = 0; i < x_.size(); ++i) out << x_[i] << ' ' << w_[i] << '\n';
+  return out.str();
 }
 
 void ParticleTransferFunction::findBands() {

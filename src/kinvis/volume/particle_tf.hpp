@@ -45,6 +45,9 @@ class ParticleTransferFunction {
   const std::vector<double>& scalars() const { return x_; }
   /// Weights at the control points.
   const std::vector<double>& weights() const { return w_; }
+  /// The control points in the TF text format ("scalar weight" rows, absolute scalars, full
+  /// double precision), for `--ptf FILE`.
+  std::string toText() const;
 
  private:
   void findBands();
