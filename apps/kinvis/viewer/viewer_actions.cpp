@@ -8,6 +8,7 @@
 #include "kinvis/core/atomic_file.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/rng.hpp"
+#include "kinvis/particles/volume_domain.hpp"
 #include "preset.hpp"
 #include "viewer/view_budget.hpp"
 #include "viewer/viewer_app.hpp"
@@ -187,9 +188,21 @@ void Viewer::stopRecording() {
 }
 
 void Viewer::savePreset(const std::string& path) {
+  finishPtfEdits();  // the preset holds the PTF the simulation runs
+  std::string ptf;   // an edited PTF goes in a file beside the preset
+  if (ptfEdited_) {
+    ptf = std::filesystem::absolute(std::filesystem::path(path).replace_extension(".ptf")).string();
+    try {
+      writeFileAtomic(ptf, static_cast<const VolumeDomain&>(*input_.domain).ptf().toText());
+    } catch (const InputError& e) {
+      status(e.what());
+      return;
+    }
+  }
   PresetWriter w;
   w.value("input", cli_.sim.input);
   w.table("simulation");
+  if (!ptf.empty()) w.value("ptf", ptf);
   w.value("particles", (long long)live_.budget);
   w.value("seed", (long long)live_.seed);
   w.value("speed", live_.speed);
@@ -243,6 +256,7 @@ void Viewer::savePreset(const std::string& path) {
     if (!opt->get_configurable() || opt->count() == 0 || opt->get_lnames().empty()) continue;
     const std::string name = opt->get_lnames().front();
     if (std::find(kLiveKeys.begin(), kLiveKeys.end(), name) != kLiveKeys.end()) continue;
+    if (ptfEdited_ && (name == "iso" || name == "ptf")) continue;  // written above
     if (!header) w.table("options"), header = true;
     const std::vector<std::string>& results = opt->results();
     if (results.size() == 1)
@@ -284,7 +298,7 @@ void Viewer::loadPreset(const std::string& path) {
   next.render.frames = cli_.render.frames;
   next.lockStep = cli_.lockStep;
   next.hidePanel = !showPanel_;
-  const bool sameInput = next.sim.input == cli_.sim.input && next.sim.iso == cli_.sim.iso &&
+  const bool sameInput = !ptfEdited_ && next.sim.input == cli_.sim.input && next.sim.iso == cli_.sim.iso &&
                          next.sim.ptf == cli_.sim.ptf && next.sim.scale == cli_.sim.scale &&
                          next.sim.dims == cli_.sim.dims && next.sim.type == cli_.sim.type &&
                          next.sim.spacingText == cli_.sim.spacingText;
@@ -371,6 +385,8 @@ void Viewer::runAction(const ScriptAction& a) {
     const auto [lo, hi] = input_.volume->valueRange();
     addTfPoint(lo + std::clamp(a.numbers[0], 0.0, 1.0) * (double(hi) - double(lo)),
                float(a.numbers[1]));
+  } else if (a.verb == "ptf") {
+    setPtf(a.args[0], a.numbers);
   } else if (a.verb == "quit") {
     quit_ = true;
   }

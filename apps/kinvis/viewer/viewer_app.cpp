@@ -89,6 +89,7 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
 }
 
 Viewer::~Viewer() {
+  ptfBuilder_.reset();
   worker_.reset();
   recorder_.reset();
   ImGui_ImplOpenGL3_Shutdown();
@@ -150,6 +151,9 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   instances_.clear();
   resetTfEditor();
   if (!reuseInput) histogram_.clear();
+  ++session_;  // a PTF rebuild still running is for the previous session's domain
+  ptfEdited_ = false;
+  resetPtfEditor();
   budgetViewValid_ = false;
   worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli.sim.threads),
                                                paused_ || live_.lockStep);
@@ -190,6 +194,7 @@ void Viewer::run() {
   }
   const double seconds = clock.seconds();
   stopRecording();
+  finishPtfEdits();  // the metrics describe the last PTF asked for
   const long frames = frame_ - framesAtStart;
   char line[256];
   std::snprintf(
@@ -208,6 +213,7 @@ void Viewer::frame() {
   window_->pollEvents();
   while (nextAction_ < script_.size() && script_[nextAction_].frame <= frame_)
     runAction(script_[nextAction_++]);
+  pollPtfRebuild(/*inFrame=*/true);
   int w = 0, h = 0;
   window_->framebufferSize(w, h);
   if (w <= 0 || h <= 0) {  // minimised: nothing to draw
@@ -351,6 +357,9 @@ void Viewer::writeMetrics() {
   j["frames_per_second"] = overallFps_;
   j["in_view_fraction"] = fractionInView(sim->particles(), visibleRegion(lastView_));
   j["view_budget"] = live_.viewBudget;
+  j["ptf_rebuilds"] = ptfRebuilds_;
+  j["ptf_rebuild_frames"] = ptfRebuildFrames_;
+  j["ptf_rebuild_seconds"] = ptfRebuildSeconds_;
   writeFileAtomic(cli_.render.metrics, j.dump(2) + "\n");
   worker_ =
       std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli_.sim.threads), true);

@@ -11,7 +11,10 @@
 #include "kinvis/render/frame_sink.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/window_context.hpp"
+#include "kinvis/core/timer.hpp"
 #include "viewer/camera_control.hpp"
+#include "viewer/control_point_editor.hpp"
+#include "viewer/ptf_rebuilder.hpp"
 #include "viewer/sim_worker.hpp"
 #include "viewer/view_budget.hpp"
 #include "viewer/viewer.hpp"
@@ -61,6 +64,9 @@ class Viewer {
   void savePreset(const std::string& path);
   void loadPreset(const std::string& path);
   void runAction(const ScriptAction& action);
+  /// Sets the PTF from a `ptf` script argument ("iso": isovalues; "points": scalar, weight
+  /// pairs, absolute scalars) and starts its rebuild (viewer_ptf_editor.cpp).
+  void setPtf(const std::string& kind, const std::vector<double>& numbers);
 
  private:
   void openSession(const ViewCli& cli, bool reuseInput);
@@ -70,6 +76,13 @@ class Viewer {
   void drawTfEditor();  ///< viewer_tf_editor.cpp
   void resetTfEditor();
   void prepareTfEditor();  ///< histogram and the TF's points in absolute scalars
+  void prepareHistogram();  ///< log-count histogram of the volume's values, once
+  void drawPtfEditor();     ///< viewer_ptf_editor.cpp
+  void resetPtfEditor();    ///< the editor shows the PTF of the current domain
+  void requestPtf(const ParticleTransferFunction& ptf);  ///< starts a domain rebuild
+  /// Sends a debounced edit to the rebuilder and swaps a finished domain into the simulation.
+  void pollPtfRebuild(bool inFrame);
+  void finishPtfEdits();  ///< blocks until the last PTF edit is in the simulation
   /// Adds a TF control point (absolute scalar, opacity in [0,1]) and applies the TF; its index.
   int addTfPoint(double scalar, float opacity);
   void updateInstances(const CameraView& view, bool newState);
@@ -99,7 +112,18 @@ class Viewer {
   std::vector<float> histogram_;                   // of the volume's values, log counts in [0, 1]
   std::vector<TransferFunction::Point> tfPoints_;  // the TF being edited, absolute scalars
   bool tfEditValid_ = false, tfEdited_ = false;
-  int tfSelected_ = -1;
+  ControlPointEditor tfEditor_, ptfEditor_;
+
+  std::vector<ControlPoint> ptfPoints_;       // the PTF being edited, absolute scalars
+  std::unique_ptr<PtfRebuilder> ptfBuilder_;  // started by the first PTF edit
+  bool ptfEdited_ = false;                    // input_.domain's PTF is not the command line's
+  bool ptfPending_ = false, ptfApplyNow_ = false;
+  double ptfChangedAt_ = 0;  // clock_ seconds of the last edit not yet sent
+  std::string ptfPeaksText_;
+  long session_ = 0;  // openSession count: a rebuild for an older session is dropped
+  long ptfRebuilds_ = 0, ptfRebuildFrames_ = 0;
+  double ptfRebuildSeconds_ = 0;
+  Stopwatch clock_;
 
   std::vector<ScriptAction> script_;
   size_t nextAction_ = 0;

@@ -122,6 +122,11 @@ void Viewer::drawPanel() {
     }
   }
 
+  if (input_.volume &&
+      ImGui::CollapsingHeader("Particle transfer function", ImGuiTreeNodeFlags_DefaultOpen)) {
+    drawPtfEditor();
+  }
+
   if (ImGui::CollapsingHeader("Camera")) {
     if (ImGui::Button("reset (r)"))
       camera_->reset(height_ > 0 ? float(width_) / float(height_) : 1.0f);

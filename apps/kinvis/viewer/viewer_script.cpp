@@ -25,7 +25,7 @@ const std::map<std::string, std::string>& signatures() {
       {"resume", ""},      {"step", "n"},          {"panel", "o"},       {"shape", "w"},
       {"color", "w"},      {"particle-size", "n"}, {"screenshot", "f"},  {"record", "f"},
       {"stop-record", ""}, {"tf-point", "nn"},     {"save-preset", "f"}, {"load-preset", "f"},
-      {"quit", ""}};
+      {"ptf", "ww"},       {"quit", ""}};
   return s;
 }
 
@@ -89,6 +89,13 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
   if (a.verb == "tf-point" &&
       !(a.numbers[0] >= 0 && a.numbers[0] <= 1 && a.numbers[1] >= 0 && a.numbers[1] <= 1))
     throw InputError(path, where, "tf-point: expected FRACTION OPACITY, both in [0, 1]");
+  if (a.verb == "ptf") {
+    try {
+      a.numbers = parsePtfArgument(a.args[0], a.args[1]);
+    } catch (const InputError& e) {
+      throw InputError(path, where, e.what());
+    }
+  }
   if (a.verb == "speed" && !(a.numbers[0] >= 0))
     throw InputError(path, where, "speed: must be >= 0");
   if (a.verb == "lifetime" && !(a.numbers[0] >= 0))
@@ -120,6 +127,40 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
 }
 
 }  // namespace
+
+std::vector<double> parsePtfArgument(const std::string& kind, const std::string& text) {
+  std::vector<double> out;
+  std::stringstream items(text);
+  for (std::string item; std::getline(items, item, ',');) {
+    if (kind == "iso") {
+      double v = 0;
+      if (!parseNumber(item, v))
+        throw InputError("ptf", "", "iso: expected isovalues V[,V2...], got '" + text + "'");
+      out.push_back(v);
+      continue;
+    }
+    const size_t colon = item.find(':');
+    double s = 0, w = 0;
+    if (colon == std::string::npos || !parseNumber(item.substr(0, colon), s) ||
+        !parseNumber(item.substr(colon + 1), w))
+      throw InputError("ptf", "", "points: expected SCALAR:WEIGHT,..., got '" + item + "'");
+    if (!(w >= 0 && w <= 1))
+      throw InputError("ptf", "", "points: weight " + item.substr(colon + 1) + " is outside [0, 1]");
+    if (!out.empty() && s < out[out.size() - 2])
+      throw InputError("ptf", "", "points: scalars must not decrease, got '" + text + "'");
+    out.push_back(s), out.push_back(w);
+  }
+  if (kind != "iso" && kind != "points")
+    throw InputError("ptf", "", "expected 'ptf iso V[,V2...]' or 'ptf points S:W,...', got '" + kind + "'");
+  if (out.empty()) throw InputError("ptf", "", kind + ": expected at least one value");
+  if (kind == "points") {
+    bool positive = false;
+    for (size_t k = 1; k < out.size(); k += 2) positive |= out[k] > 0;
+    if (out.size() < 4 || !positive)
+      throw InputError("ptf", "", "points: expected two or more points, one with a weight > 0");
+  }
+  return out;
+}
 
 std::vector<ScriptAction> readScript(const std::string& path) {
   std::ifstream in(path);

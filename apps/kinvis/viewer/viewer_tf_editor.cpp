@@ -1,6 +1,7 @@
 // The volume rendering TF editor of the panel: control points over the histogram of the volume's
-// values (drag a point: right = scalar, up = opacity; double-click adds one; the selected point's
-// colour below). Edits apply at once; a saved preset writes the TF next to it.
+// values (control_point_editor.hpp: drag a point, right = scalar, up = opacity; double-click adds
+// one; the selected point's colour below). Edits apply at once; a saved preset writes the TF next
+// to it. The histogram is shared with the PTF editor (viewer_ptf_editor.cpp).
 #include <imgui.h>
 
 #include <algorithm>
@@ -13,10 +14,10 @@ namespace kinvis::app {
 void Viewer::resetTfEditor() {
   tfEditValid_ = false;
   tfEdited_ = false;
-  tfSelected_ = -1;
+  tfEditor_.reset();
 }
 
-void Viewer::prepareTfEditor() {
+void Viewer::prepareHistogram() {
   const ScalarVolume& volume = *input_.volume;
   const auto [lo, hi] = volume.valueRange();
   const double range = hi > lo ? double(hi) - double(lo) : 1.0;
@@ -31,6 +32,11 @@ void Viewer::prepareTfEditor() {
     for (float& c : histogram_) top = std::max(top, c = std::log1p(c));
     for (float& c : histogram_) c /= top > 0 ? top : 1.0f;
   }
+}
+
+void Viewer::prepareTfEditor() {
+  prepareHistogram();
+  const auto [lo, hi] = input_.volume->valueRange();
   if (!tfEditValid_) {
     TransferFunction tf = renderingTf(live_.tf, cli_.sim.input);
     if (tf.relative()) tf = tf.resolve(lo, hi);
@@ -54,68 +60,29 @@ int Viewer::addTfPoint(double scalar, float opacity) {
 void Viewer::drawTfEditor() {
   prepareTfEditor();
   const auto [lo, hi] = input_.volume->valueRange();
-  const double range = hi > lo ? double(hi) - double(lo) : 1.0;
-
-  ImGui::TextUnformatted("rendering TF over the histogram");
-  const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 100.0f), 90.0f);
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  ImGui::PlotHistogram("##histogram", histogram_.data(), int(histogram_.size()), 0, nullptr, 0.0f,
-                       1.0f, size);
-  auto toScreen = [&](const TransferFunction::Point& p) {
-    return ImVec2(origin.x + float((p.scalar - lo) / range) * size.x,
-                  origin.y + (1.0f - std::clamp(p.rgba.w(), 0.0f, 1.0f)) * size.y);
-  };
-  ImDrawList* draw = ImGui::GetWindowDrawList();
-  for (size_t k = 1; k < tfPoints_.size(); ++k)
-    draw->AddLine(toScreen(tfPoints_[k - 1]), toScreen(tfPoints_[k]), IM_COL32(255, 255, 255, 200),
-                  1.5f);
-  for (size_t k = 0; k < tfPoints_.size(); ++k) {
-    const Vec4f& c = tfPoints_[k].rgba;
-    const ImU32 fill = IM_COL32(int(255 * c.x()), int(255 * c.y()), int(255 * c.z()), 255);
-    draw->AddCircleFilled(toScreen(tfPoints_[k]), 5.0f, fill);
-    draw->AddCircle(toScreen(tfPoints_[k]), 5.0f,
-                    int(k) == tfSelected_ ? IM_COL32(255, 255, 0, 255) : IM_COL32(0, 0, 0, 255));
+  std::vector<ControlPoint> points;
+  for (const TransferFunction::Point& p : tfPoints_) {
+    const Vec4f& c = p.rgba;
+    points.push_back({p.scalar, p.rgba.w(),
+                      IM_COL32(int(255 * c.x()), int(255 * c.y()), int(255 * c.z()), 255)});
   }
-
-  // Interaction over the plot.
-  ImGui::SetCursorScreenPos(origin);
-  ImGui::InvisibleButton("##tfarea", size);
-  bool changed = false;
-  const ImVec2 mouse = ImGui::GetIO().MousePos;
-  const double mouseScalar = lo + std::clamp((mouse.x - origin.x) / size.x, 0.0f, 1.0f) * range;
-  const float mouseOpacity = std::clamp(1.0f - (mouse.y - origin.y) / size.y, 0.0f, 1.0f);
-  if (ImGui::IsItemActivated()) {
-    tfSelected_ = -1;
-    float best = 8.0f;  // pixels
-    for (size_t k = 0; k < tfPoints_.size(); ++k) {
-      const ImVec2 s = toScreen(tfPoints_[k]);
-      const float d = std::hypot(s.x - mouse.x, s.y - mouse.y);
-      if (d < best) best = d, tfSelected_ = int(k);
-    }
+  static const ControlPointLook look{"rendering TF over the histogram (point: its colour)",
+                                     IM_COL32(255, 255, 255, 200), 0, 0, 2};
+  const ControlPointEdit edit = tfEditor_.draw("tf", points, histogram_, lo, hi, look);
+  bool changed = edit.changed;
+  if (edit.added >= 0) {  // a new point takes the colour the TF had there
+    const double s = points[size_t(edit.added)].scalar;
+    tfPoints_.insert(tfPoints_.begin() + edit.added,
+                     TransferFunction::Point{s, TransferFunction(tfPoints_).at(s)});
+  } else if (edit.removed >= 0) {
+    tfPoints_.erase(tfPoints_.begin() + edit.removed);
   }
-  if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(0)) {
-    tfSelected_ = addTfPoint(mouseScalar, mouseOpacity);
-  } else if (ImGui::IsItemActive() && tfSelected_ >= 0 && ImGui::IsMouseDragging(0, 1.0f)) {
-    // Scalars stay in order: a point moves between its neighbours.
-    const size_t k = size_t(tfSelected_);
-    const double left = k > 0 ? tfPoints_[k - 1].scalar : double(lo);
-    const double right = k + 1 < tfPoints_.size() ? tfPoints_[k + 1].scalar : double(hi);
-    tfPoints_[k].scalar = std::clamp(mouseScalar, left, right);
-    tfPoints_[k].rgba.w() = mouseOpacity;
-    changed = true;
+  for (size_t k = 0; k < points.size() && k < tfPoints_.size(); ++k) {
+    tfPoints_[k].scalar = points[k].scalar;
+    tfPoints_[k].rgba.w() = points[k].height;
   }
-  if (tfSelected_ >= 0 && tfSelected_ < int(tfPoints_.size())) {
-    TransferFunction::Point& p = tfPoints_[size_t(tfSelected_)];
-    ImGui::Text("point %d: scalar %.4g, opacity %.3f", tfSelected_, p.scalar, p.rgba.w());
-    changed |= ImGui::ColorEdit3("point colour", p.rgba.data());
-    if (tfPoints_.size() > 2 && ImGui::Button("remove point")) {
-      tfPoints_.erase(tfPoints_.begin() + tfSelected_);
-      tfSelected_ = -1;
-      changed = true;
-    }
-  } else {
-    ImGui::TextDisabled("drag a point; double-click adds one");
-  }
+  if (const int k = tfEditor_.selected(); k >= 0 && k < int(tfPoints_.size()))
+    changed |= ImGui::ColorEdit3("point colour", tfPoints_[size_t(k)].rgba.data());
   if (changed) {
     scene_->setTransferFunction(TransferFunction(tfPoints_));
     tfEdited_ = true;
