@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_run.hpp"
+#include "viewer/viewer_run.hpp"
 
 namespace {
 
@@ -24,25 +24,13 @@ namespace fs = std::filesystem;
 using ::kinvis::test::kinvis;
 using ::kinvis::test::readJson;
 using ::kinvis::test::run;
+using ::kinvis::test::view;
+using ::kinvis::test::writeText;
 using Result = ::kinvis::test::RunResult;
 
 fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("viewer_" + name); }
 
 
-bool haveXvfb() {
-  return std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
-}
-
-// The viewer under its own virtual X server. Display numbers start at one derived from the
-// process id, so tests run in parallel (ctest -j) do not race for the same free display.
-Result view(const std::string& args) {
-  const std::string first = std::to_string(100 + getpid() % 800);
-  return run("xvfb-run -a -n " + first + " -s '-screen 0 1024x768x24' '" KINVIS_EXE "' view " + args);
-}
-
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
 
 // A PNG decoded to RGB through ffmpeg (already a dependency), so the test needs no image library.
 struct Rgb {
@@ -74,8 +62,6 @@ double meanDifference(const Rgb& a, const Rgb& b, int x0, int y0, int x1, int y1
 
 const std::string kSphere = "'builtin:sphere?n=16' --particles 1500 --size 640x360 --lock-step ";
 
-#define REQUIRE_XVFB() \
-  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps)"
 
 TEST(Viewer, NoDisplayExitsTwoPointingToBatchRendering) {
   const Result r =
