@@ -44,7 +44,7 @@ void Viewer::resetPtfEditor() {
 void Viewer::drawPtfEditor() {
   prepareHistogram();
   const auto [lo, hi] = input_.volume->valueRange();
-  static const ControlPointLook look{"particle TF (PTF): level sets that hold particles",
+  static const ControlPointLook look{"PTF: which level sets hold particles",
                                      IM_COL32(255, 150, 40, 255), IM_COL32(70, 90, 140, 255),
                                      IM_COL32(255, 150, 40, 70), 2};
   const ControlPointEdit edit = ptfEditor_.draw("ptf", ptfPoints_, histogram_, lo, hi, look);

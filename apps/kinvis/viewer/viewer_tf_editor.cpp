@@ -66,7 +66,7 @@ void Viewer::drawTfEditor() {
     points.push_back({p.scalar, p.rgba.w(),
                       IM_COL32(int(255 * c.x()), int(255 * c.y()), int(255 * c.z()), 255)});
   }
-  static const ControlPointLook look{"rendering TF over the histogram (point: its colour)",
+  static const ControlPointLook look{"rendering TF over the histogram",
                                      IM_COL32(255, 255, 255, 200), 0, 0, 2};
   const ControlPointEdit edit = tfEditor_.draw("tf", points, histogram_, lo, hi, look);
   bool changed = edit.changed;
