@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
@@ -39,6 +40,14 @@ ParticleTransferFunction ParticleTransferFunction::everywhere(const ScalarVolume
   const auto [lo, hi] = volume.valueRange();
   if (!(hi > lo)) throw InputError(volume.source, "", "expected a volume with more than one value");
   return everywhere(lo, hi);
+}
+
+std::string ParticleTransferFunction::toText() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << "kinvis-tf 1\nabsolute\n# scalar weight: the particle transfer function (Sec. IV-D)\n";
+  for (size_t i = 0; i < x_.size(); ++i) out << x_[i] << ' ' << w_[i] << '\n';
+  return out.str();
 }
 
 void ParticleTransferFunction::findBands() {
