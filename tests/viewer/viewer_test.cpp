@@ -30,26 +30,8 @@ using Result = ::kinvis::test::RunResult;
 
 fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("viewer_" + name); }
 
-
-
-// A PNG decoded to RGB through ffmpeg (already a dependency), so the test needs no image library.
-struct Rgb {
-  int width = 0, height = 0;
-  std::vector<unsigned char> data;
-  const unsigned char* at(int x, int y) const { return &data[(size_t(y) * width + x) * 3]; }
-};
-
-Rgb readPng(const fs::path& png, int width, int height) {
-  Rgb img;
-  const fs::path raw = png.string() + ".rgb";
-  const Result r = run("ffmpeg -v error -y -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 '" +
-                       raw.string() + "'");
-  if (r.code != 0) return img;
-  std::ifstream in(raw, std::ios::binary);
-  img.data.assign(std::istreambuf_iterator<char>(in), {});
-  if (img.data.size() == size_t(width) * height * 3) img.width = width, img.height = height;
-  return img;
-}
+using ::kinvis::test::readPng;
+using ::kinvis::test::Rgb;
 
 // Mean absolute difference of two images over a rectangle, in 0..255.
 double meanDifference(const Rgb& a, const Rgb& b, int x0, int y0, int x1, int y1) {

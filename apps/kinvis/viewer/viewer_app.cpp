@@ -330,17 +330,7 @@ void Viewer::updateInstances(const CameraView& view, bool fresh) {
 }
 
 void Viewer::readWindow(Image& image, int width, int height) const {
-  image.width = width;
-  image.height = height;
-  const size_t row = size_t(width) * 3;
-  std::vector<uint8_t> rows(row * size_t(height));
-  image.rgb.resize(rows.size());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  glReadBuffer(GL_BACK);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, height_ - height, width, height, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
-  for (int y = 0; y < height; ++y)
-    std::memcpy(&image.rgb[size_t(y) * row], &rows[size_t(height - 1 - y) * row], row);
+  window_->readBackBuffer(image, width, height);
 }
 
 ViewRegion Viewer::visibleRegion(const CameraView& view) const {
