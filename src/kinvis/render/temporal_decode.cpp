@@ -1,11 +1,21 @@
 // Compute-shader decoder of the temporal volume codec; it evaluates FrameDecodeTerms exactly as
 // the CPU reference decodeFrame does (same terms, same order, float), so the two agree to within
 // one level where a value sits on a rounding boundary.
+//
+// Why it is shaped like this (it must be fast on Mesa llvmpipe, too):
+// - One invocation decodes 32 consecutive voxels: 32 values of b bits are exactly b whole words,
+//   so every plane read is a word-aligned load and no value straddles the group's edge.
+// - The bit counts are compile-time constants (one program per distinct bit allocation, i.e. at
+//   most one per block), so the unrolled extraction uses constant shifts and masks, no branches.
+// - Results go out as packed bytes, one 32-bit store per 4 voxels, into a staging buffer that
+//   glTextureSubImage3D uploads; an r8 imageStore per voxel is far slower on llvmpipe.
 #include "kinvis/render/temporal_decode.hpp"
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "kinvis/core/error.hpp"
 
@@ -13,47 +23,67 @@ namespace kinvis {
 
 namespace {
 
-constexpr int kLocal = 4;  // work group of 4x4x4 voxels
+constexpr int kGroupVoxels = 32;  // voxels per invocation: b-bit values fill exactly b words
+constexpr int kLocalSize = 64;    // invocations per work group
+// The last group of a plane may read up to 16 words past its end (its values are discarded);
+// the sequence buffer is padded so that those reads stay inside it.
+constexpr size_t kReadPadWords = 16;
 
-const char* kCompute = R"(#version 450
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
-layout(std430, binding = 0) readonly buffer Words { uint words[]; };
-layout(r8, binding = 0) uniform writeonly image3D frameImage;
-uniform ivec3 dims;
-uniform int raw;          // 1: the bound range holds raw bytes, the frame from byte rawByte
-uniform uint rawByte;
-uniform float base;       // FrameDecodeTerms::base
-uniform int termCount;
-uniform int bits[64];
-uniform float factor[64];
-uniform uint planeWord[64];  // from the start of the bound range
-void main() {
-  ivec3 p = ivec3(gl_GlobalInvocationID);
-  if (any(greaterThanEqual(p, dims))) return;
-  uint v = uint(p.x) + uint(dims.x) * (uint(p.y) + uint(dims.y) * uint(p.z));
-  float value;
-  if (raw == 1) {
-    uint b = rawByte + v;
-    value = float((words[b >> 2] >> ((b & 3u) * 8u)) & 255u);
-  } else {
-    value = base;
-    for (int k = 0; k < termCount; ++k) {
-      uint nb = uint(bits[k]);
-      uint pos = v * nb;
-      uint w = planeWord[k] + (pos >> 5);
-      uint shift = pos & 31u;
-      uint q = words[w] >> shift;
-      if (shift + nb > 32u) q |= words[w + 1u] << (32u - shift);
-      q &= (1u << nb) - 1u;
-      value += float(q) * factor[k];
-    }
-    value = clamp(floor(value + 0.5), 0.0, 255.0);
-  }
-  imageStore(frameImage, p, vec4(value / 255.0));
+/// Appends text and integers (as decimal) to `s`.
+template <typename... Parts>
+void append(std::string& s, const Parts&... parts) {
+  auto one = [&s](const auto& part) {
+    if constexpr (std::is_integral_v<std::decay_t<decltype(part)>>)
+      s += std::to_string(part);
+    else
+      s += part;
+  };
+  (one(parts), ...);
 }
-)";
 
-GLuint computeProgram(const char* source) {
+/// GLSL of the decoder for frames whose kept planes have `bits` bits per voxel, in DCT order.
+/// Uniforms (per frame): groups to decode, base, and the factor and first word of each plane.
+std::string decodeSource(const std::vector<int>& bits) {
+  const size_t n = bits.size(), arrayLength = std::max<size_t>(n, 1);
+  std::string s;
+  append(s, "#version 450\nlayout(local_size_x = ", kLocalSize, ") in;\n");
+  s += "layout(std430, binding = 0) readonly buffer Words { uint words[]; };\n";
+  s += "layout(std430, binding = 1) writeonly buffer Frame { uint frameWords[]; };\n";
+  s += "layout(location = 0) uniform uint groupCount;\n";
+  s += "layout(location = 1) uniform float base;\n";
+  append(s, "layout(location = 2) uniform float factor[", arrayLength, "];\n");
+  append(s, "layout(location = ", 2 + arrayLength, ") uniform uint planeWord[", arrayLength,
+         "];\n");
+  s += "void main() {\n  uint g = gl_GlobalInvocationID.x;\n  if (g >= groupCount) return;\n";
+  for (int j = 0; j < kGroupVoxels; ++j) append(s, "  float a", j, " = base;\n");
+  // Terms in DCT order, as the CPU decoder adds them, so the float sums are the same.
+  for (size_t k = 0; k < n; ++k) {
+    const int b = bits[k];
+    append(s, "  {\n    uint w = planeWord[", k, "] + g * ", b, "u;\n");
+    for (int i = 0; i < b; ++i) append(s, "    uint d", i, " = words[w + ", i, "u];\n");
+    append(s, "    float f = factor[", k, "];\n");
+    for (int j = 0; j < kGroupVoxels; ++j) {
+      const int pos = j * b, word = pos >> 5, shift = pos & 31;
+      append(s, "    a", j, " += float(((d", word, " >> ", shift, "u)");
+      if (shift + b > 32)  // the value straddles two words
+        append(s, " | (d", word + 1, " << ", 32 - shift, "u)");
+      append(s, ") & ", (1u << b) - 1u, "u) * f;\n");
+    }
+    s += "  }\n";
+  }
+  // Round and clamp as decodeFrame does; pack 4 voxels (x fastest) little-endian into each word.
+  for (int m = 0; m < kGroupVoxels / 4; ++m) {
+    append(s, "  frameWords[g * ", kGroupVoxels / 4, "u + ", m, "u] = ");
+    for (int c = 0; c < 4; ++c)
+      append(s, c ? " | " : "", "(uint(clamp(floor(a", 4 * m + c, " + 0.5), 0.0, 255.0)) << ",
+             8 * c, "u)");
+    s += ";\n";
+  }
+  return s + "}\n";
+}
+
+GLuint computeProgram(const std::string& sourceText) {
+  const char* source = sourceText.c_str();
   GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
@@ -78,26 +108,67 @@ GLuint computeProgram(const char* source) {
   return program;
 }
 
+/// Sets tightly packed pixel unpacking for its lifetime and restores the caller's state after.
+class TightUnpack {
+ public:
+  TightUnpack() {
+    for (size_t i = 0; i < std::size(kNames); ++i) {
+      glGetIntegerv(kNames[i], &saved_[i]);
+      glPixelStorei(kNames[i], kNames[i] == GL_UNPACK_ALIGNMENT ? 1 : 0);
+    }
+    glGetIntegerv(GL_PIXEL_UNPACK_BUFFER_BINDING, &savedBuffer_);
+  }
+  ~TightUnpack() {
+    for (size_t i = 0; i < std::size(kNames); ++i) glPixelStorei(kNames[i], saved_[i]);
+    glBindBuffer(GL_PIXEL_UNPACK_BUFFER, GLuint(savedBuffer_));
+  }
+  TightUnpack(const TightUnpack&) = delete;
+  TightUnpack& operator=(const TightUnpack&) = delete;
+
+ private:
+  static constexpr GLenum kNames[] = {GL_UNPACK_ALIGNMENT,    GL_UNPACK_ROW_LENGTH,
+                                      GL_UNPACK_IMAGE_HEIGHT, GL_UNPACK_SKIP_PIXELS,
+                                      GL_UNPACK_SKIP_ROWS,    GL_UNPACK_SKIP_IMAGES};
+  GLint saved_[std::size(kNames)] = {};
+  GLint savedBuffer_ = 0;
+};
+
 }  // namespace
 
 TemporalVolumeDecoder::TemporalVolumeDecoder(const EncodedVolumeSequence& sequence)
     : dims_(sequence.dims()), frameCount_(sequence.frameCount()), ratio_(sequence.ratio()) {
   KINVIS_CHECK(frameCount_ > 0, "empty sequence");
-  if (ratio_ > 1)
-    for (int f = 0; f < frameCount_; ++f) terms_.push_back(sequence.frameTerms(f));
   glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &bufferAlign_);
   glGetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxBlockBytes_);
   // Blocks start on kBlockAlignBytes, so each can be bound alone.
   KINVIS_CHECK(bufferAlign_ > 0 && kBlockAlignBytes % size_t(bufferAlign_) == 0,
                "shader storage offset alignment " + std::to_string(bufferAlign_));
-  program_ = computeProgram(kCompute);
+  const size_t voxels = sequence.voxelCount();
+  if (ratio_ > 1) {
+    // Frames of one block share its bit allocation, so a sequence needs few programs.
+    std::map<std::vector<int>, size_t> programOfBits;
+    for (int f = 0; f < frameCount_; ++f) {
+      terms_.push_back(sequence.frameTerms(f));
+      std::vector<int> bits;
+      for (const FrameDecodeTerms::Term& t : terms_.back().terms) bits.push_back(t.bits);
+      auto [it, added] = programOfBits.try_emplace(bits, programs_.size());
+      if (added) programs_.push_back(computeProgram(decodeSource(bits)));
+      frameProgram_.push_back(it->second);
+    }
+    const size_t groups = (voxels + kGroupVoxels - 1) / kGroupVoxels;
+    KINVIS_CHECK((groups + kLocalSize - 1) / kLocalSize <= 65535,
+                 "volume of " + std::to_string(voxels) + " voxels exceeds the decoder's dispatch");
+    glCreateBuffers(1, &staging_);
+    glNamedBufferStorage(staging_, GLsizeiptr(groups * kGroupVoxels), nullptr, 0);
+  }
   const std::vector<uint32_t>& words = sequence.words();
   gpuBytes_ = 4 * words.size();
+  paddedBytes_ = gpuBytes_ + 4 * kReadPadWords;
   glCreateBuffers(1, &buffer_);
-  // A sequence of constant frames has no words; GL wants a non-empty buffer to bind all the same.
-  const uint32_t none = 0;
-  glNamedBufferStorage(buffer_, GLsizeiptr(std::max<size_t>(gpuBytes_, 4)),
-                       words.empty() ? &none : words.data(), 0);
+  glNamedBufferStorage(buffer_, GLsizeiptr(paddedBytes_), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  if (!words.empty()) glNamedBufferSubData(buffer_, 0, GLsizeiptr(gpuBytes_), words.data());
+  const uint32_t zeros[kReadPadWords] = {};
+  glNamedBufferSubData(buffer_, GLintptr(gpuBytes_), sizeof zeros, zeros);
   glCreateTextures(GL_TEXTURE_3D, 1, &texture_);
   glTextureStorage3D(texture_, 1, GL_R8, dims_.x(), dims_.y(), dims_.z());
   glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -108,57 +179,57 @@ TemporalVolumeDecoder::TemporalVolumeDecoder(const EncodedVolumeSequence& sequen
 
 TemporalVolumeDecoder::~TemporalVolumeDecoder() {
   if (texture_) glDeleteTextures(1, &texture_);
+  if (staging_) glDeleteBuffers(1, &staging_);
   if (buffer_) glDeleteBuffers(1, &buffer_);
-  if (program_) glDeleteProgram(program_);
+  for (GLuint program : programs_) glDeleteProgram(program);
+}
+
+void TemporalVolumeDecoder::uploadFrom(GLuint buffer, size_t offset) {
+  TightUnpack tight;
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer);
+  glTextureSubImage3D(texture_, 0, 0, 0, 0, dims_.x(), dims_.y(), dims_.z(), GL_RED,
+                      GL_UNSIGNED_BYTE, reinterpret_cast<const void*>(offset));
 }
 
 void TemporalVolumeDecoder::decode(int frame) {
   KINVIS_CHECK(frame >= 0 && frame < frameCount_,
                "frame " + std::to_string(frame) + " of " + std::to_string(frameCount_));
   const size_t voxels = size_t(dims_.x()) * size_t(dims_.y()) * size_t(dims_.z());
-  glUseProgram(program_);
-  auto uniform = [&](const char* name) { return glGetUniformLocation(program_, name); };
-  glUniform3i(uniform("dims"), dims_.x(), dims_.y(), dims_.z());
-  size_t rangeBegin = 0, rangeBytes = 0;
   if (ratio_ == 1) {
-    const size_t first = size_t(frame) * voxels;
-    rangeBegin = first - first % size_t(bufferAlign_);
-    rangeBytes = std::min(gpuBytes_ - rangeBegin, (first - rangeBegin + voxels + 3) / 4 * 4);
-    glUniform1i(uniform("raw"), 1);
-    glUniform1ui(uniform("rawByte"), GLuint(first - rangeBegin));
-  } else {
-    const FrameDecodeTerms& t = terms_[size_t(frame)];
-    rangeBegin = 4 * t.blockWord, rangeBytes = 4 * t.blockWords;
-    GLint bits[kMaxBlockFrames];
-    GLfloat factor[kMaxBlockFrames];
-    GLuint planeWord[kMaxBlockFrames];
-    const GLsizei n = GLsizei(t.terms.size());
-    for (GLsizei k = 0; k < n; ++k) {
-      bits[k] = t.terms[size_t(k)].bits, factor[k] = t.terms[size_t(k)].factor;
-      planeWord[k] = GLuint(t.terms[size_t(k)].wordBegin - t.blockWord);
-    }
-    glUniform1i(uniform("raw"), 0);
-    glUniform1f(uniform("base"), t.base);
-    glUniform1i(uniform("termCount"), n);
-    if (n > 0) {
-      glUniform1iv(uniform("bits"), n, bits);
-      glUniform1fv(uniform("factor"), n, factor);
-      glUniform1uiv(uniform("planeWord"), n, planeWord);
-    }
+    // Raw frames: a buffer-to-texture copy, no shader.
+    uploadFrom(buffer_, size_t(frame) * voxels);
+    frame_ = frame;
+    return;
   }
+  const FrameDecodeTerms& t = terms_[size_t(frame)];
+  const GLsizei n = GLsizei(t.terms.size());
+  GLfloat factor[kMaxBlockFrames];
+  GLuint planeWord[kMaxBlockFrames];
+  for (GLsizei k = 0; k < n; ++k) {
+    factor[k] = t.terms[size_t(k)].factor;
+    planeWord[k] = GLuint(t.terms[size_t(k)].wordBegin - t.blockWord);
+  }
+  const size_t groups = (voxels + kGroupVoxels - 1) / kGroupVoxels;
+  glUseProgram(programs_[frameProgram_[size_t(frame)]]);
+  glUniform1ui(0, GLuint(groups));
+  glUniform1f(1, t.base);
+  if (n > 0) {
+    glUniform1fv(2, n, factor);
+    glUniform1uiv(2 + n, n, planeWord);
+  }
+  // The block and the words its last groups read past the end of its last plane.
+  const size_t rangeBegin = 4 * t.blockWord;
+  const size_t rangeBytes = std::min(paddedBytes_ - rangeBegin, 4 * (t.blockWords + kReadPadWords));
   KINVIS_CHECK(rangeBytes <= size_t(maxBlockBytes_),
                "one block of " + std::to_string(rangeBytes) + " bytes exceeds the GPU's " +
                    std::to_string(maxBlockBytes_) + "-byte storage block limit");
-  if (rangeBytes == 0) rangeBegin = 0, rangeBytes = 4;  // no planes: nothing is read
   glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, buffer_, GLintptr(rangeBegin),
                     GLsizeiptr(rangeBytes));
-  glBindImageTexture(0, texture_, 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_R8);
-  glDispatchCompute(GLuint((dims_.x() + kLocal - 1) / kLocal),
-                    GLuint((dims_.y() + kLocal - 1) / kLocal),
-                    GLuint((dims_.z() + kLocal - 1) / kLocal));
-  // Texture fetches (the ray caster) and reads (glGetTextureImage) must see the new frame.
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT |
-                  GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, staging_);
+  glDispatchCompute(GLuint((groups + kLocalSize - 1) / kLocalSize), 1, 1);
+  // The upload reads the staging buffer the shader wrote; fetches then see the texture update.
+  glMemoryBarrier(GL_PIXEL_BUFFER_BARRIER_BIT);
+  uploadFrom(staging_, 0);
   frame_ = frame;
 }
 
