@@ -10,6 +10,7 @@
 #include <imgui.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "kinvis/core/atomic_file.hpp"
 #include "kinvis/core/error.hpp"
@@ -45,7 +46,9 @@ class PlayWindow {
     parseSize(cli.size, width, height);
     preparePlay(cli, play_, settings_);
     if (!cli.screenshot.empty()) AtomicFile probe(cli.screenshot);
-    WindowContext::requireDisplay();
+    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+      throw InputError("display", "", "no display to open a window on (DISPLAY is not set); use kinvis play DIR -o OUT.mp4");
+    }
     data_ = loadBake(cli.dir, /*withTracks=*/true);  // tracks too: the panel can switch to them
     applyPlayPtf(cli, data_, play_);
     band_.all = !play_.ptf.has_value();

@@ -2,6 +2,7 @@
 // seam, density levels nest and blend, a volume bake's particle TF chosen at playback selects
 // particles, and damaged bakes are one line with exit code 2.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -42,10 +43,11 @@ double meanDifference(const Rgb& a, const Rgb& b) {
   return sum / double(a.data.size());
 }
 
-// One surface bake shared by the tests (baking is the slow part).
+// One surface bake shared by the tests of this process (baking is the slow part); CTest runs each
+// test in its own process, in parallel, so the directory is per process.
 const fs::path& surfaceBake() {
   static const fs::path dir = [] {
-    const fs::path d = ::kinvis::test::freshDir("cli_bake_surface") / "bake";
+    const fs::path d = ::kinvis::test::freshDir("cli_bake_surface_" + std::to_string(getpid())) / "bake";
     const Result r = kinvis(kSurfaceBake + "-o '" + d.string() + "'");
     EXPECT_EQ(r.code, 0) << r.output;
     return d;
@@ -182,6 +184,33 @@ TEST(CliBake, VolumeParticleTfChosenAtPlaybackSelectsParticles) {
   const Rgb low = shot("low", "--iso 0.05"), mid = shot("mid", "--iso 0.3");
   EXPECT_GT(redPixels(low), 20);
   EXPECT_GT(meanDifference(low, mid), 0.5);  // different level sets show different particles
+}
+
+TEST(CliBake, PlayedFramesLoseQualityWithCompression) {
+  // The same seed gives the same particles at every compression; PSNR and SSIM of the played
+  // frames against the uncompressed bake fall as the ratio grows (the paper's Fig. 14).
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_quality");
+  const std::string bake = "bake 'builtin:orbital?n=32' --particles 3000 --loop 16 --volume-size 48 --warmup 20 ";
+  for (const char* ratio : {"1", "2", "8"}) {
+    const Result r = kinvis(bake + "--compression " + ratio + " -o '" + (dir / ratio).string() + "'");
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  std::vector<double> psnr, ssim;
+  for (const char* ratio : {"1", "2", "8"}) {
+    const fs::path metrics = dir / (std::string(ratio) + ".json");
+    const Result r = kinvis("play '" + (dir / ratio).string() + "' --reference '" + (dir / "1").string() +
+                            "' --size 160x160 --frames 4 --volume-opacity 0.3 -o '" + (dir / (std::string(ratio) + ".mp4")).string() +
+                            "' --metrics '" + metrics.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto m = readJson(metrics);
+    psnr.push_back(m["psnr_db_mean"].get<double>());
+    ssim.push_back(m["ssim_mean"].get<double>());
+  }
+  EXPECT_GE(psnr[0], 99.0);  // the reference against itself
+  EXPECT_NEAR(ssim[0], 1.0, 1e-9);
+  EXPECT_GT(psnr[1], psnr[2] + 1.0);
+  EXPECT_GT(ssim[1], ssim[2]);
+  EXPECT_GT(psnr[2], 15.0);
 }
 
 }  // namespace
