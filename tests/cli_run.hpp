@@ -75,4 +75,17 @@ inline Rgb readPng(const std::filesystem::path& png, int width, int height) {
   return img;
 }
 
+/// Pixels in columns [x0, x1) (x1 < 0: to the right edge) clearly drawn in pure red, lit or not:
+/// the particle colour tests ask for, so particles can be counted against a grey shape.
+inline int redPixels(const Rgb& img, int x0 = 0, int x1 = -1) {
+  if (x1 < 0) x1 = img.width;
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const unsigned char* p = img.at(x, y);
+      n += (p[0] > 90 && p[0] > 2 * p[1] + 30 && p[0] > 2 * p[2] + 30) ? 1 : 0;
+    }
+  return n;
+}
+
 }  // namespace kinvis::test

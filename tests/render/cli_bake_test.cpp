@@ -18,6 +18,7 @@ namespace fs = std::filesystem;
 using ::kinvis::test::kinvis;
 using ::kinvis::test::readJson;
 using ::kinvis::test::readPng;
+using ::kinvis::test::redPixels;
 using ::kinvis::test::Rgb;
 using Result = ::kinvis::test::RunResult;
 
@@ -25,17 +26,6 @@ const std::string kSurfaceBake =
     "bake 'builtin:sphere?n=16' --particles 1500 --loop 16 --levels 3 --atlas-size 256 --warmup 30 --radius 0.6 ";
 const std::string kVolumeBake =
     "bake 'builtin:orbital?n=32' --particles 3000 --loop 12 --volume-size 48 --compression 4 --warmup 20 ";
-
-// Pixels drawn in the particle colour (pure red here), lit or not.
-int redPixels(const Rgb& img) {
-  int n = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      const unsigned char* p = img.at(x, y);
-      n += (p[0] > 90 && p[0] > 2 * p[1] + 30 && p[0] > 2 * p[2] + 30) ? 1 : 0;
-    }
-  return n;
-}
 
 double meanDifference(const Rgb& a, const Rgb& b) {
   double sum = 0;

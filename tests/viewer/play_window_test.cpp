@@ -12,19 +12,10 @@ namespace {
 namespace fs = std::filesystem;
 using ::kinvis::test::kinvis;
 using ::kinvis::test::readPng;
+using ::kinvis::test::redPixels;
 using ::kinvis::test::Rgb;
 using ::kinvis::test::windowed;
 using Result = ::kinvis::test::RunResult;
-
-int redPixels(const Rgb& img, int x0, int x1) {
-  int n = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const unsigned char* p = img.at(x, y);
-      n += (p[0] > 90 && p[0] > 2 * p[1] + 30 && p[0] > 2 * p[2] + 30) ? 1 : 0;
-    }
-  return n;
-}
 
 TEST(PlayWindow, LoopsTheBakeWithItsPanelAndNoDisplayIsOneLine) {
   REQUIRE_XVFB();
