@@ -67,6 +67,12 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
     if (data.layers.frames != data.frames || data.layers.levels != data.levels) {
       throw InputError(fileIn(data, "surface-frames.bin"), "", "frames or levels do not match manifest.json");
     }
+    if (data.manifest.files.count("surface-texture.bin")) {
+      const std::string path = fileIn(data, "surface-texture.bin");
+      data.texture = decodeSurfaceTexture(readFileBytes(path), path);
+      if (data.texture.size != data.layers.size) throw InputError(path, "", "atlas size does not match surface-frames.bin");
+      data.textureStrength = field<float>(data, P("/surface_texture/strength"));
+    }
   }
   if (withTracks) {
     data.tracks = decodeTracks(readFileBytes(fileIn(data, "tracks.bin")), fileIn(data, "tracks.bin"));
@@ -120,6 +126,10 @@ BakePlayer::BakePlayer(const BakeData& data, const TransferFunction& tf) : data_
     glTextureParameteri(layers_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(layers_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     gpuBytes_ = t.texels.size() * 4 / 3;
+    if (data.texture.size > 0) {
+      texture_ = std::make_unique<SurfaceTextureGl>(data.texture.texels, data.texture.size);
+      gpuBytes_ += data.texture.texels.size() * 4 / 3;
+    }
   }
 }
 
@@ -159,6 +169,8 @@ void BakePlayer::draw(const CameraView& view, SceneSettings settings, int frame,
   frame = ((frame % data_.frames) + data_.frames) % data_.frames;
   instances_.clear();
   SurfaceParticleTexture texture;
+  const SurfaceOrientedTexture oriented{texture_ ? texture_->id() : 0, data_.textureStrength};
+  if (texture_) settings.surfaceTexture = &oriented;
   if (play.tracks) {
     buildInstances(view, frame, play);
     settings.shape = play.style.shape;

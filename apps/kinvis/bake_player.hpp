@@ -16,6 +16,7 @@
 #include "kinvis/bake/volume_splat.hpp"
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/render/scene_renderer.hpp"
+#include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/temporal_decode.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 
@@ -31,6 +32,8 @@ struct BakeData {
   Box3 bounds;            ///< world box of the shape
   AtlasMesh mesh;         ///< surface: drawing mesh with atlas coordinates
   TextureLayers layers;   ///< surface: particle textures
+  SurfaceTextureImage texture;   ///< surface: static oriented texture (Sec. VIII; size 0 = none)
+  float textureStrength = 1;     ///< how strongly it modulates the surface colour
   std::shared_ptr<ScalarVolume> volume;            ///< volume: the scalar field
   std::optional<EncodedVolumeSequence> particles;  ///< volume: the particle volume sequence
   ParticleVolumeGrid grid;                         ///< volume: where the particle volume lies
@@ -83,6 +86,7 @@ class BakePlayer {
   const BakeData& data_;
   std::unique_ptr<SceneRenderer> scene_;
   GLuint layers_ = 0;
+  std::unique_ptr<SurfaceTextureGl> texture_;
   std::unique_ptr<TemporalVolumeDecoder> decoder_;
   std::optional<ParticleTransferFunction> ptfInUse_;
   bool ptfSet_ = false;

@@ -9,6 +9,7 @@
 #include "bake_dir.hpp"
 #include "commands.hpp"
 #include "kinvis/bake/image_quality.hpp"
+#include "kinvis/bake/oriented_texture.hpp"
 #include "kinvis/bake/texture_bake.hpp"
 #include "kinvis/bake/temporal_codec.hpp"
 #include "kinvis/bake/track_file.hpp"
@@ -18,6 +19,7 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "sim_options.hpp"
+#include "surface_texture.hpp"
 
 namespace kinvis::app {
 
@@ -36,6 +38,7 @@ struct BakeCli {
   float radius = 0.3f;          ///< surface: disc radius in mean spacings
   float voxelRadius = 1.2f;     ///< volume: ball radius in particle-grid voxels
   double fps = 30;
+  SurfaceTextureCli texture;    ///< --surface-texture: a static oriented texture in the atlas (Sec. VIII)
 };
 
 // Every frame's samples, as a JSON object of the numbers a reader wants first.
@@ -58,6 +61,11 @@ void bakeSurface(const BakeCli& cli, const SurfaceDomain& surface, const LoopedS
   const SeamMeasure seam = measureSeam(layers.data(0), texels, loop.frames);
 
   out.write("atlas-mesh.bin", encodeAtlasMesh(makeAtlasMesh(surface.mesh(), atlas)));
+  if (const auto texture = parseSurfaceTexture(cli.texture, cli.texture.spec, surface.bounds().diagonal())) {
+    SurfaceTextureImage image{cli.atlasSize, makeOrientedTexture(surface.mesh(), atlas, surface.curvature(), *texture)};
+    out.write("surface-texture.bin", encodeSurfaceTexture(image));
+    manifest.info["surface_texture"] = {{"spec", cli.texture.spec}, {"strength", cli.texture.strength}};
+  }
   writeTextureLayers(layers, out.pathOf("surface-frames.bin"));
   out.added("surface-frames.bin");
   nlohmann::json levels = nlohmann::json::array();
@@ -150,11 +158,13 @@ void runBake(BakeCli cli) {
     throw InputError("--lifetime", "", what);
   }
   cli.sim.defaultPtf = [](const ScalarVolume& v) { return ParticleTransferFunction::everywhere(v); };
+  (void)parseSurfaceTexture(cli.texture, cli.texture.spec, 1.0f);  // bad texture options fail before any work
   BakeDirWriter out(cli.output);  // a bad -o fails before any work
   installInterruptHandler();
 
   Stopwatch clock;
   const LoadedInput input = loadInput(cli.sim);
+  checkSurfaceTexture(cli.texture, dynamic_cast<const SurfaceDomain*>(input.domain.get()) != nullptr);
   auto sim = makeSimulation(cli.sim, input.domain);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);
   const double simSeconds = clock.seconds();
@@ -204,6 +214,7 @@ void addBakeCommand(CLI::App& app) {
   cmd->add_option("--radius", cli->radius, "surface: particle disc radius, in mean particle spacings")->check(CLI::Range(0.01, 5.0));
   cmd->add_option("--voxel-radius", cli->voxelRadius, "volume: particle ball radius, in particle-volume voxels")->check(CLI::Range(0.3, 8.0));
   cmd->add_option("--fps", cli->fps, "playback frames per second stored in the bake")->check(CLI::Range(1.0, 240.0));
+  addSurfaceTextureOptions(*cmd, cli->texture, /*withSize=*/false);  // the texture uses the bake's atlas
   cmd->callback([cli] {
     try {
       runBake(*cli);

@@ -6,6 +6,8 @@ namespace kinvis::app {
 
 namespace {
 const std::string kSphere = "builtin:sphere --camera dist=0.72 ";  // the paper's distorted sphere
+const std::string kTorusTexture =  // Fig. 17: principal directions are defined everywhere on a torus
+    "builtin:torus --camera up=0,0,1,el=35 --surface-texture lic:pcd2 --texture-size 1024 ";
 }  // namespace
 
 const std::vector<GalleryClip>& galleryClips() {
@@ -87,15 +89,24 @@ const std::vector<GalleryClip>& galleryClips() {
        "",
        GalleryExpect::None,
        0},
+      {"texture",
+       "Fig. 17: oriented texture along d2 alone vs. with particles along d1 (shown, not checked)",
+       "Fig. 17 (a) and (c), Sec. VIII: a static line integral convolution texture along the second "
+       "principal direction, fixed to the surface in its atlas (--surface-texture lic:pcd2), and the "
+       "same texture with particles following the first direction over it; the texture keeps the "
+       "shading underneath and the particles stay visible. (b), particles alone, is the right half "
+       "of the pcd clip.",
+       {"(a) texture along d2 alone", kTorusTexture, false},
+       {"(c) texture along d2 + particles along d1", kTorusTexture + "--rules pcd"},
+       "",
+       GalleryExpect::None,
+       0},
   };
   return clips;
 }
 
 const std::vector<std::string>& galleryMissingClips() {
-  static const std::vector<std::string> missing = {
-      "texture (Fig. 17 a, b, c: an oriented texture, kinetic visualization, and both) comes with "
-      "the oriented surface texture option (--surface-texture lic:pcd2), which kinvis does not "
-      "have yet"};
+  static const std::vector<std::string> missing = {};
   return missing;
 }
 

@@ -124,9 +124,12 @@ std::string galleryHtml(const std::vector<GalleryResult>& results, const Gallery
          "\">" + escapeHtml(checkText(r)) + "</p>\n<p><code>" + escapeHtml(r.leftCommand) +
          "</code><br><code>" + escapeHtml(r.rightCommand) + "</code></p>\n</section>\n";
   }
-  h += "<h2>Not yet in the gallery</h2>\n<ul>\n";
-  for (const std::string& m : galleryMissingClips()) h += "<li>" + escapeHtml(m) + "</li>\n";
-  return h + "</ul>\n</body></html>\n";
+  if (!galleryMissingClips().empty()) {
+    h += "<h2>Not yet in the gallery</h2>\n<ul>\n";
+    for (const std::string& m : galleryMissingClips()) h += "<li>" + escapeHtml(m) + "</li>\n";
+    h += "</ul>\n";
+  }
+  return h + "</body></html>\n";
 }
 
 std::string galleryMarkdown(const std::vector<GalleryResult>& results, const GalleryRun& run) {
@@ -146,7 +149,7 @@ std::string galleryMarkdown(const std::vector<GalleryResult>& results, const Gal
            cell(r.right, key) + " |\n";
     m += "\n" + checkText(r) + ".\n";
   }
-  m += "\n## Not yet in the gallery\n\n";
+  if (!galleryMissingClips().empty()) m += "\n## Not yet in the gallery\n\n";
   for (const std::string& s : galleryMissingClips()) m += "- " + s + ".\n";
   return m;
 }

@@ -12,6 +12,7 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "kinvis/render/scene_renderer.hpp"
+#include "kinvis/render/surface_texture_gl.hpp"
 #include "metrics_json.hpp"
 #include "viewer/view_budget.hpp"
 
@@ -51,6 +52,7 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
                  "zoom-aware budget (Sec. VIII): particles outside the view are moved into it: on|off")
       ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--metrics", cli.metrics, "write the metrics JSON of the final state (as `simulate` does)");
+  addSurfaceTextureOptions(cmd, cli.texture);
 }
 
 TransferFunction renderingTf(const std::string& spec, const std::string& input) {
@@ -90,6 +92,7 @@ RenderLook parseRenderLook(const RenderCli& cli, const std::string& input) {
   settings.volume.stepVoxels = cli.volumeStep;
   settings.volume.opacityScale = cli.volumeOpacity;
   look.tf = renderingTf(cli.tf, input);  // a bad --tf fails before any work
+  (void)parseSurfaceTexture(cli.texture, cli.texture.spec, 1.0f);
   return look;
 }
 
@@ -97,7 +100,7 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
                               int width, int height, int frames,
                               const std::function<void(const Image&)>& onFrame, bool drawParticles) {
   const ParticleStyle& style = look.style;
-  const SceneSettings& settings = look.settings;
+  SceneSettings settings = look.settings;
   const LoadedInput input = loadInput(simCli);
   const auto& domain = input.domain;
   SequenceResult result;
@@ -108,6 +111,12 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   content.mesh = surface ? &surface->mesh() : nullptr;
   content.volume = input.volume.get();
   if (content.volume) content.tf = look.tf;
+  checkSurfaceTexture(cli.texture, surface != nullptr);
+  std::unique_ptr<SurfaceTextureCache> textures;  // Sec. VIII: the atlas mesh carries the texture
+  if (surface && cli.texture.spec != "none") {
+    textures = std::make_unique<SurfaceTextureCache>(*surface, cli.texture);
+    content.atlasMesh = &textures->atlasMesh();
+  }
 
   const Box3 box = domain->bounds();
   const float aspect = float(width) / float(height);
@@ -117,6 +126,13 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
 
   OffscreenRenderer renderer(width, height, content);
   log::debug("rendering with " + renderer.rendererName());
+  std::unique_ptr<SurfaceTextureGl> textureGl;
+  SurfaceOrientedTexture oriented;
+  if (textures) {
+    textureGl = std::make_unique<SurfaceTextureGl>(textures->image(cli.texture.spec), textures->size());
+    oriented = {textureGl->id(), cli.texture.strength};
+    settings.surfaceTexture = &oriented;
+  }
   Appearance appearance(style);
   std::vector<ParticleInstance> instances;
   const bool wantDensity = style.shape == ParticleShape::Density;

@@ -11,6 +11,7 @@
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/volume/transfer_function.hpp"
 #include "sim_options.hpp"
+#include "surface_texture.hpp"
 
 namespace kinvis::app {
 
@@ -35,6 +36,7 @@ struct RenderCli {
   float volumeOpacity = 1.0f;      ///< multiplies the TF's opacity
   std::string viewBudget = "off";  ///< zoom-aware budget (Sec. VIII): on|off
   std::string metrics;             ///< metrics JSON of the final state ("" = none)
+  SurfaceTextureCli texture;       ///< --surface-texture and its parameters (Sec. VIII)
 };
 
 /// The rendering TF for `spec` (a file or preset name), or when empty the preset that suits the
@@ -58,7 +60,8 @@ struct RenderLook {
   SceneSettings settings;
   TransferFunction tf;
 };
-/// Parses the look options of `cli` for `input`; throws InputError for a bad colour, shape or TF.
+/// Parses the look options of `cli` for `input`; throws InputError for a bad colour, shape, TF or
+/// surface texture option.
 RenderLook parseRenderLook(const RenderCli& cli, const std::string& input);
 
 /// What renderSequence leaves: the simulation in its final state and the time spent stepping it.

@@ -1,11 +1,13 @@
-// Oriented texture (Sec. VIII): the strokes of the LIC texture run along the chosen principal
-// direction field, the two fields give perpendicular strokes, and flat regions stay grey.
+// Oriented texture (Sec. VIII): the strokes of the LIC and hatch textures run along the chosen
+// principal direction field, the two fields give perpendicular strokes, flat regions stay grey and
+// gutters copy their chart's edge.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "kinvis/bake/oriented_texture.hpp"
+#include "kinvis/bake/surface_splat.hpp"
 #include "kinvis/data/builtin_meshes.hpp"
 #include "mesh/atlas_test_meshes.hpp"
 
@@ -14,9 +16,10 @@ namespace {
 
 // Stroke direction at texel (i, j) from the structure tensor of the image over a window of
 // radius w (gradients by central differences inside one chart); the stroke runs along the
-// eigenvector of the smaller eigenvalue. Returns false where too few gradients are available.
+// eigenvector of the smaller eigenvalue. Returns false where too few gradients are available or
+// their energy per texel is below minEnergy.
 bool strokeDirection(const std::vector<uint8_t>& image, const std::vector<int32_t>& chart, int n, int i, int j,
-                     int w, Vec2d& out) {
+                     int w, Vec2d& out, double minEnergy = 0) {
   double sxx = 0, sxy = 0, syy = 0;
   int used = 0;
   const int32_t c = chart[size_t(j) * n + i];
@@ -29,7 +32,7 @@ bool strokeDirection(const std::vector<uint8_t>& image, const std::vector<int32_
       sxx += gx * gx, sxy += gx * gy, syy += gy * gy;
       ++used;
     }
-  if (used < (2 * w + 1) * (2 * w + 1) / 2) return false;
+  if (used < (2 * w + 1) * (2 * w + 1) / 2 || (sxx + syy) / used < minEnergy) return false;
   // Major eigenvector (gradient direction) at angle 0.5 atan2(2 sxy, sxx - syy); strokes across it.
   const double theta = 0.5 * std::atan2(2 * sxy, sxx - syy) + std::numbers::pi / 2;
   out = Vec2d(std::cos(theta), std::sin(theta));
@@ -106,6 +109,48 @@ TEST(OrientedTexture, StrokesFollowTheChosenFieldAndTheTwoFieldsArePerpendicular
   EXPECT_GT(median(between), 70.0);
 }
 
+TEST(OrientedTexture, HatchStrokesFollowTheChosenFieldAndFadeWhereItIsUndefined) {
+  const TorusTexture s;
+  const int n = s.atlas.size;
+  OrientedTextureOptions o1, o2;
+  o1.style = o2.style = OrientedTextureStyle::Hatch;
+  o1.density = o2.density = 0.3f;
+  o2.field = 2;
+  const std::vector<uint8_t> t1 = makeOrientedTexture(s.mesh, s.atlas, s.curvature, o1);
+  const std::vector<uint8_t> t2 = makeOrientedTexture(s.mesh, s.atlas, s.curvature, o2);
+  const AtlasDirections d1 = atlasDirections(s.mesh, s.atlas, s.texels, s.curvature, 1);
+  const AtlasDirections d2 = atlasDirections(s.mesh, s.atlas, s.texels, s.curvature, 2);
+  std::vector<double> err1, err2;
+  int dark = 0, owned = 0;
+  for (size_t t = 0; t < t1.size(); ++t)
+    if (s.chart[t] >= 0) ++owned, dark += t1[t] < 100;
+  // Strokes cover about `density` of the surface (less where they overlap or end at charts).
+  const double covered = double(dark) / owned;
+  for (int j = 8; j < n - 8; j += 9)
+    for (int i = 8; i < n - 8; i += 9) {
+      const size_t t = size_t(j) * n + i;
+      if (s.chart[t] < 0 || d1.anisotropy[t] < 0.4f) continue;
+      Vec2d a, b;
+      if (strokeDirection(t1, s.chart, n, i, j, 8, a, 100)) err1.push_back(lineAngle(a, d1.direction[t].cast<double>()));
+      if (strokeDirection(t2, s.chart, n, i, j, 8, b, 100)) err2.push_back(lineAngle(b, d2.direction[t].cast<double>()));
+    }
+  ASSERT_GT(err1.size(), 300u);
+  ASSERT_GT(err2.size(), 300u);
+  std::printf("hatch: %.2f of the surface dark; stroke direction error d1 median %.1f deg, d2 %.1f deg (%zu, %zu)\n",
+              covered, median(err1), median(err2), err1.size(), err2.size());
+  EXPECT_GT(covered, 0.1);
+  EXPECT_LT(covered, 0.4);
+  EXPECT_LT(median(err1), 12.0);
+  EXPECT_LT(median(err2), 12.0);
+
+  const TriMesh plane = test::make("builtin:plane?n=16");
+  AtlasOptions options;
+  options.size = 128;
+  const SurfaceAtlas atlas = test::atlasOf(plane, options);
+  const std::vector<uint8_t> flat = makeOrientedTexture(plane, atlas, computeCurvature(plane), o1);
+  EXPECT_TRUE(std::all_of(flat.begin(), flat.end(), [](uint8_t v) { return v == 128; }));
+}
+
 TEST(OrientedTexture, FlatSurfacesAndGuttersAreGreyAndTheNoiseIsSeeded) {
   const TriMesh plane = test::make("builtin:plane?n=16");
   AtlasOptions options;
@@ -123,15 +168,32 @@ TEST(OrientedTexture, FlatSurfacesAndGuttersAreGreyAndTheNoiseIsSeeded) {
   EXPECT_NE(ta, makeOrientedTexture(s.mesh, s.atlas, s.curvature, b));
   double spread = 0;
   int64_t owned = 0;
+  // Gutter texels copy their nearest chart texel (so filtering never brings grey into a seam);
+  // texels beyond the gutter stay grey.
+  std::vector<uint8_t> dilated(ta.size(), 0);
+  for (const auto& [to, from] : gutterSources(s.texels.face, s.atlas.size, s.atlas.gutter)) {
+    EXPECT_EQ(ta[to], ta[from]) << "gutter texel " << to;
+    dilated[to] = 1;
+  }
+  int64_t gutterDark = 0, gutterCount = 0, ownedNotGrey = 0;
   for (size_t t = 0; t < ta.size(); ++t) {
     if (s.chart[t] < 0) {
-      EXPECT_EQ(ta[t], 128) << "gutter texel " << t;
+      if (!dilated[t]) {
+        EXPECT_EQ(ta[t], 128) << "empty texel " << t;
+      }
+      gutterDark += dilated[t] && ta[t] != 128, gutterCount += dilated[t];
       continue;
     }
     spread += std::abs(double(ta[t]) - 128);
+    ownedNotGrey += ta[t] != 128;
     ++owned;
   }
   EXPECT_GT(spread / double(owned), 15.0);  // strokes have contrast where the field is defined
+  EXPECT_GT(gutterCount, 1000);
+  // Gutters are about as often non-grey as the charts (0 before dilation).
+  std::printf("non-grey texels: %.3f of the gutters, %.3f of the charts\n", double(gutterDark) / double(gutterCount),
+              double(ownedNotGrey) / double(owned));
+  EXPECT_GT(double(gutterDark) / double(gutterCount), 0.8 * double(ownedNotGrey) / double(owned));
   OrientedTextureOptions bad;
   bad.field = 3;
   EXPECT_THROW(makeOrientedTexture(s.mesh, s.atlas, s.curvature, bad), InputError);

@@ -21,7 +21,7 @@ using ::kinvis::test::kinvis;
 using Result = ::kinvis::test::RunResult;
 
 const std::vector<std::string> kClips = {"pcd",  "flocking",   "water", "density",
-                                         "size", "comparison", "view",  "volume"};
+                                         "size", "comparison", "view",  "volume", "texture"};
 const int kWidth = 320, kHeight = 120, kFrames = 6;
 
 /// The clips with a check: metric, +1 (with must be higher) or -1 (lower), and the margin.
@@ -114,7 +114,7 @@ TEST_F(CliGallery, CheckedClipsDifferInTheExpectedDirectionByAMargin) {
   EXPECT_NEAR(j["clips"][0]["without"]["metrics"]["pcd_alignment"].get<double>(), 0.637, 0.06);
 }
 
-TEST_F(CliGallery, PagesReferenceEveryClipAndSayTheTextureClipIsMissing) {
+TEST_F(CliGallery, PagesReferenceEveryClipIncludingTheTextureClip) {
   ASSERT_EQ(result_->code, 0) << result_->output;
   const std::string html = readFile(*dir_ / "index.html"), md = readFile(*dir_ / "gallery.md");
   for (const std::string& clip : kClips) {
@@ -122,8 +122,20 @@ TEST_F(CliGallery, PagesReferenceEveryClipAndSayTheTextureClipIsMissing) {
     EXPECT_NE(html.find("href=\"" + clip + ".gif\""), std::string::npos) << clip;
     EXPECT_NE(md.find("(" + clip + ".gif)"), std::string::npos) << clip;
   }
-  EXPECT_NE(html.find("--surface-texture"), std::string::npos);
-  EXPECT_NE(md.find("--surface-texture"), std::string::npos);
+  // Fig. 17's clip names its option and nothing is listed as missing any more.
+  EXPECT_NE(html.find("--surface-texture lic:pcd2"), std::string::npos);
+  EXPECT_NE(md.find("--surface-texture lic:pcd2"), std::string::npos);
+  EXPECT_EQ(html.find("Not yet in the gallery"), std::string::npos);
+  EXPECT_TRUE(::kinvis::test::readJson(*dir_ / "metrics.json")["missing"].empty());
+}
+
+/// Mean absolute difference of horizontal neighbours in rows [y0, y1) of columns [x0, x1).
+double detail(const std::string& raw, int x0, int x1, int y0, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x + 1 < x1; ++x)
+      sum += std::abs(int(uint8_t(raw[size_t((y * kWidth + x) * 3 + 1)])) - int(uint8_t(raw[size_t((y * kWidth + x + 1) * 3 + 1)])));
+  return sum / double((x1 - x0 - 1) * (y1 - y0));
 }
 
 /// The first frame of DIR/clip.mp4 as raw RGB, width x height x 3 bytes.
@@ -157,6 +169,18 @@ TEST_F(CliGallery, CaptionAndHeldCheckAreDrawnIntoTheFrame) {
   const int bandTop = kHeight - 34;
   EXPECT_GT(greenPixels(pcd, bandTop, kHeight), 15);
   EXPECT_LT(greenPixels(size, bandTop, kHeight), 3);
+}
+
+TEST_F(CliGallery, TextureClipShowsTheTextureWhereTheViewClipShowsPlainShading) {
+  ASSERT_EQ(result_->code, 0) << result_->output;
+  // Both left halves show the same torus from the same camera at frame 0, without particles: the
+  // texture clip's has the oriented texture on it (Fig. 17 a), the view clip's plain shading.
+  const std::string texture = firstFrame(*dir_ / "texture.mp4"), view = firstFrame(*dir_ / "view.mp4");
+  ASSERT_EQ(texture.size(), size_t(kWidth * kHeight * 3));
+  ASSERT_EQ(view.size(), texture.size());
+  const double withTexture = detail(texture, 8, 152, 16, kHeight - 36), plain = detail(view, 8, 152, 16, kHeight - 36);
+  std::printf("left half detail: texture clip %.2f, view clip %.2f\n", withTexture, plain);
+  EXPECT_GT(withTexture, 1.5 * plain + 0.5);
 }
 
 TEST(CliGalleryInput, UnknownClipExitsTwoWithOneLine) {

@@ -63,7 +63,7 @@ const std::vector<std::string> kLiveKeys{
     "input",         "particles",  "seed",          "speed", "lifetime",       "flock-radius",
     "repel-radius",  "rules",      "pcd",           "flock", "prefer",         "repel",
     "density",       "set",        "camera",        "color", "particle-color", "shape",
-    "particle-size", "background", "surface-color", "gooch", "size",           "steps-per-frame",
+    "particle-size", "background", "surface-color", "gooch", "surface-texture", "size",           "steps-per-frame",
     "view-budget",   "tf",         "preset",        "help"};
 
 }  // namespace
@@ -220,6 +220,7 @@ void Viewer::savePreset(const std::string& path) {
   w.value("background", colorText(live_.scene.background));
   w.value("surface-color", colorText(live_.scene.surface.color));
   w.value("gooch", live_.scene.surface.gooch);
+  w.value("surface-texture", live_.surfaceTexture);
   w.table("render");
   w.value("size", std::to_string(width_) + "x" + std::to_string(height_));
   w.value("steps-per-frame", (long long)live_.stepsPerFrame);
@@ -340,6 +341,8 @@ void Viewer::runAction(const ScriptAction& a) {
     singleStep(int(a.numbers[0]));
   } else if (a.verb == "panel") {
     showPanel_ = on(0);
+  } else if (a.verb == "texture") {
+    setSurfaceTexture(a.args[0]);
   } else if (a.verb == "shape") {
     live_.style.shape = live_.scene.shape = parseParticleShape(a.args[0], "shape");
     appearance_.setStyle(live_.style);

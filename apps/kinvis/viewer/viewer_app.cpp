@@ -61,6 +61,7 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   parseSize(cli.render.size, width, height);
   parseLook(cli.render, live_.style, live_.scene);
   if (!cli.render.tf.empty()) (void)TransferFunction::loadOrPreset(cli.render.tf);
+  (void)parseSurfaceTexture(cli.render.texture, cli.render.texture.spec, 1.0f);
   checkWritable(cli.screenshot);
   checkWritable(cli.render.metrics);
   if (!cli.record.empty() && sinkKindOf(cli.record) != SinkKind::Mp4)
@@ -70,6 +71,7 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   WindowContext::requireDisplay();
   input_ = loadInput(cli.sim);  // before the window: a bad file fails without a flash
   box_ = input_.domain->bounds();
+  checkSurfaceTexture(cli.render.texture, dynamic_cast<const SurfaceDomain*>(input_.domain.get()) != nullptr);
 
   window_ = std::make_unique<WindowContext>(width, height, "kinvis view - " + cli.sim.input,
                                             /*vsync=*/frameLimit_ == 0);
@@ -95,12 +97,15 @@ Viewer::~Viewer() {
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
   scene_.reset();  // GL objects go before the context
+  textureGl_.clear();
 }
 
 void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   worker_.reset();
   if (!reuseInput) {
     scene_.reset();
+    textures_.reset();
+    textureGl_.clear();
     input_ = loadInput(cli.sim);
     box_ = input_.domain->bounds();
   }
@@ -132,12 +137,15 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
     SceneContent content;
     const auto* surface = dynamic_cast<const SurfaceDomain*>(input_.domain.get());
     content.mesh = surface ? &surface->mesh() : nullptr;
+    if (textures_) content.atlasMesh = &textures_->atlasMesh();
     content.volume = input_.volume.get();
     if (content.volume) content.tf = renderingTf(live_.tf, cli.sim.input);
     scene_ = std::make_unique<SceneRenderer>(content);
   } else if (input_.volume) {
     scene_->setTransferFunction(renderingTf(live_.tf, cli.sim.input));
   }
+  live_.surfaceTexture = "none";
+  setSurfaceTexture(cli.render.texture.spec);
   int w = 0, h = 0;
   window_->framebufferSize(w, h);
   width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
@@ -153,6 +161,26 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   budgetViewValid_ = false;
   worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli.sim.threads),
                                                paused_ || live_.lockStep);
+}
+
+void Viewer::setSurfaceTexture(const std::string& spec) {
+  const auto* surface = dynamic_cast<const SurfaceDomain*>(input_.domain.get());
+  SurfaceTextureCli cli = cli_.render.texture;
+  cli.spec = spec;
+  checkSurfaceTexture(cli, surface != nullptr);
+  live_.surfaceTexture = spec;
+  live_.scene.surfaceTexture = nullptr;
+  if (spec == "none") return;
+  if (!textures_) {  // the atlas mesh replaces the plain mesh once, for every texture after
+    textures_ = std::make_unique<SurfaceTextureCache>(*surface, cli_.render.texture);
+    SceneContent content;
+    content.atlasMesh = &textures_->atlasMesh();
+    scene_ = std::make_unique<SceneRenderer>(content);
+  }
+  auto& gl = textureGl_[spec];
+  if (!gl) gl = std::make_unique<SurfaceTextureGl>(textures_->image(spec), textures_->size());
+  oriented_ = {gl->id(), cli_.render.texture.strength};
+  live_.scene.surfaceTexture = &oriented_;
 }
 
 void Viewer::status(const std::string& message) {

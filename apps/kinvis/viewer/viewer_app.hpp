@@ -2,6 +2,7 @@
 // The viewer's state and main loop (internal to `kinvis view`; see viewer.hpp). Split by concept:
 // viewer_app.cpp (loop, input, outputs), viewer_panel.cpp (the ImGui panel),
 // viewer_actions.cpp (script actions, presets, live changes pushed to the simulation).
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,7 +11,9 @@
 #include "kinvis/particles/rule.hpp"
 #include "kinvis/render/frame_sink.hpp"
 #include "kinvis/render/scene_renderer.hpp"
+#include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/window_context.hpp"
+#include "surface_texture.hpp"
 #include "viewer/camera_control.hpp"
 #include "viewer/sim_worker.hpp"
 #include "viewer/view_budget.hpp"
@@ -34,6 +37,7 @@ struct LiveSettings {
   ParticleStyle style;
   SceneSettings scene;
   std::string tf;  ///< volume rendering TF (file or preset), "" = by input
+  std::string surfaceTexture = "none";  ///< --surface-texture shown now (Sec. VIII)
 };
 
 /// The rule called `name` in `rules`, or nullptr.
@@ -61,6 +65,8 @@ class Viewer {
   void savePreset(const std::string& path);
   void loadPreset(const std::string& path);
   void runAction(const ScriptAction& action);
+  /// Shows oriented texture `spec` (a --surface-texture value); each is computed once, then cached.
+  void setSurfaceTexture(const std::string& spec);
 
  private:
   void openSession(const ViewCli& cli, bool reuseInput);
@@ -84,6 +90,9 @@ class Viewer {
   LoadedInput input_;
   Box3 box_;
   std::unique_ptr<SceneRenderer> scene_;
+  std::unique_ptr<SurfaceTextureCache> textures_;  // atlas built on the first texture asked for
+  std::map<std::string, std::unique_ptr<SurfaceTextureGl>> textureGl_;
+  SurfaceOrientedTexture oriented_;
   std::unique_ptr<SimulationWorker> worker_;
   std::unique_ptr<SimSnapshot> front_;
   std::unique_ptr<CameraControl> camera_;

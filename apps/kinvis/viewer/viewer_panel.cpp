@@ -102,6 +102,14 @@ void Viewer::drawPanel() {
     }
     ImGui::ColorEdit3("surface", live_.scene.surface.color.data());
     ImGui::Checkbox("Gooch surface", &live_.scene.surface.gooch);
+    if (!input_.volume && ImGui::BeginCombo("surface texture", live_.surfaceTexture.c_str())) {
+      for (const std::string& name : surfaceTextureChoices())  // Sec. VIII, Fig. 17
+        if (ImGui::Selectable(name.c_str(), live_.surfaceTexture == name) && name != live_.surfaceTexture) {
+          status("computing the " + name + " texture...");
+          setSurfaceTexture(name);
+        }
+      ImGui::EndCombo();
+    }
     ImGui::ColorEdit3("background", live_.scene.background.data());
     if (input_.volume) {
       const std::string preview = tfEdited_          ? "edited"

@@ -10,6 +10,7 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/look/particle_style.hpp"
 #include "kinvis/particles/rule.hpp"
+#include "surface_texture.hpp"
 #include "viewer/camera_control.hpp"
 
 namespace kinvis::app {
@@ -25,7 +26,7 @@ const std::map<std::string, std::string>& signatures() {
       {"resume", ""},      {"step", "n"},          {"panel", "o"},       {"shape", "w"},
       {"color", "w"},      {"particle-size", "n"}, {"screenshot", "f"},  {"record", "f"},
       {"stop-record", ""}, {"tf-point", "nn"},     {"save-preset", "f"}, {"load-preset", "f"},
-      {"quit", ""}};
+      {"texture", "w"},    {"quit", ""}};
   return s;
 }
 
@@ -102,6 +103,9 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
     throw InputError(path, where, "particle-size: expected 0.5..200 pixels");
   if (a.verb == "shape") (void)parseParticleShape(a.args[0], path + ":" + where + ": shape");
   if (a.verb == "color") (void)parseColorModes(a.args[0], path + ":" + where + ": color");
+  if (a.verb == "texture" &&
+      std::find(surfaceTextureChoices().begin(), surfaceTextureChoices().end(), a.args[0]) == surfaceTextureChoices().end())
+    throw InputError(path, where, "texture: expected none, lic:pcd1, lic:pcd2, hatch:pcd1 or hatch:pcd2");
   if (a.verb == "screenshot" || a.verb == "record" || a.verb == "save-preset") {
     try {
       AtomicFile probe(a.args[0]);  // the directory exists and is writable

@@ -12,6 +12,7 @@ namespace {
 constexpr char kMeshMagic[9] = "kvatlasm";
 constexpr char kLayersMagic[9] = "kvsurftx";
 constexpr char kVolumeMagic[9] = "kvvolume";
+constexpr char kTextureMagic[9] = "kvorient";
 constexpr uint32_t kVersion = 1;
 }  // namespace
 
@@ -46,6 +47,23 @@ AtlasMesh decodeAtlasMesh(std::string bytes, const std::string& source) {
     }
   }
   return mesh;
+}
+
+std::string encodeSurfaceTexture(const SurfaceTextureImage& image) {
+  BinaryWriter out(kTextureMagic, kVersion);
+  out.put(int32_t(image.size));
+  out.putArray(image.texels);
+  return out.bytes();
+}
+
+SurfaceTextureImage decodeSurfaceTexture(std::string bytes, const std::string& source) {
+  BinaryReader in(std::move(bytes), source, kTextureMagic, kVersion);
+  SurfaceTextureImage image;
+  image.size = in.get<int32_t>();
+  if (image.size < 1 || image.size > 16384) in.fail(12, "atlas size " + std::to_string(image.size) + " out of range");
+  image.texels = in.getArray<uint8_t>(size_t(image.size) * size_t(image.size));
+  in.expectEnd();
+  return image;
 }
 
 void writeTextureLayers(const TextureLayers& layers, const std::string& path) {

@@ -33,6 +33,16 @@ std::string encodeAtlasMesh(const AtlasMesh& mesh);
 /// Parses atlas-mesh.bin (indices in range, finite positions, uv in [0,1]).
 AtlasMesh decodeAtlasMesh(std::string bytes, const std::string& source);
 
+/// An oriented surface texture (Sec. VIII): one R8 atlas image, size*size texels, row-major.
+struct SurfaceTextureImage {
+  int size = 0;                ///< texels per side (the bake's atlas size)
+  std::vector<uint8_t> texels; ///< size*size bytes
+};
+/// surface-texture.bin contents.
+std::string encodeSurfaceTexture(const SurfaceTextureImage& image);
+/// Parses surface-texture.bin (size in 1..16384, size^2 texels).
+SurfaceTextureImage decodeSurfaceTexture(std::string bytes, const std::string& source);
+
 /// Writes surface-frames.bin (streamed: the layers can be gigabytes). InputError when it fails.
 void writeTextureLayers(const TextureLayers& layers, const std::string& path);
 /// Reads surface-frames.bin, checking its header against its length.

@@ -1,7 +1,7 @@
 #pragma once
 // Static oriented texture in the surface atlas (Sec. VIII, after Interrante): line integral
-// convolution of white noise along a principal direction field, for comparing kinetic
-// visualization with brush-like strokes that "follow the shape".
+// convolution of white noise along a principal direction field, or stroke hatching along it, for
+// comparing kinetic visualization with brush-like strokes that "follow the shape" (Fig. 17).
 #include <cstdint>
 #include <vector>
 
@@ -11,11 +11,20 @@
 
 namespace kinvis {
 
-/// Parameters of makeOrientedTexture.
+/// How the strokes of an oriented texture are made.
+enum class OrientedTextureStyle {
+  Lic,    ///< line integral convolution of white noise along the field (Cabral and Leedom 1993)
+  Hatch,  ///< short dark anti-aliased strokes along the field from seeds on a jittered grid
+};
+
+/// Parameters of makeOrientedTexture. Like the particles' (Sec. VIII): primitive size (strokeWidth),
+/// density and stroke length.
 struct OrientedTextureOptions {
+  OrientedTextureStyle style = OrientedTextureStyle::Lic;
   int field = 1;                ///< 1 = first principal direction (d1), 2 = second (d2)
-  float strokeLength = 0.1f;    ///< length of the convolution kernel along the field, world units
-  float noiseDensity = 0.5f;    ///< fraction of noise texels that are white, in (0, 1)
+  float strokeLength = 0.1f;    ///< LIC kernel length / hatch stroke length along the field, world units
+  float density = 0.5f;         ///< LIC: fraction of white noise texels; hatch: fraction of the surface under strokes; in (0, 1)
+  float strokeWidth = 0.01f;    ///< hatch: stroke width, world units (at least one texel is drawn)
   float minAnisotropy = 0.15f;  ///< below this (|k1|-|k2|)/(|k1|+|k2|) the texture is flat grey; full contrast at twice it
   uint32_t seed = 1;            ///< white-noise seed
 };
@@ -32,9 +41,10 @@ struct AtlasDirections {
 AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas, const AtlasTexels& texels,
                                 const VertexCurvature& curvature, int field);
 
-/// An R8 atlas image (size*size, row-major, row j = texel row j): LIC of white noise along the
-/// chosen field, 128 = grey where the field is undefined and in gutters. Throws InputError for
-/// bad options. Deterministic for a seed.
+/// An R8 atlas image (size*size, row-major, row j = texel row j): LIC of white noise or hatching
+/// along the chosen field, fading to 128 (grey) where the field is undefined; gutters hold copies
+/// of their chart's edge texels (so filtering brings no grey into seams), texels beyond them 128.
+/// Throws InputError for bad options. Deterministic for a seed.
 std::vector<uint8_t> makeOrientedTexture(const TriMesh& mesh, const SurfaceAtlas& atlas,
                                          const VertexCurvature& curvature,
                                          const OrientedTextureOptions& options = {});

@@ -97,15 +97,21 @@ SurfaceSplatter::SurfaceSplatter(const TriMesh& mesh, const MeshTopology& topolo
     }
   }
 
+  dilation_ = gutterSources(texelFace_, size_, atlas.gutter);
+}
+
+std::vector<std::array<int32_t, 2>> gutterSources(const std::vector<int32_t>& texelFace, int size, int gutter) {
+  KINVIS_CHECK(texelFace.size() == size_t(size) * size_t(size), "texel faces of another atlas size");
+  std::vector<std::array<int32_t, 2>> pairs;
   // Gutter sources: ring by ring outward from the owned texels, each empty texel copies the owned
   // texel its first already-reached neighbour copies (edge neighbours before diagonal ones).
-  const int n = size_;
-  std::vector<int32_t> source(texelFace_.size(), -1);
+  const int n = size;
+  std::vector<int32_t> source(texelFace.size(), -1);
   std::vector<int32_t> frontier;
-  for (size_t t = 0; t < texelFace_.size(); ++t)
-    if (texelFace_[t] >= 0) source[t] = int32_t(t), frontier.push_back(int32_t(t));
+  for (size_t t = 0; t < texelFace.size(); ++t)
+    if (texelFace[t] >= 0) source[t] = int32_t(t), frontier.push_back(int32_t(t));
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1}, kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
-  for (int ring = 0; ring < atlas.gutter && !frontier.empty(); ++ring) {
+  for (int ring = 0; ring < gutter && !frontier.empty(); ++ring) {
     std::vector<int32_t> next;
     for (int32_t t : frontier)
       for (int d = 0; d < 8; ++d) {
@@ -128,9 +134,10 @@ SurfaceSplatter::SurfaceSplatter(const TriMesh& mesh, const MeshTopology& topolo
       }
     }
     for (const auto& [q, s] : ringPairs) source[q] = s;
-    dilation_.insert(dilation_.end(), ringPairs.begin(), ringPairs.end());
+    pairs.insert(pairs.end(), ringPairs.begin(), ringPairs.end());
     frontier = std::move(next);
   }
+  return pairs;
 }
 
 void SurfaceSplatter::splat(int32_t face, float u, float v, float radius, float* coverage) const {

@@ -20,6 +20,10 @@ inline constexpr float kSplatSoftEdgeStart = 0.6f;
 /// 0.6 radius, then 1 - smoothstep to 0 at the radius. Integrates to 0.648 pi radius^2.
 float splatWeight(float distance, float radius);
 
+/// Gutter filling of an atlas image: (gutter texel, owned texel it copies) pairs, ring by ring
+/// outward from the owned texels (texelFace >= 0) up to `gutter` rings, nearest first.
+std::vector<std::array<int32_t, 2>> gutterSources(const std::vector<int32_t>& texelFace, int size, int gutter);
+
 /// Draws surface discs into atlas-sized coverage images. Immutable after construction, so
 /// several threads may splat into different images at once.
 class SurfaceSplatter {

@@ -24,7 +24,7 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   glClearDepth(1.0);
   glDepthMask(GL_TRUE);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (surface_) surface_->draw(view, settings.surface, settings.surfaceParticles);
+  if (surface_) surface_->draw(view, settings.surface, settings.surfaceParticles, settings.surfaceTexture);
   const float bias = settings.depthBias > 0 ? settings.depthBias : 0.003f * sceneDiagonal;
   particles_->draw(view, settings.shape, instances, bias);
   if (volume_) volume_->draw(view, settings.volume);

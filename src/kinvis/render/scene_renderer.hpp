@@ -26,6 +26,7 @@ struct SceneSettings {
   float depthBias = 0.0f;  ///< world units particles sit in front of the surface; 0 = 0.3% of the box
   VolumeStyle volume;      ///< ray casting, when the scene has a volume
   const SurfaceParticleTexture* surfaceParticles = nullptr;  ///< baked particle texture (needs an atlas mesh)
+  const SurfaceOrientedTexture* surfaceTexture = nullptr;    ///< static oriented texture (needs an atlas mesh)
 };
 
 /// What a scene shows besides the particles: a mesh, a volume with its rendering TF, or neither.

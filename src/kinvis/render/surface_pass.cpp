@@ -32,6 +32,9 @@ uniform int u_particles;             // 1: a baked particle texture lies on the 
 uniform sampler2DArray u_particleTex;
 uniform float u_layerA, u_layerB, u_layerBlend;
 uniform vec3 u_particleColor;
+uniform int u_oriented;              // 1: a static oriented texture modulates the colour
+uniform sampler2D u_orientedTex;
+uniform float u_orientedStrength;
 uniform vec3 u_light;  // toward the light, view frame
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
 uniform int u_gooch;
@@ -43,14 +46,19 @@ void main() {
   float nl = dot(n, u_light);
   vec3 h = normalize(u_light + toEye);
   float spec = u_specular * pow(max(dot(n, h), 0.0), u_shininess);
+  vec3 base = u_color;
+  if (u_oriented != 0) {  // Sec. VIII: strokes darken/lighten the material, lit as before
+    float t = texture(u_orientedTex, v_uv).r;
+    base *= mix(1.0, 0.35 + 1.3 * t, u_orientedStrength);
+  }
   vec3 c;
   if (u_gooch != 0) {
-    vec3 cool = vec3(0.0, 0.0, 0.40) + 0.25 * u_color;
-    vec3 warm = vec3(0.40, 0.40, 0.0) + 0.55 * u_color;
+    vec3 cool = vec3(0.0, 0.0, 0.40) + 0.25 * base;
+    vec3 warm = vec3(0.40, 0.40, 0.0) + 0.55 * base;
     float k = 0.5 * (1.0 + nl);
     c = mix(cool, warm, k) + vec3(spec);
   } else {
-    c = u_color * (u_ambient + u_diffuse * max(nl, 0.0)) + vec3(spec);
+    c = base * (u_ambient + u_diffuse * max(nl, 0.0)) + vec3(spec);
   }
   if (u_particles != 0) {  // Sec. V-A: two density levels blended, over the shaded surface
     float a = texture(u_particleTex, vec3(v_uv, u_layerA)).r;
@@ -125,7 +133,8 @@ SurfacePass::~SurfacePass() {
 }
 
 void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
-                       const SurfaceParticleTexture* particles) const {
+                       const SurfaceParticleTexture* particles,
+                       const SurfaceOrientedTexture* texture) const {
   if (indexCount_ == 0) return;
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -150,6 +159,13 @@ void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
     program_->set("u_layerB", float(particles->layerB));
     program_->set("u_layerBlend", particles->blend);
     program_->set("u_particleColor", particles->color);
+  }
+  const bool oriented = texture && texture->texture;
+  program_->set("u_oriented", oriented ? 1 : 0);
+  if (oriented) {
+    glBindTextureUnit(1, texture->texture);
+    program_->set("u_orientedTex", 1);
+    program_->set("u_orientedStrength", texture->strength);
   }
   glBindVertexArray(vao_);
   glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);

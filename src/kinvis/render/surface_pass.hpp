@@ -31,6 +31,14 @@ struct SurfaceParticleTexture {
   Vec3f color{1.0f, 0.55f, 0.10f};  ///< particle colour, lit with the surface's light
 };
 
+/// A static oriented texture on the surface (Sec. VIII, Fig. 17): a GL_TEXTURE_2D R8 in atlas
+/// space, owned by the caller, that modulates the surface colour under the lighting, so the
+/// shading stays and particles drawn later stay visible.
+struct SurfaceOrientedTexture {
+  GLuint texture = 0;     ///< 0 = none
+  float strength = 1.0f;  ///< 0 = no effect; 1: colour *= 0.35 + 1.3 t (t = texel in [0,1], 128 = no change)
+};
+
 /// Draws one TriMesh; needs a current OpenGL 4.5 context for its whole life.
 class SurfacePass {
  public:
@@ -44,8 +52,10 @@ class SurfacePass {
 
   /// Draws the mesh with depth test and depth writes into the bound framebuffer.
   /// `particles` (optional) lays a baked particle texture over the shading (needs an AtlasMesh).
+  /// `texture` (optional) modulates the surface colour (needs an AtlasMesh).
   void draw(const CameraView& view, const SurfaceStyle& style,
-            const SurfaceParticleTexture* particles = nullptr) const;
+            const SurfaceParticleTexture* particles = nullptr,
+            const SurfaceOrientedTexture* texture = nullptr) const;
   /// Number of triangles uploaded.
   int triangleCount() const { return indexCount_ / 3; }
 
