@@ -18,7 +18,7 @@
 namespace kinvis {
 namespace {
 
-constexpr int kW = 320, kH = 320;
+constexpr int kW = 640, kH = 640;
 
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -37,6 +37,7 @@ double lumAt(const Image& image, float x, float y) {
 // The bound framebuffer's depth, window depth in [0, 1], row 0 = top (as Image).
 std::vector<float> readDepthTopDown(int w, int h) {
   std::vector<float> raw(size_t(w) * h), out(raw.size());
+  glFinish();
   glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
   for (int y = 0; y < h; ++y) std::copy_n(&raw[size_t(h - 1 - y) * w], w, &out[size_t(y) * w]);
   return out;
@@ -47,7 +48,7 @@ class OrientedTextureRender : public ::testing::Test {
   static void SetUpTestSuite() {
     mesh_ = new TriMesh(makeBuiltinMesh(parseBuiltinSpec("builtin:torus?n=96")));
     AtlasOptions options;
-    options.size = 512;
+    options.size = 512;  // about two pixels per texel at 640 x 640: magnified, mip level 0
     atlas_ = new SurfaceAtlas(buildAtlas(*mesh_, MeshTopology::build(*mesh_), options));
     atlasMesh_ = new AtlasMesh(makeAtlasMesh(*mesh_, *atlas_));
     curvature_ = new VertexCurvature(computeCurvature(*mesh_));
@@ -97,7 +98,7 @@ std::vector<double> modulationAtVertices(const AtlasMesh& mesh, const CameraView
     if (px.x() < 3 || px.y() < 3 || px.x() > kW - 3 || px.y() > kH - 3) continue;
     const Vec4f clip = view.clipFromWorld() * Vec4f(p.x(), p.y(), p.z(), 1);
     const float windowDepth = 0.5f * clip.z() / clip.w() + 0.5f;
-    if (std::abs(depth[size_t(px.y()) * kW + size_t(px.x())] - windowDepth) > 2e-4f) continue;  // hidden
+    if (std::abs(depth[size_t(px.y()) * kW + size_t(px.x())] - windowDepth) > 1e-3f) continue;  // hidden
     const double lit = lumAt(plain, px.x(), px.y());
     if (lit < 0.15) continue;  // too dark for a stable ratio
     out[v] = lumAt(textured, px.x(), px.y()) / lit;
@@ -142,9 +143,9 @@ TEST_F(OrientedTextureRender, TheTextureIsFixedToTheSurfaceUnderACameraChange) {
   ASSERT_GT(same.size(), 300u);
   std::printf("modulation at %zu surface points seen from both cameras: median |A - B| %.3f (other points: %.3f), "
               "median |A - texture| %.3f\n", same.size(), median(same), median(shuffled), median(expected));
-  EXPECT_LT(median(same), 0.05);
+  EXPECT_LT(median(same), 0.04);
   EXPECT_GT(median(shuffled), 3 * median(same));  // the texture does vary over the surface
-  EXPECT_LT(median(expected), 0.06);
+  EXPECT_LT(median(expected), 0.05);
 }
 
 // Stroke direction on screen around pixel (cx, cy): the minor eigenvector of the structure tensor
@@ -167,9 +168,9 @@ double lineAngle(const Vec2d& a, const Vec2d& b) {
 
 TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirection) {
   // Looking at the outer equator point (1.4, 0, 0) from +x: d1 runs around the tube (z, vertical
-  // on screen), d2 around the axis (y, horizontal).
+  // on screen), d2 around the axis (y, horizontal). The window (81 px) stays inside the tube.
   Camera c;
-  c.lookAt(Vec3f(3.0f, 0, 0), Vec3f(1.4f, 0, 0), Vec3f(0, 0, 1));
+  c.lookAt(Vec3f(7.4f, 0, 0), Vec3f(1.4f, 0, 0), Vec3f(0, 0, 1));  // about 2 pixels per texel
   const CameraView view = c.view(kW, kH);
   const Vec3d p(1.4, 0, 0);
   const TorusCurvature exact = torusCurvatureAt(p, 1.0, 0.4);
@@ -181,6 +182,7 @@ TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirectio
       o.style = style;
       o.field = field;
       o.density = style == OrientedTextureStyle::Lic ? 0.5f : 0.3f;
+      o.strokeLength = 0.2f, o.strokeWidth = 0.015f;  // about 20 and 1.5 texels of the 512^2 atlas
       const SurfaceTextureGl gl(makeOrientedTexture(*mesh_, *atlas_, *curvature_, o), atlas_->size);
       const Image textured = render(view, gl.id());
       strokes[field - 1] = screenStroke(textured, plain, kW / 2, kH / 2, 40);
@@ -189,7 +191,7 @@ TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirectio
       const double error = lineAngle(strokes[field - 1], (b - a).cast<double>());
       std::printf("%s pcd%d: rendered strokes %.1f deg from the projected field\n",
                   style == OrientedTextureStyle::Lic ? "lic" : "hatch", field, error);
-      EXPECT_LT(error, 15.0);
+      EXPECT_LT(error, 12.0);
     }
     EXPECT_GT(lineAngle(strokes[0], strokes[1]), 70.0);
   }

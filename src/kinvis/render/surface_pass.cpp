@@ -151,10 +151,12 @@ void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
   program_->set("u_specular", style.specular);
   program_->set("u_shininess", style.shininess);
   program_->set("u_gooch", style.gooch ? 1 : 0);
+  // Both samplers always name their own unit: a 2D and an array sampler on one unit fail the draw.
+  program_->set("u_particleTex", 0);
+  program_->set("u_orientedTex", 1);
   program_->set("u_particles", particles && particles->array ? 1 : 0);
   if (particles && particles->array) {
     glBindTextureUnit(0, particles->array);
-    program_->set("u_particleTex", 0);
     program_->set("u_layerA", float(particles->layerA));
     program_->set("u_layerB", float(particles->layerB));
     program_->set("u_layerBlend", particles->blend);
@@ -164,7 +166,6 @@ void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
   program_->set("u_oriented", oriented ? 1 : 0);
   if (oriented) {
     glBindTextureUnit(1, texture->texture);
-    program_->set("u_orientedTex", 1);
     program_->set("u_orientedStrength", texture->strength);
   }
   glBindVertexArray(vao_);
