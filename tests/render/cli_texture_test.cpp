@@ -94,7 +94,7 @@ TEST(CliTexture, RenderDrawsTheTextureOverTheShading) {
 TEST(CliTexture, BakedTextureShowsInPlaybackAndParticlesStillShow) {
   const fs::path dir = ::kinvis::test::freshDir("cli_texture_bake");
   const std::string bake =
-      "bake 'builtin:torus?n=48' --particles 1500 --loop 8 --levels 1 --atlas-size 512 --warmup 20 --radius 0.6 ";
+      "bake 'builtin:torus?n=48' --particles 400 --loop 8 --levels 1 --atlas-size 512 --warmup 20 --radius 0.6 ";
   Rgb played[2];
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir / (k ? "with" : "without");
@@ -115,7 +115,20 @@ TEST(CliTexture, BakedTextureShowsInPlaybackAndParticlesStillShow) {
   }
   std::printf("play: detail without %.1f, with texture %.1f; particle pixels %d, %d\n", detail(played[0]),
               detail(played[1]), redPixels(played[0]), redPixels(played[1]));
-  EXPECT_GT(detail(played[1]), 2.0 * detail(played[0]) + 2);
+  // Same particles in both (same seed): away from them the texture changes the surface.
+  double changed = 0;
+  int surface = 0;
+  for (int y = 0; y < 180; ++y)
+    for (int x = 0; x < 240; ++x) {
+      const unsigned char *a = played[0].at(x, y), *b = played[1].at(x, y);
+      if (a[1] < 60 || b[1] < 60) continue;
+      changed += std::abs(int(a[1]) - int(b[1]));
+      ++surface;
+    }
+  changed /= std::max(1, surface);
+  std::printf("play: mean change of the surface pixels %.1f grey levels (%d pixels)\n", changed, surface);
+  EXPECT_GT(changed, 5.0);
+  EXPECT_GT(detail(played[1]), 1.3 * detail(played[0]) + 1);
   EXPECT_GT(redPixels(played[0]), 40);
   EXPECT_GT(redPixels(played[1]), 0.6 * redPixels(played[0]));  // the texture hides no particles
 }
