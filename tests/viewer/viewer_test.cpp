@@ -263,3 +263,44 @@ TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
 }
 
 }  // namespace
+
+namespace {
+
+// Mean absolute difference of horizontal neighbours over lit pixels (fine detail), grey levels.
+double surfaceDetail(const Rgb& img) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x + 1 < img.width; ++x)
+      if (img.at(x, y)[1] > 60 && img.at(x + 1, y)[1] > 60) sum += std::abs(int(img.at(x, y)[1]) - int(img.at(x + 1, y)[1])), ++n;
+  return n ? sum / n : 0;
+}
+
+TEST(Viewer, ScriptedSurfaceTextureShowsAndIsSavedInThePreset) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("texture");
+  const fs::path preset = dir / "tex.toml";
+  writeText(dir / "s.txt", "0 texture lic:pcd1\n1 texture hatch:pcd2\n2 texture lic:pcd1\n3 save-preset " +
+                               preset.string() + "\n");
+  const std::string common =
+      "'builtin:torus?n=48' --particles 1 --size 240x180 --lock-step --hide-panel --texture-size 512 "
+      "--camera up=0,0,1,el=40 --frames 4 ";
+  Result r = view(common + "--script '" + (dir / "s.txt").string() + "' --screenshot '" + (dir / "tex.png").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(view(common + "--screenshot '" + (dir / "plain.png").string() + "'").code, 0);
+  const Rgb tex = readPng(dir / "tex.png", 240, 180), plain = readPng(dir / "plain.png", 240, 180);
+  ASSERT_EQ(tex.width, 240);
+  ASSERT_EQ(plain.width, 240);
+  std::printf("viewer detail: plain %.1f, lic:pcd1 %.1f\n", surfaceDetail(plain), surfaceDetail(tex));
+  EXPECT_GT(surfaceDetail(tex), 2 * surfaceDetail(plain) + 2);
+  std::ifstream in(preset);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("surface-texture = \"lic:pcd1\""), std::string::npos) << text;
+  // A bad texture name in a script is one line naming the script line, exit 2.
+  writeText(dir / "bad.txt", "0 texture lic:pcd7\n");
+  r = view(common + "--script '" + (dir / "bad.txt").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("texture: expected none"), std::string::npos) << r.output;
+}
+
+}  // namespace
