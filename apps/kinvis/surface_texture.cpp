@@ -74,7 +74,7 @@ SurfaceTextureCache::SurfaceTextureCache(const SurfaceDomain& surface, const Sur
   char line[128];
   std::snprintf(line, sizeof line, "texture atlas %d^2: %d charts, %.0f%% filled, in %.1f s", atlas_.size,
                 atlas_.chartCount, 100 * atlas_.fill, watch.seconds());
-  log::debug(line);
+  log::info(line);
 }
 
 const std::vector<uint8_t>& SurfaceTextureCache::image(const std::string& spec) {
@@ -85,7 +85,9 @@ const std::vector<uint8_t>& SurfaceTextureCache::image(const std::string& spec) 
   KINVIS_CHECK(options.has_value(), "no texture for '" + spec + "'");
   Stopwatch watch;
   std::vector<uint8_t> image = makeOrientedTexture(surface_.mesh(), atlas_, surface_.curvature(), *options);
-  log::debug("surface texture " + spec + " in " + std::to_string(watch.seconds()) + " s");
+  char line[128];
+  std::snprintf(line, sizeof line, "surface texture %s: %d^2 texels in %.1f s", spec.c_str(), atlas_.size, watch.seconds());
+  log::info(line);
   return images_.emplace(spec, std::move(image)).first->second;
 }
 
