@@ -90,14 +90,14 @@ const std::vector<GalleryClip>& galleryClips() {
        GalleryExpect::None,
        0},
       {"texture",
-       "Fig. 17: oriented texture along d2 alone vs. with particles along d1 (shown, not checked)",
+       "Fig. 17: d2 texture alone vs. with d1 particles (shown, not checked)",
        "Fig. 17 (a) and (c), Sec. VIII: a static line integral convolution texture along the second "
        "principal direction, fixed to the surface in its atlas (--surface-texture lic:pcd2), and the "
        "same texture with particles following the first direction over it; the texture keeps the "
        "shading underneath and the particles stay visible. (b), particles alone, is the right half "
        "of the pcd clip.",
        {"(a) texture along d2 alone", kTorusTexture, false},
-       {"(c) texture along d2 + particles along d1", kTorusTexture + "--rules pcd"},
+       {"(c) + particles along d1", kTorusTexture + "--rules pcd"},
        "",
        GalleryExpect::None,
        0},
