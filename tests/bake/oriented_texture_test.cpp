@@ -151,6 +151,41 @@ TEST(OrientedTexture, HatchStrokesFollowTheChosenFieldAndFadeWhereItIsUndefined)
   EXPECT_TRUE(std::all_of(flat.begin(), flat.end(), [](uint8_t v) { return v == 128; }));
 }
 
+TEST(OrientedTexture, ContrastFadesWhereTheFieldIsUnreliable) {
+  // The distorted sphere has umbilic regions: below minAnisotropy texels are neutral grey, in the
+  // fade band contrast is reduced, above twice it full (Sec. VIII: no noise where d1 is undefined).
+  const TriMesh mesh = test::make("builtin:sphere?n=16");
+  AtlasOptions options;
+  options.size = 512;
+  const SurfaceAtlas atlas = test::atlasOf(mesh, options);
+  const AtlasTexels texels = rasterizeAtlas(mesh, atlas);
+  const VertexCurvature curvature = computeCurvature(mesh);
+  const AtlasDirections d = atlasDirections(mesh, atlas, texels, curvature, 1);
+  for (const OrientedTextureStyle style : {OrientedTextureStyle::Lic, OrientedTextureStyle::Hatch}) {
+    OrientedTextureOptions o;
+    o.style = style;
+    o.density = 0.3f;
+    const std::vector<uint8_t> t = makeOrientedTexture(mesh, atlas, curvature, o);
+    double contrast[3] = {0, 0, 0};
+    int64_t count[3] = {0, 0, 0};
+    for (size_t k = 0; k < t.size(); ++k) {
+      if (texels.face[k] < 0) continue;
+      const int bin = d.anisotropy[k] < o.minAnisotropy ? 0 : d.anisotropy[k] < 2 * o.minAnisotropy ? 1 : 2;
+      contrast[bin] += std::abs(double(t[k]) - 128), ++count[bin];
+    }
+    for (int b = 0; b < 3; ++b) contrast[b] /= std::max<int64_t>(1, count[b]);
+    std::printf("%s contrast by anisotropy: < 0.15: %.2f (%ld texels), 0.15-0.3: %.1f (%ld), > 0.3: %.1f (%ld)\n",
+                style == OrientedTextureStyle::Lic ? "lic" : "hatch", contrast[0], long(count[0]), contrast[1],
+                long(count[1]), contrast[2], long(count[2]));
+    ASSERT_GT(count[0], 1000);
+    ASSERT_GT(count[1], 1000);
+    ASSERT_GT(count[2], 1000);
+    EXPECT_LT(contrast[0], 0.5);  // at most rounding
+    EXPECT_LT(contrast[1], 0.8 * contrast[2]);
+    EXPECT_GT(contrast[2], 10.0);
+  }
+}
+
 TEST(OrientedTexture, FlatSurfacesAndGuttersAreGreyAndTheNoiseIsSeeded) {
   const TriMesh plane = test::make("builtin:plane?n=16");
   AtlasOptions options;
