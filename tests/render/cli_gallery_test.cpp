@@ -2,6 +2,7 @@
 // clip's metric differs in the expected direction by a margin, the pages reference every clip,
 // and bad options or an unwritable directory exit 2 with one line.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -49,7 +50,8 @@ std::string firstLine(const std::string& command) {
 class CliGallery : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(::kinvis::test::freshDir("cli_gallery_full"));
+    // One directory per process: ctest runs each test of this suite in its own process, in parallel.
+    dir_ = new fs::path(::kinvis::test::freshDir("cli_gallery_full_" + std::to_string(getpid())));
     result_ =
         new Result(kinvis("gallery -o '" + dir_->string() + "' --size " + std::to_string(kWidth) +
                           "x" + std::to_string(kHeight) + " --frames " + std::to_string(kFrames) +
