@@ -133,6 +133,14 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   parseLook(cli.render, live_.style, live_.scene);
   live_.tf = cli.render.tf;
 
+  const SurfaceTextureCli& t = cli.render.texture;
+  if (textures_ && (t.length != textureCli_.length || t.density != textureCli_.density || t.width != textureCli_.width ||
+                    t.size != textureCli_.size)) {  // a preset changed them: textures made anew
+    textureGl_.clear();
+    textures_.reset();
+    scene_.reset();
+  }
+  textureCli_ = t;
   if (!scene_) {
     SceneContent content;
     const auto* surface = dynamic_cast<const SurfaceDomain*>(input_.domain.get());
@@ -165,21 +173,21 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
 
 void Viewer::setSurfaceTexture(const std::string& spec) {
   const auto* surface = dynamic_cast<const SurfaceDomain*>(input_.domain.get());
-  SurfaceTextureCli cli = cli_.render.texture;
+  SurfaceTextureCli cli = textureCli_;
   cli.spec = spec;
   checkSurfaceTexture(cli, surface != nullptr);
   live_.surfaceTexture = spec;
   live_.scene.surfaceTexture = nullptr;
   if (spec == "none") return;
   if (!textures_) {  // the atlas mesh replaces the plain mesh once, for every texture after
-    textures_ = std::make_unique<SurfaceTextureCache>(*surface, cli_.render.texture);
+    textures_ = std::make_unique<SurfaceTextureCache>(*surface, textureCli_);
     SceneContent content;
     content.atlasMesh = &textures_->atlasMesh();
     scene_ = std::make_unique<SceneRenderer>(content);
   }
   auto& gl = textureGl_[spec];
   if (!gl) gl = std::make_unique<SurfaceTextureGl>(textures_->image(spec), textures_->size());
-  oriented_ = {gl->id(), cli_.render.texture.strength};
+  oriented_ = {gl->id(), textureCli_.strength};
   live_.scene.surfaceTexture = &oriented_;
 }
 

@@ -93,6 +93,7 @@ class Viewer {
   std::unique_ptr<SurfaceTextureCache> textures_;  // atlas built on the first texture asked for
   std::map<std::string, std::unique_ptr<SurfaceTextureGl>> textureGl_;
   SurfaceOrientedTexture oriented_;
+  SurfaceTextureCli textureCli_;  // the texture parameters textures_ was made with
   std::unique_ptr<SimulationWorker> worker_;
   std::unique_ptr<SimSnapshot> front_;
   std::unique_ptr<CameraControl> camera_;
