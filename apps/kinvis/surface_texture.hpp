@@ -22,10 +22,11 @@ const std::vector<std::string>& surfaceTextureChoices();
 struct SurfaceTextureCli {
   std::string spec = "none";  ///< none | lic:pcd1 | lic:pcd2 | hatch:pcd1 | hatch:pcd2
   float length = 0.03f;       ///< stroke length along the field, fraction of the box diagonal
-  float density = 0;          ///< LIC: white noise fraction; hatch: surface fraction under strokes; 0 = by style (0.5, 0.3)
-  float width = 0.003f;       ///< hatch stroke width, fraction of the box diagonal
-  float strength = 1.0f;      ///< how strongly the texture modulates the surface colour, [0, 1]
-  int size = 2048;            ///< atlas texels per side (not for `bake`, which has --atlas-size)
+  float density = 0;  ///< LIC: white noise fraction; hatch: surface fraction under strokes; 0 = by
+                      ///< style (0.5, 0.3)
+  float width = 0.003f;   ///< hatch stroke width, fraction of the box diagonal
+  float strength = 1.0f;  ///< how strongly the texture modulates the surface colour, [0, 1]
+  int size = 2048;        ///< atlas texels per side (not for `bake`, which has --atlas-size)
 };
 
 /// Adds --surface-texture, --texture-length, --texture-density, --texture-width,
@@ -34,8 +35,8 @@ void addSurfaceTextureOptions(CLI::App& command, SurfaceTextureCli& cli, bool wi
 
 /// The texture `spec` asks for with the other options of `cli`, world lengths for a shape of box
 /// diagonal `diagonal`; nullopt for "none". Throws InputError("--surface-texture", ...) etc.
-std::optional<OrientedTextureOptions> parseSurfaceTexture(const SurfaceTextureCli& cli, const std::string& spec,
-                                                          float diagonal);
+std::optional<OrientedTextureOptions> parseSurfaceTexture(const SurfaceTextureCli& cli,
+                                                          const std::string& spec, float diagonal);
 
 /// Throws InputError unless the options are valid and, when a texture is asked for, `isSurface`.
 void checkSurfaceTexture(const SurfaceTextureCli& cli, bool isSurface);

@@ -31,7 +31,8 @@ double lumAt(const Image& image, float x, float y) {
   const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
   const float ax = fx - x0, ay = fy - y0;
   auto at = [&](int i, int j) { return double(image.at(i, j).mean()); };
-  return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
+  return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) +
+         ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
 }
 
 // The bound framebuffer's depth, window depth in [0, 1], row 0 = top (as Image).
@@ -87,8 +88,9 @@ OffscreenRenderer* OrientedTextureRender::renderer_ = nullptr;
 
 // Per visible vertex: the textured / untextured luminance ratio seen by `view` (NaN where hidden,
 // off screen or seen at a grazing angle).
-std::vector<double> modulationAtVertices(const AtlasMesh& mesh, const CameraView& view, const Image& textured,
-                                         const Image& plain, const std::vector<float>& depth) {
+std::vector<double> modulationAtVertices(const AtlasMesh& mesh, const CameraView& view,
+                                         const Image& textured, const Image& plain,
+                                         const std::vector<float>& depth) {
   std::vector<double> out(mesh.positions.size(), NAN);
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     const Vec3f p = mesh.positions[v];
@@ -98,7 +100,8 @@ std::vector<double> modulationAtVertices(const AtlasMesh& mesh, const CameraView
     if (px.x() < 3 || px.y() < 3 || px.x() > kW - 3 || px.y() > kH - 3) continue;
     const Vec4f clip = view.clipFromWorld() * Vec4f(p.x(), p.y(), p.z(), 1);
     const float windowDepth = 0.5f * clip.z() / clip.w() + 0.5f;
-    if (std::abs(depth[size_t(px.y()) * kW + size_t(px.x())] - windowDepth) > 1e-3f) continue;  // hidden
+    if (std::abs(depth[size_t(px.y()) * kW + size_t(px.x())] - windowDepth) > 1e-3f)
+      continue;  // hidden
     const double lit = lumAt(plain, px.x(), px.y());
     if (lit < 0.15) continue;  // too dark for a stable ratio
     out[v] = lumAt(textured, px.x(), px.y()) / lit;
@@ -134,15 +137,20 @@ TEST_F(OrientedTextureRender, TheTextureIsFixedToTheSurfaceUnderACameraChange) {
     if (!std::isnan(ratio[1][w])) shuffled.push_back(std::abs(ratio[0][v] - ratio[1][w]));
     // The shader's modulation 0.35 + 1.3 t of the texel under the vertex (bilinear, GL centres).
     const Vec2f uv = atlasMesh_->uv[v] * float(atlas_->size) - Vec2f(0.5f, 0.5f);
-    const int i = std::clamp(int(std::floor(uv.x())), 0, atlas_->size - 2), j = std::clamp(int(std::floor(uv.y())), 0, atlas_->size - 2);
+    const int i = std::clamp(int(std::floor(uv.x())), 0, atlas_->size - 2),
+              j = std::clamp(int(std::floor(uv.y())), 0, atlas_->size - 2);
     const float fx = std::clamp(uv.x() - i, 0.f, 1.f), fy = std::clamp(uv.y() - j, 0.f, 1.f);
     auto t = [&](int x, int y) { return image[size_t(y) * atlas_->size + x] / 255.0; };
-    const double texel = (1 - fy) * ((1 - fx) * t(i, j) + fx * t(i + 1, j)) + fy * ((1 - fx) * t(i, j + 1) + fx * t(i + 1, j + 1));
+    const double texel = (1 - fy) * ((1 - fx) * t(i, j) + fx * t(i + 1, j)) +
+                         fy * ((1 - fx) * t(i, j + 1) + fx * t(i + 1, j + 1));
     expected.push_back(std::abs(ratio[0][v] - (0.35 + 1.3 * texel)));
   }
   ASSERT_GT(same.size(), 300u);
-  std::printf("modulation at %zu surface points seen from both cameras: median |A - B| %.3f (other points: %.3f), "
-              "median |A - texture| %.3f\n", same.size(), median(same), median(shuffled), median(expected));
+  std::printf(
+      "modulation at %zu surface points seen from both cameras: median |A - B| %.3f (other points: "
+      "%.3f), "
+      "median |A - texture| %.3f\n",
+      same.size(), median(same), median(shuffled), median(expected));
   EXPECT_LT(median(same), 0.04);
   EXPECT_GT(median(shuffled), 3 * median(same));  // the texture does vary over the surface
   EXPECT_LT(median(expected), 0.05);
@@ -152,7 +160,9 @@ TEST_F(OrientedTextureRender, TheTextureIsFixedToTheSurfaceUnderACameraChange) {
 // of the modulation (textured / plain luminance) over a window of radius r.
 Vec2d screenStroke(const Image& textured, const Image& plain, int cx, int cy, int r) {
   double sxx = 0, sxy = 0, syy = 0;
-  auto m = [&](int x, int y) { return textured.at(x, y).mean() / std::max(0.05f, plain.at(x, y).mean()); };
+  auto m = [&](int x, int y) {
+    return textured.at(x, y).mean() / std::max(0.05f, plain.at(x, y).mean());
+  };
   for (int y = cy - r; y <= cy + r; ++y)
     for (int x = cx - r; x <= cx + r; ++x) {
       const double gx = 0.5 * (m(x + 1, y) - m(x - 1, y)), gy = 0.5 * (m(x, y + 1) - m(x, y - 1));
@@ -163,7 +173,8 @@ Vec2d screenStroke(const Image& textured, const Image& plain, int cx, int cy, in
 }
 
 double lineAngle(const Vec2d& a, const Vec2d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / std::numbers::pi;
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 /
+         std::numbers::pi;
 }
 
 TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirection) {
@@ -175,7 +186,8 @@ TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirectio
   const Vec3d p(1.4, 0, 0);
   const TorusCurvature exact = torusCurvatureAt(p, 1.0, 0.4);
   const Image plain = render(view, 0);
-  for (const OrientedTextureStyle style : {OrientedTextureStyle::Lic, OrientedTextureStyle::Hatch}) {
+  for (const OrientedTextureStyle style :
+       {OrientedTextureStyle::Lic, OrientedTextureStyle::Hatch}) {
     Vec2d strokes[2];
     for (int field : {1, 2}) {
       OrientedTextureOptions o;
@@ -187,7 +199,8 @@ TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirectio
       const Image textured = render(view, gl.id());
       strokes[field - 1] = screenStroke(textured, plain, kW / 2, kH / 2, 40);
       const Vec3d d = field == 1 ? exact.dir1 : exact.dir2;
-      const Vec2f a = test::project(view, p.cast<float>()), b = test::project(view, (p + 0.05 * d).cast<float>());
+      const Vec2f a = test::project(view, p.cast<float>()),
+                  b = test::project(view, (p + 0.05 * d).cast<float>());
       const double error = lineAngle(strokes[field - 1], (b - a).cast<double>());
       std::printf("%s pcd%d: rendered strokes %.1f deg from the projected field\n",
                   style == OrientedTextureStyle::Lic ? "lic" : "hatch", field, error);
@@ -199,7 +212,8 @@ TEST_F(OrientedTextureRender, RenderedStrokesFollowTheProjectedPrincipalDirectio
 
 TEST_F(OrientedTextureRender, ShadingStaysUnderTheTexture) {
   // A grey texture (128 everywhere, t = 0.502) changes nothing: colour *= 0.35 + 1.3 t = 1.003.
-  const SurfaceTextureGl grey(std::vector<uint8_t>(size_t(atlas_->size) * atlas_->size, 128), atlas_->size);
+  const SurfaceTextureGl grey(std::vector<uint8_t>(size_t(atlas_->size) * atlas_->size, 128),
+                              atlas_->size);
   Camera c;
   c.up = Vec3f(0, 0, 1);
   c.fitToBox(mesh_->bounds(), 1);

@@ -5,7 +5,8 @@
 namespace kinvis {
 
 SurfaceTextureGl::SurfaceTextureGl(const std::vector<uint8_t>& texels, int size) {
-  KINVIS_CHECK(size > 0 && texels.size() == size_t(size) * size_t(size), "surface texture of the wrong size");
+  KINVIS_CHECK(size > 0 && texels.size() == size_t(size) * size_t(size),
+               "surface texture of the wrong size");
   int mips = 1;
   while ((size >> mips) >= 64 && mips < 3) ++mips;  // a 4-texel gutter lasts two levels
   glCreateTextures(GL_TEXTURE_2D, 1, &id_);
