@@ -40,7 +40,6 @@ float smoothstep(float lo, float hi, float x) {
   return t * t * (3 - 2 * t);
 }
 
-
 // What both styles need: the rasterized atlas, the field in texel space, and each texel's chart.
 struct TextureInput {
   const SurfaceAtlas& atlas;
@@ -56,7 +55,8 @@ float fadeAt(const TextureInput& in, const OrientedTextureOptions& o, int32_t t)
 
 // Follows the field from `start` (texel coordinates) for `steps` one-texel steps in direction
 // sign * field, staying in `chart`; appends the points reached.
-void trace(const TextureInput& in, int32_t chart, Vec2f pos, Vec2f d, int steps, std::vector<Vec2f>& out) {
+void trace(const TextureInput& in, int32_t chart, Vec2f pos, Vec2f d, int steps,
+           std::vector<Vec2f>& out) {
   const int n = in.atlas.size;
   for (int s = 0; s < steps; ++s) {
     const Vec2f next = pos + d;
@@ -72,7 +72,8 @@ void trace(const TextureInput& in, int32_t chart, Vec2f pos, Vec2f d, int steps,
   }
 }
 
-void licImage(const TextureInput& in, const OrientedTextureOptions& o, std::vector<uint8_t>& image) {
+void licImage(const TextureInput& in, const OrientedTextureOptions& o,
+              std::vector<uint8_t>& image) {
   const int n = in.atlas.size;
   const float p = o.density;
   const int steps = std::max(1, int(std::lround(0.5 * o.strokeLength * in.atlas.texelsPerWorld)));
@@ -89,13 +90,15 @@ void licImage(const TextureInput& in, const OrientedTextureOptions& o, std::vect
       for (float sign : {1.f, -1.f}) {
         line.clear();
         trace(in, chart, Vec2f(i + 0.5f, j + 0.5f), sign * in.dirs.direction[t], steps, line);
-        for (const Vec2f& q : line) sum += noiseAt(o.seed, uint32_t(int(q.y()) * n + int(q.x())), p);
+        for (const Vec2f& q : line)
+          sum += noiseAt(o.seed, uint32_t(int(q.y()) * n + int(q.x())), p);
         count += int(line.size());
       }
       // The mean of `count` noise samples has spread sqrt(p (1-p) / count): scale it to a fixed
       // contrast, faded to grey where the principal directions are unreliable.
       const float z = (sum / count - p) / std::sqrt(p * (1 - p) / count);
-      image[t] = uint8_t(std::lround(std::clamp(0.5f + 0.2f * fadeAt(in, o, t) * z, 0.f, 1.f) * 255));
+      image[t] =
+          uint8_t(std::lround(std::clamp(0.5f + 0.2f * fadeAt(in, o, t) * z, 0.f, 1.f) * 255));
     }
 }
 
@@ -115,15 +118,18 @@ void drawSegment(const TextureInput& in, int32_t chart, const Vec2f& a, const Ve
       if (in.chart[t] != chart) continue;
       const Vec2f c(i + 0.5f, j + 0.5f);
       const float h = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.f, 1.f) : 0.f;
-      const float coverage = std::clamp(r + 0.5f - (c - a - h * ab).norm(), 0.f, 1.f);  // one-texel ramp
+      const float coverage =
+          std::clamp(r + 0.5f - (c - a - h * ab).norm(), 0.f, 1.f);  // one-texel ramp
       cover[t] = std::max(cover[t], coverage);
     }
 }
 
-void hatchImage(const TextureInput& in, const OrientedTextureOptions& o, std::vector<uint8_t>& image) {
+void hatchImage(const TextureInput& in, const OrientedTextureOptions& o,
+                std::vector<uint8_t>& image) {
   const int n = in.atlas.size;
   const float tpw = float(in.atlas.texelsPerWorld);
-  const float length = std::max(2.f, o.strokeLength * tpw), width = std::max(1.f, o.strokeWidth * tpw);
+  const float length = std::max(2.f, o.strokeLength * tpw),
+              width = std::max(1.f, o.strokeWidth * tpw);
   // Seeds on a jittered grid whose cell holds one stroke: length * width / spacing^2 = density.
   const float spacing = std::sqrt(length * width / o.density);
   const int cells = int(std::ceil(n / spacing));
@@ -133,7 +139,8 @@ void hatchImage(const TextureInput& in, const OrientedTextureOptions& o, std::ve
   for (int cj = 0; cj < cells; ++cj)
     for (int ci = 0; ci < cells; ++ci) {
       const uint32_t cell = uint32_t(cj * cells + ci);
-      const Vec2f seed((ci + noiseUniform(o.seed, 2 * cell)) * spacing, (cj + noiseUniform(o.seed, 2 * cell + 1)) * spacing);
+      const Vec2f seed((ci + noiseUniform(o.seed, 2 * cell)) * spacing,
+                       (cj + noiseUniform(o.seed, 2 * cell + 1)) * spacing);
       const int si = int(seed.x()), sj = int(seed.y());
       if (si >= n || sj >= n) continue;
       const int32_t t = sj * n + si, chart = in.chart[t];
@@ -146,7 +153,7 @@ void hatchImage(const TextureInput& in, const OrientedTextureOptions& o, std::ve
       for (size_t k = 0; k + 1 < backward.size(); ++k)
         drawSegment(in, chart, backward[k], backward[k + 1], 0.5f * width, cover);
     }
-  // Dark strokes on a slightly light ground, so the mean stays near grey; faded like LIC.
+    // Dark strokes on a slightly light ground, so the mean stays near grey; faded like LIC.
 #pragma omp parallel for schedule(static)
   for (int64_t t = 0; t < int64_t(cover.size()); ++t) {
     if (in.chart[t] < 0 || in.dirs.direction[t].isZero()) continue;
@@ -157,8 +164,9 @@ void hatchImage(const TextureInput& in, const OrientedTextureOptions& o, std::ve
 
 }  // namespace
 
-AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas, const AtlasTexels& texels,
-                                const VertexCurvature& curvature, int field) {
+AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas,
+                                const AtlasTexels& texels, const VertexCurvature& curvature,
+                                int field) {
   KINVIS_CHECK(curvature.size() == mesh.vertexCount(), "curvature of another mesh");
   const std::vector<Vec3d>& dir = field == 2 ? curvature.d2 : curvature.d1;
   AtlasDirections out;
@@ -174,7 +182,8 @@ AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas, 
     if (f < 0) continue;
     const auto& tri = mesh.triangles[f];
     const Vec3d p0 = mesh.positions[tri[0]].cast<double>();
-    const Vec3d e1 = mesh.positions[tri[1]].cast<double>() - p0, e2 = mesh.positions[tri[2]].cast<double>() - p0;
+    const Vec3d e1 = mesh.positions[tri[1]].cast<double>() - p0,
+                e2 = mesh.positions[tri[2]].cast<double>() - p0;
     const Vec2d w = planeCoords(e1, e2, texels.point[t].cast<double>() - p0);
     const double bary[3] = {1 - w.x() - w.y(), w.x(), w.y()};
     // A line field: align each corner's direction with the first corner's before blending.
@@ -195,29 +204,35 @@ AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas, 
 }
 
 std::vector<uint8_t> makeOrientedTexture(const TriMesh& mesh, const SurfaceAtlas& atlas,
-                                         const VertexCurvature& curvature, const OrientedTextureOptions& options) {
+                                         const VertexCurvature& curvature,
+                                         const OrientedTextureOptions& options) {
   if (options.field != 1 && options.field != 2)
-    throw InputError("oriented texture field", "", std::to_string(options.field) + "; expected 1 or 2");
+    throw InputError("oriented texture field", "",
+                     std::to_string(options.field) + "; expected 1 or 2");
   if (!(options.strokeLength > 0))
-    throw InputError("oriented texture stroke length", "", "expected a positive length in world units");
+    throw InputError("oriented texture stroke length", "",
+                     "expected a positive length in world units");
   if (!(options.density > 0 && options.density < 1))
     throw InputError("oriented texture density", "", "expected a fraction between 0 and 1");
   if (!(options.strokeWidth > 0))
-    throw InputError("oriented texture stroke width", "", "expected a positive width in world units");
+    throw InputError("oriented texture stroke width", "",
+                     "expected a positive width in world units");
   if (!(options.minAnisotropy >= 0 && options.minAnisotropy < 0.5f))
     throw InputError("oriented texture minimum anisotropy", "", "expected 0 <= value < 0.5");
 
   TextureInput in{atlas, rasterizeAtlas(mesh, atlas), {}, {}};
   in.dirs = atlasDirections(mesh, atlas, in.texels, curvature, options.field);
   in.chart.resize(in.texels.face.size());
-  for (size_t t = 0; t < in.chart.size(); ++t) in.chart[t] = in.texels.face[t] < 0 ? -1 : atlas.chartOfFace[in.texels.face[t]];
+  for (size_t t = 0; t < in.chart.size(); ++t)
+    in.chart[t] = in.texels.face[t] < 0 ? -1 : atlas.chartOfFace[in.texels.face[t]];
   std::vector<uint8_t> image(size_t(atlas.size) * atlas.size, 128);
   if (options.style == OrientedTextureStyle::Hatch) {
     hatchImage(in, options, image);
   } else {
     licImage(in, options, image);
   }
-  for (const auto& [to, from] : gutterSources(in.texels.face, atlas.size, atlas.gutter)) image[to] = image[from];
+  for (const auto& [to, from] : gutterSources(in.texels.face, atlas.size, atlas.gutter))
+    image[to] = image[from];
   return image;
 }
 

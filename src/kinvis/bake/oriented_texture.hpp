@@ -17,15 +17,18 @@ enum class OrientedTextureStyle {
   Hatch,  ///< short dark anti-aliased strokes along the field from seeds on a jittered grid
 };
 
-/// Parameters of makeOrientedTexture. Like the particles' (Sec. VIII): primitive size (strokeWidth),
-/// density and stroke length.
+/// Parameters of makeOrientedTexture. Like the particles' (Sec. VIII): primitive size
+/// (strokeWidth), density and stroke length.
 struct OrientedTextureOptions {
   OrientedTextureStyle style = OrientedTextureStyle::Lic;
-  int field = 1;                ///< 1 = first principal direction (d1), 2 = second (d2)
-  float strokeLength = 0.1f;    ///< LIC kernel length / hatch stroke length along the field, world units
-  float density = 0.5f;         ///< LIC: fraction of white noise texels; hatch: fraction of the surface under strokes; in (0, 1)
+  int field = 1;  ///< 1 = first principal direction (d1), 2 = second (d2)
+  float strokeLength =
+      0.1f;              ///< LIC kernel length / hatch stroke length along the field, world units
+  float density = 0.5f;  ///< LIC: fraction of white noise texels; hatch: fraction of the surface
+                         ///< under strokes; in (0, 1)
   float strokeWidth = 0.01f;    ///< hatch: stroke width, world units (at least one texel is drawn)
-  float minAnisotropy = 0.15f;  ///< below this (|k1|-|k2|)/(|k1|+|k2|) the texture is flat grey; full contrast at twice it
+  float minAnisotropy = 0.15f;  ///< below this (|k1|-|k2|)/(|k1|+|k2|) the texture is flat grey;
+                                ///< full contrast at twice it
   uint32_t seed = 1;            ///< white-noise seed
 };
 
@@ -38,8 +41,9 @@ struct AtlasDirections {
 
 /// Interpolates the chosen field (1 or 2) of `curvature` to every texel's surface point and maps it
 /// into the chart's texel frame.
-AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas, const AtlasTexels& texels,
-                                const VertexCurvature& curvature, int field);
+AtlasDirections atlasDirections(const TriMesh& mesh, const SurfaceAtlas& atlas,
+                                const AtlasTexels& texels, const VertexCurvature& curvature,
+                                int field);
 
 /// An R8 atlas image (size*size, row-major, row j = texel row j): LIC of white noise or hatching
 /// along the chosen field, fading to 128 (grey) where the field is undefined; gutters hold copies
