@@ -2,16 +2,19 @@
 // The viewer's state and main loop (internal to `kinvis view`; see viewer.hpp). Split by concept:
 // viewer_app.cpp (loop, input, outputs), viewer_panel.cpp (the ImGui panel),
 // viewer_actions.cpp (script actions, presets, live changes pushed to the simulation).
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "kinvis/core/timer.hpp"
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/particles/rule.hpp"
 #include "kinvis/render/frame_sink.hpp"
 #include "kinvis/render/scene_renderer.hpp"
+#include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/window_context.hpp"
-#include "kinvis/core/timer.hpp"
+#include "surface_texture.hpp"
 #include "viewer/camera_control.hpp"
 #include "viewer/control_point_editor.hpp"
 #include "viewer/ptf_rebuilder.hpp"
@@ -37,6 +40,7 @@ struct LiveSettings {
   ParticleStyle style;
   SceneSettings scene;
   std::string tf;  ///< volume rendering TF (file or preset), "" = by input
+  std::string surfaceTexture = "none";  ///< --surface-texture shown now (Sec. VIII)
 };
 
 /// The rule called `name` in `rules`, or nullptr.
@@ -67,6 +71,8 @@ class Viewer {
   /// Sets the PTF from a `ptf` script argument ("iso": isovalues; "points": scalar, weight
   /// pairs, absolute scalars) and starts its rebuild (viewer_ptf_editor.cpp).
   void setPtf(const std::string& kind, const std::vector<double>& numbers);
+  /// Shows oriented texture `spec` (a --surface-texture value); each is computed once, then cached.
+  void setSurfaceTexture(const std::string& spec);
 
  private:
   void openSession(const ViewCli& cli, bool reuseInput);
@@ -97,6 +103,10 @@ class Viewer {
   LoadedInput input_;
   Box3 box_;
   std::unique_ptr<SceneRenderer> scene_;
+  std::unique_ptr<SurfaceTextureCache> textures_;  // atlas built on the first texture asked for
+  std::map<std::string, std::unique_ptr<SurfaceTextureGl>> textureGl_;
+  SurfaceOrientedTexture oriented_;
+  SurfaceTextureCli textureCli_;  // the texture parameters textures_ was made with
   std::unique_ptr<SimulationWorker> worker_;
   std::unique_ptr<SimSnapshot> front_;
   std::unique_ptr<CameraControl> camera_;
