@@ -15,6 +15,7 @@ namespace fs = std::filesystem;
 using ::kinvis::test::kinvis;
 using ::kinvis::test::readJson;
 using ::kinvis::test::readPng;
+using ::kinvis::test::redPixels;
 using ::kinvis::test::Rgb;
 using Result = ::kinvis::test::RunResult;
 
@@ -35,16 +36,6 @@ double detail(const Rgb& img) {
       ++n;
     }
   return n > 0 ? sum / n : 0;
-}
-
-int redPixels(const Rgb& img) {
-  int n = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      const unsigned char* p = img.at(x, y);
-      n += (p[0] > 90 && p[0] > 2 * p[1] + 30 && p[0] > 2 * p[2] + 30) ? 1 : 0;
-    }
-  return n;
 }
 
 TEST(CliTexture, BadValuesAndVolumeInputsExitTwoWithOneLine) {
