@@ -21,23 +21,11 @@
 #include "play_options.hpp"
 #include "render_job.hpp"
 #include "viewer/camera_control.hpp"
+#include "viewer/control_point_editor.hpp"
 
 namespace kinvis::app {
 
 namespace {
-
-// The particle TF the panel edits: one band of the value range, or every value.
-struct PtfBand {
-  bool all = true;
-  float center = 0.5f, width = 0.1f;  ///< relative to the value range
-};
-
-ParticleTransferFunction bandPtf(const PtfBand& band, const ScalarVolume& volume) {
-  const auto [lo, hi] = volume.valueRange();
-  const double range = double(hi) - double(lo);
-  const double c = lo + band.center * range, w = std::max(1e-4, double(band.width)) * range;
-  return ParticleTransferFunction({c - w, c - 0.5 * w, c + 0.5 * w, c + w}, {0, 1, 1, 0});
-}
 
 class PlayWindow {
  public:
@@ -51,7 +39,10 @@ class PlayWindow {
     }
     data_ = loadBake(cli.dir, /*withTracks=*/true);  // tracks too: the panel can switch to them
     applyPlayPtf(cli, data_, play_);
-    band_.all = !play_.ptf.has_value();
+    if (data_.isVolume()) {
+      histogram_ = valueHistogram(*data_.volume, 96);
+      resetPtfPoints(play_.ptf ? *play_.ptf : ParticleTransferFunction::everywhere(*data_.volume));
+    }
     fps_ = float(cli.fps > 0 ? cli.fps : data_.fps);
     window_ = std::make_unique<WindowContext>(width, height, "kinvis play - " + cli.dir, cli.frames == 0);
     IMGUI_CHECKVERSION();
@@ -101,7 +92,6 @@ class PlayWindow {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     handleInput(h);
-    if (data_.isVolume()) play_.ptf = band_.all ? std::nullopt : std::optional(bandPtf(band_, *data_.volume));
     Stopwatch watch;
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, w, h);
@@ -156,12 +146,7 @@ class PlayWindow {
     ImGui::ColorEdit3("particles", play_.particleColor.data());
     if (data_.isVolume()) {
       ImGui::Separator();
-      ImGui::Text("particle TF");
-      ImGui::Checkbox("all values", &band_.all);
-      if (!band_.all) {
-        ImGui::SliderFloat("value", &band_.center, 0.0f, 1.0f, "%.3f");
-        ImGui::SliderFloat("width", &band_.width, 0.005f, 0.5f, "%.3f");
-      }
+      drawPtfEditor();
       ImGui::SliderFloat("volume opacity", &settings_.volume.opacityScale, 0.0f, 4.0f);
     } else {
       ImGui::ColorEdit3("surface", settings_.surface.color.data());
@@ -172,11 +157,38 @@ class PlayWindow {
     ImGui::End();
   }
 
+  // The particle TF editor (Sec. V-B: chosen at playback, no re-bake): the same control-point
+  // widget as the viewer's, over the histogram; every edit applies on the next frame.
+  void drawPtfEditor() {
+    const auto [lo, hi] = data_.volume->valueRange();
+    static const ControlPointLook look{"particle TF: which values show particles", IM_COL32(255, 150, 40, 255),
+                                       IM_COL32(70, 90, 140, 255), IM_COL32(255, 150, 40, 70), 2};
+    if (ptfEditor_.draw("ptf", ptfPoints_, histogram_, lo, hi, look).changed) {
+      try {
+        play_.ptf = ptfFromControlPoints(ptfPoints_);
+      } catch (const std::exception&) {
+        // points moved past each other in the middle of a drag: keep the last valid PTF
+      }
+    }
+    if (ImGui::Button("all values")) resetPtfPoints(ParticleTransferFunction::everywhere(*data_.volume));
+  }
+
+  void resetPtfPoints(const ParticleTransferFunction& ptf) {
+    ptfPoints_.clear();
+    ptfEditor_.reset();
+    for (size_t k = 0; k < ptf.scalars().size(); ++k) {
+      ptfPoints_.push_back({ptf.scalars()[k], float(ptf.weights()[k]), IM_COL32(255, 150, 40, 255)});
+    }
+    play_.ptf = ptf;
+  }
+
   const PlayCli& cli_;
   BakeData data_;
   PlaySettings play_;
   SceneSettings settings_;
-  PtfBand band_;
+  ControlPointEditor ptfEditor_;
+  std::vector<ControlPoint> ptfPoints_;
+  std::vector<float> histogram_;
   std::unique_ptr<WindowContext> window_;
   std::unique_ptr<BakePlayer> player_;
   std::unique_ptr<CameraControl> camera_;

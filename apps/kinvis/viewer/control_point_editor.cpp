@@ -95,4 +95,25 @@ ControlPointEdit ControlPointEditor::draw(const char* id, std::vector<ControlPoi
   return edit;
 }
 
+std::vector<float> valueHistogram(const ScalarVolume& volume, int bins) {
+  const auto [lo, hi] = volume.valueRange();
+  const double range = hi > lo ? double(hi) - double(lo) : 1.0;
+  std::vector<float> histogram(size_t(bins), 0.0f);
+  for (float v : volume.values) {
+    const int bin = std::clamp(int((double(v) - lo) / range * bins), 0, bins - 1);
+    histogram[size_t(bin)] += 1.0f;
+  }
+  float top = 0;
+  for (float& c : histogram) top = std::max(top, c = std::log1p(c));
+  for (float& c : histogram) c /= top > 0 ? top : 1.0f;
+  return histogram;
+}
+
+ParticleTransferFunction ptfFromControlPoints(const std::vector<ControlPoint>& points) {
+  std::vector<double> scalars, weights;
+  for (const ControlPoint& p : points)
+    scalars.push_back(p.scalar), weights.push_back(std::clamp(double(p.height), 0.0, 1.0));
+  return ParticleTransferFunction(std::move(scalars), std::move(weights));
+}
+
 }  // namespace kinvis::app

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "kinvis/volume/particle_tf.hpp"
+#include "kinvis/volume/scalar_volume.hpp"
+
 namespace kinvis::app {
 
 /// One control point: an absolute scalar, a height in [0, 1] and the fill colour of its marker.
@@ -50,6 +53,13 @@ class ControlPointEditor {
  private:
   int selected_ = -1;
 };
+
+/// Log-count histogram of the volume's values over its value range, `bins` bars scaled to [0, 1]
+/// (log counts, so the few voxels of the interesting material still show).
+std::vector<float> valueHistogram(const ScalarVolume& volume, int bins);
+
+/// The PTF whose control points are `points` (heights clamped to [0, 1]).
+ParticleTransferFunction ptfFromControlPoints(const std::vector<ControlPoint>& points);
 
 /// Inserts a point keeping scalars sorted; its index.
 int insertControlPoint(std::vector<ControlPoint>& points, const ControlPoint& point);

@@ -24,12 +24,6 @@ const VolumeDomain* volumeDomain(const std::shared_ptr<const Domain>& domain) {
   return dynamic_cast<const VolumeDomain*>(domain.get());
 }
 
-ParticleTransferFunction ptfFromPoints(const std::vector<ControlPoint>& points) {
-  std::vector<double> scalars, weights;
-  for (const ControlPoint& p : points)
-    scalars.push_back(p.scalar), weights.push_back(std::clamp(double(p.height), 0.0, 1.0));
-  return ParticleTransferFunction(std::move(scalars), std::move(weights));
-}
 }  // namespace
 
 void Viewer::resetPtfEditor() {
@@ -110,7 +104,7 @@ void Viewer::requestPtf(const ParticleTransferFunction& ptf) {
 void Viewer::pollPtfRebuild(bool inFrame) {
   if (ptfPending_ && (ptfApplyNow_ || clock_.seconds() - ptfChangedAt_ >= kPtfDebounceSeconds)) {
     ptfPending_ = ptfApplyNow_ = false;
-    requestPtf(ptfFromPoints(ptfPoints_));
+    requestPtf(ptfFromControlPoints(ptfPoints_));
   }
   if (!ptfBuilder_) return;
   if (inFrame && ptfBuilder_->busy())

@@ -18,20 +18,7 @@ void Viewer::resetTfEditor() {
 }
 
 void Viewer::prepareHistogram() {
-  const ScalarVolume& volume = *input_.volume;
-  const auto [lo, hi] = volume.valueRange();
-  const double range = hi > lo ? double(hi) - double(lo) : 1.0;
-  if (histogram_.empty()) {  // log counts: the few voxels of the interesting material still show
-    histogram_.assign(96, 0.0f);
-    for (float v : volume.values) {
-      const int bin = std::clamp(int((double(v) - lo) / range * double(histogram_.size())), 0,
-                                 int(histogram_.size()) - 1);
-      histogram_[size_t(bin)] += 1.0f;
-    }
-    float top = 0;
-    for (float& c : histogram_) top = std::max(top, c = std::log1p(c));
-    for (float& c : histogram_) c /= top > 0 ? top : 1.0f;
-  }
+  if (histogram_.empty()) histogram_ = valueHistogram(*input_.volume, 96);
 }
 
 void Viewer::prepareTfEditor() {
