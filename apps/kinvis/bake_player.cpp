@@ -107,6 +107,7 @@ BakePlayer::BakePlayer(const BakeData& data, const TransferFunction& tf) : data_
   scene_ = std::make_unique<SceneRenderer>(content);
   if (data.isVolume()) {
     decoder_ = std::make_unique<TemporalVolumeDecoder>(*data.particles);
+    allValues_ = ParticleTransferFunction::everywhere(*data.volume);  // scans the volume: once
     gpuBytes_ = decoder_->gpuBytes();
     scene_->volumePass()->setParticleVolume(decoder_->texture(), data.grid);
   } else {
@@ -141,14 +142,12 @@ void BakePlayer::buildInstances(const CameraView& view, int frame, const PlaySet
   const LoopedSequence& loop = data_.tracks;
   const LoopSample* s = loop.frame(frame);
   const size_t n = loop.frameSize(frame);
-  set_.resize(0);
-  frames_.resize(0);
+  set_.resize(n);  // room for all, trimmed to the kept ones below (one resize, not one per particle)
+  frames_.resize(n);
+  size_t k = 0;
   for (size_t i = 0; i < n; ++i) {
     if (levelRank(s[i].id) >= play.density) continue;  // the same nesting as the texture levels
     if (data_.isVolume() && play.ptf && !(play.ptf->at(s[i].iso) > 0)) continue;
-    const size_t k = set_.size();
-    set_.resize(k + 1);
-    frames_.resize(k + 1);
     set_.px[k] = s[i].x, set_.py[k] = s[i].y, set_.pz[k] = s[i].z;
     set_.dx[k] = s[i].dx, set_.dy[k] = s[i].dy, set_.dz[k] = s[i].dz;
     set_.face[k] = -1, set_.u[k] = set_.v[k] = 0;
@@ -157,7 +156,10 @@ void BakePlayer::buildInstances(const CameraView& view, int frame, const PlaySet
     frames_.cx[k] = frames_.cy[k] = frames_.cz[k] = 0;
     frames_.anisotropy[k] = frames_.k1[k] = frames_.k2[k] = 0;
     frames_.gradientMagnitude[k] = 1;
+    ++k;
   }
+  set_.resize(k);
+  frames_.resize(k);
   ParticleStyle style = play.style;
   style.color = play.particleColor;
   appearance_.setStyle(style);
@@ -185,12 +187,10 @@ void BakePlayer::draw(const CameraView& view, SceneSettings settings, int frame,
   }
   if (data_.isVolume()) {
     VolumePass& volume = *scene_->volumePass();
-    const ParticleTransferFunction everywhere = ParticleTransferFunction::everywhere(*data_.volume);
-    const ParticleTransferFunction& ptf = play.ptf ? *play.ptf : everywhere;
-    if (!ptfSet_ || !ptfInUse_ || ptfInUse_->scalars() != ptf.scalars() || ptfInUse_->weights() != ptf.weights()) {
-      volume.setParticleTransferFunction(ptf);
+    const ParticleTransferFunction& ptf = play.ptf ? *play.ptf : *allValues_;
+    if (!ptfInUse_ || ptfInUse_->scalars() != ptf.scalars() || ptfInUse_->weights() != ptf.weights()) {
+      volume.setParticleTransferFunction(ptf);  // a table upload, only when the PTF changed
       ptfInUse_ = ptf;
-      ptfSet_ = true;
     }
     if (play.tracks) {
       volume.setParticleVolume(0, data_.grid);

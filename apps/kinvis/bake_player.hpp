@@ -88,8 +88,8 @@ class BakePlayer {
   GLuint layers_ = 0;
   std::unique_ptr<SurfaceTextureGl> texture_;
   std::unique_ptr<TemporalVolumeDecoder> decoder_;
-  std::optional<ParticleTransferFunction> ptfInUse_;
-  bool ptfSet_ = false;
+  std::optional<ParticleTransferFunction> ptfInUse_;   ///< last PTF given to the volume pass
+  std::optional<ParticleTransferFunction> allValues_;  ///< volume: the PTF when none is chosen
   size_t gpuBytes_ = 0;
   Appearance appearance_;
   ParticleSet set_;

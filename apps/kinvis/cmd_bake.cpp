@@ -41,7 +41,7 @@ struct BakeCli {
   SurfaceTextureCli texture;    ///< --surface-texture: a static oriented texture in the atlas (Sec. VIII)
 };
 
-// Every frame's samples, as a JSON object of the numbers a reader wants first.
+// The seam measure as it appears in manifest.json.
 nlohmann::json seamJson(const SeamMeasure& m) {
   return {{"seam_difference", m.seam}, {"consecutive_difference_median", m.consecutive}, {"ratio", m.ratio}};
 }

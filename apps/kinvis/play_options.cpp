@@ -2,6 +2,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/look/particle_style.hpp"
+#include "sim_options.hpp"
 
 namespace kinvis::app {
 
@@ -55,21 +56,7 @@ void applyPlayPtf(const PlayCli& cli, const BakeData& data, PlaySettings& play) 
   if (cli.iso.empty() && cli.ptf.empty()) return;
   const char* option = cli.iso.empty() ? "--ptf" : "--iso";
   if (!data.isVolume()) throw InputError(option, "", "applies to volume bakes; " + data.dir + " is a surface bake");
-  std::vector<double> isos;
-  size_t start = 0;
-  while (start <= cli.iso.size() && !cli.iso.empty()) {
-    const size_t comma = cli.iso.find(',', start);
-    const std::string item = cli.iso.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    try {
-      size_t used = 0;
-      isos.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError("--iso", "", "'" + item + "': expected isovalues V[,V2...]");
-    }
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<double> isos = parseIsovalues(cli.iso);
   if (!isos.empty()) {  // particles of a whole-volume bake lie on every level: a visible band
     const auto [lo, hi] = data.volume->valueRange();
     play.ptf = ParticleTransferFunction::narrow(isos, 0.02 * (double(hi) - double(lo)));

@@ -96,6 +96,15 @@ void rejectVolumeOptions(const SimulationCli& cli) {
 
 }  // namespace
 
+std::vector<double> parseIsovalues(const std::string& text) {
+  std::vector<double> isos;
+  for (const std::string& v : splitList(text, ','))
+    isos.push_back(parseFloat(v, "--iso", "isovalues V[,V2...]"));
+  if (!text.empty() && isos.empty())
+    throw InputError("--iso", "", "'" + text + "': expected isovalues V[,V2...]");
+  return isos;
+}
+
 LoadedInput loadInput(const SimulationCli& cli) {
   setThreadCount(cli.threads);
   const RawVolumeOptions raw{cli.dims, cli.type, cli.spacingText, cli.headerBytes, cli.endian};
@@ -106,11 +115,7 @@ LoadedInput loadInput(const SimulationCli& cli) {
     return in;
   }
   auto volume = std::make_shared<ScalarVolume>(loadVolume(cli.input, raw));
-  std::vector<double> isos;
-  for (const std::string& v : splitList(cli.iso, ','))
-    isos.push_back(parseFloat(v, "--iso", "isovalues V[,V2...]"));
-  if (!cli.iso.empty() && isos.empty())
-    throw InputError("--iso", "", "'" + cli.iso + "': expected isovalues V[,V2...]");
+  const std::vector<double> isos = parseIsovalues(cli.iso);
   if (!isos.empty() && !cli.ptf.empty())
     throw InputError("--iso", "", "give --iso or --ptf, not both");
   FieldOptions fields;

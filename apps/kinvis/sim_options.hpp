@@ -54,6 +54,8 @@ void addSimulationOptions(CLI::App& command, SimulationCli& cli);
 /// Loads the input and builds its domain (mesh: SurfaceDomain; volume: VolumeDomain with the
 /// PTF of --iso / --ptf). Throws InputError for bad files or options.
 LoadedInput loadInput(const SimulationCli& cli);
+/// The values of an `--iso V[,V2...]` option (empty text: none); InputError("--iso", ...) else.
+std::vector<double> parseIsovalues(const std::string& text);
 /// loadInput(cli).domain.
 std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli);
 /// Builds the simulation with the rules and parameters the options ask for.

@@ -112,11 +112,20 @@ TEST(CliBake, DensitySliderBlendsBetweenLevels) {
 }
 
 TEST(CliBake, TracksPlayAsParticles) {
-  const fs::path png = ::kinvis::test::freshDir("cli_bake_tracks") / "tracks.png";
-  const Result r = kinvis("play '" + surfaceBake().string() + "' --tracks --particle-color 1,0,0 --size 320x240 -o '" +
-                          png.string() + "'");
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_GT(redPixels(readPng(png, 320, 240)), 100);
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_tracks");
+  auto shot = [&](const std::string& name, const std::string& options) {
+    const fs::path png = dir / (name + ".png");
+    const Result r = kinvis("play '" + surfaceBake().string() + "' --particle-color 1,0,0 --size 320x240 " + options +
+                            " -o '" + png.string() + "'");
+    EXPECT_EQ(r.code, 0) << r.output;
+    return readPng(png, 320, 240);
+  };
+  const Rgb tracks = shot("tracks", "--tracks"), quarter = shot("quarter", "--tracks --density 0.25"),
+            textures = shot("textures", "");
+  EXPECT_GT(redPixels(tracks), 100);
+  // Drawn as 4-pixel points from the tracks, not the texture discs; thinned by the same ranks.
+  EXPECT_GT(meanDifference(tracks, textures), 1.0);
+  EXPECT_LT(redPixels(quarter), 0.45 * redPixels(tracks));
 }
 
 TEST(CliBake, DamagedOrNewerBakesAreOneLineAndExitTwo) {
