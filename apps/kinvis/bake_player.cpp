@@ -163,7 +163,8 @@ void BakePlayer::buildInstances(const CameraView& view, int frame, const PlaySet
   ParticleStyle style = play.style;
   style.color = play.particleColor;
   appearance_.setStyle(style);
-  const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+  ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+  info.hiddenSide = scene_->hiddenSideSign(view);
   appearance_.update(set_, frames_, info, instances_);
 }
 

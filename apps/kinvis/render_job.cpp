@@ -139,7 +139,8 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   auto lookAt = [&](const CameraView& view) {
     if (!drawParticles) return;
     sim->refreshFrames();
-    const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+    ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+    info.hiddenSide = renderer.scene().hiddenSideSign(view);
     appearance.update(sim->particles(), sim->frames(), info, instances,
                       wantDensity ? sim->neighbors().density.data() : nullptr);
   };

@@ -359,7 +359,9 @@ void Viewer::updateInstances(const CameraView& view, bool fresh) {
   if (!(fresh || styleChanged_ || (viewChanged && !strokes))) return;
   instancesView_ = view.viewFromWorld;
   styleChanged_ = false;
-  const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+  ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
+  // Strokes are not recomputed for a new view alone, so they keep the far side too.
+  info.hiddenSide = strokes || !scene_ ? 0.f : scene_->hiddenSideSign(view);
   const bool density = live_.style.shape == ParticleShape::Density;
   appearance_.update(front_->particles, front_->frames, info, instances_,
                      density ? front_->density.data() : nullptr);

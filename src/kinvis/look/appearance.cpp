@@ -8,11 +8,13 @@
 namespace kinvis {
 
 namespace {
-const Vec3f kWarm(1.0f, 0.22f, 0.04f);  // colour temperature: approaching
-const Vec3f kCool(0.12f, 0.42f, 1.0f);  // colour temperature: receding
+const Vec3f kWarm(1.0f, 0.22f, 0.04f);         // colour temperature: approaching
+const Vec3f kCool(0.12f, 0.42f, 1.0f);         // colour temperature: receding
 const Vec3f kSilhouette(0.04f, 0.06f, 0.18f);  // view colouring: where the surface turns away
 
-inline Vec3f clamp01(const Vec3f& c) { return c.cwiseMax(0.0f).cwiseMin(1.0f); }
+inline Vec3f clamp01(const Vec3f& c) {
+  return c.cwiseMax(0.0f).cwiseMin(1.0f);
+}
 }  // namespace
 
 uint32_t packRgba(const Vec3f& color) {
@@ -68,6 +70,8 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
   out.resize(n);
   color_.resize(n);
   tail_.resize(n);
+  const bool hide = view.hiddenSide != 0 && haveFrames;
+  hidden_.assign(hide ? n : 0, 0);
   const float tailRate = 1.0f / (1.0f + std::max(0.0f, style_.strokeFrames));
   const float blend = std::clamp(style_.colorBlend, 0.01f, 1.0f);
   const bool worldSize =
@@ -78,7 +82,9 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
     const Vec3f p = particles.position(i);
     const Vec3f toEye = (view.eye - p).normalized();
     Vec3f normal = haveFrames ? frames.normal(i) : toEye;
-    if (normal.dot(toEye) < 0) normal = -normal;  // two-sided: the side the viewer sees
+    const float towardEye = normal.dot(toEye);
+    if (hide) hidden_[i] = view.hiddenSide * towardEye < -kHiddenSideCos;
+    if (towardEye < 0) normal = -normal;  // two-sided: the side the viewer sees
 
     Vec3f c = style_.color;
     if (scalarMode) c = plasmaColor(scalarOf(frames, i) / scalarMax_);
@@ -130,6 +136,12 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
     inst.rgba = packRgba(c);
   }
 
+  if (hide) {  // history is kept for every particle, so one coming round the silhouette blends on
+    size_t kept = 0;
+    for (size_t i = 0; i < n; ++i)
+      if (!hidden_[i]) out[kept++] = out[i];
+    out.resize(kept);
+  }
   std::swap(prevColor_, color_);
   std::swap(prevTail_, tail_);
   previous_.build(particles.id.data(), n);

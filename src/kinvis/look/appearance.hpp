@@ -16,12 +16,20 @@ struct ViewInfo {
   Vec3f eye{0, 0, 1};           ///< camera position
   Vec3f lightDir{0, 0, 1};      ///< unit vector toward the particles' light
   float worldPerPixel = 0.01f;  ///< world size of one pixel at the camera's target distance
+  /// +1 or -1 when the particles lie on a closed surface whose far side is hidden by its near
+  /// side (SceneRenderer::hiddenSideSign): particles whose normal, times this sign, faces away
+  /// from the eye (n . toEye < -kHiddenSideCos) are left out. 0 keeps every particle.
+  float hiddenSide = 0;
 };
+
+/// Cosine past which a particle counts as on the hidden side: well beyond the silhouette, so that
+/// particles just behind it, whose sprites still show past the outline, are drawn as before.
+inline constexpr float kHiddenSideCos = 0.25f;
 
 /// One particle as the particle pass draws it (32 bytes, uploaded every frame).
 struct ParticleInstance {
-  float x, y, z;     ///< world position
-  float size;        ///< diameter: pixels (point, density, stroke) or world units (perspective, disc)
+  float x, y, z;  ///< world position
+  float size;     ///< diameter: pixels (point, density, stroke) or world units (perspective, disc)
   float ax, ay, az;  ///< disc: unit normal facing the eye; stroke: world position of the tail
   uint32_t rgba;     ///< colour, 8 bits per channel, red in the low byte, alpha 255
 };
@@ -45,7 +53,8 @@ class Appearance {
   /// Forgets all history (the next frame starts fresh).
   void reset();
 
-  /// Computes one instance per slot. frames may be empty (no normals: particles face the eye);
+  /// Computes one instance per slot, in slot order, less those on the hidden side of a closed
+  /// surface (ViewInfo::hiddenSide). frames may be empty (no normals: particles face the eye);
   /// density (optional, one value per slot, e.g. NeighborSums::density) drives the density size.
   /// New colours are averaged with each particle's previous colour (no flicker, Sec. IV-E).
   void update(const ParticleSet& particles, const LocalFrames& frames, const ViewInfo& view,
@@ -61,6 +70,7 @@ class Appearance {
   float scalarMax_ = 0;
   IdIndex previous_;
   std::vector<Vec3f> prevColor_, prevTail_, color_, tail_;
+  std::vector<uint8_t> hidden_;  ///< per slot, this frame: on the hidden side
 };
 
 }  // namespace kinvis

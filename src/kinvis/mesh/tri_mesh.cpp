@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <string>
-#include <unordered_map>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/mesh/closed_surface.hpp"
 
 namespace kinvis {
 
@@ -34,37 +33,12 @@ double TriMesh::area() const {
   return a;
 }
 
-namespace {
-struct PositionHash {
-  size_t operator()(const Vec3f& p) const {
-    size_t h = 0;
-    for (int i = 0; i < 3; ++i) {
-      float v = p[i] == 0.f ? 0.f : p[i];  // +0 and -0 weld together
-      uint32_t bits;
-      std::memcpy(&bits, &v, 4);
-      h = h * 0x9e3779b97f4a7c15ull + bits;
-    }
-    return h;
-  }
-};
-struct PositionEqual {
-  bool operator()(const Vec3f& a, const Vec3f& b) const { return a == b; }
-};
-}  // namespace
-
 CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
   CleanReport report;
   if (options.weld) {
-    std::unordered_map<Vec3f, int32_t, PositionHash, PositionEqual> first;
-    first.reserve(mesh.positions.size());
-    std::vector<int32_t> remap(mesh.positions.size());
-    std::vector<Vec3f> kept;
-    kept.reserve(mesh.positions.size());
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-      auto [it, inserted] = first.try_emplace(mesh.positions[v], int32_t(kept.size()));
-      if (inserted) kept.push_back(mesh.positions[v]);
-      remap[v] = it->second;
-    }
+    std::vector<int32_t> remap;
+    std::vector<Vec3f> kept(size_t(equalPositionClasses(mesh.positions, remap)));
+    for (size_t v = mesh.positions.size(); v-- > 0;) kept[remap[v]] = mesh.positions[v];
     report.weldedVertices = int32_t(mesh.positions.size() - kept.size());
     if (report.weldedVertices > 0) {
       mesh.positions = std::move(kept);
@@ -88,7 +62,8 @@ CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
   };
   const size_t before = mesh.triangles.size();
   const bool hasUvs = !mesh.cornerUvs.empty();
-  KINVIS_CHECK(!hasUvs || mesh.cornerUvs.size() == before, "cornerUvs must have one entry per face");
+  KINVIS_CHECK(!hasUvs || mesh.cornerUvs.size() == before,
+               "cornerUvs must have one entry per face");
   size_t kept = 0;  // compacts triangles and their corner UVs together
   for (size_t f = 0; f < before; ++f) {
     if (degenerate(mesh.triangles[f])) continue;

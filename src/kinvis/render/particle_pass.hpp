@@ -1,8 +1,8 @@
 #pragma once
-// Particle pass (Sec. IV-F): instanced quads, one per particle, so that every shape works: round
-// points of constant screen size, perspective billboards, density-sized points, tangent-plane
-// discs and motion-blurred strokes. Per frame only the 32-byte instances are uploaded; the
-// vertex shader pulls them from a storage buffer.
+// Particle pass (Sec. IV-F): one triangle per particle, shaped in the fragment shader, so that
+// every shape works: round points of constant screen size, perspective billboards, density-sized
+// points, tangent-plane discs and motion-blurred strokes. Per frame only the 32-byte instances are
+// uploaded; the vertex shader pulls them from a storage buffer.
 #include <epoxy/gl.h>
 
 #include <array>
@@ -19,7 +19,7 @@ namespace kinvis {
 /// Draws ParticleInstance arrays; needs a current OpenGL 4.5 context for its whole life.
 class ParticlePass {
  public:
-  /// Compiles the shaders and makes the quad and instance buffers.
+  /// Compiles the shaders and makes the instance buffer.
   ParticlePass();
   ~ParticlePass();
   ParticlePass(const ParticlePass&) = delete;
@@ -34,9 +34,8 @@ class ParticlePass {
  private:
   static constexpr int kShapeCount = 5;
   std::array<std::unique_ptr<GlProgram>, kShapeCount> programs_;
-  GLuint vao_ = 0, instances_ = 0, indices_ = 0;
-  size_t capacity_ = 0;          ///< bytes allocated for instances
-  size_t indexedParticles_ = 0;  ///< particles the index buffer covers
+  GLuint vao_ = 0, instances_ = 0;
+  size_t capacity_ = 0;  ///< bytes allocated for instances
 };
 
 }  // namespace kinvis

@@ -46,6 +46,10 @@ class SceneRenderer {
   explicit SceneRenderer(const SceneContent& content);
   /// Replaces the volume's rendering TF (no-op without a volume).
   void setTransferFunction(const TransferFunction& tf);
+  /// ViewInfo::hiddenSide for particles on the scene's mesh in this view (0 without a mesh).
+  float hiddenSideSign(const CameraView& view) const {
+    return surface_ ? surface_->hiddenSideSign(view) : 0.f;
+  }
   /// The volume pass, or null when the scene has no volume (for its particle layer).
   VolumePass* volumePass() { return volume_.get(); }
   /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.

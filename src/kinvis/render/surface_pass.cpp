@@ -1,11 +1,15 @@
 #include "kinvis/render/surface_pass.hpp"
 
+#include <algorithm>
+#include <string>
 #include <vector>
+
+#include "kinvis/mesh/closed_surface.hpp"
 
 namespace kinvis {
 
 namespace {
-const char* kVertex = R"(#version 450 core
+const char* kVertex = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
@@ -23,21 +27,20 @@ void main() {
 }
 )";
 
-const char* kFragment = R"(#version 450 core
+// PARTICLES, ORIENTED and GOOCH are compile-time constants (one program per combination):
+// llvmpipe executes both sides of a branch on a uniform, texture fetches included.
+const char* kFragment = R"(
 in vec3 v_normal;
 in vec3 v_position;
 in vec2 v_uv;
 uniform vec3 u_color;
-uniform int u_particles;             // 1: a baked particle texture lies on the surface
 uniform sampler2DArray u_particleTex;
 uniform float u_layerA, u_layerB, u_layerBlend;
 uniform vec3 u_particleColor;
-uniform int u_oriented;              // 1: a static oriented texture modulates the colour
 uniform sampler2D u_orientedTex;
 uniform float u_orientedStrength;
 uniform vec3 u_light;  // toward the light, view frame
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
-uniform int u_gooch;
 out vec4 o_color;
 void main() {
   vec3 n = normalize(v_normal);
@@ -47,12 +50,12 @@ void main() {
   vec3 h = normalize(u_light + toEye);
   float spec = u_specular * pow(max(dot(n, h), 0.0), u_shininess);
   vec3 base = u_color;
-  if (u_oriented != 0) {  // Sec. VIII: strokes darken/lighten the material, lit as before
+  if (ORIENTED) {  // Sec. VIII: strokes darken/lighten the material, lit as before
     float t = texture(u_orientedTex, v_uv).r;
     base *= mix(1.0, 0.35 + 1.3 * t, u_orientedStrength);
   }
   vec3 c;
-  if (u_gooch != 0) {
+  if (GOOCH) {
     vec3 cool = vec3(0.0, 0.0, 0.40) + 0.25 * base;
     vec3 warm = vec3(0.40, 0.40, 0.0) + 0.55 * base;
     float k = 0.5 * (1.0 + nl);
@@ -60,7 +63,7 @@ void main() {
   } else {
     c = base * (u_ambient + u_diffuse * max(nl, 0.0)) + vec3(spec);
   }
-  if (u_particles != 0) {  // Sec. V-A: two density levels blended, over the shaded surface
+  if (PARTICLES) {  // Sec. V-A: two density levels blended, over the shaded surface
     float a = texture(u_particleTex, vec3(v_uv, u_layerA)).r;
     float b = texture(u_particleTex, vec3(v_uv, u_layerB)).r;
     float coverage = mix(a, b, u_layerBlend);
@@ -99,7 +102,22 @@ SurfacePass::SurfacePass(const AtlasMesh& mesh) {
 void SurfacePass::upload(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
                          const std::vector<Vec2f>& uv,
                          const std::vector<std::array<int32_t, 3>>& triangles) {
-  program_ = std::make_unique<GlProgram>("surface pass", kVertex, kFragment);
+  for (const Vec3f& p : positions) box_.extend(p);
+  // A closed surface is drawn with its faces wound outward, so that back faces can be culled.
+  const ClosedSurface closed = findClosedSurface(positions, triangles);
+  closed_ = closed.closed;
+  if (closed_) {
+    const size_t inward = size_t(std::count(closed.reversed.begin(), closed.reversed.end(), 1));
+    outward_ = inward == 0 ? 1 : inward == closed.reversed.size() ? -1 : 0;
+  }
+  std::vector<std::array<int32_t, 3>> wound;
+  if (closed_ &&
+      std::find(closed.reversed.begin(), closed.reversed.end(), 1) != closed.reversed.end()) {
+    wound = triangles;
+    for (size_t f = 0; f < wound.size(); ++f)
+      if (closed.reversed[f]) std::swap(wound[f][1], wound[f][2]);
+  }
+  const auto& drawn = wound.empty() ? triangles : wound;
   const size_t nv = positions.size();
   std::vector<float> interleaved(nv * 8, 0.0f);  // position, normal, uv
   for (size_t i = 0; i < nv; ++i) {
@@ -115,8 +133,8 @@ void SurfacePass::upload(const std::vector<Vec3f>& positions, const std::vector<
   glCreateBuffers(1, &ibo_);
   glNamedBufferStorage(vbo_, GLsizeiptr(interleaved.size() * sizeof(float)),
                        interleaved.empty() ? nullptr : interleaved.data(), 0);
-  glNamedBufferStorage(ibo_, GLsizeiptr(triangles.size() * sizeof(triangles[0])),
-                       triangles.empty() ? nullptr : triangles.data(), 0);
+  glNamedBufferStorage(ibo_, GLsizeiptr(drawn.size() * sizeof(drawn[0])),
+                       drawn.empty() ? nullptr : drawn.data(), 0);
   glVertexArrayVertexBuffer(vao_, 0, vbo_, 0, 8 * sizeof(float));
   glVertexArrayElementBuffer(vao_, ibo_);
   for (GLuint a = 0; a < 3; ++a) {
@@ -132,6 +150,36 @@ SurfacePass::~SurfacePass() {
   glDeleteBuffers(1, &ibo_);
 }
 
+bool SurfacePass::cullsBackFaces(const CameraView& view) const {
+  if (!closed_) return false;
+  // Back faces stay hidden unless the near or far plane cuts the surface open: every corner of
+  // the box must lie strictly between them. Planes from the GL projection: z_clip / w_clip.
+  const Mat4f& p = view.clipFromView;
+  const float nearPlane = p(2, 3) / (p(2, 2) - 1.0f), farPlane = p(2, 3) / (p(2, 2) + 1.0f);
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3f c((corner & 1) ? box_.hi.x() : box_.lo.x(),
+                  (corner & 2) ? box_.hi.y() : box_.lo.y(),
+                  (corner & 4) ? box_.hi.z() : box_.lo.z());
+    const float depth = -(view.viewFromWorld * c.homogeneous()).z();
+    if (!(depth > nearPlane && depth < farPlane)) return false;
+  }
+  return true;
+}
+
+const GlProgram& SurfacePass::program(bool particles, bool oriented, bool gooch) const {
+  const int key = (particles ? 1 : 0) | (oriented ? 2 : 0) | (gooch ? 4 : 0);
+  auto& program = programs_[key];
+  if (!program) {
+    const std::string header = std::string("#version 450 core\n") + "#define PARTICLES " +
+                               (particles ? "true" : "false") + "\n" + "#define ORIENTED " +
+                               (oriented ? "true" : "false") + "\n" + "#define GOOCH " +
+                               (gooch ? "true" : "false") + "\n";
+    program = std::make_unique<GlProgram>("surface pass", (header + kVertex).c_str(),
+                                          (header + kFragment).c_str());
+  }
+  return *program;
+}
+
 void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
                        const SurfaceParticleTexture* particles,
                        const SurfaceOrientedTexture* texture) const {
@@ -140,37 +188,43 @@ void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);
-  program_->use();
-  program_->set("u_viewFromWorld", view.viewFromWorld);
-  program_->set("u_clipFromView", view.clipFromView);
-  program_->set("u_color", style.color);
-  program_->set("u_light", view.lightDirView);
-  program_->set("u_ambient", style.ambient);
-  program_->set("u_diffuse", style.diffuse);
-  program_->set("u_specular", style.specular);
-  program_->set("u_shininess", style.shininess);
-  program_->set("u_gooch", style.gooch ? 1 : 0);
-  // Both samplers always name their own unit: a 2D and an array sampler on one unit fail the draw.
-  program_->set("u_particleTex", 0);
-  program_->set("u_orientedTex", 1);
-  program_->set("u_particles", particles && particles->array ? 1 : 0);
-  if (particles && particles->array) {
-    glBindTextureUnit(0, particles->array);
-    program_->set("u_layerA", float(particles->layerA));
-    program_->set("u_layerB", float(particles->layerB));
-    program_->set("u_layerBlend", particles->blend);
-    program_->set("u_particleColor", particles->color);
+  if (cullsBackFaces(view)) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+  } else {
+    glDisable(GL_CULL_FACE);
   }
+  const bool baked = particles && particles->array;
   const bool oriented = texture && texture->texture;
-  program_->set("u_oriented", oriented ? 1 : 0);
+  const GlProgram& program = this->program(baked, oriented, style.gooch);
+  program.use();
+  program.set("u_viewFromWorld", view.viewFromWorld);
+  program.set("u_clipFromView", view.clipFromView);
+  program.set("u_color", style.color);
+  program.set("u_light", view.lightDirView);
+  program.set("u_ambient", style.ambient);
+  program.set("u_diffuse", style.diffuse);
+  program.set("u_specular", style.specular);
+  program.set("u_shininess", style.shininess);
+  // Both samplers always name their own unit: a 2D and an array sampler on one unit fail the draw.
+  program.set("u_particleTex", 0);
+  program.set("u_orientedTex", 1);
+  if (baked) {
+    glBindTextureUnit(0, particles->array);
+    program.set("u_layerA", float(particles->layerA));
+    program.set("u_layerB", float(particles->layerB));
+    program.set("u_layerBlend", particles->blend);
+    program.set("u_particleColor", particles->color);
+  }
   if (oriented) {
     glBindTextureUnit(1, texture->texture);
-    program_->set("u_orientedStrength", texture->strength);
+    program.set("u_orientedStrength", texture->strength);
   }
   glBindVertexArray(vao_);
   glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
+  glDisable(GL_CULL_FACE);
 }
 
 }  // namespace kinvis

@@ -1,6 +1,7 @@
 #pragma once
 // Surface pass: the mesh shaded conventionally (Blinn-Phong, two-sided, optional Gooch warm/cool),
-// under the particles. The mesh is uploaded once; each frame only sets uniforms.
+// under the particles. The mesh is uploaded once; each frame only sets uniforms. A closed mesh
+// seen from outside is drawn with back faces culled (half the triangles for the rasteriser).
 #include <epoxy/gl.h>
 
 #include <array>
@@ -58,14 +59,32 @@ class SurfacePass {
             const SurfaceOrientedTexture* texture = nullptr) const;
   /// Number of triangles uploaded.
   int triangleCount() const { return indexCount_ / 3; }
+  /// Whether the mesh bounds a solid (findClosedSurface); its faces are then uploaded wound
+  /// outward.
+  bool closed() const { return closed_; }
+  /// Whether draw() culls back faces for this view: a closed mesh that neither the near nor the
+  /// far plane cuts, so that no back face can be seen.
+  bool cullsBackFaces(const CameraView& view) const;
+  /// For particles on this mesh (normals from its own winding): +1 when their normals point out
+  /// of the solid, -1 when in, as long as cullsBackFaces(view) holds, so the far side is hidden;
+  /// otherwise 0 (ViewInfo::hiddenSide).
+  float hiddenSideSign(const CameraView& view) const {
+    return cullsBackFaces(view) ? float(outward_) : 0.f;
+  }
 
  private:
   void upload(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
               const std::vector<Vec2f>& uv, const std::vector<std::array<int32_t, 3>>& triangles);
 
-  std::unique_ptr<GlProgram> program_;
+  /// The program for one combination of options, compiled on first use.
+  const GlProgram& program(bool particles, bool oriented, bool gooch) const;
+
+  mutable std::array<std::unique_ptr<GlProgram>, 8> programs_;
   GLuint vao_ = 0, vbo_ = 0, ibo_ = 0;
   int indexCount_ = 0;
+  bool closed_ = false;
+  int outward_ = 0;  ///< closed: +1 every face wound outward, -1 every face inward, 0 mixed
+  Box3 box_;
 };
 
 }  // namespace kinvis

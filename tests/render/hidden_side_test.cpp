@@ -1,0 +1,147 @@
+// A closed mesh seen from outside: back faces and the particles on the far side are left out,
+// and the picture is the same as when everything is drawn.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "kinvis/core/rng.hpp"
+#include "kinvis/render/scene_renderer.hpp"
+#include "render/render_test_util.hpp"
+
+namespace kinvis {
+namespace {
+
+constexpr int kW = 200, kH = 150;
+
+TriMesh reversed(TriMesh m) {
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+// The sphere less a cap on its far side (the camera looks from +z): open, so nothing is culled,
+// and the hole cannot be seen.
+TriMesh withHiddenHole(TriMesh m) {
+  std::erase_if(m.triangles, [&](const std::array<int32_t, 3>& t) {
+    return m.positions[t[0]].z() + m.positions[t[1]].z() + m.positions[t[2]].z() < -2.7f;
+  });
+  return m;
+}
+
+class HiddenSide : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    context_ = std::make_unique<EglContext>();
+    target_ = std::make_unique<Framebuffer>(kW, kH);
+    sphere_ = test::icosphere(4);
+    camera_.azimuthDeg = 0;
+    camera_.elevationDeg = 0;
+    camera_.fitToBox(sphere_.bounds(), float(kW) / kH);
+    view_ = camera_.view(kW, kH);
+    // Particles all over the sphere, drawn large so that any on the far side would show.
+    particles_ = test::particles(3000);
+    Rng rng(3);
+    for (size_t i = 0; i < particles_.size(); ++i) {
+      const Vec3f p(rng.uniform() - 0.5f, rng.uniform() - 0.5f, rng.uniform() - 0.5f);
+      particles_.setPosition(i, p.norm() > 1e-3f ? Vec3f(p.normalized()) : Vec3f(0, 0, 1));
+    }
+  }
+  Image draw(SceneRenderer& scene, const std::vector<ParticleInstance>& instances,
+             ParticleShape shape) {
+    SceneSettings s;
+    s.shape = shape;
+    target_->bind();
+    scene.draw(view_, s, instances, sphere_.bounds().diagonal());
+    Image image;
+    target_->read(image);
+    return image;
+  }
+  std::vector<ParticleInstance> look(float hiddenSide, ParticleShape shape,
+                                     bool inwardNormals = false) {
+    ParticleStyle style;
+    style.shape = shape;
+    style.sizePixels = 6;
+    style.colorBlend = 1;
+    Appearance appearance(style);
+    LocalFrames frames = test::sphereFrames(particles_);
+    if (inwardNormals)
+      for (size_t i = 0; i < frames.nx.size(); ++i)
+        frames.nx[i] = -frames.nx[i], frames.ny[i] = -frames.ny[i], frames.nz[i] = -frames.nz[i];
+    ViewInfo info{view_.eye, view_.lightDirWorld, view_.worldPerPixel};
+    info.hiddenSide = hiddenSide;
+    std::vector<ParticleInstance> out;
+    appearance.update(particles_, frames, info, out);
+    return out;
+  }
+
+  std::unique_ptr<EglContext> context_;
+  std::unique_ptr<Framebuffer> target_;
+  TriMesh sphere_;
+  Camera camera_;
+  CameraView view_;
+  ParticleSet particles_;
+};
+
+TEST_F(HiddenSide, ClosedMeshesFromOutsideAreCulledOpenOnesAndCutOnesNot) {
+  SceneRenderer closed(&sphere_);
+  const TriMesh inward = reversed(sphere_);
+  SceneRenderer inwardScene(&inward);
+  const TriMesh holed = withHiddenHole(sphere_);
+  ASSERT_LT(holed.triangles.size(), sphere_.triangles.size());
+  SceneRenderer open(&holed);
+  EXPECT_EQ(closed.hiddenSideSign(view_), 1.0f);
+  EXPECT_EQ(inwardScene.hiddenSideSign(view_), -1.0f);
+  EXPECT_EQ(open.hiddenSideSign(view_), 0.0f);
+  // The near plane inside the sphere cuts it open: its inside shows, so nothing is left out.
+  Camera inside = camera_;
+  inside.distance = 0.5f;
+  inside.nearPlane = 0.01f;
+  EXPECT_EQ(closed.hiddenSideSign(inside.view(kW, kH)), 0.0f);
+  // So does a far plane in front of the sphere's back.
+  Camera shallow = camera_;
+  shallow.farPlane = shallow.distance;
+  EXPECT_EQ(closed.hiddenSideSign(shallow.view(kW, kH)), 0.0f);
+}
+
+TEST_F(HiddenSide, CullingBackFacesLeavesThePictureAsItWas) {
+  SceneRenderer closed(&sphere_);
+  const TriMesh holed = withHiddenHole(sphere_);
+  SceneRenderer open(&holed);
+  const TriMesh inward = reversed(sphere_);
+  SceneRenderer inwardScene(&inward);
+  const Image culled = draw(closed, {}, ParticleShape::Point);
+  const Image all = draw(open, {}, ParticleShape::Point);
+  const Image flipped = draw(inwardScene, {}, ParticleShape::Point);
+  EXPECT_EQ(test::differingPixels(culled, all, 0.005f), 0);
+  EXPECT_EQ(test::differingPixels(culled, flipped, 0.005f), 0);  // wound inward: culled the same
+  // The sphere is there: most of the middle differs from the background.
+  EXPECT_GT(culled.at(kW / 2, kH / 2).mean(), 0.3f);
+}
+
+TEST_F(HiddenSide, ParticlesOnTheFarSideAreLeftOutWithoutChangingThePicture) {
+  SceneRenderer closed(&sphere_);
+  for (ParticleShape shape : {ParticleShape::Point, ParticleShape::Disc}) {
+    const std::vector<ParticleInstance> all = look(0, shape);
+    const std::vector<ParticleInstance> kept = look(closed.hiddenSideSign(view_), shape);
+    ASSERT_EQ(all.size(), particles_.size());
+    // Seen from +z in perspective, less than half the sphere faces the eye: the far half goes,
+    // every particle clearly in view stays, and so do those just behind the silhouette, whose
+    // sprites still show past the outline.
+    const size_t inView = size_t(std::count_if(
+        all.begin(), all.end(), [](const ParticleInstance& p) { return p.z > 0.3f; }));
+    EXPECT_LT(kept.size(), 0.6 * double(all.size()));
+    EXPECT_GE(kept.size(), inView);
+    for (const ParticleInstance& p : kept) EXPECT_GT(p.z, -0.15f);
+    const Image a = draw(closed, all, shape), b = draw(closed, kept, shape);
+    EXPECT_GT(test::differingPixels(a, draw(closed, {}, shape)), 1000);  // particles show
+    EXPECT_EQ(test::differingPixels(a, b, 0.005f), 0) << particleShapeName(shape);
+  }
+  // Normals pointing into the solid with the sign for inward winding: the same particles go.
+  const TriMesh inward = reversed(sphere_);
+  SceneRenderer inwardScene(&inward);
+  EXPECT_EQ(look(inwardScene.hiddenSideSign(view_), ParticleShape::Point, true).size(),
+            look(closed.hiddenSideSign(view_), ParticleShape::Point).size());
+}
+
+}  // namespace
+}  // namespace kinvis
