@@ -79,19 +79,21 @@ void BM_VolumeRaycast(benchmark::State& state) {
   camera.fitToBox(v.bounds(), 1.0f);
   const CameraView view = camera.view(512, 512);
   Image image;
-  for (auto _ : state) {
+  auto frame = [&] {
     target.bind();
     glClearColor(0, 0, 0, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     pass.draw(view, style);
     target.read(image);  // waits for the frame
-  }
+  };
+  frame();  // compiles the shader
+  for (auto _ : state) frame();
   state.counters["frames_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(context.renderer());
 }
 // Args: volume size, step in tenths of a voxel, TF (0 = sparse "bone", 1 = dense "tissue").
 BENCHMARK(BM_VolumeRaycast)->Args({256, 5, 0})->Args({256, 5, 1})->Args({256, 10, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 #endif
 
 }  // namespace

@@ -100,3 +100,36 @@ TEST_F(VolumeRenderTest, ParticleInsideSemiTransparentVolumeShowsTinted) {
 
 }  // namespace
 }  // namespace kinvis
+
+namespace kinvis {
+namespace {
+
+TEST_F(VolumeRenderTest, RaysClippedToTheOccupiedBricksLeaveThePictureUnchanged) {
+  // Only a small sphere (|x| < 0.3) has opacity: rays start and end in the few bricks around it.
+  auto tf = [](bool corners) {
+    std::vector<TransferFunction::Point> points = {
+        {0.0, {0.2f, 0.5f, 0.9f, 0.25f}}, {0.28, {0.2f, 0.5f, 0.9f, 0.25f}}, {0.32, {0, 0, 0, 0}}};
+    // The same plus the box's far corners (|x| > 1.6): every brick row is occupied again.
+    if (corners) points.insert(points.end(), {{1.58, {0, 0, 0, 0}}, {1.62, {1, 1, 1, 1}}, {3.0, {1, 1, 1, 1}}});
+    else points.push_back({3.0, {0, 0, 0, 0}});
+    return TransferFunction(points);
+  };
+  VolumePass tight(volume_, tf(false)), whole(volume_, tf(true));
+  const Image a = render({}, &tight), b = render({}, &whole);
+  const Vec2f centre = test::project(view_, Vec3f::Zero());
+  const float radius = (test::project(view_, Vec3f(0.45f, 0, 0)) - centre).norm();
+  int compared = 0, differing = 0, blue = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      if ((Vec2f(float(x), float(y)) - centre).norm() > radius) continue;  // clear of the corners
+      ++compared;
+      if ((a.at(x, y) - b.at(x, y)).cwiseAbs().maxCoeff() > 1.5f / 255) ++differing;
+      if (a.at(x, y).z() > a.at(x, y).x() + 0.1f) ++blue;
+    }
+  EXPECT_GT(compared, 400);
+  EXPECT_GT(blue, compared / 4);  // the small sphere shows
+  EXPECT_EQ(differing, 0);
+}
+
+}  // namespace
+}  // namespace kinvis

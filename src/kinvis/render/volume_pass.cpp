@@ -23,6 +23,7 @@ uniform sampler1D u_tf;
 uniform sampler2D u_depth;
 uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the brick (empty-space skipping)
 uniform vec3 u_dims;         // samples per axis
+uniform vec3 u_occupiedLo, u_occupiedHi;  // texture-space box of the occupied bricks: rays start and end in it
 uniform float u_brick;       // voxels per brick edge
 uniform mat4 u_worldFromClip;
 uniform mat4 u_texFromWorld;
@@ -60,7 +61,7 @@ void main() {
   vec3 pd = mat3(u_particleTexFromVolumeTex) * td;
 #endif
   vec3 inv = 1.0 / td;
-  vec3 t0 = (vec3(0.0) - ta) * inv, t1 = (vec3(1.0) - ta) * inv;
+  vec3 t0 = (u_occupiedLo - ta) * inv, t1 = (u_occupiedHi - ta) * inv;
   vec3 tmin = min(t0, t1), tmax = max(t0, t1);
   float tNear = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
   float tFar = min(min(min(tmax.x, tmax.y), tmax.z), tStop);
@@ -305,10 +306,25 @@ void VolumePass::uploadBrickOccupancy() {
   for (int i = 0; i < 256; ++i)
     opaqueBelow[i + 1] = opaqueBelow[i] + (tfAlpha_[i] > 0 || (particleTex_ != 0 && ptfTable_[i] > 0) ? 1 : 0);
   std::vector<uint8_t> occupied(brickMin_.size());
+  Vec3i first = brickDims_, last(-1, -1, -1);
   for (size_t b = 0; b < occupied.size(); ++b) {
     const int lo = std::clamp(int(brickMin_[b]) * 255 / 65535, 0, 255);
     const int hi = std::clamp((int(brickMax_[b]) * 255 + 65534) / 65535, 0, 255);
     occupied[b] = brickMin_[b] <= brickMax_[b] && opaqueBelow[hi + 1] - opaqueBelow[lo] > 0 ? 255 : 0;
+    if (!occupied[b]) continue;
+    const Vec3i at(int(b % brickDims_.x()), int(b / brickDims_.x() % brickDims_.y()),
+                   int(b / (size_t(brickDims_.x()) * brickDims_.y())));
+    first = first.cwiseMin(at), last = last.cwiseMax(at);
+  }
+  // Rays are clipped to the box of the occupied bricks (the shader's brick extents); with none,
+  // an empty box, so no ray starts.
+  if (last.x() < 0) {
+    occupiedLo_ = Vec3f::Ones(), occupiedHi_ = Vec3f::Zero();
+  } else {
+    occupiedLo_ = ((first * kBrick).cast<float>() + Vec3f::Constant(0.5f)).cwiseQuotient(dims_).cwiseMax(0.0f);
+    occupiedHi_ = (((last + Vec3i::Ones()) * kBrick).cast<float>() + Vec3f::Constant(0.5f))
+                      .cwiseQuotient(dims_)
+                      .cwiseMin(1.0f);
   }
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTextureSubImage3D(bricks_, 0, 0, 0, 0, brickDims_.x(), brickDims_.y(), brickDims_.z(), GL_RED,
@@ -360,6 +376,8 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_bricks", 3);
   program.set("u_normals", 4);
   program.set("u_dims", dims_);
+  program.set("u_occupiedLo", occupiedLo_);
+  program.set("u_occupiedHi", occupiedHi_);
   program.set("u_brick", float(kBrick));
   program.set("u_particleTex", 5);
   program.set("u_ptf", 6);

@@ -74,6 +74,7 @@ class VolumePass {
   Vec3i brickDims_{1, 1, 1};
   std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)
   Vec3f dims_{1, 1, 1};
+  Vec3f occupiedLo_{0, 0, 0}, occupiedHi_{1, 1, 1};  // texture-space box of the occupied bricks
   int depthW_ = 0, depthH_ = 0;
   Mat4f texFromWorld_;
   float minSpacing_ = 1, lo_ = 0, hi_ = 1;
