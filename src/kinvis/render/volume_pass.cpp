@@ -22,6 +22,7 @@ uniform sampler3D u_volume;
 uniform sampler1D u_tf;
 uniform sampler2D u_depth;
 uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the brick (empty-space skipping)
+uniform sampler3D u_macro;   // the same for blocks of 4 x 4 x 4 bricks: long empty stretches in few steps
 uniform vec3 u_dims;         // samples per axis
 uniform vec3 u_occupiedLo, u_occupiedHi;  // texture-space box of the occupied bricks: rays start and end in it
 uniform float u_brick;       // voxels per brick edge
@@ -75,6 +76,13 @@ void main() {
     vec3 p = ta + t * td;
     vec3 voxel = p * u_dims - 0.5;
     ivec3 b = clamp(ivec3(floor(voxel / u_brick)), ivec3(0), brickMax);
+    if (texelFetch(u_macro, b >> 2, 0).r < 0.5) {
+      // Empty block of bricks: jump to where the ray leaves it.
+      vec3 lo = (vec3((b >> 2) * 4) * u_brick + 0.5) / u_dims, hi = (vec3(((b >> 2) + 1) * 4) * u_brick + 0.5) / u_dims;
+      vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
+      t = max(min(min(exitT.x, exitT.y), exitT.z), t) + 0.01 * u_step;
+      continue;
+    }
     if (texelFetch(u_bricks, b, 0).r < 0.5) {
       // Empty brick: jump to where the ray leaves it.
       vec3 lo = (vec3(b) * u_brick + 0.5) / u_dims, hi = (vec3(b + 1) * u_brick + 0.5) / u_dims;
@@ -193,6 +201,11 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   glTextureStorage3D(bricks_, 1, GL_R8, brickDims_.x(), brickDims_.y(), brickDims_.z());
   glTextureParameteri(bricks_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(bricks_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  macroDims_ = (brickDims_ + Vec3i::Constant(kMacro - 1)) / kMacro;
+  glCreateTextures(GL_TEXTURE_3D, 1, &macro_);
+  glTextureStorage3D(macro_, 1, GL_R8, macroDims_.x(), macroDims_.y(), macroDims_.z());
+  glTextureParameteri(macro_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(macro_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   // tex = (index + 0.5) / dims, index = S^-1 D^T (world - origin).
   const Mat3d indexFromWorld = (volume.direction * volume.spacing.asDiagonal()).inverse();
   const Vec3d invDims = d.cast<double>().cwiseInverse();
@@ -249,6 +262,7 @@ VolumePass::~VolumePass() {
   glDeleteTextures(1, &volume_);
   glDeleteTextures(1, &tf_);
   glDeleteTextures(1, &bricks_);
+  glDeleteTextures(1, &macro_);
   glDeleteTextures(1, &normals_);
   glDeleteTextures(1, &ptf_);
   if (depthTex_) glDeleteTextures(1, &depthTex_);
@@ -306,6 +320,7 @@ void VolumePass::uploadBrickOccupancy() {
   for (int i = 0; i < 256; ++i)
     opaqueBelow[i + 1] = opaqueBelow[i] + (tfAlpha_[i] > 0 || (particleTex_ != 0 && ptfTable_[i] > 0) ? 1 : 0);
   std::vector<uint8_t> occupied(brickMin_.size());
+  std::vector<uint8_t> macro(size_t(macroDims_.prod()), 0);
   Vec3i first = brickDims_, last(-1, -1, -1);
   for (size_t b = 0; b < occupied.size(); ++b) {
     const int lo = std::clamp(int(brickMin_[b]) * 255 / 65535, 0, 255);
@@ -315,6 +330,8 @@ void VolumePass::uploadBrickOccupancy() {
     const Vec3i at(int(b % brickDims_.x()), int(b / brickDims_.x() % brickDims_.y()),
                    int(b / (size_t(brickDims_.x()) * brickDims_.y())));
     first = first.cwiseMin(at), last = last.cwiseMax(at);
+    const Vec3i m = at / kMacro;
+    macro[(size_t(m.z()) * macroDims_.y() + m.y()) * macroDims_.x() + m.x()] = 255;
   }
   // Rays are clipped to the box of the occupied bricks (the shader's brick extents); with none,
   // an empty box, so no ray starts.
@@ -329,6 +346,8 @@ void VolumePass::uploadBrickOccupancy() {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTextureSubImage3D(bricks_, 0, 0, 0, 0, brickDims_.x(), brickDims_.y(), brickDims_.z(), GL_RED,
                       GL_UNSIGNED_BYTE, occupied.data());
+  glTextureSubImage3D(macro_, 0, 0, 0, 0, macroDims_.x(), macroDims_.y(), macroDims_.z(), GL_RED,
+                      GL_UNSIGNED_BYTE, macro.data());
 }
 
 void VolumePass::ensureDepthCopy(int width, int height) {
@@ -374,6 +393,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_tf", 1);
   program.set("u_depth", 2);
   program.set("u_bricks", 3);
+  program.set("u_macro", 7);
   program.set("u_normals", 4);
   program.set("u_dims", dims_);
   program.set("u_occupiedLo", occupiedLo_);
@@ -388,6 +408,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(2, depthTex_);
   glBindTextureUnit(3, bricks_);
+  glBindTextureUnit(7, macro_);
   glBindTextureUnit(4, normals_);
   glBindTextureUnit(5, particleTex_);
   glBindTextureUnit(6, ptf_);

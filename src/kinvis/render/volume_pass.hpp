@@ -72,6 +72,9 @@ class VolumePass {
   std::vector<uint8_t> tfAlpha_, ptfTable_;  // opacity / weight tables, for brick occupancy
   static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
   Vec3i brickDims_{1, 1, 1};
+  static constexpr int kMacro = 4;  // bricks per block edge (the second skipping level)
+  Vec3i macroDims_{1, 1, 1};
+  GLuint macro_ = 0;
   std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)
   Vec3f dims_{1, 1, 1};
   Vec3f occupiedLo_{0, 0, 0}, occupiedHi_{1, 1, 1};  // texture-space box of the occupied bricks
