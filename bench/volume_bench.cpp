@@ -75,6 +75,7 @@ void BM_VolumeRaycast(benchmark::State& state) {
   VolumePass pass(v, TransferFunction::preset(state.range(2) ? "tissue" : "bone"));
   VolumeStyle style;
   style.stepVoxels = float(state.range(1)) / 10.0f;
+  style.shading = state.range(3) != 0;
   Camera camera;
   camera.fitToBox(v.bounds(), 1.0f);
   const CameraView view = camera.view(512, 512);
@@ -91,8 +92,13 @@ void BM_VolumeRaycast(benchmark::State& state) {
   state.counters["frames_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(context.renderer());
 }
-// Args: volume size, step in tenths of a voxel, TF (0 = sparse "bone", 1 = dense "tissue").
-BENCHMARK(BM_VolumeRaycast)->Args({256, 5, 0})->Args({256, 5, 1})->Args({256, 10, 1})
+// Args: volume size, step in tenths of a voxel, TF (0 = sparse "bone", 1 = dense "tissue"),
+// gradient shading (0 off, 1 on): the columns of VTK's numbers in ANCHORS.md, and step 1.
+BENCHMARK(BM_VolumeRaycast)
+    ->Args({256, 5, 0, 0})
+    ->Args({256, 5, 1, 0})
+    ->Args({256, 5, 1, 1})
+    ->Args({256, 10, 1, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 #endif
 

@@ -15,8 +15,9 @@ void main() {  // one triangle covering the screen
 }
 )";
 
-// The fragment shader, compiled twice: without the particle layer (KINVIS_PARTICLES 0, the plain
-// DVR, so a volume without particles renders and costs exactly as before) and with it.
+// The fragment shader, compiled per option: without the particle layer (KINVIS_PARTICLES 0, the
+// plain DVR, so a volume without particles costs nothing more) or with it; with gradient shading
+// (KINVIS_SHADING) or without.
 const char* kFragmentBody = R"(
 uniform sampler3D u_volume;
 uniform sampler1D u_tf;
@@ -34,7 +35,6 @@ uniform sampler3D u_normals;  // world gradient direction per voxel
 uniform float u_step;      // world units
 uniform float u_refStep;   // world units the TF opacity is given for
 uniform float u_opacityScale;
-uniform int u_shading;
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
 #if KINVIS_PARTICLES
 uniform sampler3D u_particleTex;   // splatted particles, R8
@@ -115,7 +115,7 @@ void main() {
 #endif
     float alpha = 1.0 - pow(1.0 - min(alphaVoxel, 0.9999), expo * len / u_step);  // opacity correction
     vec3 col = c.rgb;
-    if (u_shading != 0) {
+    if (KINVIS_SHADING) {
       vec4 gn = texture(u_normals, p);  // unit world gradient * 0.5 + 0.5, precomputed
       vec3 g = gn.xyz * 2.0 - 1.0;
       float gl = length(g);
@@ -151,14 +151,15 @@ void main() {
 }
 )";
 
-std::string fragmentSource(bool particles) {
-  return std::string("#version 450 core\n#define KINVIS_PARTICLES ") + (particles ? "1" : "0") + kFragmentBody;
+std::string fragmentSource(bool particles, bool shading) {
+  return std::string("#version 450 core\n#define KINVIS_PARTICLES ") + (particles ? "1" : "0") +
+         "\n#define KINVIS_SHADING " + (shading ? "true" : "false") + kFragmentBody;
 }
 
 }  // namespace
 
 VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
-  program_ = std::make_unique<GlProgram>("volume pass", kVertex, fragmentSource(false).c_str());
+  program(false, true);  // the usual one: a shader error shows at once
   glCreateVertexArrays(1, &vao_);
   const auto [lo, hi] = volume.valueRange();
   lo_ = lo, hi_ = hi > lo ? hi : lo + 1;
@@ -285,8 +286,6 @@ void VolumePass::setTransferFunction(const TransferFunction& tf) {
 void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid) {
   const bool changed = (texture3d != 0) != (particleTex_ != 0);
   particleTex_ = texture3d;
-  if (texture3d && !particleProgram_)  // compiled on first use: volumes without particles never pay
-    particleProgram_ = std::make_unique<GlProgram>("volume pass with particles", kVertex, fragmentSource(true).c_str());
   // particle tex = ((world - origin) / voxelSize + 0.5) / dims, world = volume tex mapped back.
   const Vec3f scale = (grid.voxelSize * grid.dims.cast<float>()).cwiseInverse();
   Mat4f particleTexFromWorld = Mat4f::Identity();
@@ -363,6 +362,14 @@ void VolumePass::ensureDepthCopy(int width, int height) {
   depthW_ = width, depthH_ = height;
 }
 
+const GlProgram& VolumePass::program(bool particles, bool shading) {
+  auto& program = programs_[(particles ? 1 : 0) + (shading ? 2 : 0)];
+  if (!program)
+    program = std::make_unique<GlProgram>(particles ? "volume pass with particles" : "volume pass", kVertex,
+                                          fragmentSource(particles, shading).c_str());
+  return *program;
+}
+
 void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   GLint target = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
@@ -374,7 +381,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   glDepthMask(GL_FALSE);
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  const GlProgram& program = particleTex_ ? *particleProgram_ : *program_;
+  const GlProgram& program = this->program(particleTex_ != 0, style.shading);
   program.use();
   const Mat4f worldFromClip = view.clipFromWorld().inverse();
   program.set("u_worldFromClip", worldFromClip);
@@ -384,7 +391,6 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
   program.set("u_refStep", minSpacing_);
   program.set("u_opacityScale", style.opacityScale);
-  program.set("u_shading", style.shading ? 1 : 0);
   program.set("u_ambient", style.ambient);
   program.set("u_diffuse", style.diffuse);
   program.set("u_specular", style.specular);

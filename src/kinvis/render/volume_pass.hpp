@@ -10,6 +10,7 @@
 // Without a particle texture the pass runs the plain DVR shader, so nothing changes for it.
 #include <epoxy/gl.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -63,8 +64,10 @@ class VolumePass {
   void ensureDepthCopy(int width, int height);
   void uploadBrickOccupancy();
 
-  std::unique_ptr<GlProgram> program_;          // plain DVR
-  std::unique_ptr<GlProgram> particleProgram_;  // DVR + particle layer, built by setParticleVolume
+  // One program per combination of the particle layer and shading, compiled on first use:
+  // llvmpipe runs both sides of a branch on a uniform, so an option off must cost nothing.
+  const GlProgram& program(bool particles, bool shading);
+  std::array<std::unique_ptr<GlProgram>, 4> programs_;
   GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
   GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
