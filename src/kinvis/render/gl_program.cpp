@@ -1,5 +1,6 @@
 #include "kinvis/render/gl_program.hpp"
 
+#include <initializer_list>
 #include <stdexcept>
 
 namespace kinvis {
@@ -21,25 +22,40 @@ GLuint compile(const std::string& name, GLenum type, const char* source) {
 }
 }  // namespace
 
-GlProgram::GlProgram(const std::string& name, const char* vertexSource,
-                     const char* fragmentSource) {
-  GLuint vs = compile(name, GL_VERTEX_SHADER, vertexSource);
-  GLuint fs = compile(name, GL_FRAGMENT_SHADER, fragmentSource);
-  id_ = glCreateProgram();
-  glAttachShader(id_, vs);
-  glAttachShader(id_, fs);
-  glLinkProgram(id_);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+namespace {
+// Links the compiled shaders into a program (deleting them); throws with the log on failure.
+GLuint link(const std::string& name, std::initializer_list<GLuint> shaders) {
+  const GLuint id = glCreateProgram();
+  for (GLuint shader : shaders) glAttachShader(id, shader);
+  glLinkProgram(id);
+  for (GLuint shader : shaders) glDeleteShader(shader);
   GLint ok = 0;
-  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
+  glGetProgramiv(id, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[4096];
-    glGetProgramInfoLog(id_, sizeof log, nullptr, log);
-    glDeleteProgram(id_);
+    glGetProgramInfoLog(id, sizeof log, nullptr, log);
+    glDeleteProgram(id);
     throw std::runtime_error(name + ": program link failed: " + log);
   }
+  return id;
 }
+}  // namespace
+
+GlProgram::GlProgram(const std::string& name, const char* vertexSource,
+                     const char* fragmentSource) {
+  const GLuint vs = compile(name, GL_VERTEX_SHADER, vertexSource);
+  GLuint fs = 0;
+  try {
+    fs = compile(name, GL_FRAGMENT_SHADER, fragmentSource);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  id_ = link(name, {vs, fs});
+}
+
+GlProgram::GlProgram(const std::string& name, const char* computeSource)
+    : id_(link(name, {compile(name, GL_COMPUTE_SHADER, computeSource)})) {}
 
 GlProgram::~GlProgram() {
   if (id_) glDeleteProgram(id_);

@@ -13,6 +13,8 @@ class GlProgram {
  public:
   /// Compiles and links; `name` labels error messages.
   GlProgram(const std::string& name, const char* vertexSource, const char* fragmentSource);
+  /// A compute program.
+  GlProgram(const std::string& name, const char* computeSource);
   ~GlProgram();
   GlProgram(const GlProgram&) = delete;
   GlProgram& operator=(const GlProgram&) = delete;

@@ -82,31 +82,6 @@ std::string decodeSource(const std::vector<int>& bits) {
   return s + "}\n";
 }
 
-GLuint computeProgram(const std::string& sourceText) {
-  const char* source = sourceText.c_str();
-  GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-  glShaderSource(shader, 1, &source, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  char log[4096] = "";
-  if (!ok) {
-    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-    glDeleteShader(shader);
-    throw std::runtime_error(std::string("temporal decoder: shader compile failed: ") + log);
-  }
-  GLuint program = glCreateProgram();
-  glAttachShader(program, shader);
-  glLinkProgram(program);
-  glDeleteShader(shader);
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    glDeleteProgram(program);
-    throw std::runtime_error(std::string("temporal decoder: program link failed: ") + log);
-  }
-  return program;
-}
 
 /// Sets tightly packed pixel unpacking for its lifetime and restores the caller's state after.
 class TightUnpack {
@@ -152,7 +127,8 @@ TemporalVolumeDecoder::TemporalVolumeDecoder(const EncodedVolumeSequence& sequen
       std::vector<int> bits;
       for (const FrameDecodeTerms::Term& t : terms_.back().terms) bits.push_back(t.bits);
       auto [it, added] = programOfBits.try_emplace(bits, programs_.size());
-      if (added) programs_.push_back(computeProgram(decodeSource(bits)));
+      if (added)
+        programs_.push_back(std::make_unique<GlProgram>("temporal decoder", decodeSource(bits).c_str()));
       frameProgram_.push_back(it->second);
     }
     const size_t groups = (voxels + kGroupVoxels - 1) / kGroupVoxels;
@@ -181,7 +157,6 @@ TemporalVolumeDecoder::~TemporalVolumeDecoder() {
   if (texture_) glDeleteTextures(1, &texture_);
   if (staging_) glDeleteBuffers(1, &staging_);
   if (buffer_) glDeleteBuffers(1, &buffer_);
-  for (GLuint program : programs_) glDeleteProgram(program);
 }
 
 void TemporalVolumeDecoder::uploadFrom(GLuint buffer, size_t offset) {
@@ -210,7 +185,7 @@ void TemporalVolumeDecoder::decode(int frame) {
     planeWord[k] = GLuint(t.terms[size_t(k)].wordBegin - t.blockWord);
   }
   const size_t groups = (voxels + kGroupVoxels - 1) / kGroupVoxels;
-  glUseProgram(programs_[frameProgram_[size_t(frame)]]);
+  programs_[frameProgram_[size_t(frame)]]->use();
   glUniform1ui(0, GLuint(groups));
   glUniform1f(1, t.base);
   if (n > 0) {

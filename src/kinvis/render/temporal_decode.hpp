@@ -6,9 +6,11 @@
 #include <epoxy/gl.h>
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "kinvis/bake/temporal_codec.hpp"
+#include "kinvis/render/gl_program.hpp"
 
 namespace kinvis {
 
@@ -42,7 +44,7 @@ class TemporalVolumeDecoder {
   Vec3i dims_;
   int frameCount_ = 0, ratio_ = 1;
   std::vector<FrameDecodeTerms> terms_;  // per frame, ratio > 1
-  std::vector<GLuint> programs_;         // one per distinct bit allocation, ratio > 1
+  std::vector<std::unique_ptr<GlProgram>> programs_;  // one per distinct bit allocation, ratio > 1
   std::vector<size_t> frameProgram_;     // index into programs_ per frame, ratio > 1
   GLuint buffer_ = 0, staging_ = 0, texture_ = 0;
   GLint bufferAlign_ = 1, maxBlockBytes_ = 0;
