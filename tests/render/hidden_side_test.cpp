@@ -47,9 +47,10 @@ class HiddenSide : public ::testing::Test {
     }
   }
   Image draw(SceneRenderer& scene, const std::vector<ParticleInstance>& instances,
-             ParticleShape shape) {
+             ParticleShape shape, bool occlusionCulling = true) {
     SceneSettings s;
     s.shape = shape;
+    s.occlusionCulling = occlusionCulling;
     target_->bind();
     scene.draw(view_, s, instances, sphere_.bounds().diagonal());
     Image image;
@@ -141,6 +142,26 @@ TEST_F(HiddenSide, ParticlesOnTheFarSideAreLeftOutWithoutChangingThePicture) {
   SceneRenderer inwardScene(&inward);
   EXPECT_EQ(look(inwardScene.hiddenSideSign(view_), ParticleShape::Point, true).size(),
             look(closed.hiddenSideSign(view_), ParticleShape::Point).size());
+}
+
+TEST_F(HiddenSide, ParticlesTheSurfaceHidesAreDroppedWithoutChangingThePicture) {
+  // An open mesh: nothing is culled by facing, so the far half of the particles reaches the
+  // particle pass, where the occlusion tiles drop those the near half of the sphere covers.
+  const TriMesh holed = withHiddenHole(sphere_);
+  SceneRenderer open(&holed);
+  ASSERT_EQ(open.hiddenSideSign(view_), 0.0f);
+  for (ParticleShape shape : {ParticleShape::Point, ParticleShape::Perspective, ParticleShape::Density,
+                              ParticleShape::Disc, ParticleShape::Stroke}) {
+    std::vector<ParticleInstance> all = look(0, shape);
+    if (shape == ParticleShape::Stroke)  // tails a little way round the sphere
+      for (ParticleInstance& p : all) {
+        const Vec3f tail = (Vec3f(p.x, p.y, p.z) + Vec3f(0.05f, 0.03f, 0)).normalized();
+        p.ax = tail.x(), p.ay = tail.y(), p.az = tail.z();
+      }
+    const Image culled = draw(open, all, shape, true), drawn = draw(open, all, shape, false);
+    EXPECT_GT(test::differingPixels(drawn, draw(open, {}, shape)), 1000) << particleShapeName(shape);
+    EXPECT_EQ(test::differingPixels(culled, drawn, 0.005f), 0) << particleShapeName(shape);
+  }
 }
 
 }  // namespace

@@ -23,6 +23,25 @@ uniform mat4 u_viewFromWorld;
 uniform mat4 u_clipFromView;
 uniform vec2 u_viewport;
 uniform float u_depthBias;
+#if OCCLUSION
+// The farthest depth drawn so far per tile (OcclusionTiles): a particle nearer than none of the
+// tiles under its screen rectangle is hidden; its triangle collapses to a point, which the
+// rasteriser drops at set-up (a triangle outside the clip volume would cost more).
+layout(binding = 0) uniform sampler2D u_tiles;
+bool hidden(vec2 lo, vec2 hi, float nearestDepth) {
+  ivec2 last = textureSize(u_tiles, 0) - 1;
+  ivec2 a = clamp(ivec2(floor((lo - 1.0) / TILE)), ivec2(0), last);
+  ivec2 b = clamp(ivec2(floor((hi + 1.0) / TILE)), ivec2(0), last);
+  if (any(greaterThan(b - a, ivec2(2)))) return false;  // large on screen: rare, and drawn
+  float farthest = 0.0;
+  for (int y = a.y; y <= b.y; ++y)
+    for (int x = a.x; x <= b.x; ++x) farthest = max(farthest, texelFetch(u_tiles, ivec2(x, y), 0).r);
+  return nearestDepth > farthest + 1e-6;
+}
+#else
+bool hidden(vec2 lo, vec2 hi, float nearestDepth) { return false; }
+#endif
+float windowDepth(vec4 clip) { return 0.5 * clip.z / clip.w + 0.5; }
 #if SHAPE <= 2
 flat out uvec4 v_circle;  // screen circle: centre (window pixels), radius (pixels), colour bits
 #elif SHAPE == 3
@@ -55,6 +74,15 @@ void main() {
   gl_Position = u_clipFromView * u_viewFromWorld * vec4(w, 1.0);
   v_uv = corner;
   v_color = color;
+  // The disc's circle lies within its radius of the (lifted) centre, in depth too.
+  vec4 centreView = u_viewFromWorld * vec4(p + u_depthBias * n, 1.0);
+  vec4 centreClip = u_clipFromView * centreView;
+  vec4 nearClip = u_clipFromView * (centreView + vec4(0.5 * size * normalize(-centreView.xyz), 0.0));
+  float reach = 0.5 * size * u_clipFromView[1][1] * halfViewport.y / max(nearClip.w, 1e-6);
+  vec2 centre = (centreClip.xy / centreClip.w + 1.0) * halfViewport;
+  if (centreClip.w > 0.0 && nearClip.w > 0.0 &&
+      hidden(centre - reach, centre + reach, windowDepth(nearClip)))
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 #else
   vec4 pv = u_viewFromWorld * vec4(p, 1.0);
   pv.xyz += u_depthBias * normalize(-pv.xyz);
@@ -84,6 +112,10 @@ void main() {
   float zt = tclip.z / tclip.w, zh = clip.z / clip.w;
   float z = c == 0 ? zt + 2.0 * (zh - zt) : zt;
   gl_Position = vec4(s / halfViewport, z, 1.0);
+  vec2 screenHead = head + halfViewport, screenTail = tail + halfViewport;
+  if (hidden(min(screenHead, screenTail) - r, max(screenHead, screenTail) + r,
+             0.5 * min(zt, zh) + 0.5))
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
   v_stroke = vec2(along, across);
   v_capsule = uvec4(color, floatBitsToUint(r), floatBitsToUint(len), 0u);
 #else
@@ -94,8 +126,9 @@ void main() {
   float radiusPixels = SHAPE == 1 ? 0.5 * size * u_clipFromView[1][1] * halfViewport.y / clip.w
                                   : 0.5 * size;
   vec2 centre = (clip.xy / clip.w + 1.0) * halfViewport;
+  bool gone = clip.w > 0.0 && hidden(centre - radiusPixels, centre + radiusPixels, windowDepth(clip));
   clip.xy += corner * radiusPixels / halfViewport * clip.w;
-  gl_Position = clip;
+  gl_Position = gone ? vec4(0.0, 0.0, 0.0, 1.0) : clip;
   v_circle = uvec4(floatBitsToUint(centre), floatBitsToUint(radiusPixels), color);
 #endif
 #endif
@@ -141,13 +174,6 @@ void main() {
 }  // namespace
 
 ParticlePass::ParticlePass() {
-  // One program per shape: the shape is a compile-time constant, so each shader is branch-free.
-  for (int shape = 0; shape < kShapeCount; ++shape) {
-    const std::string header = "#version 450 core\n#define SHAPE " + std::to_string(shape) + "\n";
-    programs_[shape] = std::make_unique<GlProgram>(
-        "particle pass (" + particleShapeName(ParticleShape(shape)) + ")",
-        (header + kVertex).c_str(), (header + kFragment).c_str());
-  }
   glCreateVertexArrays(1, &vao_);
   glCreateBuffers(1, &instances_);
 }
@@ -158,7 +184,8 @@ ParticlePass::~ParticlePass() {
 }
 
 void ParticlePass::draw(const CameraView& view, ParticleShape shape,
-                        const std::vector<ParticleInstance>& instances, float depthBias) {
+                        const std::vector<ParticleInstance>& instances, float depthBias,
+                        const OcclusionTiles* occluders) {
   if (instances.empty()) return;
   const size_t bytes = instances.size() * sizeof(ParticleInstance);
   if (bytes > capacity_) {
@@ -178,7 +205,18 @@ void ParticlePass::draw(const CameraView& view, ParticleShape shape,
     glDisable(GL_BLEND);
   }
   glDisable(GL_CULL_FACE);
-  const GlProgram& program = *programs_[int(shape)];
+  const bool occlusion = occluders != nullptr;
+  auto& slot = programs_[int(shape) + (occlusion ? kShapeCount : 0)];
+  if (!slot) {
+    // One program per shape and occlusion test, compiled on first use: each is branch-free.
+    const std::string header = "#version 450 core\n#define SHAPE " + std::to_string(int(shape)) +
+                               "\n#define OCCLUSION " + (occlusion ? "1" : "0") + "\n#define TILE " +
+                               std::to_string(OcclusionTiles::kTile) + ".0\n";
+    slot = std::make_unique<GlProgram>("particle pass (" + particleShapeName(shape) + ")",
+                                       (header + kVertex).c_str(), (header + kFragment).c_str());
+  }
+  const GlProgram& program = *slot;
+  if (occlusion) glBindTextureUnit(0, occluders->texture());
   program.use();
   program.set("u_viewFromWorld", view.viewFromWorld);
   program.set("u_clipFromView", view.clipFromView);

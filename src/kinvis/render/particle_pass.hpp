@@ -13,6 +13,7 @@
 #include "kinvis/look/particle_style.hpp"
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/gl_program.hpp"
+#include "kinvis/render/occlusion_tiles.hpp"
 
 namespace kinvis {
 
@@ -28,12 +29,15 @@ class ParticlePass {
   /// Uploads `instances` and draws them over what is in the bound framebuffer, depth-tested
   /// against it so the shape hides particles behind it. depthBias: world units each particle is
   /// moved toward the eye (disc: along its normal) so it is not lost in the surface (z-fighting).
+  /// `occluders` (optional): the depth drawn so far, in tiles; particles it hides entirely are
+  /// dropped before rasterisation (the picture is the same).
   void draw(const CameraView& view, ParticleShape shape,
-            const std::vector<ParticleInstance>& instances, float depthBias);
+            const std::vector<ParticleInstance>& instances, float depthBias,
+            const OcclusionTiles* occluders = nullptr);
 
  private:
   static constexpr int kShapeCount = 5;
-  std::array<std::unique_ptr<GlProgram>, kShapeCount> programs_;
+  std::array<std::unique_ptr<GlProgram>, 2 * kShapeCount> programs_;  ///< per shape, then with occlusion
   GLuint vao_ = 0, instances_ = 0;
   size_t capacity_ = 0;  ///< bytes allocated for instances
 };

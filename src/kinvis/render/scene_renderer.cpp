@@ -11,6 +11,7 @@ SceneRenderer::SceneRenderer(const SceneContent& content) {
     surface_ = std::make_unique<SurfacePass>(*content.mesh);
   }
   particles_ = std::make_unique<ParticlePass>();
+  occlusion_ = std::make_unique<OcclusionTiles>();
   if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf);
 }
 
@@ -26,7 +27,10 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (surface_) surface_->draw(view, settings.surface, settings.surfaceParticles, settings.surfaceTexture);
   const float bias = settings.depthBias > 0 ? settings.depthBias : 0.003f * sceneDiagonal;
-  particles_->draw(view, settings.shape, instances, bias);
+  // Particles the surface hides entirely are dropped before rasterisation.
+  const bool occlusion = surface_ && settings.occlusionCulling && !instances.empty();
+  if (occlusion) occlusion_->build(view.width, view.height);
+  particles_->draw(view, settings.shape, instances, bias, occlusion ? occlusion_.get() : nullptr);
   if (volume_) volume_->draw(view, settings.volume);
 }
 

@@ -23,6 +23,7 @@ struct SceneSettings {
   Vec3f background{0.10f, 0.11f, 0.13f};  ///< clear colour, linear RGB [0,1]
   SurfaceStyle surface;
   ParticleShape shape = ParticleShape::Point;
+  bool occlusionCulling = true;  ///< drop particles the surface hides entirely (same picture, faster)
   float depthBias = 0.0f;  ///< world units particles sit in front of the surface; 0 = 0.3% of the box
   VolumeStyle volume;      ///< ray casting, when the scene has a volume
   const SurfaceParticleTexture* surfaceParticles = nullptr;  ///< baked particle texture (needs an atlas mesh)
@@ -59,6 +60,7 @@ class SceneRenderer {
  private:
   std::unique_ptr<SurfacePass> surface_;
   std::unique_ptr<ParticlePass> particles_;
+  std::unique_ptr<OcclusionTiles> occlusion_;
   std::unique_ptr<VolumePass> volume_;
 };
 
