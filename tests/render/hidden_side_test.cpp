@@ -164,5 +164,38 @@ TEST_F(HiddenSide, ParticlesTheSurfaceHidesAreDroppedWithoutChangingThePicture) 
   }
 }
 
+TEST_F(HiddenSide, OcclusionTilesDropTheParticlesBehindTheSurface) {
+  // The tiles are built from the surface, then the depth is cleared: only the tiles can keep the
+  // particles behind the sphere from showing through it.
+  const TriMesh holed = withHiddenHole(sphere_);
+  SurfacePass surface(holed);
+  ParticlePass particles;
+  OcclusionTiles tiles;
+  const std::vector<ParticleInstance> all = look(0, ParticleShape::Point);
+  // The eye is on +z. Behind: well inside the outline, so that every tile under a sprite is
+  // covered by the sphere (tiles at the outline hold the background's depth and keep theirs).
+  std::vector<ParticleInstance> front, back;
+  for (const ParticleInstance& p : all)
+    if (p.z > 0.3f) front.push_back(p);
+    else if (p.z < -0.7f) back.push_back(p);
+  const float bias = 0.003f * sphere_.bounds().diagonal();
+  auto frame = [&](const std::vector<ParticleInstance>& instances, bool useTiles) {
+    target_->bind();
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    surface.draw(view_, SurfaceStyle{});
+    if (useTiles) tiles.build(kW, kH);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    particles.draw(view_, ParticleShape::Point, instances, bias, useTiles ? &tiles : nullptr);
+    Image image;
+    target_->read(image);
+    return image;
+  };
+  const Image bare = frame({}, false);
+  EXPECT_GT(test::differingPixels(frame(back, false), bare), 500);  // drawn without the tiles
+  EXPECT_EQ(test::differingPixels(frame(back, true), bare), 0);      // gone with them
+  EXPECT_EQ(test::differingPixels(frame(front, true), frame(front, false)), 0);  // in front: kept
+}
+
 }  // namespace
 }  // namespace kinvis

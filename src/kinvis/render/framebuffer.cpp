@@ -49,4 +49,27 @@ void Framebuffer::read(Image& image) const {
     std::memcpy(&image.rgb[size_t(y) * row], &rows_[size_t(height_ - 1 - y) * row], row);
 }
 
+DepthCopy::~DepthCopy() {
+  if (texture_) glDeleteTextures(1, &texture_);
+  if (fbo_) glDeleteFramebuffers(1, &fbo_);
+}
+
+void DepthCopy::copyFromBound(int width, int height) {
+  if (!texture_ || width != width_ || height != height_) {
+    if (texture_) glDeleteTextures(1, &texture_);
+    if (fbo_) glDeleteFramebuffers(1, &fbo_);
+    glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+    glTextureStorage2D(texture_, 1, GL_DEPTH_COMPONENT24, width, height);
+    glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glCreateFramebuffers(1, &fbo_);
+    glNamedFramebufferTexture(fbo_, GL_DEPTH_ATTACHMENT, texture_, 0);
+    width_ = width, height_ = height;
+  }
+  GLint bound = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  glBlitNamedFramebuffer(GLuint(bound), fbo_, 0, 0, width, height, 0, 0, width, height,
+                         GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+}
+
 }  // namespace kinvis

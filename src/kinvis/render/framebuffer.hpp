@@ -30,4 +30,24 @@ class Framebuffer {
   mutable std::vector<uint8_t> rows_;
 };
 
+/// A depth texture that copies the bound draw framebuffer's depth, for shaders to read (the ray
+/// caster stops its rays there; occlusion tiles reduce it).
+class DepthCopy {
+ public:
+  DepthCopy() = default;
+  ~DepthCopy();
+  DepthCopy(const DepthCopy&) = delete;
+  DepthCopy& operator=(const DepthCopy&) = delete;
+
+  /// Copies width x height pixels of depth from the bound draw framebuffer (reallocating when the
+  /// size changes).
+  void copyFromBound(int width, int height);
+  /// GL_DEPTH_COMPONENT24 texture, nearest filtering.
+  GLuint texture() const { return texture_; }
+
+ private:
+  GLuint texture_ = 0, fbo_ = 0;
+  int width_ = 0, height_ = 0;
+};
+
 }  // namespace kinvis

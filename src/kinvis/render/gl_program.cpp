@@ -41,6 +41,12 @@ GLuint link(const std::string& name, std::initializer_list<GLuint> shaders) {
 }
 }  // namespace
 
+std::string glslHeader(std::initializer_list<std::pair<const char*, std::string>> defines) {
+  std::string header = "#version 450 core\n";
+  for (const auto& [name, value] : defines) header += std::string("#define ") + name + " " + value + "\n";
+  return header;
+}
+
 GlProgram::GlProgram(const std::string& name, const char* vertexSource,
                      const char* fragmentSource) {
   const GLuint vs = compile(name, GL_VERTEX_SHADER, vertexSource);

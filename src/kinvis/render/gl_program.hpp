@@ -2,11 +2,17 @@
 // Small OpenGL helpers: a linked shader program with uniform setters. Needs a current context.
 #include <epoxy/gl.h>
 
+#include <initializer_list>
 #include <string>
+#include <utility>
 
 #include "kinvis/core/types.hpp"
 
 namespace kinvis {
+
+/// "#version 450 core" and a #define per (name, value): the header of one variant of a shader
+/// whose options are compile-time constants (llvmpipe runs both sides of a branch on a uniform).
+std::string glslHeader(std::initializer_list<std::pair<const char*, std::string>> defines);
 
 /// A linked vertex + fragment program; compile or link errors throw std::runtime_error with the log.
 class GlProgram {

@@ -5,7 +5,7 @@
 namespace kinvis {
 
 namespace {
-const char* kReduce = R"(#version 450 core
+const char* kReduce = R"(
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform sampler2D u_depth;
 layout(r32f, binding = 0) writeonly uniform image2D u_tiles;
@@ -24,41 +24,27 @@ void main() {
 }  // namespace
 
 OcclusionTiles::OcclusionTiles() {
-  const std::string source = std::string(kReduce).insert(
-      std::string(kReduce).find('\n') + 1, "#define TILE " + std::to_string(kTile) + "\n");
-  reduce_ = std::make_unique<GlProgram>("occlusion tiles", source.c_str());
+  reduce_ = std::make_unique<GlProgram>(
+      "occlusion tiles", (glslHeader({{"TILE", std::to_string(kTile)}}) + kReduce).c_str());
 }
 
 OcclusionTiles::~OcclusionTiles() {
-  if (depth_) glDeleteTextures(1, &depth_);
   if (tiles_) glDeleteTextures(1, &tiles_);
-  if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
 }
 
 void OcclusionTiles::build(int width, int height) {
   const int tw = (width + kTile - 1) / kTile, th = (height + kTile - 1) / kTile;
-  if (width != width_ || height != height_) {
-    if (depth_) glDeleteTextures(1, &depth_);
+  if (!tiles_ || tw != tilesW_ || th != tilesH_) {
     if (tiles_) glDeleteTextures(1, &tiles_);
-    if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
-    glCreateTextures(GL_TEXTURE_2D, 1, &depth_);
-    glTextureStorage2D(depth_, 1, GL_DEPTH_COMPONENT24, width, height);
-    glTextureParameteri(depth_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(depth_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glCreateFramebuffers(1, &depthFbo_);
-    glNamedFramebufferTexture(depthFbo_, GL_DEPTH_ATTACHMENT, depth_, 0);
     glCreateTextures(GL_TEXTURE_2D, 1, &tiles_);
     glTextureStorage2D(tiles_, 1, GL_R32F, tw, th);
     glTextureParameteri(tiles_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(tiles_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    width_ = width, height_ = height;
+    tilesW_ = tw, tilesH_ = th;
   }
-  GLint target = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
-  glBlitNamedFramebuffer(GLuint(target), depthFbo_, 0, 0, width, height, 0, 0, width, height,
-                         GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  depth_.copyFromBound(width, height);
   reduce_->use();
-  glBindTextureUnit(0, depth_);
+  glBindTextureUnit(0, depth_.texture());
   glBindImageTexture(0, tiles_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
   glDispatchCompute(GLuint((tw + 7) / 8), GLuint((th + 7) / 8), 1);
   glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);

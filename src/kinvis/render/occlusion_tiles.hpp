@@ -7,6 +7,7 @@
 
 #include <memory>
 
+#include "kinvis/render/framebuffer.hpp"
 #include "kinvis/render/gl_program.hpp"
 
 namespace kinvis {
@@ -29,8 +30,9 @@ class OcclusionTiles {
 
  private:
   std::unique_ptr<GlProgram> reduce_;
-  GLuint depth_ = 0, depthFbo_ = 0, tiles_ = 0;
-  int width_ = 0, height_ = 0;
+  DepthCopy depth_;
+  GLuint tiles_ = 0;
+  int tilesW_ = 0, tilesH_ = 0;
 };
 
 }  // namespace kinvis

@@ -42,6 +42,7 @@ bool hidden(vec2 lo, vec2 hi, float nearestDepth) {
 bool hidden(vec2 lo, vec2 hi, float nearestDepth) { return false; }
 #endif
 float windowDepth(vec4 clip) { return 0.5 * clip.z / clip.w + 0.5; }
+const vec4 kDropped = vec4(0.0, 0.0, 0.0, 1.0);  // all three corners here: a triangle of no area
 #if SHAPE <= 2
 flat out uvec4 v_circle;  // screen circle: centre (window pixels), radius (pixels), colour bits
 #elif SHAPE == 3
@@ -64,7 +65,8 @@ void main() {
   // No normalize() of a vector that may be zero: llvmpipe also shades the padding lanes of a
   // vertex batch, whose inputs are zero, and a NaN position there sends the whole batch through
   // its clipping path (measured: twice the vertex cost). A disc without a normal faces the camera.
-  vec3 toEye = transpose(mat3(u_viewFromWorld)) * -(u_viewFromWorld * vec4(p, 1.0)).xyz;
+  vec4 pv = u_viewFromWorld * vec4(p, 1.0);
+  vec3 toEye = transpose(mat3(u_viewFromWorld)) * -pv.xyz;
   vec3 n = dot(axis, axis) > 1e-20 ? axis : toEye;
   n *= inversesqrt(max(dot(n, n), 1e-30));
   vec3 t1 = abs(n.x) < 0.9 ? cross(n, vec3(1, 0, 0)) : cross(n, vec3(0, 1, 0));
@@ -75,14 +77,14 @@ void main() {
   v_uv = corner;
   v_color = color;
   // The disc's circle lies within its radius of the (lifted) centre, in depth too.
-  vec4 centreView = u_viewFromWorld * vec4(p + u_depthBias * n, 1.0);
+  vec4 centreView = pv + vec4(u_depthBias * mat3(u_viewFromWorld) * n, 0.0);
   vec4 centreClip = u_clipFromView * centreView;
   vec4 nearClip = u_clipFromView * (centreView + vec4(0.5 * size * normalize(-centreView.xyz), 0.0));
   float reach = 0.5 * size * u_clipFromView[1][1] * halfViewport.y / max(nearClip.w, 1e-6);
   vec2 centre = (centreClip.xy / centreClip.w + 1.0) * halfViewport;
   if (centreClip.w > 0.0 && nearClip.w > 0.0 &&
       hidden(centre - reach, centre + reach, windowDepth(nearClip)))
-    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+    gl_Position = kDropped;
 #else
   vec4 pv = u_viewFromWorld * vec4(p, 1.0);
   pv.xyz += u_depthBias * normalize(-pv.xyz);
@@ -114,8 +116,8 @@ void main() {
   gl_Position = vec4(s / halfViewport, z, 1.0);
   vec2 screenHead = head + halfViewport, screenTail = tail + halfViewport;
   if (hidden(min(screenHead, screenTail) - r, max(screenHead, screenTail) + r,
-             0.5 * min(zt, zh) + 0.5))
-    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+             min(windowDepth(clip), windowDepth(tclip))))
+    gl_Position = kDropped;
   v_stroke = vec2(along, across);
   v_capsule = uvec4(color, floatBitsToUint(r), floatBitsToUint(len), 0u);
 #else
@@ -128,7 +130,7 @@ void main() {
   vec2 centre = (clip.xy / clip.w + 1.0) * halfViewport;
   bool gone = clip.w > 0.0 && hidden(centre - radiusPixels, centre + radiusPixels, windowDepth(clip));
   clip.xy += corner * radiusPixels / halfViewport * clip.w;
-  gl_Position = gone ? vec4(0.0, 0.0, 0.0, 1.0) : clip;
+  gl_Position = gone ? kDropped : clip;
   v_circle = uvec4(floatBitsToUint(centre), floatBitsToUint(radiusPixels), color);
 #endif
 #endif
@@ -209,9 +211,9 @@ void ParticlePass::draw(const CameraView& view, ParticleShape shape,
   auto& slot = programs_[int(shape) + (occlusion ? kShapeCount : 0)];
   if (!slot) {
     // One program per shape and occlusion test, compiled on first use: each is branch-free.
-    const std::string header = "#version 450 core\n#define SHAPE " + std::to_string(int(shape)) +
-                               "\n#define OCCLUSION " + (occlusion ? "1" : "0") + "\n#define TILE " +
-                               std::to_string(OcclusionTiles::kTile) + ".0\n";
+    const std::string header = glslHeader({{"SHAPE", std::to_string(int(shape))},
+                                           {"OCCLUSION", occlusion ? "1" : "0"},
+                                           {"TILE", std::to_string(OcclusionTiles::kTile) + ".0"}});
     slot = std::make_unique<GlProgram>("particle pass (" + particleShapeName(shape) + ")",
                                        (header + kVertex).c_str(), (header + kFragment).c_str());
   }

@@ -106,13 +106,10 @@ void SurfacePass::upload(const std::vector<Vec3f>& positions, const std::vector<
   // A closed surface is drawn with its faces wound outward, so that back faces can be culled.
   const ClosedSurface closed = findClosedSurface(positions, triangles);
   closed_ = closed.closed;
-  if (closed_) {
-    const size_t inward = size_t(std::count(closed.reversed.begin(), closed.reversed.end(), 1));
-    outward_ = inward == 0 ? 1 : inward == closed.reversed.size() ? -1 : 0;
-  }
+  const size_t inward = size_t(std::count(closed.reversed.begin(), closed.reversed.end(), 1));
+  if (closed_) outward_ = inward == 0 ? 1 : inward == closed.reversed.size() ? -1 : 0;
   std::vector<std::array<int32_t, 3>> wound;
-  if (closed_ &&
-      std::find(closed.reversed.begin(), closed.reversed.end(), 1) != closed.reversed.end()) {
+  if (inward > 0) {
     wound = triangles;
     for (size_t f = 0; f < wound.size(); ++f)
       if (closed.reversed[f]) std::swap(wound[f][1], wound[f][2]);
@@ -170,10 +167,9 @@ const GlProgram& SurfacePass::program(bool particles, bool oriented, bool gooch)
   const int key = (particles ? 1 : 0) | (oriented ? 2 : 0) | (gooch ? 4 : 0);
   auto& program = programs_[key];
   if (!program) {
-    const std::string header = std::string("#version 450 core\n") + "#define PARTICLES " +
-                               (particles ? "true" : "false") + "\n" + "#define ORIENTED " +
-                               (oriented ? "true" : "false") + "\n" + "#define GOOCH " +
-                               (gooch ? "true" : "false") + "\n";
+    const std::string header = glslHeader({{"PARTICLES", particles ? "true" : "false"},
+                                           {"ORIENTED", oriented ? "true" : "false"},
+                                           {"GOOCH", gooch ? "true" : "false"}});
     program = std::make_unique<GlProgram>("surface pass", (header + kVertex).c_str(),
                                           (header + kFragment).c_str());
   }

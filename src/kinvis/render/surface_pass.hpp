@@ -59,11 +59,9 @@ class SurfacePass {
             const SurfaceOrientedTexture* texture = nullptr) const;
   /// Number of triangles uploaded.
   int triangleCount() const { return indexCount_ / 3; }
-  /// Whether the mesh bounds a solid (findClosedSurface); its faces are then uploaded wound
-  /// outward.
-  bool closed() const { return closed_; }
-  /// Whether draw() culls back faces for this view: a closed mesh that neither the near nor the
-  /// far plane cuts, so that no back face can be seen.
+  /// Whether draw() culls back faces for this view: a closed mesh (findClosedSurface; its faces
+  /// are uploaded wound outward) that neither the near nor the far plane cuts, so that no back
+  /// face can be seen.
   bool cullsBackFaces(const CameraView& view) const;
   /// For particles on this mesh (normals from its own winding): +1 when their normals point out
   /// of the solid, -1 when in, as long as cullsBackFaces(view) holds, so the far side is hidden;

@@ -23,7 +23,7 @@ uniform sampler3D u_volume;
 uniform sampler1D u_tf;
 uniform sampler2D u_depth;
 uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the brick (empty-space skipping)
-uniform sampler3D u_macro;   // the same for blocks of 4 x 4 x 4 bricks: long empty stretches in few steps
+uniform sampler3D u_macro;   // the same for blocks of MACRO^3 bricks: long empty stretches in few steps
 uniform vec3 u_dims;         // samples per axis
 uniform vec3 u_occupiedLo, u_occupiedHi;  // texture-space box of the occupied bricks: rays start and end in it
 uniform float u_brick;       // voxels per brick edge
@@ -76,16 +76,12 @@ void main() {
     vec3 p = ta + t * td;
     vec3 voxel = p * u_dims - 0.5;
     ivec3 b = clamp(ivec3(floor(voxel / u_brick)), ivec3(0), brickMax);
-    if (texelFetch(u_macro, b >> 2, 0).r < 0.5) {
-      // Empty block of bricks: jump to where the ray leaves it.
-      vec3 lo = (vec3((b >> 2) * 4) * u_brick + 0.5) / u_dims, hi = (vec3(((b >> 2) + 1) * 4) * u_brick + 0.5) / u_dims;
-      vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
-      t = max(min(min(exitT.x, exitT.y), exitT.z), t) + 0.01 * u_step;
-      continue;
-    }
-    if (texelFetch(u_bricks, b, 0).r < 0.5) {
-      // Empty brick: jump to where the ray leaves it.
-      vec3 lo = (vec3(b) * u_brick + 0.5) / u_dims, hi = (vec3(b + 1) * u_brick + 0.5) / u_dims;
+    ivec3 m = b / MACRO;
+    bool emptyBlock = texelFetch(u_macro, m, 0).r < 0.5;
+    if (emptyBlock || texelFetch(u_bricks, b, 0).r < 0.5) {
+      // An empty block of bricks, or an empty brick: jump to where the ray leaves it.
+      ivec3 first = emptyBlock ? m * MACRO : b, end = emptyBlock ? (m + 1) * MACRO : b + 1;
+      vec3 lo = (vec3(first) * u_brick + 0.5) / u_dims, hi = (vec3(end) * u_brick + 0.5) / u_dims;
       vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
       t = max(min(min(exitT.x, exitT.y), exitT.z), t) + 0.01 * u_step;
       continue;
@@ -151,9 +147,11 @@ void main() {
 }
 )";
 
-std::string fragmentSource(bool particles, bool shading) {
-  return std::string("#version 450 core\n#define KINVIS_PARTICLES ") + (particles ? "1" : "0") +
-         "\n#define KINVIS_SHADING " + (shading ? "true" : "false") + kFragmentBody;
+std::string fragmentSource(bool particles, bool shading, int macro) {
+  return glslHeader({{"KINVIS_PARTICLES", particles ? "1" : "0"},
+                     {"KINVIS_SHADING", shading ? "true" : "false"},
+                     {"MACRO", std::to_string(macro)}}) +
+         kFragmentBody;
 }
 
 }  // namespace
@@ -266,8 +264,6 @@ VolumePass::~VolumePass() {
   glDeleteTextures(1, &macro_);
   glDeleteTextures(1, &normals_);
   glDeleteTextures(1, &ptf_);
-  if (depthTex_) glDeleteTextures(1, &depthTex_);
-  if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
 }
 
 void VolumePass::setTransferFunction(const TransferFunction& tf) {
@@ -349,34 +345,17 @@ void VolumePass::uploadBrickOccupancy() {
                       GL_UNSIGNED_BYTE, macro.data());
 }
 
-void VolumePass::ensureDepthCopy(int width, int height) {
-  if (depthTex_ && width == depthW_ && height == depthH_) return;
-  if (depthTex_) glDeleteTextures(1, &depthTex_);
-  if (depthFbo_) glDeleteFramebuffers(1, &depthFbo_);
-  glCreateTextures(GL_TEXTURE_2D, 1, &depthTex_);
-  glTextureStorage2D(depthTex_, 1, GL_DEPTH_COMPONENT24, width, height);
-  glTextureParameteri(depthTex_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(depthTex_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glCreateFramebuffers(1, &depthFbo_);
-  glNamedFramebufferTexture(depthFbo_, GL_DEPTH_ATTACHMENT, depthTex_, 0);
-  depthW_ = width, depthH_ = height;
-}
-
 const GlProgram& VolumePass::program(bool particles, bool shading) {
   auto& program = programs_[(particles ? 1 : 0) + (shading ? 2 : 0)];
   if (!program)
     program = std::make_unique<GlProgram>(particles ? "volume pass with particles" : "volume pass", kVertex,
-                                          fragmentSource(particles, shading).c_str());
+                                          fragmentSource(particles, shading, kMacro).c_str());
   return *program;
 }
 
 void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
-  GLint target = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
-  ensureDepthCopy(view.width, view.height);
   // The rays stop at the depth of what is drawn already (particles, opaque geometry).
-  glBlitNamedFramebuffer(GLuint(target), depthFbo_, 0, 0, view.width, view.height, 0, 0, view.width,
-                         view.height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  depth_.copyFromBound(view.width, view.height);
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_FALSE);
   glEnable(GL_BLEND);
@@ -412,7 +391,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_particleOpacity", style.particleOpacity);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
-  glBindTextureUnit(2, depthTex_);
+  glBindTextureUnit(2, depth_.texture());
   glBindTextureUnit(3, bricks_);
   glBindTextureUnit(7, macro_);
   glBindTextureUnit(4, normals_);

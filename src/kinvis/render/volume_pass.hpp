@@ -16,6 +16,7 @@
 
 #include "kinvis/bake/volume_splat.hpp"
 #include "kinvis/render/camera.hpp"
+#include "kinvis/render/framebuffer.hpp"
 #include "kinvis/render/gl_program.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
@@ -61,14 +62,14 @@ class VolumePass {
   void draw(const CameraView& view, const VolumeStyle& style);
 
  private:
-  void ensureDepthCopy(int width, int height);
   void uploadBrickOccupancy();
 
   // One program per combination of the particle layer and shading, compiled on first use:
   // llvmpipe runs both sides of a branch on a uniform, so an option off must cost nothing.
   const GlProgram& program(bool particles, bool shading);
   std::array<std::unique_ptr<GlProgram>, 4> programs_;
-  GLuint vao_ = 0, volume_ = 0, tf_ = 0, depthTex_ = 0, depthFbo_ = 0, bricks_ = 0, normals_ = 0;
+  GLuint vao_ = 0, volume_ = 0, tf_ = 0, bricks_ = 0, normals_ = 0;
+  DepthCopy depth_;  // what is drawn already: the rays stop there
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
   GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
   Mat4f particleTexFromVolumeTex_ = Mat4f::Identity();
@@ -81,7 +82,6 @@ class VolumePass {
   std::vector<uint16_t> brickMin_, brickMax_;  // normalised value range of each brick (+1 voxel)
   Vec3f dims_{1, 1, 1};
   Vec3f occupiedLo_{0, 0, 0}, occupiedHi_{1, 1, 1};  // texture-space box of the occupied bricks
-  int depthW_ = 0, depthH_ = 0;
   Mat4f texFromWorld_;
   float minSpacing_ = 1, lo_ = 0, hi_ = 1;
 };
