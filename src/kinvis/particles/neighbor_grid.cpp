@@ -1,21 +1,21 @@
-#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/neighbor_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "kinvis/core/rng.hpp"
+#include "kinvis/core/parallel.hpp"
 
 namespace kinvis {
 
 namespace {
-constexpr uint64_t kEmpty = ~0ull;
-constexpr int kBias = 1 << 20;  // 21 bits per axis, cells in [-2^20, 2^20)
+constexpr int kBits = 21;  // bits per axis: cells in [-2^20, 2^20) around the origin
+constexpr int64_t kBias = int64_t(1) << (kBits - 1);
+constexpr int64_t kAxisMax = (int64_t(1) << kBits) - 1;
 
-uint64_t packKey(int64_t ix, int64_t iy, int64_t iz) {
-  auto clampAxis = [](int64_t v) { return uint64_t(std::clamp<int64_t>(v + kBias, 0, 2 * kBias - 1)); };
-  return clampAxis(ix) | (clampAxis(iy) << 21) | (clampAxis(iz) << 42);
+uint64_t packBiased(int64_t ix, int64_t iy, int64_t iz) {
+  return uint64_t(ix) | (uint64_t(iy) << kBits) | (uint64_t(iz) << (2 * kBits));
 }
+int64_t axisOf(uint64_t key, int a) { return int64_t((key >> (a * kBits)) & uint64_t(kAxisMax)); }
 }  // namespace
 
 void NeighborGrid::configure(const Box3& bounds, float cellSize) {
@@ -25,78 +25,122 @@ void NeighborGrid::configure(const Box3& bounds, float cellSize) {
 }
 
 uint64_t NeighborGrid::keyOf(float x, float y, float z) const {
-  return packKey(int64_t(std::floor((x - origin_.x()) * invCell_)),
-                 int64_t(std::floor((y - origin_.y()) * invCell_)),
-                 int64_t(std::floor((z - origin_.z()) * invCell_)));
+  auto axis = [&](float v, float o) {
+    return std::clamp<int64_t>(int64_t(std::floor((v - o) * invCell_)) + kBias, 0, kAxisMax);
+  };
+  return packBiased(axis(x, origin_.x()), axis(y, origin_.y()), axis(z, origin_.z()));
 }
 
 int32_t NeighborGrid::find(uint64_t key) const {
-  if (tableKey_.empty()) return -1;
-  for (uint64_t h = mix64(key) & mask_;; h = (h + 1) & mask_) {
-    if (tableKey_[h] == key) return tableCell_[h];
-    if (tableKey_[h] == kEmpty) return -1;
-  }
-}
-
-int32_t NeighborGrid::insert(uint64_t key) {
-  for (uint64_t h = mix64(key) & mask_;; h = (h + 1) & mask_) {
-    if (tableKey_[h] == key) return tableCell_[h];
-    if (tableKey_[h] == kEmpty) {
-      tableKey_[h] = key;
-      tableCell_[h] = int32_t(cellKey_.size());
-      cellKey_.push_back(key);
-      return tableCell_[h];
-    }
-  }
+  const auto it = std::lower_bound(cellKey_.begin(), cellKey_.end(), key);
+  return it != cellKey_.end() && *it == key ? int32_t(it - cellKey_.begin()) : -1;
 }
 
 void NeighborGrid::build(const float* x, const float* y, const float* z, size_t n,
                          std::vector<uint32_t>& order) {
-  particleKey_.resize(n);
-  particleCell_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (size_t i = 0; i < n; ++i) particleKey_[i] = keyOf(x[i], y[i], z[i]);
-
-  // Particles arrive mostly sorted by cell (the previous step's order), so the number of runs of
-  // equal keys bounds the cell count tightly: the table stays small (cache-resident) and is at
-  // most half full.
-  size_t runs = n > 0 ? 1 : 0;
-  for (size_t i = 1; i < n; ++i) runs += particleKey_[i] != particleKey_[i - 1];
-  size_t capacity = 64;
-  while (capacity < 2 * runs) capacity *= 2;
-  mask_ = capacity - 1;
-  tableKey_.assign(capacity, kEmpty);
-  tableCell_.resize(capacity);
+  order.clear();
   cellKey_.clear();
-  // Sequential insertion keeps cell numbering independent of the thread count; a run of equal
-  // keys needs one lookup.
-  for (size_t i = 0; i < n; ++i)
-    particleCell_[i] = (i > 0 && particleKey_[i] == particleKey_[i - 1]) ? particleCell_[i - 1]
-                                                                          : insert(particleKey_[i]);
+  cellStart_.assign(1, 0);
+  rows_.clear();
+  if (n == 0) return;
+  particleKey_.resize(n);
+  int64_t lo[3] = {kAxisMax, kAxisMax, kAxisMax}, hi[3] = {0, 0, 0};
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : lo[:3]) reduction(max : hi[:3])
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t key = keyOf(x[i], y[i], z[i]);
+    particleKey_[i] = key;
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], axisOf(key, a)), hi[a] = std::max(hi[a], axisOf(key, a));
+  }
 
-  const size_t cells = cellKey_.size();
-  cellStart_.assign(cells + 1, 0);
-  for (size_t i = 0; i < n; ++i) ++cellStart_[particleCell_[i] + 1];
-  for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  // Sort the slots by cell with a stable LSD radix sort on the cell's index in the box of occupied
+  // cells (z, then y, then x: the order of the keys), so slots of a cell keep their order.
+  const uint64_t nx = uint64_t(hi[0] - lo[0] + 1), ny = uint64_t(hi[1] - lo[1] + 1);
+  const uint64_t nz = uint64_t(hi[2] - lo[2] + 1);
+  compact_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t key = particleKey_[i];
+    compact_[i] = (uint64_t(axisOf(key, 2) - lo[2]) * ny + uint64_t(axisOf(key, 1) - lo[1])) * nx +
+                  uint64_t(axisOf(key, 0) - lo[0]);
+  }
+  int bits = 1;
+  while (bits < 64 && (uint64_t(1) << bits) < nx * ny * nz) ++bits;
+  constexpr int kDigit = 11;
   order.resize(n);
-  {
-    std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (size_t i = 0; i < n; ++i) order[fill[particleCell_[i]]++] = uint32_t(i);
+  scratch_.resize(n);
+  for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+  std::vector<uint32_t> count(size_t(1) << kDigit);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(count.begin(), count.end(), 0u);
+    const uint64_t mask = (uint64_t(1) << kDigit) - 1;
+    for (size_t i = 0; i < n; ++i) ++count[(compact_[order[i]] >> shift) & mask];
+    uint32_t sum = 0;
+    for (uint32_t& c : count) {
+      const uint32_t k = c;
+      c = sum;
+      sum += k;
+    }
+    for (size_t i = 0; i < n; ++i) scratch_[count[(compact_[order[i]] >> shift) & mask]++] = order[i];
+    order.swap(scratch_);
   }
 
-  neighbors_.resize(cells);
-  constexpr uint64_t kAxis = (1ull << 21) - 1;
-#pragma omp parallel for schedule(static) if (cells >= kParallelMin)
-  for (size_t c = 0; c < cells; ++c) {
-    const uint64_t key = cellKey_[c];
-    const int64_t ix = int64_t(key & kAxis), iy = int64_t((key >> 21) & kAxis),
-                  iz = int64_t((key >> 42) & kAxis);
-    int k = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          neighbors_[c][k++] = find(packKey(ix + dx - kBias, iy + dy - kBias, iz + dz - kBias));
+  cellStart_.clear();
+  for (size_t k = 0; k < n; ++k) {
+    const uint64_t key = particleKey_[order[k]];
+    if (k == 0 || key != cellKey_.back()) {
+      cellKey_.push_back(key);
+      cellStart_.push_back(uint32_t(k));
+    }
   }
+  cellStart_.push_back(uint32_t(n));
+  findRows();
+}
+
+void NeighborGrid::findRows() {
+  // For each of the 9 rows (dy, dz), the cells of the row around cell c start at the first key
+  // >= (x-1, y+dy, z+dz). That bound grows with c (keys order z, y, x lexicographically), so one
+  // pointer per row moves forward over the sorted keys, mostly by 0 to 2 cells; each chunk of
+  // cells starts its pointers with a binary search. A sentinel key ends the array.
+  const size_t cells = cellKey_.size();
+  cellKey_.push_back(~0ull);
+  rows_.resize(cells);
+  constexpr size_t kChunk = 2048;
+  const size_t chunks = (cells + kChunk - 1) / kChunk;
+  const uint64_t* keys = cellKey_.data();
+#pragma omp parallel for schedule(static) if (cells >= kParallelMin)
+  for (size_t chunk = 0; chunk < chunks; ++chunk) {
+    const size_t c0 = chunk * kChunk, c1 = std::min(cells, c0 + kChunk);
+    std::array<size_t, 9> at;
+    at.fill(~size_t(0));
+    for (size_t c = c0; c < c1; ++c) {
+      const uint64_t key = keys[c];
+      const int64_t ix = axisOf(key, 0), iy = axisOf(key, 1), iz = axisOf(key, 2);
+      int r = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy, ++r) {
+          Row& row = rows_[c][r];
+          const int64_t ry = iy + dy, rz = iz + dz;
+          if (ry < 0 || ry > kAxisMax || rz < 0 || rz > kAxisMax) {
+            row = {0, 0};
+            continue;
+          }
+          const uint64_t lo = packBiased(std::max<int64_t>(ix - 1, 0), ry, rz);
+          const uint64_t hi = packBiased(std::min(ix + 1, kAxisMax), ry, rz);
+          size_t& p = at[r];
+          if (p == ~size_t(0)) p = size_t(std::lower_bound(keys, keys + cells, lo) - keys);
+          // Branch-free steps for the common small moves; a search for a jump to another row.
+          p += keys[p] < lo;
+          p += keys[p] < lo;
+          if (keys[p] < lo) p = size_t(std::lower_bound(keys + p, keys + cells, lo) - keys);
+          size_t q = p;
+          q += keys[q] <= hi;
+          q += keys[q] <= hi;
+          q += keys[q] <= hi;
+          row = {uint32_t(p), uint32_t(q)};
+        }
+    }
+  }
+  cellKey_.pop_back();
 }
 
 }  // namespace kinvis

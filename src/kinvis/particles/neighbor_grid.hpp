@@ -1,7 +1,8 @@
 #pragma once
-// Uniform grid over particle positions, rebuilt every step (Sec. IV-G): a hash of the occupied
-// cells only, so memory follows the particle count rather than the box volume. Particles are
-// reordered by cell so that each cell's 27-cell neighbourhood is a few contiguous spans.
+// Uniform grid over particle positions, rebuilt every step (Sec. IV-G). Only occupied cells are
+// stored, sorted by key (z, then y, then x), so memory follows the particle count rather than the
+// box volume. Particles are reordered by cell; the three cells of one x-row of a 27-cell block are
+// then consecutive, and the block is at most 9 contiguous spans of particles.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -13,10 +14,16 @@ namespace kinvis {
 /// Occupied grid cells and the particles in them.
 class NeighborGrid {
  public:
+  /// Consecutive occupied cells [first, last) of one row of a block (first == last: none).
+  struct Row {
+    uint32_t first = 0, last = 0;
+  };
+
   /// Sets the cell edge (world units) and the grid origin; cells are keyed relative to it.
   void configure(const Box3& bounds, float cellSize);
   /// Bins n positions; fills `order` (new slot k = old slot order[k]) so that slots of one cell
-  /// are contiguous, cells in order of first appearance (stable, deterministic).
+  /// are contiguous and keep their previous relative order, cells in key order (deterministic:
+  /// independent of the thread count).
   void build(const float* x, const float* y, const float* z, size_t n, std::vector<uint32_t>& order);
 
   /// Number of occupied cells.
@@ -24,8 +31,9 @@ class NeighborGrid {
   /// Slots of cell c (after applying the order): [cellBegin(c), cellEnd(c)).
   uint32_t cellBegin(size_t c) const { return cellStart_[c]; }
   uint32_t cellEnd(size_t c) const { return cellStart_[c + 1]; }
-  /// The up to 27 occupied cells around c (including c), -1 where a cell is empty.
-  const std::array<int32_t, 27>& neighborCells(size_t c) const { return neighbors_[c]; }
+  /// The occupied cells of the 3x3x3 block around c, as its 9 x-rows (c's own row included).
+  /// The slots of a row are one span: [cellBegin(first), cellBegin(last)).
+  const std::array<Row, 9>& neighborRows(size_t c) const { return rows_[c]; }
   /// Cell edge length, world units.
   float cellSize() const { return cellSize_; }
   /// Key of the cell containing point p (for lookups of other grids on the same geometry).
@@ -39,18 +47,16 @@ class NeighborGrid {
   }
 
  private:
-  int32_t insert(uint64_t key);
+  void findRows();
 
   Vec3f origin_{0, 0, 0};
   float cellSize_ = 1, invCell_ = 1;
-  std::vector<uint64_t> tableKey_;
-  std::vector<int32_t> tableCell_;
-  uint64_t mask_ = 0;
-  std::vector<uint64_t> cellKey_;
+  std::vector<uint64_t> cellKey_;  // sorted
   std::vector<uint32_t> cellStart_{0};
-  std::vector<std::array<int32_t, 27>> neighbors_;
+  std::vector<std::array<Row, 9>> rows_;
   std::vector<uint64_t> particleKey_;
-  std::vector<int32_t> particleCell_;
+  std::vector<uint64_t> compact_;  // index of each particle's cell in the box of occupied cells
+  std::vector<uint32_t> scratch_;
 };
 
 }  // namespace kinvis

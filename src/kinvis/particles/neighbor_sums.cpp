@@ -74,10 +74,9 @@ void Simulation::computeNeighbors() {
       // per-pair surface test is needed (the common case away from thin sheets and folds).
       distinct.clear();
       size_t m = 0;
-      for (int32_t nc : grid_.neighborCells(c)) {
-        if (nc < 0) continue;
-        m += grid_.cellEnd(nc) - grid_.cellBegin(nc);
-        for (uint32_t k = cellLabelStart_[nc]; k < cellLabelStart_[nc + 1]; ++k)
+      for (const NeighborGrid::Row& row : grid_.neighborRows(c)) {
+        m += grid_.cellBegin(row.last) - grid_.cellBegin(row.first);
+        for (uint32_t k = cellLabelStart_[row.first]; k < cellLabelStart_[row.last]; ++k)
           if (std::find(distinct.begin(), distinct.end(), cellLabels_[k]) == distinct.end())
             distinct.push_back(cellLabels_[k]);
       }
@@ -93,16 +92,14 @@ void Simulation::computeNeighbors() {
         }
       }
 
-      // Gather the block's particles into contiguous, padded arrays: cells are contiguous slot
-      // ranges, so this is a few short copies.
+      // Gather the block's particles into contiguous, padded arrays: each row of the block is one
+      // span of slots, so this is at most 9 short copies per array.
       const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
       for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz, &block.mask})
         if (a->size() < padded) a->resize(padded);
       size_t at = 0;
-      for (int32_t nc : grid_.neighborCells(c)) {
-        if (nc < 0) continue;
-        const uint32_t b0 = grid_.cellBegin(nc), len = grid_.cellEnd(nc) - b0;
-        // Plain loops: the spans are a few particles long, too short for a memmove call each.
+      for (const NeighborGrid::Row& row : grid_.neighborRows(c)) {
+        const uint32_t b0 = grid_.cellBegin(row.first), len = grid_.cellBegin(row.last) - b0;
         for (uint32_t j = 0; j < len; ++j) {
           block.x[at + j] = p.px[b0 + j], block.y[at + j] = p.py[b0 + j], block.z[at + j] = p.pz[b0 + j];
           block.dx[at + j] = p.dx[b0 + j], block.dy[at + j] = p.dy[b0 + j], block.dz[at + j] = p.dz[b0 + j];
@@ -147,7 +144,7 @@ void Simulation::computeNeighbors() {
           // is the softened inverse-square force.
           const float soft = d2 + soft2;
           const float invRoot = 1.f / std::sqrt(soft);
-          const float dist = std::sqrt(d2);
+          const float dist = d2 * invRoot;
           const float w = inFlock * (1.f - dist * invFlockR);
           fx += w * bdx[j], fy += w * bdy[j], fz += w * bdz[j], ws += w;
           const float q = 1.f - d2 * invFlockR2;

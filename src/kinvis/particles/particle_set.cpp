@@ -1,12 +1,16 @@
 #include "kinvis/particles/particle_set.hpp"
 
+#include "kinvis/core/parallel.hpp"
+
 namespace kinvis {
 
 namespace {
 template <class T>
 void permuteArray(std::vector<T>& a, const std::vector<uint32_t>& order, std::vector<T>& tmp) {
+  const size_t n = order.size();
   tmp.resize(a.size());
-  for (size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
   a.swap(tmp);
 }
 }  // namespace

@@ -40,8 +40,12 @@ struct RuleContext {
 };
 
 /// Sets slot i's direction to d projected on the tangent plane of normal n, unit length; keeps
-/// the old direction if the projection vanishes.
-void setTangentDirection(ParticleSet& particles, size_t i, Vec3f d, const Vec3f& n);
+/// the old direction if the projection vanishes. Inline: every rule calls it once per particle.
+inline void setTangentDirection(ParticleSet& particles, size_t i, Vec3f d, const Vec3f& n) {
+  d -= d.dot(n) * n;
+  const float len = d.norm();
+  if (len > 1e-12f) particles.setDirection(i, d / len);
+}
 
 /// One tunable number of a rule, for the command line, presets and the viewer panel.
 struct RuleParam {

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "kinvis/core/error.hpp"
-#include "kinvis/particles/tangent_frame.hpp"
+#include "kinvis/core/tangent_frame.hpp"
 
 namespace kinvis {
 

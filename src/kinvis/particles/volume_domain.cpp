@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/tangent_frame.hpp"
 #include "kinvis/volume/level_set_curvature.hpp"
 
 namespace kinvis {
@@ -23,7 +24,7 @@ Vec3f randomUnit(Rng& rng) {
 Vec3f tangentUnit(const Vec3f& d, const Vec3f& n) {
   Vec3f t = d - n.dot(d) * n;  // Sec. IV-A, Eq. 1
   const float len = t.norm();
-  return len > 1e-6f ? Vec3f(t / len) : anyPerpendicular(n);
+  return len > 1e-6f ? Vec3f(t / len) : perpendicular(n);
 }
 
 uint32_t axisClass(const Vec3f& g) {
@@ -214,8 +215,7 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
     const Vec3f p = particles.position(i);
     float f, h[6];
     Vec3f g;
-    fields_->sample(p, f, g);
-    fields_->sampleHessian(p, h);
+    fields_->sample(p, f, g, h);
     const LevelSetFrame fr = levelSetFrame(g, h, eps_);
     frames.nx[i] = fr.normal.x(), frames.ny[i] = fr.normal.y(), frames.nz[i] = fr.normal.z();
     frames.cx[i] = fr.dir1.x(), frames.cy[i] = fr.dir1.y(), frames.cz[i] = fr.dir1.z();

@@ -21,7 +21,4 @@ struct LevelSetFrame {
 /// eps (1/world units) is the curvature below which a direction counts as undefined.
 LevelSetFrame levelSetFrame(const Vec3f& g, const float h[6], float eps);
 
-/// Some unit vector perpendicular to unit n (deterministic).
-Vec3f anyPerpendicular(const Vec3f& n);
-
 }  // namespace kinvis

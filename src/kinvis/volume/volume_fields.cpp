@@ -206,16 +206,7 @@ void VolumeFields::precompute(const ScalarVolume& volume, bool storeHessian) {
 void VolumeFields::sampleHessian(const Vec3f& p, float h[6]) const {
   if (!hess_.empty()) {
     float t[3];
-    const size_t base = locate(p, t);
-    const size_t sy = size_t(dims_.x()), sz = sy * size_t(dims_.y());
-    for (int c = 0; c < 6; ++c) h[c] = 0;
-    for (int k = 0; k < 2; ++k)
-      for (int j = 0; j < 2; ++j)
-        for (int i = 0; i < 2; ++i) {
-          const float w = (i ? t[0] : 1 - t[0]) * (j ? t[1] : 1 - t[1]) * (k ? t[2] : 1 - t[2]);
-          const float* c = &hess_[6 * (base + k * sz + j * sy + i)];
-          for (int q = 0; q < 6; ++q) h[q] += w * c[q];
-        }
+    interpolateHessian(locate(p, t), t, h);
     return;
   }
   // Central differences of the interpolated gradient, half a voxel along each world axis.

@@ -41,6 +41,8 @@ class VolumeFields {
   /// Hessian at p, world frame, as xx, xy, xz, yy, yz, zz (1/world units^2). Interpolated from the
   /// stored Hessian, or central differences of the gradient when the budget left it out.
   void sampleHessian(const Vec3f& p, float h[6]) const;
+  /// Value, gradient and Hessian at p: the two samples above in one pass over the cell's corners.
+  inline void sample(const Vec3f& p, float& f, Vec3f& g, float h[6]) const;
   /// Value, gradient and Hessian of grid sample (i, j, k).
   float valueAt(int i, int j, int k) const { return fg_[4 * linear(i, j, k)]; }
   /// World gradient at grid sample (i, j, k).
@@ -73,6 +75,8 @@ class VolumeFields {
   void precompute(const ScalarVolume& volume, bool storeHessian);
   /// Cell corner (i0, j0, k0) and weights (tx, ty, tz) of a world position.
   inline size_t locate(const Vec3f& p, float t[3]) const;
+  /// Trilinear interpolation of the stored Hessian in the cell at `base` with weights t.
+  inline void interpolateHessian(size_t base, const float t[3], float h[6]) const;
 
   Vec3i dims_{0, 0, 0};
   Vec3f origin_{0, 0, 0};
@@ -114,6 +118,39 @@ inline void VolumeFields::sample(const Vec3f& p, float& f, Vec3f& g) const {
   }
   f = acc[0];
   g = acc.tail<3>();
+}
+
+inline void VolumeFields::interpolateHessian(size_t base, const float t[3], float h[6]) const {
+  const size_t sy = size_t(dims_.x()), sz = sy * size_t(dims_.y());
+  for (int c = 0; c < 6; ++c) h[c] = 0;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const float w = (i ? t[0] : 1 - t[0]) * (j ? t[1] : 1 - t[1]) * (k ? t[2] : 1 - t[2]);
+        const float* c = &hess_[6 * (base + k * sz + j * sy + i)];
+        for (int q = 0; q < 6; ++q) h[q] += w * c[q];
+      }
+}
+
+inline void VolumeFields::sample(const Vec3f& p, float& f, Vec3f& g, float h[6]) const {
+  if (hess_.empty()) {
+    sample(p, f, g);
+    sampleHessian(p, h);
+    return;
+  }
+  float t[3];
+  const size_t base = locate(p, t);
+  const size_t sy = size_t(dims_.x()), sz = sy * size_t(dims_.y());
+  Vec4f acc = Vec4f::Zero();
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const float w = (i ? t[0] : 1 - t[0]) * (j ? t[1] : 1 - t[1]) * (k ? t[2] : 1 - t[2]);
+        acc += w * Eigen::Map<const Vec4f>(&fg_[4 * (base + k * sz + j * sy + i)]);
+      }
+  f = acc[0];
+  g = acc.tail<3>();
+  interpolateHessian(base, t, h);
 }
 
 }  // namespace kinvis

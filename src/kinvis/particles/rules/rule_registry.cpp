@@ -19,10 +19,4 @@ std::unique_ptr<Rule> makeRule(const std::string& name) {
   return nullptr;
 }
 
-void setTangentDirection(ParticleSet& particles, size_t i, Vec3f d, const Vec3f& n) {
-  d -= d.dot(n) * n;
-  const float len = d.norm();
-  if (len > 1e-12f) particles.setDirection(i, d / len);
-}
-
 }  // namespace kinvis

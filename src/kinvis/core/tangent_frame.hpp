@@ -1,6 +1,7 @@
 #pragma once
 // Principal directions from a curvature tensor restricted to a tangent plane: shared by the
-// surface domain (interpolated vertex tensors) and the volume domain (projected Hessian).
+// surface domain (interpolated vertex tensors) and the level sets of volumes (the Hessian over
+// the gradient magnitude).
 #include <array>
 #include <cmath>
 
@@ -15,7 +16,7 @@ struct PrincipalFrame {
   float anisotropy;  ///< c_m of Sec. IV-B Eq. 2: (|k1|-|k2|)/(|k1|+|k2|+flat), in [0, 1)
 };
 
-/// Any unit vector perpendicular to unit n.
+/// Some unit vector perpendicular to unit n (deterministic).
 inline Vec3f perpendicular(const Vec3f& n) {
   const Vec3f a = std::abs(n.x()) < 0.6f ? Vec3f(1, 0, 0) : Vec3f(0, 1, 0);
   return n.cross(a).normalized();
