@@ -69,7 +69,9 @@ TEST(NeighborGrid, EveryBlockHoldsExactlyTheParticlesOfTheTwentySevenCellsAround
       EXPECT_EQ(cell[k], own);
       EXPECT_LT(order[k - 1], order[k]) << "slots of one cell keep their previous order";
     }
-    if (c > 0) EXPECT_NE(cell[grid.cellBegin(c - 1)], own) << "each cell appears once";
+    if (c > 0) {
+      EXPECT_NE(cell[grid.cellBegin(c - 1)], own) << "each cell appears once";
+    }
     std::set<uint32_t> block;
     for (const NeighborGrid::Row& row : grid.neighborRows(c))
       for (uint32_t k = grid.cellBegin(row.first); k < grid.cellBegin(row.last); ++k)

@@ -36,6 +36,15 @@ int32_t NeighborGrid::find(uint64_t key) const {
   return it != cellKey_.end() && *it == key ? int32_t(it - cellKey_.begin()) : -1;
 }
 
+void NeighborGrid::countsAt(const std::vector<uint64_t>& sortedKeys, std::vector<uint32_t>& counts) const {
+  counts.resize(sortedKeys.size());
+  size_t c = 0;
+  for (size_t k = 0; k < sortedKeys.size(); ++k) {
+    while (c < cellKey_.size() && cellKey_[c] < sortedKeys[k]) ++c;
+    counts[k] = c < cellKey_.size() && cellKey_[c] == sortedKeys[k] ? cellEnd(c) - cellBegin(c) : 0;
+  }
+}
+
 void NeighborGrid::build(const float* x, const float* y, const float* z, size_t n,
                          std::vector<uint32_t>& order) {
   order.clear();

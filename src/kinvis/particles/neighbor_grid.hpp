@@ -45,6 +45,8 @@ class NeighborGrid {
     const int32_t c = find(key);
     return c < 0 ? 0 : cellEnd(c) - cellBegin(c);
   }
+  /// Particle counts of the cells with these keys (ascending): one merge with the sorted cells.
+  void countsAt(const std::vector<uint64_t>& sortedKeys, std::vector<uint32_t>& counts) const;
 
  private:
   void findRows();

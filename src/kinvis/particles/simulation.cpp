@@ -168,8 +168,9 @@ void Simulation::respawnMarked() {
   std::vector<double> cumulative(cells);
   double total = 0;
   const double perShare = shareSum > 0 ? double(particles_.size()) / shareSum : 0.0;
+  grid_.countsAt(siteCellKey_, siteCellCount_);
   for (size_t c = 0; c < cells; ++c) {
-    total += std::max(0.0, perShare * share[c] - grid_.countAt(siteCellKey_[c]));
+    total += std::max(0.0, perShare * share[c] - siteCellCount_[c]);
     cumulative[c] = total;
   }
   Rng rng(options_.seed, step_, 0x4e5b);

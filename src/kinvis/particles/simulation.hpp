@@ -115,6 +115,7 @@ class Simulation {
   std::vector<SpawnSite> sites_;          // sorted by grid cell
   std::vector<uint64_t> siteCellKey_;     // grid key of each cell that has sites
   std::vector<uint32_t> siteCellStart_;   // sites of cell c: [start[c], start[c+1])
+  std::vector<uint32_t> siteCellCount_;   // particles in each cell that has sites (scratch)
   std::vector<uint32_t> order_;
   std::function<float(const Vec3f&)> removalWeight_, spawnWeight_;
   float spacing_ = 0, speed_ = 0;

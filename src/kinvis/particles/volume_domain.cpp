@@ -210,18 +210,32 @@ void VolumeDomain::place(ParticleSet& particles, size_t i, const SpawnSite& site
 void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frames) const {
   const size_t n = particles.size();
   frames.resize(n);
+  // In batches: the field samples (gathers from the grid) first, then the frame solve over the
+  // batch as one vectorised loop.
+  constexpr size_t kBatch = 128;
+  const size_t batches = (n + kBatch - 1) / kBatch;
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3f p = particles.position(i);
-    float f, h[6];
-    Vec3f g;
-    fields_->sample(p, f, g, h);
-    const LevelSetFrame fr = levelSetFrame(g, h, eps_);
-    frames.nx[i] = fr.normal.x(), frames.ny[i] = fr.normal.y(), frames.nz[i] = fr.normal.z();
-    frames.cx[i] = fr.dir1.x(), frames.cy[i] = fr.dir1.y(), frames.cz[i] = fr.dir1.z();
-    frames.anisotropy[i] = fr.anisotropy;
-    frames.k1[i] = fr.k1, frames.k2[i] = fr.k2;
-    frames.gradientMagnitude[i] = fr.gradientMagnitude;
+  for (size_t b = 0; b < batches; ++b) {
+    const size_t i0 = b * kBatch, count = std::min(kBatch, n - i0);
+    float g[3][kBatch], h[6][kBatch];
+    for (size_t k = 0; k < count; ++k) {
+      float f, hk[6];
+      Vec3f gk;
+      fields_->sample(particles.position(i0 + k), f, gk, hk);
+      for (int a = 0; a < 3; ++a) g[a][k] = gk[a];
+      for (int a = 0; a < 6; ++a) h[a][k] = hk[a];
+    }
+#pragma GCC ivdep
+    for (size_t k = 0; k < count; ++k) {
+      const float hk[6] = {h[0][k], h[1][k], h[2][k], h[3][k], h[4][k], h[5][k]};
+      const LevelSetFrame fr = levelSetFrame(Vec3f(g[0][k], g[1][k], g[2][k]), hk, eps_);
+      const size_t i = i0 + k;
+      frames.nx[i] = fr.normal.x(), frames.ny[i] = fr.normal.y(), frames.nz[i] = fr.normal.z();
+      frames.cx[i] = fr.dir1.x(), frames.cy[i] = fr.dir1.y(), frames.cz[i] = fr.dir1.z();
+      frames.anisotropy[i] = fr.anisotropy;
+      frames.k1[i] = fr.k1, frames.k2[i] = fr.k2;
+      frames.gradientMagnitude[i] = fr.gradientMagnitude;
+    }
   }
 }
 
