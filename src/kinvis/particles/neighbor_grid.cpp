@@ -75,32 +75,42 @@ void NeighborGrid::build(const float* x, const float* y, const float* z, size_t 
   int bits = 1;
   while (bits < 64 && (uint64_t(1) << bits) < nx * ny * nz) ++bits;
   constexpr int kDigit = 11;
+  constexpr size_t kBuckets = size_t(1) << kDigit;
+  const int passes = (bits + kDigit - 1) / kDigit;
+  // Every pass's histogram from one read of the keys; then each pass moves (key, slot) pairs,
+  // reading them in order.
+  std::vector<uint32_t> count(size_t(passes) * kBuckets, 0u);
+  for (size_t i = 0; i < n; ++i)
+    for (int pass = 0; pass < passes; ++pass) ++count[pass * kBuckets + ((compact_[i] >> (pass * kDigit)) & (kBuckets - 1))];
   order.resize(n);
-  scratch_.resize(n);
   for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
-  std::vector<uint32_t> count(size_t(1) << kDigit);
-  for (int shift = 0; shift < bits; shift += kDigit) {
-    std::fill(count.begin(), count.end(), 0u);
-    const uint64_t mask = (uint64_t(1) << kDigit) - 1;
-    for (size_t i = 0; i < n; ++i) ++count[(compact_[order[i]] >> shift) & mask];
+  sortedKey_.resize(n);
+  scratch_.resize(n);
+  for (int pass = 0; pass < passes; ++pass) {
+    uint32_t* start = &count[pass * kBuckets];
     uint32_t sum = 0;
-    for (uint32_t& c : count) {
-      const uint32_t k = c;
-      c = sum;
+    for (size_t d = 0; d < kBuckets; ++d) {
+      const uint32_t k = start[d];
+      start[d] = sum;
       sum += k;
     }
-    for (size_t i = 0; i < n; ++i) scratch_[count[(compact_[order[i]] >> shift) & mask]++] = order[i];
+    const int shift = pass * kDigit;
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t to = start[(compact_[i] >> shift) & (kBuckets - 1)]++;
+      sortedKey_[to] = compact_[i];
+      scratch_[to] = order[i];
+    }
+    compact_.swap(sortedKey_);
     order.swap(scratch_);
   }
 
+  // compact_ now holds the sorted cell indices: a cell starts where it changes.
   cellStart_.clear();
-  for (size_t k = 0; k < n; ++k) {
-    const uint64_t key = particleKey_[order[k]];
-    if (k == 0 || key != cellKey_.back()) {
-      cellKey_.push_back(key);
+  for (size_t k = 0; k < n; ++k)
+    if (k == 0 || compact_[k] != compact_[k - 1]) {
+      cellKey_.push_back(particleKey_[order[k]]);
       cellStart_.push_back(uint32_t(k));
     }
-  }
   cellStart_.push_back(uint32_t(n));
   findRows();
 }

@@ -57,7 +57,7 @@ class NeighborGrid {
   std::vector<uint32_t> cellStart_{0};
   std::vector<std::array<Row, 9>> rows_;
   std::vector<uint64_t> particleKey_;
-  std::vector<uint64_t> compact_;  // index of each particle's cell in the box of occupied cells
+  std::vector<uint64_t> compact_, sortedKey_;  // each particle's cell index in the box of occupied cells
   std::vector<uint32_t> scratch_;
 };
 

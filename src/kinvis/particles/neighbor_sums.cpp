@@ -3,6 +3,7 @@
 // contiguous buffer shared by all particles of the cell, then a branch-free loop runs over it.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "kinvis/core/parallel.hpp"
@@ -93,16 +94,20 @@ void Simulation::computeNeighbors() {
       }
 
       // Gather the block's particles into contiguous, padded arrays: each row of the block is one
-      // span of slots, so this is at most 9 short copies per array.
+      // span of slots, so this is at most 9 short copies per array, done in whole vectors (a copy
+      // may run past its span; the next span or the padding overwrites the excess).
       const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
       for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz, &block.mask})
-        if (a->size() < padded) a->resize(padded);
+        if (a->size() < padded + kLanes) a->resize(padded + kLanes);
+      const float* src[6] = {p.px.data(), p.py.data(), p.pz.data(), p.dx.data(), p.dy.data(), p.dz.data()};
+      float* dst[6] = {block.x.data(), block.y.data(), block.z.data(), block.dx.data(), block.dy.data(), block.dz.data()};
       size_t at = 0;
       for (const NeighborGrid::Row& row : grid_.neighborRows(c)) {
         const uint32_t b0 = grid_.cellBegin(row.first), len = grid_.cellBegin(row.last) - b0;
-        for (uint32_t j = 0; j < len; ++j) {
-          block.x[at + j] = p.px[b0 + j], block.y[at + j] = p.py[b0 + j], block.z[at + j] = p.pz[b0 + j];
-          block.dx[at + j] = p.dx[b0 + j], block.dy[at + j] = p.dy[b0 + j], block.dz[at + j] = p.dz[b0 + j];
+        for (int a = 0; a < 6; ++a) {
+          uint32_t j = 0;
+          for (; j < len && b0 + j + kLanes <= n; j += kLanes) std::memcpy(dst[a] + at + j, src[a] + b0 + j, sizeof(float) * kLanes);
+          for (; j < len; ++j) dst[a][at + j] = src[a][b0 + j];  // the end of the arrays
         }
         if (!allTouch) {
           labelIndex.resize(at + len);
