@@ -22,6 +22,48 @@ struct Block {
   std::vector<float> x, y, z, dx, dy, dz, mask;
 };
 
+// The pair loop works on whole vectors of 16 floats (GCC/Clang vector extensions: one AVX-512
+// register, or two or four narrower ones): the sums stay in registers and are reduced once per
+// particle by a fixed tree, so the result does not depend on the instruction set.
+constexpr size_t kLanes = 16;
+using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
+using Ints = int32_t __attribute__((vector_size(kLanes * sizeof(float))));
+
+Floats load(const float* p) {
+  Floats v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+Floats broadcast(float x) { return Floats{} + x; }
+
+float sumOf(Floats v) {
+  v += __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7);
+  v += __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11);
+  v += __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13);
+  v += __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14);
+  return v[0];
+}
+
+float minOf(Floats v) {
+  float m = v[0];
+  for (size_t l = 1; l < kLanes; ++l) m = std::min(m, v[l]);
+  return m;
+}
+
+// 1 / sqrt(x) for x > 0: the classic bit-level estimate refined by three Newton steps, to within
+// a few float roundings (the extensions have no vector square root).
+Floats inverseSqrt(Floats x) {
+  Ints bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = 0x5f375a86 - (bits >> 1);
+  Floats y;
+  std::memcpy(&y, &bits, sizeof y);
+  const Floats half = 0.5f * x;
+  for (int step = 0; step < 3; ++step) y = y * (1.5f - half * y * y);
+  return y;
+}
+
 }  // namespace
 
 void Simulation::computeNeighbors() {
@@ -68,7 +110,6 @@ void Simulation::computeNeighbors() {
       if (cacheKey[slot] != key) cacheKey[slot] = key, cacheValue[slot] = domain_->sheetsTouch(a, b);
       return bool(cacheValue[slot]);
     };
-    constexpr size_t kLanes = 16;  // blocks are padded to whole vectors: no scalar remainder loop
 #pragma omp for schedule(dynamic, 16)
     for (size_t c = 0; c < cells; ++c) {
       // Labels of the block, and whether every label of this cell touches all of them: then no
@@ -134,35 +175,31 @@ void Simulation::computeNeighbors() {
           const size_t li = std::find(distinct.begin(), distinct.end(), labels_[i]) - distinct.begin();
           for (size_t j = 0; j < m; ++j) mask[j] = touch[li * nd + labelIndex[j]];  // padding stays 0
         }
-        const float xi = p.px[i], yi = p.py[i], zi = p.pz[i];
-        float fx = 0, fy = 0, fz = 0, ws = 0, rx = 0, ry = 0, rz = 0, dens = 0;
-        float nearest2 = std::numeric_limits<float>::infinity();
-#pragma omp simd reduction(+ : fx, fy, fz, ws, rx, ry, rz, dens) reduction(min : nearest2)
-        for (size_t j = 0; j < padded; ++j) {
-          const float ex = bx[j] - xi, ey = by[j] - yi, ez = bz[j] - zi;
-          const float d2 = ex * ex + ey * ey + ez * ez;
-          const float live = (d2 > 0.f) ? mask[j] : 0.f;  // excludes the particle itself
-          const float inFlock = d2 < flockR2 ? live : 0.f;
-          const float inRepel = d2 < repelR2 ? live : 0.f;
-          // One square root serves both kernels: with soft = d2 + soft2, d2 / sqrt(soft) is the
-          // distance to within soft2 / (2 d2) relative (5e-5 at one spacing), and s2 / soft^1.5
-          // is the softened inverse-square force.
-          const float soft = d2 + soft2;
-          const float invRoot = 1.f / std::sqrt(soft);
-          const float dist = d2 * invRoot;
-          const float w = inFlock * (1.f - dist * invFlockR);
-          fx += w * bdx[j], fy += w * bdy[j], fz += w * bdz[j], ws += w;
-          const float q = 1.f - d2 * invFlockR2;
+        const Floats xi = broadcast(p.px[i]), yi = broadcast(p.py[i]), zi = broadcast(p.pz[i]);
+        const Floats zero{}, infinity = broadcast(std::numeric_limits<float>::infinity());
+        Floats fx{}, fy{}, fz{}, ws{}, rx{}, ry{}, rz{}, dens{}, nearest2 = infinity;
+        for (size_t j = 0; j < padded; j += kLanes) {  // blocks are padded to whole vectors
+          const Floats ex = load(bx + j) - xi, ey = load(by + j) - yi, ez = load(bz + j) - zi;
+          const Floats d2 = ex * ex + ey * ey + ez * ez;
+          const Floats live = d2 > zero ? load(mask + j) : zero;  // excludes the particle itself
+          const Floats inFlock = d2 < flockR2 ? live : zero;
+          const Floats inRepel = d2 < repelR2 ? live : zero;
+          // One root serves both kernels: with soft = d2 + soft2, d2 / sqrt(soft) is the distance
+          // to within soft2 / (2 d2) relative (5e-5 at one spacing), and s2 / soft^1.5 is the
+          // softened inverse-square force.
+          const Floats invRoot = inverseSqrt(d2 + soft2);
+          const Floats w = inFlock * (1.f - d2 * invRoot * invFlockR);
+          fx += w * load(bdx + j), fy += w * load(bdy + j), fz += w * load(bdz + j), ws += w;
+          const Floats q = 1.f - d2 * invFlockR2;
           dens += inFlock * q * q;
-          const float inv = inRepel * s2 * invRoot * invRoot * invRoot;
+          const Floats inv = inRepel * s2 * invRoot * invRoot * invRoot;
           rx -= inv * ex, ry -= inv * ey, rz -= inv * ez;
-          const float cand = live > 0.f ? d2 : std::numeric_limits<float>::infinity();
-          nearest2 = std::min(nearest2, cand);
+          nearest2 = live > zero && d2 < nearest2 ? d2 : nearest2;
         }
-        sums_.fx[i] = fx, sums_.fy[i] = fy, sums_.fz[i] = fz, sums_.wsum[i] = ws;
-        sums_.rx[i] = rx, sums_.ry[i] = ry, sums_.rz[i] = rz;
-        sums_.density[i] = dens;
-        sums_.nearest[i] = std::sqrt(nearest2);
+        sums_.fx[i] = sumOf(fx), sums_.fy[i] = sumOf(fy), sums_.fz[i] = sumOf(fz), sums_.wsum[i] = sumOf(ws);
+        sums_.rx[i] = sumOf(rx), sums_.ry[i] = sumOf(ry), sums_.rz[i] = sumOf(rz);
+        sums_.density[i] = sumOf(dens);
+        sums_.nearest[i] = std::sqrt(minOf(nearest2));
       }
     }
   }
