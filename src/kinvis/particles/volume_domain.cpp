@@ -129,24 +129,42 @@ bool VolumeDomain::insideGrid(const Vec3f& p) const {
   return true;
 }
 
+namespace {
+
+/// What one Newton iteration towards a level set decided.
+enum class NewtonStep { kConverged, kFailed, kMoved };
+
+/// One Newton iteration of a projection onto f = iso: p is within `tolerance` of the level set
+/// when |f - iso| / |g| is, else it moves along g by at most maxStep (no move on the last one).
+NewtonStep newtonStep(Vec3f& p, float residual, const Vec3f& g, float tolerance, float maxStep, bool last) {
+  const float g2 = g.squaredNorm();
+  if (!(g2 > 0)) return NewtonStep::kFailed;
+  if (std::fabs(residual) <= tolerance * std::sqrt(g2)) return NewtonStep::kConverged;
+  if (last) return NewtonStep::kFailed;
+  Vec3f step = (residual / g2) * g;
+  const float len = step.norm();
+  if (len > maxStep) step *= maxStep / len;
+  p -= step;
+  return NewtonStep::kMoved;
+}
+
+}  // namespace
+
 bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient) const {
   const float maxStep = 2 * fields_->voxel();
   for (int it = 0; it <= maxIterations; ++it) {
     float f;
     Vec3f g;
     fields_->sample(p, f, g);
-    const float g2 = g.squaredNorm();
-    if (!(g2 > 0)) return false;
-    const float r = f - iso;
-    if (std::fabs(r) <= tolerance * std::sqrt(g2)) {
-      if (gradient) *gradient = g;
-      return insideGrid(p);
+    switch (newtonStep(p, f - iso, g, tolerance, maxStep, it == maxIterations)) {
+      case NewtonStep::kConverged:
+        if (gradient) *gradient = g;
+        return insideGrid(p);
+      case NewtonStep::kFailed:
+        return false;
+      case NewtonStep::kMoved:
+        break;
     }
-    if (it == maxIterations) break;
-    Vec3f step = (r / g2) * g;
-    const float len = step.norm();
-    if (len > maxStep) step *= maxStep / len;
-    p -= step;
   }
   return false;
 }
@@ -241,28 +259,49 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
 
 void VolumeDomain::advance(ParticleSet& particles, float distance) const {
   const size_t n = particles.size();
-  const float tol = kProjectTolerance * fields_->voxel();
+  const float tol = kProjectTolerance * fields_->voxel(), maxStep = 2 * fields_->voxel();
+  // project() for a batch of particles at once, iteration by iteration: the field samples of one
+  // iteration are independent, so their memory accesses overlap instead of waiting in turn.
+  constexpr size_t kBatch = 64;
+  const size_t batches = (n + kBatch - 1) / kBatch;
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3f p0 = particles.position(i);
-    // The rules leave D tangent at p0 (they blend tangent vectors), so the move needs no field
-    // sample at p0; the projection removes what normal component is left.
-    Vec3f d = particles.direction(i);
-    Vec3f p = p0 + distance * d;
-    Vec3f g;
-    if (!project(p, particles.iso[i], kAdvanceIterations, tol, &g)) {
-      // Off the grid or no gradient: stay, turn around (a reflecting boundary).
-      p = p0;
-      d = -d;
-      float f;
-      fields_->sample(p, f, g);
+  for (size_t b = 0; b < batches; ++b) {
+    const size_t i0 = b * kBatch, count = std::min(kBatch, n - i0);
+    Vec3f p[kBatch], g[kBatch];
+    NewtonStep state[kBatch];
+    for (size_t k = 0; k < count; ++k) {
+      // The rules leave D tangent at p0 (they blend tangent vectors), so the move needs no field
+      // sample at p0; the projection removes what normal component is left.
+      p[k] = particles.position(i0 + k) + distance * particles.direction(i0 + k);
+      state[k] = NewtonStep::kMoved;
     }
-    const float gn = g.norm();
-    const Vec3f nrm = gn > 0 ? Vec3f(g / gn) : Vec3f::UnitZ();
-    d = tangentUnit(d, nrm);  // Sec. IV-A, Eq. 1 at the new position
-    particles.setPosition(i, p);
-    particles.setDirection(i, d);
-    particles.v[i] = float(axisClass(g));  // gradient class for sheetLabels
+    for (int it = 0; it <= kAdvanceIterations; ++it) {
+      bool moved = false;
+      for (size_t k = 0; k < count; ++k) {
+        if (state[k] != NewtonStep::kMoved) continue;
+        float f;
+        fields_->sample(p[k], f, g[k]);
+        state[k] = newtonStep(p[k], f - particles.iso[i0 + k], g[k], tol, maxStep, it == kAdvanceIterations);
+        moved = moved || state[k] == NewtonStep::kMoved;
+      }
+      if (!moved) break;
+    }
+    for (size_t k = 0; k < count; ++k) {
+      const size_t i = i0 + k;
+      Vec3f d = particles.direction(i);
+      if (state[k] != NewtonStep::kConverged || !insideGrid(p[k])) {
+        // Off the grid or no gradient: stay, turn around (a reflecting boundary).
+        p[k] = particles.position(i);
+        d = -d;
+        float f;
+        fields_->sample(p[k], f, g[k]);
+      }
+      const float gn = g[k].norm();
+      const Vec3f nrm = gn > 0 ? Vec3f(g[k] / gn) : Vec3f::UnitZ();
+      particles.setPosition(i, p[k]);
+      particles.setDirection(i, tangentUnit(d, nrm));  // Sec. IV-A, Eq. 1 at the new position
+      particles.v[i] = float(axisClass(g[k]));         // gradient class for sheetLabels
+    }
   }
 }
 
