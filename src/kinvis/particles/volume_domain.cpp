@@ -12,6 +12,7 @@ namespace {
 
 constexpr float kProjectTolerance = 5e-3f;  // voxels: Newton stops within this of the level set
 constexpr int kAdvanceIterations = 6;
+constexpr float kMaxStepVoxels = 2;  // longest Newton step, voxels
 constexpr size_t kSerialBelow = 2048;  // particle loops this small are not worth waking threads
 
 Vec3f randomUnit(Rng& rng) {
@@ -151,7 +152,7 @@ NewtonStep newtonStep(Vec3f& p, float residual, const Vec3f& g, float tolerance,
 }  // namespace
 
 bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient) const {
-  const float maxStep = 2 * fields_->voxel();
+  const float maxStep = kMaxStepVoxels * fields_->voxel();
   for (int it = 0; it <= maxIterations; ++it) {
     float f;
     Vec3f g;
@@ -259,7 +260,7 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
 
 void VolumeDomain::advance(ParticleSet& particles, float distance) const {
   const size_t n = particles.size();
-  const float tol = kProjectTolerance * fields_->voxel(), maxStep = 2 * fields_->voxel();
+  const float tol = kProjectTolerance * fields_->voxel(), maxStep = kMaxStepVoxels * fields_->voxel();
   // project() for a batch of particles at once, iteration by iteration: the field samples of one
   // iteration are independent, so their memory accesses overlap instead of waiting in turn.
   constexpr size_t kBatch = 64;
