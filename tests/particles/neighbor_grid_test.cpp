@@ -62,6 +62,7 @@ TEST(NeighborGrid, EveryBlockHoldsExactlyTheParticlesOfTheTwentySevenCellsAround
   for (size_t k = 0; k < p.size(); ++k) cell[k] = cellOf(grid, bounds, p.x[order[k]], p.y[order[k]], p.z[order[k]]);
 
   size_t covered = 0;
+  std::vector<uint64_t> keys;  // every cell's key, then one of an empty cell
   for (size_t c = 0; c < grid.cellCount(); ++c) {
     ASSERT_LT(grid.cellBegin(c), grid.cellEnd(c));
     const auto& own = cell[grid.cellBegin(c)];
@@ -84,12 +85,17 @@ TEST(NeighborGrid, EveryBlockHoldsExactlyTheParticlesOfTheTwentySevenCellsAround
     }
     EXPECT_EQ(block, expected) << "cell " << c;
     covered += grid.cellEnd(c) - grid.cellBegin(c);
-    EXPECT_EQ(grid.countAt(grid.keyOf(p.x[order[grid.cellBegin(c)]], p.y[order[grid.cellBegin(c)]],
-                                      p.z[order[grid.cellBegin(c)]])),
-              grid.cellEnd(c) - grid.cellBegin(c));
+    const uint32_t first = order[grid.cellBegin(c)];
+    keys.push_back(grid.keyOf(p.x[first], p.y[first], p.z[first]));
   }
   EXPECT_EQ(covered, p.size());
-  EXPECT_EQ(grid.countAt(grid.keyOf(5.f, 5.f, 5.f)), 0u);
+  keys.push_back(grid.keyOf(5.f, 5.f, 5.f));
+  ASSERT_TRUE(std::is_sorted(keys.begin(), keys.end())) << "cells are in key order";
+  std::vector<uint32_t> counts;
+  grid.countsAt(keys, counts);
+  ASSERT_EQ(counts.size(), keys.size());
+  for (size_t c = 0; c < grid.cellCount(); ++c) EXPECT_EQ(counts[c], grid.cellEnd(c) - grid.cellBegin(c));
+  EXPECT_EQ(counts.back(), 0u);
 }
 
 TEST(NeighborGrid, OrderIsTheSameOnAnyThreadCountAndAfterRebuilding) {
@@ -124,7 +130,9 @@ TEST(NeighborGrid, NoParticlesGiveNoCells) {
   grid.build(nullptr, nullptr, nullptr, 0, order);
   EXPECT_TRUE(order.empty());
   EXPECT_EQ(grid.cellCount(), 0u);
-  EXPECT_EQ(grid.countAt(grid.keyOf(0.5f, 0.5f, 0.5f)), 0u);
+  std::vector<uint32_t> counts;
+  grid.countsAt({grid.keyOf(0.5f, 0.5f, 0.5f)}, counts);
+  EXPECT_EQ(counts, std::vector<uint32_t>{0});
 }
 
 }  // namespace

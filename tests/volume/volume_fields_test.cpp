@@ -44,6 +44,13 @@ TEST(VolumeFields, ExactDerivativesOfAQuadraticOnARotatedAnisotropicGrid) {
       fields.sample(w.cast<float>(), f, g);
       fields.sampleHessian(w.cast<float>(), h);
       EXPECT_LT((g.cast<double>() - quadraticGradient(w)).norm(), 2e-3);
+      // The one-pass sample gives exactly the two separate ones.
+      float f1, h1[6];
+      Vec3f g1;
+      fields.sample(w.cast<float>(), f1, g1, h1);
+      EXPECT_EQ(f1, f);
+      EXPECT_EQ(g1, g);
+      for (int c = 0; c < 6; ++c) EXPECT_EQ(h1[c], h[c]) << c;
       const double ex[6] = {0.6, 0.4, 0.0, -0.4, -0.1, 1.0};
       for (int c = 0; c < 6; ++c) EXPECT_NEAR(h[c], ex[c], 5e-3) << c;
     }

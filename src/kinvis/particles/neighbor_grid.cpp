@@ -31,11 +31,6 @@ uint64_t NeighborGrid::keyOf(float x, float y, float z) const {
   return packBiased(axis(x, origin_.x()), axis(y, origin_.y()), axis(z, origin_.z()));
 }
 
-int32_t NeighborGrid::find(uint64_t key) const {
-  const auto it = std::lower_bound(cellKey_.begin(), cellKey_.end(), key);
-  return it != cellKey_.end() && *it == key ? int32_t(it - cellKey_.begin()) : -1;
-}
-
 void NeighborGrid::countsAt(const std::vector<uint64_t>& sortedKeys, std::vector<uint32_t>& counts) const {
   counts.resize(sortedKeys.size());
   size_t c = 0;
@@ -47,11 +42,13 @@ void NeighborGrid::countsAt(const std::vector<uint64_t>& sortedKeys, std::vector
 
 void NeighborGrid::build(const float* x, const float* y, const float* z, size_t n,
                          std::vector<uint32_t>& order) {
-  order.clear();
   cellKey_.clear();
-  cellStart_.assign(1, 0);
   rows_.clear();
-  if (n == 0) return;
+  if (n == 0) {
+    order.clear();
+    cellStart_.assign(1, 0);
+    return;
+  }
   particleKey_.resize(n);
   int64_t lo[3] = {kAxisMax, kAxisMax, kAxisMax}, hi[3] = {0, 0, 0};
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : lo[:3]) reduction(max : hi[:3])

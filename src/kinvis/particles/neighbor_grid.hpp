@@ -38,14 +38,8 @@ class NeighborGrid {
   float cellSize() const { return cellSize_; }
   /// Key of the cell containing point p (for lookups of other grids on the same geometry).
   uint64_t keyOf(float x, float y, float z) const;
-  /// Occupied cell with this key, or -1.
-  int32_t find(uint64_t key) const;
-  /// Particle count of the cell with this key (0 when empty).
-  uint32_t countAt(uint64_t key) const {
-    const int32_t c = find(key);
-    return c < 0 ? 0 : cellEnd(c) - cellBegin(c);
-  }
-  /// Particle counts of the cells with these keys (ascending): one merge with the sorted cells.
+  /// Particle counts of the cells with these keys (ascending; 0 for an empty cell): one merge
+  /// with the sorted cells.
   void countsAt(const std::vector<uint64_t>& sortedKeys, std::vector<uint32_t>& counts) const;
 
  private:

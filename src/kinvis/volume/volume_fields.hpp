@@ -41,7 +41,8 @@ class VolumeFields {
   /// Hessian at p, world frame, as xx, xy, xz, yy, yz, zz (1/world units^2). Interpolated from the
   /// stored Hessian, or central differences of the gradient when the budget left it out.
   void sampleHessian(const Vec3f& p, float h[6]) const;
-  /// Value, gradient and Hessian at p: the two samples above in one pass over the cell's corners.
+  /// Value, gradient and Hessian at p: the same values as the two samples above, with the cell
+  /// located once.
   inline void sample(const Vec3f& p, float& f, Vec3f& g, float h[6]) const;
   /// Value, gradient and Hessian of grid sample (i, j, k).
   float valueAt(int i, int j, int k) const { return fg_[4 * linear(i, j, k)]; }
@@ -75,6 +76,8 @@ class VolumeFields {
   void precompute(const ScalarVolume& volume, bool storeHessian);
   /// Cell corner (i0, j0, k0) and weights (tx, ty, tz) of a world position.
   inline size_t locate(const Vec3f& p, float t[3]) const;
+  /// Trilinear interpolation of value and gradient in the cell at `base` with weights t.
+  inline void interpolateValueGradient(size_t base, const float t[3], float& f, Vec3f& g) const;
   /// Trilinear interpolation of the stored Hessian in the cell at `base` with weights t.
   inline void interpolateHessian(size_t base, const float t[3], float h[6]) const;
 
@@ -102,9 +105,7 @@ inline size_t VolumeFields::locate(const Vec3f& p, float t[3]) const {
   return linear(c[0], c[1], c[2]);
 }
 
-inline void VolumeFields::sample(const Vec3f& p, float& f, Vec3f& g) const {
-  float t[3];
-  const size_t base = locate(p, t);
+inline void VolumeFields::interpolateValueGradient(size_t base, const float t[3], float& f, Vec3f& g) const {
   const size_t sx = 4, sy = 4 * size_t(dims_.x()), sz = sy * size_t(dims_.y());
   const float* c = fg_.data() + 4 * base;
   Vec4f acc = Vec4f::Zero();
@@ -118,6 +119,11 @@ inline void VolumeFields::sample(const Vec3f& p, float& f, Vec3f& g) const {
   }
   f = acc[0];
   g = acc.tail<3>();
+}
+
+inline void VolumeFields::sample(const Vec3f& p, float& f, Vec3f& g) const {
+  float t[3];
+  interpolateValueGradient(locate(p, t), t, f, g);
 }
 
 inline void VolumeFields::interpolateHessian(size_t base, const float t[3], float h[6]) const {
@@ -140,16 +146,7 @@ inline void VolumeFields::sample(const Vec3f& p, float& f, Vec3f& g, float h[6])
   }
   float t[3];
   const size_t base = locate(p, t);
-  const size_t sy = size_t(dims_.x()), sz = sy * size_t(dims_.y());
-  Vec4f acc = Vec4f::Zero();
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) {
-        const float w = (i ? t[0] : 1 - t[0]) * (j ? t[1] : 1 - t[1]) * (k ? t[2] : 1 - t[2]);
-        acc += w * Eigen::Map<const Vec4f>(&fg_[4 * (base + k * sz + j * sy + i)]);
-      }
-  f = acc[0];
-  g = acc.tail<3>();
+  interpolateValueGradient(base, t, f, g);
   interpolateHessian(base, t, h);
 }
 
