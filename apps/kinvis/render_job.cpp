@@ -10,9 +10,11 @@
 #include "kinvis/core/timer.hpp"
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/particles/surface_domain.hpp"
+#include "kinvis/particles/volume_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
+#include "kinvis/volume/level_set_tf.hpp"
 #include "metrics_json.hpp"
 #include "viewer/view_budget.hpp"
 
@@ -60,6 +62,15 @@ TransferFunction renderingTf(const std::string& spec, const std::string& input) 
   if (input.rfind("builtin:orbital", 0) == 0) return TransferFunction::preset("orbital");
   if (input.rfind("builtin:jet", 0) == 0) return TransferFunction::preset("hot");
   return TransferFunction::preset("grey");
+}
+
+TransferFunction renderingTf(const std::string& spec, const SimulationCli& sim, const LoadedInput& input) {
+  const auto* volume = dynamic_cast<const VolumeDomain*>(input.domain.get());
+  const bool builtin = sim.input.rfind("builtin:", 0) == 0;
+  const bool levelSetsChosen = !sim.iso.empty() || !sim.ptf.empty() || !builtin;
+  if (!spec.empty() || !volume || !input.volume || !levelSetsChosen) return renderingTf(spec, sim.input);
+  log::info("volume rendering: translucent shells at the particles' level sets (--tf to change)");
+  return levelSetTf(volume->fields(), volume->ptf(), input.volume->valueRange(), borderMedian(*input.volume));
 }
 
 void parseSize(const std::string& text, int& width, int& height) {
@@ -110,7 +121,9 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   SceneContent content;
   content.mesh = surface ? &surface->mesh() : nullptr;
   content.volume = input.volume.get();
-  if (content.volume) content.tf = look.tf;
+  const auto* volumeDomain = dynamic_cast<const VolumeDomain*>(domain.get());
+  content.fields = volumeDomain ? &volumeDomain->fields() : nullptr;
+  if (content.volume) content.tf = renderingTf(cli.tf, simCli, input);
   checkSurfaceTexture(cli.texture, surface != nullptr);
   std::unique_ptr<SurfaceTextureCache> textures;  // Sec. VIII: the atlas mesh carries the texture
   if (surface && cli.texture.spec != "none") {

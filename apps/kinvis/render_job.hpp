@@ -42,6 +42,10 @@ struct RenderCli {
 /// The rendering TF for `spec` (a file or preset name), or when empty the preset that suits the
 /// input (builtin:orbital -> orbital, builtin:jet -> hot, anything else -> grey).
 TransferFunction renderingTf(const std::string& spec, const std::string& input);
+/// The rendering TF of a loaded volume: `spec` when given; else, when the level sets are the
+/// user's (--iso, --ptf) or chosen from a file's data, translucent shells at them
+/// (levelSetTf, docs/volumes.md); else the builtin's preset.
+TransferFunction renderingTf(const std::string& spec, const SimulationCli& sim, const LoadedInput& input);
 
 /// One output of a job: a path and, for GIFs, its frame rate and width.
 struct RenderOutput {

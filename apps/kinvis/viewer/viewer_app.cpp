@@ -19,6 +19,7 @@
 #include "kinvis/core/timer.hpp"
 #include "kinvis/particles/metrics.hpp"
 #include "kinvis/particles/surface_domain.hpp"
+#include "kinvis/particles/volume_domain.hpp"
 #include "metrics_json.hpp"
 #include "viewer/view_budget.hpp"
 
@@ -148,10 +149,12 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
     content.mesh = surface ? &surface->mesh() : nullptr;
     if (textures_) content.atlasMesh = &textures_->atlasMesh();
     content.volume = input_.volume.get();
-    if (content.volume) content.tf = renderingTf(live_.tf, cli.sim.input);
+    const auto* volumeDomain = dynamic_cast<const VolumeDomain*>(input_.domain.get());
+    content.fields = volumeDomain ? &volumeDomain->fields() : nullptr;
+    if (content.volume) content.tf = renderingTf(live_.tf, cli.sim, input_);
     scene_ = std::make_unique<SceneRenderer>(content);
   } else if (input_.volume) {
-    scene_->setTransferFunction(renderingTf(live_.tf, cli.sim.input));
+    scene_->setTransferFunction(renderingTf(live_.tf, cli.sim, input_));
   }
   live_.surfaceTexture = "none";
   setSurfaceTexture(cli.render.texture.spec);

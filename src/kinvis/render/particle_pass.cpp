@@ -147,6 +147,7 @@ flat in uint v_color;
 in vec2 v_stroke;
 flat in uvec4 v_capsule;
 #endif
+uniform float u_minAlpha;  // strokes: fragments fainter than this are left out (the depth pass)
 out vec4 o_color;
 void main() {
 #if SHAPE == 4
@@ -157,7 +158,9 @@ void main() {
   if (dx * dx + v_stroke.y * v_stroke.y > radius * radius) discard;
   // Fade toward the tail: the older the position, the fainter (a temporal antialias).
   float age = len > 0.0 ? clamp(along / len, 0.0, 1.0) : 1.0;
-  o_color = vec4(color, mix(0.12, 1.0, age));
+  float alpha = mix(0.12, 1.0, age);
+  if (alpha < u_minAlpha) discard;
+  o_color = vec4(color, alpha);
 #else
 #if SHAPE == 3
   vec2 uv = v_uv;
@@ -187,7 +190,7 @@ ParticlePass::~ParticlePass() {
 
 void ParticlePass::draw(const CameraView& view, ParticleShape shape,
                         const std::vector<ParticleInstance>& instances, float depthBias,
-                        const OcclusionTiles* occluders) {
+                        const OcclusionTiles* occluders, bool strokeDepth) {
   if (instances.empty()) return;
   const size_t bytes = instances.size() * sizeof(ParticleInstance);
   if (bytes > capacity_) {
@@ -224,9 +227,19 @@ void ParticlePass::draw(const CameraView& view, ParticleShape shape,
   program.set("u_clipFromView", view.clipFromView);
   program.set("u_viewport", Vec2f(float(view.width), float(view.height)));
   program.set("u_depthBias", depthBias);
+  program.set("u_minAlpha", 0.0f);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, instances_);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, GLsizei(3 * instances.size()));
+  if (stroke && strokeDepth) {
+    // Depth only, of the stroke's opaque half: the blended colour above stays as it is.
+    glDisable(GL_BLEND);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDepthMask(GL_TRUE);
+    program.set("u_minAlpha", 0.5f);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(3 * instances.size()));
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  }
   glBindVertexArray(0);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);

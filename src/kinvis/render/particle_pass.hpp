@@ -30,10 +30,12 @@ class ParticlePass {
   /// against it so the shape hides particles behind it. depthBias: world units each particle is
   /// moved toward the eye (disc: along its normal) so it is not lost in the surface (z-fighting).
   /// `occluders` (optional): the depth drawn so far, in tiles; particles it hides entirely are
-  /// dropped before rasterisation (the picture is the same).
+  /// dropped before rasterisation (the picture is the same). Strokes are blended and write no
+  /// depth unless `strokeDepth`: then their opaque part (the younger half) writes it too, as the
+  /// other shapes do, so a volume drawn after them composites in front of them only.
   void draw(const CameraView& view, ParticleShape shape,
             const std::vector<ParticleInstance>& instances, float depthBias,
-            const OcclusionTiles* occluders = nullptr);
+            const OcclusionTiles* occluders = nullptr, bool strokeDepth = false);
 
  private:
   static constexpr int kShapeCount = 5;

@@ -12,7 +12,7 @@ SceneRenderer::SceneRenderer(const SceneContent& content) {
   }
   particles_ = std::make_unique<ParticlePass>();
   occlusion_ = std::make_unique<OcclusionTiles>();
-  if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf);
+  if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf, content.fields);
 }
 
 void SceneRenderer::setTransferFunction(const TransferFunction& tf) {
@@ -30,7 +30,9 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   // Particles the surface hides entirely are dropped before rasterisation.
   const bool occlusion = surface_ && settings.occlusionCulling && !instances.empty();
   if (occlusion) occlusion_->build(view.width, view.height);
-  particles_->draw(view, settings.shape, instances, bias, occlusion ? occlusion_.get() : nullptr);
+  // Over a volume every shape writes its depth (strokes too), so the rays stop in front of it.
+  particles_->draw(view, settings.shape, instances, bias, occlusion ? occlusion_.get() : nullptr,
+                   volume_ != nullptr);
   if (volume_) volume_->draw(view, settings.volume);
 }
 

@@ -36,6 +36,9 @@ struct SceneContent {
   const ScalarVolume* volume = nullptr;
   TransferFunction tf;  ///< rendering TF of the volume (relative scalars are resolved on its range)
   const AtlasMesh* atlasMesh = nullptr;  ///< instead of `mesh`: a mesh with atlas coordinates (baked textures)
+  /// The volume's reconstructed fields (those its particles follow): the ray caster classifies
+  /// and shades them, so picture and particles show one level set. Null: the samples as stored.
+  const VolumeFields* fields = nullptr;
 };
 
 /// The surface and particle passes, in a current context.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <stdexcept>
 #include <vector>
 
 namespace kinvis {
@@ -20,7 +21,8 @@ void main() {  // one triangle covering the screen
 // (KINVIS_SHADING) or without.
 const char* kFragmentBody = R"(
 uniform sampler3D u_volume;
-uniform sampler1D u_tf;
+uniform sampler1D u_preint;  // cumulative extinction K(s) (a) and colour-weighted extinction (rgb)
+uniform sampler1D u_preintS; // cumulative scalar-weighted extinction: where in a segment the opacity lies
 uniform sampler2D u_depth;
 uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the brick (empty-space skipping)
 uniform sampler3D u_macro;   // the same for blocks of MACRO^3 bricks: long empty stretches in few steps
@@ -33,8 +35,8 @@ uniform vec2 u_viewport;
 uniform vec3 u_light;      // toward the light, world
 uniform sampler3D u_normals;  // world gradient direction per voxel
 uniform float u_step;      // world units
-uniform float u_refStep;   // world units the TF opacity is given for
-uniform float u_opacityScale;
+uniform float u_tolerance; // world units the rays stop short of drawn particles, along the normal
+uniform float u_jitter;    // 1: per-pixel ray offsets (fixed over frames), 0: none
 uniform float u_ambient, u_diffuse, u_specular, u_shininess;
 #if KINVIS_PARTICLES
 uniform sampler3D u_particleTex;   // splatted particles, R8
@@ -42,8 +44,37 @@ uniform sampler1D u_ptf;           // particle TF over the value range, 256 entr
 uniform mat4 u_particleTexFromVolumeTex;
 uniform vec3 u_particleColor;
 uniform float u_particleOpacity;
+uniform float u_refStep;
 #endif
 out vec4 o_color;
+
+// Table coordinate of a normalised scalar: entry i holds K at s = i / (N - 1).
+float tableCoord(float s) { return (s * (PREINT - 1.0) + 0.5) / PREINT; }
+
+// Pre-integrated classification of one ray segment whose scalar runs linearly from sf to sb over
+// `len` world units: extinction and emission integrated exactly over the TF between the two
+// values, so a thin shell of the TF is never stepped over (no wood-grain rings at coarse steps).
+// Returns the segment's colour (not premultiplied) and opacity, and in `where` the fraction of the
+// segment at which its opacity is centred (where a thin shell is crossed: shading is taken there).
+vec4 classify(float sf, float sb, float len, out float where) {
+  const float h = 0.5 / (PREINT - 1.0);
+  where = 0.5;
+  bool constant = abs(sb - sf) < h;
+  float a = sf, b = sb;
+  if (constant) {  // (nearly) constant scalar: the extinction at the midpoint
+    float m = 0.5 * (sf + sb);
+    a = m - h, b = m + h;
+  }
+  vec4 kf = texture(u_preint, tableCoord(a)), kb = texture(u_preint, tableCoord(b));
+  float kappa = (kb.a - kf.a) / (b - a);  // mean extinction over the segment, per world unit
+  if (kappa <= 1e-6) return vec4(0.0);
+  vec3 color = (kb.rgb - kf.rgb) / (kb.a - kf.a);
+  if (!constant) {
+    float centre = (texture(u_preintS, tableCoord(b)).r - texture(u_preintS, tableCoord(a)).r) / (kb.a - kf.a);
+    where = clamp((centre - sf) / (sb - sf), 0.0, 1.0);
+  }
+  return vec4(color, 1.0 - exp(-kappa * len));
+}
 
 void main() {
   vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
@@ -57,6 +88,15 @@ void main() {
   dir /= tStop;
   vec3 ta = (u_texFromWorld * vec4(a.xyz, 1.0)).xyz;
   vec3 td = mat3(u_texFromWorld) * dir;
+  if (depth < 1.0) {
+    // Something is drawn here (a particle): the ray stops short of it by the tolerance along the
+    // level set's normal, so the translucent surface a particle lies on never covers it, while
+    // material farther in front still does.
+    vec3 g = texture(u_normals, ta + tStop * td).xyz * 2.0 - 1.0;
+    float gl = length(g);
+    float cosine = gl > 0.05 ? abs(dot(g / gl, dir)) : 1.0;
+    tStop = max(tStop - u_tolerance / max(cosine, 0.35), 0.0);
+  }
 #if KINVIS_PARTICLES
   vec3 pa = (u_particleTexFromVolumeTex * vec4(ta, 1.0)).xyz;  // the ray in particle texture space
   vec3 pd = mat3(u_particleTexFromVolumeTex) * td;
@@ -67,96 +107,115 @@ void main() {
   float tNear = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
   float tFar = min(min(min(tmax.x, tmax.y), tmax.z), tStop);
   if (tNear >= tFar) discard;
+  // Samples lie on one lattice per ray, t = (k + offset) * step from the near plane, whatever the
+  // clipping and skipping: the picture does not depend on them. The offset varies per pixel
+  // (interleaved gradient noise) and not over frames, so the lattice's rings become fine noise
+  // that a video does not flicker with.
+  float offset = u_jitter * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
   vec3 toEye = -dir;
+  vec3 halfway = normalize(u_light + toEye);
   vec4 acc = vec4(0.0);
-  float expo = u_step / u_refStep;
   ivec3 brickMax = ivec3(textureSize(u_bricks, 0)) - 1;
-  float t = tNear;
-  for (int guard = 0; guard < 65536 && t < tFar; ++guard) {
-    vec3 p = ta + t * td;
-    vec3 voxel = p * u_dims - 0.5;
-    ivec3 b = clamp(ivec3(floor(voxel / u_brick)), ivec3(0), brickMax);
-    ivec3 m = b / MACRO;
-    bool emptyBlock = texelFetch(u_macro, m, 0).r < 0.5;
-    if (emptyBlock || texelFetch(u_bricks, b, 0).r < 0.5) {
-      // An empty block of bricks, or an empty brick: jump to where the ray leaves it.
-      ivec3 first = emptyBlock ? m * MACRO : b, end = emptyBlock ? (m + 1) * MACRO : b + 1;
-      vec3 lo = (vec3(first) * u_brick + 0.5) / u_dims, hi = (vec3(end) * u_brick + 0.5) / u_dims;
-      vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
-      t = max(min(min(exitT.x, exitT.y), exitT.z), t) + 0.01 * u_step;
-      continue;
-    }
-    float len = min(u_step, tFar - t);  // the last step ends at the stop depth
-#if KINVIS_PARTICLES
-    vec3 q = pa + t * pd;
-#endif
-    t += u_step;
-    float value = texture(u_volume, p).r;
-    vec4 c = texture(u_tf, value);
-    float alphaVoxel = clamp(c.a * u_opacityScale, 0.0, 1.0);
+  float t = (ceil(tNear / u_step - offset) + offset) * u_step;
+  float tPrev = t - u_step;
+  float sPrev = texture(u_volume, ta + tPrev * td).r;
+  for (int guard = 0; guard < 65536 && tPrev < tFar; ++guard) {
+    float tEnd = min(t, tFar);  // the last segment ends at the stop depth
+    vec3 p = ta + tEnd * td;
+    float s = texture(u_volume, p).r;
+    float where;
+    vec4 c = classify(sPrev, s, tEnd - tPrev, where);
+    float alpha = c.a;
+    vec3 col = c.rgb;
 #if KINVIS_PARTICLES
     // Fig. 13's second layer: particle texel x PTF(scalar here) x opacity. The PTF table is read at
     // texel centres (entry i <-> value i / 255), as the brick occupancy assumes.
+    vec3 q = pa + tEnd * pd;
     float alphaParticleVoxel = 0.0;
     if (all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0))))
-      alphaParticleVoxel = clamp(texture(u_particleTex, q).r * texture(u_ptf, (value * 255.0 + 0.5) / 256.0).r *
+      alphaParticleVoxel = clamp(texture(u_particleTex, q).r * texture(u_ptf, (s * 255.0 + 0.5) / 256.0).r *
                                  u_particleOpacity, 0.0, 1.0);
-    if (alphaVoxel <= 0.001 && alphaParticleVoxel <= 0.001) continue;  // empty: no shading, no compositing
-    if (alphaVoxel <= 0.001) alphaVoxel = 0.0;  // as without particles, such DVR samples add nothing
     float alphaP = 0.0;
-    if (alphaParticleVoxel > 0.001) alphaP = 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), expo * len / u_step);
+    if (alphaParticleVoxel > 0.001)
+      alphaP = 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), (tEnd - tPrev) / u_refStep);
     vec3 colP = u_particleColor;
+    if (alpha > 0.0005 || alphaP > 0.0) {
 #else
-    if (alphaVoxel <= 0.001) continue;  // empty sample: no shading, no compositing
+    if (alpha > 0.0005) {
 #endif
-    float alpha = 1.0 - pow(1.0 - min(alphaVoxel, 0.9999), expo * len / u_step);  // opacity correction
-    vec3 col = c.rgb;
-    if (KINVIS_SHADING) {
-      vec4 gn = texture(u_normals, p);  // unit world gradient * 0.5 + 0.5, precomputed
-      vec3 g = gn.xyz * 2.0 - 1.0;
-      float gl = length(g);
-      if (gl > 0.05) {
-        vec3 n = g / gl;
-        if (dot(n, toEye) < 0.0) n = -n;  // two-sided
-        float nl = max(dot(n, u_light), 0.0);
-        vec3 h = normalize(u_light + toEye);
-        float lit = u_ambient + u_diffuse * nl;
-        vec3 highlight = vec3(u_specular * pow(max(dot(n, h), 0.0), u_shininess));
-        col = col * lit + highlight;
+      if (KINVIS_SHADING) {
+        vec3 g = texture(u_normals, ta + mix(tPrev, tEnd, where) * td).xyz * 2.0 - 1.0;  // unit gradient * 0.5 + 0.5
+        float gl = length(g);
+        if (gl > 0.05) {
+          vec3 n = g / gl;
+          if (dot(n, toEye) < 0.0) n = -n;  // two-sided
+          float lit = u_ambient + u_diffuse * max(dot(n, u_light), 0.0);
+          vec3 highlight = vec3(u_specular * pow(max(dot(n, halfway), 0.0), u_shininess));
+          col = col * lit + highlight;
 #if KINVIS_PARTICLES
-        colP = colP * lit + highlight;  // particles take the same gradient lighting (Fig. 13)
+          colP = colP * lit + highlight;  // particles take the same gradient lighting (Fig. 13)
 #endif
+        }
       }
-    }
 #if KINVIS_PARTICLES
-    // One ray march composites both layers front to back, the particle over the tissue at the same
-    // sample. Fig. 13's two passes do the same per slice (the particle pass is blended onto each
-    // slice right after that slice's DVR), so tissue in front still hides particles behind it;
-    // two whole images laid one over the other would not.
-    vec3 rgb = alphaP * min(colP, vec3(1.0)) + (1.0 - alphaP) * alpha * min(col, vec3(1.0));
-    float a = alphaP + (1.0 - alphaP) * alpha;
-    acc.rgb += (1.0 - acc.a) * rgb;
-    acc.a += (1.0 - acc.a) * a;
+      // One ray march composites both layers front to back, the particle over the tissue at the
+      // same sample. Fig. 13's two passes do the same per slice (the particle pass is blended onto
+      // each slice right after that slice's DVR), so tissue in front still hides particles behind
+      // it; two whole images laid one over the other would not.
+      vec3 rgb = alphaP * min(colP, vec3(1.0)) + (1.0 - alphaP) * alpha * min(col, vec3(1.0));
+      float aSeg = alphaP + (1.0 - alphaP) * alpha;
+      acc.rgb += (1.0 - acc.a) * rgb;
+      acc.a += (1.0 - acc.a) * aSeg;
 #else
-    acc.rgb += (1.0 - acc.a) * alpha * min(col, vec3(1.0));
-    acc.a += (1.0 - acc.a) * alpha;
+      acc.rgb += (1.0 - acc.a) * alpha * min(col, vec3(1.0));
+      acc.a += (1.0 - acc.a) * alpha;
 #endif
-    if (acc.a > 0.99) break;  // early ray termination
+      if (acc.a > 0.99) break;  // early ray termination
+    }
+    if (tEnd >= tFar) break;
+    vec3 voxel = p * u_dims - 0.5;
+    ivec3 bi = clamp(ivec3(floor(voxel / u_brick)), ivec3(0), brickMax);
+    ivec3 m = bi / MACRO;
+    bool emptyBlock = texelFetch(u_macro, m, 0).r < 0.5;
+    if (emptyBlock || texelFetch(u_bricks, bi, 0).r < 0.5) {
+      // An empty block of bricks, or an empty brick: on to the first lattice point past it. The
+      // segment that enters the next brick starts at the lattice point before that one.
+      ivec3 first = emptyBlock ? m * MACRO : bi, end = emptyBlock ? (m + 1) * MACRO : bi + 1;
+      vec3 lo = (vec3(first) * u_brick + 0.5) / u_dims, hi = (vec3(end) * u_brick + 0.5) / u_dims;
+      vec3 exitT = (mix(lo, hi, step(0.0, td)) - ta) * inv;
+      float exit = max(min(min(exitT.x, exitT.y), exitT.z), t);
+      float next = (ceil(exit / u_step - offset) + offset) * u_step;
+      if (next - u_step > t + 0.5 * u_step) {
+        tPrev = next - u_step;
+        sPrev = texture(u_volume, ta + tPrev * td).r;
+      } else {
+        tPrev = t;
+        sPrev = s;
+      }
+      t = max(next, tPrev + u_step);
+      continue;
+    }
+    tPrev = t;
+    sPrev = s;
+    t += u_step;
   }
   o_color = acc;  // premultiplied: blended with ONE, ONE_MINUS_SRC_ALPHA over what is there
 }
 )";
 
-std::string fragmentSource(bool particles, bool shading, int macro) {
+std::string fragmentSource(bool particles, bool shading, int macro, int preint) {
   return glslHeader({{"KINVIS_PARTICLES", particles ? "1" : "0"},
                      {"KINVIS_SHADING", shading ? "true" : "false"},
-                     {"MACRO", std::to_string(macro)}}) +
+                     {"MACRO", std::to_string(macro)},
+                     {"PREINT", std::to_string(preint) + ".0"}}) +
          kFragmentBody;
 }
 
 }  // namespace
 
-VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
+VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields) {
+  if (fields && fields->dims() != volume.dims)
+    throw std::invalid_argument("VolumePass: the fields are not on the volume's grid");
   program(false, true);  // the usual one: a shader error shows at once
   glCreateVertexArrays(1, &vao_);
   const auto [lo, hi] = volume.valueRange();
@@ -164,8 +223,17 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   const Vec3i d = volume.dims;
   std::vector<uint16_t> texels(volume.voxelCount());
   const float s = 65535.0f / (hi_ - lo_);
-  for (size_t i = 0; i < texels.size(); ++i)
-    texels[i] = uint16_t(std::clamp((volume.values[i] - lo_) * s + 0.5f, 0.0f, 65535.0f));
+  // The value the TF classifies: the reconstructed field the particles live on when it is given
+  // (docs/volumes.md "One field"), else the samples as stored.
+  const Vec3i d0 = volume.dims;
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < d0.z(); ++k)
+    for (int j = 0; j < d0.y(); ++j)
+      for (int i = 0; i < d0.x(); ++i) {
+        const size_t at = volume.linear(i, j, k);
+        const float v = fields ? fields->valueAt(i, j, k) : volume.values[at];
+        texels[at] = uint16_t(std::clamp((v - lo_) * s + 0.5f, 0.0f, 65535.0f));
+      }
   glCreateTextures(GL_TEXTURE_3D, 1, &volume_);
   glTextureStorage3D(volume_, 1, GL_R16, d.x(), d.y(), d.z());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -212,7 +280,9 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   m.topLeftCorner<3, 3>() = invDims.asDiagonal() * indexFromWorld;
   m.topRightCorner<3, 1>() = -(invDims.asDiagonal() * indexFromWorld * volume.origin) + 0.5 * invDims;
   texFromWorld_ = m.cast<float>();
-  // Unit world-frame gradient per voxel (central differences), so shading costs one fetch.
+  // Unit world-frame gradient per voxel, so shading costs one fetch: the Gaussian-derivative
+  // gradient of the fields when given (smooth on 8-bit data and label maps), else central
+  // differences of the samples.
   {
     const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
     std::vector<uint8_t> normals(4 * volume.voxelCount());
@@ -223,9 +293,9 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
           const auto at = [&](int x, int y, int z) {
             return volume.at(std::clamp(x, 0, d.x() - 1), std::clamp(y, 0, d.y() - 1), std::clamp(z, 0, d.z() - 1));
           };
-          const Vec3f gi(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
-                         at(i, j, k + 1) - at(i, j, k - 1));
-          const Vec3f gw = M * gi;
+          const Vec3f gw = fields ? fields->gradientAt(i, j, k)
+                                  : Vec3f(M * Vec3f(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
+                                                    at(i, j, k + 1) - at(i, j, k - 1)));
           const float len = gw.norm();
           const Vec3f n = len > 0 ? Vec3f(gw / len) : Vec3f::Zero();
           uint8_t* o = &normals[4 * volume.linear(i, j, k)];
@@ -241,7 +311,12 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf) {
   }
   minSpacing_ = float(volume.minSpacing());
   glCreateTextures(GL_TEXTURE_1D, 1, &tf_);
-  glTextureStorage1D(tf_, 1, GL_RGBA8, 256);
+  glTextureStorage1D(tf_, 1, GL_RGBA32F, kPreint);
+  glCreateTextures(GL_TEXTURE_1D, 1, &preintS_);
+  glTextureStorage1D(preintS_, 1, GL_R32F, kPreint);
+  glTextureParameteri(preintS_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(preintS_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(preintS_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(tf_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTextureParameteri(tf_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tf_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -260,6 +335,7 @@ VolumePass::~VolumePass() {
   glDeleteVertexArrays(1, &vao_);
   glDeleteTextures(1, &volume_);
   glDeleteTextures(1, &tf_);
+  glDeleteTextures(1, &preintS_);
   glDeleteTextures(1, &bricks_);
   glDeleteTextures(1, &macro_);
   glDeleteTextures(1, &normals_);
@@ -267,16 +343,46 @@ VolumePass::~VolumePass() {
 }
 
 void VolumePass::setTransferFunction(const TransferFunction& tf) {
-  const TransferFunction abs = tf.resolve(lo_, hi_);
-  std::vector<uint8_t> table(256 * 4);
-  for (int i = 0; i < 256; ++i) {
-    const Vec4f c = abs.at(lo_ + (hi_ - lo_) * (i / 255.0));
-    for (int k = 0; k < 4; ++k) table[4 * i + k] = uint8_t(std::lround(std::clamp(c[k], 0.f, 1.f) * 255));
-  }
-  glTextureSubImage1D(tf_, 0, 0, 256, GL_RGBA, GL_UNSIGNED_BYTE, table.data());
+  tfAbs_ = tf.resolve(lo_, hi_);
+  // Brick occupancy: entry i is the largest opacity within half an entry of its scalar, so a TF
+  // peak narrower than the table still marks the bricks around it.
+  const double h = (hi_ - lo_) / 255.0;
   tfAlpha_.resize(256);
-  for (int i = 0; i < 256; ++i) tfAlpha_[i] = table[4 * i + 3];
+  for (int i = 0; i < 256; ++i) {
+    const double a = std::max(lo_ + h * (i - 0.5), double(lo_)), b = std::min(lo_ + h * (i + 0.5), double(hi_));
+    float alpha = std::max(tfAbs_.at(a).w(), tfAbs_.at(b).w());
+    for (const TransferFunction::Point& p : tfAbs_.points())
+      if (p.scalar >= a && p.scalar <= b) alpha = std::max(alpha, p.rgba.w());
+    tfAlpha_[i] = alpha > 0 ? uint8_t(std::max(1L, std::lround(std::min(alpha, 1.0f) * 255))) : 0;
+  }
+  preintScale_ = -1;  // the pre-integration table is rebuilt at the next draw
   uploadBrickOccupancy();
+}
+
+void VolumePass::uploadPreintegration(float opacityScale) {
+  // K(s) = integral of the extinction kappa over normalised scalars [0, s], kappa per world unit
+  // from the TF opacity per smallest spacing: alpha = 1 - exp(-kappa * spacing). The rgb channels
+  // integrate colour x kappa. Sec. "DVR quality" of docs/volumes.md.
+  preintScale_ = opacityScale;
+  constexpr int kSub = 8;
+  std::vector<float> table(4 * kPreint, 0.0f), scalarTable(kPreint, 0.0f);
+  Eigen::Vector4d acc = Eigen::Vector4d::Zero();
+  double scalarAcc = 0;
+  const double ds = 1.0 / (kPreint - 1);
+  for (int i = 1; i < kPreint; ++i) {
+    for (int q = 0; q < kSub; ++q) {
+      const double s = (i - 1 + (q + 0.5) / kSub) * ds;
+      const Vec4f c = tfAbs_.at(lo_ + (hi_ - lo_) * s);
+      const double alpha = std::clamp(double(c.w()) * opacityScale, 0.0, 0.9999);
+      const double kappa = -std::log1p(-alpha) / minSpacing_;
+      acc += (ds / kSub) * Eigen::Vector4d(c.x() * kappa, c.y() * kappa, c.z() * kappa, kappa);
+      scalarAcc += (ds / kSub) * s * kappa;
+    }
+    for (int k = 0; k < 4; ++k) table[4 * i + k] = float(acc[k]);
+    scalarTable[i] = float(scalarAcc);
+  }
+  glTextureSubImage1D(tf_, 0, 0, kPreint, GL_RGBA, GL_FLOAT, table.data());
+  glTextureSubImage1D(preintS_, 0, 0, kPreint, GL_RED, GL_FLOAT, scalarTable.data());
 }
 
 void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid) {
@@ -349,7 +455,7 @@ const GlProgram& VolumePass::program(bool particles, bool shading) {
   auto& program = programs_[(particles ? 1 : 0) + (shading ? 2 : 0)];
   if (!program)
     program = std::make_unique<GlProgram>(particles ? "volume pass with particles" : "volume pass", kVertex,
-                                          fragmentSource(particles, shading, kMacro).c_str());
+                                          fragmentSource(particles, shading, kMacro, kPreint).c_str());
   return *program;
 }
 
@@ -360,6 +466,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   glDepthMask(GL_FALSE);
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  if (style.opacityScale != preintScale_) uploadPreintegration(style.opacityScale);
   const GlProgram& program = this->program(particleTex_ != 0, style.shading);
   program.use();
   const Mat4f worldFromClip = view.clipFromWorld().inverse();
@@ -369,13 +476,15 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_light", view.lightDirWorld);
   program.set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
   program.set("u_refStep", minSpacing_);
-  program.set("u_opacityScale", style.opacityScale);
+  program.set("u_tolerance", std::max(0.0f, style.particleToleranceVoxels) * minSpacing_);
+  program.set("u_jitter", style.jitter ? 1.0f : 0.0f);
   program.set("u_ambient", style.ambient);
   program.set("u_diffuse", style.diffuse);
   program.set("u_specular", style.specular);
   program.set("u_shininess", style.shininess);
   program.set("u_volume", 0);
-  program.set("u_tf", 1);
+  program.set("u_preint", 1);
+  program.set("u_preintS", 8);
   program.set("u_depth", 2);
   program.set("u_bricks", 3);
   program.set("u_macro", 7);
@@ -391,6 +500,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_particleOpacity", style.particleOpacity);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
+  glBindTextureUnit(8, preintS_);
   glBindTextureUnit(2, depth_.texture());
   glBindTextureUnit(3, bricks_);
   glBindTextureUnit(7, macro_);

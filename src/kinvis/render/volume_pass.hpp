@@ -21,6 +21,7 @@
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 #include "kinvis/volume/transfer_function.hpp"
+#include "kinvis/volume/volume_fields.hpp"
 
 namespace kinvis {
 
@@ -33,15 +34,21 @@ struct VolumeStyle {
   float opacityScale = 1.0f; ///< multiplies every TF opacity (per voxel of the smallest spacing)
   Vec3f particleColor{1.0f, 0.5f, 0.05f};  ///< volume particle texture colour, linear RGB [0, 1]
   float particleOpacity = 1.0f;  ///< opacity of a full (255) particle texel (per voxel of the smallest spacing)
+  /// Rays stop this far (smallest spacings, along the level set's normal) in front of drawn
+  /// particles, so the surface a particle lies on never hides it (docs/volumes.md "Compositing").
+  float particleToleranceVoxels = 1.5f;
+  bool jitter = true;  ///< per-pixel ray offsets, fixed over frames (no rings, no flicker)
 };
 
 /// Ray-casts one ScalarVolume; needs a current OpenGL 4.5 context for its whole life.
 class VolumePass {
  public:
   /// Uploads the volume as a 16-bit normalised 3-D texture (+ an RGBA8 texture of unit world
-  /// gradients for shading, 4 bytes per voxel) and the TF (relative TFs are resolved
-  /// on the volume's value range) as a 256-entry RGBA table.
-  VolumePass(const ScalarVolume& volume, const TransferFunction& tf);
+  /// gradients for shading, 4 bytes per voxel) and the TF (relative TFs are resolved on the
+  /// volume's value range) as a pre-integrated table. With `fields` (on the volume's grid) the
+  /// texture holds their reconstructed value and the shading their Gaussian-derivative gradient:
+  /// the picture shows the level sets the particles follow. Without, the samples as stored.
+  VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields = nullptr);
   ~VolumePass();
   VolumePass(const VolumePass&) = delete;
   VolumePass& operator=(const VolumePass&) = delete;
@@ -63,11 +70,16 @@ class VolumePass {
 
  private:
   void uploadBrickOccupancy();
+  void uploadPreintegration(float opacityScale);
 
   // One program per combination of the particle layer and shading, compiled on first use:
   // llvmpipe runs both sides of a branch on a uniform, so an option off must cost nothing.
   const GlProgram& program(bool particles, bool shading);
   std::array<std::unique_ptr<GlProgram>, 4> programs_;
+  static constexpr int kPreint = 2048;  // entries of the pre-integration table
+  TransferFunction tfAbs_;             // the TF with absolute scalars
+  float preintScale_ = -1;              // opacity scale the table was built for (< 0: none yet)
+  GLuint preintS_ = 0;                  // the table's scalar-weighted extinction (R32F)
   GLuint vao_ = 0, volume_ = 0, tf_ = 0, bricks_ = 0, normals_ = 0;
   DepthCopy depth_;  // what is drawn already: the rays stop there
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)

@@ -1,5 +1,6 @@
 #include "kinvis/volume/scalar_volume.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "kinvis/core/error.hpp"
@@ -50,6 +51,17 @@ void ScalarVolume::validate() const {
                        "expected finite values, found " + std::string(std::isnan(values[n]) ? "NaN" : "Inf"));
     }
   }
+}
+
+bool ScalarVolume::looksLikeLabelMap() const {
+  std::vector<float> seen;
+  for (float v : values) {
+    if (v != std::floor(v)) return false;
+    if (std::find(seen.begin(), seen.end(), v) != seen.end()) continue;
+    if (seen.size() == 16) return false;
+    seen.push_back(v);
+  }
+  return !seen.empty();
 }
 
 }  // namespace kinvis

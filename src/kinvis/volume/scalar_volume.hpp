@@ -48,6 +48,8 @@ struct ScalarVolume {
   double minSpacing() const { return spacing.minCoeff(); }
   /// Smallest and largest value.
   std::pair<float, float> valueRange() const;
+  /// True for a segmentation: at most 16 distinct values, all integers.
+  bool looksLikeLabelMap() const;
   /// Isovalue to use when none is given: suggestedIso, else the middle of the value range.
   double defaultIso() const;
 

@@ -93,6 +93,7 @@ VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& optio
   voxel_ = float(volume.minSpacing());
   cellVolume_ = volume.spacing.prod();
   sigma_ = (options.scale * volume.minSpacing()) * volume.spacing.cwiseInverse();
+  if (options.smoothLabelMaps && volume.looksLikeLabelMap()) sigma_ = sigma_.cwiseMax(1.0);
 
   const size_t voxels = volume.voxelCount();
   const size_t withH = bytesNeeded(voxels, dims_, true), withoutH = bytesNeeded(voxels, dims_, false);

@@ -19,6 +19,9 @@ struct FieldOptions {
   double scale = 1.0;                      ///< Gaussian sigma in units of the smallest spacing (> 0)
   size_t maxMemoryBytes = size_t(3) << 30;  ///< budget for the derived fields (--max-memory)
   bool hessian = true;                     ///< store the Hessian when it fits the budget
+  /// Label maps (ScalarVolume::looksLikeLabelMap) are smoothed by at least one voxel along every
+  /// axis: their level sets are staircases otherwise, terraced along thick slices.
+  bool smoothLabelMaps = true;
 };
 
 /// Parses a memory size for --max-memory: a number with an optional K, M, G or T suffix (powers
