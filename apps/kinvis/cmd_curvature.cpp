@@ -1,11 +1,13 @@
 // kinvis curvature MESH -o FILE [--metrics FILE.json]: per-vertex principal curvatures and first
-// principal direction, one line per vertex in vertex order: `k1 k2 d1x d1y d1z` (world frame,
-// 1/world units, |k1| >= |k2|, positive = convex for outward normals). See docs/curvature.md.
+// principal direction, one line per vertex of the file in the file's vertex order: `k1 k2 d1x d1y
+// d1z` (world frame, 1/world units, |k1| >= |k2|, positive = convex for outward normals); a vertex
+// no triangle uses gets `nan nan nan nan nan`. See docs/curvature.md, docs/input-formats.md.
 #include <charconv>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "kinvis/core/atomic_file.hpp"
@@ -34,11 +36,15 @@ void appendNumber(std::string& s, double v) {
   s.append(buf, r.ptr);
 }
 
-/// The text output: one `k1 k2 d1x d1y d1z` line per vertex.
-std::string formatCurvature(const VertexCurvature& c) {
+/// The text output: one `k1 k2 d1x d1y d1z` line per entry of order (mesh vertex, -1 = none).
+std::string formatCurvature(const VertexCurvature& c, const std::vector<int32_t>& order) {
   std::string s;
-  s.reserve(size_t(c.size()) * 80);
-  for (int32_t v = 0; v < c.size(); ++v) {
+  s.reserve(order.size() * 80);
+  for (int32_t v : order) {
+    if (v < 0) {
+      s += "nan nan nan nan nan\n";
+      continue;
+    }
     appendNumber(s, c.k1[v]);
     for (double x : {c.k2[v], c.d1[v].x(), c.d1[v].y(), c.d1[v].z()}) {
       s += ' ';
@@ -81,7 +87,7 @@ void runCurvature(const CurvatureCli& cli) {
   const double seconds = watch.seconds();
   log::info("curvature of " + std::to_string(mesh.vertexCount()) + " vertices in " +
             std::to_string(seconds) + " s");
-  writeText(out, formatCurvature(curvature));
+  writeText(out, formatCurvature(curvature, mesh.fileOrder()));
   if (metrics) {
     const nlohmann::json j = {{"curvature_seconds", seconds},
                               {"vertices", mesh.vertexCount()},
@@ -101,7 +107,7 @@ void addCurvatureCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "curvature", "per-vertex principal curvatures and directions of a mesh, as text");
   cmd->add_option("MESH", cli->mesh, "mesh file or builtin:NAME[?key=value&...]")->required();
-  cmd->add_option("-o,--out", cli->out, "output: one `k1 k2 d1x d1y d1z` line per vertex")
+  cmd->add_option("-o,--out", cli->out, "output: one `k1 k2 d1x d1y d1z` line per vertex, in the file's order")
       ->required();
   cmd->add_option("--metrics", cli->metrics, "write curvature_seconds, vertices, faces (JSON)");
   cmd->add_option("--method", cli->method, "height (k-ring height fit) or face (Rusinkiewicz 2004)")

@@ -33,6 +33,27 @@ double TriMesh::area() const {
   return a;
 }
 
+int32_t TriMesh::fileVertexCount() const {
+  return vertexOfFileVertex.empty() ? vertexCount() : int32_t(vertexOfFileVertex.size());
+}
+
+std::vector<int32_t> TriMesh::fileOrder() const {
+  if (!vertexOfFileVertex.empty()) return vertexOfFileVertex;
+  std::vector<int32_t> order(positions.size());
+  for (size_t v = 0; v < order.size(); ++v) order[v] = int32_t(v);
+  return order;
+}
+
+namespace {
+
+// Renumbers the file-vertex map after vertices moved: remap[old] = new index or -1.
+void remapFileVertices(TriMesh& mesh, const std::vector<int32_t>& remap) {
+  for (int32_t& v : mesh.vertexOfFileVertex)
+    if (v >= 0) v = remap[v];
+}
+
+}  // namespace
+
 CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
   CleanReport report;
   if (options.weld) {
@@ -44,6 +65,7 @@ CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
       mesh.positions = std::move(kept);
       for (auto& t : mesh.triangles)
         for (auto& i : t) i = remap[i];
+      remapFileVertices(mesh, remap);
     }
   }
 
@@ -88,6 +110,7 @@ CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options) {
       }
     report.droppedUnusedVertices = int32_t(mesh.positions.size() - kept.size());
     mesh.positions = std::move(kept);
+    remapFileVertices(mesh, remap);
   }
   return report;
 }
@@ -106,6 +129,8 @@ void validateMesh(const TriMesh& mesh, const std::string& source) {
         throw InputError(source, "face " + std::to_string(f),
                          "vertex index " + std::to_string(i) + " out of range; expected 0.." +
                              std::to_string(n - 1));
+  for (int32_t i : mesh.vertexOfFileVertex)
+    KINVIS_CHECK(i >= -1 && i < n, "vertexOfFileVertex must index the mesh's vertices");
 }
 
 }  // namespace kinvis

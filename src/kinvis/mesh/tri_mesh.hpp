@@ -14,6 +14,9 @@ struct TriMesh {
   std::vector<Vec3f> positions;
   std::vector<std::array<int32_t, 3>> triangles;
   std::vector<std::array<Vec2f, 3>> cornerUvs;  ///< per face: the file's texture coordinates of its corners; empty = none
+  /// For each vertex of the input file, in the file's order, the index it has here (-1: no
+  /// triangle uses it). Empty: this order is the file's (builtins, arrays). docs/input-formats.md.
+  std::vector<int32_t> vertexOfFileVertex;
 
   /// Number of vertices.
   int32_t vertexCount() const { return int32_t(positions.size()); }
@@ -27,6 +30,11 @@ struct TriMesh {
   float faceArea(int32_t f) const;
   /// Total surface area.
   double area() const;
+  /// Vertices in the file's order: vertexOfFileVertex.size(), else vertexCount().
+  int32_t fileVertexCount() const;
+  /// For each file vertex in file order, its index here or -1 (identity when there is no map):
+  /// write per-vertex output in this order so that line i belongs to the file's vertex i.
+  std::vector<int32_t> fileOrder() const;
 };
 
 /// What cleanMesh changed, for the warnings the loader prints.
@@ -43,8 +51,8 @@ struct CleanOptions {
   double degenerateArea = 0.0; ///< triangles with area <= this * mean edge length^2 are dropped
 };
 
-/// Welds equal vertices and drops degenerate triangles in place (with their cornerUvs); keeps
-/// vertex order otherwise.
+/// Welds equal vertices and drops degenerate triangles in place (with their cornerUvs and
+/// vertexOfFileVertex); keeps vertex order otherwise.
 CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options = {});
 
 /// Throws InputError(source, ...) unless every index is in range and every coordinate finite.

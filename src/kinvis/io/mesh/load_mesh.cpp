@@ -14,6 +14,7 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/data/builtin_meshes.hpp"
+#include "kinvis/io/mesh/file_order.hpp"
 #include "kinvis/io/mesh/preflight.hpp"
 
 namespace kinvis {
@@ -88,7 +89,7 @@ bool isMeshPath(const std::string& path) {
   return std::find(kMeshExtensions.begin(), kMeshExtensions.end(), ext) != kMeshExtensions.end();
 }
 
-TriMesh loadMeshFile(const std::string& path) {
+TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (!isMeshPath(path))
     throw InputError(path, "", "unknown mesh file extension '" + lowerExtension(path) +
                                    "'; expected .obj, .ply, .off, .stl, .gltf or .glb");
@@ -107,8 +108,9 @@ TriMesh loadMeshFile(const std::string& path) {
                                                          aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
                                                          aiComponent_TEXTURES | aiComponent_LIGHTS |
                                                          aiComponent_CAMERAS | aiComponent_MATERIALS);
-  const unsigned flags = aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                         aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices;
+  // No aiProcess_JoinIdenticalVertices: it renumbers vertices (trap 12) and merges within an
+  // absolute epsilon; cleanMesh welds bit-identical positions and keeps the file's order.
+  const unsigned flags = aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_RemoveComponent;
   // From the path, not memory, so a .gltf's external buffers and an .obj's .mtl resolve.
   const aiScene* scene = importer.ReadFile(path, flags);
   if (!scene) {
@@ -131,11 +133,13 @@ TriMesh loadMeshFile(const std::string& path) {
   if (!uvsComplete) mesh.cornerUvs.clear();
   if (skipped > 0) log::debug(path + ": ignored " + std::to_string(skipped) + " points/lines");
   validateMesh(mesh, path);
+  mesh.vertexOfFileVertex = meshio::fileVertexMap(path, ext, bytes, mesh.positions);
 
   CleanOptions options;
   options.dropUnused = true;
   options.degenerateArea = 1e-12;
   const CleanReport report = cleanMesh(mesh, options);
+  if (cleanReport) *cleanReport = report;
   if (report.droppedDegenerate > 0)
     log::warning(path + ": dropped " + std::to_string(report.droppedDegenerate) +
                  " degenerate triangle(s)");
@@ -146,9 +150,10 @@ TriMesh loadMeshFile(const std::string& path) {
   return mesh;
 }
 
-TriMesh loadMesh(const std::string& spec) {
+TriMesh loadMesh(const std::string& spec, CleanReport* report) {
+  if (report) *report = CleanReport{};
   if (isBuiltinSpec(spec)) return makeBuiltinMesh(parseBuiltinSpec(spec));
-  return loadMeshFile(spec);
+  return loadMeshFile(spec, report);
 }
 
 }  // namespace kinvis

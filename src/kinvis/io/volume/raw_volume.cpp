@@ -63,6 +63,8 @@ ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw)
   v.dims = Vec3i(int(d[0]), int(d[1]), int(d[2]));
   v.spacing = Vec3d(s[0], s[1], s[2]);
   v.source = path;
+  const bool isFloat = raw.type[0] == 'f', isUnsigned = raw.type[0] == 'u';
+  v.storedType = std::string(isFloat ? "float" : isUnsigned ? "uint" : "int") + std::to_string(8 * bytesPer);
   const size_t count = v.voxelCount();
   const size_t expected = raw.headerBytes + count * bytesPer;
   std::error_code ec;
