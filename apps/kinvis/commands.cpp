@@ -5,6 +5,7 @@ namespace kinvis::app {
 void addCommands(CLI::App& app) {
   addSimulateCommand(app);
   addCurvatureCommand(app);
+  addInfoCommand(app);
   addBenchCommand(app);
   addStudyCommand(app);
 #ifdef KINVIS_HAVE_RENDER

@@ -10,6 +10,7 @@ void addCommands(CLI::App& app);
 // One function per command, each defined in its own cmd_NAME.cpp.
 void addSimulateCommand(CLI::App& app);
 void addCurvatureCommand(CLI::App& app);
+void addInfoCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);

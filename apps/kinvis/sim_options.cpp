@@ -11,6 +11,7 @@
 #include "kinvis/particles/rules/rules.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/particles/volume_domain.hpp"
+#include "kinvis/volume/iso_choice.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/volume_fields.hpp"
 #include "preset.hpp"
@@ -96,6 +97,13 @@ void rejectVolumeOptions(const SimulationCli& cli) {
 
 }  // namespace
 
+std::string formatIsovalue(double value) {
+  std::ostringstream s;
+  s.precision(6);
+  s << value;
+  return s.str();
+}
+
 std::vector<double> parseIsovalues(const std::string& text) {
   std::vector<double> isos;
   for (const std::string& v : splitList(text, ','))
@@ -122,6 +130,10 @@ LoadedInput loadInput(const SimulationCli& cli) {
   fields.scale = cli.scale;
   fields.maxMemoryBytes = parseByteSize(cli.maxMemory, "--max-memory");
   const bool byDefault = isos.empty() && cli.ptf.empty() && cli.defaultPtf;
+  if (isos.empty() && cli.ptf.empty() && !byDefault) {
+    const IsoChoice choice = chooseIso(*volume);
+    if (choice.fromData) log::info("iso " + formatIsovalue(choice.value) + " " + choice.reason + "; --iso to change");
+  }
   in.domain = std::make_shared<VolumeDomain>(
       *volume, byDefault ? cli.defaultPtf(*volume) : makeParticleTf(*volume, isos, cli.ptf), fields);
   in.volume = std::move(volume);

@@ -56,6 +56,8 @@ void addSimulationOptions(CLI::App& command, SimulationCli& cli);
 LoadedInput loadInput(const SimulationCli& cli);
 /// The values of an `--iso V[,V2...]` option (empty text: none); InputError("--iso", ...) else.
 std::vector<double> parseIsovalues(const std::string& text);
+/// An isovalue as messages print it (6 significant digits: "412", "0.5").
+std::string formatIsovalue(double value);
 /// loadInput(cli).domain.
 std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli);
 /// Builds the simulation with the rules and parameters the options ask for.

@@ -143,6 +143,7 @@ ScalarVolume makeBuiltinVolume(const BuiltinSpec& spec) {
     for (const auto& n : builtinVolumeNames()) list += (list.empty() ? "" : ", ") + n;
     throw InputError(spec.text, "", "unknown builtin volume '" + spec.name + "', expected one of " + list);
   }
+  v.storedType = "float32";
   v.validate();
   return v;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/volume/iso_choice.hpp"
 
 namespace kinvis {
 
@@ -22,11 +23,7 @@ std::pair<float, float> ScalarVolume::valueRange() const {
   return {lo, hi};
 }
 
-double ScalarVolume::defaultIso() const {
-  if (std::isfinite(suggestedIso)) return suggestedIso;
-  const auto [lo, hi] = valueRange();
-  return 0.5 * (double(lo) + double(hi));
-}
+double ScalarVolume::defaultIso() const { return chooseIso(*this).value; }
 
 void ScalarVolume::validate() const {
   if (dims.minCoeff() < 2)

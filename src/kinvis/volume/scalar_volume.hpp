@@ -23,6 +23,7 @@ struct ScalarVolume {
   Mat3d direction{Mat3d::Identity()};      ///< direction cosines (orthonormal columns)
   std::vector<float> values;               ///< dims.prod() samples, x fastest, then y, then z
   std::string source;                      ///< file or builtin spec it came from (for messages)
+  std::string storedType;                  ///< sample type in the source: uint8 int16 float32 ...; "" = unknown
   double suggestedIso = std::numeric_limits<double>::quiet_NaN();  ///< default isovalue, NaN = none
 
   /// Number of samples.
@@ -48,7 +49,8 @@ struct ScalarVolume {
   double minSpacing() const { return spacing.minCoeff(); }
   /// Smallest and largest value.
   std::pair<float, float> valueRange() const;
-  /// Isovalue to use when none is given: suggestedIso, else the middle of the value range.
+  /// Isovalue to use when none is given: suggestedIso, else Otsu's threshold of the values
+  /// (chooseIso in iso_choice.hpp, which also says why).
   double defaultIso() const;
 
   /// Throws InputError(source, ...) for dims < 2, non-positive spacing, non-orthonormal direction,
