@@ -27,8 +27,9 @@ std::string field(const std::string& text, const std::string& key) {
 
 long intField(const std::string& text, const std::string& key) { return std::stol(field(text, key)); }
 
+/// `kinvis info ARGS --json`, stdout only (warnings such as dropped triangles go to stderr).
 nlohmann::json infoJson(const std::string& args) {
-  const Result r = kinvis("info " + args + " --json 2>/dev/null");
+  const Result r = ::kinvis::test::run(std::string("('") + KINVIS_EXE + "' info " + args + " --json 2>/dev/null)");
   EXPECT_EQ(r.code, 0) << r.output;
   return nlohmann::json::parse(r.output);
 }
@@ -63,37 +64,39 @@ fs::path labelRaw(const fs::path& dir, int n) {
 }
 
 TEST(InfoCli, TorusIsOneClosedComponent) {
-  const Result r = kinvis("info 'builtin:torus?n=24'");
+  const Result r = kinvis("info builtin:torus");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(field(r.output, "kind"), "mesh");
   EXPECT_EQ(intField(r.output, "components"), 1);
   EXPECT_EQ(intField(r.output, "boundary edges"), 0);
   EXPECT_EQ(intField(r.output, "non-manifold edges"), 0);
   EXPECT_EQ(intField(r.output, "faces"), 2 * intField(r.output, "vertices"));  // genus 1: F = 2V
-  const nlohmann::json j = infoJson("'builtin:torus?n=24'");
+  const nlohmann::json j = infoJson("builtin:torus");
   EXPECT_EQ(j["vertices"].get<long>(), intField(r.output, "vertices"));
   EXPECT_EQ(j["faces"].get<long>(), intField(r.output, "faces"));
   EXPECT_EQ(j["components"], 1);
   EXPECT_EQ(j["boundary_edges"], 0);
   // R = 1, r = 0.4: k1 = 1/r = 2.5 everywhere on the tube (the larger magnitude), k2 from
   // -1/(R - r)... 1/(R + r) ~ 0.714 outside.
-  EXPECT_NEAR(j["curvature"]["k1"]["median"].get<double>(), 2.5, 0.1);
-  EXPECT_NEAR(j["bounds"]["max"][0].get<double>(), 1.4, 0.01);
-  EXPECT_NEAR(j["bounds"]["max"][2].get<double>(), 0.4, 0.01);
+  EXPECT_NEAR(j["curvature"]["k1"]["median"].get<double>(), 2.5, 0.05);
+  EXPECT_NEAR(j["curvature"]["k2"]["max"].get<double>(), 1 / 1.4, 0.05);
+  EXPECT_NEAR(j["bounds"]["max"][0].get<double>(), 1.4, 1e-3);
+  EXPECT_GT(j["bounds"]["max"][2].get<double>(), 0.39);
+  EXPECT_LT(j["bounds"]["max"][2].get<double>(), 0.4 + 1e-4);
 }
 
 TEST(InfoCli, OpenMeshCountsItsBoundaryAndWhatWasDropped) {
   const fs::path dir = ::kinvis::test::freshDir("info_open");
   const fs::path obj = dir / "open_cube.obj";
   std::ofstream(obj) << openCubeObj();
-  const Result r = kinvis("info '" + obj.string() + "' 2>/dev/null");
+  const Result r = kinvis(std::string("info '") + obj.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(intField(r.output, "boundary edges"), 4);  // the rim of the missing top face
   EXPECT_EQ(intField(r.output, "faces"), 10);
   EXPECT_EQ(intField(r.output, "vertices"), 8);
   EXPECT_EQ(intField(r.output, "degenerate faces dropped"), 1);
   EXPECT_EQ(field(r.output, "file vertices"), "9 (1 used by no face)");
-  const nlohmann::json j = infoJson("'" + obj.string() + "'");
+  const nlohmann::json j = infoJson(std::string("'") + obj.string() + "'");
   EXPECT_EQ(j["boundary_edges"], 4);
   EXPECT_EQ(j["degenerate_faces_dropped"], 1);
   EXPECT_EQ(j["unused_file_vertices"], 1);
@@ -104,7 +107,7 @@ TEST(InfoCli, OpenMeshCountsItsBoundaryAndWhatWasDropped) {
 
 TEST(InfoCli, RawVolumeDimsSpacingRangeAndHistogram) {
   const fs::path dir = ::kinvis::test::freshDir("info_raw");
-  const std::string raw = "'" + rampRaw(dir).string() + "' --dims 4,5,6 --type u8 --spacing 1,2,3";
+  const std::string raw = std::string("'") + rampRaw(dir).string() + "' --dims 4,5,6 --type u8 --spacing 1,2,3";
   const Result r = kinvis("info " + raw);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(field(r.output, "kind"), "volume");
@@ -150,14 +153,14 @@ TEST(InfoCli, BadInputIsOneLineAndExitTwo) {
     EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << "one line expected:\n" << r.output;
   }
   const fs::path dir = ::kinvis::test::freshDir("info_bad_raw");
-  const Result r = kinvis("info '" + rampRaw(dir).string() + "' --dims 4,5,7 --type u8");
+  const Result r = kinvis(std::string("info '") + rampRaw(dir).string() + "' --dims 4,5,7 --type u8");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;
 }
 
 TEST(InfoCli, VolumeWithoutIsoSaysOnStderrWhichIsoWasChosen) {
   const fs::path dir = ::kinvis::test::freshDir("info_iso_line");
-  const std::string raw = "'" + labelRaw(dir, 20).string() + "' --dims 20,20,20 --type u8";
+  const std::string raw = std::string("'") + labelRaw(dir, 20).string() + "' --dims 20,20,20 --type u8";
   const Result r = kinvis("simulate " + raw + " --particles 50 --steps 2 --metrics '" + (dir / "m.json").string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("kinvis: iso 0.5 chosen from the histogram (Otsu); --iso to change"), std::string::npos)
@@ -166,7 +169,7 @@ TEST(InfoCli, VolumeWithoutIsoSaysOnStderrWhichIsoWasChosen) {
                               (dir / "m2.json").string() + "'");
   ASSERT_EQ(given.code, 0) << given.output;
   EXPECT_EQ(given.output.find("chosen from the histogram"), std::string::npos) << given.output;
-  const Result builtin = kinvis("simulate 'builtin:sphere-field?n=24' --particles 50 --steps 2 --metrics '" +
+  const Result builtin = kinvis(std::string("simulate 'builtin:sphere-field?n=24' --particles 50 --steps 2 --metrics '") +
                                 (dir / "m3.json").string() + "'");
   ASSERT_EQ(builtin.code, 0) << builtin.output;
   EXPECT_EQ(builtin.output.find("chosen from the histogram"), std::string::npos) << builtin.output;

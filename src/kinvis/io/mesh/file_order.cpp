@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cstring>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "kinvis/core/log.hpp"
@@ -26,6 +27,12 @@ struct PositionKey {
     }
     return h;
   }
+};
+
+/// What assimp's number parser throws here (its own DeadlyImportError is not exported).
+struct NumberError : std::runtime_error {
+  template <class... Args>
+  explicit NumberError(Args&&...) : std::runtime_error("not a number") {}
 };
 
 using FirstIndex = std::unordered_map<Vec3f, int32_t, PositionKey>;
@@ -57,7 +64,7 @@ std::vector<Vec3f> objVertexPositions(const std::string& bytes) {
         tokens.emplace_back(bytes, start, q - start);
       }
       float c[4] = {0, 0, 0, 1};
-      for (size_t k = 0; k < tokens.size() && k < 4; ++k) c[k] = Assimp::fast_atof(tokens[k].c_str());
+      for (size_t k = 0; k < tokens.size() && k < 4; ++k) Assimp::fast_atoreal_move<float, NumberError>(tokens[k].c_str(), c[k]);
       if (tokens.size() == 4 && c[3] != 0)  // homogeneous x y z w, as assimp divides it
         out.emplace_back(c[0] / c[3], c[1] / c[3], c[2] / c[3]);
       else
