@@ -91,6 +91,7 @@ void runCurvature(const CurvatureCli& cli) {
   if (metrics) {
     const nlohmann::json j = {{"curvature_seconds", seconds},
                               {"vertices", mesh.vertexCount()},
+                              {"file_vertices", mesh.fileVertexCount()},
                               {"faces", mesh.faceCount()},
                               {"method", cli.method},
                               {"rings", options.rings},
