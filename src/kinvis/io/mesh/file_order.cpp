@@ -5,8 +5,10 @@
 
 #include <assimp/fast_atof.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -75,6 +77,29 @@ std::vector<Vec3f> objVertexPositions(const std::string& bytes) {
   return out;
 }
 
+/// The vertex count a PLY or OFF header declares, or -1 when it cannot be read.
+int64_t declaredVertexCount(const std::string& ext, const std::string& bytes) {
+  std::istringstream in(bytes.substr(0, std::min<size_t>(bytes.size(), 1 << 16)));
+  std::string word;
+  int64_t n = -1;
+  if (ext == ".off") {
+    in >> word;  // OFF, COFF, NOFF...
+    while (in >> word && word[0] == '#') std::getline(in, word);
+    try {
+      n = std::stoll(word);
+    } catch (const std::exception&) {
+      n = -1;
+    }
+    return n;
+  }
+  for (std::string line; std::getline(in, line) && line.rfind("end_header", 0) != 0;) {
+    std::istringstream row(line);
+    std::string element, name;
+    if (row >> element >> name >> n && element == "element" && name == "vertex") return n;
+  }
+  return -1;
+}
+
 }  // namespace
 
 std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& ext, const std::string& bytes,
@@ -87,6 +112,11 @@ std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& e
     return map;
   }
   if (ext != ".obj") {  // PLY, OFF, glTF: assimp keeps the file's vertex list as it is
+    const int64_t declared = ext == ".ply" || ext == ".off" ? declaredVertexCount(ext, bytes) : -1;
+    if (declared >= 0 && declared != int64_t(imported.size())) {  // e.g. split at per-face UVs
+      log::warning(path + ": the importer did not keep the vertex list; per-vertex output is in load order");
+      return {};
+    }
     map.resize(imported.size());
     for (size_t v = 0; v < imported.size(); ++v) map[v] = int32_t(v);
     return map;
