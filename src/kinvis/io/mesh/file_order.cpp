@@ -128,7 +128,7 @@ std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& e
     filePositions.clear();
   }
   const FirstIndex first = firstIndexOfPosition(imported);
-  FirstIndex fileFirst = firstIndexOfPosition(filePositions);
+  const FirstIndex fileFirst = firstIndexOfPosition(filePositions);
   for (const Vec3f& p : imported)
     if (!fileFirst.count(p)) {
       log::warning(path + ": cannot match the vertex list to the faces; per-vertex output is in load order");
