@@ -47,6 +47,16 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
   data.bounds.extend(Vec3f(lo[0], lo[1], lo[2]));
   data.bounds.extend(Vec3f(hi[0], hi[1], hi[2]));
   const std::string manifest = dir + "/manifest.json";
+  if (data.manifest.info.contains("view")) {
+    const auto view = parseViewConvention(field<std::string>(data, P("/view")));
+    if (!view) throw InputError(manifest, "/view", "expected y-up, z-up or anatomical");
+    data.view = *view;
+  }
+  if (data.manifest.info.contains("particle_size_px")) {
+    data.particleSize = field<float>(data, P("/particle_size_px"));
+    if (!(data.particleSize >= 0.5f && data.particleSize <= 64))
+      throw InputError(manifest, "/particle_size_px", "expected 0.5 to 64 pixels");
+  }
   if (data.isVolume()) {
     data.volume = std::make_shared<ScalarVolume>(decodeScalarVolume(readFileBytes(fileIn(data, "volume.bin")), fileIn(data, "volume.bin")));
     const std::string path = fileIn(data, "particles-volume.bin");

@@ -17,6 +17,7 @@
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
+#include "kinvis/render/default_view.hpp"
 #include "kinvis/render/temporal_decode.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 
@@ -30,6 +31,8 @@ struct BakeData {
   int levels = 1;         ///< density levels (surface)
   double fps = 30;        ///< playback rate stored in the bake
   Box3 bounds;            ///< world box of the shape
+  ViewConvention view = ViewConvention::YUp;  ///< the input's default view ("view"; older bakes: y-up)
+  float particleSize = 4;  ///< tracks: particle diameter the bake chose, pixels ("particle_size_px")
   AtlasMesh mesh;         ///< surface: drawing mesh with atlas coordinates
   TextureLayers layers;   ///< surface: particle textures
   SurfaceTextureImage texture;   ///< surface: static oriented texture (Sec. VIII; size 0 = none)

@@ -19,6 +19,7 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "sim_options.hpp"
+#include "start_view.hpp"
 #include "surface_texture.hpp"
 
 namespace kinvis::app {
@@ -165,7 +166,14 @@ void runBake(BakeCli cli) {
   Stopwatch clock;
   const LoadedInput input = loadInput(cli.sim);
   checkSurfaceTexture(cli.texture, dynamic_cast<const SurfaceDomain*>(input.domain.get()) != nullptr);
-  auto sim = makeSimulation(cli.sim, input.domain);
+  // Defaults for the view `play` starts with (its default size), which the manifest records.
+  const ViewConvention view = viewConventionOf(input);
+  SimulationCli sized = cli.sim;
+  float particleSize = 0;
+  applyParticleDefaults(sized, particleSize, *input.domain,
+                        startCamera(input, "", float(kBakeViewWidth) / kBakeViewHeight)
+                            .view(kBakeViewWidth, kBakeViewHeight));
+  auto sim = makeSimulation(sized, input.domain);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);
   const double simSeconds = clock.seconds();
   checkInterrupted();
@@ -173,6 +181,8 @@ void runBake(BakeCli cli) {
 
   BakeManifest manifest;
   manifest.info["input"] = cli.sim.input;
+  manifest.info["view"] = viewConventionName(view);
+  manifest.info["particle_size_px"] = particleSize;
   manifest.info["loop"] = {{"frames", loop.frames}, {"steps_per_frame", loop.stepsPerFrame},
                            {"fps", cli.fps}, {"particles_per_frame", double(loop.samples.size()) / loop.frames},
                            {"particles", loop.particleCount}, {"budget", sim->particles().size()},

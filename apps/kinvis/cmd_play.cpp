@@ -37,6 +37,7 @@ void playToFile(const PlayCli& cli) {
     throw InputError(cli.reference, "", "is not a bake of the same kind and loop length as " + cli.dir);
   }
   applyPlayPtf(cli, data, play);
+  if (cli.particleSize <= 0) play.style.sizePixels = data.particleSize;
   const TransferFunction tf = renderingTf(cli.tf, data.manifest.info.value("input", ""));
   const int frames = cli.frames > 0 ? cli.frames : (kind == SinkKind::Png ? 1 : 2 * data.frames);
   SinkOptions options;
@@ -55,9 +56,7 @@ void playToFile(const PlayCli& cli) {
   Image referenceImage;
   double psnrSum = 0, ssimSum = 0, psnrWorst = INFINITY;
   const float aspect = float(width) / float(height);
-  Camera camera;
-  camera.fitToBox(data.bounds, aspect);
-  applyCameraSpec(camera, cli.camera, data.bounds, aspect);
+  const Camera camera = startCamera(data.bounds, data.view, aspect, cli.camera);  // the bake's view
   Image image;
   ProgressBar progress(frames);
   Stopwatch clock;

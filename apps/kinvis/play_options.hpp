@@ -16,14 +16,14 @@ struct PlayCli {
   int startFrame = 0;              ///< loop frame of the first output frame
   double fps = 0;                  ///< 0 = the bake's rate
   std::string size = "1024x768";   ///< WxH pixels
-  std::string camera;              ///< --camera spec
+  std::string camera;              ///< --camera spec (names follow the bake's view convention)
   float orbit = 0;                 ///< degrees the camera turns over the sequence
   float density = 1;               ///< fraction of the baked particles shown
   bool tracks = false;             ///< draw the looped tracks as particles
   std::string particleColor;       ///< "" = orange
   std::string shape = "point";     ///< tracks: particle shape
   std::string color = "constant";  ///< tracks: colour modes
-  float particleSize = 4;          ///< tracks: pixels
+  float particleSize = 0;          ///< tracks: pixels; 0 = the bake's choice (BakeData::particleSize)
   std::string background, surfaceColor;
   bool gooch = false;
   std::string tf;                  ///< volume rendering TF

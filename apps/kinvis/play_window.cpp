@@ -39,6 +39,7 @@ class PlayWindow {
     }
     data_ = loadBake(cli.dir, /*withTracks=*/true);  // tracks too: the panel can switch to them
     applyPlayPtf(cli, data_, play_);
+    if (cli.particleSize <= 0) play_.style.sizePixels = data_.particleSize;
     if (data_.isVolume()) {
       histogram_ = valueHistogram(*data_.volume, 96);
       resetPtfPoints(play_.ptf ? *play_.ptf : ParticleTransferFunction::everywhere(*data_.volume));
@@ -53,7 +54,7 @@ class PlayWindow {
       throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
     }
     player_ = std::make_unique<BakePlayer>(data_, renderingTf(cli.tf, data_.manifest.info.value("input", "")));
-    camera_ = std::make_unique<CameraControl>(data_.bounds, cli.camera, float(width) / float(height));
+    camera_ = std::make_unique<CameraControl>(data_.bounds, cli.camera, float(width) / float(height), data_.view);
   }
 
   ~PlayWindow() {

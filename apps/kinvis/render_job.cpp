@@ -14,6 +14,7 @@
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
 #include "metrics_json.hpp"
+#include "start_view.hpp"
 #include "viewer/view_budget.hpp"
 
 namespace kinvis::app {
@@ -28,14 +29,18 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--steps-per-frame", cli.stepsPerFrame, "simulation steps between frames (default 1)")
       ->check(CLI::Range(1, 10000));
   cmd.add_option("--camera", cli.camera,
-                 "az=DEG,el=DEG,dist=SCALE,fov=DEG,up=X,Y,Z or eye=X,Y,Z,target=X,Y,Z");
+                 "a view (front|back|left|right|top|bottom; anterior|posterior|superior|inferior on "
+                 "oriented volumes) and/or az=DEG,el=DEG,dist=SCALE,fov=DEG,up=X,Y,Z or "
+                 "eye=X,Y,Z,target=X,Y,Z");
   cmd.add_option("--orbit", cli.orbit, "degrees the camera turns about the up axis over the sequence");
   cmd.add_option("--color", cli.color,
                  "particle colour modes, combined with '+': constant, lighting (Gooch warm/cool), "
                  "direction (toward the viewer warmer), curvature, gradient, view (dark toward silhouettes)");
   cmd.add_option("--particle-color", cli.particleColor, "base particle colour: #rrggbb, R,G,B or a name");
   cmd.add_option("--shape", cli.shape, "particle shape: point, perspective, density, disc, stroke");
-  cmd.add_option("--particle-size", cli.particleSize, "particle diameter in pixels (world shapes: at the target)")
+  cmd.add_option("--particle-size", cli.particleSize,
+                 "particle diameter in pixels (world shapes: at the target); default: 0.6 x the mean "
+                 "spacing when --particles is not given, else 4")
       ->check(CLI::Range(0.5, 200.0));
   cmd.add_option("--background", cli.background, "background colour: #rrggbb, R,G,B or a name");
   cmd.add_option("--surface-color", cli.surfaceColor, "surface colour: #rrggbb, R,G,B or a name");
@@ -83,7 +88,7 @@ RenderLook parseRenderLook(const RenderCli& cli, const std::string& input) {
   style.shape = parseParticleShape(cli.shape, "--shape");
   style.colorModes = parseColorModes(cli.color, "--color");
   if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
-  style.sizePixels = cli.particleSize;
+  style.sizePixels = cli.particleSize > 0 ? cli.particleSize : kDefaultParticleSize;
   SceneSettings& settings = look.settings;
   settings.shape = style.shape;
   if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
@@ -99,12 +104,17 @@ RenderLook parseRenderLook(const RenderCli& cli, const std::string& input) {
 SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, const SimulationCli& simCli,
                               int width, int height, int frames,
                               const std::function<void(const Image&)>& onFrame, bool drawParticles) {
-  const ParticleStyle& style = look.style;
+  ParticleStyle style = look.style;
   SceneSettings settings = look.settings;
   const LoadedInput input = loadInput(simCli);
   const auto& domain = input.domain;
+  const Box3 box = domain->bounds();
+  const Camera camera = startCamera(input, cli.camera, float(width) / float(height));
+  SimulationCli sized = simCli;  // --particles and --particle-size from the first view if not given
+  style.sizePixels = cli.particleSize;
+  applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
   SequenceResult result;
-  result.simulation = makeSimulation(simCli, domain);
+  result.simulation = makeSimulation(sized, domain);
   Simulation* sim = result.simulation.get();
   const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
   SceneContent content;
@@ -118,11 +128,6 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
     content.atlasMesh = &textures->atlasMesh();
   }
 
-  const Box3 box = domain->bounds();
-  const float aspect = float(width) / float(height);
-  Camera camera;
-  camera.fitToBox(box, aspect);
-  applyCameraSpec(camera, cli.camera, box, aspect);
 
   OffscreenRenderer renderer(width, height, content);
   log::debug("rendering with " + renderer.rendererName());

@@ -27,7 +27,7 @@ struct RenderCli {
   std::string color = "constant";  ///< colour modes, '+'-combined
   std::string particleColor;       ///< base particle colour ("" = orange)
   std::string shape = "point";
-  float particleSize = 4;          ///< pixels
+  float particleSize = 0;          ///< pixels; 0 = from the spacing (start_view.hpp), else 4
   std::string background;          ///< "" = dark blue-grey
   std::string surfaceColor;        ///< "" = neutral grey
   bool gooch = false;              ///< Gooch tone shading of the surface

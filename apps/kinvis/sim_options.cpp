@@ -20,7 +20,9 @@ namespace kinvis::app {
 void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
   cmd.add_option("input", cli.input, "mesh file, volume file, or builtin:NAME[?key=value&...]")
       ->required();
-  cmd.add_option("--particles", cli.particles, "particle budget (constant)")->check(CLI::Range(1, 100000000));
+  cmd.add_option("--particles", cli.particles,
+                 "particle budget (constant; default: a mean spacing of 7 px at the start view, "
+                 "docs/particles.md; simulate: 10000)")->check(CLI::Range(1, 100000000));
   cmd.add_option("--seed", cli.seed, "random seed; the same seed gives the same run on any thread count");
   cmd.add_option("--speed", cli.speed, "world units moved per step (default: 0.002 x bounding-box diagonal)")
       ->check(CLI::NonNegativeNumber);
@@ -175,7 +177,7 @@ void applySet(Simulation& sim, const std::string& assignment) {
 
 std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli, std::shared_ptr<const Domain> domain) {
   SimulationOptions options;
-  options.particles = cli.particles;
+  options.particles = cli.particles > 0 ? cli.particles : kFixedParticles;
   options.seed = cli.seed;
   options.speed = cli.speed;
   if (cli.lifetime >= 0) options.lifetime = cli.lifetime;

@@ -15,10 +15,13 @@
 
 namespace kinvis::app {
 
+/// Particle budget when --particles is not given and there is no view (`simulate`).
+constexpr size_t kFixedParticles = 10000;
+
 /// Values of the shared options as parsed.
 struct SimulationCli {
   std::string input;        ///< mesh file, volume file or builtin:NAME?k=v
-  size_t particles = 10000;
+  size_t particles = 0;     ///< 0 = not given: from the view (start_view.hpp), else kFixedParticles
   uint64_t seed = 1;
   float speed = 0;          ///< world units per step; 0 = relative to the mean spacing
   std::optional<float> pcd, flock, repel;  ///< rule weights (giving one enables the rule)
@@ -58,7 +61,8 @@ LoadedInput loadInput(const SimulationCli& cli);
 std::vector<double> parseIsovalues(const std::string& text);
 /// loadInput(cli).domain.
 std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli);
-/// Builds the simulation with the rules and parameters the options ask for.
+/// Builds the simulation with the rules and parameters the options ask for (particles 0:
+/// kFixedParticles).
 std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli,
                                            std::shared_ptr<const Domain> domain);
 

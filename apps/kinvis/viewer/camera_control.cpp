@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "kinvis/core/error.hpp"
 
 namespace kinvis::app {
 
@@ -14,15 +17,14 @@ const char* const* standardViewNames(int& count) {
   return kViews;
 }
 
-CameraControl::CameraControl(const Box3& box, const std::string& spec, float aspect)
-    : box_(box), spec_(spec) {
+CameraControl::CameraControl(const Box3& box, const std::string& spec, float aspect,
+                             ViewConvention convention)
+    : box_(box), spec_(spec), convention_(convention) {
   reset(aspect);
 }
 
 void CameraControl::reset(float aspect) {
-  camera_ = Camera{};
-  camera_.fitToBox(box_, aspect);
-  applyCameraSpec(camera_, spec_, box_, aspect);
+  camera_ = startCamera(box_, convention_, aspect, spec_);
   updatePlanes();
 }
 
@@ -53,25 +55,18 @@ void CameraControl::zoom(float factor) {
 }
 
 bool CameraControl::standardView(const std::string& name) {
-  float az = 0, el = 0;
-  if (name == "front")
-    az = 0, el = 0;
-  else if (name == "back")
-    az = 180, el = 0;
-  else if (name == "left")
-    az = -90, el = 0;
-  else if (name == "right")
-    az = 90, el = 0;
-  else if (name == "top")
-    az = 0, el = 89.5f;
-  else if (name == "bottom")
-    az = 0, el = -89.5f;
-  else if (name == "iso")
-    az = 30, el = 20;
-  else
-    return false;
-  camera_.azimuthDeg = az;
-  camera_.elevationDeg = el;
+  NamedView view{30, 20};
+  if (name != "iso") {
+    std::optional<NamedView> named;
+    try {
+      named = namedView(name, convention_);
+    } catch (const InputError&) {  // an anatomical name on data without an orientation
+    }
+    if (!named) return false;
+    view = *named;
+  }
+  camera_.azimuthDeg = view.azimuthDeg;
+  camera_.elevationDeg = std::clamp(view.elevationDeg, -89.5f, 89.5f);  // as orbiting allows
   updatePlanes();
   return true;
 }

@@ -5,15 +5,17 @@
 // the same in batch mode.
 #include <string>
 
-#include "kinvis/render/camera.hpp"
+#include "kinvis/render/default_view.hpp"
 
 namespace kinvis::app {
 
 /// The viewer's camera and how input moves it.
 class CameraControl {
  public:
-  /// Frames `box`; `spec` is a --camera spec applied after fitting (may be empty).
-  CameraControl(const Box3& box, const std::string& spec, float aspect);
+  /// Frames `box` from the default view of `convention`; `spec` is a --camera spec applied after
+  /// fitting (may be empty).
+  CameraControl(const Box3& box, const std::string& spec, float aspect,
+                ViewConvention convention = ViewConvention::YUp);
   /// Back to the start view (the fitted box and the --camera spec) for this aspect.
   void reset(float aspect);
   /// Turns by a mouse drag of (dx, dy) pixels: 0.3 degrees per pixel.
@@ -24,8 +26,9 @@ class CameraControl {
   void pan(float dxPixels, float dyPixels, int heightPixels);
   /// Divides the distance to the target by `factor` (> 1 zooms in).
   void zoom(float factor);
-  /// One of the standard views: front, back, left, right, top, bottom, iso.
-  /// Returns false for an unknown name.
+  /// One of the standard views: a namedView of the convention (front, back, left, right, top,
+  /// bottom; anatomical names on oriented volumes) or iso (the 3/4 view of meshes).
+  /// Returns false for a name the convention does not know.
   bool standardView(const std::string& name);
   /// The matrices of the current camera for a width x height image.
   CameraView view(int width, int height) const;
@@ -37,6 +40,7 @@ class CameraControl {
 
   Box3 box_;
   std::string spec_;
+  ViewConvention convention_;
   Camera camera_;
 };
 

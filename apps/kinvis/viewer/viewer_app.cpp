@@ -20,6 +20,7 @@
 #include "kinvis/particles/metrics.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 #include "metrics_json.hpp"
+#include "start_view.hpp"
 #include "viewer/view_budget.hpp"
 
 namespace kinvis::app {
@@ -32,7 +33,7 @@ void parseLook(const RenderCli& cli, ParticleStyle& style, SceneSettings& settin
   style.shape = parseParticleShape(cli.shape, "--shape");
   style.colorModes = parseColorModes(cli.color, "--color");
   if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
-  style.sizePixels = cli.particleSize;
+  style.sizePixels = cli.particleSize > 0 ? cli.particleSize : kDefaultParticleSize;
   settings.shape = style.shape;
   if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
   if (!cli.surfaceColor.empty())
@@ -110,7 +111,15 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
     input_ = loadInput(cli.sim);
     box_ = input_.domain->bounds();
   }
-  std::unique_ptr<Simulation> sim = makeSimulation(cli.sim, input_.domain);
+  int w = 0, h = 0;
+  window_->framebufferSize(w, h);
+  width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
+  camera_ = std::make_unique<CameraControl>(box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f,
+                                            viewConventionOf(input_));
+  SimulationCli simCli = cli.sim;  // --particles and --particle-size from the start view if not given
+  float particleSize = cli.render.particleSize;
+  applyParticleDefaults(simCli, particleSize, *input_.domain, camera_->view(std::max(w, 8), std::max(h, 8)));
+  std::unique_ptr<Simulation> sim = makeSimulation(simCli, input_.domain);
 
   live_.rules.clear();
   for (auto& r : sim->rules()) {
@@ -132,6 +141,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   live_.lockStep = cli.lockStep;
   live_.stepsPerFrame = cli.render.stepsPerFrame;
   parseLook(cli.render, live_.style, live_.scene);
+  live_.style.sizePixels = particleSize;
   live_.tf = cli.render.tf;
 
   const SurfaceTextureCli& t = cli.render.texture;
@@ -155,11 +165,6 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   }
   live_.surfaceTexture = "none";
   setSurfaceTexture(cli.render.texture.spec);
-  int w = 0, h = 0;
-  window_->framebufferSize(w, h);
-  width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
-  camera_ =
-      std::make_unique<CameraControl>(box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f);
   appearance_.reset();
   appearance_.setStyle(live_.style);
   styleChanged_ = true;

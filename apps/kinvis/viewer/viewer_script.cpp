@@ -124,9 +124,10 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
       (a.args[0].size() < 4 || a.args[0].substr(a.args[0].size() - 4) != ".mp4"))
     throw InputError(path, where, "record: expected a file name ending in .mp4");
   if (a.verb == "view") {
-    CameraControl probe(Box3{}, "", 1.0f);
+    CameraControl probe(Box3{}, "", 1.0f, ViewConvention::Anatomical);  // knows every name
     if (!probe.standardView(a.args[0]))
-      throw InputError(path, where, "view: expected front, back, left, right, top, bottom or iso");
+      throw InputError(path, where, "view: expected front, back, left, right, top, bottom, iso, or on "
+                                    "oriented volumes anterior, posterior, superior, inferior");
   }
 }
 

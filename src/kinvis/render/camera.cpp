@@ -1,11 +1,14 @@
 #include "kinvis/render/camera.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/render/default_view.hpp"
 
 namespace kinvis {
 
@@ -57,7 +60,14 @@ CameraView Camera::view(int width, int height) const {
   out.eye = eye();
   const Vec3f f = (target - out.eye).normalized();
   Vec3f upHint = up;
-  if (std::abs(f.dot(upHint)) > 0.999f) upHint = std::abs(f.x()) < 0.9f ? Vec3f(1, 0, 0) : Vec3f(0, 0, 1);
+  if (std::abs(f.dot(upHint)) > 0.999f) {
+    // Looking along up (a top or bottom view): the limit of the orbit's screen up as the
+    // elevation reaches +-90, cos(el) up - sin(el) h, h the azimuth's horizontal direction.
+    Vec3f r, s;
+    orbitBasis(up, r, s);
+    const float az = azimuthDeg * kDeg, el = elevationDeg * kDeg;
+    upHint = std::cos(el) * up - std::sin(el) * (std::cos(az) * r + std::sin(az) * s);
+  }
   const Vec3f side = f.cross(upHint).normalized();
   const Vec3f u = side.cross(f);
   Mat4f v = Mat4f::Identity();
@@ -87,11 +97,13 @@ CameraView Camera::view(int width, int height) const {
   return out;
 }
 
-void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, float aspect) {
+void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, float aspect,
+                     ViewConvention convention) {
   if (spec.empty()) return;
   const std::string expected =
-      "expected a comma list of az=DEG, el=DEG, dist=SCALE, fov=DEG, up=X,Y,Z, eye=X,Y,Z, "
-      "target=X,Y,Z";
+      "expected a comma list of a view name (" + namedViewList(convention) +
+      "), az=DEG, el=DEG, dist=SCALE, fov=DEG, up=X,Y,Z, eye=X,Y,Z, target=X,Y,Z";
+  std::optional<NamedView> named;
   // Tokens: "key=value" starts a key; bare numbers extend the previous key's vector.
   std::map<std::string, std::vector<float>> values;
   std::string key;
@@ -108,11 +120,18 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
       if (values.count(key)) throw InputError("--camera", key, "given twice; " + expected);
       values[key];
     }
-    if (key.empty()) throw InputError("--camera", "", "bad spec '" + spec + "'; " + expected);
     char* endp = nullptr;
     const float x = std::strtof(token.c_str(), &endp);
-    if (token.empty() || *endp != '\0' || !std::isfinite(x))
-      throw InputError("--camera", key, "'" + token + "' is not a number; " + expected);
+    const bool number = !token.empty() && *endp == '\0' && std::isfinite(x);
+    if (eq == std::string::npos && !number && !token.empty() && std::isalpha((unsigned char)token[0])) {
+      const std::optional<NamedView> view = namedView(token, convention);  // throws for anatomy
+      if (!view) throw InputError("--camera", "", "unknown view '" + token + "'; " + expected);
+      if (named) throw InputError("--camera", "", "a second view name '" + token + "'; " + expected);
+      named = view;
+      continue;
+    }
+    if (key.empty()) throw InputError("--camera", "", "bad spec '" + spec + "'; " + expected);
+    if (!number) throw InputError("--camera", key, "'" + token + "' is not a number; " + expected);
     values[key].push_back(x);
   }
   auto scalar = [&](const char* name, float& out) {
@@ -140,6 +159,7 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
     if (!(fov > 1 && fov < 170)) throw InputError("--camera", "fov", "must be in (1, 170) degrees");
     camera.fovyDeg = fov;
   }
+  if (named) camera.azimuthDeg = named->azimuthDeg, camera.elevationDeg = named->elevationDeg;
   scalar("az", camera.azimuthDeg);
   scalar("el", camera.elevationDeg);
   if (scalar("dist", dist) && !(dist > 0))

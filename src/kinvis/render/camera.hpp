@@ -41,9 +41,20 @@ struct Camera {
   CameraView view(int width, int height) const;
 };
 
-/// Applies a --camera spec to a camera already fitted to `box`: comma list of az=DEG, el=DEG,
-/// dist=SCALE (times the fit distance), fov=DEG, up=X,Y,Z, or eye=X,Y,Z with target=X,Y,Z.
+/// How a dataset's axes face the viewer: its default view and what the view names mean
+/// (default_view.hpp, docs/rendering.md "Views").
+enum class ViewConvention {
+  YUp,         ///< meshes and builtins: +Y up, front = seen from +Z
+  ZUp,         ///< volume files without an orientation: +Z (slice axis) up, front = from -Y
+  Anatomical,  ///< oriented volumes, world LPS: +Z (superior) up, anterior = from -Y
+};
+
+/// Applies a --camera spec to a camera already fitted to `box`: comma list of a view name
+/// (namedView under `convention`: front, back, left, right, top, bottom; anatomical names for
+/// oriented volumes), az=DEG, el=DEG (given with a name, they replace its angles), dist=SCALE
+/// (times the fit distance), fov=DEG, up=X,Y,Z, or eye=X,Y,Z with target=X,Y,Z.
 /// Throws InputError("--camera", ...) for anything else.
-void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, float aspect);
+void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, float aspect,
+                     ViewConvention convention = ViewConvention::YUp);
 
 }  // namespace kinvis

@@ -24,6 +24,9 @@ struct ScalarVolume {
   std::vector<float> values;               ///< dims.prod() samples, x fastest, then y, then z
   std::string source;                      ///< file or builtin spec it came from (for messages)
   double suggestedIso = std::numeric_limits<double>::quiet_NaN();  ///< default isovalue, NaN = none
+  /// The file gave an anatomical orientation (NIfTI qform/sform code > 0, NRRD `space`, DICOM):
+  /// world is then LPS (+x patient's left, +y posterior, +z superior), as ITK gives it.
+  bool oriented = false;
 
   /// Number of samples.
   size_t voxelCount() const { return size_t(dims.x()) * size_t(dims.y()) * size_t(dims.z()); }

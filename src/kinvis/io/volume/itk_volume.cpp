@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -86,6 +87,16 @@ FloatImage::Pointer toImage(const ScalarVolume& v) {
   return image;
 }
 
+/// True when the file's header gives an anatomical frame: a NIfTI qform or sform code > 0, or an
+/// NRRD `space` (ITK turns RAS and LAS into LPS and names the space only then). MetaImage's
+/// AnatomicalOrientation is written by ITK for every image, so it says nothing and is not read.
+bool hasAnatomicalOrientation(const itk::MetaDataDictionary& dict) {
+  std::string text;
+  for (const char* key : {"qform_code", "sform_code"})
+    if (itk::ExposeMetaData<std::string>(dict, key, text) && std::atoi(text.c_str()) > 0) return true;
+  return itk::ExposeMetaData<std::string>(dict, "NRRD_space", text) && !text.empty();
+}
+
 ScalarVolume readDicomDirectory(const std::string& dir) {
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
@@ -98,7 +109,9 @@ ScalarVolume readDicomDirectory(const std::string& dir) {
   reader->SetImageIO(itk::GDCMImageIO::New());
   reader->SetFileNames(files);
   reader->Update();
-  return fromImage(reader->GetOutput(), dir);
+  ScalarVolume v = fromImage(reader->GetOutput(), dir);
+  v.oriented = true;  // a DICOM series places every slice in the patient frame
+  return v;
 }
 
 std::string lower(std::string s) {
@@ -134,7 +147,9 @@ ScalarVolume readImageVolume(const std::string& path) {
     reader->SetFileName(path);
     reader->SetImageIO(io);
     reader->Update();
-    return fromImage(reader->GetOutput(), path);
+    ScalarVolume v = fromImage(reader->GetOutput(), path);
+    v.oriented = hasAnatomicalOrientation(io->GetMetaDataDictionary());
+    return v;
   } catch (const itk::ExceptionObject& e) {
     throw InputError(path, "", "cannot read the volume: " + shortMessage(e));
   }

@@ -1,0 +1,35 @@
+#include "start_view.hpp"
+
+#include <cstdio>
+
+#include "kinvis/core/log.hpp"
+#include "kinvis/look/particle_defaults.hpp"
+
+namespace kinvis::app {
+
+ViewConvention viewConventionOf(const LoadedInput& input) {
+  return kinvis::viewConventionOf(input.volume.get());
+}
+
+Camera startCamera(const LoadedInput& input, const std::string& spec, float aspect) {
+  return kinvis::startCamera(input.domain->bounds(), viewConventionOf(input), aspect, spec);
+}
+
+void applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
+                           const CameraView& view) {
+  if (sim.particles == 0) {
+    const ParticleDefaults d = defaultParticles(domain.area(), view.worldPerPixel);
+    sim.particles = d.count;
+    const bool sized = particleSize <= 0;
+    if (sized) particleSize = d.sizePixels;
+    char size[48] = "";
+    if (sized) std::snprintf(size, sizeof size, " of %.1f px", particleSize);
+    char line[220];
+    std::snprintf(line, sizeof line, "%zu particles%s: a mean spacing of %.1f px at %dx%d; --particles%s to change",
+                  d.count, size, d.spacingPixels, view.width, view.height, sized ? ", --particle-size" : "");
+    log::info(line);
+  }
+  if (particleSize <= 0) particleSize = kDefaultParticleSize;
+}
+
+}  // namespace kinvis::app

@@ -1,0 +1,28 @@
+#pragma once
+// What every command that draws starts from (docs/rendering.md "Views", docs/particles.md
+// "Default count and size"): the input's default view with --camera applied, and the particle
+// count and size the library's rule gives for that view when --particles is not given.
+#include <string>
+
+#include "kinvis/render/default_view.hpp"
+#include "sim_options.hpp"
+
+namespace kinvis::app {
+
+/// Particle diameter when --particle-size is not given and the count is the user's, pixels.
+constexpr float kDefaultParticleSize = 4;
+/// Image size the defaults of `bake` are chosen for (play's default size), pixels.
+constexpr int kBakeViewWidth = 1024, kBakeViewHeight = 768;
+
+/// The view convention of a loaded input: meshes and builtins +Y up, oriented volumes
+/// anatomical, other volume files +Z up.
+ViewConvention viewConventionOf(const LoadedInput& input);
+/// The input's default camera with the --camera `spec` applied (InputError("--camera", ...)).
+Camera startCamera(const LoadedInput& input, const std::string& spec, float aspect);
+/// When sim.particles is 0 (no --particles): sets it, and particleSize when that is 0 too (no
+/// --particle-size), from defaultParticles(domain area, view.worldPerPixel), and prints the
+/// choice in one info line. A size still 0 afterwards becomes kDefaultParticleSize.
+void applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
+                           const CameraView& view);
+
+}  // namespace kinvis::app
