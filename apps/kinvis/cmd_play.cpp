@@ -56,7 +56,7 @@ void playToFile(const PlayCli& cli) {
   Image referenceImage;
   double psnrSum = 0, ssimSum = 0, psnrWorst = INFINITY;
   const float aspect = float(width) / float(height);
-  const Camera camera = startCamera(data.bounds, data.view, aspect, cli.camera);  // the bake's view
+  const Camera camera = kinvis::startCamera(data.bounds, data.view, aspect, cli.camera);  // the bake's view
   Image image;
   ProgressBar progress(frames);
   Stopwatch clock;

@@ -91,9 +91,7 @@ TEST(VolumeOrientation, DicomIsOrientedAndOtherFormatsAreNot) {
   EXPECT_FALSE(loadVolume("builtin:sphere-field?n=12").oriented);
   const std::string raw = (orientationDir() / "plain.raw").string();
   std::ofstream(raw, std::ios::binary) << std::string(8, '\0');
-  RawVolumeOptions options;
-  options.dims = "2,2,2";
-  options.type = "u8";
+  const RawVolumeOptions options{"2,2,2", "u8", "", 0, "little"};
   EXPECT_FALSE(loadVolume(raw, options).oriented);
 }
 

@@ -22,7 +22,7 @@ constexpr ViewName kAnatomical[] = {
     {"top", {0, 90}},      {"bottom", {0, -90}}};
 
 template <size_t N>
-std::optional<NamedView> find(const ViewName (&table)[N], const std::string& name) {
+std::optional<NamedView> lookUp(const ViewName (&table)[N], const std::string& name) {
   for (const ViewName& v : table)
     if (name == v.name) return v.view;
   return std::nullopt;
@@ -51,9 +51,9 @@ ViewConvention viewConventionOf(const ScalarVolume* volume) {
 }
 
 std::optional<NamedView> namedView(const std::string& name, ViewConvention convention) {
-  if (convention == ViewConvention::Anatomical) return find(kAnatomical, name);
-  if (auto view = find(kGeneric, name)) return view;
-  if (find(kAnatomical, name))
+  if (convention == ViewConvention::Anatomical) return lookUp(kAnatomical, name);
+  if (auto view = lookUp(kGeneric, name)) return view;
+  if (lookUp(kAnatomical, name))
     throw InputError("--camera", "",
                      "'" + name + "' is an anatomical view, and this input has no orientation (NIfTI, "
                      "NRRD with a space, DICOM have one); use one of " + namedViewList(convention));
