@@ -170,10 +170,12 @@ void runBake(BakeCli cli) {
   const ViewConvention view = viewConventionOf(input);
   SimulationCli sized = cli.sim;
   float particleSize = 0;
-  applyParticleDefaults(sized, particleSize, *input.domain,
-                        startCamera(input, "", float(kBakeViewWidth) / kBakeViewHeight)
-                            .view(kBakeViewWidth, kBakeViewHeight));
+  const std::string chosen =
+      applyParticleDefaults(sized, particleSize, *input.domain,
+                            startCamera(input, "", float(kBakeViewWidth) / kBakeViewHeight)
+                                .view(kBakeViewWidth, kBakeViewHeight));
   auto sim = makeSimulation(sized, input.domain);
+  if (!chosen.empty()) log::info(chosen);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);
   const double simSeconds = clock.seconds();
   checkInterrupted();

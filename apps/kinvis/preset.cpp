@@ -179,10 +179,15 @@ class PresetApplier {
     return o && o->count() > 0;
   }
 
-  // [camera]: the parts of a --camera spec, and orbit.
+  // [camera]: the parts of a --camera spec (view = a view name first), and orbit.
   void camera(const toml::table& table) {
     std::string spec;
-    const toml::node* first = nullptr;
+    const toml::node* first = table.get("view");
+    if (first) {
+      if (!first->is_string())
+        throw InputError(path_, lineOf(*first), "camera.view: expected a view name such as \"front\"");
+      spec = **first->as_string();
+    }
     for (const std::string& part : kCameraKeys) {
       const toml::node* node = table.get(part);
       if (!node) continue;
@@ -200,10 +205,10 @@ class PresetApplier {
       const std::string name(key.str());
       if (name == "orbit")
         option("orbit", valueTexts(node, path_, "camera.orbit"), node);
-      else if (std::find(kCameraKeys.begin(), kCameraKeys.end(), name) == kCameraKeys.end())
+      else if (name != "view" && std::find(kCameraKeys.begin(), kCameraKeys.end(), name) == kCameraKeys.end())
         throw InputError(path_, lineOf(node),
                          "camera." + name +
-                             ": unknown key; expected eye, target, up, "
+                             ": unknown key; expected view, eye, target, up, "
                              "fov, az, el, dist or orbit");
     }
     if (first) option("camera", {spec}, *first);

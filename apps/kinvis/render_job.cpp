@@ -108,20 +108,21 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   SceneSettings settings = look.settings;
   const LoadedInput input = loadInput(simCli);
   const auto& domain = input.domain;
+  const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
+  checkSurfaceTexture(cli.texture, surface != nullptr);
   const Box3 box = domain->bounds();
   const Camera camera = startCamera(input, cli.camera, float(width) / float(height));
   SimulationCli sized = simCli;  // --particles and --particle-size from the first view if not given
   style.sizePixels = cli.particleSize;
-  applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
+  const std::string chosen = applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
   SequenceResult result;
   result.simulation = makeSimulation(sized, domain);
+  if (!chosen.empty()) log::info(chosen);
   Simulation* sim = result.simulation.get();
-  const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
   SceneContent content;
   content.mesh = surface ? &surface->mesh() : nullptr;
   content.volume = input.volume.get();
   if (content.volume) content.tf = look.tf;
-  checkSurfaceTexture(cli.texture, surface != nullptr);
   std::unique_ptr<SurfaceTextureCache> textures;  // Sec. VIII: the atlas mesh carries the texture
   if (surface && cli.texture.spec != "none") {
     textures = std::make_unique<SurfaceTextureCache>(*surface, cli.texture);

@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include "kinvis/core/log.hpp"
 #include "kinvis/look/particle_defaults.hpp"
 
 namespace kinvis::app {
@@ -15,8 +14,9 @@ Camera startCamera(const LoadedInput& input, const std::string& spec, float aspe
   return kinvis::startCamera(input.domain->bounds(), viewConventionOf(input), aspect, spec);
 }
 
-void applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
-                           const CameraView& view) {
+std::string applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
+                                  const CameraView& view) {
+  std::string chosen;
   if (sim.particles == 0) {
     const ParticleDefaults d = defaultParticles(domain.area(), view.worldPerPixel);
     sim.particles = d.count;
@@ -27,9 +27,10 @@ void applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain
     char line[220];
     std::snprintf(line, sizeof line, "%zu particles%s: a mean spacing of %.1f px at %dx%d; --particles%s to change",
                   d.count, size, d.spacingPixels, view.width, view.height, sized ? ", --particle-size" : "");
-    log::info(line);
+    chosen = line;
   }
   if (particleSize <= 0) particleSize = kDefaultParticleSize;
+  return chosen;
 }
 
 }  // namespace kinvis::app

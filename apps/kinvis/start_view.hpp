@@ -20,9 +20,11 @@ ViewConvention viewConventionOf(const LoadedInput& input);
 /// The input's default camera with the --camera `spec` applied (InputError("--camera", ...)).
 Camera startCamera(const LoadedInput& input, const std::string& spec, float aspect);
 /// When sim.particles is 0 (no --particles): sets it, and particleSize when that is 0 too (no
-/// --particle-size), from defaultParticles(domain area, view.worldPerPixel), and prints the
-/// choice in one info line. A size still 0 afterwards becomes kDefaultParticleSize.
-void applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
-                           const CameraView& view);
+/// --particle-size), from defaultParticles(domain area, view.worldPerPixel). A size still 0
+/// afterwards becomes kDefaultParticleSize. Returns the line that says what was chosen (empty
+/// when nothing was), for log::info once the simulation is built: a bad option fails with its
+/// one line alone.
+std::string applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
+                                  const CameraView& view);
 
 }  // namespace kinvis::app

@@ -84,6 +84,34 @@ TEST_F(Preset, RenderReadsTheSameFile) {
   EXPECT_TRUE(fs::exists(out));
 }
 
+TEST_F(Preset, CameraViewIsAViewName) {
+  const std::string base = "input = \"builtin:heightfield?n=16\"\n[simulation]\nparticles = 100\n"
+                           "[render]\nsize = \"64x48\"\nwarmup = 0\n[camera]\n";
+  // `render --preset FILE -o PNG` for a preset of base + camera (built by appending: GCC 12 warns,
+  // wrongly, on "'" + std::string&&).
+  auto render = [&](const std::string& name, const std::string& camera) {
+    std::ofstream(dir_ / (name + ".toml")) << base << camera;
+    std::string args = "render --preset '";
+    args += (dir_ / (name + ".toml")).string();
+    args += "' -o '";
+    args += (dir_ / (name + ".png")).string();
+    args += "'";
+    return kinvis(args);
+  };
+  auto bytes = [&](const std::string& name) {
+    std::ifstream in(dir_ / (name + ".png"), std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  Result r = render("named", "view = \"left\"\nel = 10\n");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = render("angles", "az = -90\nel = 10\n");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(bytes("named"), bytes("angles"));
+  r = render("anatomical", "view = \"anterior\"\n");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--camera"), std::string::npos) << r.output;
+}
+
 TEST_F(Preset, MistakesNameTheFileAndLine) {
   struct Case {
     std::string text, expected;

@@ -118,8 +118,10 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
                                             viewConventionOf(input_));
   SimulationCli simCli = cli.sim;  // --particles and --particle-size from the start view if not given
   float particleSize = cli.render.particleSize;
-  applyParticleDefaults(simCli, particleSize, *input_.domain, camera_->view(std::max(w, 8), std::max(h, 8)));
+  const std::string chosen =
+      applyParticleDefaults(simCli, particleSize, *input_.domain, camera_->view(std::max(w, 8), std::max(h, 8)));
   std::unique_ptr<Simulation> sim = makeSimulation(simCli, input_.domain);
+  if (!chosen.empty()) log::info(chosen);
 
   live_.rules.clear();
   for (auto& r : sim->rules()) {
