@@ -15,9 +15,9 @@
 #include "kinvis/bake/temporal_codec.hpp"
 #include "kinvis/bake/volume_splat.hpp"
 #include "kinvis/look/appearance.hpp"
+#include "kinvis/render/default_view.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
-#include "kinvis/render/default_view.hpp"
 #include "kinvis/render/temporal_decode.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 
@@ -31,8 +31,10 @@ struct BakeData {
   int levels = 1;         ///< density levels (surface)
   double fps = 30;        ///< playback rate stored in the bake
   Box3 bounds;            ///< world box of the shape
-  ViewConvention view = ViewConvention::YUp;  ///< the input's default view ("view"; older bakes: y-up)
-  float particleSize = 4;  ///< tracks: particle diameter the bake chose, pixels ("particle_size_px")
+  /// The input's view convention ("view" in the manifest; older bakes: y-up).
+  ViewConvention view = ViewConvention::YUp;
+  /// Tracks: particle diameter the bake chose, pixels ("particle_size_px").
+  float particleSize = 4;
   AtlasMesh mesh;         ///< surface: drawing mesh with atlas coordinates
   TextureLayers layers;   ///< surface: particle textures
   SurfaceTextureImage texture;   ///< surface: static oriented texture (Sec. VIII; size 0 = none)

@@ -56,7 +56,8 @@ void playToFile(const PlayCli& cli) {
   Image referenceImage;
   double psnrSum = 0, ssimSum = 0, psnrWorst = INFINITY;
   const float aspect = float(width) / float(height);
-  const Camera camera = kinvis::startCamera(data.bounds, data.view, aspect, cli.camera);  // the bake's view
+  // The bake's view convention, so `play` starts where `render` would.
+  const Camera camera = kinvis::startCamera(data.bounds, data.view, aspect, cli.camera);
   Image image;
   ProgressBar progress(frames);
   Stopwatch clock;

@@ -13,7 +13,9 @@ void addPlayOptions(CLI::App& cmd, PlayCli& cli) {
   cmd.add_option("--start-frame", cli.startFrame, "loop frame of the first output frame")->check(CLI::NonNegativeNumber);
   cmd.add_option("--fps", cli.fps, "frames per second (default: the bake's)")->check(CLI::Range(1.0, 240.0));
   cmd.add_option("--size", cli.size, "WxH pixels");
-  cmd.add_option("--camera", cli.camera, "camera: a view (front|back|left|right|top|bottom, anatomical names for oriented volumes) and/or az=DEG,el=DEG,dist=SCALE or eye=X,Y,Z,target=X,Y,Z[,up=X,Y,Z]");
+  cmd.add_option("--camera", cli.camera,
+                 "camera: a view (front|back|left|right|top|bottom, anatomical names for oriented "
+                 "volumes) and/or az=DEG,el=DEG,dist=SCALE or eye=X,Y,Z,target=X,Y,Z[,up=X,Y,Z]");
   cmd.add_option("--orbit", cli.orbit, "degrees the camera turns about the up axis over the sequence");
   cmd.add_option("--density", cli.density, "fraction of the baked particles shown (blends density levels)")
       ->check(CLI::Range(0.0, 1.0));
@@ -21,7 +23,9 @@ void addPlayOptions(CLI::App& cmd, PlayCli& cli) {
   cmd.add_option("--particle-color", cli.particleColor, "particle colour R,G,B in [0,1] or #rrggbb");
   cmd.add_option("--shape", cli.shape, "tracks: point|perspective|density|disc|stroke");
   cmd.add_option("--color", cli.color, "tracks: colour modes, '+'-combined (constant, gooch, temperature, curvature)");
-  cmd.add_option("--particle-size", cli.particleSize, "tracks: particle size, pixels (default: the bake's)")->check(CLI::Range(0.5, 64.0));
+  cmd.add_option("--particle-size", cli.particleSize,
+                 "tracks: particle size, pixels (default: the bake's)")
+      ->check(CLI::Range(0.5, 64.0));
   cmd.add_option("--background", cli.background, "background colour");
   cmd.add_option("--surface-color", cli.surfaceColor, "surface colour");
   cmd.add_flag("--gooch", cli.gooch, "Gooch warm/cool shading of the surface");

@@ -23,7 +23,7 @@ struct PlayCli {
   std::string particleColor;       ///< "" = orange
   std::string shape = "point";     ///< tracks: particle shape
   std::string color = "constant";  ///< tracks: colour modes
-  float particleSize = 0;          ///< tracks: pixels; 0 = the bake's choice (BakeData::particleSize)
+  float particleSize = 0;  ///< tracks: pixels; 0 = the bake's choice (BakeData::particleSize)
   std::string background, surfaceColor;
   bool gooch = false;
   std::string tf;                  ///< volume rendering TF

@@ -185,7 +185,8 @@ class PresetApplier {
     const toml::node* first = table.get("view");
     if (first) {
       if (!first->is_string())
-        throw InputError(path_, lineOf(*first), "camera.view: expected a view name such as \"front\"");
+        throw InputError(path_, lineOf(*first),
+                         "camera.view: expected a view name such as \"front\"");
       spec = **first->as_string();
     }
     for (const std::string& part : kCameraKeys) {
@@ -205,7 +206,8 @@ class PresetApplier {
       const std::string name(key.str());
       if (name == "orbit")
         option("orbit", valueTexts(node, path_, "camera.orbit"), node);
-      else if (name != "view" && std::find(kCameraKeys.begin(), kCameraKeys.end(), name) == kCameraKeys.end())
+      else if (name != "view" &&
+               std::find(kCameraKeys.begin(), kCameraKeys.end(), name) == kCameraKeys.end())
         throw InputError(path_, lineOf(node),
                          "camera." + name +
                              ": unknown key; expected view, eye, target, up, "

@@ -3,8 +3,8 @@
 // and an option given on the command line wins over the preset. Keys are the long option names
 // (`particles = 20000`, `particle-size = 3`), grouped in tables only for reading; two tables are
 // special: [rules] (`enabled = [...]` and one [rules.NAME] table of parameters per rule) and
-// [camera] (view, eye, target, up, fov, az, el, dist: the parts of --camera; and orbit). A key that no
-// kinvis command knows is an error with its line; a key of another command (e.g. `size` given to
+// [camera] (view, eye, target, up, fov, az, el, dist: the parts of --camera; and orbit). A key that
+// no kinvis command knows is an error with its line; a key of another command (e.g. `size` given to
 // `simulate`) is skipped, so one preset serves `view`, `render` and `simulate`. See docs/viewer.md.
 #include <CLI/CLI.hpp>
 #include <string>

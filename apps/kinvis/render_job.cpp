@@ -114,7 +114,8 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   const Camera camera = startCamera(input, cli.camera, float(width) / float(height));
   SimulationCli sized = simCli;  // --particles and --particle-size from the first view if not given
   style.sizePixels = cli.particleSize;
-  const std::string chosen = applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
+  const std::string chosen =
+      applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
   SequenceResult result;
   result.simulation = makeSimulation(sized, domain);
   if (!chosen.empty()) log::info(chosen);
@@ -128,7 +129,6 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
     textures = std::make_unique<SurfaceTextureCache>(*surface, cli.texture);
     content.atlasMesh = &textures->atlasMesh();
   }
-
 
   OffscreenRenderer renderer(width, height, content);
   log::debug("rendering with " + renderer.rendererName());

@@ -22,7 +22,8 @@ void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
       ->required();
   cmd.add_option("--particles", cli.particles,
                  "particle budget (constant; default: a mean spacing of 7 px at the start view, "
-                 "docs/particles.md; simulate: 10000)")->check(CLI::Range(1, 100000000));
+                 "docs/particles.md; simulate: 10000)")
+      ->check(CLI::Range(1, 100000000));
   cmd.add_option("--seed", cli.seed, "random seed; the same seed gives the same run on any thread count");
   cmd.add_option("--speed", cli.speed, "world units moved per step (default: 0.002 x bounding-box diagonal)")
       ->check(CLI::NonNegativeNumber);

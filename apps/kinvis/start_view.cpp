@@ -25,8 +25,10 @@ std::string applyParticleDefaults(SimulationCli& sim, float& particleSize, const
     char size[48] = "";
     if (sized) std::snprintf(size, sizeof size, " of %.1f px", particleSize);
     char line[220];
-    std::snprintf(line, sizeof line, "%zu particles%s: a mean spacing of %.1f px at %dx%d; --particles%s to change",
-                  d.count, size, d.spacingPixels, view.width, view.height, sized ? ", --particle-size" : "");
+    std::snprintf(line, sizeof line,
+                  "%zu particles%s: a mean spacing of %.1f px at %dx%d; --particles%s to change",
+                  d.count, size, d.spacingPixels, view.width, view.height,
+                  sized ? ", --particle-size" : "");
     chosen = line;
   }
   if (particleSize <= 0) particleSize = kDefaultParticleSize;

@@ -16,8 +16,9 @@ namespace {
 
 std::filesystem::path orientationDir() {
   const char* env = std::getenv("KINVIS_TEST_TMP");
-  auto dir = (env ? std::filesystem::path(env) : std::filesystem::temp_directory_path() / "kinvis-test") /
-             "orientation";
+  auto dir =
+      (env ? std::filesystem::path(env) : std::filesystem::temp_directory_path() / "kinvis-test") /
+      "orientation";
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -41,8 +42,8 @@ std::string write(const std::string& name) {
 std::string handNrrd(const std::string& name, const std::string& orientation) {
   const std::string path = (orientationDir() / name).string();
   std::ofstream out(path, std::ios::binary);
-  out << "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\n" << orientation
-      << "endian: little\nencoding: raw\n\n";
+  out << "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\n"
+      << orientation << "endian: little\nencoding: raw\n\n";
   const float zeros[8] = {0, 1, 2, 3, 4, 5, 6, 7};
   out.write(reinterpret_cast<const char*>(zeros), sizeof zeros);
   return path;
@@ -67,14 +68,17 @@ TEST(VolumeOrientation, NiftiIsOrientedByItsQformOrSformCode) {
 
 TEST(VolumeOrientation, NrrdIsOrientedByANamedSpace) {
   EXPECT_FALSE(loadVolume(handNrrd("plain.nrrd", "spacings: 1 1 2\n")).oriented);
-  EXPECT_FALSE(loadVolume(handNrrd("dimension-only.nrrd",
-                                   "space dimension: 3\nspace directions: (1,0,0) (0,1,0) (0,0,2)\n"))
-                   .oriented);
-  EXPECT_TRUE(loadVolume(handNrrd("lps.nrrd", "space: left-posterior-superior\n"
-                                              "space directions: (1,0,0) (0,1,0) (0,0,2)\n"))
+  EXPECT_FALSE(
+      loadVolume(handNrrd("dimension-only.nrrd",
+                          "space dimension: 3\nspace directions: (1,0,0) (0,1,0) (0,0,2)\n"))
+          .oriented);
+  EXPECT_TRUE(loadVolume(handNrrd("lps.nrrd",
+                                  "space: left-posterior-superior\n"
+                                  "space directions: (1,0,0) (0,1,0) (0,0,2)\n"))
                   .oriented);
   // RAS becomes LPS in ITK: the axes flip, the volume is still oriented.
-  const ScalarVolume ras = loadVolume(handNrrd("ras.nrrd", "space: RAS\nspace directions: (1,0,0) (0,1,0) (0,0,2)\n"));
+  const ScalarVolume ras =
+      loadVolume(handNrrd("ras.nrrd", "space: RAS\nspace directions: (1,0,0) (0,1,0) (0,0,2)\n"));
   EXPECT_TRUE(ras.oriented);
   EXPECT_NEAR(ras.direction(0, 0), -1.0, 1e-9);
   EXPECT_NEAR(ras.direction(1, 1), -1.0, 1e-9);

@@ -24,7 +24,9 @@ using ::kinvis::test::redPixels;
 using ::kinvis::test::Rgb;
 using Result = ::kinvis::test::RunResult;
 
-fs::path tempDir(const std::string& name) { return ::kinvis::test::freshDir("cli_views_" + name); }
+fs::path tempDir(const std::string& name) {
+  return ::kinvis::test::freshDir("cli_views_" + name);
+}
 
 // 'PATH' followed by a space, for a command line (built by appending: GCC 12 warns, wrongly, on
 // "'" + std::string&&).
@@ -53,7 +55,8 @@ fs::path twoBalls(const fs::path& dir, bool space) {
         const float small = 4 - std::hypot(i - 24.0f, j - 15.5f, k - 6.0f);
         values.push_back(std::max(big, small));
       }
-  out.write(reinterpret_cast<const char*>(values.data()), std::streamsize(values.size() * sizeof(float)));
+  out.write(reinterpret_cast<const char*>(values.data()),
+            std::streamsize(values.size() * sizeof(float)));
   return path;
 }
 
@@ -94,8 +97,8 @@ TEST(CliViews, OrientedVolumeIsSeenFromTheAnteriorWithSuperiorUp) {
   // --camera anterior is the default; on the same data without a space, front is the same view.
   const Rgb named = renderPng(quoted(volume) + kRedParticles + "--camera anterior", dir / "a.png");
   EXPECT_EQ(named.data, img.data);
-  const Rgb front = renderPng(quoted(twoBalls(dir, false)) + kRedParticles + "--camera front",
-                              dir / "front.png");
+  const Rgb front =
+      renderPng(quoted(twoBalls(dir, false)) + kRedParticles + "--camera front", dir / "front.png");
   EXPECT_EQ(front.data, img.data);
 }
 
@@ -123,7 +126,8 @@ TEST(CliViews, BadViewNamesAreOneLineAndExitTwo) {
   const fs::path dir = tempDir("bad");
   const std::string out = " -o " + quoted(dir / "x.png");
   for (const std::string& args :
-       {std::string("render builtin:sphere?n=8 --camera anterior"), std::string("render builtin:sphere?n=8 --camera frnt"),
+       {std::string("render builtin:sphere?n=8 --camera anterior"),
+        std::string("render builtin:sphere?n=8 --camera frnt"),
         "render " + quoted(twoBalls(dir, false)) + "--iso 0 --camera superior,el=10"}) {
     const Result r = kinvis(args + out);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
@@ -139,11 +143,12 @@ TEST(CliViews, DefaultCountFollowsTheImageSize) {
   int k = 0;
   for (const char* size : {"480x360", "960x720"}) {
     const fs::path metrics = dir / (std::string(size) + ".json");
-    const Result r = kinvis("render builtin:sphere?n=12 --warmup 0 --size " + std::string(size) + " --metrics " +
-                            quoted(metrics) + "-o " + quoted(dir / "x.png"));
+    const Result r = kinvis("render builtin:sphere?n=12 --warmup 0 --size " + std::string(size) +
+                            " --metrics " + quoted(metrics) + "-o " + quoted(dir / "x.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     counts[k] = readJson(metrics)["particles"].get<size_t>();
-    EXPECT_NE(r.output.find(std::to_string(counts[k]) + " particles of "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(std::to_string(counts[k]) + " particles of "), std::string::npos)
+        << r.output;
     ++k;
   }
   // Twice the image size: four times the model's area in pixels, four times the particles.
@@ -154,8 +159,9 @@ TEST(CliViews, DefaultCountFollowsTheImageSize) {
 TEST(CliViews, BakeRecordsItsViewAndPlayShowsIt) {
   const fs::path dir = tempDir("bake");
   const fs::path bake = dir / "bake";
-  Result r = kinvis("bake " + quoted(twoBalls(dir, true)) +
-                    "--iso 0 --particles 1500 --loop 8 --volume-size 32 --warmup 5 -o " + quoted(bake));
+  Result r =
+      kinvis("bake " + quoted(twoBalls(dir, true)) +
+             "--iso 0 --particles 1500 --loop 8 --volume-size 32 --warmup 5 -o " + quoted(bake));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(readJson(bake / "manifest.json")["view"], "anatomical");
   const std::string play = "play " + quoted(bake) + "--size 160x120 --frames 1 ";

@@ -1,9 +1,10 @@
 // Default and named views (docs/rendering.md "Views"): where the eye is and which world direction
 // is up on screen, for meshes (+Y up), volume files (+Z up) and oriented volumes (LPS, anterior).
+#include "kinvis/render/default_view.hpp"
+
 #include <gtest/gtest.h>
 
 #include "kinvis/core/error.hpp"
-#include "kinvis/render/default_view.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 
 namespace kinvis {
@@ -34,7 +35,9 @@ void expectAxes(const Camera& camera, const Vec3f& toEye, const Vec3f& right, co
   EXPECT_GT(a.up.dot(up), 0.9999f) << what << ": screen up " << a.up.transpose();
 }
 
-Camera named(const std::string& spec, ViewConvention c) { return startCamera(kBox, c, 4.0f / 3, spec); }
+Camera named(const std::string& spec, ViewConvention c) {
+  return startCamera(kBox, c, 4.0f / 3, spec);
+}
 
 TEST(DefaultView, ConventionFollowsTheDataset) {
   ScalarVolume v;
@@ -59,10 +62,10 @@ TEST(DefaultView, OrientedVolumesAreSeenFromTheAnteriorWithSuperiorUp) {
 
 TEST(DefaultView, VolumeFilesHaveZUpAndMeshesYUp) {
   const Axes z = axesOf(defaultCamera(kBox, ViewConvention::ZUp, 4.0f / 3));
-  EXPECT_GT(z.up.z(), 0.9f);          // the slice axis up (a 20 degree elevation tilts it)
-  EXPECT_LT(z.toEye.y(), -0.5f);      // from the front (-Y) ...
-  EXPECT_GT(z.toEye.x(), 0.2f);       // ... turned 30 degrees toward +X
-  EXPECT_GT(z.toEye.z(), 0.2f);       // and raised
+  EXPECT_GT(z.up.z(), 0.9f);      // the slice axis up (a 20 degree elevation tilts it)
+  EXPECT_LT(z.toEye.y(), -0.5f);  // from the front (-Y) ...
+  EXPECT_GT(z.toEye.x(), 0.2f);   // ... turned 30 degrees toward +X
+  EXPECT_GT(z.toEye.z(), 0.2f);   // and raised
   const Axes y = axesOf(defaultCamera(kBox, ViewConvention::YUp, 4.0f / 3));
   EXPECT_GT(y.up.y(), 0.9f);
   EXPECT_GT(y.toEye.z(), 0.5f);
@@ -97,7 +100,8 @@ TEST(DefaultView, AnatomicalNamesAreThePatients) {
   // From above, the face (anterior, -Y) at the bottom of the image.
   expectAxes(named("superior", c), Vec3f(0, 0, 1), Vec3f(1, 0, 0), Vec3f(0, 1, 0), "superior");
   expectAxes(named("inferior", c), Vec3f(0, 0, -1), Vec3f(1, 0, 0), Vec3f(0, -1, 0), "inferior");
-  expectAxes(named("front", c), Vec3f(0, -1, 0), Vec3f(1, 0, 0), Vec3f(0, 0, 1), "front = anterior");
+  expectAxes(named("front", c), Vec3f(0, -1, 0), Vec3f(1, 0, 0), Vec3f(0, 0, 1),
+             "front = anterior");
 }
 
 TEST(DefaultView, NamesCombineWithKeys) {

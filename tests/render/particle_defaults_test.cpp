@@ -1,6 +1,8 @@
 // The default particle count and size (docs/particles.md "Default count and size"): at the default
 // view the particles of two very different models lie the same few pixels apart, which a fixed
 // count does not give; the clamps hold.
+#include "kinvis/look/particle_defaults.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "kinvis/data/builtin_meshes.hpp"
 #include "kinvis/data/builtin_spec.hpp"
-#include "kinvis/look/particle_defaults.hpp"
 #include "kinvis/particles/metrics.hpp"
 #include "kinvis/particles/simulation.hpp"
 #include "kinvis/particles/surface_domain.hpp"
@@ -30,7 +31,8 @@ TEST(ParticleDefaults, SameOnScreenSpacingForABallAndAThinRing) {
   int k = 0;
   for (const char* spec : {"builtin:sphere?n=20", "builtin:torus?R=1&r=0.08&n=96"}) {
     auto domain = std::make_shared<SurfaceDomain>(makeBuiltinMesh(parseBuiltinSpec(spec)));
-    const CameraView view = defaultCamera(domain->bounds(), ViewConvention::YUp, 4.0f / 3).view(1024, 768);
+    const CameraView view =
+        defaultCamera(domain->bounds(), ViewConvention::YUp, 4.0f / 3).view(1024, 768);
     const ParticleDefaults d = defaultParticles(domain->area(), view.worldPerPixel);
     counts[k] = d.count;
     spacing[k] = nnSpacingPixels(domain, d.count, view);

@@ -85,8 +85,9 @@ TEST_F(Preset, RenderReadsTheSameFile) {
 }
 
 TEST_F(Preset, CameraViewIsAViewName) {
-  const std::string base = "input = \"builtin:heightfield?n=16\"\n[simulation]\nparticles = 100\n"
-                           "[render]\nsize = \"64x48\"\nwarmup = 0\n[camera]\n";
+  const std::string base =
+      "input = \"builtin:heightfield?n=16\"\n[simulation]\nparticles = 100\n"
+      "[render]\nsize = \"64x48\"\nwarmup = 0\n[camera]\n";
   // `render --preset FILE -o PNG` for a preset of base + camera (built by appending: GCC 12 warns,
   // wrongly, on "'" + std::string&&).
   auto render = [&](const std::string& name, const std::string& camera) {

@@ -114,12 +114,13 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   int w = 0, h = 0;
   window_->framebufferSize(w, h);
   width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
-  camera_ = std::make_unique<CameraControl>(box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f,
-                                            viewConventionOf(input_));
-  SimulationCli simCli = cli.sim;  // --particles and --particle-size from the start view if not given
+  camera_ = std::make_unique<CameraControl>(
+      box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f, viewConventionOf(input_));
+  // --particles and --particle-size from the start view if not given.
+  SimulationCli simCli = cli.sim;
   float particleSize = cli.render.particleSize;
-  const std::string chosen =
-      applyParticleDefaults(simCli, particleSize, *input_.domain, camera_->view(std::max(w, 8), std::max(h, 8)));
+  const std::string chosen = applyParticleDefaults(simCli, particleSize, *input_.domain,
+                                                   camera_->view(std::max(w, 8), std::max(h, 8)));
   std::unique_ptr<Simulation> sim = makeSimulation(simCli, input_.domain);
   if (!chosen.empty()) log::info(chosen);
 

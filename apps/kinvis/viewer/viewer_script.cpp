@@ -126,8 +126,9 @@ void checkAction(const std::string& path, const std::string& where, ScriptAction
   if (a.verb == "view") {
     CameraControl probe(Box3{}, "", 1.0f, ViewConvention::Anatomical);  // knows every name
     if (!probe.standardView(a.args[0]))
-      throw InputError(path, where, "view: expected front, back, left, right, top, bottom, iso, or on "
-                                    "oriented volumes anterior, posterior, superior, inferior");
+      throw InputError(path, where,
+                       "view: expected front, back, left, right, top, bottom, iso, or on "
+                       "oriented volumes anterior, posterior, superior, inferior");
   }
 }
 

@@ -10,15 +10,15 @@ namespace kinvis {
 struct ParticleDefaultsOptions {
   float spacingPixels = 7;    ///< wanted mean spacing sqrt(area / count), pixels at the target
   float sizeFraction = 0.6f;  ///< particle diameter / mean spacing
-  size_t minCount = 1000, maxCount = 100000;  ///< count clamps (small views, huge surfaces)
+  size_t minCount = 1000, maxCount = 100000;    ///< count clamps (small views, huge surfaces)
   float minSizePixels = 2, maxSizePixels = 12;  ///< diameter clamps, pixels
 };
 
 /// What defaultParticles chose.
 struct ParticleDefaults {
-  size_t count = 0;          ///< particle budget
-  float sizePixels = 0;      ///< particle diameter, pixels
-  float spacingPixels = 0;   ///< mean spacing sqrt(area / count) the count gives, pixels
+  size_t count = 0;         ///< particle budget
+  float sizePixels = 0;     ///< particle diameter, pixels
+  float spacingPixels = 0;  ///< mean spacing sqrt(area / count) the count gives, pixels
 };
 
 /// count = area / (spacingPixels * worldPerPixel)^2, clamped; size = sizeFraction times the

@@ -123,10 +123,12 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
     char* endp = nullptr;
     const float x = std::strtof(token.c_str(), &endp);
     const bool number = !token.empty() && *endp == '\0' && std::isfinite(x);
-    if (eq == std::string::npos && !number && !token.empty() && std::isalpha(static_cast<unsigned char>(token[0]))) {
+    if (eq == std::string::npos && !number && !token.empty() &&
+        std::isalpha(static_cast<unsigned char>(token[0]))) {
       const std::optional<NamedView> view = namedView(token, convention);  // throws for anatomy
       if (!view) throw InputError("--camera", "", "unknown view '" + token + "'; " + expected);
-      if (named) throw InputError("--camera", "", "a second view name '" + token + "'; " + expected);
+      if (named)
+        throw InputError("--camera", "", "a second view name '" + token + "'; " + expected);
       named = view;
       continue;
     }

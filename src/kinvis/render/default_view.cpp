@@ -13,12 +13,12 @@ struct ViewName {
 };
 
 // Azimuth 0 is +Z (YUp) or -Y (ZUp, Anatomical), azimuth 90 is +X in all three (orbitBasis).
-constexpr ViewName kGeneric[] = {{"front", {0, 0}},   {"back", {180, 0}}, {"left", {-90, 0}},
-                                 {"right", {90, 0}},  {"top", {0, 90}},   {"bottom", {0, -90}}};
+constexpr ViewName kGeneric[] = {{"front", {0, 0}},  {"back", {180, 0}}, {"left", {-90, 0}},
+                                 {"right", {90, 0}}, {"top", {0, 90}},   {"bottom", {0, -90}}};
 // LPS: the patient's left is +X, so "left" (seen from the patient's left) is azimuth +90.
 constexpr ViewName kAnatomical[] = {
-    {"anterior", {0, 0}},  {"posterior", {180, 0}}, {"left", {90, 0}},     {"right", {-90, 0}},
-    {"superior", {0, 90}}, {"inferior", {0, -90}},  {"front", {0, 0}},     {"back", {180, 0}},
+    {"anterior", {0, 0}},  {"posterior", {180, 0}}, {"left", {90, 0}}, {"right", {-90, 0}},
+    {"superior", {0, 90}}, {"inferior", {0, -90}},  {"front", {0, 0}}, {"back", {180, 0}},
     {"top", {0, 90}},      {"bottom", {0, -90}}};
 
 template <size_t N>
@@ -32,9 +32,12 @@ std::optional<NamedView> lookUp(const ViewName (&table)[N], const std::string& n
 
 const char* viewConventionName(ViewConvention convention) {
   switch (convention) {
-    case ViewConvention::ZUp: return "z-up";
-    case ViewConvention::Anatomical: return "anatomical";
-    case ViewConvention::YUp: break;
+    case ViewConvention::ZUp:
+      return "z-up";
+    case ViewConvention::Anatomical:
+      return "anatomical";
+    case ViewConvention::YUp:
+      break;
   }
   return "y-up";
 }
@@ -55,8 +58,10 @@ std::optional<NamedView> namedView(const std::string& name, ViewConvention conve
   if (auto view = lookUp(kGeneric, name)) return view;
   if (lookUp(kAnatomical, name))
     throw InputError("--camera", "",
-                     "'" + name + "' is an anatomical view, and this input has no orientation (NIfTI, "
-                     "NRRD with a space, DICOM have one); use one of " + namedViewList(convention));
+                     "'" + name +
+                         "' is an anatomical view, and this input has no orientation (NIfTI, "
+                         "NRRD with a space, DICOM have one); use one of " +
+                         namedViewList(convention));
   return std::nullopt;
 }
 
@@ -74,7 +79,8 @@ Camera defaultCamera(const Box3& box, ViewConvention convention, float aspect) {
   return camera;
 }
 
-Camera startCamera(const Box3& box, ViewConvention convention, float aspect, const std::string& spec) {
+Camera startCamera(const Box3& box, ViewConvention convention, float aspect,
+                   const std::string& spec) {
   Camera camera = defaultCamera(box, convention, aspect);
   applyCameraSpec(camera, spec, box, aspect, convention);
   return camera;

@@ -39,6 +39,7 @@ std::string namedViewList(ViewConvention convention);
 /// for an image of aspect width / height.
 Camera defaultCamera(const Box3& box, ViewConvention convention, float aspect);
 /// defaultCamera, then the --camera `spec` (applyCameraSpec; its names follow `convention`).
-Camera startCamera(const Box3& box, ViewConvention convention, float aspect, const std::string& spec);
+Camera startCamera(const Box3& box, ViewConvention convention, float aspect,
+                   const std::string& spec);
 
 }  // namespace kinvis

@@ -93,7 +93,8 @@ FloatImage::Pointer toImage(const ScalarVolume& v) {
 bool hasAnatomicalOrientation(const itk::MetaDataDictionary& dict) {
   std::string text;
   for (const char* key : {"qform_code", "sform_code"})
-    if (itk::ExposeMetaData<std::string>(dict, key, text) && std::atoi(text.c_str()) > 0) return true;
+    if (itk::ExposeMetaData<std::string>(dict, key, text) && std::atoi(text.c_str()) > 0)
+      return true;
   return itk::ExposeMetaData<std::string>(dict, "NRRD_space", text) && !text.empty();
 }
 
