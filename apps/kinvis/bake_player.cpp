@@ -52,6 +52,7 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
     if (!view) throw InputError(manifest, "/view", "expected y-up, z-up or anatomical");
     data.view = *view;
   }
+  if (data.manifest.info.contains("camera")) data.camera = field<std::string>(data, P("/camera"));
   if (data.manifest.info.contains("particle_size_px")) {
     data.particleSize = field<float>(data, P("/particle_size_px"));
     if (!(data.particleSize >= 0.5f && data.particleSize <= 64))

@@ -33,6 +33,8 @@ struct BakeData {
   Box3 bounds;            ///< world box of the shape
   /// The input's view convention ("view" in the manifest; older bakes: y-up).
   ViewConvention view = ViewConvention::YUp;
+  /// The bake's --camera spec: play's start view unless play is given one ("camera").
+  std::string camera;
   /// Tracks: particle diameter the bake chose, pixels ("particle_size_px").
   float particleSize = 4;
   AtlasMesh mesh;         ///< surface: drawing mesh with atlas coordinates

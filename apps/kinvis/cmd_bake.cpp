@@ -40,6 +40,7 @@ struct BakeCli {
   float voxelRadius = 1.2f;     ///< volume: ball radius in particle-grid voxels
   double fps = 30;
   SurfaceTextureCli texture;    ///< --surface-texture: a static oriented texture in the atlas (Sec. VIII)
+  std::string camera;           ///< --camera: the view `play` starts with (recorded in the manifest)
 };
 
 // The seam measure as it appears in manifest.json.
@@ -172,7 +173,7 @@ void runBake(BakeCli cli) {
   float particleSize = 0;
   const std::string chosen =
       applyParticleDefaults(sized, particleSize, *input.domain,
-                            startCamera(input, "", float(kBakeViewWidth) / kBakeViewHeight)
+                            startCamera(input, cli.camera, float(kBakeViewWidth) / kBakeViewHeight)
                                 .view(kBakeViewWidth, kBakeViewHeight));
   auto sim = makeSimulation(sized, input.domain);
   if (!chosen.empty()) log::info(chosen);
@@ -184,6 +185,7 @@ void runBake(BakeCli cli) {
   BakeManifest manifest;
   manifest.info["input"] = cli.sim.input;
   manifest.info["view"] = viewConventionName(view);
+  manifest.info["camera"] = cli.camera;
   manifest.info["particle_size_px"] = particleSize;
   manifest.info["loop"] = {{"frames", loop.frames}, {"steps_per_frame", loop.stepsPerFrame},
                            {"fps", cli.fps}, {"particles_per_frame", double(loop.samples.size()) / loop.frames},
@@ -227,6 +229,9 @@ void addBakeCommand(CLI::App& app) {
   cmd->add_option("--voxel-radius", cli->voxelRadius, "volume: particle ball radius, in particle-volume voxels")->check(CLI::Range(0.3, 8.0));
   cmd->add_option("--fps", cli->fps, "playback frames per second stored in the bake")->check(CLI::Range(1.0, 240.0));
   addSurfaceTextureOptions(*cmd, cli->texture, /*withSize=*/false);  // the texture uses the bake's atlas
+  cmd->add_option("--camera", cli->camera,
+                  "the view play starts with (as render --camera: front, left, anterior..., az=, el=, "
+                  "dist=); the default particle count is chosen for it at 1024x768");
   cmd->callback([cli] {
     try {
       runBake(*cli);

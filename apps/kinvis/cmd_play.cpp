@@ -57,7 +57,8 @@ void playToFile(const PlayCli& cli) {
   double psnrSum = 0, ssimSum = 0, psnrWorst = INFINITY;
   const float aspect = float(width) / float(height);
   // The bake's view convention, so `play` starts where `render` would.
-  const Camera camera = kinvis::startCamera(data.bounds, data.view, aspect, cli.camera);
+  const Camera camera = kinvis::startCamera(data.bounds, data.view, aspect,
+                                            cli.camera.empty() ? data.camera : cli.camera);
   Image image;
   ProgressBar progress(frames);
   Stopwatch clock;

@@ -54,7 +54,7 @@ class PlayWindow {
       throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
     }
     player_ = std::make_unique<BakePlayer>(data_, renderingTf(cli.tf, data_.manifest.info.value("input", "")));
-    camera_ = std::make_unique<CameraControl>(data_.bounds, cli.camera,
+    camera_ = std::make_unique<CameraControl>(data_.bounds, cli.camera.empty() ? data_.camera : cli.camera,
                                               float(width) / float(height), data_.view);
   }
 

@@ -159,17 +159,32 @@ TEST(CliViews, DefaultCountFollowsTheImageSize) {
 TEST(CliViews, BakeRecordsItsViewAndPlayShowsIt) {
   const fs::path dir = tempDir("bake");
   const fs::path bake = dir / "bake";
-  Result r =
-      kinvis("bake " + quoted(twoBalls(dir, true)) +
-             "--iso 0 --particles 1500 --loop 8 --volume-size 32 --warmup 5 -o " + quoted(bake));
+  Result r = kinvis("bake " + quoted(twoBalls(dir, true)) +
+                    "--iso 0 --particles 1500 --loop 8 --volume-size 32 --warmup 5 "
+                    "--camera left,el=10 -o " +
+                    quoted(bake));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(readJson(bake / "manifest.json")["view"], "anatomical");
+  const nlohmann::json manifest = readJson(bake / "manifest.json");
+  EXPECT_EQ(manifest["view"], "anatomical");
+  EXPECT_EQ(manifest["camera"], "left,el=10");
+  // play starts from the bake's view; its own --camera replaces it.
   const std::string play = "play " + quoted(bake) + "--size 160x120 --frames 1 ";
-  r = kinvis(play + "--camera left,el=10 -o " + quoted(dir / "left.png"));
-  EXPECT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(kinvis(play + "-o " + quoted(dir / "start.png")).code, 0);
+  ASSERT_EQ(kinvis(play + "--camera left,el=10 -o " + quoted(dir / "left.png")).code, 0);
+  ASSERT_EQ(kinvis(play + "--camera anterior -o " + quoted(dir / "anterior.png")).code, 0);
+  const Rgb start = readPng(dir / "start.png", 160, 120);
+  ASSERT_EQ(start.width, 160);
+  EXPECT_EQ(start.data, readPng(dir / "left.png", 160, 120).data);
+  EXPECT_NE(start.data, readPng(dir / "anterior.png", 160, 120).data);
   r = kinvis(play + "--camera leftt -o " + quoted(dir / "bad.png"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(oneLine(r.output)) << r.output;
+  // A mesh has no anatomy: the bake stops before any work, with one line.
+  r = kinvis("bake builtin:sphere?n=8 --particles 200 --loop 8 --camera anterior -o " +
+             quoted(dir / "mesh"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(oneLine(r.output)) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "mesh"));
 }
 
 }  // namespace
