@@ -15,6 +15,7 @@
 #include "kinvis/bake/temporal_codec.hpp"
 #include "kinvis/bake/volume_splat.hpp"
 #include "kinvis/look/appearance.hpp"
+#include "kinvis/render/default_view.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/temporal_decode.hpp"
@@ -30,6 +31,12 @@ struct BakeData {
   int levels = 1;         ///< density levels (surface)
   double fps = 30;        ///< playback rate stored in the bake
   Box3 bounds;            ///< world box of the shape
+  /// The input's view convention ("view" in the manifest; older bakes: y-up).
+  ViewConvention view = ViewConvention::YUp;
+  /// The bake's --camera spec: play's start view unless play is given one ("camera").
+  std::string camera;
+  /// Tracks: particle diameter the bake chose, pixels ("particle_size_px").
+  float particleSize = 4;
   AtlasMesh mesh;         ///< surface: drawing mesh with atlas coordinates
   TextureLayers layers;   ///< surface: particle textures
   SurfaceTextureImage texture;   ///< surface: static oriented texture (Sec. VIII; size 0 = none)

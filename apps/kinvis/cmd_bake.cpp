@@ -19,6 +19,7 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "sim_options.hpp"
+#include "start_view.hpp"
 #include "surface_texture.hpp"
 
 namespace kinvis::app {
@@ -39,6 +40,7 @@ struct BakeCli {
   float voxelRadius = 1.2f;     ///< volume: ball radius in particle-grid voxels
   double fps = 30;
   SurfaceTextureCli texture;    ///< --surface-texture: a static oriented texture in the atlas (Sec. VIII)
+  std::string camera;           ///< --camera: the view `play` starts with (recorded in the manifest)
 };
 
 // The seam measure as it appears in manifest.json.
@@ -165,7 +167,16 @@ void runBake(BakeCli cli) {
   Stopwatch clock;
   const LoadedInput input = loadInput(cli.sim);
   checkSurfaceTexture(cli.texture, dynamic_cast<const SurfaceDomain*>(input.domain.get()) != nullptr);
-  auto sim = makeSimulation(cli.sim, input.domain);
+  // Defaults for the view `play` starts with (its default size), which the manifest records.
+  const ViewConvention view = viewConventionOf(input);
+  SimulationCli sized = cli.sim;
+  float particleSize = 0;
+  const std::string chosen =
+      applyParticleDefaults(sized, particleSize, *input.domain,
+                            startCamera(input, cli.camera, float(kBakeViewWidth) / kBakeViewHeight)
+                                .view(kBakeViewWidth, kBakeViewHeight));
+  auto sim = makeSimulation(sized, input.domain);
+  if (!chosen.empty()) log::info(chosen);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);
   const double simSeconds = clock.seconds();
   checkInterrupted();
@@ -173,6 +184,9 @@ void runBake(BakeCli cli) {
 
   BakeManifest manifest;
   manifest.info["input"] = cli.sim.input;
+  manifest.info["view"] = viewConventionName(view);
+  manifest.info["camera"] = cli.camera;
+  manifest.info["particle_size_px"] = particleSize;
   manifest.info["loop"] = {{"frames", loop.frames}, {"steps_per_frame", loop.stepsPerFrame},
                            {"fps", cli.fps}, {"particles_per_frame", double(loop.samples.size()) / loop.frames},
                            {"particles", loop.particleCount}, {"budget", sim->particles().size()},
@@ -215,6 +229,9 @@ void addBakeCommand(CLI::App& app) {
   cmd->add_option("--voxel-radius", cli->voxelRadius, "volume: particle ball radius, in particle-volume voxels")->check(CLI::Range(0.3, 8.0));
   cmd->add_option("--fps", cli->fps, "playback frames per second stored in the bake")->check(CLI::Range(1.0, 240.0));
   addSurfaceTextureOptions(*cmd, cli->texture, /*withSize=*/false);  // the texture uses the bake's atlas
+  cmd->add_option("--camera", cli->camera,
+                  "the view play starts with (as render --camera: front, left, anterior..., az=, el=, "
+                  "dist=); the default particle count is chosen for it at 1024x768");
   cmd->callback([cli] {
     try {
       runBake(*cli);

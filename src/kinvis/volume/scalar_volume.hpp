@@ -25,6 +25,9 @@ struct ScalarVolume {
   std::string source;                      ///< file or builtin spec it came from (for messages)
   std::string storedType;                  ///< sample type in the source: uint8 int16 float32 ...; "" = unknown
   double suggestedIso = std::numeric_limits<double>::quiet_NaN();  ///< default isovalue, NaN = none
+  /// The file gave an anatomical orientation (NIfTI qform/sform code > 0, NRRD `space`, DICOM):
+  /// world is then LPS (+x patient's left, +y posterior, +z superior), as ITK gives it.
+  bool oriented = false;
 
   /// Number of samples.
   size_t voxelCount() const { return size_t(dims.x()) * size_t(dims.y()) * size_t(dims.z()); }
