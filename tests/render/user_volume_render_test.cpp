@@ -30,7 +30,9 @@ const Vec3f kParticleColor(0.1f, 0.95f, 0.2f);
 /// One user volume loaded from its file, with particles on its level set and a renderer.
 class UserScene {
  public:
-  explicit UserScene(test::UserVolume& u) : user_(u) {
+  /// `asStored`: the ray caster shows the samples as stored with the grey preset and stops at the
+  /// particles' depth (how kinvis drew volumes before the level-set TF and the shared field).
+  explicit UserScene(test::UserVolume& u, bool asStored = false) : user_(u), asStored_(asStored) {
     RawVolumeOptions raw;
     if (u.name == "label-map") {
       const Vec3i d = u.volume.dims;
@@ -48,8 +50,9 @@ class UserScene {
     camera_.fitToBox(box, float(kW) / kH);
     view_ = camera_.view(kW, kH);
     content_.volume = volume_.get();
-    content_.fields = &domain_->fields();
-    content_.tf = levelSetTf(domain_->fields(), domain_->ptf(), volume_->valueRange(), borderMedian(*volume_));
+    content_.fields = asStored ? nullptr : &domain_->fields();
+    content_.tf = asStored ? TransferFunction::preset("grey")
+                           : levelSetTf(domain_->fields(), domain_->ptf(), volume_->valueRange(), borderMedian(*volume_));
     renderer_ = std::make_unique<OffscreenRenderer>(kW, kH, content_);
   }
 
@@ -74,6 +77,7 @@ class UserScene {
     settings.shape = shape;
     settings.volume.opacityScale = opacity;
     settings.volume.stepVoxels = step;
+    if (asStored_) settings.volume.particleToleranceVoxels = 0;
     Image image;
     renderer_->render(view_, settings, instances, domain_->bounds().diagonal(), image);
     return image;
@@ -84,6 +88,7 @@ class UserScene {
 
  private:
   test::UserVolume& user_;
+  bool asStored_ = false;
   std::shared_ptr<ScalarVolume> volume_;
   std::shared_ptr<VolumeDomain> domain_;
   std::unique_ptr<Simulation> sim_;
@@ -174,6 +179,22 @@ TEST_F(UserVolumeRenderTest, ParticlesShowOverTheVolumeForEveryShape) {
       std::printf("%-10s %-6s contrast mean %.2f, tiles below 0.25: %.1f %% (%d pixels)\n", u.name.c_str(),
                   particleShapeName(shape).c_str(), v.mean, 100 * v.lowTiles, v.pixels);
     }
+  }
+}
+
+TEST_F(UserVolumeRenderTest, TheMeasureFailsForVolumesDrawnAsStored) {
+  // The measure can fail: drawn as before (raw samples, grey preset, no tolerance), particles on
+  // the CT hide behind the bone they lie on (about half show on the MRI, which is not asserted).
+  for (test::UserVolume& u : volumes_) {
+    if (u.name != "ct-shell") continue;
+    UserScene scene(u, true);
+    const auto instances = scene.instances(ParticleShape::Point);
+    const Visibility v = visibility(scene.render(instances, ParticleShape::Point, 1.0f, 1.0f),
+                                    scene.render({}, ParticleShape::Point, 1.0f, 1.0f),
+                                    scene.render(instances, ParticleShape::Point, 0.0f, 1.0f));
+    EXPECT_LT(v.mean, 0.5) << u.name;
+    std::printf("%-10s as stored: contrast mean %.2f, tiles below 0.25: %.1f %%\n", u.name.c_str(), v.mean,
+                100 * v.lowTiles);
   }
 }
 
