@@ -54,26 +54,27 @@ float tableCoord(float s) { return (s * (PREINT - 1.0) + 0.5) / PREINT; }
 // Pre-integrated classification of one ray segment whose scalar runs linearly from sf to sb over
 // `len` world units: extinction and emission integrated exactly over the TF between the two
 // values, so a thin shell of the TF is never stepped over (no wood-grain rings at coarse steps).
-// Returns the segment's colour (not premultiplied) and opacity, and in `where` the fraction of the
-// segment at which its opacity is centred (where a thin shell is crossed: shading is taken there).
-vec4 classify(float sf, float sb, float len, out float where) {
+// Returns the segment's colour (not premultiplied) and opacity.
+vec4 classify(float sf, float sb, float len) {
   const float h = 0.5 / (PREINT - 1.0);
-  where = 0.5;
-  bool constant = abs(sb - sf) < h;
   float a = sf, b = sb;
-  if (constant) {  // (nearly) constant scalar: the extinction at the midpoint
+  if (abs(sb - sf) < h) {  // (nearly) constant scalar: the extinction at the midpoint
     float m = 0.5 * (sf + sb);
     a = m - h, b = m + h;
   }
   vec4 kf = texture(u_preint, tableCoord(a)), kb = texture(u_preint, tableCoord(b));
   float kappa = (kb.a - kf.a) / (b - a);  // mean extinction over the segment, per world unit
   if (kappa <= 1e-6) return vec4(0.0);
-  vec3 color = (kb.rgb - kf.rgb) / (kb.a - kf.a);
-  if (!constant) {
-    float centre = (texture(u_preintS, tableCoord(b)).r - texture(u_preintS, tableCoord(a)).r) / (kb.a - kf.a);
-    where = clamp((centre - sf) / (sb - sf), 0.0, 1.0);
-  }
-  return vec4(color, 1.0 - exp(-kappa * len));
+  return vec4((kb.rgb - kf.rgb) / (kb.a - kf.a), 1.0 - exp(-kappa * len));
+}
+
+// The fraction of a segment at which its opacity is centred (where a thin shell is crossed):
+// shading is taken there. Only for segments that are shaded, so it costs nothing elsewhere.
+float opacityCentre(float sf, float sb) {
+  if (abs(sb - sf) < 0.5 / (PREINT - 1.0)) return 0.5;
+  float ka = texture(u_preint, tableCoord(sf)).a, kb = texture(u_preint, tableCoord(sb)).a;
+  float centre = (texture(u_preintS, tableCoord(sb)).r - texture(u_preintS, tableCoord(sf)).r) / (kb - ka);
+  return clamp((centre - sf) / (sb - sf), 0.0, 1.0);
 }
 
 void main() {
@@ -123,8 +124,7 @@ void main() {
     float tEnd = min(t, tFar);  // the last segment ends at the stop depth
     vec3 p = ta + tEnd * td;
     float s = texture(u_volume, p).r;
-    float where;
-    vec4 c = classify(sPrev, s, tEnd - tPrev, where);
+    vec4 c = classify(sPrev, s, tEnd - tPrev);
     float alpha = c.a;
     vec3 col = c.rgb;
 #if KINVIS_PARTICLES
@@ -144,6 +144,7 @@ void main() {
     if (alpha > 0.0005) {
 #endif
       if (KINVIS_SHADING) {
+        float where = alpha > 0.0005 ? opacityCentre(sPrev, s) : 1.0;
         vec3 g = texture(u_normals, ta + mix(tPrev, tEnd, where) * td).xyz * 2.0 - 1.0;  // unit gradient * 0.5 + 0.5
         float gl = length(g);
         if (gl > 0.05) {
