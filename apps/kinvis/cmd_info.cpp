@@ -112,8 +112,9 @@ void printVolume(const InfoCli& cli) {
   const std::string fits = v.fieldBytes <= budget                 ? "with the Hessian"
                            : v.fieldBytesWithoutHessian <= budget ? "without the Hessian (differenced from the gradient)"
                                                                   : "no";
-  // Raw files and builtins have no anatomical frame: their axes are the index axes.
-  const bool oriented = !isBuiltinSpec(cli.input) && cli.raw.dims.empty();
+  // Only files that say so have an anatomical frame (NIfTI qform/sform, NRRD space, DICOM); the
+  // default view follows it (docs/rendering.md "Views").
+  const bool oriented = volume.oriented;
   const std::string type = volume.storedType.empty() ? "unknown" : volume.storedType;
   if (cli.json) {
     nlohmann::json direction = nlohmann::json::array();
@@ -141,7 +142,8 @@ void printVolume(const InfoCli& cli) {
             << "direction: " << triple(v.direction.row(0)) << " / " << triple(v.direction.row(1)) << " / "
             << triple(v.direction.row(2)) << " (rows; columns are the i, j, k axes)\n"
             << "orientation: "
-            << (oriented ? v.orientation + " (axis code in ITK's LPS world)" : std::string("none (raw or builtin)"))
+            << (oriented ? v.orientation + " (from the file; axis code in ITK's LPS world)"
+                         : std::string("none in the file (the index axes; first seen with +Z up)"))
             << "\n"
             << "bounding box: " << triple(v.bounds.lo) << " .. " << triple(v.bounds.hi) << "\n"
             << "value range: " << num(v.minValue) << " .. " << num(v.maxValue) << "\n"

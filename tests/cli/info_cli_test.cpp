@@ -145,6 +145,26 @@ TEST(InfoCli, BuiltinVolumeReportsItsSuggestedIso) {
   EXPECT_TRUE(j["orientation"].is_null());
 }
 
+TEST(InfoCli, OrientationOnlyWhereTheFileGivesOne) {
+  // Two NRRDs with the same samples, one with an anatomical space (RAS: ITK turns it into LPS).
+  const fs::path dir = ::kinvis::test::freshDir("info_oriented");
+  for (const bool space : {false, true}) {
+    const fs::path path = dir / (space ? "ras.nrrd" : "plain.nrrd");
+    std::ofstream out(path, std::ios::binary);
+    out << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n";
+    if (space) out << "space: right-anterior-superior\nspace directions: (1,0,0) (0,1,0) (0,0,2)\n";
+    else out << "spacings: 1 1 2\n";
+    out << "\n" << std::string(64, char(7));
+    out.close();
+    const nlohmann::json j = infoJson(std::string("'") + path.string() + "'");
+    if (space) {
+      EXPECT_EQ(j["orientation"], "RAS");
+    } else {
+      EXPECT_TRUE(j["orientation"].is_null());
+    }
+  }
+}
+
 TEST(InfoCli, BadInputIsOneLineAndExitTwo) {
   for (const std::string input : {"/nonexistent/mesh.obj", "/nonexistent/head.nrrd", "builtin:torus?RR=2"}) {
     const Result r = kinvis("info '" + input + "'");
