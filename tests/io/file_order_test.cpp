@@ -117,16 +117,7 @@ std::string toGltf(const FileMesh& m, bool glb) {
                      "], \"max\": [" + num(hi.x()) + ", " + num(hi.y()) + ", " + num(hi.z()) + R"(]},
                 {"bufferView": 1, "componentType": 5125, "count": )" + std::to_string(3 * m.triangles.size()) +
                      R"(, "type": "SCALAR"}]})";
-  if (!glb) return json;
-  while (json.size() % 4) json.push_back(' ');
-  std::string s = "glTF";
-  put<uint32_t>(s, 2);
-  put<uint32_t>(s, uint32_t(12 + 8 + json.size() + 8 + bin.size()));
-  put<uint32_t>(s, uint32_t(json.size()));
-  s += "JSON" + json;
-  put<uint32_t>(s, uint32_t(bin.size()));
-  s.append("BIN\0", 4);
-  return s + bin;
+  return glb ? testfiles::glbContainer(json, bin) : json;
 }
 
 /// The distorted sphere (every vertex has its own curvature) as a file, vertices in load order.

@@ -192,10 +192,9 @@ inline std::string cubeGltf() {
 }
 
 /// The cube scene as a binary .glb container.
-inline std::string cubeGlb() {
-  std::string json = cubeGltfJson("");
+/// A binary glTF (GLB) file: the JSON and BIN chunks, each padded to 4 bytes, behind the header.
+inline std::string glbContainer(std::string json, std::string bin) {
   while (json.size() % 4) json.push_back(' ');
-  std::string bin = cubeGltfBuffer();
   while (bin.size() % 4) bin.push_back('\0');
   std::string s = "glTF";
   put<uint32_t>(s, 2);
@@ -206,5 +205,7 @@ inline std::string cubeGlb() {
   s.append("BIN\0", 4);
   return s + bin;
 }
+
+inline std::string cubeGlb() { return glbContainer(cubeGltfJson(""), cubeGltfBuffer()); }
 
 }  // namespace kinvis::testfiles
