@@ -13,17 +13,20 @@
 #include <itkNiftiImageIOFactory.h>
 #include <itkNrrdImageIOFactory.h>
 #include <itkNumericSeriesFileNames.h>
+#include <itkOutputWindow.h>
 #include <itkVTKImageIOFactory.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_header.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
 
 namespace kinvis {
@@ -39,7 +42,53 @@ void registerFactories() {
     itk::MetaImageIOFactory::RegisterOneFactory();
     itk::GDCMImageIOFactory::RegisterOneFactory();
     itk::VTKImageIOFactory::RegisterOneFactory();
+    // Library warnings never reach the terminal (issue 18): the user gets one line of ours.
+    itk::Object::GlobalWarningDisplayOff();
   });
+}
+
+/// MetaIO (in ITK) prints its parse errors to std::cerr; kinvis itself never writes there, so it is
+/// muted while ITK reads (the ITK exception that follows becomes our one line).
+class MuteStdCerr {
+ public:
+  MuteStdCerr() : saved_(std::cerr.rdbuf(nullptr)) {}
+  ~MuteStdCerr() { std::cerr.rdbuf(saved_); }
+  MuteStdCerr(const MuteStdCerr&) = delete;
+  MuteStdCerr& operator=(const MuteStdCerr&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
+
+/// The sample type as kinvis info spells it (the raw reader's names): uint8 int16 float32 ...
+std::string storedTypeName(const itk::ImageIOBase& io) {
+  using C = itk::IOComponentEnum;
+  const std::string bits = std::to_string(8 * io.GetComponentSize());
+  switch (io.GetComponentType()) {
+    case C::UCHAR: case C::USHORT: case C::UINT: case C::ULONG: case C::ULONGLONG: return "uint" + bits;
+    case C::CHAR: case C::SHORT: case C::INT: case C::LONG: case C::LONGLONG: return "int" + bits;
+    case C::FLOAT: case C::DOUBLE: return "float" + bits;
+    default: return "";
+  }
+}
+
+/// The geometry ITK took from the header, checked before any image is built from it (ITK aborts
+/// inside vnl on a non-finite spacing and crashes later on extreme ones).
+void checkImageInformation(const std::string& path, const itk::ImageIOBase& io) {
+  VolumeGeometry g;
+  g.dimensions = int(io.GetNumberOfDimensions());
+  checkVolumeGeometry(path, "header", g);
+  for (unsigned a = 0; a < 3; ++a) {
+    g.sizes.push_back(double(io.GetDimensions(a)));
+    g.spacing.push_back(io.GetSpacing(a));
+    g.origin.push_back(io.GetOrigin(a));
+  }
+  g.direction.resize(9);
+  for (unsigned a = 0; a < 3; ++a) {
+    const std::vector<double> column = io.GetDirection(a);
+    for (unsigned r = 0; r < 3 && r < column.size(); ++r) g.direction[3 * r + a] = column[r];
+  }
+  checkVolumeGeometry(path, "header", g);
 }
 
 /// ITK's messages span lines and name ITK source files; keep the description's first line.
@@ -130,7 +179,9 @@ ScalarVolume readImageVolume(const std::string& path) {
   registerFactories();
   std::error_code ec;
   try {
+    const MuteStdCerr mute;
     if (std::filesystem::is_directory(path, ec)) return readDicomDirectory(path);
+    preflightVolumeHeader(path);
     auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
     if (!io)
       throw InputError(path, "", "not a volume format kinvis reads (NRRD, NIfTI, MetaImage, DICOM, VTK legacy; "
@@ -140,9 +191,7 @@ ScalarVolume readImageVolume(const std::string& path) {
     if (io->GetNumberOfComponents() != 1)
       throw InputError(path, "", "expected scalar samples, the file has " +
                                      std::to_string(io->GetNumberOfComponents()) + " components per voxel");
-    if (io->GetNumberOfDimensions() != 3)
-      throw InputError(path, "", "expected a 3-D volume, the file has " +
-                                     std::to_string(io->GetNumberOfDimensions()) + " dimensions");
+    checkImageInformation(path, *io);
     preflightVolumeFile(path, size_t(io->GetImageSizeInBytes()));
     auto reader = itk::ImageFileReader<FloatImage>::New();
     reader->SetFileName(path);
@@ -150,6 +199,7 @@ ScalarVolume readImageVolume(const std::string& path) {
     reader->Update();
     ScalarVolume v = fromImage(reader->GetOutput(), path);
     v.oriented = hasAnatomicalOrientation(io->GetMetaDataDictionary());
+    v.storedType = storedTypeName(*io);
     return v;
   } catch (const itk::ExceptionObject& e) {
     throw InputError(path, "", "cannot read the volume: " + shortMessage(e));

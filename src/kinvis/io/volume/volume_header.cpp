@@ -1,0 +1,373 @@
+// Header parsers for the checks before ITK (volume_header.hpp): just enough of each format to find
+// the dimension count, sizes, spacing, origin and direction, and where the samples are stored.
+#include "kinvis/io/volume/volume_header.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "kinvis/core/error.hpp"
+
+namespace kinvis {
+namespace {
+
+/// A header value and the 1-based line it is on.
+struct Field {
+  std::string value;
+  int line = 0;
+};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+bool endsWith(const std::string& s, const std::string& e) {
+  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+std::string trim(std::string s) {
+  const char* ws = " \t\r";
+  s.erase(0, s.find_first_not_of(ws));
+  const size_t e = s.find_last_not_of(ws);
+  return e == std::string::npos ? "" : s.substr(0, e + 1);
+}
+
+std::string head(const std::string& path, size_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::string s(bytes, '\0');
+  in.read(s.data(), std::streamsize(bytes));
+  s.resize(size_t(in.gcount()));
+  return s;
+}
+
+uint64_t sizeOf(const std::string& path) {
+  std::error_code ec;
+  const auto s = std::filesystem::file_size(path, ec);
+  return ec ? 0 : uint64_t(s);
+}
+
+std::string sibling(const std::string& path, const std::string& name) {
+  const std::filesystem::path p(name);
+  return p.is_absolute() ? name : (std::filesystem::path(path).parent_path() / p).string();
+}
+
+std::string at(int line) { return "line " + std::to_string(line); }
+
+/// The numbers of a field's value; `(),` count as spaces (NRRD vectors). Throws for a word that is
+/// not a number (strtod reads nan and inf, which the geometry check then refuses).
+std::vector<double> numbers(const std::string& path, const std::string& key, const Field& f) {
+  std::string text = f.value;
+  std::replace_if(text.begin(), text.end(), [](char c) { return c == '(' || c == ')' || c == ','; }, ' ');
+  std::istringstream in(text);
+  std::vector<double> out;
+  for (std::string word; in >> word;) {
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (end == word.c_str() || *end != '\0')
+      throw InputError(path, at(f.line), key + ": expected numbers, got '" + trim(f.value) + "'");
+    out.push_back(v);
+  }
+  return out;
+}
+
+/// Checks one part of the geometry at the line it came from.
+void checkAt(const std::string& path, int line, VolumeGeometry g, const VolumeLimits& limits) {
+  checkVolumeGeometry(path, at(line), g, limits);
+}
+
+/// A dimension count from the header text: refused unless a small whole number.
+int dimensionCount(const std::string& path, const std::string& key, const Field& f) {
+  char* end = nullptr;
+  const std::string v = trim(f.value);
+  const double d = std::strtod(v.c_str(), &end);
+  if (end == v.c_str() || *end != '\0' || !(d >= 1 && d <= 16) || d != std::floor(d))
+    throw InputError(path, at(f.line), key + " = '" + v + "': expected 3 (a 3-D volume)");
+  return int(d);
+}
+
+void checkSizes(const std::string& path, const Field& f, const std::string& key, int dims,
+                const VolumeLimits& limits, std::vector<double>& sizes) {
+  sizes = numbers(path, key, f);
+  VolumeGeometry g;
+  g.dimensions = dims;
+  g.sizes = sizes;
+  checkAt(path, f.line, g, limits);
+}
+
+double product(const std::vector<double>& v) {
+  double p = 1;
+  for (double x : v) p *= x;
+  return p;
+}
+
+/// MetaImage: `Key = value` lines up to ElementDataFile, which comes last.
+void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
+  const std::string h = head(path, 65536);
+  std::map<std::string, Field> fields;
+  std::istringstream in(h);
+  int line = 0;
+  uint64_t headerEnd = 0;
+  for (std::string text; std::getline(in, text);) {
+    ++line;
+    headerEnd += text.size() + 1;
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = trim(text.substr(0, eq));
+    fields[key] = Field{text.substr(eq + 1), line};
+    if (key == "ElementDataFile") break;
+  }
+  const auto get = [&](std::initializer_list<const char*> keys) -> const Field* {
+    for (const char* k : keys)
+      if (auto it = fields.find(k); it != fields.end()) return &it->second;
+    return nullptr;
+  };
+  const Field* ndims = get({"NDims"});
+  if (!ndims) return;  // ITK reports a header without NDims
+  VolumeGeometry dims;
+  dims.dimensions = dimensionCount(path, "NDims", *ndims);
+  checkAt(path, ndims->line, dims, limits);
+  std::vector<double> sizes;
+  if (const Field* f = get({"DimSize"})) checkSizes(path, *f, "DimSize", 3, limits, sizes);
+  if (const Field* f = get({"ElementSpacing", "ElementSize"})) {
+    VolumeGeometry g;
+    g.spacing = numbers(path, "ElementSpacing", *f);
+    checkAt(path, f->line, g, limits);
+  }
+  if (const Field* f = get({"Offset", "Position", "Origin"})) {
+    VolumeGeometry g;
+    g.origin = numbers(path, "Offset", *f);
+    checkAt(path, f->line, g, limits);
+  }
+  if (const Field* f = get({"TransformMatrix", "Orientation", "Rotation"})) {
+    VolumeGeometry g;
+    g.direction = numbers(path, "TransformMatrix", *f);
+    checkAt(path, f->line, g, limits);
+  }
+  const Field* data = get({"ElementDataFile"});
+  if (sizes.empty() || !data) return;
+  const Field* comp = get({"CompressedData"});
+  const bool compressed = comp && lower(trim(comp->value)) == "true";
+  const std::string name = trim(data->value);
+  if (name == "LOCAL")
+    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(path) - std::min(sizeOf(path), headerEnd),
+                       compressed, limits);
+  else if (name != "LIST" && name.find('%') == std::string::npos && name.find(' ') == std::string::npos &&
+           std::filesystem::exists(sibling(path, name)))
+    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)), compressed, limits);
+}
+
+/// NRRD: a magic line, then `key: value` lines up to a blank line.
+void checkNrrd(const std::string& path, const VolumeLimits& limits) {
+  const std::string h = head(path, 65536);
+  if (h.rfind("NRRD", 0) != 0) return;  // ITK reports the bad magic itself
+  std::map<std::string, Field> fields;
+  std::istringstream in(h);
+  int line = 0;
+  uint64_t headerEnd = 0;
+  bool ended = false;
+  for (std::string text; std::getline(in, text);) {
+    ++line;
+    headerEnd += text.size() + 1;
+    if (line == 1 || text.rfind('#', 0) == 0) continue;
+    if (trim(text).empty()) {
+      ended = true;
+      break;
+    }
+    const size_t colon = text.find(": ");
+    if (colon == std::string::npos) continue;
+    fields[lower(trim(text.substr(0, colon)))] = Field{text.substr(colon + 2), line};
+  }
+  const auto get = [&](const char* k) -> const Field* {
+    auto it = fields.find(k);
+    return it == fields.end() ? nullptr : &it->second;
+  };
+  const Field* dimension = get("dimension");
+  if (!dimension) return;
+  VolumeGeometry dims;
+  dims.dimensions = dimensionCount(path, "dimension", *dimension);
+  checkAt(path, dimension->line, dims, limits);
+  std::vector<double> sizes;
+  if (const Field* f = get("sizes")) checkSizes(path, *f, "sizes", 3, limits, sizes);
+  if (const Field* f = get("spacings")) {
+    VolumeGeometry g;
+    g.spacing = numbers(path, "spacings", *f);
+    checkAt(path, f->line, g, limits);
+  }
+  if (const Field* f = get("space origin")) {
+    VolumeGeometry g;
+    g.origin = numbers(path, "space origin", *f);
+    checkAt(path, f->line, g, limits);
+  }
+  if (const Field* f = get("space directions"); f && lower(f->value).find("none") == std::string::npos) {
+    const std::vector<double> v = numbers(path, "space directions", *f);
+    if (v.size() != 9)
+      throw InputError(path, at(f->line), "space directions: expected 3 vectors of 3 numbers");
+    // Axis a's vector is column a; its length is the spacing.
+    VolumeGeometry g;
+    g.spacing.resize(3);
+    g.direction.resize(9);
+    for (int a = 0; a < 3; ++a) {
+      const double* c = &v[size_t(3 * a)];
+      g.spacing[size_t(a)] = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+      for (int r = 0; r < 3; ++r) g.direction[size_t(3 * r + a)] = c[r] / g.spacing[size_t(a)];
+    }
+    if (std::all_of(g.spacing.begin(), g.spacing.end(), [&](double s) { return s >= limits.minSpacing; }))
+      checkAt(path, f->line, g, limits);
+    else
+      checkAt(path, f->line, VolumeGeometry{3, {}, g.spacing, {}, {}}, limits);
+  }
+  if (sizes.empty()) return;
+  const Field* enc = get("encoding");
+  const std::string encoding = enc ? lower(trim(enc->value)) : "raw";
+  const bool compressed = !(encoding == "raw" || encoding == "ascii" || encoding == "text" ||
+                            encoding == "txt" || encoding == "hex");
+  const Field* data = get("data file") ? get("data file") : get("datafile");
+  if (data) {
+    const std::string name = trim(data->value);
+    if (name.find("LIST") == 0 || name.find('%') != std::string::npos || name.find(' ') != std::string::npos ||
+        !std::filesystem::exists(sibling(path, name)))
+      return;
+    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)), compressed, limits);
+  } else if (ended) {
+    checkVoxelsFitFile(path, at(line), product(sizes), sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed,
+                       limits);
+  }
+}
+
+/// NIfTI-1: the 348-byte header (from the gzip stream for .nii.gz).
+void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
+  unsigned char hdr[348];
+  size_t got = 0;
+  if (gz) {
+    gzFile f = gzopen(path.c_str(), "rb");
+    if (!f) return;
+    const int n = gzread(f, hdr, sizeof hdr);
+    gzclose(f);
+    got = n > 0 ? size_t(n) : 0;
+  } else {
+    const std::string h = head(path, sizeof hdr);
+    got = h.size();
+    std::memcpy(hdr, h.data(), got);
+  }
+  if (got < sizeof hdr)
+    throw InputError(path, "byte " + std::to_string(got), "file is truncated: expected a 348-byte NIfTI header");
+  int32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, hdr, 4);
+  const bool swap = sizeofHdr != 348;
+  if (swap && __builtin_bswap32(uint32_t(sizeofHdr)) != 348) return;  // not NIfTI-1: ITK decides
+  const auto i16 = [&](size_t off) {
+    uint16_t v;
+    std::memcpy(&v, hdr + off, 2);
+    return int16_t(swap ? __builtin_bswap16(v) : v);
+  };
+  const auto f32 = [&](size_t off) {
+    uint32_t v;
+    std::memcpy(&v, hdr + off, 4);
+    if (swap) v = __builtin_bswap32(v);
+    float f;
+    std::memcpy(&f, &v, 4);
+    return double(f);
+  };
+  const auto byte = [](size_t off) { return "byte " + std::to_string(off); };
+  // dim[0] axes; 4-D and up count as 3-D only when every axis past the third has one sample.
+  const int dim0 = i16(40);
+  if (dim0 < 1 || dim0 > 7)
+    throw InputError(path, byte(40), "dim[0] = " + std::to_string(dim0) + ": expected 3 (a 3-D volume)");
+  VolumeGeometry dims;
+  dims.dimensions = std::min(dim0, 3);
+  for (int a = 4; a <= dim0; ++a)
+    if (i16(40 + 2 * size_t(a)) > 1) dims.dimensions = dim0;
+  checkVolumeGeometry(path, byte(40), dims, limits);
+  dims.sizes = {double(i16(42)), double(i16(44)), double(i16(46))};
+  checkVolumeGeometry(path, byte(42), dims, limits);
+  // pixdim[1..3]: the sign is the qfac's business and 0 is read as 1, so only the magnitude counts.
+  VolumeGeometry spacing;
+  for (size_t a = 1; a <= 3; ++a) {
+    const double p = std::fabs(f32(76 + 4 * a));
+    spacing.spacing.push_back(p == 0 ? 1.0 : p);
+  }
+  checkVolumeGeometry(path, byte(80), spacing, limits);
+  if (i16(252) > 0) {
+    VolumeGeometry q;
+    q.origin = {f32(268), f32(272), f32(276)};
+    checkVolumeGeometry(path, byte(268), q, limits);
+    const double b = f32(256), c = f32(260), d = f32(264);
+    if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d) || b * b + c * c + d * d > 1 + 1e-3)
+      throw InputError(path, byte(256), "quatern_b/c/d: expected a finite unit quaternion (b² + c² + d² ≤ 1)");
+  }
+  if (i16(254) > 0) {
+    VolumeGeometry s;
+    s.origin = {f32(292), f32(308), f32(324)};
+    checkVolumeGeometry(path, byte(280), s, limits);
+    for (size_t a = 0; a < 3; ++a) {
+      double n2 = 0;
+      for (size_t r = 0; r < 3; ++r) n2 += f32(280 + 16 * r + 4 * a) * f32(280 + 16 * r + 4 * a);
+      VolumeGeometry col;
+      col.spacing = {std::sqrt(n2), 1, 1};
+      checkVolumeGeometry(path, byte(280), col, limits);
+    }
+  }
+  const double offset = f32(108);
+  const uint64_t bytes = sizeOf(path);
+  const uint64_t start = !gz && offset >= 348 && offset < double(bytes) ? uint64_t(offset) : 0;
+  checkVoxelsFitFile(path, byte(42), product(dims.sizes), bytes - start, gz, limits);
+}
+
+/// VTK legacy structured points: four fixed lines, then DIMENSIONS, SPACING (or ASPECT_RATIO) and
+/// ORIGIN before POINT_DATA.
+void checkVtk(const std::string& path, const VolumeLimits& limits) {
+  const std::string h = head(path, 65536);
+  std::istringstream in(h);
+  int line = 0;
+  uint64_t headerEnd = 0;
+  std::vector<double> sizes;
+  bool ended = false;
+  for (std::string text; std::getline(in, text);) {
+    ++line;
+    headerEnd += text.size() + 1;
+    std::istringstream words(text);
+    std::string key;
+    words >> key;
+    if (key.empty()) continue;
+    key = lower(key);
+    const Field f{text.substr(std::min(text.size(), text.find_first_not_of(" \t") + key.size())), line};
+    if (key == "dataset" && lower(trim(f.value)) != "structured_points") return;  // ITK refuses the rest
+    VolumeGeometry g;
+    if (key == "dimensions") {
+      checkSizes(path, f, "DIMENSIONS", 3, limits, sizes);
+    } else if (key == "spacing" || key == "aspect_ratio") {
+      g.spacing = numbers(path, "SPACING", f);
+      checkAt(path, line, g, limits);
+    } else if (key == "origin") {
+      g.origin = numbers(path, "ORIGIN", f);
+      checkAt(path, line, g, limits);
+    } else if (key == "point_data" || key == "cell_data") {
+      ended = true;
+      break;
+    }
+  }
+  // ASCII samples take at least two bytes each, binary at least one.
+  if (ended && !sizes.empty())
+    checkVoxelsFitFile(path, at(line), product(sizes), sizeOf(path) - std::min(sizeOf(path), headerEnd), false,
+                       limits);
+}
+
+}  // namespace
+
+void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits) {
+  const std::string l = lower(path);
+  if (endsWith(l, ".mha") || endsWith(l, ".mhd")) checkMetaImage(path, limits);
+  else if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr")) checkNrrd(path, limits);
+  else if (endsWith(l, ".nii")) checkNifti(path, false, limits);
+  else if (endsWith(l, ".nii.gz")) checkNifti(path, true, limits);
+  else if (endsWith(l, ".vtk")) checkVtk(path, limits);
+}
+
+}  // namespace kinvis
