@@ -1,6 +1,7 @@
 // Every file in tests/io/regressions/ (inputs that once crashed, hung or printed library warnings,
 // issue 18) replayed through the kinvis program: exit code 2, exactly one line on stderr naming the
-// file, nothing on stdout, and no output file left. A new finding is added by dropping a file there.
+// file, nothing on stdout, and no output file left. A new finding is added by dropping a file
+// there.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -32,8 +33,8 @@ std::string slurp(const fs::path& p) {
 
 Outcome runKinvis(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "timeout -s KILL 60 '" KINVIS_EXE "' " + args + " > '" + out.string() + "' 2> '" +
-                          err.string() + "'";
+  const std::string cmd = "timeout -s KILL 60 '" KINVIS_EXE "' " + args + " > '" + out.string() +
+                          "' 2> '" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Outcome o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -71,7 +72,8 @@ TEST(RegressionReplay, EveryFileIsOneLineAndExitCodeTwo) {
     EXPECT_TRUE(info.out.empty()) << info.out;
     const fs::path png = dir / "out.png";
     fs::remove(png);
-    const Outcome render = runKinvis("render '" + input.string() + "' -o '" + png.string() + "'", dir);
+    const Outcome render =
+        runKinvis("render '" + input.string() + "' -o '" + png.string() + "'", dir);
     expectOneLineError(render, file, "render");
     EXPECT_FALSE(fs::exists(png)) << file;
   }

@@ -31,10 +31,12 @@ kinvis::ScalarVolume ramp() {
   return v;
 }
 
-fs::path handNrrd(const fs::path& dir, const std::string& name, const std::string& type, size_t bytesPer) {
+fs::path handNrrd(const fs::path& dir, const std::string& name, const std::string& type,
+                  size_t bytesPer) {
   const fs::path p = dir / name;
   std::ofstream out(p, std::ios::binary);
-  out << "NRRD0004\ntype: " << type << "\ndimension: 3\nsizes: 4 5 6\nencoding: raw\nendian: little\n\n";
+  out << "NRRD0004\ntype: " << type
+      << "\ndimension: 3\nsizes: 4 5 6\nencoding: raw\nendian: little\n\n";
   for (int i = 0; i < 4 * 5 * 6; ++i)
     for (size_t b = 0; b < bytesPer; ++b) out.put(char(b == 0 ? i % 7 : 0));
   return p;

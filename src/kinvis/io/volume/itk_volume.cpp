@@ -65,10 +65,23 @@ std::string storedTypeName(const itk::ImageIOBase& io) {
   using C = itk::IOComponentEnum;
   const std::string bits = std::to_string(8 * io.GetComponentSize());
   switch (io.GetComponentType()) {
-    case C::UCHAR: case C::USHORT: case C::UINT: case C::ULONG: case C::ULONGLONG: return "uint" + bits;
-    case C::CHAR: case C::SHORT: case C::INT: case C::LONG: case C::LONGLONG: return "int" + bits;
-    case C::FLOAT: case C::DOUBLE: return "float" + bits;
-    default: return "";
+    case C::UCHAR:
+    case C::USHORT:
+    case C::UINT:
+    case C::ULONG:
+    case C::ULONGLONG:
+      return "uint" + bits;
+    case C::CHAR:
+    case C::SHORT:
+    case C::INT:
+    case C::LONG:
+    case C::LONGLONG:
+      return "int" + bits;
+    case C::FLOAT:
+    case C::DOUBLE:
+      return "float" + bits;
+    default:
+      return "";
   }
 }
 

@@ -24,7 +24,8 @@ struct Field {
 };
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return s;
 }
 
@@ -58,13 +59,16 @@ std::string sibling(const std::string& path, const std::string& name) {
   return p.is_absolute() ? name : (std::filesystem::path(path).parent_path() / p).string();
 }
 
-std::string at(int line) { return "line " + std::to_string(line); }
+std::string at(int line) {
+  return "line " + std::to_string(line);
+}
 
 /// The numbers of a field's value; `(),` count as spaces (NRRD vectors). Throws for a word that is
 /// not a number (strtod reads nan and inf, which the geometry check then refuses).
 std::vector<double> numbers(const std::string& path, const std::string& key, const Field& f) {
   std::string text = f.value;
-  std::replace_if(text.begin(), text.end(), [](char c) { return c == '(' || c == ')' || c == ','; }, ' ');
+  std::replace_if(
+      text.begin(), text.end(), [](char c) { return c == '(' || c == ')' || c == ','; }, ' ');
   std::istringstream in(text);
   std::vector<double> out;
   for (std::string word; in >> word;) {
@@ -156,11 +160,12 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   const bool compressed = comp && lower(trim(comp->value)) == "true";
   const std::string name = trim(data->value);
   if (name == "LOCAL")
-    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(path) - std::min(sizeOf(path), headerEnd),
+    checkVoxelsFitFile(path, at(data->line), product(sizes),
+                       sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed, limits);
+  else if (name != "LIST" && name.find('%') == std::string::npos &&
+           name.find(' ') == std::string::npos && std::filesystem::exists(sibling(path, name)))
+    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)),
                        compressed, limits);
-  else if (name != "LIST" && name.find('%') == std::string::npos && name.find(' ') == std::string::npos &&
-           std::filesystem::exists(sibling(path, name)))
-    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)), compressed, limits);
 }
 
 /// NRRD: a magic line, then `key: value` lines up to a blank line.
@@ -205,7 +210,8 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     g.origin = numbers(path, "space origin", *f);
     checkAt(path, f->line, g, limits);
   }
-  if (const Field* f = get("space directions"); f && lower(f->value).find("none") == std::string::npos) {
+  if (const Field* f = get("space directions");
+      f && lower(f->value).find("none") == std::string::npos) {
     const std::vector<double> v = numbers(path, "space directions", *f);
     if (v.size() != 9)
       throw InputError(path, at(f->line), "space directions: expected 3 vectors of 3 numbers");
@@ -218,7 +224,8 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
       g.spacing[size_t(a)] = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
       for (int r = 0; r < 3; ++r) g.direction[size_t(3 * r + a)] = c[r] / g.spacing[size_t(a)];
     }
-    if (std::all_of(g.spacing.begin(), g.spacing.end(), [&](double s) { return s >= limits.minSpacing; }))
+    if (std::all_of(g.spacing.begin(), g.spacing.end(),
+                    [&](double s) { return s >= limits.minSpacing; }))
       checkAt(path, f->line, g, limits);
     else
       checkAt(path, f->line, VolumeGeometry{3, {}, g.spacing, {}, {}}, limits);
@@ -231,13 +238,14 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
   const Field* data = get("data file") ? get("data file") : get("datafile");
   if (data) {
     const std::string name = trim(data->value);
-    if (name.find("LIST") == 0 || name.find('%') != std::string::npos || name.find(' ') != std::string::npos ||
-        !std::filesystem::exists(sibling(path, name)))
+    if (name.find("LIST") == 0 || name.find('%') != std::string::npos ||
+        name.find(' ') != std::string::npos || !std::filesystem::exists(sibling(path, name)))
       return;
-    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)), compressed, limits);
+    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)),
+                       compressed, limits);
   } else if (ended) {
-    checkVoxelsFitFile(path, at(line), product(sizes), sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed,
-                       limits);
+    checkVoxelsFitFile(path, at(line), product(sizes),
+                       sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed, limits);
   }
 }
 
@@ -257,7 +265,8 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
     std::memcpy(hdr, h.data(), got);
   }
   if (got < sizeof hdr)
-    throw InputError(path, "byte " + std::to_string(got), "file is truncated: expected a 348-byte NIfTI header");
+    throw InputError(path, "byte " + std::to_string(got),
+                     "file is truncated: expected a 348-byte NIfTI header");
   int32_t sizeofHdr;
   std::memcpy(&sizeofHdr, hdr, 4);
   const bool swap = sizeofHdr != 348;
@@ -279,7 +288,8 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
   // dim[0] axes; 4-D and up count as 3-D only when every axis past the third has one sample.
   const int dim0 = i16(40);
   if (dim0 < 1 || dim0 > 7)
-    throw InputError(path, byte(40), "dim[0] = " + std::to_string(dim0) + ": expected 3 (a 3-D volume)");
+    throw InputError(path, byte(40),
+                     "dim[0] = " + std::to_string(dim0) + ": expected 3 (a 3-D volume)");
   VolumeGeometry dims;
   dims.dimensions = std::min(dim0, 3);
   for (int a = 4; a <= dim0; ++a)
@@ -299,8 +309,10 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
     q.origin = {f32(268), f32(272), f32(276)};
     checkVolumeGeometry(path, byte(268), q, limits);
     const double b = f32(256), c = f32(260), d = f32(264);
-    if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d) || b * b + c * c + d * d > 1 + 1e-3)
-      throw InputError(path, byte(256), "quatern_b/c/d: expected a finite unit quaternion (b² + c² + d² ≤ 1)");
+    if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d) ||
+        b * b + c * c + d * d > 1 + 1e-3)
+      throw InputError(path, byte(256),
+                       "quatern_b/c/d: expected a finite unit quaternion (b² + c² + d² ≤ 1)");
   }
   if (i16(254) > 0) {
     VolumeGeometry s;
@@ -337,8 +349,10 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
     words >> key;
     if (key.empty()) continue;
     key = lower(key);
-    const Field f{text.substr(std::min(text.size(), text.find_first_not_of(" \t") + key.size())), line};
-    if (key == "dataset" && lower(trim(f.value)) != "structured_points") return;  // ITK refuses the rest
+    const Field f{text.substr(std::min(text.size(), text.find_first_not_of(" \t") + key.size())),
+                  line};
+    if (key == "dataset" && lower(trim(f.value)) != "structured_points")
+      return;  // ITK refuses the rest
     VolumeGeometry g;
     if (key == "dimensions") {
       checkSizes(path, f, "DIMENSIONS", 3, limits, sizes);
@@ -355,19 +369,24 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
   }
   // ASCII samples take at least two bytes each, binary at least one.
   if (ended && !sizes.empty())
-    checkVoxelsFitFile(path, at(line), product(sizes), sizeOf(path) - std::min(sizeOf(path), headerEnd), false,
-                       limits);
+    checkVoxelsFitFile(path, at(line), product(sizes),
+                       sizeOf(path) - std::min(sizeOf(path), headerEnd), false, limits);
 }
 
 }  // namespace
 
 void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits) {
   const std::string l = lower(path);
-  if (endsWith(l, ".mha") || endsWith(l, ".mhd")) checkMetaImage(path, limits);
-  else if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr")) checkNrrd(path, limits);
-  else if (endsWith(l, ".nii")) checkNifti(path, false, limits);
-  else if (endsWith(l, ".nii.gz")) checkNifti(path, true, limits);
-  else if (endsWith(l, ".vtk")) checkVtk(path, limits);
+  if (endsWith(l, ".mha") || endsWith(l, ".mhd"))
+    checkMetaImage(path, limits);
+  else if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr"))
+    checkNrrd(path, limits);
+  else if (endsWith(l, ".nii"))
+    checkNifti(path, false, limits);
+  else if (endsWith(l, ".nii.gz"))
+    checkNifti(path, true, limits);
+  else if (endsWith(l, ".vtk"))
+    checkVtk(path, limits);
 }
 
 }  // namespace kinvis

@@ -11,21 +11,22 @@ namespace kinvis {
 
 /// Limits on a volume's geometry, world units and voxels.
 struct VolumeLimits {
-  double minSpacing = 1e-9;       ///< smallest spacing accepted, world units per voxel
-  double maxSpacing = 1e6;        ///< largest spacing accepted, world units per voxel
-  double maxOrigin = 1e6;         ///< largest |origin| coordinate, world units (1e9 stalls the render)
-  double orthonormalTol = 1e-3;   ///< largest |D^T D - I| entry of the direction matrix
+  double minSpacing = 1e-9;  ///< smallest spacing accepted, world units per voxel
+  double maxSpacing = 1e6;   ///< largest spacing accepted, world units per voxel
+  double maxOrigin = 1e6;    ///< largest |origin| coordinate, world units (1e9 stalls the render)
+  double orthonormalTol = 1e-3;     ///< largest |D^T D - I| entry of the direction matrix
   uint64_t maxVoxels = 1ull << 32;  ///< largest voxel count (16 GiB as float samples)
-  uint64_t maxCompression = 1100;   ///< voxels per stored byte a compressed file can hold (gzip: ~1032)
+  uint64_t maxCompression =
+      1100;  ///< voxels per stored byte a compressed file can hold (gzip: ~1032)
 };
 
 /// A header's geometry as read (any of the fields may be empty when the header omits it).
 struct VolumeGeometry {
-  int dimensions = 3;              ///< dimension count the header declares
-  std::vector<double> sizes;       ///< samples per axis
-  std::vector<double> spacing;     ///< world units per voxel, per axis
-  std::vector<double> origin;      ///< world position of voxel 0
-  std::vector<double> direction;   ///< 3x3, row-major, columns = world directions of the axes
+  int dimensions = 3;             ///< dimension count the header declares
+  std::vector<double> sizes;      ///< samples per axis
+  std::vector<double> spacing;    ///< world units per voxel, per axis
+  std::vector<double> origin;     ///< world position of voxel 0
+  std::vector<double> direction;  ///< 3x3, row-major, columns = world directions of the axes
 };
 
 /// Throws InputError(path, where, ...) unless the geometry has 3 dimensions, whole positive sizes
@@ -36,8 +37,8 @@ void checkVolumeGeometry(const std::string& path, const std::string& where, cons
 
 /// Throws InputError(path, where, ...) when `voxels` samples of at least one byte each cannot fit
 /// in `storedBytes` bytes (times limits.maxCompression when compressed).
-void checkVoxelsFitFile(const std::string& path, const std::string& where, double voxels, uint64_t storedBytes,
-                        bool compressed, const VolumeLimits& limits = {});
+void checkVoxelsFitFile(const std::string& path, const std::string& where, double voxels,
+                        uint64_t storedBytes, bool compressed, const VolumeLimits& limits = {});
 
 /// Parses the header of a MetaImage (.mha .mhd), NRRD (.nrrd .nhdr), NIfTI-1 (.nii .nii.gz) or
 /// VTK legacy (.vtk) file and checks its geometry and sizes against the file's length before ITK
