@@ -171,10 +171,10 @@ void runBake(BakeCli cli) {
   const ViewConvention view = viewConventionOf(input);
   SimulationCli sized = cli.sim;
   float particleSize = 0;
-  const std::string chosen =
-      applyParticleDefaults(sized, particleSize, *input.domain,
-                            startCamera(input, cli.camera, float(kBakeViewWidth) / kBakeViewHeight)
-                                .view(kBakeViewWidth, kBakeViewHeight));
+  const Camera playCamera = startCamera(input, cli.camera, float(kBakeViewWidth) / kBakeViewHeight);
+  sized.down = -playCamera.up;
+  const std::string chosen = applyParticleDefaults(sized, particleSize, *input.domain,
+                                                   playCamera.view(kBakeViewWidth, kBakeViewHeight));
   auto sim = makeSimulation(sized, input.domain);
   if (!chosen.empty()) log::info(chosen);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);

@@ -9,6 +9,9 @@
 #include "kinvis/core/timer.hpp"
 #include "metrics_json.hpp"
 #include "sim_options.hpp"
+#ifdef KINVIS_HAVE_RENDER
+#include "start_view.hpp"
+#endif
 
 namespace kinvis::app {
 
@@ -55,8 +58,13 @@ void runSimulate(const SimulateCli& cli) {
   std::unique_ptr<TrackWriter> tracks;
   if (!cli.tracks.empty()) tracks = std::make_unique<TrackWriter>(cli.tracks);
 
-  auto domain = loadDomain(cli.sim);
-  auto sim = makeSimulation(cli.sim, domain);
+  const LoadedInput input = loadInput(cli.sim);
+  SimulationCli simCli = cli.sim;
+#ifdef KINVIS_HAVE_RENDER
+  simCli.down = -startCamera(input, "", 1.0f).up;  // down of the view `render` would start with
+#endif
+  auto domain = input.domain;
+  auto sim = makeSimulation(simCli, domain);
   if (tracks) tracks->record(0, sim->particles());
   double seconds = 0;
   for (uint64_t s = 1; s <= cli.steps; ++s) {

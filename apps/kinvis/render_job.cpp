@@ -9,6 +9,7 @@
 #include "kinvis/core/log.hpp"
 #include "kinvis/core/timer.hpp"
 #include "kinvis/look/appearance.hpp"
+#include "kinvis/particles/metrics.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/particles/volume_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
@@ -56,7 +57,8 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--volume-opacity", cli.volumeOpacity, "multiplies every TF opacity (default 1)")
       ->check(CLI::Range(0.0, 100.0))->group(volume);
   cmd.add_option("--view-budget", cli.viewBudget,
-                 "zoom-aware budget (Sec. VIII): particles outside the view are moved into it: on|off")
+                 "zoom-aware budget (Sec. VIII): particles outside the view or on the hidden side "
+                 "are moved into view: on|off (default on)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--metrics", cli.metrics, "write the metrics JSON of the final state (as `simulate` does)");
   addSurfaceTextureOptions(cmd, cli.texture);
@@ -121,9 +123,11 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   const auto& domain = input.domain;
   const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
   checkSurfaceTexture(cli.texture, surface != nullptr);
+  checkColorModes(style.colorModes, surface != nullptr, "--color");
   const Box3 box = domain->bounds();
   const Camera camera = startCamera(input, cli.camera, float(width) / float(height));
   SimulationCli sized = simCli;  // --particles and --particle-size from the first view if not given
+  sized.down = -camera.up;       // the orbit turns about up, so down stays down the screen
   style.sizePixels = cli.particleSize;
   const std::string chosen =
       applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
@@ -198,6 +202,12 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
     lookAt(view);
     renderer.render(view, settings, instances, box.diagonal(), image);
     if (viewBudget) budget(view);
+    if (f == frames - 1 && drawParticles) {  // the depth of this frame is still bound
+      result.inViewFraction = fractionInView(
+          sim->particles(), ViewRegion(view, 0.0f, readDepth(width, height), 0.01f * box.diagonal()));
+      const Vec3f screenUp(view.viewFromWorld(1, 0), view.viewFromWorld(1, 1), view.viewFromWorld(1, 2));
+      result.screenDownFlow = meanDirectionAlong(sim->particles(), -screenUp);
+    }
     onFrame(image);
     progress.update(f + 1);
   }
@@ -238,9 +248,13 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
                                              for (auto& sink : sinks) sink->write(image);
                                            });
     for (auto& sink : sinks) sink->finish();
-    if (!cli.metrics.empty())
-      writeFileAtomic(cli.metrics, metricsJson(measure(*result.simulation), *result.simulation,
-                                               result.stepSeconds).dump(2) + "\n");
+    if (!cli.metrics.empty()) {
+      nlohmann::json j = metricsJson(measure(*result.simulation), *result.simulation, result.stepSeconds);
+      j["in_view_fraction"] = result.inViewFraction;  // as the viewer writes it
+      j["view_budget"] = cli.viewBudget == "on";
+      j["screen_down_flow"] = result.screenDownFlow;
+      writeFileAtomic(cli.metrics, j.dump(2) + "\n");
+    }
   } catch (const Interrupted&) {
     sinks.clear();  // stops ffmpeg and removes the temporary files
     std::fprintf(stderr, "\nkinvis: interrupted; no output written\n");

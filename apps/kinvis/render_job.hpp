@@ -34,7 +34,7 @@ struct RenderCli {
   std::string tf;                  ///< volume rendering TF: file or preset; "" = by input
   float volumeStep = 1.0f;         ///< ray step in voxels
   float volumeOpacity = 1.0f;      ///< multiplies the TF's opacity
-  std::string viewBudget = "off";  ///< zoom-aware budget (Sec. VIII): on|off
+  std::string viewBudget = "on";   ///< zoom-aware budget (Sec. VIII): on|off
   std::string metrics;             ///< metrics JSON of the final state ("" = none)
   SurfaceTextureCli texture;       ///< --surface-texture and its parameters (Sec. VIII)
 };
@@ -72,6 +72,12 @@ RenderLook parseRenderLook(const RenderCli& cli, const std::string& input);
 struct SequenceResult {
   std::unique_ptr<Simulation> simulation;
   double stepSeconds = 0;  ///< wall time of stepping only
+  /// Fraction of the particles in the last frame's view and not hidden by the drawn surface, in
+  /// [0, 1] (the viewer's in_view_fraction; 0 without particles).
+  double inViewFraction = 0;
+  /// Mean of the particles' unit directions along the last frame's screen down (world vector of
+  /// the image's -y axis), in [-1, 1]: > 0 when they run down the screen.
+  double screenDownFlow = 0;
 };
 /// Simulates and renders `frames` frames of width x height pixels (warm-up, orbit, view budget as
 /// `cli` says), handing each to `onFrame`. With drawParticles false the scene is drawn alone and

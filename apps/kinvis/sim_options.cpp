@@ -31,7 +31,8 @@ void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
   cmd.add_option("--pcd", cli.pcd, "principal-curvature-direction weight k_c (Eq. 2), enables the rule")
       ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--flock", cli.flock, "flocking weight k_f (Eq. 3), enables the rule")->check(CLI::Range(0.0, 1.0));
-  cmd.add_option("--prefer", cli.prefer, "preferred direction X,Y,Z:K (Eq. 4), enables the rule");
+  cmd.add_option("--prefer", cli.prefer, "preferred direction (Eq. 4), enables the rule: X,Y,Z:K (world) or down:K (down the view, "
+                 "the default direction)");
   cmd.add_option("--repel", cli.repel, "magnetic repulsion weight (Sec. IV-D), enables the rule")
       ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--density", cli.density, "density control by lifetimes: on|off")
@@ -148,14 +149,17 @@ std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli) { return load
 namespace {
 
 void applyPrefer(Simulation& sim, const std::string& text) {
-  const std::string expected = "X,Y,Z:K, e.g. 0,0,-1:0.1";
+  const std::string expected = "X,Y,Z:K (world) or down:K (down the view), e.g. down:0.1";
   const auto colon = text.find(':');
-  const auto xyz = splitList(text.substr(0, colon), ',');
-  if (xyz.size() != 3) throw InputError("--prefer", "", "'" + text + "': expected " + expected);
   auto* rule = static_cast<PreferRule*>(sim.rule("prefer"));
-  rule->x = parseFloat(xyz[0], "--prefer", expected);
-  rule->y = parseFloat(xyz[1], "--prefer", expected);
-  rule->z = parseFloat(xyz[2], "--prefer", expected);
+  const bool down = text.substr(0, colon) == "down";  // makeSimulation already set the view's down
+  const auto xyz = splitList(text.substr(0, colon), ',');
+  if (!down && xyz.size() != 3) throw InputError("--prefer", "", "'" + text + "': expected " + expected);
+  if (!down) {
+    rule->x = parseFloat(xyz[0], "--prefer", expected);
+    rule->y = parseFloat(xyz[1], "--prefer", expected);
+    rule->z = parseFloat(xyz[2], "--prefer", expected);
+  }
   if (Vec3f(rule->x, rule->y, rule->z).norm() == 0)
     throw InputError("--prefer", "", "the preferred direction is zero; expected " + expected);
   if (colon != std::string::npos) {
@@ -200,6 +204,9 @@ std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli, std::shared
 
   // DESIGN.md: with no rule options, pcd, flock, repel and density are on, prefer only with
   // --prefer; --rules names exactly the rules to run; a weight option turns its rule on.
+  // Sec. IV-C's water running down the shape: "down" is down the screen, not a fixed world axis.
+  auto* prefer = static_cast<PreferRule*>(sim->rule("prefer"));
+  prefer->x = cli.down.x(), prefer->y = cli.down.y(), prefer->z = cli.down.z();
   if (!cli.rules.empty()) sim->setEnabledRules(splitList(cli.rules, ','));
   if (cli.pcd) static_cast<PcdRule*>(sim->rule("pcd"))->k = *cli.pcd, sim->rule("pcd")->enabled = true;
   if (cli.flock) static_cast<FlockRule*>(sim->rule("flock"))->k = *cli.flock, sim->rule("flock")->enabled = true;

@@ -25,7 +25,10 @@ struct SimulationCli {
   uint64_t seed = 1;
   float speed = 0;          ///< world units per step; 0 = relative to the mean spacing
   std::optional<float> pcd, flock, repel;  ///< rule weights (giving one enables the rule)
-  std::string prefer;       ///< "X,Y,Z:K"
+  std::string prefer;       ///< "X,Y,Z:K" (world) or "down[:K]" (minus the view's up)
+  /// World direction "down" means for --prefer down and the prefer rule's default direction:
+  /// minus the up of the view the command starts with (render, view, bake set it; +Y up else).
+  Vec3f down{0, -1, 0};
   std::string density;      ///< "on" | "off" | "" (default)
   std::string rules;        ///< comma list or "none"; "" = defaults
   std::vector<std::string> sets;  ///< --set RULE.PARAM=VALUE

@@ -10,12 +10,8 @@
 
 namespace kinvis::app {
 
-/// The render options' defaults in the viewer: those of `render`, with --view-budget on.
-inline RenderCli viewerDefaults() {
-  RenderCli cli;
-  cli.viewBudget = "on";
-  return cli;
-}
+/// The render options' defaults in the viewer: those of `render` (--view-budget on in both).
+inline RenderCli viewerDefaults() { return RenderCli{}; }
 
 /// Values of the `view` options as parsed.
 struct ViewCli {

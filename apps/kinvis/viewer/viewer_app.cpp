@@ -73,7 +73,9 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   WindowContext::requireDisplay();
   input_ = loadInput(cli.sim);  // before the window: a bad file fails without a flash
   box_ = input_.domain->bounds();
-  checkSurfaceTexture(cli.render.texture, dynamic_cast<const SurfaceDomain*>(input_.domain.get()) != nullptr);
+  const bool isSurface = dynamic_cast<const SurfaceDomain*>(input_.domain.get()) != nullptr;
+  checkSurfaceTexture(cli.render.texture, isSurface);
+  checkColorModes(parseColorModes(cli.render.color, "--color"), isSurface, "--color");
 
   window_ = std::make_unique<WindowContext>(width, height, "kinvis view - " + cli.sim.input,
                                             /*vsync=*/frameLimit_ == 0);
@@ -119,6 +121,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
       box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f, viewConventionOf(input_));
   // --particles and --particle-size from the start view if not given.
   SimulationCli simCli = cli.sim;
+  simCli.down = -camera_->camera().up;  // the turntable keeps its up: "prefer" runs down the screen
   float particleSize = cli.render.particleSize;
   const std::string chosen = applyParticleDefaults(simCli, particleSize, *input_.domain,
                                                    camera_->view(std::max(w, 8), std::max(h, 8)));

@@ -65,6 +65,12 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
   return modes;
 }
 
+void checkColorModes(uint32_t modes, bool isSurface, const std::string& option) {
+  if ((modes & kColorGradient) && isSurface)
+    throw InputError(option, "", "'gradient' colours by a volume's gradient magnitude and a mesh has "
+                                 "none; use curvature (|k1|) on meshes");
+}
+
 Vec3f parseColor(const std::string& text, const std::string& option) {
   static const std::map<std::string, Vec3f> names{
       {"orange", {1.0f, 0.52f, 0.08f}}, {"white", {1, 1, 1}},          {"black", {0, 0, 0}},

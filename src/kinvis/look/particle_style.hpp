@@ -46,6 +46,10 @@ ParticleShape parseParticleShape(const std::string& text, const std::string& opt
 std::string particleShapeName(ParticleShape shape);
 /// Parses a '+'- or comma-separated list of constant, lighting, direction, curvature, gradient.
 uint32_t parseColorModes(const std::string& text, const std::string& option);
+/// Checks that colour `modes` have the quantities they colour by: gradient (the volume's gradient
+/// magnitude) needs a volume input, so on a surface it throws InputError(option, ...) instead of
+/// silently giving one flat colour.
+void checkColorModes(uint32_t modes, bool isSurface, const std::string& option);
 /// Parses a colour: "#rrggbb", "R,G,B" in [0,1], or a name (orange, white, black, red, ...).
 Vec3f parseColor(const std::string& text, const std::string& option);
 
