@@ -39,6 +39,10 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--color", cli.color,
                  "particle colour modes, combined with '+': constant, lighting (Gooch warm/cool), "
                  "direction (toward the viewer warmer), curvature, gradient, view (dark toward silhouettes)");
+  cmd.add_option("--color-smoothing", cli.colorSmoothing,
+                 "weight of each frame's particle colour against the previous one, (0, 1]; 1 = no "
+                 "smoothing (default 0.35)")
+      ->check(CLI::Range(0.01, 1.0));
   cmd.add_option("--particle-color", cli.particleColor, "base particle colour: #rrggbb, R,G,B or a name");
   cmd.add_option("--shape", cli.shape, "particle shape: point, perspective, density, disc, stroke");
   cmd.add_option("--particle-size", cli.particleSize,
@@ -101,6 +105,7 @@ RenderLook parseRenderLook(const RenderCli& cli, const std::string& input) {
   style.shape = parseParticleShape(cli.shape, "--shape");
   style.colorModes = parseColorModes(cli.color, "--color");
   if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
+  style.colorBlend = cli.colorSmoothing;
   style.sizePixels = cli.particleSize > 0 ? cli.particleSize : kDefaultParticleSize;
   SceneSettings& settings = look.settings;
   settings.shape = style.shape;

@@ -76,6 +76,14 @@ TEST(CliBatchDefaults, PreferRulesDefaultDirectionIsDownTheView) {
   EXPECT_GT(m["screen_down_flow"].get<double>(), 0.4);
 }
 
+TEST(CliBatchDefaults, ColourSmoothingIsAnOptionInItsRange) {
+  EXPECT_TRUE(renderMetrics("smoothing", "builtin:sphere?n=8 --particles 100 --warmup 2 "
+                                         "--color lighting --color-smoothing 1").is_object());
+  const Result r = kinvis("render builtin:sphere?n=8 --color-smoothing 0 -o x.png");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--color-smoothing"), std::string::npos) << r.output;
+}
+
 TEST(CliBatchDefaults, GradientColourOnAMeshIsAnErrorOfOneLine) {
   const fs::path dir = ::kinvis::test::freshDir("cli_batch_defaults_gradient");
   const Result r = kinvis("render builtin:sphere?n=8 --particles 100 --warmup 0 --size 64x48 "

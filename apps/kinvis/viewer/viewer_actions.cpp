@@ -63,7 +63,7 @@ std::string colorModesText(uint32_t modes) {
 const std::vector<std::string> kLiveKeys{
     "input",         "particles",  "seed",          "speed", "lifetime",       "flock-radius",
     "repel-radius",  "rules",      "pcd",           "flock", "prefer",         "repel",
-    "density",       "set",        "camera",        "color", "particle-color", "shape",
+    "density",       "set",        "camera",        "color", "particle-color", "color-smoothing", "shape",
     "particle-size", "background", "surface-color", "gooch", "surface-texture", "size",           "steps-per-frame",
     "view-budget",   "tf",         "preset",        "help"};
 
@@ -228,6 +228,7 @@ void Viewer::savePreset(const std::string& path) {
   w.table("appearance");
   w.value("color", colorModesText(live_.style.colorModes));
   w.value("particle-color", colorText(live_.style.color));
+  w.value("color-smoothing", live_.style.colorBlend);
   w.value("shape", particleShapeName(live_.style.shape));
   w.value("particle-size", live_.style.sizePixels);
   w.value("background", colorText(live_.scene.background));

@@ -34,6 +34,7 @@ void parseLook(const RenderCli& cli, ParticleStyle& style, SceneSettings& settin
   style.shape = parseParticleShape(cli.shape, "--shape");
   style.colorModes = parseColorModes(cli.color, "--color");
   if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
+  style.colorBlend = cli.colorSmoothing;
   style.sizePixels = cli.particleSize > 0 ? cli.particleSize : kDefaultParticleSize;
   settings.shape = style.shape;
   if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");

@@ -89,6 +89,7 @@ void Viewer::drawPanel() {
     changed |= ImGui::CheckboxFlags("gradient", &modes, kColorGradient);
     live_.style.colorModes = uint32_t(modes);
     changed |= ImGui::ColorEdit3("particle colour", live_.style.color.data());
+    changed |= ImGui::SliderFloat("colour smoothing", &live_.style.colorBlend, 0.01f, 1.0f, "%.2f");
     int shape = int(live_.style.shape);
     if (ImGui::Combo("shape", &shape, kShapes, int(std::size(kShapes)))) {
       live_.style.shape = live_.scene.shape = ParticleShape(shape);

@@ -101,8 +101,14 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
     }
     const float nl = normal.dot(view.lightDir);
     if (style_.colorModes & kColorLighting) {
-      // Gooch et al.: hue from cool (unlit) to warm (lit), intensity left for the highlights.
-      const float kw = 0.5f * (1.0f + nl);
+      // Gooch et al. (Sec. IV-E): hue from cool (unlit) to warm (lit), intensity left for the
+      // highlights. Their light is not at the eye: with the camera's key light nearly behind the
+      // viewer every visible normal faces it and the whole shape reads warm. So the Gooch light
+      // is the key light's direction across the picture plane (upper left), and warm to cool
+      // spans the visible side.
+      Vec3f across = view.lightDir - view.lightDir.dot(toEye) * toEye;
+      across = across.squaredNorm() > 1e-8f ? Vec3f(across.normalized()) : view.lightDir;
+      const float kw = 0.5f * (1.0f + normal.dot(across));
       const Vec3f cool = Vec3f(0.0f, 0.0f, 0.45f) + 0.3f * c;
       const Vec3f warm = Vec3f(0.45f, 0.45f, 0.0f) + 0.6f * c;
       c = kw * warm + (1.0f - kw) * cool;
