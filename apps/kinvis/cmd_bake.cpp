@@ -173,8 +173,8 @@ void runBake(BakeCli cli) {
   float particleSize = 0;
   const Camera playCamera = startCamera(input, cli.camera, float(kBakeViewWidth) / kBakeViewHeight);
   sized.down = -playCamera.up;
-  const std::string chosen = applyParticleDefaults(sized, particleSize, *input.domain,
-                                                   playCamera.view(kBakeViewWidth, kBakeViewHeight));
+  const std::string chosen = applyParticleDefaults(
+      sized, particleSize, *input.domain, playCamera.view(kBakeViewWidth, kBakeViewHeight));
   auto sim = makeSimulation(sized, input.domain);
   if (!chosen.empty()) log::info(chosen);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);

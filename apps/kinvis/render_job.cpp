@@ -208,9 +208,11 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
     renderer.render(view, settings, instances, box.diagonal(), image);
     if (viewBudget) budget(view);
     if (f == frames - 1 && drawParticles) {  // the depth of this frame is still bound
-      result.inViewFraction = fractionInView(
-          sim->particles(), ViewRegion(view, 0.0f, readDepth(width, height), 0.01f * box.diagonal()));
-      const Vec3f screenUp(view.viewFromWorld(1, 0), view.viewFromWorld(1, 1), view.viewFromWorld(1, 2));
+      result.inViewFraction =
+          fractionInView(sim->particles(),
+                         ViewRegion(view, 0.0f, readDepth(width, height), 0.01f * box.diagonal()));
+      const Vec3f screenUp(view.viewFromWorld(1, 0), view.viewFromWorld(1, 1),
+                           view.viewFromWorld(1, 2));
       result.screenDownFlow = meanDirectionAlong(sim->particles(), -screenUp);
     }
     onFrame(image);
@@ -254,7 +256,8 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
                                            });
     for (auto& sink : sinks) sink->finish();
     if (!cli.metrics.empty()) {
-      nlohmann::json j = metricsJson(measure(*result.simulation), *result.simulation, result.stepSeconds);
+      nlohmann::json j =
+          metricsJson(measure(*result.simulation), *result.simulation, result.stepSeconds);
       j["in_view_fraction"] = result.inViewFraction;  // as the viewer writes it
       j["view_budget"] = cli.viewBudget == "on";
       j["screen_down_flow"] = result.screenDownFlow;

@@ -27,7 +27,7 @@ struct RenderCli {
   std::string color = "constant";  ///< colour modes, '+'-combined
   std::string particleColor;       ///< base particle colour ("" = orange)
   std::string shape = "point";
-  float colorSmoothing = 0.35f;    ///< weight of a frame's colour against the last (ParticleStyle::colorBlend)
+  float colorSmoothing = 0.35f;    ///< new colour's weight per frame (ParticleStyle::colorBlend)
   float particleSize = 0;          ///< pixels; 0 = from the spacing (start_view.hpp), else 4
   std::string background;          ///< "" = dark blue-grey
   std::string surfaceColor;        ///< "" = neutral grey

@@ -31,8 +31,10 @@ void addSimulationOptions(CLI::App& cmd, SimulationCli& cli) {
   cmd.add_option("--pcd", cli.pcd, "principal-curvature-direction weight k_c (Eq. 2), enables the rule")
       ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--flock", cli.flock, "flocking weight k_f (Eq. 3), enables the rule")->check(CLI::Range(0.0, 1.0));
-  cmd.add_option("--prefer", cli.prefer, "preferred direction (Eq. 4), enables the rule: X,Y,Z:K (world) or down:K (down the view, "
-                 "the default direction)");
+  cmd.add_option(
+      "--prefer", cli.prefer,
+      "preferred direction (Eq. 4), enables the rule: X,Y,Z:K (world) or down:K (down the view, "
+      "the default direction)");
   cmd.add_option("--repel", cli.repel, "magnetic repulsion weight (Sec. IV-D), enables the rule")
       ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--density", cli.density, "density control by lifetimes: on|off")
@@ -154,7 +156,8 @@ void applyPrefer(Simulation& sim, const std::string& text) {
   auto* rule = static_cast<PreferRule*>(sim.rule("prefer"));
   const bool down = text.substr(0, colon) == "down";  // makeSimulation already set the view's down
   const auto xyz = splitList(text.substr(0, colon), ',');
-  if (!down && xyz.size() != 3) throw InputError("--prefer", "", "'" + text + "': expected " + expected);
+  if (!down && xyz.size() != 3)
+    throw InputError("--prefer", "", "'" + text + "': expected " + expected);
   if (!down) {
     rule->x = parseFloat(xyz[0], "--prefer", expected);
     rule->y = parseFloat(xyz[1], "--prefer", expected);

@@ -69,16 +69,19 @@ TEST(CliBatchDefaults, PreferDownWithoutAWeightKeepsTheDefaultWeight) {
 TEST(CliBatchDefaults, PreferRulesDefaultDirectionIsDownTheView) {
   // The direction the viewer's "prefer" switch starts with: +Y up here, so world -Z (the old
   // default) would be along the view axis, not down the screen.
-  const nlohmann::json m = renderMetrics(
-      "rule_default", "builtin:sphere?n=16 --particles 1000 --warmup 120 --rules prefer "
-                      "--set prefer.k=0.3 --camera el=0");
+  const nlohmann::json m =
+      renderMetrics("rule_default",
+                    "builtin:sphere?n=16 --particles 1000 --warmup 120 --rules prefer "
+                    "--set prefer.k=0.3 --camera el=0");
   ASSERT_TRUE(m.is_object());
   EXPECT_GT(m["screen_down_flow"].get<double>(), 0.4);
 }
 
 TEST(CliBatchDefaults, ColourSmoothingIsAnOptionInItsRange) {
-  EXPECT_TRUE(renderMetrics("smoothing", "builtin:sphere?n=8 --particles 100 --warmup 2 "
-                                         "--color lighting --color-smoothing 1").is_object());
+  EXPECT_TRUE(renderMetrics("smoothing",
+                            "builtin:sphere?n=8 --particles 100 --warmup 2 "
+                            "--color lighting --color-smoothing 1")
+                  .is_object());
   const Result r = kinvis("render builtin:sphere?n=8 --color-smoothing 0 -o x.png");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--color-smoothing"), std::string::npos) << r.output;
@@ -86,8 +89,10 @@ TEST(CliBatchDefaults, ColourSmoothingIsAnOptionInItsRange) {
 
 TEST(CliBatchDefaults, GradientColourOnAMeshIsAnErrorOfOneLine) {
   const fs::path dir = ::kinvis::test::freshDir("cli_batch_defaults_gradient");
-  const Result r = kinvis("render builtin:sphere?n=8 --particles 100 --warmup 0 --size 64x48 "
-                          "--color lighting+gradient -o '" + (dir / "x.png").string() + "'");
+  const Result r = kinvis(
+      "render builtin:sphere?n=8 --particles 100 --warmup 0 --size 64x48 "
+      "--color lighting+gradient -o '" +
+      (dir / "x.png").string() + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--color"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("gradient"), std::string::npos) << r.output;
@@ -96,8 +101,8 @@ TEST(CliBatchDefaults, GradientColourOnAMeshIsAnErrorOfOneLine) {
 }
 
 TEST(CliBatchDefaults, GradientColourOnAVolumeStillRenders) {
-  const nlohmann::json m =
-      renderMetrics("gradient_volume", "builtin:orbital?n=32 --particles 300 --warmup 5 --color gradient");
+  const nlohmann::json m = renderMetrics(
+      "gradient_volume", "builtin:orbital?n=32 --particles 300 --warmup 5 --color gradient");
   EXPECT_TRUE(m.is_object());
 }
 

@@ -29,7 +29,8 @@ std::vector<float> visibleBlueShares(const ParticleStyle& style) {
   }
   Appearance a(style);
   std::vector<ParticleInstance> out;
-  a.update(p, test::sphereFrames(p), ViewInfo{view.eye, view.lightDirWorld, view.worldPerPixel}, out);
+  a.update(p, test::sphereFrames(p), ViewInfo{view.eye, view.lightDirWorld, view.worldPerPixel},
+           out);
   std::vector<float> shares;
   for (size_t i = 0; i < p.size(); ++i) {
     if (p.position(i).dot((view.eye - p.position(i)).normalized()) < 0.2f) continue;  // hidden
@@ -49,7 +50,8 @@ TEST(GoochParticles, SpanWarmToCoolAcrossTheVisibleSide) {
   style.colorModes = kColorLighting;
   const std::vector<float> shares = visibleBlueShares(style);
   ASSERT_GT(shares.size(), 1000u);
-  // Before: 0.03 to 0.20 (the light near the eye made every visible particle warm); now 0.04 to 0.44.
+  // Before: 0.03 to 0.20 (the light near the eye made every visible particle warm); now 0.04 to
+  // 0.44.
   EXPECT_LT(quantile(shares, 0.05), 0.08);  // the lit side: yellow-orange
   EXPECT_GT(quantile(shares, 0.95), 0.35);  // the unlit side: blue
 }

@@ -63,9 +63,9 @@ std::string colorModesText(uint32_t modes) {
 const std::vector<std::string> kLiveKeys{
     "input",         "particles",  "seed",          "speed", "lifetime",       "flock-radius",
     "repel-radius",  "rules",      "pcd",           "flock", "prefer",         "repel",
-    "density",       "set",        "camera",        "color", "particle-color", "color-smoothing", "shape",
+    "density",       "set",        "camera",        "color", "particle-color", "shape",
     "particle-size", "background", "surface-color", "gooch", "surface-texture", "size",           "steps-per-frame",
-    "view-budget",   "tf",         "preset",        "help"};
+    "view-budget",   "tf",         "preset",        "help",  "color-smoothing"};
 
 }  // namespace
 

@@ -67,8 +67,9 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
 
 void checkColorModes(uint32_t modes, bool isSurface, const std::string& option) {
   if ((modes & kColorGradient) && isSurface)
-    throw InputError(option, "", "'gradient' colours by a volume's gradient magnitude and a mesh has "
-                                 "none; use curvature (|k1|) on meshes");
+    throw InputError(option, "",
+                     "'gradient' colours by a volume's gradient magnitude and a mesh has "
+                     "none; use curvature (|k1|) on meshes");
 }
 
 Vec3f parseColor(const std::string& text, const std::string& option) {
