@@ -9,6 +9,7 @@
 #include "kinvis/core/log.hpp"
 #include "kinvis/core/timer.hpp"
 #include "kinvis/look/appearance.hpp"
+#include "kinvis/particles/metrics.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/particles/volume_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
@@ -38,6 +39,10 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--color", cli.color,
                  "particle colour modes, combined with '+': constant, lighting (Gooch warm/cool), "
                  "direction (toward the viewer warmer), curvature, gradient, view (dark toward silhouettes)");
+  cmd.add_option("--color-smoothing", cli.colorSmoothing,
+                 "weight of each frame's particle colour against the previous one, (0, 1]; 1 = no "
+                 "smoothing (default 0.35)")
+      ->check(CLI::Range(0.01, 1.0));
   cmd.add_option("--particle-color", cli.particleColor, "base particle colour: #rrggbb, R,G,B or a name");
   cmd.add_option("--shape", cli.shape, "particle shape: point, perspective, density, disc, stroke");
   cmd.add_option("--particle-size", cli.particleSize,
@@ -56,7 +61,8 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   cmd.add_option("--volume-opacity", cli.volumeOpacity, "multiplies every TF opacity (default 1)")
       ->check(CLI::Range(0.0, 100.0))->group(volume);
   cmd.add_option("--view-budget", cli.viewBudget,
-                 "zoom-aware budget (Sec. VIII): particles outside the view are moved into it: on|off")
+                 "zoom-aware budget (Sec. VIII): particles outside the view or on the hidden side "
+                 "are moved into view: on|off (default on)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--metrics", cli.metrics, "write the metrics JSON of the final state (as `simulate` does)");
   addSurfaceTextureOptions(cmd, cli.texture);
@@ -99,6 +105,7 @@ RenderLook parseRenderLook(const RenderCli& cli, const std::string& input) {
   style.shape = parseParticleShape(cli.shape, "--shape");
   style.colorModes = parseColorModes(cli.color, "--color");
   if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
+  style.colorBlend = cli.colorSmoothing;
   style.sizePixels = cli.particleSize > 0 ? cli.particleSize : kDefaultParticleSize;
   SceneSettings& settings = look.settings;
   settings.shape = style.shape;
@@ -121,9 +128,11 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
   const auto& domain = input.domain;
   const auto* surface = dynamic_cast<const SurfaceDomain*>(domain.get());
   checkSurfaceTexture(cli.texture, surface != nullptr);
+  checkColorModes(style.colorModes, surface != nullptr, "--color");
   const Box3 box = domain->bounds();
   const Camera camera = startCamera(input, cli.camera, float(width) / float(height));
   SimulationCli sized = simCli;  // --particles and --particle-size from the first view if not given
+  sized.down = -camera.up;       // the orbit turns about up, so down stays down the screen
   style.sizePixels = cli.particleSize;
   const std::string chosen =
       applyParticleDefaults(sized, style.sizePixels, *domain, camera.view(width, height));
@@ -198,6 +207,14 @@ SequenceResult renderSequence(const RenderCli& cli, const RenderLook& look, cons
     lookAt(view);
     renderer.render(view, settings, instances, box.diagonal(), image);
     if (viewBudget) budget(view);
+    if (f == frames - 1 && drawParticles) {  // the depth of this frame is still bound
+      result.inViewFraction =
+          fractionInView(sim->particles(),
+                         ViewRegion(view, 0.0f, readDepth(width, height), 0.01f * box.diagonal()));
+      const Vec3f screenUp(view.viewFromWorld(1, 0), view.viewFromWorld(1, 1),
+                           view.viewFromWorld(1, 2));
+      result.screenDownFlow = meanDirectionAlong(sim->particles(), -screenUp);
+    }
     onFrame(image);
     progress.update(f + 1);
   }
@@ -238,9 +255,14 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
                                              for (auto& sink : sinks) sink->write(image);
                                            });
     for (auto& sink : sinks) sink->finish();
-    if (!cli.metrics.empty())
-      writeFileAtomic(cli.metrics, metricsJson(measure(*result.simulation), *result.simulation,
-                                               result.stepSeconds).dump(2) + "\n");
+    if (!cli.metrics.empty()) {
+      nlohmann::json j =
+          metricsJson(measure(*result.simulation), *result.simulation, result.stepSeconds);
+      j["in_view_fraction"] = result.inViewFraction;  // as the viewer writes it
+      j["view_budget"] = cli.viewBudget == "on";
+      j["screen_down_flow"] = result.screenDownFlow;
+      writeFileAtomic(cli.metrics, j.dump(2) + "\n");
+    }
   } catch (const Interrupted&) {
     sinks.clear();  // stops ffmpeg and removes the temporary files
     std::fprintf(stderr, "\nkinvis: interrupted; no output written\n");

@@ -65,7 +65,7 @@ const std::vector<std::string> kLiveKeys{
     "repel-radius",  "rules",      "pcd",           "flock", "prefer",         "repel",
     "density",       "set",        "camera",        "color", "particle-color", "shape",
     "particle-size", "background", "surface-color", "gooch", "surface-texture", "size",           "steps-per-frame",
-    "view-budget",   "tf",         "preset",        "help"};
+    "view-budget",   "tf",         "preset",        "help",  "color-smoothing"};
 
 }  // namespace
 
@@ -228,6 +228,7 @@ void Viewer::savePreset(const std::string& path) {
   w.table("appearance");
   w.value("color", colorModesText(live_.style.colorModes));
   w.value("particle-color", colorText(live_.style.color));
+  w.value("color-smoothing", live_.style.colorBlend);
   w.value("shape", particleShapeName(live_.style.shape));
   w.value("particle-size", live_.style.sizePixels);
   w.value("background", colorText(live_.scene.background));
