@@ -13,9 +13,13 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/io/volume/volume_file_text.hpp"
 
 namespace kinvis {
 namespace {
+
+using namespace volume_file;
+
 
 /// A header value and the 1-based line it is on.
 struct Field {
@@ -23,40 +27,11 @@ struct Field {
   int line = 0;
 };
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& e) {
-  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-}
-
 std::string trim(std::string s) {
   const char* ws = " \t\r";
   s.erase(0, s.find_first_not_of(ws));
   const size_t e = s.find_last_not_of(ws);
   return e == std::string::npos ? "" : s.substr(0, e + 1);
-}
-
-std::string head(const std::string& path, size_t bytes) {
-  std::ifstream in(path, std::ios::binary);
-  std::string s(bytes, '\0');
-  in.read(s.data(), std::streamsize(bytes));
-  s.resize(size_t(in.gcount()));
-  return s;
-}
-
-uint64_t sizeOf(const std::string& path) {
-  std::error_code ec;
-  const auto s = std::filesystem::file_size(path, ec);
-  return ec ? 0 : uint64_t(s);
-}
-
-std::string sibling(const std::string& path, const std::string& name) {
-  const std::filesystem::path p(name);
-  return p.is_absolute() ? name : (std::filesystem::path(path).parent_path() / p).string();
 }
 
 std::string at(int line) {

@@ -7,26 +7,13 @@
 #include <fstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/io/volume/volume_file_text.hpp"
 
 namespace kinvis {
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
+using namespace volume_file;
 
-bool endsWith(const std::string& s, const std::string& e) {
-  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-}
-
-std::string head(const std::string& path, size_t bytes) {
-  std::ifstream in(path, std::ios::binary);
-  std::string s(bytes, '\0');
-  in.read(s.data(), std::streamsize(bytes));
-  s.resize(size_t(in.gcount()));
-  return s;
-}
 
 /// Value after "key" up to the end of its line (trimmed), or "" when absent.
 std::string field(const std::string& header, const std::string& key) {
@@ -46,17 +33,6 @@ void check(const std::string& path, size_t fileBytes, size_t dataStart, size_t i
                    "file is truncated: expected " + std::to_string(imageBytes) + " bytes of samples after byte " +
                        std::to_string(dataStart) + ", the file ends after " +
                        std::to_string(fileBytes > dataStart ? fileBytes - dataStart : 0));
-}
-
-size_t sizeOf(const std::string& path) {
-  std::error_code ec;
-  const auto s = std::filesystem::file_size(path, ec);
-  return ec ? 0 : size_t(s);
-}
-
-std::string sibling(const std::string& path, const std::string& name) {
-  const std::filesystem::path p(name);
-  return p.is_absolute() ? name : (std::filesystem::path(path).parent_path() / p).string();
 }
 
 }  // namespace
