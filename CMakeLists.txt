@@ -15,6 +15,24 @@ option(KINVIS_BUILD_RENDER "Build the OpenGL renderer and the commands that use 
 option(KINVIS_BUILD_VOLUME_IO "Build the ITK volume readers" ON)
 option(KINVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KINVIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(KINVIS_BUILD_PYTHON "Build the Python package when pybind11 and the Python headers are found" ON)
+
+# The Python package (python/, docs/python.md) links the static libraries into one extension
+# module, so everything is compiled position-independent when it is built. Debian's own Python
+# (with its numpy, meshio, nibabel, vtk) is preferred to any other python3 on the PATH.
+if(KINVIS_BUILD_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "kinvis: pybind11 or the Python headers not found; the Python package is not built")
+    set(KINVIS_BUILD_PYTHON OFF)
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -fno-math-errno)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -48,7 +66,11 @@ add_subdirectory(src/kinvis/io)
 if(KINVIS_BUILD_RENDER)
   add_subdirectory(src/kinvis/render)
 endif()
+add_subdirectory(src/kinvis/api)
 add_subdirectory(apps/kinvis)
+if(KINVIS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(KINVIS_BUILD_TESTS)
   enable_testing()

@@ -27,6 +27,7 @@ kinvis_add_tests(volume LIBS kinvis_volume kinvis_particles kinvis_data)
 kinvis_add_tests(cli LIBS kinvis_core)
 kinvis_add_tests(bake LIBS kinvis_bake kinvis_data)
 if(KINVIS_BUILD_RENDER)
+  kinvis_add_tests(api LIBS kinvis_api)
   kinvis_add_tests(render LIBS kinvis_render kinvis_data kinvis_io)
   kinvis_add_tests(viewer LIBS kinvis_core)
 endif()
@@ -37,3 +38,17 @@ add_subdirectory(study)
 add_executable(write_user_volumes support/write_user_volumes.cpp)
 target_include_directories(write_user_volumes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(write_user_volumes PRIVATE kinvis_io)
+
+# The Python package's tests (tests/python, pytest): one CTest test per file, run against the
+# build tree's package and program.
+if(KINVIS_BUILD_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(name ${test_file} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${name} PROPERTIES LABELS python
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KINVIS_EXE=$<TARGET_FILE:kinvis>;KINVIS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -7,7 +7,7 @@ if(NOT KINVIS_BUILD_RENDER)
   list(FILTER app_sources EXCLUDE REGEX "/(render|gallery|play)_.*\\.cpp$|/bake_player\\.cpp$|/cmd_(render|demo|view|bake|play|gallery)\\.cpp$")
 endif()
 add_executable(kinvis ${app_sources})
-target_link_libraries(kinvis PRIVATE kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
+target_link_libraries(kinvis PRIVATE kinvis_api kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 if(KINVIS_BUILD_RENDER)
   target_link_libraries(kinvis PRIVATE kinvis_render)

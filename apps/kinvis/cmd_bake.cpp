@@ -19,8 +19,8 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "sim_options.hpp"
-#include "start_view.hpp"
-#include "surface_texture.hpp"
+#include "kinvis/api/start_view.hpp"
+#include "surface_texture_options.hpp"
 
 namespace kinvis::app {
 
@@ -39,7 +39,7 @@ struct BakeCli {
   float radius = 0.3f;          ///< surface: disc radius in mean spacings
   float voxelRadius = 1.2f;     ///< volume: ball radius in particle-grid voxels
   double fps = 30;
-  SurfaceTextureCli texture;    ///< --surface-texture: a static oriented texture in the atlas (Sec. VIII)
+  SurfaceTextureSettings texture;    ///< --surface-texture: a static oriented texture in the atlas (Sec. VIII)
   std::string camera;           ///< --camera: the view `play` starts with (recorded in the manifest)
 };
 
@@ -174,7 +174,7 @@ void runBake(BakeCli cli) {
   const Camera playCamera = startCamera(input, cli.camera, float(kBakeViewWidth) / kBakeViewHeight);
   sized.down = -playCamera.up;
   const std::string chosen = applyParticleDefaults(
-      sized, particleSize, *input.domain, playCamera.view(kBakeViewWidth, kBakeViewHeight));
+      sized.particles, particleSize, *input.domain, playCamera.view(kBakeViewWidth, kBakeViewHeight));
   auto sim = makeSimulation(sized, input.domain);
   if (!chosen.empty()) log::info(chosen);
   const LoopedSequence loop = recordLoop(*sim, loopOptions);

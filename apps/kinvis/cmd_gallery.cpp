@@ -40,7 +40,7 @@ struct GalleryCli {
 struct HalfJob {
   SimulationCli sim;
   RenderCli render;
-  RenderLook look;
+  RenderSettings settings;
   bool particles = true;
   std::string command;  ///< the `kinvis render` line that repeats it
 };
@@ -65,7 +65,7 @@ HalfJob parseHalf(const GalleryHalf& half, const GalleryCli& g, int width, int h
     KINVIS_CHECK(false, "gallery half '" + half.args + "': " + e.what());
   }
   job.render.frames = g.frames;
-  job.look = parseRenderLook(job.render, job.sim.input);
+  job.settings = renderSettings(job.render);
   job.particles = half.particles;
   job.command = "kinvis render " + half.args + " --particles " + std::to_string(g.particles) +
                 " --seed " + std::to_string(g.seed) + " --frames " + std::to_string(g.frames) +
@@ -77,9 +77,13 @@ HalfJob parseHalf(const GalleryHalf& half, const GalleryCli& g, int width, int h
 HalfRun runHalf(const HalfJob& job, int width, int height, int frames) {
   HalfRun run;
   run.frames.reserve(size_t(frames));
+  RenderSettings settings = job.settings;
+  settings.width = width, settings.height = height;
+  RunControl control;  // Ctrl-C stops the gallery between steps (the handler is installed by run)
+  control.cancelled = [] { return interruptRequested(); };
   SequenceResult result = renderSequence(
-      job.render, job.look, job.sim, width, height, frames,
-      [&](const Image& image) { run.frames.push_back(image); }, job.particles);
+      settings, loadInput(job.sim), simulationSetup(job.sim), frames,
+      [&](const Image& image) { run.frames.push_back(image); }, control, job.particles);
   if (job.particles) {
     Simulation& sim = *result.simulation;
     run.metrics = metricsJson(measure(sim), sim, result.stepSeconds);

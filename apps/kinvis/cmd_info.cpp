@@ -24,7 +24,7 @@ namespace {
 
 struct InfoCli {
   std::string input, maxMemory = "3G";
-  RawVolumeOptions raw;
+  RawVolumeText raw;
   bool json = false;
   int threads = 0;
 };
@@ -106,9 +106,9 @@ std::string histogramText(const ValueHistogram& h, double iso) {
 }
 
 void printVolume(const InfoCli& cli) {
-  const ScalarVolume volume = loadVolume(cli.input, cli.raw);
+  const ScalarVolume volume = loadVolume(cli.input, parseRawVolumeOptions(cli.raw));
   const VolumeInfo v = describeVolume(volume);
-  const size_t budget = parseByteSize(cli.maxMemory, "--max-memory");
+  const size_t budget = parseByteSize(cli.maxMemory);
   const std::string fits = v.fieldBytes <= budget                 ? "with the Hessian"
                            : v.fieldBytesWithoutHessian <= budget ? "without the Hessian (differenced from the gradient)"
                                                                   : "no";
@@ -156,7 +156,7 @@ void printVolume(const InfoCli& cli) {
 
 void runInfo(const InfoCli& cli) {
   setThreadCount(cli.threads);
-  if (isVolumeInput(cli.input, cli.raw))
+  if (isVolumeInput(cli.input, parseRawVolumeOptions(cli.raw)))
     printVolume(cli);
   else
     printMesh(cli);

@@ -10,7 +10,7 @@
 #include "metrics_json.hpp"
 #include "sim_options.hpp"
 #ifdef KINVIS_HAVE_RENDER
-#include "start_view.hpp"
+#include "kinvis/api/start_view.hpp"
 #endif
 
 namespace kinvis::app {

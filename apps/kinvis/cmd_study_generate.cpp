@@ -114,15 +114,15 @@ struct Styles {
 
 Styles parseStyles(const GenerateCli& cli) {
   Styles s;
-  s.particles.shape = parseParticleShape(cli.shape, "--shape");
-  s.particles.colorModes = parseColorModes(cli.color, "--color");
+  s.particles.shape = parseParticleShape(cli.shape, "shape");
+  s.particles.colorModes = parseColorModes(cli.color, "color");
   if (!cli.particleColor.empty())
-    s.particles.color = parseColor(cli.particleColor, "--particle-color");
+    s.particles.color = parseColor(cli.particleColor, "particle_color");
   s.particles.sizePixels = cli.particleSize;
   s.scene.shape = s.particles.shape;
-  if (!cli.background.empty()) s.scene.background = parseColor(cli.background, "--background");
+  if (!cli.background.empty()) s.scene.background = parseColor(cli.background, "background");
   if (!cli.surfaceColor.empty())
-    s.scene.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+    s.scene.surface.color = parseColor(cli.surfaceColor, "surface_color");
   s.scene.surface.gooch = cli.gooch;
   return s;
 }

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "kinvis: %s\n", e.what());
     return 2;
   } catch (const kinvis::InputError& e) {
-    std::fprintf(stderr, "kinvis: %s\n", e.what());
+    std::fprintf(stderr, "kinvis: %s\n", kinvis::commandLineMessage(e).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kinvis: internal error: %s\n", e.what());

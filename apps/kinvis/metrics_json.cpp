@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "kinvis/api/metric_values.hpp"
 #include "kinvis/particles/volume_domain.hpp"
 
 namespace kinvis::app {
@@ -36,29 +37,18 @@ nlohmann::json volumeJson(const VolumeDomain& domain, const ParticleSet& particl
 }
 
 nlohmann::json metricsJson(const SimulationMetrics& m, Simulation& sim, double seconds) {
-  const SimulationOptions& o = sim.options();
   nlohmann::json j;
-  j["particles"] = m.particles;
-  j["steps"] = m.steps;
-  j["seconds"] = seconds;
-  j["particle_steps_per_second"] = seconds > 0 ? double(m.particles) * double(m.steps) / seconds : 0.0;
-  j["surface_distance_max"] = m.surfaceDistanceMax;
-  j["surface_distance_max_rel"] = m.surfaceDistanceMaxRel;
-  j["pcd_alignment"] = m.pcdAlignment;
-  j["pcd_samples"] = m.pcdSamples;
-  j["direction_consistency"] = m.directionConsistency;
-  j["nn_distance_cv"] = m.nnDistanceCv;
-  j["nn_distance_mean"] = m.nnDistanceMean;
-  j["speed_error_max"] = m.speedError;
-  j["nan_count"] = m.nanCount;
-  j["respawns"] = sim.respawnCount();
-  j["spacing"] = sim.spacing();
-  j["speed"] = sim.speed();
-  j["seed"] = o.seed;
-  j["flock_radius"] = o.flockRadius;
-  j["repel_radius"] = o.repelRadius;
-  j["lifetime"] = o.lifetime;
-  j["state_bytes_per_particle"] = ParticleSet::bytesPerParticle();
+  // Counts stay integers in the JSON, as they always were.
+  for (const MetricValue& v : metricValues(m, sim, seconds)) {
+    const bool count = v.name == "particles" || v.name == "steps" || v.name == "pcd_samples" ||
+                       v.name == "nan_count" || v.name == "respawns" ||
+                       v.name == "state_bytes_per_particle";
+    if (count)
+      j[v.name] = uint64_t(v.value);
+    else
+      j[v.name] = v.value;
+  }
+  j["seed"] = sim.options().seed;
   nlohmann::json enabled = nlohmann::json::array();
   for (auto& rule : sim.rules())
     if (rule->enabled) enabled.push_back(rule->name());

@@ -43,13 +43,13 @@ void addPlayOptions(CLI::App& cmd, PlayCli& cli) {
 void preparePlay(const PlayCli& cli, PlaySettings& play, SceneSettings& settings) {
   play.density = cli.density;
   play.tracks = cli.tracks;
-  if (!cli.particleColor.empty()) play.particleColor = parseColor(cli.particleColor, "--particle-color");
-  play.style.shape = parseParticleShape(cli.shape, "--shape");
-  play.style.colorModes = parseColorModes(cli.color, "--color");
+  if (!cli.particleColor.empty()) play.particleColor = parseColor(cli.particleColor, "particle_color");
+  play.style.shape = parseParticleShape(cli.shape, "shape");
+  play.style.colorModes = parseColorModes(cli.color, "color");
   play.style.sizePixels = cli.particleSize > 0 ? cli.particleSize : 4.0f;  // loadBake's default
   settings.shape = play.style.shape;
-  if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
-  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
+  if (!cli.background.empty()) settings.background = parseColor(cli.background, "background");
+  if (!cli.surfaceColor.empty()) settings.surface.color = parseColor(cli.surfaceColor, "surface_color");
   settings.surface.gooch = cli.gooch;
   settings.volume.stepVoxels = cli.volumeStep;
   settings.volume.opacityScale = cli.volumeOpacity;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "kinvis/api/input.hpp"
+#include "kinvis/api/simulation_setup.hpp"
 #include "kinvis/particles/domain.hpp"
 #include "kinvis/particles/simulation.hpp"
 #include "kinvis/volume/particle_tf.hpp"
@@ -16,7 +18,7 @@
 namespace kinvis::app {
 
 /// Particle budget when --particles is not given and there is no view (`simulate`).
-constexpr size_t kFixedParticles = 10000;
+constexpr size_t kFixedParticles = kDefaultParticleBudget;
 
 /// Values of the shared options as parsed.
 struct SimulationCli {
@@ -48,26 +50,20 @@ struct SimulationCli {
   std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf;
 };
 
-/// What an input became: the domain particles live on, and for volumes the volume itself (the
-/// renderer ray-casts it). Meshes are in the SurfaceDomain.
-struct LoadedInput {
-  std::shared_ptr<const Domain> domain;
-  std::shared_ptr<const ScalarVolume> volume;  ///< null for meshes
-};
-
 /// Adds the shared options (and the positional INPUT) to a command.
 void addSimulationOptions(CLI::App& command, SimulationCli& cli);
-/// Loads the input and builds its domain (mesh: SurfaceDomain; volume: VolumeDomain with the
-/// PTF of --iso / --ptf). Throws InputError for bad files or options.
+/// The input the options name, as the library's InputOptions (raw options and isovalues parsed).
+InputOptions inputOptions(const SimulationCli& cli);
+/// The simulation the options ask for, as the library's SimulationSetup (particles 0:
+/// kFixedParticles; --prefer and --set parsed).
+SimulationSetup simulationSetup(const SimulationCli& cli);
+/// Sets the worker threads (--threads) and loads the input (kinvis::loadInput).
 LoadedInput loadInput(const SimulationCli& cli);
-/// The values of an `--iso V[,V2...]` option (empty text: none); InputError("--iso", ...) else.
+/// The values of an `--iso V[,V2...]` option (empty text: none); ParameterError("iso", ...) else.
 std::vector<double> parseIsovalues(const std::string& text);
-/// An isovalue as messages print it (6 significant digits: "412", "0.5").
-std::string formatIsovalue(double value);
 /// loadInput(cli).domain.
 std::shared_ptr<const Domain> loadDomain(const SimulationCli& cli);
-/// Builds the simulation with the rules and parameters the options ask for (particles 0:
-/// kFixedParticles).
+/// kinvis::makeSimulation(simulationSetup(cli), domain).
 std::unique_ptr<Simulation> makeSimulation(const SimulationCli& cli,
                                            std::shared_ptr<const Domain> domain);
 

@@ -73,9 +73,7 @@ TEST(VolumeFormats, DicomSeriesRoundTrips) {
 
 RawVolumeOptions rawOpts(const std::string& dims, const std::string& type, const std::string& spacing = "",
                          size_t header = 0, const std::string& endian = "little") {
-  RawVolumeOptions r;
-  r.dims = dims, r.type = type, r.spacing = spacing, r.headerBytes = header, r.endian = endian;
-  return r;
+  return parseRawVolumeOptions({dims, type, spacing, header, endian});
 }
 
 void writeBytes(const std::string& path, const std::vector<unsigned char>& bytes) {
@@ -130,10 +128,10 @@ TEST(VolumeFormats, RawRejectsSizeMismatchTypeAndNaN) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "", 1)); }).find("expected"), std::string::npos);
   EXPECT_EQ(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8")); }), "no error");
-  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u12")); }).find("--type"), std::string::npos);
-  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5", "u8")); }).find("--dims"), std::string::npos);
-  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "1,0,1")); }).find("--spacing"), std::string::npos);
-  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "", 0, "middle")); }).find("--endian"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u12")); }).find("type: "), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5", "u8")); }).find("dims: "), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "1,0,1")); }).find("spacing: "), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "", 0, "middle")); }).find("endian: "), std::string::npos);
   // A NaN sample names its voxel.
   const std::string npath = (volumeDir() / "nan.raw").string();
   std::vector<unsigned char> nb(8 * 4, 0);
@@ -142,7 +140,7 @@ TEST(VolumeFormats, RawRejectsSizeMismatchTypeAndNaN) {
   writeBytes(npath, nb);
   EXPECT_NE(errorOf([&] { loadVolume(npath, rawOpts("2,2,2", "f32")); }).find("voxel 1,0,1"), std::string::npos);
   // A .raw without --dims says what it needs.
-  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("--dims"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("dims: "), std::string::npos);
 }
 
 TEST(VolumeFormats, TruncatedAndMalformedFilesAreInputErrors) {

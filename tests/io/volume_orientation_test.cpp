@@ -95,7 +95,8 @@ TEST(VolumeOrientation, DicomIsOrientedAndOtherFormatsAreNot) {
   EXPECT_FALSE(loadVolume("builtin:sphere-field?n=12").oriented);
   const std::string raw = (orientationDir() / "plain.raw").string();
   std::ofstream(raw, std::ios::binary) << std::string(8, '\0');
-  const RawVolumeOptions options{"2,2,2", "u8", "", 0, "little"};
+  RawVolumeOptions options;
+  options.dims = Vec3i(2, 2, 2);
   EXPECT_FALSE(loadVolume(raw, options).oriented);
 }
 

@@ -120,7 +120,7 @@ TEST(DefaultView, BadNamesAreInputErrorsOfTheCameraOption) {
       named(spec, ViewConvention::YUp);
       ADD_FAILURE() << spec << " accepted on a mesh";
     } catch (const InputError& e) {
-      EXPECT_EQ(e.source(), "--camera");
+      EXPECT_EQ(e.source(), "camera");
       EXPECT_NE(std::string(e.what()).find("no orientation"), std::string::npos) << e.what();
     }
   }
@@ -129,7 +129,7 @@ TEST(DefaultView, BadNamesAreInputErrorsOfTheCameraOption) {
       named(spec, ViewConvention::Anatomical);
       ADD_FAILURE() << spec << " accepted";
     } catch (const InputError& e) {
-      EXPECT_EQ(e.source(), "--camera") << e.what();
+      EXPECT_EQ(e.source(), "camera") << e.what();
     }
   }
 }

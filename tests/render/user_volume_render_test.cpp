@@ -35,8 +35,8 @@ class UserScene {
   explicit UserScene(test::UserVolume& u, bool asStored = false) : user_(u), asStored_(asStored) {
     RawVolumeOptions raw;
     if (u.name == "label-map") {
-      const Vec3i d = u.volume.dims;
-      raw = {std::to_string(d.x()) + "," + std::to_string(d.y()) + "," + std::to_string(d.z()), "u8", "1,1,2"};
+      raw.dims = u.volume.dims;
+      raw.spacing = Vec3d(1, 1, 2);
     }
     volume_ = std::make_shared<ScalarVolume>(loadVolume(u.path, raw));
     const auto [lo, hi] = volume_->valueRange();

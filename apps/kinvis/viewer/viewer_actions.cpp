@@ -5,12 +5,14 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "kinvis/api/option_schema.hpp"
 #include "kinvis/core/atomic_file.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/rng.hpp"
 #include "kinvis/particles/volume_domain.hpp"
 #include "preset.hpp"
-#include "viewer/view_budget.hpp"
+#include "kinvis/render/view_budget.hpp"
+#include "kinvis/api/option_schema.hpp"
 #include "viewer/viewer_app.hpp"
 
 namespace kinvis::app {
@@ -59,13 +61,14 @@ std::string colorModesText(uint32_t modes) {
   return out.empty() ? "constant" : out;
 }
 
-// The keys savePreset writes from the live state; other options given to `view` are copied.
-const std::vector<std::string> kLiveKeys{
-    "input",         "particles",  "seed",          "speed", "lifetime",       "flock-radius",
-    "repel-radius",  "rules",      "pcd",           "flock", "prefer",         "repel",
-    "density",       "set",        "camera",        "color", "particle-color", "shape",
-    "particle-size", "background", "surface-color", "gooch", "surface-texture", "size",           "steps-per-frame",
-    "view-budget",   "tf",         "preset",        "help",  "color-smoothing"};
+// The keys savePreset writes from the live state (the schema's live options, and what is not an
+// option of the schema); other options given to `view` are copied.
+const std::vector<std::string> kLiveKeys = [] {
+  std::vector<std::string> keys{"input", "preset", "help"};
+  for (const OptionSpec& spec : optionSchema())
+    if (spec.live) keys.push_back(commandLineSpelling(spec.name).substr(2));
+  return keys;
+}();
 
 }  // namespace
 

@@ -21,28 +21,18 @@
 #include "kinvis/particles/surface_domain.hpp"
 #include "kinvis/particles/volume_domain.hpp"
 #include "metrics_json.hpp"
-#include "start_view.hpp"
-#include "viewer/view_budget.hpp"
+#include "kinvis/api/start_view.hpp"
+#include "kinvis/render/view_budget.hpp"
 
 namespace kinvis::app {
 
 namespace {
-// Parses the appearance options exactly as batch rendering does (render_job.cpp).
+// The appearance options exactly as batch rendering parses them (render_job.cpp).
 void parseLook(const RenderCli& cli, ParticleStyle& style, SceneSettings& settings) {
-  style = ParticleStyle{};
-  settings = SceneSettings{};
-  style.shape = parseParticleShape(cli.shape, "--shape");
-  style.colorModes = parseColorModes(cli.color, "--color");
-  if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "--particle-color");
-  style.colorBlend = cli.colorSmoothing;
-  style.sizePixels = cli.particleSize > 0 ? cli.particleSize : kDefaultParticleSize;
-  settings.shape = style.shape;
-  if (!cli.background.empty()) settings.background = parseColor(cli.background, "--background");
-  if (!cli.surfaceColor.empty())
-    settings.surface.color = parseColor(cli.surfaceColor, "--surface-color");
-  settings.surface.gooch = cli.gooch;
-  settings.volume.stepVoxels = cli.volumeStep;
-  settings.volume.opacityScale = cli.volumeOpacity;
+  const RenderSettings parsed = renderSettings(cli);
+  style = parsed.style;
+  settings = parsed.scene;
+  if (style.sizePixels <= 0) style.sizePixels = kDefaultParticleSize;
 }
 
 // Simulation threads: --threads N, or all cores but one, which is left to drawing (on 2 cores
@@ -62,9 +52,7 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   if (!cli.script.empty()) script_ = readScript(cli.script);
   int width = 0, height = 0;
   parseSize(cli.render.size, width, height);
-  parseLook(cli.render, live_.style, live_.scene);
-  if (!cli.render.tf.empty()) (void)TransferFunction::loadOrPreset(cli.render.tf);
-  (void)parseSurfaceTexture(cli.render.texture, cli.render.texture.spec, 1.0f);
+  parseLook(cli.render, live_.style, live_.scene);  // also loads --tf and checks the texture options
   checkWritable(cli.screenshot);
   checkWritable(cli.render.metrics);
   if (!cli.record.empty() && sinkKindOf(cli.record) != SinkKind::Mp4)
@@ -76,7 +64,7 @@ Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(comm
   box_ = input_.domain->bounds();
   const bool isSurface = dynamic_cast<const SurfaceDomain*>(input_.domain.get()) != nullptr;
   checkSurfaceTexture(cli.render.texture, isSurface);
-  checkColorModes(parseColorModes(cli.render.color, "--color"), isSurface, "--color");
+  checkColorModes(parseColorModes(cli.render.color, "color"), isSurface, "color");
 
   window_ = std::make_unique<WindowContext>(width, height, "kinvis view - " + cli.sim.input,
                                             /*vsync=*/frameLimit_ == 0);
@@ -124,7 +112,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   SimulationCli simCli = cli.sim;
   simCli.down = -camera_->camera().up;  // the turntable keeps its up: "prefer" runs down the screen
   float particleSize = cli.render.particleSize;
-  const std::string chosen = applyParticleDefaults(simCli, particleSize, *input_.domain,
+  const std::string chosen = applyParticleDefaults(simCli.particles, particleSize, *input_.domain,
                                                    camera_->view(std::max(w, 8), std::max(h, 8)));
   std::unique_ptr<Simulation> sim = makeSimulation(simCli, input_.domain);
   if (!chosen.empty()) log::info(chosen);
@@ -152,7 +140,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   live_.style.sizePixels = particleSize;
   live_.tf = cli.render.tf;
 
-  const SurfaceTextureCli& t = cli.render.texture;
+  const SurfaceTextureSettings& t = cli.render.texture;
   if (textures_ && (t.length != textureCli_.length || t.density != textureCli_.density || t.width != textureCli_.width ||
                     t.size != textureCli_.size)) {  // a preset changed them: textures made anew
     textureGl_.clear();
@@ -168,10 +156,10 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
     content.volume = input_.volume.get();
     const auto* volumeDomain = dynamic_cast<const VolumeDomain*>(input_.domain.get());
     content.fields = volumeDomain ? &volumeDomain->fields() : nullptr;
-    if (content.volume) content.tf = renderingTf(live_.tf, cli.sim, input_);
+    if (content.volume) content.tf = renderingTf(live_.tf, input_);
     scene_ = std::make_unique<SceneRenderer>(content);
   } else if (input_.volume) {
-    scene_->setTransferFunction(renderingTf(live_.tf, cli.sim, input_));
+    scene_->setTransferFunction(renderingTf(live_.tf, input_));
   }
   live_.surfaceTexture = "none";
   setSurfaceTexture(cli.render.texture.spec);
@@ -192,14 +180,15 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
 
 void Viewer::setSurfaceTexture(const std::string& spec) {
   const auto* surface = dynamic_cast<const SurfaceDomain*>(input_.domain.get());
-  SurfaceTextureCli cli = textureCli_;
+  SurfaceTextureSettings cli = textureCli_;
   cli.spec = spec;
   checkSurfaceTexture(cli, surface != nullptr);
   live_.surfaceTexture = spec;
   live_.scene.surfaceTexture = nullptr;
   if (spec == "none") return;
   if (!textures_) {  // the atlas mesh replaces the plain mesh once, for every texture after
-    textures_ = std::make_unique<SurfaceTextureCache>(*surface, textureCli_);
+    textures_ = std::make_unique<SurfaceTextureCache>(
+        std::dynamic_pointer_cast<const SurfaceDomain>(input_.domain), textureCli_);
     SceneContent content;
     content.atlasMesh = &textures_->atlasMesh();
     scene_ = std::make_unique<SceneRenderer>(content);

@@ -14,12 +14,12 @@
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/window_context.hpp"
-#include "surface_texture.hpp"
+#include "surface_texture_options.hpp"
 #include "viewer/camera_control.hpp"
 #include "viewer/control_point_editor.hpp"
 #include "viewer/ptf_rebuilder.hpp"
 #include "viewer/sim_worker.hpp"
-#include "viewer/view_budget.hpp"
+#include "kinvis/render/view_budget.hpp"
 #include "viewer/viewer.hpp"
 #include "viewer/viewer_script.hpp"
 
@@ -106,7 +106,7 @@ class Viewer {
   std::unique_ptr<SurfaceTextureCache> textures_;  // atlas built on the first texture asked for
   std::map<std::string, std::unique_ptr<SurfaceTextureGl>> textureGl_;
   SurfaceOrientedTexture oriented_;
-  SurfaceTextureCli textureCli_;  // the texture parameters textures_ was made with
+  SurfaceTextureSettings textureCli_;  // the texture parameters textures_ was made with
   std::unique_ptr<SimulationWorker> worker_;
   std::unique_ptr<SimSnapshot> front_;
   std::unique_ptr<CameraControl> camera_;

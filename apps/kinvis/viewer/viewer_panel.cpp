@@ -6,17 +6,27 @@
 #include <algorithm>
 #include <iterator>
 
+#include "kinvis/api/option_schema.hpp"
 #include "viewer/viewer_app.hpp"
 
 namespace kinvis::app {
 
 namespace {
-const char* const kShapes[] = {"point", "perspective", "density", "disc", "stroke"};
+// The particle shapes in the schema's order (ParticleShape's order too).
+const std::vector<const char*> kShapes = [] {
+  std::vector<const char*> names;
+  for (const std::string& s : optionSpec("shape").choices) names.push_back(s.c_str());
+  return names;
+}();
 const char* const kTfPresets[] = {"grey", "bone", "tissue", "hot", "orbital"};
 
 void tooltip(const std::string& text) {
   if (!text.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text.c_str());
 }
+
+// Slider ends of an option, from the option schema (kinvis/api/option_schema.hpp).
+float lo(const char* option) { return float(sliderRange(optionSpec(option)).first); }
+float hi(const char* option) { return float(sliderRange(optionSpec(option)).second); }
 }  // namespace
 
 void Viewer::drawPanel() {
@@ -48,19 +58,19 @@ void Viewer::drawPanel() {
                            ImGuiSliderFlags_Logarithmic))
       pushSpeed();
     tooltip("world units per step");
-    if (ImGui::SliderFloat("lifetime", &live_.lifetime, 0, 3000, "%.0f steps")) pushLifetime();
+    if (ImGui::SliderFloat("lifetime", &live_.lifetime, lo("lifetime"), hi("lifetime"), "%.0f steps")) pushLifetime();
     tooltip("mean particle lifetime in steps; 0 = forever");
-    ImGui::SliderFloat("flock radius", &live_.flockRadius, 0.5f, 10, "%.2f");
+    ImGui::SliderFloat("flock radius", &live_.flockRadius, lo("flock_radius"), hi("flock_radius"), "%.2f");
     if (ImGui::IsItemDeactivatedAfterEdit()) rebuildSimulation();
     tooltip("flocking and density radius, in mean spacings (applies on release: new particles)");
-    ImGui::SliderFloat("repel radius", &live_.repelRadius, 0.5f, 10, "%.2f");
+    ImGui::SliderFloat("repel radius", &live_.repelRadius, lo("repel_radius"), hi("repel_radius"), "%.2f");
     if (ImGui::IsItemDeactivatedAfterEdit()) rebuildSimulation();
     tooltip("repulsion radius, in mean spacings (applies on release: new particles)");
     ImGui::Checkbox("zoom-aware budget (b)", &live_.viewBudget);
     tooltip("Sec. VIII: particles outside the view are removed first and reborn inside it");
     if (ImGui::Checkbox("lock step", &live_.lockStep)) setPaused(paused_);
     tooltip("exactly 'steps/frame' steps per frame instead of free running");
-    if (live_.lockStep) ImGui::SliderInt("steps/frame", &live_.stepsPerFrame, 1, 20);
+    if (live_.lockStep) ImGui::SliderInt("steps/frame", &live_.stepsPerFrame, int(lo("steps_per_frame")), int(hi("steps_per_frame")));
   }
 
   if (ImGui::CollapsingHeader("Rules", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -89,14 +99,14 @@ void Viewer::drawPanel() {
     changed |= ImGui::CheckboxFlags("gradient", &modes, kColorGradient);
     live_.style.colorModes = uint32_t(modes);
     changed |= ImGui::ColorEdit3("particle colour", live_.style.color.data());
-    changed |= ImGui::SliderFloat("colour smoothing", &live_.style.colorBlend, 0.01f, 1.0f, "%.2f");
+    changed |= ImGui::SliderFloat("colour smoothing", &live_.style.colorBlend, lo("color_smoothing"), hi("color_smoothing"), "%.2f");
     int shape = int(live_.style.shape);
-    if (ImGui::Combo("shape", &shape, kShapes, int(std::size(kShapes)))) {
+    if (ImGui::Combo("shape", &shape, kShapes.data(), int(kShapes.size()))) {
       live_.style.shape = live_.scene.shape = ParticleShape(shape);
       appearance_.reset();
       changed = true;
     }
-    changed |= ImGui::SliderFloat("size", &live_.style.sizePixels, 0.5f, 30, "%.1f px");
+    changed |= ImGui::SliderFloat("size", &live_.style.sizePixels, lo("particle_size"), hi("particle_size"), "%.1f px");
     if (changed) {
       appearance_.setStyle(live_.style);
       styleChanged_ = true;
@@ -126,8 +136,8 @@ void Viewer::drawPanel() {
         ImGui::EndCombo();
       }
       drawTfEditor();
-      ImGui::SliderFloat("volume opacity", &live_.scene.volume.opacityScale, 0, 5, "%.2f");
-      ImGui::SliderFloat("volume step", &live_.scene.volume.stepVoxels, 0.1f, 4, "%.2f voxels");
+      ImGui::SliderFloat("volume opacity", &live_.scene.volume.opacityScale, lo("volume_opacity"), hi("volume_opacity"), "%.2f");
+      ImGui::SliderFloat("volume step", &live_.scene.volume.stepVoxels, lo("volume_step"), hi("volume_step"), "%.2f voxels");
     }
   }
 

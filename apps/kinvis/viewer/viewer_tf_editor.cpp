@@ -25,7 +25,7 @@ void Viewer::prepareTfEditor() {
   prepareHistogram();
   const auto [lo, hi] = input_.volume->valueRange();
   if (!tfEditValid_) {
-    TransferFunction tf = renderingTf(live_.tf, cli_.sim, input_);
+    TransferFunction tf = renderingTf(live_.tf, input_);
     if (tf.relative()) tf = tf.resolve(lo, hi);
     tfPoints_ = tf.points();
     tfEditValid_ = true;

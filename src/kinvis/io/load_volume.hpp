@@ -7,19 +7,45 @@
 #include <cstddef>
 #include <string>
 
+#include "kinvis/core/types.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 
 namespace kinvis {
 
-/// How to read a headerless raw file (the shared options --dims, --type, --spacing,
-/// --header-bytes, --endian). dims empty = the input is not raw.
+/// Sample type of a headerless raw file.
+enum class RawSampleType { U8, I8, U16, I16, U32, I32, F32, F64 };
+
+/// How to read a headerless raw file (API parameters dims, type, spacing, header_bytes, endian;
+/// the command line's --dims ...). dims all 0 = the input is not raw.
 struct RawVolumeOptions {
-  std::string dims;              ///< "X,Y,Z" samples
+  Vec3i dims{0, 0, 0};                    ///< samples along x, y, z; each > 0 for a raw file
+  RawSampleType type = RawSampleType::U8; ///< how each sample is stored
+  Vec3d spacing{1, 1, 1};                 ///< world units per voxel along x, y, z
+  size_t headerBytes = 0;                 ///< bytes to skip before the samples
+  bool bigEndian = false;                 ///< byte order of multi-byte samples
+
+  /// Whether the options describe a raw file (dims given).
+  bool isRaw() const { return dims.x() > 0 || dims.y() > 0 || dims.z() > 0; }
+};
+
+/// The name of a sample type as options spell it: u8 i8 u16 i16 u32 i32 f32 f64.
+const char* rawSampleTypeName(RawSampleType type);
+/// Bytes per sample.
+size_t rawSampleBytes(RawSampleType type);
+/// A sample type from its name; ParameterError("type", ...) for anything else.
+RawSampleType parseRawSampleType(const std::string& name);
+
+/// Raw options as text, the way the command line and presets give them.
+struct RawVolumeText {
+  std::string dims;              ///< "X,Y,Z" samples; empty = not raw
   std::string type;              ///< u8 i8 u16 i16 u32 i32 f32 f64
-  std::string spacing;           ///< "SX,SY,SZ" world units per voxel; empty = 1,1,1
-  size_t headerBytes = 0;        ///< bytes to skip before the samples
+  std::string spacing;           ///< "SX,SY,SZ"; empty = 1,1,1
+  size_t headerBytes = 0;
   std::string endian = "little"; ///< little | big
 };
+/// Parses and checks raw options given as text; ParameterError("dims" | "type" | "spacing" |
+/// "endian", ...) for a bad value, or for a type/spacing given without dims.
+RawVolumeOptions parseRawVolumeOptions(const RawVolumeText& text);
 
 /// True when input is a volume: a builtin volume name, a volume file extension (.nrrd .nhdr .nii
 /// .nii.gz .mha .mhd .vtk .raw .dcm), a directory (DICOM series), or raw options are given.
@@ -27,10 +53,11 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw = {});
 
 /// Loads a builtin:NAME?... volume, a raw file (when raw.dims is set), or a file/directory through
 /// ITK. Throws InputError(path, where, what) for missing, truncated, malformed or unsupported input
-/// (non-scalar pixels, not 3-D, NaN/Inf samples, a size that does not match --dims).
+/// (non-scalar pixels, not 3-D, NaN/Inf samples, a size that does not match the raw dims).
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw = {});
 
-/// Reads a headerless raw file as described by raw (raw.dims and raw.type required).
+/// Reads a headerless raw file as described by raw; ParameterError for dims or spacing that are
+/// not positive and finite.
 ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw);
 
 /// Reads a volume file or DICOM series directory through ITK (needs KINVIS_HAVE_VOLUME_IO).

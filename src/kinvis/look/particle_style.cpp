@@ -32,7 +32,7 @@ ParticleShape parseParticleShape(const std::string& text, const std::string& opt
       {"disk", ParticleShape::Disc},       {"stroke", ParticleShape::Stroke}};
   auto it = names.find(text);
   if (it == names.end())
-    throw InputError(option, "", "unknown shape '" + text +
+    throw ParameterError(option, "", "unknown shape '" + text +
                                      "'; expected point, perspective, density, disc or stroke");
   return it->second;
 }
@@ -57,7 +57,7 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
   for (const std::string& part : splitAny(text, "+,")) {
     auto it = names.find(part);
     if (it == names.end())
-      throw InputError(option, "", "unknown colour mode '" + part +
+      throw ParameterError(option, "", "unknown colour mode '" + part +
                                        "'; expected constant, lighting, direction, curvature, "
                                        "gradient or view, combined with '+'");
     modes |= it->second;
@@ -67,7 +67,7 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
 
 void checkColorModes(uint32_t modes, bool isSurface, const std::string& option) {
   if ((modes & kColorGradient) && isSurface)
-    throw InputError(option, "",
+    throw ParameterError(option, "",
                      "'gradient' colours by a volume's gradient magnitude and a mesh has "
                      "none; use curvature (|k1|) on meshes");
 }
@@ -83,7 +83,7 @@ Vec3f parseColor(const std::string& text, const std::string& option) {
   if (text.size() == 7 && text[0] == '#') {
     char* end = nullptr;
     const unsigned long v = std::strtoul(text.c_str() + 1, &end, 16);
-    if (*end != '\0') throw InputError(option, "", "bad colour '" + text + "'; " + expected);
+    if (*end != '\0') throw ParameterError(option, "", "bad colour '" + text + "'; " + expected);
     return Vec3f(float((v >> 16) & 255), float((v >> 8) & 255), float(v & 255)) / 255.0f;
   }
   const auto parts = splitAny(text, ",");
@@ -93,11 +93,11 @@ Vec3f parseColor(const std::string& text, const std::string& option) {
       char* end = nullptr;
       c[k] = std::strtof(parts[k].c_str(), &end);
       if (parts[k].empty() || *end != '\0' || !(c[k] >= 0.0f && c[k] <= 1.0f))
-        throw InputError(option, "", "bad colour '" + text + "'; " + expected);
+        throw ParameterError(option, "", "bad colour '" + text + "'; " + expected);
     }
     return c;
   }
-  throw InputError(option, "", "bad colour '" + text + "'; " + expected);
+  throw ParameterError(option, "", "bad colour '" + text + "'; " + expected);
 }
 
 }  // namespace kinvis

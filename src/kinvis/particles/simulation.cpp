@@ -16,7 +16,7 @@ size_t Simulation::spawnSiteCount(size_t particles) {
 Simulation::Simulation(std::shared_ptr<const Domain> domain, SimulationOptions options)
     : domain_(std::move(domain)), options_(options) {
   KINVIS_CHECK(domain_ != nullptr, "simulation needs a domain");
-  if (options_.particles == 0) throw InputError("--particles", "", "expected at least 1 particle");
+  if (options_.particles == 0) throw ParameterError("particles", "", "expected at least 1 particle");
   const size_t n = options_.particles;
   configureGrid();
   speed_ = options_.speed > 0 ? options_.speed : 0.002f * domain_->bounds().diagonal();
@@ -108,7 +108,7 @@ void Simulation::setEnabledRules(const std::vector<std::string>& names) {
     if (name != "none" && !rule(name)) {
       std::string known;
       for (const auto& k : ruleNames()) known += (known.empty() ? "" : ", ") + k;
-      throw InputError("--rules", "", "unknown rule '" + name + "'; expected none or " + known);
+      throw ParameterError("rules", "", "unknown rule '" + name + "'; expected none or " + known);
     }
   for (auto& r : rules_)
     r->enabled = std::find(names.begin(), names.end(), r->name()) != names.end();

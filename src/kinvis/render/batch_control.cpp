@@ -21,6 +21,8 @@ void installInterruptHandler() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+bool interruptRequested() { return gInterrupted != 0; }
+
 void checkInterrupted() {
   if (gInterrupted) throw Interrupted();
 }

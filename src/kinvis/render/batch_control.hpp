@@ -17,6 +17,8 @@ class Interrupted : public std::runtime_error {
 void installInterruptHandler();
 /// Throws Interrupted when a signal arrived since installInterruptHandler().
 void checkInterrupted();
+/// Whether a signal arrived since installInterruptHandler().
+bool interruptRequested();
 
 /// "[#####     ] 120/300 frames  24.1 frames/s  7 s left" on stderr, redrawn in place.
 class ProgressBar {

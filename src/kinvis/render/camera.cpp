@@ -117,7 +117,7 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
     if (eq != std::string::npos) {
       key = token.substr(0, eq);
       token = token.substr(eq + 1);
-      if (values.count(key)) throw InputError("--camera", key, "given twice; " + expected);
+      if (values.count(key)) throw ParameterError("camera", key, "given twice; " + expected);
       values[key];
     }
     char* endp = nullptr;
@@ -126,20 +126,20 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
     if (eq == std::string::npos && !number && !token.empty() &&
         std::isalpha(static_cast<unsigned char>(token[0]))) {
       const std::optional<NamedView> view = namedView(token, convention);  // throws for anatomy
-      if (!view) throw InputError("--camera", "", "unknown view '" + token + "'; " + expected);
+      if (!view) throw ParameterError("camera", "", "unknown view '" + token + "'; " + expected);
       if (named)
-        throw InputError("--camera", "", "a second view name '" + token + "'; " + expected);
+        throw ParameterError("camera", "", "a second view name '" + token + "'; " + expected);
       named = view;
       continue;
     }
-    if (key.empty()) throw InputError("--camera", "", "bad spec '" + spec + "'; " + expected);
-    if (!number) throw InputError("--camera", key, "'" + token + "' is not a number; " + expected);
+    if (key.empty()) throw ParameterError("camera", "", "bad spec '" + spec + "'; " + expected);
+    if (!number) throw ParameterError("camera", key, "'" + token + "' is not a number; " + expected);
     values[key].push_back(x);
   }
   auto scalar = [&](const char* name, float& out) {
     auto it = values.find(name);
     if (it == values.end()) return false;
-    if (it->second.size() != 1) throw InputError("--camera", name, "needs one number; " + expected);
+    if (it->second.size() != 1) throw ParameterError("camera", name, "needs one number; " + expected);
     out = it->second[0];
     values.erase(it);
     return true;
@@ -147,7 +147,7 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
   auto vector3 = [&](const char* name, Vec3f& out) {
     auto it = values.find(name);
     if (it == values.end()) return false;
-    if (it->second.size() != 3) throw InputError("--camera", name, "needs X,Y,Z; " + expected);
+    if (it->second.size() != 3) throw ParameterError("camera", name, "needs X,Y,Z; " + expected);
     out = Vec3f(it->second[0], it->second[1], it->second[2]);
     values.erase(it);
     return true;
@@ -155,24 +155,24 @@ void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, f
   float dist = 1.0f, fov = camera.fovyDeg;
   Vec3f up = camera.up, eye, target = box.empty() ? Vec3f::Zero() : box.center();
   const bool hasUp = vector3("up", up);
-  if (hasUp && !(up.norm() > 0)) throw InputError("--camera", "up", "must not be zero");
+  if (hasUp && !(up.norm() > 0)) throw ParameterError("camera", "up", "must not be zero");
   if (hasUp) camera.up = up.normalized();
   if (scalar("fov", fov)) {
-    if (!(fov > 1 && fov < 170)) throw InputError("--camera", "fov", "must be in (1, 170) degrees");
+    if (!(fov > 1 && fov < 170)) throw ParameterError("camera", "fov", "must be in (1, 170) degrees");
     camera.fovyDeg = fov;
   }
   if (named) camera.azimuthDeg = named->azimuthDeg, camera.elevationDeg = named->elevationDeg;
   scalar("az", camera.azimuthDeg);
   scalar("el", camera.elevationDeg);
   if (scalar("dist", dist) && !(dist > 0))
-    throw InputError("--camera", "dist", "must be > 0 (a multiple of the fitted distance)");
+    throw ParameterError("camera", "dist", "must be > 0 (a multiple of the fitted distance)");
   const bool hasTarget = vector3("target", target);
   const bool hasEye = vector3("eye", eye);
   if (!values.empty())
-    throw InputError("--camera", values.begin()->first, "unknown key; " + expected);
+    throw ParameterError("camera", values.begin()->first, "unknown key; " + expected);
   camera.fitToBox(box, aspect, dist);
   if (hasEye) {
-    if ((eye - target).norm() <= 0) throw InputError("--camera", "eye", "must differ from target");
+    if ((eye - target).norm() <= 0) throw ParameterError("camera", "eye", "must differ from target");
     camera.lookAt(eye, target, camera.up);
     const float radius = box.empty() ? 1.0f : 0.5f * box.diagonal();
     const float far = (eye - (box.empty() ? target : box.center())).norm() + 1.5f * radius;

@@ -53,7 +53,7 @@ enum class ViewConvention {
 /// (namedView under `convention`: front, back, left, right, top, bottom; anatomical names for
 /// oriented volumes), az=DEG, el=DEG (given with a name, they replace its angles), dist=SCALE
 /// (times the fit distance), fov=DEG, up=X,Y,Z, or eye=X,Y,Z with target=X,Y,Z.
-/// Throws InputError("--camera", ...) for anything else.
+/// Throws ParameterError("camera", ...) for anything else.
 void applyCameraSpec(Camera& camera, const std::string& spec, const Box3& box, float aspect,
                      ViewConvention convention = ViewConvention::YUp);
 

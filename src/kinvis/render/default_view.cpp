@@ -57,7 +57,7 @@ std::optional<NamedView> namedView(const std::string& name, ViewConvention conve
   if (convention == ViewConvention::Anatomical) return lookUp(kAnatomical, name);
   if (auto view = lookUp(kGeneric, name)) return view;
   if (lookUp(kAnatomical, name))
-    throw InputError("--camera", "",
+    throw ParameterError("camera", "",
                      "'" + name +
                          "' is an anatomical view, and this input has no orientation (NIfTI, "
                          "NRRD with a space, DICOM have one); use one of " +

@@ -28,7 +28,7 @@ struct NamedView {
 /// The view `name` means under `convention`: front back left right top bottom for every
 /// convention (left = seen from -X), and for Anatomical also anterior posterior superior
 /// inferior, with left/right the patient's (left = seen from +X in LPS). nullopt for a word that
-/// is no view name; InputError("--camera", ...) for an anatomical name on data without an
+/// is no view name; ParameterError("camera", ...) for an anatomical name on data without an
 /// orientation.
 std::optional<NamedView> namedView(const std::string& name, ViewConvention convention);
 /// The names namedView knows under `convention`, '|'-separated (for messages and help).

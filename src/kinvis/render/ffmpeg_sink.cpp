@@ -125,7 +125,7 @@ class FfmpegSink final : public FrameSink {
 std::unique_ptr<FrameSink> makeFfmpegSink(const std::string& path, const SinkOptions& options,
                                           SinkKind kind) {
   if ((kind == SinkKind::Mp4 || kind == SinkKind::Webm) && (options.width % 2 || options.height % 2))
-    throw InputError("--size", "", std::string(kind == SinkKind::Mp4 ? "MP4 (H.264" : "WebM (VP9") +
+    throw ParameterError("size", "", std::string(kind == SinkKind::Mp4 ? "MP4 (H.264" : "WebM (VP9") +
                                        " yuv420p) needs an even width and height, got " +
                                        std::to_string(options.width) + "x" +
                                        std::to_string(options.height));

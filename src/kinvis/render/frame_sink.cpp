@@ -60,8 +60,8 @@ std::string findFfmpeg() {
 
 std::unique_ptr<FrameSink> makeFrameSink(const std::string& path, const SinkOptions& options) {
   const SinkKind kind = sinkKindOf(path);
-  if (options.frames < 1) throw InputError("--frames", "", "must be at least 1");
-  if (!(options.fps > 0 && options.fps <= 240)) throw InputError("--fps", "", "must be in (0, 240]");
+  if (options.frames < 1) throw ParameterError("frames", "", "must be at least 1");
+  if (!(options.fps > 0 && options.fps <= 240)) throw ParameterError("fps", "", "must be in (0, 240]");
   switch (kind) {
     case SinkKind::Png: return makePngSink(path, options, false);
     case SinkKind::PngSequence: return makePngSink(path, options, true);

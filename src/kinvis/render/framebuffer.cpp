@@ -10,7 +10,7 @@ Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height)
   GLint maxSize = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
   if (width < 1 || height < 1 || width > maxSize || height > maxSize)
-    throw InputError("--size", "", "image size " + std::to_string(width) + "x" +
+    throw ParameterError("size", "", "image size " + std::to_string(width) + "x" +
                                        std::to_string(height) + " is outside 1.." +
                                        std::to_string(maxSize) + " pixels");
   glCreateFramebuffers(1, &fbo_);

@@ -9,7 +9,7 @@ namespace kinvis {
 /// Framebuffer object: RGBA8 colour + 24-bit depth, width x height pixels.
 class Framebuffer {
  public:
-  /// Allocates the attachments; throws InputError("--size", ...) for sizes GL cannot hold.
+  /// Allocates the attachments; throws ParameterError("size", ...) for sizes GL cannot hold.
   Framebuffer(int width, int height);
   ~Framebuffer();
   Framebuffer(const Framebuffer&) = delete;

@@ -129,7 +129,7 @@ ParticleTransferFunction makeParticleTf(const ScalarVolume& volume, const std::v
   if (!isos.empty()) {
     for (double v : isos)
       if (!(v > lo && v < hi))
-        throw InputError("--iso", "", "expected an isovalue inside the volume's value range (" +
+        throw ParameterError("iso", "", "expected an isovalue inside the volume's value range (" +
                                           std::to_string(lo) + ", " + std::to_string(hi) + "), got " +
                                           std::to_string(v));
     return ParticleTransferFunction::narrow(isos, 1e-4 * range);

@@ -146,7 +146,7 @@ TransferFunction TransferFunction::preset(const std::string& name) {
   } else {
     std::string list;
     for (const auto& n : presetNames()) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("--tf", "", "unknown transfer function preset '" + name + "', expected one of " + list);
+    throw ParameterError("tf", "", "unknown transfer function preset '" + name + "', expected one of " + list);
   }
   return TransferFunction(std::move(p), true);
 }

@@ -57,7 +57,7 @@ size_t chunkBytes(const Vec3i& dims, int rz) {
 
 }  // namespace
 
-size_t parseByteSize(const std::string& text, const std::string& option) {
+size_t parseByteSize(const std::string& text, const std::string& parameter) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   std::string unit(end ? end : "");
@@ -71,7 +71,7 @@ size_t parseByteSize(const std::string& text, const std::string& option) {
   else if (unit == "G") scale = 1024.0 * 1024 * 1024;
   else if (unit == "T") scale = 1024.0 * 1024 * 1024 * 1024;
   if (end == text.c_str() || scale == 0 || !(v > 0) || !std::isfinite(v) || v * scale > 1.8e19)
-    throw InputError(option, "", "expected a memory size such as 1.5G, 800M or 2147483648, got '" + text + "'");
+    throw ParameterError(parameter, "", "expected a memory size such as 1.5G, 800M or 2147483648, got '" + text + "'");
   return size_t(v * scale);
 }
 
@@ -84,7 +84,7 @@ size_t VolumeFields::bytesNeeded(size_t voxels, const Vec3i& dims, bool hessian)
 VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& options) {
   volume.validate();
   if (!(options.scale > 0) || !std::isfinite(options.scale))
-    throw InputError("--scale", "", "expected a positive derivative scale (voxels)");
+    throw ParameterError("scale", "", "expected a positive derivative scale (voxels)");
   dims_ = volume.dims;
   origin_ = volume.origin.cast<float>();
   const Mat3d w = volume.direction * volume.spacing.asDiagonal();
@@ -99,7 +99,7 @@ VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& optio
   const size_t withH = bytesNeeded(voxels, dims_, true), withoutH = bytesNeeded(voxels, dims_, false);
   const auto mib = [](size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
   if (withoutH > options.maxMemoryBytes)
-    throw InputError("--max-memory", "",
+    throw ParameterError("max_memory", "",
                      "the derived fields of " + volume.source + " (" + std::to_string(dims_.x()) + "x" +
                          std::to_string(dims_.y()) + "x" + std::to_string(dims_.z()) + ") need at least " +
                          mib(withoutH) + ", more than the budget of " + mib(options.maxMemoryBytes));

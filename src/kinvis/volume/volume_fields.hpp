@@ -25,14 +25,14 @@ struct FieldOptions {
 };
 
 /// Parses a memory size for --max-memory: a number with an optional K, M, G or T suffix (powers
-/// of 1024, optional trailing "B" or "iB"), e.g. "1.5G", "800M", "2147483648". InputError(option, ...)
+/// of 1024, optional trailing "B" or "iB"), e.g. "1.5G", "800M", "2147483648". ParameterError(parameter, ...)
 /// for anything else or a size of 0.
-size_t parseByteSize(const std::string& text, const std::string& option = "--max-memory");
+size_t parseByteSize(const std::string& text, const std::string& parameter = "max_memory");
 
 /// Precomputed value + gradient (+ Hessian) of a volume, sampled at world positions.
 class VolumeFields {
  public:
-  /// Precomputes the fields; throws InputError("--max-memory", ...) when even value + gradient
+  /// Precomputes the fields; throws ParameterError("max_memory", ...) when even value + gradient
   /// (16 bytes per voxel) would not fit the budget, or when the volume is invalid.
   VolumeFields(const ScalarVolume& volume, const FieldOptions& options);
 

@@ -11,7 +11,7 @@
 namespace kinvis {
 
 bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw) {
-  if (!raw.dims.empty()) return true;
+  if (raw.isRaw()) return true;
   if (isBuiltinSpec(input)) {
     try {
       return isBuiltinVolumeName(parseBuiltinSpec(input).name);
@@ -31,11 +31,11 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw) {
 
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw) {
   if (isBuiltinSpec(input)) return makeBuiltinVolume(parseBuiltinSpec(input));
-  if (!raw.dims.empty()) return readRawVolume(input, raw);
+  if (raw.isRaw()) return readRawVolume(input, raw);
   std::error_code ec;
   if (!std::filesystem::exists(input, ec)) throw InputError(input, "", "file not found; expected a volume");
   if (input.size() > 4 && input.compare(input.size() - 4, 4, ".raw") == 0)
-    throw InputError(input, "", "a headerless raw volume needs --dims X,Y,Z and --type (e.g. u8)");
+    throw InputError(input, "", "a headerless raw volume needs its dims X,Y,Z and sample type (e.g. u8) given");
   return readImageVolume(input);
 }
 

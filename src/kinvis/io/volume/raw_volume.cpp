@@ -12,21 +12,39 @@
 namespace kinvis {
 namespace {
 
-std::vector<double> parseTriple(const std::string& text, const std::string& option, bool integer) {
+std::vector<double> parseTriple(const std::string& text, const std::string& parameter, bool integer) {
   std::vector<double> out;
   std::stringstream ss(text);
   std::string part;
   while (std::getline(ss, part, ',')) {
     char* end = nullptr;
     const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v) || (integer && v != std::floor(v)))
-      throw InputError(option, "", "expected three positive " + std::string(integer ? "integers" : "numbers") +
-                                       " X,Y,Z, got '" + text + "'");
+    if (part.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v) || (integer && v != std::floor(v)) ||
+        (integer && v > 1e9))
+      throw ParameterError(parameter, "", "expected three positive " +
+                                              std::string(integer ? "integers" : "numbers") +
+                                              " X,Y,Z, got '" + text + "'");
     out.push_back(v);
   }
   if (out.size() != 3)
-    throw InputError(option, "", "expected three comma-separated values X,Y,Z, got '" + text + "'");
+    throw ParameterError(parameter, "", "expected three comma-separated values X,Y,Z, got '" + text + "'");
   return out;
+}
+
+struct SampleTypeInfo {
+  RawSampleType type;
+  const char* name;
+  size_t bytes;
+};
+constexpr SampleTypeInfo kSampleTypes[] = {
+    {RawSampleType::U8, "u8", 1},   {RawSampleType::I8, "i8", 1},   {RawSampleType::U16, "u16", 2},
+    {RawSampleType::I16, "i16", 2}, {RawSampleType::U32, "u32", 4}, {RawSampleType::I32, "i32", 4},
+    {RawSampleType::F32, "f32", 4}, {RawSampleType::F64, "f64", 8}};
+
+const SampleTypeInfo& infoOf(RawSampleType type) {
+  for (const SampleTypeInfo& t : kSampleTypes)
+    if (t.type == type) return t;
+  throw ParameterError("type", "", "unknown sample type");
 }
 
 template <class T>
@@ -45,25 +63,51 @@ void convert(const unsigned char* bytes, size_t n, bool swap, std::vector<float>
 
 }  // namespace
 
+const char* rawSampleTypeName(RawSampleType type) { return infoOf(type).name; }
+
+size_t rawSampleBytes(RawSampleType type) { return infoOf(type).bytes; }
+
+RawSampleType parseRawSampleType(const std::string& name) {
+  for (const SampleTypeInfo& t : kSampleTypes)
+    if (name == t.name) return t.type;
+  throw ParameterError("type", "", "expected one of u8 i8 u16 i16 u32 i32 f32 f64, got '" + name + "'");
+}
+
+RawVolumeOptions parseRawVolumeOptions(const RawVolumeText& text) {
+  RawVolumeOptions raw;
+  if (text.dims.empty()) {
+    if (!text.type.empty()) throw ParameterError("type", "", "applies to raw volumes only; give dims X,Y,Z too");
+    return raw;
+  }
+  const std::vector<double> d = parseTriple(text.dims, "dims", true);
+  raw.dims = Vec3i(int(d[0]), int(d[1]), int(d[2]));
+  if (!text.spacing.empty()) {
+    const std::vector<double> s = parseTriple(text.spacing, "spacing", false);
+    raw.spacing = Vec3d(s[0], s[1], s[2]);
+  }
+  raw.type = parseRawSampleType(text.type);
+  if (text.endian != "little" && text.endian != "big")
+    throw ParameterError("endian", "", "expected little or big, got '" + text.endian + "'");
+  raw.bigEndian = text.endian == "big";
+  raw.headerBytes = text.headerBytes;
+  return raw;
+}
+
 ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw) {
-  const std::vector<double> d = parseTriple(raw.dims, "--dims", true);
-  const std::vector<double> s = raw.spacing.empty() ? std::vector<double>{1, 1, 1}
-                                                    : parseTriple(raw.spacing, "--spacing", false);
-  static const std::vector<std::pair<std::string, size_t>> types{
-      {"u8", 1}, {"i8", 1}, {"u16", 2}, {"i16", 2}, {"u32", 4}, {"i32", 4}, {"f32", 4}, {"f64", 8}};
-  size_t bytesPer = 0;
-  for (const auto& [name, size] : types)
-    if (raw.type == name) bytesPer = size;
-  if (bytesPer == 0)
-    throw InputError("--type", "", "expected one of u8 i8 u16 i16 u32 i32 f32 f64, got '" + raw.type + "'");
-  if (raw.endian != "little" && raw.endian != "big")
-    throw InputError("--endian", "", "expected little or big, got '" + raw.endian + "'");
+  if (!(raw.dims.minCoeff() > 0))
+    throw ParameterError("dims", "", "expected three positive sample counts X,Y,Z");
+  if (!(raw.spacing.minCoeff() > 0) || !raw.spacing.allFinite())
+    throw ParameterError("spacing", "", "expected three positive, finite voxel sizes");
+  const size_t bytesPer = rawSampleBytes(raw.type);
+  const std::string typeName = rawSampleTypeName(raw.type);
+  const std::string dimsText = std::to_string(raw.dims.x()) + "," + std::to_string(raw.dims.y()) + "," +
+                               std::to_string(raw.dims.z());
 
   ScalarVolume v;
-  v.dims = Vec3i(int(d[0]), int(d[1]), int(d[2]));
-  v.spacing = Vec3d(s[0], s[1], s[2]);
+  v.dims = raw.dims;
+  v.spacing = raw.spacing;
   v.source = path;
-  const bool isFloat = raw.type[0] == 'f', isUnsigned = raw.type[0] == 'u';
+  const bool isFloat = typeName[0] == 'f', isUnsigned = typeName[0] == 'u';
   v.storedType = std::string(isFloat ? "float" : isUnsigned ? "uint" : "int") + std::to_string(8 * bytesPer);
   const size_t count = v.voxelCount();
   const size_t expected = raw.headerBytes + count * bytesPer;
@@ -72,24 +116,26 @@ ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw)
   const size_t actual = size_t(std::filesystem::file_size(path, ec));
   if (actual != expected)
     throw InputError(path, "", "file has " + std::to_string(actual) + " bytes, expected " +
-                                   std::to_string(raw.headerBytes) + " header + " + raw.dims + " x " +
-                                   std::to_string(bytesPer) + " bytes (" + raw.type + ") = " +
+                                   std::to_string(raw.headerBytes) + " header + " + dimsText + " x " +
+                                   std::to_string(bytesPer) + " bytes (" + typeName + ") = " +
                                    std::to_string(expected));
   std::ifstream in(path, std::ios::binary);
   std::vector<unsigned char> bytes(count * bytesPer);
   in.seekg(std::streamoff(raw.headerBytes));
   in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
   if (!in) throw InputError(path, "byte " + std::to_string(raw.headerBytes), "cannot read the samples");
-  const bool swap = (raw.endian == "big") != (std::endian::native == std::endian::big);
+  const bool swap = raw.bigEndian != (std::endian::native == std::endian::big);
   const unsigned char* b = bytes.data();
-  if (raw.type == "u8") convert<uint8_t>(b, count, swap, v.values);
-  else if (raw.type == "i8") convert<int8_t>(b, count, swap, v.values);
-  else if (raw.type == "u16") convert<uint16_t>(b, count, swap, v.values);
-  else if (raw.type == "i16") convert<int16_t>(b, count, swap, v.values);
-  else if (raw.type == "u32") convert<uint32_t>(b, count, swap, v.values);
-  else if (raw.type == "i32") convert<int32_t>(b, count, swap, v.values);
-  else if (raw.type == "f32") convert<float>(b, count, swap, v.values);
-  else convert<double>(b, count, swap, v.values);
+  switch (raw.type) {
+    case RawSampleType::U8: convert<uint8_t>(b, count, swap, v.values); break;
+    case RawSampleType::I8: convert<int8_t>(b, count, swap, v.values); break;
+    case RawSampleType::U16: convert<uint16_t>(b, count, swap, v.values); break;
+    case RawSampleType::I16: convert<int16_t>(b, count, swap, v.values); break;
+    case RawSampleType::U32: convert<uint32_t>(b, count, swap, v.values); break;
+    case RawSampleType::I32: convert<int32_t>(b, count, swap, v.values); break;
+    case RawSampleType::F32: convert<float>(b, count, swap, v.values); break;
+    case RawSampleType::F64: convert<double>(b, count, swap, v.values); break;
+  }
   v.validate();
   return v;
 }

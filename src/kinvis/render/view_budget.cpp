@@ -1,11 +1,11 @@
-#include "viewer/view_budget.hpp"
+#include "kinvis/render/view_budget.hpp"
 
 #include <epoxy/gl.h>
 
 #include <algorithm>
 #include <cmath>
 
-namespace kinvis::app {
+namespace kinvis {
 
 std::shared_ptr<const DepthMap> readDepth(int width, int height) {
   auto map = std::make_shared<DepthMap>();
@@ -74,4 +74,4 @@ double fractionInView(const ParticleSet& particles, const ViewRegion& region) {
   return double(inside) / double(n);
 }
 
-}  // namespace kinvis::app
+}  // namespace kinvis

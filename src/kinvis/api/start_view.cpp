@@ -1,25 +1,25 @@
-#include "start_view.hpp"
+#include "kinvis/api/start_view.hpp"
 
 #include <cstdio>
 
 #include "kinvis/look/particle_defaults.hpp"
 
-namespace kinvis::app {
+namespace kinvis {
 
 ViewConvention viewConventionOf(const LoadedInput& input) {
-  return kinvis::viewConventionOf(input.volume.get());
+  return viewConventionOf(input.volume.get());
 }
 
 Camera startCamera(const LoadedInput& input, const std::string& spec, float aspect) {
-  return kinvis::startCamera(input.domain->bounds(), viewConventionOf(input), aspect, spec);
+  return startCamera(input.domain->bounds(), viewConventionOf(input), aspect, spec);
 }
 
-std::string applyParticleDefaults(SimulationCli& sim, float& particleSize, const Domain& domain,
+std::string applyParticleDefaults(size_t& particles, float& particleSize, const Domain& domain,
                                   const CameraView& view) {
   std::string chosen;
-  if (sim.particles == 0) {
+  if (particles == 0) {
     const ParticleDefaults d = defaultParticles(domain.area(), view.worldPerPixel);
-    sim.particles = d.count;
+    particles = d.count;
     const bool sized = particleSize <= 0;
     if (sized) particleSize = d.sizePixels;
     char size[48] = "";
@@ -35,4 +35,4 @@ std::string applyParticleDefaults(SimulationCli& sim, float& particleSize, const
   return chosen;
 }
 
-}  // namespace kinvis::app
+}  // namespace kinvis

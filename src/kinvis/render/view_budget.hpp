@@ -11,7 +11,7 @@
 #include "kinvis/particles/simulation.hpp"
 #include "kinvis/render/camera.hpp"
 
-namespace kinvis::app {
+namespace kinvis {
 
 /// The depth buffer of a drawn frame: window depths in [0, 1], rows bottom-up (GL order).
 struct DepthMap {
@@ -53,4 +53,4 @@ ViewRegion budgetRegion(const CameraView& view, float sceneDiagonal,
 /// Fraction of the particles inside the region, in [0, 1] (0 for no particles).
 double fractionInView(const ParticleSet& particles, const ViewRegion& region);
 
-}  // namespace kinvis::app
+}  // namespace kinvis

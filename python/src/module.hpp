@@ -1,0 +1,74 @@
+#pragma once
+// Shared pieces of the kinvis extension module (docs/python.md): the Python objects that wrap the
+// public C++ API (kinvis/kinvis.hpp), and how keyword arguments become its typed settings.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "kinvis/kinvis.hpp"
+
+namespace kinvis::python {
+
+namespace py = pybind11;
+
+/// A triangle mesh (kinvis.Mesh). The surface domain (with its curvature) is built once, on
+/// first use, and shared by every simulation and render of the mesh.
+class Mesh {
+ public:
+  Mesh(TriMesh mesh, std::string name);
+  const TriMesh& mesh() const { return state_->mesh; }
+  const std::string& name() const { return state_->name; }
+  /// The loaded input (built on first call; thread-safe).
+  const LoadedInput& input() const;
+
+ private:
+  struct State {
+    TriMesh mesh;
+    std::string name;
+    std::once_flag once;
+    LoadedInput input;
+  };
+  std::shared_ptr<State> state_;
+};
+
+/// A scalar volume (kinvis.Volume); level sets are chosen per simulation or render.
+struct Volume {
+  std::shared_ptr<const ScalarVolume> volume;
+  std::string name;
+};
+
+/// Raises KeyboardInterrupt (or the pending Python error) in a long call: polled with the GIL
+/// released, it takes the GIL at most every 100 ms to run Python's signal handlers.
+class SignalCheck {
+ public:
+  /// Whether a signal handler raised; the error stays set for rethrow().
+  bool raised();
+  /// Throws the pending Python error (KeyboardInterrupt when none is set).
+  [[noreturn]] static void rethrow();
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  bool raised_ = false;
+};
+
+/// The input a simulation or render runs on: a Mesh, a Volume (with the level-set keywords), or
+/// a path / builtin spec string loaded like the command line's INPUT.
+LoadedInput inputOf(py::handle source, const py::dict& options);
+
+/// Keyword arguments as the library's settings; every key must be known (TypeError otherwise,
+/// naming the known ones). Keys are removed from `options` as they are used.
+SimulationSetup simulationSetupOf(py::dict& options);
+RenderSettings renderSettingsOf(py::dict& options);
+/// TypeError for any key left in `options`.
+void rejectUnknown(const py::dict& options, const char* function);
+
+void bindObjects(py::module_& m);
+void bindOptions(py::module_& m);
+void bindSimulation(py::module_& m);
+void bindRender(py::module_& m);
+
+}  // namespace kinvis::python

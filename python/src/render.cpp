@@ -1,0 +1,112 @@
+// kinvis.render and kinvis.render_video: the library's batch rendering (renderSequence,
+// renderToFiles) with the GIL released, progress reported to Python, and Ctrl-C honoured.
+#include <pybind11/stl.h>
+
+#include "kinvis/render/batch_control.hpp"
+#include "module.hpp"
+
+namespace kinvis::python {
+namespace {
+
+/// The RunControl of a Python call: signals checked (at most every 100 ms) and the progress
+/// callable called with the GIL held.
+struct PythonControl {
+  SignalCheck signals;
+  py::object progress;
+
+  RunControl control() {
+    RunControl c;
+    c.cancelled = [this] { return signals.raised(); };
+    if (progress && !progress.is_none())
+      c.progress = [this](int done, int total) {
+        py::gil_scoped_acquire gil;
+        progress(done, total);
+      };
+    return c;
+  }
+};
+
+py::array_t<uint8_t> rgba(const Image& image) {
+  py::array_t<uint8_t> out({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)});
+  uint8_t* p = out.mutable_data();
+  const size_t n = size_t(image.width) * size_t(image.height);
+  for (size_t i = 0; i < n; ++i) {
+    p[4 * i] = image.rgb[3 * i], p[4 * i + 1] = image.rgb[3 * i + 1], p[4 * i + 2] = image.rgb[3 * i + 2];
+    p[4 * i + 3] = 255;
+  }
+  return out;
+}
+
+py::array_t<uint8_t> renderFrames(py::object source, int frames, py::kwargs kwargs) {
+  py::dict options = kwargs.attr("copy")();
+  const bool particles = options.contains("draw_particles") ? options["draw_particles"].cast<bool>() : true;
+  if (options.contains("draw_particles")) PyDict_DelItemString(options.ptr(), "draw_particles");
+  const bool budgetGiven = options.contains("particles");
+  LoadedInput input = inputOf(source, options);
+  SimulationSetup setup = simulationSetupOf(options);
+  if (!budgetGiven) setup.options.particles = 0;  // from the view, as `kinvis render`
+  RenderSettings settings = renderSettingsOf(options);
+  rejectUnknown(options, "render");
+  if (frames < 1) throw ParameterError("frames", "", "must be at least 1");
+  PythonControl python;
+  const RunControl control = python.control();
+  std::vector<Image> kept;
+  {
+    py::gil_scoped_release release;
+    try {
+      renderSequence(
+          settings, input, setup, frames,
+          [&](const Image& image) {
+            if (kept.empty()) kept.push_back(image);
+            else kept[0] = image;
+          },
+          control, particles);
+    } catch (const Interrupted&) {
+      py::gil_scoped_acquire gil;
+      SignalCheck::rethrow();
+    }
+  }
+  return rgba(kept.at(0));
+}
+
+void renderVideo(py::object source, const std::string& path, int frames, double fps, py::object progress,
+                 py::kwargs kwargs) {
+  py::dict options = kwargs.attr("copy")();
+  const bool budgetGiven = options.contains("particles");
+  LoadedInput input = inputOf(source, options);
+  SimulationSetup setup = simulationSetupOf(options);
+  if (!budgetGiven) setup.options.particles = 0;  // from the view, as `kinvis render`
+  RenderSettings settings = renderSettingsOf(options);
+  rejectUnknown(options, "render_video");
+  PythonControl python{SignalCheck{}, progress};
+  const RunControl control = python.control();
+  py::gil_scoped_release release;
+  try {
+    renderToFiles(settings, input, setup, frames, {VideoOutput{path, fps}}, control);
+  } catch (const Interrupted&) {
+    py::gil_scoped_acquire gil;
+    SignalCheck::rethrow();
+  }
+}
+
+}  // namespace
+
+void bindRender(py::module_& m) {
+  m.def("render", &renderFrames, py::arg("source"), py::arg("frames") = 1,
+        R"doc(Simulates and renders; returns the last frame as an (height, width, 4) uint8 RGBA array.
+
+source: a Mesh, a Volume, or a path / builtin:NAME string. frames: frames rendered (the
+simulation runs warmup steps first, then steps_per_frame between frames). Keywords: those of
+kinvis.render_keywords() (width=1024, height=768, camera=, shape=, color=, tf=, ...) and of
+kinvis.simulation_keywords() (particles: from the view when not given, seed=, rules=, ...);
+volumes also take iso=, ptf=, scale=, max_memory=; draw_particles=False draws the scene alone.
+Needs OpenGL (headless EGL); runs with the GIL released.)doc");
+  m.def("render_video", &renderVideo, py::arg("source"), py::arg("path"), py::arg("frames") = 150,
+        py::arg("fps") = 30.0, py::arg("progress") = py::none(),
+        R"doc(Simulates and renders `frames` frames into `path` (.mp4, .webm, .gif, .png, or a %04d.png pattern).
+
+progress: called as progress(done, total) after each frame. The file appears only when complete:
+an error or Ctrl-C (KeyboardInterrupt) leaves nothing at `path`. Keywords as for render().)doc");
+}
+
+}  // namespace kinvis::python

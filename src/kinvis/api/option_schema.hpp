@@ -1,0 +1,54 @@
+#pragma once
+// The one table of kinvis's job options (docs/api.md "Options"): each option's API name, kind,
+// valid range or choices, default, one line of documentation and whether the viewer can change
+// it live. The command line adds its options from it (spelling, help, range checks), Python
+// checks its keyword arguments against it, the viewer's panel takes its slider ranges and its
+// list of live options from it, and presets are checked through the command line. Rule
+// parameters have their own table, Rule::params().
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace kinvis {
+
+/// What values an option takes.
+enum class OptionKind {
+  Number,   ///< a real number in [min, max]
+  Integer,  ///< an integer in [min, max]
+  Flag,     ///< on when given (command line), a bool elsewhere
+  Choice,   ///< one of `choices`
+  Text,     ///< free text parsed by its consumer (a path, a spec, a list)
+};
+
+/// One option.
+struct OptionSpec {
+  std::string name;   ///< API name, snake_case: particle_size
+  std::string group;  ///< help section: "Simulation", "Volume input", "Rendering", ...
+  OptionKind kind = OptionKind::Text;
+  double min = -std::numeric_limits<double>::infinity();  ///< Number / Integer: valid range
+  double max = std::numeric_limits<double>::infinity();
+  bool minExclusive = false;  ///< the range is (min, max]
+  /// Number: the range a slider offers (may be narrower than [min, max]); 0, 0 = [min, max].
+  double sliderMin = 0, sliderMax = 0;
+  std::vector<std::string> choices;  ///< Choice: the values
+  std::string defaultText;           ///< the default as text ("" = none / chosen from the data)
+  std::string doc;                   ///< one line, with units
+  /// The viewer applies it while running and writes it from its live state when it saves a
+  /// preset (other options given to `view` are copied into the preset as given).
+  bool live = false;
+};
+
+/// Every job option, grouped, in the order help lists them.
+const std::vector<OptionSpec>& optionSchema();
+/// The option with this API name; KINVIS_CHECK failure for an unknown name (a programming error).
+const OptionSpec& optionSpec(const std::string& name);
+/// The option with this API name, or nullptr.
+const OptionSpec* findOptionSpec(const std::string& name);
+/// Throws ParameterError(spec.name, ...) unless `value` is valid for a Number or Integer option.
+void checkOptionValue(const OptionSpec& spec, double value);
+/// Throws ParameterError(spec.name, ...) unless `value` is one of a Choice option's choices.
+void checkOptionChoice(const OptionSpec& spec, const std::string& value);
+/// The slider range of a Number option: [sliderMin, sliderMax], or [min, max] when not set.
+std::pair<double, double> sliderRange(const OptionSpec& spec);
+
+}  // namespace kinvis
