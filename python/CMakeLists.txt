@@ -3,7 +3,7 @@
 # directory is importable as it is (PYTHONPATH=build/python); `pip install .` from the source
 # tree builds the same through setup.py.
 pybind11_add_module(kinvis_python MODULE
-  src/module.cpp src/options.cpp src/simulation.cpp src/render.cpp)
+  src/module.cpp src/options.cpp src/simulation.cpp src/render.cpp src/bake.cpp)
 set_target_properties(kinvis_python PROPERTIES OUTPUT_NAME _kinvis
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/kinvis)
 target_link_libraries(kinvis_python PRIVATE kinvis_api kinvis_io kinvis_data)

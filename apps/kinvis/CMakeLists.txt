@@ -4,7 +4,7 @@ find_package(nlohmann_json 3.2 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT KINVIS_BUILD_RENDER)
-  list(FILTER app_sources EXCLUDE REGEX "/(render|gallery|play)_.*\\.cpp$|/bake_player\\.cpp$|/cmd_(render|demo|view|bake|play|gallery)\\.cpp$")
+  list(FILTER app_sources EXCLUDE REGEX "/(render|gallery|play)_.*\\.cpp$|/cmd_(render|demo|view|bake|play|gallery)\\.cpp$")
 endif()
 add_executable(kinvis ${app_sources})
 target_link_libraries(kinvis PRIVATE kinvis_api kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study

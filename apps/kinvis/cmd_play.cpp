@@ -22,90 +22,43 @@ namespace kinvis::app {
 namespace {
 
 void playToFile(const PlayCli& cli) {
-  int width = 0, height = 0;
-  parseSize(cli.size, width, height);
-  PlaySettings play;
-  SceneSettings settings;
-  preparePlay(cli, play, settings);
-  const SinkKind kind = sinkKindOf(cli.output);
+  PlayOptions options;
+  parseSize(cli.size, options.width, options.height);
+  preparePlay(cli, options.play, options.scene);
+  if (cli.particleSize <= 0) options.play.style.sizePixels = 0;  // the bake's choice
+  options.frames = cli.frames;
+  options.startFrame = cli.startFrame;
+  options.fps = cli.fps;
+  options.camera = cli.camera;
+  options.orbit = cli.orbit;
+  (void)sinkKindOf(cli.output);
   if (!cli.metrics.empty()) AtomicFile probe(cli.metrics);  // a bad path fails before any work
 
-  const BakeData data = loadBake(cli.dir, cli.tracks);
-  std::optional<BakeData> reference;
-  if (!cli.reference.empty()) reference = loadBake(cli.reference, cli.tracks);
-  if (reference && (reference->manifest.kind != data.manifest.kind || reference->frames != data.frames)) {
-    throw InputError(cli.reference, "", "is not a bake of the same kind and loop length as " + cli.dir);
-  }
-  applyPlayPtf(cli, data, play);
-  if (cli.particleSize <= 0) play.style.sizePixels = data.particleSize;
-  const TransferFunction tf = renderingTf(cli.tf, data.manifest.info.value("input", ""));
-  const int frames = cli.frames > 0 ? cli.frames : (kind == SinkKind::Png ? 1 : 2 * data.frames);
-  SinkOptions options;
-  options.width = width;
-  options.height = height;
-  options.frames = frames;
-  options.fps = cli.fps > 0 ? cli.fps : data.fps;
-  installInterruptHandler();
-  auto sink = makeFrameSink(cli.output, options);
-
-  EglContext context;
-  Framebuffer target(width, height);
-  BakePlayer player(data, tf);
-  std::unique_ptr<BakePlayer> referencePlayer;
-  if (reference) referencePlayer = std::make_unique<BakePlayer>(*reference, tf);
-  Image referenceImage;
-  double psnrSum = 0, ssimSum = 0, psnrWorst = INFINITY;
-  const float aspect = float(width) / float(height);
-  // The bake's view convention, so `play` starts where `render` would.
-  const Camera camera = kinvis::startCamera(data.bounds, data.view, aspect,
-                                            cli.camera.empty() ? data.camera : cli.camera);
-  Image image;
+  const std::shared_ptr<const BakeData> data = loadBakeShared(cli.dir, cli.tracks);
+  std::shared_ptr<const BakeData> reference;
+  if (!cli.reference.empty()) reference = loadBakeShared(cli.reference, cli.tracks);
+  applyPlayPtf(cli, *data, options.play);
+  options.tf = renderingTf(cli.tf, data->manifest.info.value("input", ""));
+  const int frames = cli.frames > 0 ? cli.frames : (sinkKindOf(cli.output) == SinkKind::Png ? 1 : 2 * data->frames);
   ProgressBar progress(frames);
-  Stopwatch clock;
-  double drawSeconds = 0;
-  for (int f = 0; f < frames; ++f) {
-    checkInterrupted();
-    Camera c = camera;
-    c.azimuthDeg += cli.orbit * float(f) / float(frames);
-    const CameraView view = c.view(width, height);
-    target.bind();
-    Stopwatch draw;
-    player.draw(view, settings, cli.startFrame + f, play);
-    target.read(image);  // read-back finishes the frame, so the time is the frame's real cost
-    drawSeconds += draw.seconds();
-    sink->write(image);
-    if (referencePlayer) {  // quality of this bake's frames against the reference's
-      target.bind();
-      referencePlayer->draw(view, settings, cli.startFrame + f, play);
-      target.read(referenceImage);
-      const double p = psnr(image.rgb.data(), referenceImage.rgb.data(), image.rgb.size());
-      psnrSum += std::isfinite(p) ? p : 99.0;
-      psnrWorst = std::min(psnrWorst, std::isfinite(p) ? p : 99.0);
-      ssimSum += ssim(image.rgb.data(), referenceImage.rgb.data(), width, height, 3);
-    }
-    progress.update(f + 1);
-  }
+  const RunControl control = commandLineControl(progress);
+  const PlayResult r = playToFiles(data, options, {VideoOutput{cli.output}}, control, reference);
   progress.finish();
-  sink->finish();
-  const double fps = drawSeconds > 0 ? frames / drawSeconds : 0;
+  const double fps = r.drawSeconds > 0 ? r.frames / r.drawSeconds : 0;
   if (!cli.metrics.empty()) {
-    nlohmann::json j = {{"frames", frames}, {"width", width}, {"height", height},
-                        {"mode", cli.tracks ? "tracks" : "texture"}, {"kind", data.manifest.kind},
-                        {"frames_per_second", fps}, {"ms_per_frame", drawSeconds * 1000 / frames},
-                        {"gpu_bytes", player.gpuBytes()}, {"renderer", context.renderer()},
-                        {"density", play.density}};
-    if (referencePlayer) {
+    nlohmann::json j = {{"frames", r.frames}, {"width", options.width}, {"height", options.height},
+                        {"mode", cli.tracks ? "tracks" : "texture"}, {"kind", data->manifest.kind},
+                        {"frames_per_second", fps}, {"ms_per_frame", r.drawSeconds * 1000 / r.frames},
+                        {"gpu_bytes", r.gpuBytes}, {"renderer", r.renderer},
+                        {"density", options.play.density}};
+    if (reference) {
       j["reference"] = cli.reference;
-      j["psnr_db_mean"] = psnrSum / frames;
-      j["psnr_db_worst"] = psnrWorst;
-      j["ssim_mean"] = ssimSum / frames;
+      j["psnr_db_mean"] = r.psnrMean;
+      j["psnr_db_worst"] = r.psnrWorst;
+      j["ssim_mean"] = r.ssimMean;
     }
     writeFileAtomic(cli.metrics, j.dump(2) + "\n");
   }
-  char line[200];
-  std::snprintf(line, sizeof line, "played %d frames of %dx%d (%s, %s) at %.1f frames/s -> %s", frames, width,
-                height, data.manifest.kind.c_str(), cli.tracks ? "tracks" : "textures", fps, cli.output.c_str());
-  log::info(line);
 }
 
 }  // namespace

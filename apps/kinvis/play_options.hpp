@@ -4,7 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "bake_player.hpp"
+#include "kinvis/api/play_job.hpp"
 
 namespace kinvis::app {
 

@@ -37,14 +37,14 @@ class PlayWindow {
     if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
       throw InputError("display", "", "no display to open a window on (DISPLAY is not set); use kinvis play DIR -o OUT.mp4");
     }
-    data_ = loadBake(cli.dir, /*withTracks=*/true);  // tracks too: the panel can switch to them
-    applyPlayPtf(cli, data_, play_);
-    if (cli.particleSize <= 0) play_.style.sizePixels = data_.particleSize;
-    if (data_.isVolume()) {
-      histogram_ = valueHistogram(*data_.volume, 96);
-      resetPtfPoints(play_.ptf ? *play_.ptf : ParticleTransferFunction::everywhere(*data_.volume));
+    data_ = loadBakeShared(cli.dir, /*withTracks=*/true);  // tracks too: the panel can switch to them
+    applyPlayPtf(cli, *data_, play_);
+    if (cli.particleSize <= 0) play_.style.sizePixels = data_->particleSize;
+    if (data_->isVolume()) {
+      histogram_ = valueHistogram(*data_->volume, 96);
+      resetPtfPoints(play_.ptf ? *play_.ptf : ParticleTransferFunction::everywhere(*data_->volume));
     }
-    fps_ = float(cli.fps > 0 ? cli.fps : data_.fps);
+    fps_ = float(cli.fps > 0 ? cli.fps : data_->fps);
     window_ = std::make_unique<WindowContext>(width, height, "kinvis play - " + cli.dir, cli.frames == 0);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -53,9 +53,9 @@ class PlayWindow {
     if (!ImGui_ImplGlfw_InitForOpenGL(window_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450 core")) {
       throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
     }
-    player_ = std::make_unique<BakePlayer>(data_, renderingTf(cli.tf, data_.manifest.info.value("input", "")));
-    camera_ = std::make_unique<CameraControl>(data_.bounds, cli.camera.empty() ? data_.camera : cli.camera,
-                                              float(width) / float(height), data_.view);
+    player_ = std::make_unique<BakePlayer>(data_, renderingTf(cli.tf, data_->manifest.info.value("input", "")));
+    camera_ = std::make_unique<CameraControl>(data_->bounds, cli.camera.empty() ? data_->camera : cli.camera,
+                                              float(width) / float(height), data_->view);
   }
 
   ~PlayWindow() {
@@ -97,7 +97,7 @@ class PlayWindow {
     Stopwatch watch;
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, w, h);
-    const int loopFrame = ((frame % data_.frames) + data_.frames) % data_.frames;
+    const int loopFrame = ((frame % data_->frames) + data_->frames) % data_->frames;
     player_->draw(camera_->view(w, h), settings_, loopFrame, play_);
     frameMs_ = 0.9 * frameMs_ + 0.1 * watch.seconds() * 1000;
     if (showPanel_) drawPanel(loopFrame);
@@ -138,15 +138,15 @@ class PlayWindow {
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("kinvis play");
-    ImGui::Text("%s bake, loop frame %d / %d", data_.manifest.kind.c_str(), frame + 1, data_.frames);
+    ImGui::Text("%s bake, loop frame %d / %d", data_->manifest.kind.c_str(), frame + 1, data_->frames);
     ImGui::Text("%.1f ms per frame, %.1f MB of textures", frameMs_, double(player_->gpuBytes()) / 1e6);
     ImGui::Checkbox("pause (space)", &paused_);
     ImGui::SliderFloat("loop fps", &fps_, 1.0f, 120.0f, "%.0f");
-    const float lowest = data_.isVolume() ? 0.0f : levelDensity(data_.levels - 1);
+    const float lowest = data_->isVolume() ? 0.0f : levelDensity(data_->levels - 1);
     ImGui::SliderFloat("density", &play_.density, play_.tracks ? 0.0f : lowest, 1.0f, "%.2f");
     ImGui::Checkbox("tracks as particles", &play_.tracks);
     ImGui::ColorEdit3("particles", play_.particleColor.data());
-    if (data_.isVolume()) {
+    if (data_->isVolume()) {
       ImGui::Separator();
       drawPtfEditor();
       ImGui::SliderFloat("volume opacity", &settings_.volume.opacityScale, 0.0f, 4.0f);
@@ -162,7 +162,7 @@ class PlayWindow {
   // The particle TF editor (Sec. V-B: chosen at playback, no re-bake): the same control-point
   // widget as the viewer's, over the histogram; every edit applies on the next frame.
   void drawPtfEditor() {
-    const auto [lo, hi] = data_.volume->valueRange();
+    const auto [lo, hi] = data_->volume->valueRange();
     static const ControlPointLook look{"particle TF: which values show particles", IM_COL32(255, 150, 40, 255),
                                        IM_COL32(70, 90, 140, 255), IM_COL32(255, 150, 40, 70), 2};
     if (ptfEditor_.draw("ptf", ptfPoints_, histogram_, lo, hi, look).changed) {
@@ -172,7 +172,7 @@ class PlayWindow {
         // points moved past each other in the middle of a drag: keep the last valid PTF
       }
     }
-    if (ImGui::Button("all values")) resetPtfPoints(ParticleTransferFunction::everywhere(*data_.volume));
+    if (ImGui::Button("all values")) resetPtfPoints(ParticleTransferFunction::everywhere(*data_->volume));
   }
 
   void resetPtfPoints(const ParticleTransferFunction& ptf) {
@@ -185,7 +185,7 @@ class PlayWindow {
   }
 
   const PlayCli& cli_;
-  BakeData data_;
+  std::shared_ptr<const BakeData> data_;
   PlaySettings play_;
   SceneSettings settings_;
   ControlPointEditor ptfEditor_;

@@ -102,6 +102,27 @@ def render_video(
     progress: Optional[Callable[[int, int], object]] = None,
     **keywords: object,
 ) -> None: ...
+def bake(source: Source, directory: str, **keywords: object) -> dict[str, object]: ...
+def play(
+    directory: str,
+    path: str,
+    frames: int = 0,
+    fps: float = 0.0,
+    progress: Optional[Callable[[int, int], object]] = None,
+    width: int = 1024,
+    height: int = 768,
+    camera: str = "",
+    orbit: float = 0.0,
+    start_frame: int = 0,
+    density: float = 1.0,
+    tracks: bool = False,
+    shape: str = "point",
+    color: str = "constant",
+    particle_color: Optional[Union[str, Sequence[float]]] = None,
+    particle_size: float = 0.0,
+    tf: Optional[str] = None,
+    iso: Optional[Sequence[float]] = None,
+) -> dict[str, object]: ...
 def simulation_keywords() -> list[Tuple[str, str]]: ...
 def render_keywords() -> list[Tuple[str, str]]: ...
 def set_threads(threads: int) -> None: ...

@@ -44,6 +44,17 @@ void SignalCheck::rethrow() {
   throw py::error_already_set();
 }
 
+RunControl pythonControl(SignalCheck& signals, const py::object& progress) {
+  RunControl c;
+  c.cancelled = [&signals] { return signals.raised(); };
+  if (progress && !progress.is_none())
+    c.progress = [&progress](int done, int total) {
+      py::gil_scoped_acquire gil;
+      progress(done, total);
+    };
+  return c;
+}
+
 namespace {
 
 std::string pythonSpelling(const std::string& parameter) {
@@ -337,4 +348,5 @@ PYBIND11_MODULE(_kinvis, m) {
   bindOptions(m);
   bindSimulation(m);
   bindRender(m);
+  bindBake(m);
 }

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -55,9 +56,24 @@ class SignalCheck {
   bool raised_ = false;
 };
 
+/// The RunControl of a long call: `signals` polled for Ctrl-C, `progress` (a callable or None)
+/// called with the GIL held after each frame. Both must outlive the call.
+RunControl pythonControl(SignalCheck& signals, const py::object& progress);
+
+/// What render() and render_video() run: the input, the simulation and the picture settings,
+/// from their keyword arguments (the budget chosen from the view when `particles` is not given).
+struct RenderJob {
+  LoadedInput input;
+  SimulationSetup setup;
+  RenderSettings settings;
+};
+RenderJob renderJobOf(py::handle source, py::dict& options, const char* function);
+
 /// The input a simulation or render runs on: a Mesh, a Volume (with the level-set keywords), or
-/// a path / builtin spec string loaded like the command line's INPUT.
-LoadedInput inputOf(py::handle source, const py::dict& options);
+/// a path / builtin spec string loaded like the command line's INPUT. `defaultPtf`: a volume's
+/// particle TF when no level-set keyword is given (empty: the default isovalue).
+LoadedInput inputOf(py::handle source, const py::dict& options,
+                    std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf = {});
 
 /// Keyword arguments as the library's settings; every key must be known (TypeError otherwise,
 /// naming the known ones). Keys are removed from `options` as they are used.
@@ -70,5 +86,6 @@ void bindObjects(py::module_& m);
 void bindOptions(py::module_& m);
 void bindSimulation(py::module_& m);
 void bindRender(py::module_& m);
+void bindBake(py::module_& m);
 
 }  // namespace kinvis::python

@@ -220,8 +220,10 @@ void rejectUnknown(const py::dict& options, const char* function) {
                        "; see kinvis.simulation_keywords() and kinvis.render_keywords()");
 }
 
-LoadedInput inputOf(py::handle source, const py::dict& options) {
+LoadedInput inputOf(py::handle source, const py::dict& options,
+                    std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf) {
   LevelSetOptions levels;
+  levels.defaultPtf = std::move(defaultPtf);
   if (options.contains("iso")) {
     py::object iso = options["iso"];
     if (!iso.is_none())

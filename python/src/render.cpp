@@ -6,25 +6,16 @@
 #include "module.hpp"
 
 namespace kinvis::python {
+
+RenderJob renderJobOf(py::handle source, py::dict& options, const char* function) {
+  const bool budgetGiven = options.contains("particles");
+  RenderJob job{inputOf(source, options), simulationSetupOf(options), renderSettingsOf(options)};
+  if (!budgetGiven) job.setup.options.particles = 0;  // from the view, as `kinvis render`
+  rejectUnknown(options, function);
+  return job;
+}
+
 namespace {
-
-/// The RunControl of a Python call: signals checked (at most every 100 ms) and the progress
-/// callable called with the GIL held.
-struct PythonControl {
-  SignalCheck signals;
-  py::object progress;
-
-  RunControl control() {
-    RunControl c;
-    c.cancelled = [this] { return signals.raised(); };
-    if (progress && !progress.is_none())
-      c.progress = [this](int done, int total) {
-        py::gil_scoped_acquire gil;
-        progress(done, total);
-      };
-    return c;
-  }
-};
 
 py::array_t<uint8_t> rgba(const Image& image) {
   py::array_t<uint8_t> out({py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)});
@@ -41,52 +32,27 @@ py::array_t<uint8_t> renderFrames(py::object source, int frames, py::kwargs kwar
   py::dict options = kwargs.attr("copy")();
   const bool particles = options.contains("draw_particles") ? options["draw_particles"].cast<bool>() : true;
   if (options.contains("draw_particles")) PyDict_DelItemString(options.ptr(), "draw_particles");
-  const bool budgetGiven = options.contains("particles");
-  LoadedInput input = inputOf(source, options);
-  SimulationSetup setup = simulationSetupOf(options);
-  if (!budgetGiven) setup.options.particles = 0;  // from the view, as `kinvis render`
-  RenderSettings settings = renderSettingsOf(options);
-  rejectUnknown(options, "render");
+  const RenderJob job = renderJobOf(source, options, "render");
   if (frames < 1) throw ParameterError("frames", "", "must be at least 1");
-  PythonControl python;
-  const RunControl control = python.control();
-  std::vector<Image> kept;
+  SignalCheck signals;
+  const RunControl control = pythonControl(signals, py::none());
+  Image last;
   {
     py::gil_scoped_release release;
-    try {
-      renderSequence(
-          settings, input, setup, frames,
-          [&](const Image& image) {
-            if (kept.empty()) kept.push_back(image);
-            else kept[0] = image;
-          },
-          control, particles);
-    } catch (const Interrupted&) {
-      py::gil_scoped_acquire gil;
-      SignalCheck::rethrow();
-    }
+    renderSequence(job.settings, job.input, job.setup, frames, [&](const Image& image) { last = image; }, control,
+                   particles);
   }
-  return rgba(kept.at(0));
+  return rgba(last);
 }
 
 void renderVideo(py::object source, const std::string& path, int frames, double fps, py::object progress,
                  py::kwargs kwargs) {
   py::dict options = kwargs.attr("copy")();
-  const bool budgetGiven = options.contains("particles");
-  LoadedInput input = inputOf(source, options);
-  SimulationSetup setup = simulationSetupOf(options);
-  if (!budgetGiven) setup.options.particles = 0;  // from the view, as `kinvis render`
-  RenderSettings settings = renderSettingsOf(options);
-  rejectUnknown(options, "render_video");
-  PythonControl python{SignalCheck{}, progress};
-  const RunControl control = python.control();
+  const RenderJob job = renderJobOf(source, options, "render_video");
+  SignalCheck signals;
+  const RunControl control = pythonControl(signals, progress);
   py::gil_scoped_release release;
-  try {
-    renderToFiles(settings, input, setup, frames, {VideoOutput{path, fps}}, control);
-  } catch (const Interrupted&) {
-    py::gil_scoped_acquire gil;
-    SignalCheck::rethrow();
-  }
+  renderToFiles(job.settings, job.input, job.setup, frames, {VideoOutput{path, fps}}, control);
 }
 
 }  // namespace

@@ -62,6 +62,7 @@ LoadedInput makeVolumeInput(std::shared_ptr<const ScalarVolume> shared, const Le
     if (choice.fromData) log::info("iso " + formatIsovalue(choice.value) + " " + choice.reason + "; --iso to change");
   }
   in.levelSetsChosen = given || !in.builtin;
+  in.fieldScale = levels.scale;
   ParticleTransferFunction ptf = levels.ptf      ? *levels.ptf
                                  : byDefault     ? levels.defaultPtf(*shared)
                                                  : makeParticleTf(*shared, levels.isovalues, levels.ptfFile);

@@ -47,6 +47,8 @@ struct LoadedInput {
   /// Whether the level sets are the caller's (isovalues or a PTF given) or chosen from a file's
   /// data, not a builtin's own: the default rendering TF then shows them (renderingTf).
   bool levelSetsChosen = false;
+  /// Volumes: the derivative kernel sigma the fields were made with, in smallest spacings.
+  float fieldScale = 1.0f;
 };
 
 /// Whether `options` names a volume (a builtin volume, a volume extension, a directory, raw).

@@ -1,4 +1,4 @@
-#include "bake_player.hpp"
+#include "kinvis/api/bake_player.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "kinvis/bake/track_file.hpp"
 #include "kinvis/core/error.hpp"
 
-namespace kinvis::app {
+namespace kinvis {
 
 namespace {
 
@@ -60,6 +60,12 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
   }
   if (data.isVolume()) {
     data.volume = std::make_shared<ScalarVolume>(decodeScalarVolume(readFileBytes(fileIn(data, "volume.bin")), fileIn(data, "volume.bin")));
+    FieldOptions fieldOptions;  // the scale the particles followed (bakes before it was recorded: 1)
+    if (data.manifest.info.contains("volume") && data.manifest.info["volume"].contains("field_scale"))
+      fieldOptions.scale = field<float>(data, P("/volume/field_scale"));
+    if (!(fieldOptions.scale >= 0.25f && fieldOptions.scale <= 16))
+      throw InputError(manifest, "/volume/field_scale", "expected 0.25 to 16 voxels");
+    data.fields = std::make_shared<const VolumeFields>(*data.volume, fieldOptions);
     const std::string path = fileIn(data, "particles-volume.bin");
     std::ifstream file(path, std::ios::binary);
     data.particles = readEncodedSequence(file, path);
@@ -107,10 +113,13 @@ LevelBlend levelBlendFor(float density, int levels) {
   return blend;
 }
 
-BakePlayer::BakePlayer(const BakeData& data, const TransferFunction& tf) : data_(data) {
+BakePlayer::BakePlayer(std::shared_ptr<const BakeData> shared, const TransferFunction& tf)
+    : owner_(std::move(shared)), data_(*owner_) {
+  const BakeData& data = data_;
   SceneContent content;
   if (data.isVolume()) {
     content.volume = data.volume.get();
+    content.fields = data.fields.get();
     content.tf = tf;
   } else {
     content.atlasMesh = &data.mesh;
@@ -215,4 +224,4 @@ void BakePlayer::draw(const CameraView& view, SceneSettings settings, int frame,
   scene_->draw(view, settings, instances_, data_.bounds.diagonal());
 }
 
-}  // namespace kinvis::app
+}  // namespace kinvis

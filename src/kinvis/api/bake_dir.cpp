@@ -1,4 +1,4 @@
-#include "bake_dir.hpp"
+#include "kinvis/api/bake_dir.hpp"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 
 #include "kinvis/core/error.hpp"
 
-namespace kinvis::app {
+namespace kinvis {
 
 namespace fs = std::filesystem;
 
@@ -104,4 +104,4 @@ void BakeDirWriter::commit(BakeManifest manifest) {
   fs::remove_all(old, ec);
 }
 
-}  // namespace kinvis::app
+}  // namespace kinvis

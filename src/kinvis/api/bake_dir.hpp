@@ -6,7 +6,7 @@
 #include <map>
 #include <string>
 
-namespace kinvis::app {
+namespace kinvis {
 
 /// Version of the bake format this kinvis writes (and the newest it reads).
 constexpr int kBakeFormatVersion = 1;
@@ -48,4 +48,4 @@ class BakeDirWriter {
   bool committed_ = false;
 };
 
-}  // namespace kinvis::app
+}  // namespace kinvis

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bake_dir.hpp"
+#include "kinvis/api/bake_dir.hpp"
 #include "kinvis/bake/bake_files.hpp"
 #include "kinvis/bake/loop.hpp"
 #include "kinvis/bake/temporal_codec.hpp"
@@ -20,8 +20,9 @@
 #include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/temporal_decode.hpp"
 #include "kinvis/volume/particle_tf.hpp"
+#include "kinvis/volume/volume_fields.hpp"
 
-namespace kinvis::app {
+namespace kinvis {
 
 /// Everything a bake directory holds, loaded and checked.
 struct BakeData {
@@ -42,6 +43,9 @@ struct BakeData {
   SurfaceTextureImage texture;   ///< surface: static oriented texture (Sec. VIII; size 0 = none)
   float textureStrength = 1;     ///< how strongly it modulates the surface colour
   std::shared_ptr<ScalarVolume> volume;            ///< volume: the scalar field
+  /// volume: its reconstructed fields (at the bake's derivative scale), which the ray caster
+  /// classifies and shades as `render` does, so a played volume looks like a rendered one.
+  std::shared_ptr<const VolumeFields> fields;
   std::optional<EncodedVolumeSequence> particles;  ///< volume: the particle volume sequence
   ParticleVolumeGrid grid;                         ///< volume: where the particle volume lies
   LoopedSequence tracks;  ///< looped tracks (loaded only when asked)
@@ -74,8 +78,8 @@ LevelBlend levelBlendFor(float density, int levels);
 class BakePlayer {
  public:
   /// Uploads the mesh and every texture layer (surface) or the volume and the encoded particle
-  /// volume (volume). `tf` is the volume's rendering TF.
-  BakePlayer(const BakeData& data, const TransferFunction& tf);
+  /// volume (volume). `tf` is the volume's rendering TF. Keeps the bake alive.
+  BakePlayer(std::shared_ptr<const BakeData> data, const TransferFunction& tf);
   ~BakePlayer();
   BakePlayer(const BakePlayer&) = delete;
   BakePlayer& operator=(const BakePlayer&) = delete;
@@ -90,6 +94,7 @@ class BakePlayer {
  private:
   void buildInstances(const CameraView& view, int frame, const PlaySettings& play);
 
+  std::shared_ptr<const BakeData> owner_;
   const BakeData& data_;
   std::unique_ptr<SceneRenderer> scene_;
   GLuint layers_ = 0;
@@ -104,4 +109,4 @@ class BakePlayer {
   std::vector<ParticleInstance> instances_;
 };
 
-}  // namespace kinvis::app
+}  // namespace kinvis
