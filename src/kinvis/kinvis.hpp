@@ -6,6 +6,7 @@
 // own way.
 #include "kinvis/api/input.hpp"             // loadInput, meshInput, volumeInput
 #include "kinvis/api/metric_values.hpp"     // metricValues
+#include "kinvis/api/option_schema.hpp"     // optionSchema: every job option once
 #include "kinvis/api/simulation_setup.hpp"  // SimulationSetup, makeSimulation, setRuleParameter
 #include "kinvis/api/surface_texture.hpp"   // SurfaceTextureSettings
 #include "kinvis/core/error.hpp"            // InputError, ParameterError
@@ -15,6 +16,8 @@
 #include "kinvis/particles/metrics.hpp"     // measure
 #include "kinvis/particles/simulation.hpp"  // Simulation
 #if KINVIS_HAVE_RENDER  // defined by the kinvis_api target when the renderer is built
+#include "kinvis/api/bake_job.hpp"          // bakeToDirectory (Sec. V)
+#include "kinvis/api/play_job.hpp"          // playToFiles, BakePlayer
 #include "kinvis/api/render_sequence.hpp"   // renderSequence, renderToFiles (needs the renderer)
 #include "kinvis/api/start_view.hpp"        // startCamera
 #endif

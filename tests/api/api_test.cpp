@@ -36,14 +36,13 @@ TEST(PublicApi, ParameterErrorsNameTheParameterAndEachFrontEndSpellsIt) {
   SimulationSetup setup;
   setup.options.particles = 100;
   setup.rules.parameters.push_back({"density", "rate", 50});
-  EXPECT_EQ(messageOf([&] { makeSimulation(setup, in.domain); }).substr(0, 52),
-            "parameter density.rate | --set density.rate: 50 is ou");
+  EXPECT_EQ(messageOf([&] { makeSimulation(setup, in.domain); }).rfind("parameter density.rate | --set density.rate: 50 is out of range [0, ", 0), 0u);
   const ParameterError e("max_memory", "", "expected a memory size");
   EXPECT_EQ(commandLineMessage(e), "--max-memory: expected a memory size");
   EXPECT_EQ(e.message("max_memory="), "max_memory=: expected a memory size");
   // A caller's own source (a file and line) is left as it is.
   EXPECT_EQ(commandLineSpelling("/tmp/x.txt:3: shape"), "/tmp/x.txt:3: shape");
-  EXPECT_EQ(messageOf([&] { parseByteSize("lots"); }).substr(0, 34), "parameter max_memory | --max-memor");
+  EXPECT_EQ(messageOf([&] { parseByteSize("lots"); }).rfind("parameter max_memory | --max-memory: expected a memory size", 0), 0u);
 }
 
 TEST(PublicApi, MeshInputIsValidatedAndSharedBySimulations) {
@@ -95,8 +94,10 @@ TEST(PublicApi, VolumeInputFromMemoryMatchesTheLevelSetsAsked) {
   setup.options.particles = 400;
   auto sim = makeSimulation(setup, in.domain);
   const Vec3f centre = v.worldFromIndex(Vec3d(9.5, 9.5, 9.5)).cast<float>();
+  // The fields are smoothed (sigma one world unit here): the level set of |p - c| = 6 moves in by
+  // about sigma^2 / r = 0.17. Ignoring the 1,1,2 spacing would put particles up to 3 units off.
   for (size_t i = 0; i < sim->particles().size(); ++i)
-    EXPECT_NEAR((sim->particles().position(i) - centre).norm(), 6.0f, 0.1f) << i;
+    EXPECT_NEAR((sim->particles().position(i) - centre).norm(), 5.83f, 0.1f) << i;
   levels.ptfFile = "x.ptf";
   EXPECT_NE(messageOf([&] { volumeInput(v, levels); }).find("parameter iso"), std::string::npos);
 }

@@ -120,7 +120,7 @@ TEST(VolumeCli, BadVolumeOptionsExitTwoWithOneLine) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"simulate builtin:sphere --iso 0.3 --steps 2", "volumes only"},
       {"simulate builtin:orbital --iso 7 --steps 2", "value range"},
-      {"simulate builtin:orbital --iso 0.3 --ptf /nonexistent.tf --steps 2", "--ptf"},
+      {"simulate builtin:orbital --iso 0.3 --ptf /nonexistent.tf --steps 2", "--iso: give isovalues or a PTF file, not both"},
       {"simulate builtin:orbital --max-memory 12Q --steps 2", "--max-memory"},
       {"render builtin:orbital --tf nosuchpreset --size 32x32 -o '" + out + "'", "preset"},
   };

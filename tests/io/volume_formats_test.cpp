@@ -140,7 +140,7 @@ TEST(VolumeFormats, RawRejectsSizeMismatchTypeAndNaN) {
   writeBytes(npath, nb);
   EXPECT_NE(errorOf([&] { loadVolume(npath, rawOpts("2,2,2", "f32")); }).find("voxel 1,0,1"), std::string::npos);
   // A .raw without --dims says what it needs.
-  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("dims: "), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("needs its dims"), std::string::npos);
 }
 
 TEST(VolumeFormats, TruncatedAndMalformedFilesAreInputErrors) {
