@@ -10,3 +10,7 @@ foreach(source ${bench_sources})
     target_compile_definitions(${name} PRIVATE KINVIS_BENCH_RENDER=1)
   endif()
 endforeach()
+
+# Writes a mesh as binary PLY in its own or a shuffled order (docs/PERFORMANCE.md, issue 19).
+add_executable(write_mesh_ply write_mesh_ply.cpp)
+target_link_libraries(write_mesh_ply PRIVATE kinvis_data kinvis_io)

@@ -276,6 +276,55 @@ TEST(FileOrder, LoadedMeshMapsEachFileVertexToItsPosition) {
   }
 }
 
+std::vector<std::string> textLines(const std::string& file) {
+  std::vector<std::string> lines;
+  std::ifstream in(file);
+  for (std::string text; std::getline(in, text);) lines.push_back(text);
+  return lines;
+}
+
+/// plain with vertices and faces both shuffled and corners rotated; original[j] as for shuffledMesh.
+FileMesh shuffledEverything(const FileMesh& plain, std::vector<int>& original) {
+  FileMesh m = shuffledMesh(plain, original);
+  std::mt19937 rng(19);
+  std::shuffle(m.triangles.begin(), m.triangles.end(), rng);
+  for (auto& t : m.triangles) std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
+  return m;
+}
+
+// Issue 19: the loader puts any file in the same space-filling memory order, so the file's order
+// changes neither the curvature nor the simulation, bit for bit.
+TEST(FileOrder, ShuffledFileGivesTheOrderedFilesCurvatureBitForBit) {
+  const FileMesh plain = plainMesh();
+  std::vector<int> original;
+  const FileMesh shuffled = shuffledEverything(plain, original);
+  const std::string a = writeFile("order_exact_plain.ply", toPly(plain, true));
+  const std::string b = writeFile("order_exact_shuffled.ply", toPly(shuffled, true));
+  ASSERT_EQ(test::kinvis("curvature '" + a + "' -o '" + a + ".txt'").code, 0);
+  ASSERT_EQ(test::kinvis("curvature '" + b + "' -o '" + b + ".txt'").code, 0);
+  const std::vector<std::string> la = textLines(a + ".txt"), lb = textLines(b + ".txt");
+  ASSERT_EQ(la.size(), plain.vertices.size());
+  ASSERT_EQ(lb.size(), shuffled.vertices.size());
+  for (size_t j = 0; j < original.size(); ++j)
+    EXPECT_EQ(lb[j], original[j] < 0 ? "nan nan nan nan nan" : la[original[j]]) << "file vertex " << j;
+}
+
+TEST(FileOrder, ShuffledFileSimulatesExactlyAsTheOrderedFile) {
+  const FileMesh plain = plainMesh();
+  std::vector<int> original;
+  const FileMesh shuffled = shuffledEverything(plain, original);
+  const std::string a = writeFile("order_sim_plain.obj", toObj(plain));
+  const std::string b = writeFile("order_sim_shuffled.obj", toObj(shuffled));
+  for (const std::string& f : {a, b}) {
+    const test::RunResult r = test::kinvis("simulate '" + f + "' --particles 300 --steps 20 --threads 2 --metrics '" +
+                                           f + ".json' --tracks '" + f + ".csv' --track-every 5");
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  const std::vector<std::string> ta = textLines(a + ".csv"), tb = textLines(b + ".csv");
+  ASSERT_GT(ta.size(), 300u);
+  EXPECT_EQ(ta, tb);
+}
+
 TEST(FileOrder, BuiltinsAreTheirOwnOrder) {
   const TriMesh mesh = loadMesh("builtin:torus?n=12");
   EXPECT_TRUE(mesh.vertexOfFileVertex.empty());

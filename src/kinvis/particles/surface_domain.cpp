@@ -29,9 +29,8 @@ void SurfaceDomain::init() {
   // Curvatures far below the shape's own scale are noise: treat them as flat (c_m -> 0).
   flatCurvature_ = 0.05f / std::max(bounds_.diagonal(), 1e-30f);
   const int32_t nf = mesh_.faceCount();
-  grad1_.resize(nf);
-  grad2_.resize(nf);
-  faceNormal_.resize(nf);
+  static_assert(sizeof(FaceRecord) == 64, "a face record is one cache line");
+  faces_.resize(nf);
   for (int32_t f = 0; f < nf; ++f) {
     const auto& t = mesh_.triangles[f];
     const Vec3d a = mesh_.positions[t[0]].cast<double>();
@@ -42,27 +41,31 @@ void SurfaceDomain::init() {
     const Vec3d n = twiceArea > 0 ? Vec3d(c / twiceArea) : Vec3d(0, 0, 1);
     // grad b1 = (e2 x n) / 2A and grad b2 = (n x e1) / 2A: b1 grows toward vertex 1, b2 toward 2.
     const double inv = twiceArea > 0 ? 1.0 / twiceArea : 0.0;
-    grad1_[f] = (e2.cross(n) * inv).cast<float>();
-    grad2_[f] = (n.cross(e1) * inv).cast<float>();
-    faceNormal_[f] = n.cast<float>();
+    FaceRecord& r = faces_[f];
+    r.grad1 = (e2.cross(n) * inv).cast<float>();
+    r.grad2 = (n.cross(e1) * inv).cast<float>();
+    r.normal = n.cast<float>();
+    r.vertex = t;
+    r.across = topology_.across[f];
+    r.acrossEdge = topology_.acrossEdge[f];
   }
   const int32_t nv = mesh_.vertexCount();
-  tensor_.resize(nv);
-  vertexNormal_.resize(nv);
+  vertices_.resize(nv);
   for (int32_t v = 0; v < nv; ++v) {
     // Second fundamental form as a 3x3 tensor in world coordinates: k1 d1 d1^T + k2 d2 d2^T.
     const Vec3d& d1 = curvature_.d1[v];
     const Vec3d& d2 = curvature_.d2[v];
     const Mat3d t = curvature_.k1[v] * d1 * d1.transpose() + curvature_.k2[v] * d2 * d2.transpose();
-    tensor_[v] = {float(t(0, 0)), float(t(0, 1)), float(t(0, 2)),
-                  float(t(1, 1)), float(t(1, 2)), float(t(2, 2))};
-    vertexNormal_[v] = curvature_.normal[v].cast<float>();
+    vertices_[v].position = mesh_.positions[v];
+    vertices_[v].normal = curvature_.normal[v].cast<float>();
+    vertices_[v].tensor = {float(t(0, 0)), float(t(0, 1)), float(t(0, 2)),
+                           float(t(1, 1)), float(t(1, 2)), float(t(2, 2))};
   }
 }
 
 Vec3f SurfaceDomain::pointOn(int32_t f, float u, float v) const {
-  const auto& t = mesh_.triangles[f];
-  return (1 - u - v) * mesh_.positions[t[0]] + u * mesh_.positions[t[1]] + v * mesh_.positions[t[2]];
+  const auto& t = faces_[f].vertex;
+  return (1 - u - v) * vertices_[t[0]].position + u * vertices_[t[1]].position + v * vertices_[t[2]].position;
 }
 
 std::vector<SpawnSite> SurfaceDomain::spawnSites(size_t count, uint64_t seed) const {
@@ -94,7 +97,7 @@ void SurfaceDomain::place(ParticleSet& particles, size_t i, const SpawnSite& sit
   particles.setPosition(i, pointOn(f, site.u, site.v));
   const auto& t = mesh_.triangles[f];
   const Vec3f t1 = (mesh_.positions[t[1]] - mesh_.positions[t[0]]).normalized();
-  const Vec3f t2 = faceNormal_[f].cross(t1);
+  const Vec3f t2 = faces_[f].normal.cross(t1);
   const float angle = rng.uniform() * 2 * std::numbers::pi_v<float>;
   particles.setDirection(i, std::cos(angle) * t1 + std::sin(angle) * t2);
 }
@@ -102,24 +105,44 @@ void SurfaceDomain::place(ParticleSet& particles, size_t i, const SpawnSite& sit
 void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) const {
   const size_t n = p.size();
   frames.resize(n);
+  // In batches, as the volume domain does: the interpolation (gathers from three vertex records)
+  // first, then the frame solve over the batch as one vectorised loop.
+  constexpr size_t kBatch = 128;
+  const size_t batches = (n + kBatch - 1) / kBatch;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    const auto& t = mesh_.triangles[p.face[i]];
-    const float w[3] = {1 - p.u[i] - p.v[i], p.u[i], p.v[i]};
-    Vec3f normal = Vec3f::Zero();
-    std::array<float, 6> s{};
-    for (int k = 0; k < 3; ++k) {
-      normal += w[k] * vertexNormal_[t[k]];
-      for (int c = 0; c < 6; ++c) s[c] += w[k] * tensor_[t[k]][c];
+  for (size_t b = 0; b < batches; ++b) {
+    const size_t i0 = b * kBatch, count = std::min(kBatch, n - i0);
+    float nrm[3][kBatch], ten[6][kBatch], fn[3][kBatch];
+    for (size_t k = 0; k < count; ++k) {
+      const size_t i = i0 + k;
+      const FaceRecord& face = faces_[p.face[i]];
+      const float w[3] = {1 - p.u[i] - p.v[i], p.u[i], p.v[i]};
+      Vec3f normal = Vec3f::Zero();
+      std::array<float, 6> s{};
+      for (int c = 0; c < 3; ++c) {
+        const VertexRecord& vr = vertices_[face.vertex[c]];
+        normal += w[c] * vr.normal;
+        for (int e = 0; e < 6; ++e) s[e] += w[c] * vr.tensor[e];
+      }
+      for (int a = 0; a < 3; ++a) nrm[a][k] = normal[a], fn[a][k] = face.normal[a];
+      for (int e = 0; e < 6; ++e) ten[e][k] = s[e];
     }
-    const float len = normal.norm();
-    normal = len > 1e-12f ? Vec3f(normal / len) : faceNormal_[p.face[i]];
-    const PrincipalFrame pf = principalFrame(s, normal, flatCurvature_);
-    frames.nx[i] = normal.x(), frames.ny[i] = normal.y(), frames.nz[i] = normal.z();
-    frames.cx[i] = pf.d1.x(), frames.cy[i] = pf.d1.y(), frames.cz[i] = pf.d1.z();
-    frames.k1[i] = pf.k1, frames.k2[i] = pf.k2;
-    frames.anisotropy[i] = pf.anisotropy;
-    frames.gradientMagnitude[i] = 1.f;
+#pragma GCC ivdep
+    for (size_t k = 0; k < count; ++k) {
+      const float len = std::sqrt(nrm[0][k] * nrm[0][k] + nrm[1][k] * nrm[1][k] + nrm[2][k] * nrm[2][k]);
+      const bool ok = len > 1e-12f;
+      const float inv = ok ? 1.f / len : 0.f;
+      const Vec3f normal(ok ? nrm[0][k] * inv : fn[0][k], ok ? nrm[1][k] * inv : fn[1][k],
+                         ok ? nrm[2][k] * inv : fn[2][k]);
+      const PrincipalFrame pf =
+          principalFrame({ten[0][k], ten[1][k], ten[2][k], ten[3][k], ten[4][k], ten[5][k]}, normal, flatCurvature_);
+      const size_t i = i0 + k;
+      frames.nx[i] = normal.x(), frames.ny[i] = normal.y(), frames.nz[i] = normal.z();
+      frames.cx[i] = pf.d1.x(), frames.cy[i] = pf.d1.y(), frames.cz[i] = pf.d1.z();
+      frames.k1[i] = pf.k1, frames.k2[i] = pf.k2;
+      frames.anisotropy[i] = pf.anisotropy;
+      frames.gradientMagnitude[i] = 1.f;
+    }
   }
 }
 
@@ -129,7 +152,8 @@ SurfaceWalk SurfaceDomain::walk(int32_t f, float u, float v, Vec3f d, float dist
   float remaining = distance;
   constexpr int kMaxCrossings = 256;
   for (int iter = 0; iter < kMaxCrossings && remaining > 0; ++iter) {
-    const Vec3f g1 = grad1_[f], g2 = grad2_[f];
+    const FaceRecord& F = faces_[f];
+    const Vec3f g1 = F.grad1, g2 = F.grad2;
     const Vec3f g0 = -g1 - g2;
     const float db[3] = {g0.dot(d), g1.dot(d), g2.dot(d)};
     float t = remaining;
@@ -145,38 +169,38 @@ SurfaceWalk SurfaceDomain::walk(int32_t f, float u, float v, Vec3f d, float dist
     b[exit] = 0;
     const Vec3f inward = (exit == 0 ? g0 : exit == 1 ? g1 : g2).normalized();
     const int edge = (exit + 1) % 3;  // edge from vertex `edge` to vertex `edge+1`, opposite `exit`
-    const int32_t g = topology_.across[f][edge];
+    const int32_t g = F.across[edge];
     if (g < 0) {
       // Boundary or non-manifold edge: reflect inside the plane of f (Sec. IV-A keeps particles on).
       d -= 2 * d.dot(inward) * inward;
       result.hitBoundary = true;
       continue;
     }
-    const auto& tf = mesh_.triangles[f];
-    const auto& tg = mesh_.triangles[g];
-    const int32_t va = tf[edge], vb = tf[(edge + 1) % 3];
-    const Vec3f along = (mesh_.positions[vb] - mesh_.positions[va]).normalized();
+    const FaceRecord& G = faces_[g];
+    const int32_t va = F.vertex[edge], vb = F.vertex[(edge + 1) % 3];
+    // The edge's direction from va to vb, from f's own record: inward (into f, across the edge)
+    // turned a quarter about the normal, without reading the vertices.
+    const Vec3f along = inward.cross(F.normal).normalized();
     // Unfold: keep the component along the shared edge, turn the across-edge component from
     // "out of f" to "into g".
-    const int eg = topology_.acrossEdge[f][edge];
+    const int eg = F.acrossEdge[edge];
     const int oppositeG = (eg + 2) % 3;
-    const Vec3f gradOpp =
-        oppositeG == 0 ? Vec3f(-grad1_[g] - grad2_[g]) : oppositeG == 1 ? grad1_[g] : grad2_[g];
+    const Vec3f gradOpp = oppositeG == 0 ? Vec3f(-G.grad1 - G.grad2) : oppositeG == 1 ? G.grad1 : G.grad2;
     const Vec3f intoG = gradOpp.normalized();
     const float a = d.dot(along), across = std::max(0.f, -d.dot(inward));
     d = a * along + across * intoG;
     const float wa = b[edge], wb = b[(edge + 1) % 3];
     float nb[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
-      if (tg[k] == va) nb[k] = wa;
-      if (tg[k] == vb) nb[k] = wb;
+      if (G.vertex[k] == va) nb[k] = wa;
+      if (G.vertex[k] == vb) nb[k] = wb;
     }
     b[0] = nb[0], b[1] = nb[1], b[2] = nb[2];
     f = g;
     ++result.edgesCrossed;
   }
   // Keep the direction exactly tangent to the final face and unit length.
-  const Vec3f n = faceNormal_[f];
+  const Vec3f n = faces_[f].normal;
   d -= d.dot(n) * n;
   const float len = d.norm();
   if (len > 1e-20f) d /= len;
@@ -197,7 +221,7 @@ void SurfaceDomain::advance(ParticleSet& p, float distance) const {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     Vec3f d = p.direction(i);
-    const Vec3f fn = faceNormal_[p.face[i]];
+    const Vec3f fn = faces_[p.face[i]].normal;
     d -= d.dot(fn) * fn;  // the rules' directions are tangent to the smooth normal: use the face's
     const SurfaceWalk w = walk(p.face[i], p.u[i], p.v[i], d.normalized(), distance);
     p.face[i] = w.face;

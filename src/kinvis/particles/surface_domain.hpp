@@ -63,11 +63,22 @@ class SurfaceDomain final : public Domain {
   Box3 bounds_;
   double area_ = 0;
   float flatCurvature_ = 0;
-  // Per face: gradients of barycentric weights 1 and 2 (1/world units) and the unit normal.
-  std::vector<Vec3f> grad1_, grad2_, faceNormal_;
-  // Per vertex, float copies for the particle loop: tensor (xx, xy, xz, yy, yz, zz), normal.
-  std::vector<std::array<float, 6>> tensor_;
-  std::vector<Vec3f> vertexNormal_;
+  // What the particle loops read, packed so that a face is one cache line and a vertex 48 bytes
+  // (issue 19): a walk step reads only its face's record, frame sampling three vertex records.
+  struct alignas(64) FaceRecord {
+    Vec3f grad1, grad2;  ///< gradients of barycentric weights 1 and 2, 1/world units
+    Vec3f normal;        ///< unit normal
+    std::array<int32_t, 3> vertex;     ///< = mesh_.triangles[f]
+    std::array<int32_t, 3> across;     ///< = topology_.across[f]
+    std::array<int8_t, 3> acrossEdge;  ///< = topology_.acrossEdge[f]
+  };
+  struct VertexRecord {
+    Vec3f position;
+    Vec3f normal;                  ///< unit vertex normal (float copy of the curvature's)
+    std::array<float, 6> tensor;   ///< second fundamental form: xx, xy, xz, yy, yz, zz
+  };
+  std::vector<FaceRecord> faces_;
+  std::vector<VertexRecord> vertices_;
 
   // Geodesic patches for the surface-neighbour test, rebuilt when the radius changes.
   mutable float patchRadius_ = -1;
