@@ -1,4 +1,5 @@
-# Thin wrapper: the real build is CMake. `make demo` runs the main job, `make test` the tests.
+# Thin wrapper: the real build is CMake. `make demo` builds the kinvis program and runs the main
+# job; `make test` builds everything (tests and benchmarks too) and runs the tests.
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -18,7 +19,9 @@ test: build
 	# Passive OpenMP waits: parallel test processes share the cores without spinning each other out.
 	cd $(BUILD) && OMP_WAIT_POLICY=PASSIVE ctest --output-on-failure -j $(JOBS) --timeout 600
 
-demo: build
+# The demo needs only the kinvis program, not the test suite and the benchmarks (issue 19).
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target kinvis
 	$(BUILD)/apps/kinvis/kinvis demo -o kinvis-demo.mp4
 
 bench: build
