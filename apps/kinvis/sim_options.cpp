@@ -128,13 +128,15 @@ LoadedInput loadInput(const SimulationCli& cli) {
     in.domain = std::make_shared<SurfaceDomain>(loadMesh(cli.input));
     return in;
   }
+  FieldOptions fields;
+  fields.scale = cli.scale;
+  fields.maxMemoryBytes = parseByteSize(cli.maxMemory, "--max-memory");
+  // From the header, before the samples are read (issue 19): a scan too large is refused at once.
+  if (const auto dims = volumeDimsFromHeader(cli.input, raw)) checkFieldsFitBudget(cli.input, *dims, fields);
   auto volume = std::make_shared<ScalarVolume>(loadVolume(cli.input, raw));
   const std::vector<double> isos = parseIsovalues(cli.iso);
   if (!isos.empty() && !cli.ptf.empty())
     throw InputError("--iso", "", "give --iso or --ptf, not both");
-  FieldOptions fields;
-  fields.scale = cli.scale;
-  fields.maxMemoryBytes = parseByteSize(cli.maxMemory, "--max-memory");
   const bool byDefault = isos.empty() && cli.ptf.empty() && cli.defaultPtf;
   if (isos.empty() && cli.ptf.empty() && !byDefault) {
     const IsoChoice choice = chooseIso(*volume);

@@ -133,6 +133,40 @@ TEST(VolumeCli, BadVolumeOptionsExitTwoWithOneLine) {
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
+// Issue 19: a scan whose fields exceed --max-memory is refused from its header, before a sample
+// is read. The 1024^3 u16 data file is sparse (2 GiB that take no disk); reading it would need
+// 4 GiB for the float samples, which the address-space limit below forbids, so the run only
+// passes when the check comes first. (Sanitizer builds reserve terabytes of address space: no
+// limit there.)
+TEST(VolumeCli, TooLargeScanIsRefusedFromItsHeaderBeforeTheLoad) {
+  const fs::path dir = tempDir("too_large");
+  const fs::path raw = dir / "scan.raw", mhd = dir / "scan.mhd";
+  {
+    std::ofstream h(mhd);
+    h << "ObjectType = Image\nNDims = 3\nDimSize = 1024 1024 1024\nElementSpacing = 1 1 1\n"
+         "ElementType = MET_USHORT\nElementDataFile = scan.raw\n";
+  }
+  { std::ofstream create(raw); }
+  fs::resize_file(raw, uintmax_t(2) << 30);
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string limit;
+#else
+  const std::string limit = "ulimit -v 3000000;";  // KiB: under the 4 GiB a load would take
+#endif
+  const std::string metrics = (dir / "m.json").string();
+  for (const std::string& input :
+       {"'" + mhd.string() + "'", "'" + raw.string() + "' --dims 1024,1024,1024 --type u16"}) {
+    const Result r =
+        kinvis("simulate " + input + " --iso 100 --max-memory 3G --steps 2 --metrics '" + metrics + "'", limit);
+    EXPECT_EQ(r.code, 2) << input << ": " << r.output;
+    EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(1024x1024x1024) need at least"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(metrics));
+  }
+  fs::remove_all(dir);
+}
+
 // Reads a PNG as packed RGB through ffmpeg (the tests already need it for video).
 std::vector<unsigned char> readRgb(const fs::path& png, int width, int height) {
   const std::string command = "ffmpeg -v error -i '" + png.string() + "' -f rawvideo -pix_fmt rgb24 -";

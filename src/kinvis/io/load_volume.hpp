@@ -5,6 +5,7 @@
 // volumes. Every volume comes back as float values with world placement
 // world = origin + direction * (index .* spacing), validated (no NaN/Inf).
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "kinvis/volume/scalar_volume.hpp"
@@ -29,6 +30,13 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw = {});
 /// ITK. Throws InputError(path, where, what) for missing, truncated, malformed or unsupported input
 /// (non-scalar pixels, not 3-D, NaN/Inf samples, a size that does not match --dims).
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw = {});
+
+/// The sample counts of a volume input from its header or --dims alone, without reading a sample
+/// (issue 19: a volume whose fields exceed --max-memory is refused before it is loaded): raw
+/// files (raw.dims), and the files ITK reads (MetaImage, NRRD, NIfTI, VTK: the header, after the
+/// checks of preflightVolumeHeader). Empty where that is not known as cheaply (builtins, DICOM
+/// directories, missing files, headers ITK cannot read): loadVolume then reports what it finds.
+std::optional<Vec3i> volumeDimsFromHeader(const std::string& input, const RawVolumeOptions& raw = {});
 
 /// Reads a headerless raw file as described by raw (raw.dims and raw.type required).
 ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw);

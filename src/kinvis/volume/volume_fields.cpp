@@ -81,6 +81,17 @@ size_t VolumeFields::bytesNeeded(size_t voxels, const Vec3i& dims, bool hessian)
   return voxels * (hessian ? 40 : 16) + threads * chunkBytes(dims, 3);
 }
 
+void checkFieldsFitBudget(const std::string& source, const Vec3i& dims, const FieldOptions& options) {
+  const size_t voxels = size_t(dims.x()) * size_t(dims.y()) * size_t(dims.z());
+  const size_t withoutH = VolumeFields::bytesNeeded(voxels, dims, false);
+  const auto mib = [](size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
+  if (withoutH > options.maxMemoryBytes)
+    throw InputError("--max-memory", "",
+                     "the derived fields of " + source + " (" + std::to_string(dims.x()) + "x" +
+                         std::to_string(dims.y()) + "x" + std::to_string(dims.z()) + ") need at least " +
+                         mib(withoutH) + ", more than the budget of " + mib(options.maxMemoryBytes));
+}
+
 VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& options) {
   volume.validate();
   if (!(options.scale > 0) || !std::isfinite(options.scale))
@@ -95,14 +106,8 @@ VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& optio
   sigma_ = (options.scale * volume.minSpacing()) * volume.spacing.cwiseInverse();
   if (options.smoothLabelMaps && volume.looksLikeLabelMap()) sigma_ = sigma_.cwiseMax(1.0);
 
-  const size_t voxels = volume.voxelCount();
-  const size_t withH = bytesNeeded(voxels, dims_, true), withoutH = bytesNeeded(voxels, dims_, false);
-  const auto mib = [](size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
-  if (withoutH > options.maxMemoryBytes)
-    throw InputError("--max-memory", "",
-                     "the derived fields of " + volume.source + " (" + std::to_string(dims_.x()) + "x" +
-                         std::to_string(dims_.y()) + "x" + std::to_string(dims_.z()) + ") need at least " +
-                         mib(withoutH) + ", more than the budget of " + mib(options.maxMemoryBytes));
+  checkFieldsFitBudget(volume.source, dims_, options);
+  const size_t withH = bytesNeeded(volume.voxelCount(), dims_, true);
   precompute(volume, options.hessian && withH <= options.maxMemoryBytes);
 }
 

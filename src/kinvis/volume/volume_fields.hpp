@@ -29,6 +29,11 @@ struct FieldOptions {
 /// for anything else or a size of 0.
 size_t parseByteSize(const std::string& text, const std::string& option = "--max-memory");
 
+/// Throws InputError("--max-memory", ...) when even value + gradient of the fields of a volume of
+/// `dims` samples would not fit options.maxMemoryBytes: what VolumeFields checks first, callable
+/// with a header's dims before any sample is read. source names the volume in the message.
+void checkFieldsFitBudget(const std::string& source, const Vec3i& dims, const FieldOptions& options);
+
 /// Precomputed value + gradient (+ Hessian) of a volume, sampled at world positions.
 class VolumeFields {
  public:

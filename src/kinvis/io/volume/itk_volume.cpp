@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -187,6 +188,28 @@ bool endsWith(const std::string& s, const std::string& e) {
 }
 
 }  // namespace
+
+std::optional<Vec3i> readImageDims(const std::string& path) {
+  registerFactories();
+  try {
+    const MuteStdCerr mute;
+    preflightVolumeHeader(path);
+    auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+    if (!io) return std::nullopt;
+    io->SetFileName(path);
+    io->ReadImageInformation();
+    if (io->GetNumberOfComponents() != 1 || io->GetNumberOfDimensions() != 3) return std::nullopt;
+    Vec3i d;
+    for (unsigned a = 0; a < 3; ++a) {
+      const size_t n = io->GetDimensions(a);
+      if (n == 0 || n > size_t(std::numeric_limits<int>::max())) return std::nullopt;
+      d[a] = int(n);
+    }
+    return d;
+  } catch (const itk::ExceptionObject&) {
+    return std::nullopt;
+  }
+}
 
 ScalarVolume readImageVolume(const std::string& path) {
   registerFactories();

@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/data/builtin_spec.hpp"
 #include "kinvis/data/builtin_volumes.hpp"
+#include "kinvis/io/volume/volume_header.hpp"
 
 namespace kinvis {
 
@@ -27,6 +29,22 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw) {
   }
   std::error_code ec;
   return std::filesystem::is_directory(input, ec);
+}
+
+std::optional<Vec3i> volumeDimsFromHeader(const std::string& input, const RawVolumeOptions& raw) {
+  if (isBuiltinSpec(input)) return std::nullopt;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(input, ec)) return std::nullopt;
+  if (!raw.dims.empty()) {  // readRawVolume reports malformed --dims
+    Vec3i d;
+    char sep1 = 0, sep2 = 0;
+    std::istringstream in(raw.dims);
+    if (!(in >> d.x() >> sep1 >> d.y() >> sep2 >> d.z()) || sep1 != ',' || sep2 != ',' || !in.eof() ||
+        d.minCoeff() <= 0)
+      return std::nullopt;
+    return d;
+  }
+  return readImageDims(input);
 }
 
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw) {

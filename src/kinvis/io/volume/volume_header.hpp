@@ -4,8 +4,11 @@
 // MetaImage NDims. Every bad header is an InputError naming the file, where, and what was expected.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "kinvis/core/types.hpp"
 
 namespace kinvis {
 
@@ -44,5 +47,10 @@ void checkVoxelsFitFile(const std::string& path, const std::string& where, doubl
 /// VTK legacy (.vtk) file and checks its geometry and sizes against the file's length before ITK
 /// opens it; other files pass unchecked. Throws InputError for a bad header.
 void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits = {});
+
+/// The sample counts ITK reads from the header of a volume file (preflightVolumeHeader first; no
+/// sample is read). Throws InputError for a bad header; empty when ITK cannot read the header
+/// or the file is not a 3-D scalar volume (readImageVolume then says why).
+std::optional<Vec3i> readImageDims(const std::string& path);
 
 }  // namespace kinvis
