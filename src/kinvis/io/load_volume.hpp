@@ -5,6 +5,7 @@
 // volumes. Every volume comes back as float values with world placement
 // world = origin + direction * (index .* spacing), validated (no NaN/Inf).
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "kinvis/core/types.hpp"
@@ -55,6 +56,13 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw = {});
 /// ITK. Throws InputError(path, where, what) for missing, truncated, malformed or unsupported input
 /// (non-scalar pixels, not 3-D, NaN/Inf samples, a size that does not match the raw dims).
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw = {});
+
+/// The sample counts of a volume input from its header or the raw dims alone, without reading a
+/// sample (a volume whose fields exceed the memory budget is refused before it is loaded): raw
+/// files (raw.dims), and the files ITK reads (MetaImage, NRRD, NIfTI, VTK: the header, after the
+/// checks of preflightVolumeHeader). Empty where that is not known as cheaply (builtins, DICOM
+/// directories, missing files, headers ITK cannot read): loadVolume then reports what it finds.
+std::optional<Vec3i> volumeDimsFromHeader(const std::string& input, const RawVolumeOptions& raw = {});
 
 /// Reads a headerless raw file as described by raw; ParameterError for dims or spacing that are
 /// not positive and finite.
