@@ -4,7 +4,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE kinvis_particles kinvis_data kinvis_io benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE kinvis_particles kinvis_data kinvis_io kinvis_bake benchmark::benchmark)
   if(KINVIS_BUILD_RENDER AND TARGET kinvis_render)
     target_link_libraries(${name} PRIVATE kinvis_render)
     target_compile_definitions(${name} PRIVATE KINVIS_BENCH_RENDER=1)

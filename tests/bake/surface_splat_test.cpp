@@ -3,7 +3,6 @@
 // separate images gives the same result as serially.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -172,13 +171,12 @@ TEST(SurfaceSplat, ParallelSplatsIntoSeparateImagesMatchSerial) {
     EXPECT_EQ(serial[t], std::max({part[0][t], part[1][t], part[2][t], part[3][t]})) << "texel " << t;
 }
 
-TEST(SurfaceSplat, HundredThousandParticlesPerFrameAt2048) {
+// Its time is bench/atlas_bench.cpp's (BM_SurfaceSplat100k); here only what one frame makes.
+TEST(SurfaceSplat, HundredThousandParticlesCoverTheAtlasAt2048) {
   const TriMesh mesh = test::make("builtin:sphere");
   const MeshTopology topo = MeshTopology::build(mesh);
   const SurfaceAtlas atlas = buildAtlas(mesh, topo, AtlasOptions{});
-  auto t0 = std::chrono::steady_clock::now();
   const SurfaceSplatter splatter(mesh, topo, atlas);
-  auto t1 = std::chrono::steady_clock::now();
   std::mt19937 rng(3);
   std::uniform_int_distribution<int32_t> anyFace(0, mesh.faceCount() - 1);
   std::uniform_real_distribution<float> uni(0, 1);
@@ -191,15 +189,14 @@ TEST(SurfaceSplat, HundredThousandParticlesPerFrameAt2048) {
     splatter.splat(anyFace(rng), u, v, r, image.data());
   }
   splatter.dilate(image.data());
-  auto t2 = std::chrono::steady_clock::now();
-  const double setup = std::chrono::duration<double>(t1 - t0).count();
-  const double frame = std::chrono::duration<double>(t2 - t1).count();
-  std::printf("builtin:sphere 2048^2: splatter setup %.3f s; %d discs of r=%.3f + dilate %.3f s (one thread)\n",
-              setup, count, r, frame);
-  double sum = 0;
-  for (float c : image) sum += c;
-  EXPECT_GT(sum, 0.0);
-  EXPECT_LT(frame, 3.0);  // target: well under a second per frame
+  // 1e5 discs of ~50 texels on ~2.6e6 chart texels: a good part of the atlas is covered, every
+  // value is a coverage in [0, 1].
+  size_t covered = 0;
+  for (float c : image) {
+    ASSERT_TRUE(c >= 0.f && c <= 1.f) << c;
+    covered += c > 0.f;
+  }
+  EXPECT_GT(double(covered), 0.2 * atlas.fill * double(image.size()));
 }
 
 }  // namespace

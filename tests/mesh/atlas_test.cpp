@@ -3,7 +3,6 @@
 // reported, results are deterministic.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -234,16 +233,22 @@ TEST(AtlasOptionsCheck, BadOptionsAreInputErrors) {
   EXPECT_THROW(atlasOf(mesh, gutter), InputError);
 }
 
-TEST(AtlasLarge, TwoHundredThousandTrianglesBuildInSeconds) {
+// Its time is bench/atlas_bench.cpp's (BM_Atlas200kTriangles); here only what it builds.
+TEST(AtlasLarge, TwoHundredThousandTrianglesGiveAFullAtlas) {
   const TriMesh mesh = make("builtin:sphere?n=100");
   ASSERT_GE(mesh.faceCount(), 200000);
   const MeshTopology topo = MeshTopology::build(mesh);
-  const auto start = std::chrono::steady_clock::now();
   const SurfaceAtlas atlas = buildAtlas(mesh, topo, AtlasOptions{});
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("200k-triangle sphere: atlas %.2f s, %d charts, fill %.3f\n", seconds, atlas.chartCount, atlas.fill);
   EXPECT_GT(atlas.fill, 0.4);
-  EXPECT_LT(seconds, 10.0);  // target: about 2 s on one core of the reference machine
+  EXPECT_GE(atlas.chartCount, 1);
+  ASSERT_EQ(atlas.uv.size(), size_t(mesh.faceCount()));
+  // Every corner inside the texture.
+  for (const auto& face : atlas.uv)
+    for (const auto& c : face) {
+      ASSERT_TRUE(c.allFinite());
+      ASSERT_GE(c.minCoeff(), 0.f);
+      ASSERT_LE(c.maxCoeff(), float(atlas.size));
+    }
 }
 
 }  // namespace

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
 
+#include "kinvis/core/parallel.hpp"
 #include "sim_fixture.hpp"
 
 namespace kinvis {
@@ -15,15 +19,88 @@ using test::builtinDomain;
 using test::makeSim;
 using test::runFor;
 
+// The closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3d closestOnTriangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const Vec3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Distance from p to the nearest of all the mesh's triangles: by brute force, knowing nothing of
+// the particle's own triangle or the simulation's bookkeeping.
+double distanceToMesh(const TriMesh& mesh, const Vec3f& pf) {
+  const Vec3d p = pf.cast<double>();
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.triangles) {
+    const Vec3d a = mesh.positions[t[0]].cast<double>(), b = mesh.positions[t[1]].cast<double>(),
+                c = mesh.positions[t[2]].cast<double>();
+    // Cheap reject: the triangle's bounding sphere is farther than the best so far.
+    const Vec3d centre = (a + b + c) / 3;
+    const double radius = std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()});
+    if ((p - centre).norm() - radius >= best) continue;
+    best = std::min(best, (p - closestOnTriangle(p, a, b, c)).norm());
+  }
+  return best;
+}
+
 TEST(Simulation, AllRulesKeepParticlesOnTheSurfaceAtConstantSpeed) {
   for (const char* spec : {"builtin:sphere", "builtin:torus", "builtin:cylinder", "builtin:plane"}) {
     SCOPED_TRACE(spec);
     auto sim = makeSim(spec, 2000, {"pcd", "flock", "repel", "density"});
-    const SimulationMetrics m = runFor(*sim, 300);
+    const TriMesh& mesh = builtinDomain(spec)->mesh();
+    const double diagonal = mesh.bounds().diagonal(), speed = sim->speed();
+    ASSERT_GT(speed, 0);
+    // Every step, each particle that was there before moved a chord of at most the speed, and of
+    // the speed up to the surface's bending (a geodesic step over folded faces), except where it
+    // bounced off a border.
+    size_t chords = 0, fullChords = 0;
+    double longest = 0;
+    for (int s = 1; s <= 300; ++s) {
+      std::unordered_map<uint32_t, Vec3f> before;
+      before.reserve(sim->particles().size());
+      for (size_t i = 0; i < sim->particles().size(); ++i)
+        before[sim->particles().id[i]] = sim->particles().position(i);
+      sim->step();
+      const ParticleSet& p = sim->particles();
+      for (size_t i = 0; i < p.size(); ++i) {
+        const auto was = before.find(p.id[i]);
+        if (was == before.end()) continue;  // respawned: a new particle
+        const double chord = (p.position(i) - was->second).cast<double>().norm();
+        longest = std::max(longest, chord);
+        ++chords;
+        fullChords += chord >= 0.99 * speed;
+      }
+      if (s % 150 == 0) {
+        // On the mesh's surface, measured against every triangle.
+        double farthest = 0;
+        for (size_t i = 0; i < p.size(); ++i) {
+          ASSERT_TRUE(p.position(i).allFinite());
+          farthest = std::max(farthest, distanceToMesh(mesh, p.position(i)));
+        }
+        EXPECT_LE(farthest / diagonal, 1e-5) << "step " << s;
+      }
+    }
+    EXPECT_GT(chords, 2000u * 250);
+    EXPECT_LE(longest, speed * (1 + 1e-4));
+    EXPECT_GT(double(fullChords), 0.99 * double(chords)) << fullChords << " of " << chords;
+    const SimulationMetrics m = measure(*sim);
     EXPECT_EQ(m.particles, 2000u);
     EXPECT_EQ(m.nanCount, 0u);
-    EXPECT_LE(m.surfaceDistanceMaxRel, 1e-5);
-    EXPECT_LE(m.speedError, 1e-5);
+    EXPECT_LE(m.speedError, 1e-5);  // unit direction vectors
   }
 }
 
@@ -68,10 +145,13 @@ TEST(Simulation, IdsAreUniqueAndNeverReused) {
   EXPECT_GT(sim->respawnCount(), 1000u);  // lifetimes of ~20 steps renewed everyone
 }
 
+// Enough particles for the loops to run in parallel (kParallelMin).
+constexpr size_t kThreadTestParticles = kParallelMin + 1000;
+
 std::vector<float> finalState(int threads, uint64_t seed) {
   omp_set_num_threads(threads);
-  auto sim = makeSim("builtin:sphere", 3000, {"pcd", "flock", "repel", "density"}, seed);
-  runFor(*sim, 100);
+  auto sim = makeSim("builtin:sphere", kThreadTestParticles, {"pcd", "flock", "repel", "density"}, seed);
+  runFor(*sim, 40);
   omp_set_num_threads(omp_get_num_procs());
   const ParticleSet& p = sim->particles();
   std::vector<float> out;
@@ -81,7 +161,20 @@ std::vector<float> finalState(int threads, uint64_t seed) {
 }
 
 TEST(Simulation, SameSeedGivesIdenticalResultsOnOneAndTwoThreads) {
+  static_assert(kThreadTestParticles >= kParallelMin);
+  // The two-thread run really has two threads in its loops (a parallel region of the size the
+  // simulation's loops use).
+  omp_set_num_threads(2);
+  int team = 0;
+#pragma omp parallel if (kThreadTestParticles >= kParallelMin)
+  {
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(team, 2);
   const auto one = finalState(1, 7), two = finalState(2, 7);
+  ASSERT_EQ(one.size(), 7 * kThreadTestParticles);
   EXPECT_EQ(one, two);
   EXPECT_NE(one, finalState(2, 8));
 }

@@ -5,11 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "cli_run.hpp"
 
@@ -43,7 +45,34 @@ TEST(CliRender, PngIsOneFrameOfTheShadedShape) {
   const fs::path out = tempDir("png") / "one.png";
   const Result r = kinvis(kSmall + "--color direction+lighting -o '" + out.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_GT(fs::file_size(out), 500u);
+  const ::kinvis::test::Rgb img = ::kinvis::test::readPng(out, 64, 48);
+  ASSERT_EQ(img.width, 64) << "not a 64x48 PNG";
+  // The corners are the background, all one colour; the shape is a lit disc about the centre that
+  // covers a good part of the frame, with shading (not one flat colour) inside it.
+  const unsigned char* bg = img.at(0, 0);
+  auto isBackground = [&](const unsigned char* p) {
+    return std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) <= 6;
+  };
+  for (const auto& [x, y] : {std::pair{63, 0}, std::pair{0, 47}, std::pair{63, 47}})
+    EXPECT_TRUE(isBackground(img.at(x, y))) << x << "," << y;
+  EXPECT_LT(bg[0] + bg[1] + bg[2], 3 * 80) << "a dark background";
+  EXPECT_FALSE(isBackground(img.at(32, 24))) << "the shape is in the middle";
+  int shape = 0, minSum = 3 * 255, maxSum = 0;
+  double cx = 0, cy = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const unsigned char* p = img.at(x, y);
+      if (isBackground(p)) continue;
+      ++shape, cx += x, cy += y;
+      minSum = std::min(minSum, p[0] + p[1] + p[2]);
+      maxSum = std::max(maxSum, p[0] + p[1] + p[2]);
+    }
+  ASSERT_GT(shape, 0);
+  EXPECT_GT(shape, 64 * 48 / 6);
+  EXPECT_LT(shape, 64 * 48 * 9 / 10);
+  EXPECT_NEAR(cx / shape, 31.5, 4.0);
+  EXPECT_NEAR(cy / shape, 23.5, 4.0);
+  EXPECT_GT(maxSum - minSum, 60) << "shaded, not flat";
 }
 
 TEST(CliRender, BadOutputPathOrExtensionExitsTwo) {

@@ -117,6 +117,25 @@ TEST_F(HiddenSide, CullingBackFacesLeavesThePictureAsItWas) {
   EXPECT_EQ(test::differingPixels(culled, flipped, 0.005f), 0);  // wound inward: culled the same
   // The sphere is there: most of the middle differs from the background.
   EXPECT_GT(culled.at(kW / 2, kH / 2).mean(), 0.3f);
+  // And work was saved: with back faces culled the rasteriser makes one fragment per pixel the
+  // sphere covers (each pixel lies in exactly one front face); drawing every face makes about twice
+  // as many, as the open mesh shows.
+  int covered = 0;
+  const Image background = draw(closed, {}, ParticleShape::Point);  // same picture, for the count
+  const Vec3f bg = SceneSettings{}.background;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) covered += (background.at(x, y) - bg).cwiseAbs().maxCoeff() > 0.01f;
+  ASSERT_GT(covered, kW * kH / 8);
+  for (SceneRenderer* scene : {&closed, &open, &inwardScene}) scene->surfacePass()->setCountWork(true);
+  EXPECT_EQ(test::differingPixels(draw(closed, {}, ParticleShape::Point), culled, 0.0f), 0);  // counting changes nothing
+  const uint64_t closedFragments = closed.surfacePass()->lastFragments();
+  draw(inwardScene, {}, ParticleShape::Point);
+  const uint64_t inwardFragments = inwardScene.surfacePass()->lastFragments();
+  draw(open, {}, ParticleShape::Point);
+  const uint64_t openFragments = open.surfacePass()->lastFragments();
+  EXPECT_NEAR(double(closedFragments), double(covered), 0.02 * covered);
+  EXPECT_EQ(inwardFragments, closedFragments);
+  EXPECT_GT(double(openFragments), 1.7 * double(closedFragments));
 }
 
 TEST_F(HiddenSide, ParticlesOnTheFarSideAreLeftOutWithoutChangingThePicture) {

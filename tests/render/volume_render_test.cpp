@@ -3,6 +3,7 @@
 // volume show through it, tinted.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <memory>
 
 #include "kinvis/data/builtin_volumes.hpp"
@@ -129,6 +130,21 @@ TEST_F(VolumeRenderTest, RaysClippedToTheOccupiedBricksLeaveThePictureUnchanged)
   EXPECT_GT(compared, 400);
   EXPECT_GT(blue, compared / 4);  // the small sphere shows
   EXPECT_EQ(differing, 0);
+  // And work was saved: with the tight TF only the rays through the box of occupied bricks (about
+  // the middle 3/5 of each axis) are marched, and they take far fewer samples. Without clipping
+  // every ray through the volume's box would be marched, as many as with the corners occupied.
+  tight.setCountWork(true);
+  whole.setCountWork(true);
+  EXPECT_EQ(test::differingPixels(render({}, &tight), a, 0.0f), 0);  // counting changes nothing
+  const VolumePass::Work tightWork = tight.lastWork();
+  render({}, &whole);
+  const VolumePass::Work wholeWork = whole.lastWork();
+  std::printf("rays %llu of %llu, samples %llu of %llu\n", (unsigned long long)tightWork.rays,
+              (unsigned long long)wholeWork.rays, (unsigned long long)tightWork.samples,
+              (unsigned long long)wholeWork.samples);
+  EXPECT_GT(tightWork.rays, uint64_t(compared / 2));
+  EXPECT_LT(double(tightWork.rays), 0.6 * double(wholeWork.rays));
+  EXPECT_LT(double(tightWork.samples), 0.6 * double(wholeWork.samples));
 }
 
 }  // namespace

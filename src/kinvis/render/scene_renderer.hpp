@@ -56,6 +56,8 @@ class SceneRenderer {
   }
   /// The volume pass, or null when the scene has no volume (for its particle layer).
   VolumePass* volumePass() { return volume_.get(); }
+  /// The surface pass, or null when the scene has no mesh (e.g. to count the work it does).
+  SurfacePass* surfacePass() { return surface_.get(); }
   /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.
   void draw(const CameraView& view, const SceneSettings& settings,
             const std::vector<ParticleInstance>& instances, float sceneDiagonal);

@@ -145,6 +145,7 @@ SurfacePass::~SurfacePass() {
   glDeleteVertexArrays(1, &vao_);
   glDeleteBuffers(1, &vbo_);
   glDeleteBuffers(1, &ibo_);
+  if (query_) glDeleteQueries(1, &query_);
 }
 
 bool SurfacePass::cullsBackFaces(const CameraView& view) const {
@@ -219,6 +220,26 @@ void SurfacePass::draw(const CameraView& view, const SurfaceStyle& style,
   }
   glBindVertexArray(vao_);
   glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+  lastFragments_ = 0;
+  if (countWork_) {
+    // The same triangles in the same cull state once more, writing nothing and with no depth
+    // test: the query counts every fragment the rasteriser made of them.
+    if (!query_) glCreateQueries(GL_SAMPLES_PASSED, 1, &query_);
+    GLboolean colorMask[4];
+    glGetBooleanv(GL_COLOR_WRITEMASK, colorMask);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_DEPTH_TEST);
+    glBeginQuery(GL_SAMPLES_PASSED, query_);
+    glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_INT, nullptr);
+    glEndQuery(GL_SAMPLES_PASSED);
+    GLuint64 fragments = 0;
+    glGetQueryObjectui64v(query_, GL_QUERY_RESULT, &fragments);
+    lastFragments_ = fragments;
+    glColorMask(colorMask[0], colorMask[1], colorMask[2], colorMask[3]);
+    glDepthMask(GL_TRUE);
+    glEnable(GL_DEPTH_TEST);
+  }
   glBindVertexArray(0);
   glDisable(GL_CULL_FACE);
 }

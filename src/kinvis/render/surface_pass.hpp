@@ -5,6 +5,7 @@
 #include <epoxy/gl.h>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -70,6 +71,13 @@ class SurfacePass {
     return cullsBackFaces(view) ? float(outward_) : 0.f;
   }
 
+  /// While on, draw() also counts the fragments the rasteriser made of the mesh, after back-face
+  /// culling and before the depth test (an occlusion query over a second, invisible draw): that
+  /// culling saved work. For tests and measurements; it costs a draw and a wait, so off by default.
+  void setCountWork(bool on) { countWork_ = on; }
+  /// Fragments the last draw() rasterised (0 unless counting was on then).
+  uint64_t lastFragments() const { return lastFragments_; }
+
  private:
   void upload(const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals,
               const std::vector<Vec2f>& uv, const std::vector<std::array<int32_t, 3>>& triangles);
@@ -83,6 +91,9 @@ class SurfacePass {
   bool closed_ = false;
   int outward_ = 0;  ///< closed: +1 every face wound outward, -1 every face inward, 0 mixed
   Box3 box_;
+  bool countWork_ = false;
+  mutable GLuint query_ = 0;
+  mutable uint64_t lastFragments_ = 0;
 };
 
 }  // namespace kinvis

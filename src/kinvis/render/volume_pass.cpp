@@ -28,6 +28,14 @@ uniform sampler3D u_bricks;  // 1 where the TF gives some opacity inside the bri
 uniform sampler3D u_macro;   // the same for blocks of MACRO^3 bricks: long empty stretches in few steps
 uniform vec3 u_dims;         // samples per axis
 uniform vec3 u_occupiedLo, u_occupiedHi;  // texture-space box of the occupied bricks: rays start and end in it
+#if KINVIS_COUNT
+// Work counted for VolumePass::setCountWork (tests, measurements): rays that entered the march and
+// volume samples they took. One atomic add per ray, and only in this variant of the shader.
+layout(std430, binding = 0) buffer Work { uint rays; uint samples; } u_work;
+#define COUNT_SAMPLE() (++samplesTaken)
+#else
+#define COUNT_SAMPLE()
+#endif
 uniform float u_brick;       // voxels per brick edge
 uniform mat4 u_worldFromClip;
 uniform mat4 u_texFromWorld;
@@ -120,10 +128,14 @@ void main() {
   float t = (ceil(tNear / u_step - offset) + offset) * u_step;
   float tPrev = t - u_step;
   float sPrev = texture(u_volume, ta + tPrev * td).r;
+#if KINVIS_COUNT
+  uint samplesTaken = 1u;
+#endif
   for (int guard = 0; guard < 65536 && tPrev < tFar; ++guard) {
     float tEnd = min(t, tFar);  // the last segment ends at the stop depth
     vec3 p = ta + tEnd * td;
     float s = texture(u_volume, p).r;
+    COUNT_SAMPLE();
     vec4 c = classify(sPrev, s, tEnd - tPrev);
     float alpha = c.a;
     vec3 col = c.rgb;
@@ -189,6 +201,7 @@ void main() {
       if (next - u_step > t + 0.5 * u_step) {
         tPrev = next - u_step;
         sPrev = texture(u_volume, ta + tPrev * td).r;
+        COUNT_SAMPLE();
       } else {
         tPrev = t;
         sPrev = s;
@@ -200,12 +213,17 @@ void main() {
     sPrev = s;
     t += u_step;
   }
+#if KINVIS_COUNT
+  atomicAdd(u_work.rays, 1u);
+  atomicAdd(u_work.samples, samplesTaken);
+#endif
   o_color = acc;  // premultiplied: blended with ONE, ONE_MINUS_SRC_ALPHA over what is there
 }
 )";
 
-std::string fragmentSource(bool particles, bool shading, int macro, int preint) {
+std::string fragmentSource(bool particles, bool shading, bool count, int macro, int preint) {
   return glslHeader({{"KINVIS_PARTICLES", particles ? "1" : "0"},
+                     {"KINVIS_COUNT", count ? "1" : "0"},
                      {"KINVIS_SHADING", shading ? "true" : "false"},
                      {"MACRO", std::to_string(macro)},
                      {"PREINT", std::to_string(preint) + ".0"}}) +
@@ -217,7 +235,7 @@ std::string fragmentSource(bool particles, bool shading, int macro, int preint) 
 VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields) {
   if (fields && fields->dims() != volume.dims)
     throw std::invalid_argument("VolumePass: the fields are not on the volume's grid");
-  program(false, true);  // the usual one: a shader error shows at once
+  program(false, true, false);  // the usual one: a shader error shows at once
   glCreateVertexArrays(1, &vao_);
   const auto [lo, hi] = volume.valueRange();
   lo_ = lo, hi_ = hi > lo ? hi : lo + 1;
@@ -338,6 +356,7 @@ VolumePass::~VolumePass() {
   glDeleteTextures(1, &tf_);
   glDeleteTextures(1, &preintS_);
   glDeleteTextures(1, &bricks_);
+  if (workBuffer_) glDeleteBuffers(1, &workBuffer_);
   glDeleteTextures(1, &macro_);
   glDeleteTextures(1, &normals_);
   glDeleteTextures(1, &ptf_);
@@ -452,11 +471,11 @@ void VolumePass::uploadBrickOccupancy() {
                       GL_UNSIGNED_BYTE, macro.data());
 }
 
-const GlProgram& VolumePass::program(bool particles, bool shading) {
-  auto& program = programs_[(particles ? 1 : 0) + (shading ? 2 : 0)];
+const GlProgram& VolumePass::program(bool particles, bool shading, bool count) {
+  auto& program = programs_[(particles ? 1 : 0) + (shading ? 2 : 0) + (count ? 4 : 0)];
   if (!program)
     program = std::make_unique<GlProgram>(particles ? "volume pass with particles" : "volume pass", kVertex,
-                                          fragmentSource(particles, shading, kMacro, kPreint).c_str());
+                                          fragmentSource(particles, shading, count, kMacro, kPreint).c_str());
   return *program;
 }
 
@@ -468,8 +487,14 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   if (style.opacityScale != preintScale_) uploadPreintegration(style.opacityScale);
-  const GlProgram& program = this->program(particleTex_ != 0, style.shading);
+  const GlProgram& program = this->program(particleTex_ != 0, style.shading, countWork_);
   program.use();
+  if (countWork_) {
+    if (!workBuffer_) glCreateBuffers(1, &workBuffer_), glNamedBufferStorage(workBuffer_, 8, nullptr, GL_DYNAMIC_STORAGE_BIT);
+    const uint32_t zero[2] = {0, 0};
+    glNamedBufferSubData(workBuffer_, 0, sizeof zero, zero);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, workBuffer_);
+  }
   const Mat4f worldFromClip = view.clipFromWorld().inverse();
   program.set("u_worldFromClip", worldFromClip);
   program.set("u_texFromWorld", texFromWorld_);
@@ -511,6 +536,15 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
+  if (countWork_) {
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    uint32_t counts[2] = {0, 0};
+    glGetNamedBufferSubData(workBuffer_, 0, sizeof counts, counts);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
+    lastWork_ = {counts[0], counts[1]};
+  } else {
+    lastWork_ = {};
+  }
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
   glEnable(GL_DEPTH_TEST);

@@ -11,6 +11,7 @@
 #include <epoxy/gl.h>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -68,14 +69,28 @@ class VolumePass {
   /// ray at the depth already there. Leaves depth untouched.
   void draw(const CameraView& view, const VolumeStyle& style);
 
+  /// Work one draw did, counted on the GPU while setCountWork(true) (tests and measurements:
+  /// that empty-space skipping and ray clipping save samples; a separate shader variant, so
+  /// drawing without counting costs nothing more).
+  struct Work {
+    uint64_t rays = 0;     ///< pixels whose ray met the occupied bricks and was marched
+    uint64_t samples = 0;  ///< volume texture samples those rays took
+  };
+  void setCountWork(bool on) { countWork_ = on; }
+  /// What the last draw() counted (zeros unless counting was on then).
+  Work lastWork() const { return lastWork_; }
+
  private:
   void uploadBrickOccupancy();
   void uploadPreintegration(float opacityScale);
 
   // One program per combination of the particle layer and shading, compiled on first use:
   // llvmpipe runs both sides of a branch on a uniform, so an option off must cost nothing.
-  const GlProgram& program(bool particles, bool shading);
-  std::array<std::unique_ptr<GlProgram>, 4> programs_;
+  const GlProgram& program(bool particles, bool shading, bool count);
+  std::array<std::unique_ptr<GlProgram>, 8> programs_;
+  bool countWork_ = false;
+  GLuint workBuffer_ = 0;  // two uints (rays, samples), only once counting is on
+  Work lastWork_;
   static constexpr int kPreint = 2048;  // entries of the pre-integration table
   TransferFunction tfAbs_;             // the TF with absolute scalars
   float preintScale_ = -1;              // opacity scale the table was built for (< 0: none yet)
