@@ -15,6 +15,8 @@ option(KINVIS_BUILD_RENDER "Build the OpenGL renderer and the commands that use 
 option(KINVIS_BUILD_VOLUME_IO "Build the ITK volume readers" ON)
 option(KINVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KINVIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(KINVIS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; `make fuzz`)" OFF)
+option(KINVIS_TSAN "Build with ThreadSanitizer (`make tsan`)" OFF)
 
 add_compile_options(-Wall -Wextra -fno-math-errno)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -26,6 +28,24 @@ endif()
 if(KINVIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(KINVIS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KINVIS_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14 CC=clang-14")
+  endif()
+  # Everything is instrumented for coverage and checked by ASan + UBSan; only the fuzz targets
+  # link libFuzzer's main (fuzz/CMakeLists.txt).
+  # -O1 and line tables only: quick to build on a small machine, still fast enough to fuzz.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -O1 -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(KINVIS_TSAN)
+  # ThreadSanitizer. With clang, OpenMP is LLVM's libomp, which tells TSan about its own
+  # synchronisation (through the Archer tool, loaded at run time): gcc's libgomp is not
+  # instrumented and gives false races on every parallel loop (docs/hardening.md).
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -gline-tables-only)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
@@ -56,4 +76,7 @@ if(KINVIS_BUILD_TESTS)
 endif()
 if(KINVIS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(KINVIS_FUZZ)
+  add_subdirectory(fuzz)
 endif()

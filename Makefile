@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test demo bench sanitize clean
+.PHONY: deps configure build test demo bench sanitize fuzz fuzz-build tsan clean
 
 deps:
 	scripts/install-deps
@@ -28,6 +28,27 @@ bench: build
 sanitize:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp:print_suppressions=0 \
 	$(MAKE) test BUILD=build-asan CMAKE_FLAGS="-DKINVIS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINVIS_BUILD_BENCH=OFF"
+
+# libFuzzer targets (fuzz/, clang + ASan + UBSan, docs/hardening.md): builds them in build-fuzz,
+# writes the seeds and runs each target FUZZ_SECONDS (default 180) in turn. Not part of `test`.
+FUZZ_CMAKE = CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz \
+	-DKINVIS_FUZZ=ON -DKINVIS_BUILD_TESTS=OFF -DKINVIS_BUILD_BENCH=OFF -DKINVIS_BUILD_RENDER=OFF $(CMAKE_FLAGS)
+fuzz-build: deps
+	$(FUZZ_CMAKE) >/dev/null
+	cmake --build build-fuzz -j $(JOBS)
+	scripts/make-fuzz-seeds build-fuzz
+
+fuzz: fuzz-build
+	scripts/fuzz
+
+# ThreadSanitizer (clang, LLVM's libomp + Archer so OpenMP is understood): the simulation, the PTF
+# rebuilder, the viewer's worker threads and the study server, on their tests. Not part of `test`.
+TSAN_TESTS = kinvis_particles_tests kinvis_volume_tests kinvis_viewer_tests kinvis_study_tests kinvis_core_tests
+tsan: deps
+	CC=clang-14 CXX=clang++-14 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DKINVIS_TSAN=ON \
+	  -DKINVIS_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
+	cmake --build build-tsan -j $(JOBS) --target kinvis $(TSAN_TESTS)
+	scripts/tsan build-tsan
 
 clean:
 	rm -rf $(BUILD)

@@ -16,4 +16,7 @@ if(KINVIS_BUILD_VOLUME_IO)
   target_link_libraries(kinvis_io PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB)
   target_include_directories(kinvis_io SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})
   target_compile_definitions(kinvis_io PUBLIC KINVIS_HAVE_VOLUME_IO=1)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")  # the fuzz and TSan builds: see the header
+    target_compile_options(kinvis_io PRIVATE -include ${PROJECT_SOURCE_DIR}/cmake/itk_clang_compat.h)
+  endif()
 endif()

@@ -68,7 +68,9 @@ void VolumeDomain::buildSpawnDistribution() {
   const Vec3i d = fields.dims();
   const int nx = d.x(), ny = d.y(), nz = d.z();
   const size_t nb = ptf_.bands().size();
-  const auto [slo, shi] = ptf_.support();
+  // Plain copies: clang before 16 cannot capture structured bindings in the parallel region.
+  const auto [supportLo, supportHi] = ptf_.support();
+  const auto slo = supportLo, shi = supportHi;
   const double cellVolume = fields.cellVolume();
 
   // Coarea weights: a cell with corner values in [lo, hi] holds on average
