@@ -92,6 +92,12 @@ LoadedInput loadInput(const InputOptions& options) {
     in.builtin = isBuiltinSpec(options.input);
     return in;
   }
+  // From the header, before the samples are read: a scan whose fields cannot fit is refused at once.
+  FieldOptions fields;
+  fields.scale = options.levels.scale;
+  fields.maxMemoryBytes = options.levels.maxMemoryBytes;
+  if (const auto dims = volumeDimsFromHeader(options.input, options.raw))
+    checkFieldsFitBudget(options.input, *dims, fields);
   return makeVolumeInput(std::make_shared<const ScalarVolume>(loadVolume(options.input, options.raw)),
                          options.levels, options.input);
 }

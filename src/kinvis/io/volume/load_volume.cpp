@@ -7,6 +7,7 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/data/builtin_spec.hpp"
 #include "kinvis/data/builtin_volumes.hpp"
+#include "kinvis/io/volume/volume_header.hpp"
 
 namespace kinvis {
 
@@ -27,6 +28,14 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw) {
   }
   std::error_code ec;
   return std::filesystem::is_directory(input, ec);
+}
+
+std::optional<Vec3i> volumeDimsFromHeader(const std::string& input, const RawVolumeOptions& raw) {
+  if (isBuiltinSpec(input)) return std::nullopt;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(input, ec)) return std::nullopt;
+  if (raw.isRaw()) return raw.dims;  // readRawVolume reports dims that are not positive
+  return readImageDims(input);
 }
 
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw) {
