@@ -2,6 +2,7 @@
 // Running the kinvis program from tests: a command's exit code and everything it printed, and a
 // fresh scratch directory per test under KINVIS_TEST_TMP.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -37,11 +38,14 @@ inline RunResult kinvis(const std::string& args, const std::string& env = "") {
   return run(env + (env.empty() ? "" : " ") + "'" KINVIS_EXE "' " + args);
 }
 
-/// An empty directory KINVIS_TEST_TMP/name (the system temp directory without it).
+/// An empty directory KINVIS_TEST_TMP/name-PID (the system temp directory without it). CTest runs
+/// each test in its own process, several at once: the process id keeps two tests that pick the
+/// same name out of each other's files.
 inline std::filesystem::path freshDir(const std::string& name) {
   const char* base = std::getenv("KINVIS_TEST_TMP");
   const std::filesystem::path dir =
-      std::filesystem::path(base ? base : std::filesystem::temp_directory_path().string()) / name;
+      std::filesystem::path(base ? base : std::filesystem::temp_directory_path().string()) /
+      (name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

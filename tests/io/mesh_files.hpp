@@ -1,5 +1,7 @@
 #pragma once
 // Small mesh files written by hand for the reader tests: a unit cube in every format.
+#include <unistd.h>
+
 #include <array>
 #include <cstdint>
 #include <cstdlib>
@@ -23,12 +25,14 @@ inline const std::array<std::array<int, 3>, 12> kCubeTriangles = {
 inline const std::array<std::array<int, 4>, 6> kCubeQuads = {
     {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}}};
 
-/// Directory for test files (KINVIS_TEST_TMP, else the system temp dir), created on demand.
+/// Directory for test files (KINVIS_TEST_TMP, else the system temp dir), created on demand. Each
+/// test runs in its own process, in parallel with others, so the directory is the process's own:
+/// two tests that write a file of the same name never read each other's.
 inline std::filesystem::path tmpDir() {
   const char* env = std::getenv("KINVIS_TEST_TMP");
   std::filesystem::path dir = env && *env ? std::filesystem::path(env)
                                           : std::filesystem::temp_directory_path() / "kinvis-test";
-  dir /= "mesh_io";
+  dir /= "mesh_io-" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   return dir;
 }

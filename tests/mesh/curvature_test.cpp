@@ -4,6 +4,7 @@
 #include "kinvis/mesh/curvature.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -252,7 +253,8 @@ TEST(Curvature, RejectsBadOptions) {
 
 std::filesystem::path testDir(const std::string& name) {
   const char* tmp = std::getenv("KINVIS_TEST_TMP");
-  std::filesystem::path dir = std::filesystem::path(tmp ? tmp : "/tmp") / ("curvature_" + name);
+  std::filesystem::path dir = std::filesystem::path(tmp ? tmp : "/tmp") /
+                              ("curvature_" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

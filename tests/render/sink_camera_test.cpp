@@ -1,6 +1,7 @@
 // Sinks (PNG, MP4 through ffmpeg) and the orbit camera.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -19,7 +20,8 @@ namespace fs = std::filesystem;
 
 fs::path tempDir(const std::string& name) {
   const char* base = std::getenv("KINVIS_TEST_TMP");
-  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) / ("render_" + name);
+  fs::path dir = fs::path(base ? base : fs::temp_directory_path().string()) /
+               ("render_" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -23,12 +23,8 @@ using Result = ::kinvis::test::RunResult;
 class Preset : public ::testing::Test {
  protected:
   void SetUp() override {
-    const char* base = std::getenv("KINVIS_TEST_TMP");
-    dir_ =
-        fs::path(base ? base : fs::temp_directory_path().string()) /
-        ("preset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = ::kinvis::test::freshDir(
+        "preset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   }
   std::string file(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
