@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <thread>
 #include <unordered_map>
 
 #include "kinvis/core/parallel.hpp"
@@ -177,6 +178,41 @@ TEST(Simulation, SameSeedGivesIdenticalResultsOnOneAndTwoThreads) {
   ASSERT_EQ(one.size(), 7 * kThreadTestParticles);
   EXPECT_EQ(one, two);
   EXPECT_NE(one, finalState(2, 8));
+}
+
+// One domain shared by two simulations with different interaction radii (different particle
+// counts), stepped at the same time on two threads, gives each exactly what it gives alone: the
+// domain holds no state that one simulation's step changes under the other.
+TEST(Simulation, TwoSimulationsShareOneDomainAcrossThreads) {
+  const auto domain = builtinDomain("builtin:sheets?gap=0.02&n=24");
+  auto state = [](const Simulation& sim) {
+    const ParticleSet& p = sim.particles();
+    std::vector<float> out;
+    for (size_t i = 0; i < p.size(); ++i) out.insert(out.end(), {p.px[i], p.py[i], p.pz[i], p.dx[i]});
+    return out;
+  };
+  auto make = [&](size_t particles) {
+    SimulationOptions options;
+    options.particles = particles;
+    options.seed = 3;
+    return std::make_unique<Simulation>(domain, options);
+  };
+  constexpr int kSteps = 40;
+  auto alone = [&](size_t particles) {
+    auto sim = make(particles);
+    for (int s = 0; s < kSteps; ++s) sim->step();
+    return state(*sim);
+  };
+  const auto fewAlone = alone(400), manyAlone = alone(3000);
+  auto few = make(400), many = make(3000);
+  ASSERT_NE(few->spacing(), many->spacing());
+  std::thread other([&] {
+    for (int s = 0; s < kSteps; ++s) many->step();
+  });
+  for (int s = 0; s < kSteps; ++s) few->step();
+  other.join();
+  EXPECT_EQ(state(*few), fewAlone);
+  EXPECT_EQ(state(*many), manyAlone);
 }
 
 TEST(Simulation, ThinSheetsAreNotNeighbours) {

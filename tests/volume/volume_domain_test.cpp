@@ -120,19 +120,20 @@ TEST(VolumeDomain, SheetLabelsSeparateLevelSetsAndOppositeSides) {
   const float isos[4] = {0.3f, 0.6f, 0.6f, 0.6f};
   for (int i = 0; i < 4; ++i) ps.setPosition(i, pts[i]), ps.setDirection(i, Vec3f::UnitZ()), ps.iso[i] = isos[i];
   domain.advance(ps, 0.f);  // projects onto the level sets and records the gradient classes
+  const std::shared_ptr<const Sheets> sheets = domain.sheets(0.1f);
   std::vector<uint32_t> labels;
-  domain.sheetLabels(ps, 0.1f, labels);
-  EXPECT_FALSE(domain.sheetsTouch(labels[0], labels[1]));  // nested level sets
+  sheets->label(ps, labels);
+  EXPECT_FALSE(sheets->touch(labels[0], labels[1]));  // nested level sets
   EXPECT_EQ(labels[1], labels[2]);                         // same sheet, nearby
-  EXPECT_TRUE(domain.sheetsTouch(labels[1], labels[2]));
-  EXPECT_FALSE(domain.sheetsTouch(labels[1], labels[3]));  // opposite gradients
+  EXPECT_TRUE(sheets->touch(labels[1], labels[2]));
+  EXPECT_FALSE(sheets->touch(labels[1], labels[3]));  // opposite gradients
   // Neighbouring gradient classes on one level set still touch (+x and +y near the diagonal).
   ps.setPosition(0, Vec3f(0.43f, 0.42f, 0)), ps.setPosition(1, Vec3f(0.42f, 0.43f, 0));
   ps.iso[0] = ps.iso[1] = 0.6f;
   domain.advance(ps, 0.f);
-  domain.sheetLabels(ps, 0.1f, labels);
+  sheets->label(ps, labels);
   EXPECT_NE(labels[0], labels[1]);
-  EXPECT_TRUE(domain.sheetsTouch(labels[0], labels[1]));
+  EXPECT_TRUE(sheets->touch(labels[0], labels[1]));
 }
 
 // Anisotropic spacing and rotated direction cosines give the same world-space behaviour as the

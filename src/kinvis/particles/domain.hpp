@@ -19,7 +19,21 @@ struct SpawnSite {
   float u = 0, v = 0;
 };
 
-/// Interface of SurfaceDomain and VolumeDomain.
+/// Which particles lie on one connected piece of surface near each other, at one interaction
+/// radius (Sec. IV-G). Made by Domain::sheets and immutable: simulations sharing a domain each
+/// hold their own, and nothing a simulation does changes the domain.
+class Sheets {
+ public:
+  virtual ~Sheets() = default;
+  /// Labels each slot so that particles with equal labels lie on one connected piece of surface
+  /// near each other. Called after advance.
+  virtual void label(const ParticleSet& particles, std::vector<uint32_t>& labels) const = 0;
+  /// Whether two labels may be surface neighbours within the radius (equal labels always are).
+  virtual bool touch(uint32_t a, uint32_t b) const = 0;
+};
+
+/// Interface of SurfaceDomain and VolumeDomain. Every member is const and keeps no state between
+/// calls, so one domain may serve any number of simulations on any threads.
 class Domain {
  public:
   virtual ~Domain() = default;
@@ -42,12 +56,8 @@ class Domain {
   /// (Sec. IV-A); directions are kept unit and tangent at the new position.
   virtual void advance(ParticleSet& particles, float distance) const = 0;
 
-  /// Labels each slot so that particles with equal labels lie on one connected piece of surface
-  /// near each other. Called after advance; `radius` is the interaction radius, world units.
-  virtual void sheetLabels(const ParticleSet& particles, float radius,
-                           std::vector<uint32_t>& labels) const = 0;
-  /// Whether two different labels may still be surface neighbours within the radius.
-  virtual bool sheetsTouch(uint32_t a, uint32_t b) const = 0;
+  /// The surface-neighbour structure for interaction radius `radius`, world units.
+  virtual std::shared_ptr<const Sheets> sheets(float radius) const = 0;
 
   /// Distance of slot i from its surface, world units (mesh: from its own triangle, an upper
   /// bound of the distance to the mesh; volume: |f(p) - iso| / |grad f|).

@@ -99,7 +99,7 @@ void Simulation::computeNeighbors() {
     std::vector<uint32_t> distinct;
     std::vector<uint8_t> touch;
     std::vector<uint16_t> labelIndex;
-    // Direct-mapped cache of sheetsTouch answers: neighbouring cells ask about the same pairs.
+    // Direct-mapped cache of Sheets::touch answers: neighbouring cells ask about the same pairs.
     constexpr size_t kCache = 4096;
     std::vector<uint64_t> cacheKey(kCache, ~0ull);
     std::vector<uint8_t> cacheValue(kCache);
@@ -107,7 +107,7 @@ void Simulation::computeNeighbors() {
       if (a == b) return true;
       const uint64_t key = (uint64_t(a) << 32) | b;
       const size_t slot = (a * 0x9E3779B1u ^ b * 0x85EBCA77u) & (kCache - 1);
-      if (cacheKey[slot] != key) cacheKey[slot] = key, cacheValue[slot] = domain_->sheetsTouch(a, b);
+      if (cacheKey[slot] != key) cacheKey[slot] = key, cacheValue[slot] = sheets_->touch(a, b);
       return bool(cacheValue[slot]);
     };
 #pragma omp for schedule(dynamic, 16)

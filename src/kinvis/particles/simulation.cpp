@@ -52,6 +52,7 @@ size_t Simulation::setDomain(std::shared_ptr<const Domain> domain, std::vector<S
   if (sites.empty()) throw InputError("input", "", "no place for particles (empty particle transfer function?)");
   // Everything that can throw is done: the swap itself leaves a consistent state.
   domain_ = std::move(domain);
+  sheets_.reset();
   configureGrid();
   sites_ = std::move(sites);
   indexSites();
@@ -118,7 +119,11 @@ void Simulation::bin() {
   grid_.build(particles_.px.data(), particles_.py.data(), particles_.pz.data(), particles_.size(),
               order_);
   particles_.permute(order_);
-  domain_->sheetLabels(particles_, grid_.cellSize(), labels_);
+  if (!sheets_ || sheetsRadius_ != grid_.cellSize()) {
+    sheetsRadius_ = grid_.cellSize();
+    sheets_ = domain_->sheets(sheetsRadius_);
+  }
+  sheets_->label(particles_, labels_);
 }
 
 void Simulation::refresh() {

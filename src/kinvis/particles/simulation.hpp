@@ -109,6 +109,8 @@ class Simulation {
   LocalFrames frames_;
   NeighborSums sums_;
   NeighborGrid grid_;
+  std::shared_ptr<const Sheets> sheets_;  // the domain's, at the grid's cell size
+  float sheetsRadius_ = -1;
   std::vector<uint32_t> labels_;
   std::vector<uint32_t> cellLabels_, cellLabelStart_;  // distinct labels of each grid cell
   std::vector<uint8_t> respawn_;

@@ -36,9 +36,8 @@ class SurfaceDomain final : public Domain {
   void place(ParticleSet& particles, size_t i, const SpawnSite& site, Rng& rng) const override;
   void sampleFrames(const ParticleSet& particles, LocalFrames& frames) const override;
   void advance(ParticleSet& particles, float distance) const override;
-  void sheetLabels(const ParticleSet& particles, float radius,
-                   std::vector<uint32_t>& labels) const override;
-  bool sheetsTouch(uint32_t a, uint32_t b) const override;
+  /// Geodesic patches about two radii across; a particle's label is its face's patch (Sec. IV-G).
+  std::shared_ptr<const Sheets> sheets(float radius) const override;
   double surfaceDistance(const ParticleSet& particles, size_t i) const override;
 
   /// Walks from (face, u, v) `distance` world units along `direction` (tangent to the face).
@@ -55,7 +54,6 @@ class SurfaceDomain final : public Domain {
 
  private:
   void init();
-  void buildPatches(float radius) const;
 
   TriMesh mesh_;
   MeshTopology topology_;
@@ -79,11 +77,6 @@ class SurfaceDomain final : public Domain {
   };
   std::vector<FaceRecord> faces_;
   std::vector<VertexRecord> vertices_;
-
-  // Geodesic patches for the surface-neighbour test, rebuilt when the radius changes.
-  mutable float patchRadius_ = -1;
-  mutable std::vector<uint32_t> facePatch_;
-  mutable std::vector<std::vector<uint32_t>> patchTouches_;  // sorted
 };
 
 }  // namespace kinvis

@@ -3,28 +3,49 @@
 // sheets never flock or repel each other. The mesh is cut into patches about two radii across; two patches "touch" when a chain of adjacent patches joins them inside a ball of a few
 // radii. Particles carry their patch as the label; within a grid block whose labels all touch,
 // the neighbour kernel needs no per-pair test at all.
-#include "kinvis/core/parallel.hpp"
 #include <algorithm>
-#include <deque>
 
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 
 namespace kinvis {
+namespace {
 
-void SurfaceDomain::buildPatches(float radius) const {
-  if (radius == patchRadius_) return;
-  patchRadius_ = radius;
-  const int32_t nf = mesh_.faceCount();
+class SurfacePatches final : public Sheets {
+ public:
+  SurfacePatches(const TriMesh& mesh, const MeshTopology& topology, const Box3& bounds, float radius);
+
+  void label(const ParticleSet& particles, std::vector<uint32_t>& labels) const override {
+    const size_t n = particles.size();
+    labels.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (size_t i = 0; i < n; ++i) labels[i] = facePatch_[particles.face[i]];
+  }
+
+  bool touch(uint32_t a, uint32_t b) const override {
+    if (a == b) return true;
+    const auto& t = patchTouches_[a];
+    return std::binary_search(t.begin(), t.end(), b);
+  }
+
+ private:
+  std::vector<uint32_t> facePatch_;
+  std::vector<std::vector<uint32_t>> patchTouches_;  // sorted
+};
+
+SurfacePatches::SurfacePatches(const TriMesh& mesh, const MeshTopology& topology, const Box3& bounds,
+                               float radius) {
+  const int32_t nf = mesh.faceCount();
   std::vector<Vec3f> centroid(nf);
   for (int32_t f = 0; f < nf; ++f) {
-    const auto& t = mesh_.triangles[f];
-    centroid[f] = (mesh_.positions[t[0]] + mesh_.positions[t[1]] + mesh_.positions[t[2]]) / 3.f;
+    const auto& t = mesh.triangles[f];
+    centroid[f] = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.f;
   }
 
   // Patches: the connected pieces of the surface inside each cell of a grid of edge 2 x radius
   // (compact, no slivers, deterministic), so a particle's neighbourhood spans few patches.
   const float patchCell = 2 * radius;
-  const Vec3f origin = bounds_.lo;
+  const Vec3f origin = bounds.lo;
   auto cellKey = [&](const Vec3f& q) {
     const Vec3f c = (q - origin) / patchCell;
     return (uint64_t(std::max(0.f, c.x())) & 0x1fffff) | ((uint64_t(std::max(0.f, c.y())) & 0x1fffff) << 21) |
@@ -46,7 +67,7 @@ void SurfaceDomain::buildPatches(float radius) const {
     for (size_t q = 0; q < queue.size(); ++q) {
       const int32_t f = queue[q];
       sum += centroid[f];
-      for (int32_t g : topology_.across[f])
+      for (int32_t g : topology.across[f])
         if (g >= 0 && facePatch_[g] == kNone && faceKey[g] == faceKey[seed]) {
           facePatch_[g] = p;
           queue.push_back(g);
@@ -55,7 +76,7 @@ void SurfaceDomain::buildPatches(float radius) const {
     const Vec3f c = sum / float(queue.size());
     float ext = 0;
     for (int32_t f : queue)
-      for (int32_t v : mesh_.triangles[f]) ext = std::max(ext, (mesh_.positions[v] - c).norm());
+      for (int32_t v : mesh.triangles[f]) ext = std::max(ext, (mesh.positions[v] - c).norm());
     center.push_back(c);
     extent.push_back(ext);
   }
@@ -64,7 +85,7 @@ void SurfaceDomain::buildPatches(float radius) const {
   const size_t np = center.size();
   std::vector<std::vector<uint32_t>> adjacent(np);
   for (int32_t f = 0; f < nf; ++f)
-    for (int32_t g : topology_.across[f])
+    for (int32_t g : topology.across[f])
       if (g >= 0 && facePatch_[g] != facePatch_[f]) adjacent[facePatch_[f]].push_back(facePatch_[g]);
   for (auto& a : adjacent) {
     std::sort(a.begin(), a.end());
@@ -108,19 +129,10 @@ void SurfaceDomain::buildPatches(float radius) const {
     }
 }
 
-void SurfaceDomain::sheetLabels(const ParticleSet& particles, float radius,
-                                std::vector<uint32_t>& labels) const {
-  buildPatches(radius);
-  const size_t n = particles.size();
-  labels.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (size_t i = 0; i < n; ++i) labels[i] = facePatch_[particles.face[i]];
-}
+}  // namespace
 
-bool SurfaceDomain::sheetsTouch(uint32_t a, uint32_t b) const {
-  if (a == b) return true;
-  const auto& t = patchTouches_[a];
-  return std::binary_search(t.begin(), t.end(), b);
+std::shared_ptr<const Sheets> SurfaceDomain::sheets(float radius) const {
+  return std::make_shared<SurfacePatches>(mesh_, topology_, bounds_, radius);
 }
 
 }  // namespace kinvis

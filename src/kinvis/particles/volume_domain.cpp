@@ -303,25 +303,42 @@ void VolumeDomain::advance(ParticleSet& particles, float distance) const {
       const Vec3f nrm = gn > 0 ? Vec3f(g[k] / gn) : Vec3f::UnitZ();
       particles.setPosition(i, p[k]);
       particles.setDirection(i, tangentUnit(d, nrm));  // Sec. IV-A, Eq. 1 at the new position
-      particles.v[i] = float(axisClass(g[k]));         // gradient class for sheetLabels
+      particles.v[i] = float(axisClass(g[k]));         // gradient class for the sheet labels
     }
   }
 }
 
-void VolumeDomain::sheetLabels(const ParticleSet& particles, float, std::vector<uint32_t>& labels) const {
-  const size_t n = particles.size();
-  labels.resize(n);
-  const uint32_t outside = uint32_t(ptf_.bands().size());
-#pragma omp parallel for schedule(static) if (n > kSerialBelow)
-  for (size_t i = 0; i < n; ++i) {
-    const int band = ptf_.bandOf(particles.iso[i]);
-    labels[i] = (band < 0 ? outside : uint32_t(band)) * 6 + uint32_t(particles.v[i]) % 6u;
-  }
-}
+namespace {
 
-bool VolumeDomain::sheetsTouch(uint32_t a, uint32_t b) const {
-  if (a / 6 != b / 6) return false;         // different PTF bands: different level sets
-  return (a % 6) != ((b % 6) ^ 1u);         // opposite gradient classes: two sides of a fold
+// The volume's sheets need no radius: they are the PTF's bands split by gradient class.
+class VolumeSheets final : public Sheets {
+ public:
+  explicit VolumeSheets(ParticleTransferFunction ptf) : ptf_(std::move(ptf)) {}
+
+  void label(const ParticleSet& particles, std::vector<uint32_t>& labels) const override {
+    const size_t n = particles.size();
+    labels.resize(n);
+    const uint32_t outside = uint32_t(ptf_.bands().size());
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (size_t i = 0; i < n; ++i) {
+      const int band = ptf_.bandOf(particles.iso[i]);
+      labels[i] = (band < 0 ? outside : uint32_t(band)) * 6 + uint32_t(particles.v[i]) % 6u;
+    }
+  }
+
+  bool touch(uint32_t a, uint32_t b) const override {
+    if (a / 6 != b / 6) return false;  // different PTF bands: different level sets
+    return (a % 6) != ((b % 6) ^ 1u);  // opposite gradient classes: two sides of a fold
+  }
+
+ private:
+  ParticleTransferFunction ptf_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Sheets> VolumeDomain::sheets(float) const {
+  return std::make_shared<VolumeSheets>(ptf_);
 }
 
 double VolumeDomain::surfaceDistance(const ParticleSet& particles, size_t i) const {

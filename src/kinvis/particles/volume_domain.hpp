@@ -40,8 +40,7 @@ class VolumeDomain : public Domain {
   /// Label = PTF band x 6 + the signed dominant axis of the gradient: different bands never touch,
   /// and neither do opposite gradient classes (the two sides of a thin fold). The class is the
   /// one advance/place stored in particles.v (volume particles have no barycentric v).
-  void sheetLabels(const ParticleSet& particles, float radius, std::vector<uint32_t>& labels) const override;
-  bool sheetsTouch(uint32_t a, uint32_t b) const override;
+  std::shared_ptr<const Sheets> sheets(float radius) const override;
   /// Whether the PTF is > 0 at the particle's isovalue.
   bool admits(const ParticleSet& particles, size_t i) const override;
   /// |f(p) - iso| / |grad f(p)|, world units.
