@@ -1,6 +1,6 @@
 // GPU playback of compressed volume particle textures (Sec. V-B) on llvmpipe: the compute-shader
 // decoder gives the CPU reference decoder's frames, to within one level per voxel, at every ratio.
-#include "kinvis/render/temporal_decode.hpp"
+#include "kinvis/play/temporal_decode.hpp"
 
 #include <gtest/gtest.h>
 

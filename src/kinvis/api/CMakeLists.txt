@@ -10,6 +10,6 @@ target_include_directories(kinvis_api PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(kinvis_api PUBLIC kinvis_particles kinvis_look kinvis_bake kinvis_io kinvis_data
   nlohmann_json::nlohmann_json)
 if(KINVIS_BUILD_RENDER)
-  target_link_libraries(kinvis_api PUBLIC kinvis_render)
+  target_link_libraries(kinvis_api PUBLIC kinvis_render kinvis_play)
   target_compile_definitions(kinvis_api PUBLIC KINVIS_HAVE_RENDER=1)
 endif()

@@ -162,30 +162,28 @@ void BakePlayer::buildInstances(const CameraView& view, int frame, const PlaySet
   const LoopedSequence& loop = data_.tracks;
   const LoopSample* s = loop.frame(frame);
   const size_t n = loop.frameSize(frame);
-  set_.resize(n);  // room for all, trimmed to the kept ones below (one resize, not one per particle)
-  frames_.resize(n);
+  // Room for all, trimmed to the kept ones below (one resize, not one per particle).
+  for (auto* a : {&px_, &py_, &pz_, &dx_, &dy_, &dz_, &nx_, &ny_, &nz_}) a->resize(n);
+  id_.resize(n);
   size_t k = 0;
   for (size_t i = 0; i < n; ++i) {
     if (levelRank(s[i].id) >= play.density) continue;  // the same nesting as the texture levels
     if (data_.isVolume() && play.ptf && !(play.ptf->at(s[i].iso) > 0)) continue;
-    set_.px[k] = s[i].x, set_.py[k] = s[i].y, set_.pz[k] = s[i].z;
-    set_.dx[k] = s[i].dx, set_.dy[k] = s[i].dy, set_.dz[k] = s[i].dz;
-    set_.face[k] = -1, set_.u[k] = set_.v[k] = 0;
-    set_.iso[k] = s[i].iso, set_.id[k] = s[i].id, set_.age[k] = s[i].age, set_.lifetime[k] = 0;
-    frames_.nx[k] = s[i].nx, frames_.ny[k] = s[i].ny, frames_.nz[k] = s[i].nz;
-    frames_.cx[k] = frames_.cy[k] = frames_.cz[k] = 0;
-    frames_.anisotropy[k] = frames_.k1[k] = frames_.k2[k] = 0;
-    frames_.gradientMagnitude[k] = 1;
+    px_[k] = s[i].x, py_[k] = s[i].y, pz_[k] = s[i].z;
+    dx_[k] = s[i].dx, dy_[k] = s[i].dy, dz_[k] = s[i].dz;
+    nx_[k] = s[i].nx, ny_[k] = s[i].ny, nz_[k] = s[i].nz;
+    id_[k] = s[i].id;
     ++k;
   }
-  set_.resize(k);
-  frames_.resize(k);
+  for (auto* a : {&px_, &py_, &pz_, &dx_, &dy_, &dz_, &nx_, &ny_, &nz_}) a->resize(k);
+  id_.resize(k);
   ParticleStyle style = play.style;
   style.color = play.particleColor;
   appearance_.setStyle(style);
   ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
   info.hiddenSide = scene_->hiddenSideSign(view);
-  appearance_.update(set_, frames_, info, instances_);
+  const AppearanceInput tracks{px_, py_, pz_, dx_, dy_, dz_, id_, nx_, ny_, nz_};
+  appearance_.update(tracks, info, instances_);
 }
 
 void BakePlayer::draw(const CameraView& view, SceneSettings settings, int frame, const PlaySettings& play) {

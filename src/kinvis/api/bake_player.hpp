@@ -18,7 +18,7 @@
 #include "kinvis/render/default_view.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
-#include "kinvis/render/temporal_decode.hpp"
+#include "kinvis/play/temporal_decode.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/volume_fields.hpp"
 
@@ -104,8 +104,9 @@ class BakePlayer {
   std::optional<ParticleTransferFunction> allValues_;  ///< volume: the PTF when none is chosen
   size_t gpuBytes_ = 0;
   Appearance appearance_;
-  ParticleSet set_;
-  LocalFrames frames_;
+  // The kept tracks of the frame being drawn, in the arrays appearance reads.
+  std::vector<float> px_, py_, pz_, dx_, dy_, dz_, nx_, ny_, nz_;
+  std::vector<uint32_t> id_;
   std::vector<ParticleInstance> instances_;
 };
 

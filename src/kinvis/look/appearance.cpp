@@ -26,6 +26,18 @@ Vec3f unpackRgba(uint32_t rgba) {
   return Vec3f(float(rgba & 255), float((rgba >> 8) & 255), float((rgba >> 16) & 255)) / 255.0f;
 }
 
+AppearanceInput appearanceInput(const ParticleSet& particles, const LocalFrames& frames,
+                                const float* density) {
+  const size_t n = particles.size();
+  AppearanceInput in{particles.px, particles.py, particles.pz, particles.dx, particles.dy,
+                     particles.dz, particles.id};
+  if (frames.nx.size() == n) in.nx = frames.nx, in.ny = frames.ny, in.nz = frames.nz;
+  if (frames.k1.size() == n) in.k1 = frames.k1, in.k2 = frames.k2;
+  if (frames.gradientMagnitude.size() == n) in.gradientMagnitude = frames.gradientMagnitude;
+  if (density) in.density = {density, n};
+  return in;
+}
+
 Appearance::Appearance(ParticleStyle style) : style_(style) {}
 
 void Appearance::reset() {
@@ -35,27 +47,27 @@ void Appearance::reset() {
   scalarMax_ = 0;
 }
 
-float Appearance::scalarOf(const LocalFrames& frames, size_t i) const {
+float Appearance::scalarOf(const AppearanceInput& particles, size_t i) const {
   float s = 0;
-  if ((style_.colorModes & kColorCurvature) && i < frames.k1.size())
-    s = std::sqrt(frames.k1[i] * frames.k1[i] + frames.k2[i] * frames.k2[i]);
-  if ((style_.colorModes & kColorGradient) && i < frames.gradientMagnitude.size())
-    s = std::max(s, frames.gradientMagnitude[i]);
+  if ((style_.colorModes & kColorCurvature) && i < particles.k1.size())
+    s = std::sqrt(particles.k1[i] * particles.k1[i] + particles.k2[i] * particles.k2[i]);
+  if ((style_.colorModes & kColorGradient) && i < particles.gradientMagnitude.size())
+    s = std::max(s, particles.gradientMagnitude[i]);
   return std::isfinite(s) ? s : 0.0f;
 }
 
-void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
-                        const ViewInfo& view, std::vector<ParticleInstance>& out,
-                        const float* density) {
+void Appearance::update(const AppearanceInput& particles, const ViewInfo& view,
+                        std::vector<ParticleInstance>& out) {
   const size_t n = particles.size();
-  const bool haveFrames = frames.nx.size() == n;
+  const bool haveFrames = particles.nx.size() == n;
+  const float* density = particles.density.size() == n ? particles.density.data() : nullptr;
   const bool scalarMode = style_.colorModes & (kColorCurvature | kColorGradient);
   if (scalarMode && scalarMax_ <= 0) {
     // Fixed once (or given), so the map does not breathe from frame to frame.
     scalarMax_ = style_.scalarMax;
     if (scalarMax_ <= 0 && n > 0) {
       std::vector<float> values(n);
-      for (size_t i = 0; i < n; ++i) values[i] = scalarOf(frames, i);
+      for (size_t i = 0; i < n; ++i) values[i] = scalarOf(particles, i);
       const size_t k = std::min(n - 1, size_t(0.95 * double(n)));
       std::nth_element(values.begin(), values.begin() + k, values.end());
       scalarMax_ = values[k] > 0 ? values[k] : 1.0f;
@@ -81,13 +93,13 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
   for (size_t i = 0; i < n; ++i) {
     const Vec3f p = particles.position(i);
     const Vec3f toEye = (view.eye - p).normalized();
-    Vec3f normal = haveFrames ? frames.normal(i) : toEye;
+    Vec3f normal = haveFrames ? Vec3f(particles.nx[i], particles.ny[i], particles.nz[i]) : toEye;
     const float towardEye = normal.dot(toEye);
     if (hide) hidden_[i] = view.hiddenSide * towardEye < -kHiddenSideCos;
     if (towardEye < 0) normal = -normal;  // two-sided: the side the viewer sees
 
     Vec3f c = style_.color;
-    if (scalarMode) c = plasmaColor(scalarOf(frames, i) / scalarMax_);
+    if (scalarMode) c = plasmaColor(scalarOf(particles, i) / scalarMax_);
     if (style_.colorModes & kColorDirection) {
       // Sec. IV-E: moving toward the viewer warmer, receding cooler.
       const float t = particles.direction(i).dot(toEye);

@@ -2,6 +2,7 @@
 // The Appearance stage of DESIGN.md: particle state + view -> per-particle colour, size and
 // orientation (Sec. IV-E, IV-F). No OpenGL: the output is a compact array the renderer uploads.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "kinvis/core/types.hpp"
@@ -40,6 +41,31 @@ uint32_t packRgba(const Vec3f& color);
 /// Unpacks ParticleInstance::rgba to [0,1]^3.
 Vec3f unpackRgba(uint32_t rgba);
 
+/// What appearance reads of each particle: arrays of one length, in slot order, viewed and not
+/// copied. A simulation's state gives them (appearanceInput), and so do a played bake's tracks,
+/// which have no surface location, age or lifetime to make up.
+struct AppearanceInput {
+  std::span<const float> px, py, pz;  ///< world position
+  std::span<const float> dx, dy, dz;  ///< unit direction of motion
+  std::span<const uint32_t> id;       ///< stable id: colour history follows it across slots
+  std::span<const float> nx, ny, nz;  ///< unit normal; empty: every particle faces the eye
+  std::span<const float> k1, k2;      ///< principal curvatures; empty: 0 (curvature colouring)
+  std::span<const float> gradientMagnitude;  ///< |grad f|; empty: 0 (gradient colouring)
+  std::span<const float> density;     ///< e.g. NeighborSums::density; empty: no density size
+
+  /// Number of particles.
+  size_t size() const { return px.size(); }
+  /// Position of particle i.
+  Vec3f position(size_t i) const { return {px[i], py[i], pz[i]}; }
+  /// Direction of particle i.
+  Vec3f direction(size_t i) const { return {dx[i], dy[i], dz[i]}; }
+};
+
+/// A simulation's particles and frames as appearance input (frames may be empty; density, when
+/// given, holds one value per particle).
+AppearanceInput appearanceInput(const ParticleSet& particles, const LocalFrames& frames,
+                                const float* density = nullptr);
+
 /// Per-particle appearance with history keyed by particle id (slots are reordered every step).
 class Appearance {
  public:
@@ -54,17 +80,20 @@ class Appearance {
   void reset();
 
   /// Computes one instance per slot, in slot order, less those on the hidden side of a closed
-  /// surface (ViewInfo::hiddenSide). frames may be empty (no normals: particles face the eye);
-  /// density (optional, one value per slot, e.g. NeighborSums::density) drives the density size.
-  /// New colours are averaged with each particle's previous colour (no flicker, Sec. IV-E).
+  /// surface (ViewInfo::hiddenSide; only where normals are given). New colours are averaged with
+  /// each particle's previous colour (no flicker, Sec. IV-E).
+  void update(const AppearanceInput& particles, const ViewInfo& view, std::vector<ParticleInstance>& out);
+  /// update(appearanceInput(particles, frames, density), view, out).
   void update(const ParticleSet& particles, const LocalFrames& frames, const ViewInfo& view,
-              std::vector<ParticleInstance>& out, const float* density = nullptr);
+              std::vector<ParticleInstance>& out, const float* density = nullptr) {
+    update(appearanceInput(particles, frames, density), view, out);
+  }
 
   /// Top of the scalar colour-map range in use (0 until the first frame with a scalar mode).
   float scalarMax() const { return scalarMax_; }
 
  private:
-  float scalarOf(const LocalFrames& frames, size_t i) const;
+  float scalarOf(const AppearanceInput& particles, size_t i) const;
 
   ParticleStyle style_;
   float scalarMax_ = 0;

@@ -15,10 +15,10 @@
 #include <memory>
 #include <vector>
 
-#include "kinvis/bake/volume_splat.hpp"
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/framebuffer.hpp"
 #include "kinvis/render/gl_program.hpp"
+#include "kinvis/volume/particle_grid.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 #include "kinvis/volume/transfer_function.hpp"

@@ -9,7 +9,7 @@
 //   most one per block), so the unrolled extraction uses constant shifts and masks, no branches.
 // - Results go out as packed bytes, one 32-bit store per 4 voxels, into a staging buffer that
 //   glTextureSubImage3D uploads; an r8 imageStore per voxel is far slower on llvmpipe.
-#include "kinvis/render/temporal_decode.hpp"
+#include "kinvis/play/temporal_decode.hpp"
 
 #include <algorithm>
 #include <map>
