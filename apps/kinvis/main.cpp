@@ -5,11 +5,13 @@
 
 #include "commands.hpp"
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"kinvis: particles that flow over a static 3-D shape so their motion shows it"};
   app.require_subcommand(1);
   kinvis::app::addCommands(app);
+  kinvis::log::setSpelling(kinvis::commandLineSpelling);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

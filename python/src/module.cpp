@@ -64,7 +64,27 @@ std::string pythonSpelling(const std::string& parameter) {
     const size_t dot = parameter.find('.');
     return "rules[\"" + parameter.substr(0, dot) + "\"]." + parameter.substr(dot + 1);
   }
+  if (parameter == "type") return "dtype=";  // a raw volume's sample type, as NumPy names it
   return parameter + "=";
+}
+
+// The library's messages go to the standard `logging` module, logger "kinvis": info and debug
+// are silent unless the program configures logging, as Python users expect of a library, and
+// warnings reach stderr through logging's last-resort handler. The library logs only from the
+// thread that called it (which may have released the GIL), so taking the GIL here cannot wait on
+// a thread that waits on this one.
+void routeLogToPython() {
+  log::setSink([](log::Level level, const std::string& message) {
+    if (!Py_IsInitialized()) return;
+    py::gil_scoped_acquire gil;
+    const int pythonLevel = level == log::Level::Warning ? 30 : level == log::Level::Info ? 20 : 10;
+    try {
+      py::module_::import("logging").attr("getLogger")("kinvis").attr("log")(pythonLevel, message);
+    } catch (const py::error_already_set&) {
+      // A broken handler must not turn a message into a failure of the call that logged it.
+    }
+  });
+  log::setSpelling(pythonSpelling);
 }
 
 /// Checks an array argument before any copy: dimensions, C order, then converts the dtype.
@@ -322,7 +342,8 @@ or 'face' (face tensors).)doc");
   m.def("set_threads", [](int n) { setThreadCount(n); }, py::arg("threads"),
         "Worker threads for simulation and curvature (0 = all cores); process-wide.");
   m.def("set_verbosity", [](int level) { log::setVerbosity(level); }, py::arg("level"),
-        "Messages on stderr: 0 warnings only, 1 progress (default), 2 debug.");
+        "Which messages the library makes for the 'kinvis' logger: 0 warnings only, 1 progress\n"
+        "(default), 2 debug too. The logger's own level and handlers decide what is shown.");
 }
 
 }  // namespace kinvis::python
@@ -344,6 +365,7 @@ PYBIND11_MODULE(_kinvis, m) {
       if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
     }
   });
+  routeLogToPython();
   bindObjects(m);
   bindOptions(m);
   bindSimulation(m);

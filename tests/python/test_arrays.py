@@ -1,5 +1,7 @@
 """Meshes and volumes from NumPy arrays, files and other libraries."""
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -119,3 +121,14 @@ def test_vtk_round_trip():
     image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(values.ravel(), deep=True))
     volume = kinvis.interop.volume_from_vtk(image)
     np.testing.assert_array_equal(volume.values, values)
+
+
+def test_messages_go_to_the_kinvis_logger_with_keyword_spelling(caplog):
+    caplog.set_level(logging.INFO, logger="kinvis")
+    # No iso given: the library picks one from the data and says how to change it, as a keyword.
+    kinvis.Simulation(kinvis.Volume(sphere_field(16)), particles=200, seed=1)
+    chosen = [r for r in caplog.records if r.name == "kinvis" and r.getMessage().startswith("iso ")]
+    assert len(chosen) == 1, [r.getMessage() for r in caplog.records]
+    assert chosen[0].levelno == logging.INFO
+    assert "iso= to change" in chosen[0].getMessage()
+    assert "--" not in chosen[0].getMessage()

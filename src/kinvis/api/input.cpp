@@ -59,7 +59,8 @@ LoadedInput makeVolumeInput(std::shared_ptr<const ScalarVolume> shared, const Le
   in.builtin = isBuiltinSpec(in.name);
   if (!given && !byDefault) {
     const IsoChoice choice = chooseIso(*shared);
-    if (choice.fromData) log::info("iso " + formatIsovalue(choice.value) + " " + choice.reason + "; --iso to change");
+    if (choice.fromData) log::info("iso " + formatIsovalue(choice.value) + " " + choice.reason + "; " +
+                                    log::spelled("iso") + " to change");
   }
   in.levelSetsChosen = given || !in.builtin;
   in.fieldScale = levels.scale;

@@ -37,7 +37,8 @@ void checkRenderSettings(const RenderSettings& s) {
 TransferFunction defaultRenderingTf(const LoadedInput& input) {
   const auto* volume = dynamic_cast<const VolumeDomain*>(input.domain.get());
   if (volume && input.volume && input.levelSetsChosen) {
-    log::info("volume rendering: translucent shells at the particles' level sets (--tf to change)");
+    log::info("volume rendering: translucent shells at the particles' level sets (" + log::spelled("tf") +
+              " to change)");
     return levelSetTf(volume->fields(), volume->ptf(), input.volume->valueRange(), borderMedian(*input.volume));
   }
   if (input.name.rfind("builtin:orbital", 0) == 0) return TransferFunction::preset("orbital");

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "kinvis/core/log.hpp"
 #include "kinvis/look/particle_defaults.hpp"
 
 namespace kinvis {
@@ -25,11 +26,10 @@ std::string applyParticleDefaults(size_t& particles, float& particleSize, const 
     char size[48] = "";
     if (sized) std::snprintf(size, sizeof size, " of %.1f px", particleSize);
     char line[220];
-    std::snprintf(line, sizeof line,
-                  "%zu particles%s: a mean spacing of %.1f px at %dx%d; --particles%s to change",
-                  d.count, size, d.spacingPixels, view.width, view.height,
-                  sized ? ", --particle-size" : "");
-    chosen = line;
+    std::snprintf(line, sizeof line, "%zu particles%s: a mean spacing of %.1f px at %dx%d; ", d.count,
+                  size, d.spacingPixels, view.width, view.height);
+    chosen = line + log::spelled("particles") + (sized ? ", " + log::spelled("particle_size") : "") +
+             " to change";
   }
   if (particleSize <= 0) particleSize = kDefaultParticleSize;
   return chosen;

@@ -9,10 +9,18 @@ namespace {
 std::atomic<int> gVerbosity{1};
 std::mutex gSinkMutex;
 Sink gSink;
+std::mutex gSpellingMutex;
+Spelling gSpelling;
 
 void emit(Level level, const char* prefix, const std::string& message) {
-  std::lock_guard lock(gSinkMutex);
-  if (gSink) return gSink(level, message);
+  Sink sink;
+  {
+    std::lock_guard lock(gSinkMutex);
+    sink = gSink;
+  }
+  // Called outside the lock: a sink that waits on something (Python's GIL) never holds up a thread
+  // that holds that and logs.
+  if (sink) return sink(level, message);
   std::fprintf(stderr, "kinvis: %s%s\n", prefix, message.c_str());
 }
 }  // namespace
@@ -21,6 +29,17 @@ Sink setSink(Sink sink) {
   std::lock_guard lock(gSinkMutex);
   std::swap(sink, gSink);
   return sink;
+}
+
+Spelling setSpelling(Spelling spelling) {
+  std::lock_guard lock(gSpellingMutex);
+  std::swap(spelling, gSpelling);
+  return spelling;
+}
+
+std::string spelled(const std::string& parameter) {
+  std::lock_guard lock(gSpellingMutex);
+  return gSpelling ? gSpelling(parameter) : parameter;
 }
 
 void setVerbosity(int level) { gVerbosity = level; }

@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
 #include "kinvis/io/load_volume.hpp"
 #include "kinvis/io/volume/volume_header.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
@@ -221,7 +222,8 @@ ScalarVolume readImageVolume(const std::string& path) {
     auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
     if (!io)
       throw InputError(path, "", "not a volume format kinvis reads (NRRD, NIfTI, MetaImage, DICOM, VTK legacy; "
-                                 "raw files need --dims and --type)");
+                                 "raw files need " + log::spelled("dims") + " and " +
+                                 log::spelled("type") + ")");
     io->SetFileName(path);
     io->ReadImageInformation();
     if (io->GetNumberOfComponents() != 1)
