@@ -31,6 +31,7 @@ from ._kinvis import (  # noqa: F401
     render_video,
     set_threads,
     set_verbosity,
+    rule_parameters,
     simulation_keywords,
 )
 from . import interop  # noqa: F401
@@ -52,5 +53,6 @@ __all__ = [
     "render_video",
     "set_threads",
     "set_verbosity",
+    "rule_parameters",
     "simulation_keywords",
 ]

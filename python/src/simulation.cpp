@@ -49,6 +49,12 @@ class PySimulation {
       out = py::array_t<float>({n, py::ssize_t(3)}, directions_.data(), self);
     else if (name == "ids")
       out = py::array_t<uint32_t>({n}, ids_.data(), self);
+    else if (name == "normals")
+      out = py::array_t<float>({n, py::ssize_t(3)}, normals_.data(), self);
+    else if (name == "curvatures")
+      out = py::array_t<float>({n, py::ssize_t(2)}, curvatures_.data(), self);
+    else if (name == "gradient_magnitudes")
+      out = py::array_t<float>({n}, gradients_.data(), self);
     else
       out = py::array_t<float>({n}, ages_.data(), self);
     out.attr("setflags")(py::arg("write") = false);
@@ -65,12 +71,22 @@ class PySimulation {
     }
     std::copy(p.id.begin(), p.id.end(), ids_.begin());
     std::copy(p.age.begin(), p.age.end(), ages_.begin());
+    // The local frames at the particles (normal, principal curvatures, |grad f|), sampled where
+    // the particles now are.
+    const LocalFrames& f = sim_->frames();
+    normals_.assign(3 * n, 0.f), curvatures_.assign(2 * n, 0.f), gradients_.assign(n, 0.f);
+    if (f.nx.size() == n)
+      for (size_t i = 0; i < n; ++i) {
+        normals_[3 * i] = f.nx[i], normals_[3 * i + 1] = f.ny[i], normals_[3 * i + 2] = f.nz[i];
+        curvatures_[2 * i] = f.k1[i], curvatures_[2 * i + 1] = f.k2[i];
+        gradients_[i] = f.gradientMagnitude[i];
+      }
   }
 
  private:
   LoadedInput input_;
   std::unique_ptr<Simulation> sim_;
-  std::vector<float> positions_, directions_, ages_;
+  std::vector<float> positions_, directions_, ages_, normals_, curvatures_, gradients_;
   std::vector<uint32_t> ids_;
 };
 
@@ -112,6 +128,22 @@ py::dict metricsOf(PySimulation& self, double seconds) {
 }  // namespace
 
 void bindSimulation(py::module_& m) {
+  m.def(
+      "rule_parameters",
+      [] {
+        py::dict out;
+        for (const std::string& name : ruleNames()) {
+          const std::unique_ptr<Rule> rule = makeRule(name);
+          py::dict params;
+          for (const RuleParam& p : rule->params())
+            params[p.name.c_str()] = py::dict(py::arg("value") = *p.value, py::arg("min") = p.min,
+                                              py::arg("max") = p.max, py::arg("doc") = p.description);
+          out[name.c_str()] = py::dict(py::arg("enabled") = rule->enabled, py::arg("parameters") = params);
+        }
+        return out;
+      },
+      "Every rule with whether it is on by default and its parameters' defaults, ranges and docs,\n"
+      "without a simulation: {rule: {'enabled': bool, 'parameters': {name: {value, min, max, doc}}}}.");
   py::class_<RuleRef>(m, "Rule", "One rule of a Simulation: `enabled` and its parameters as attributes.")
       .def_property_readonly("name", [](const RuleRef& r) { return r.name; })
       .def_property(
@@ -198,6 +230,18 @@ The same seed gives the same particles as `kinvis simulate --seed`.)doc")
       .def_property_readonly(
           "ages", [](py::object self) { return self.cast<PySimulation&>().view(self, "ages"); },
           "(N,) float32 read-only view of the particle ages, in steps.")
+      .def_property_readonly(
+          "normals", [](py::object self) { return self.cast<PySimulation&>().view(self, "normals"); },
+          "(N, 3) float32 read-only view of the unit surface normals at the particles (volume: along\n"
+          "the gradient).")
+      .def_property_readonly(
+          "curvatures", [](py::object self) { return self.cast<PySimulation&>().view(self, "curvatures"); },
+          "(N, 2) float32 read-only view of the principal curvatures k1, k2 at the particles\n"
+          "(1/world units, |k1| >= |k2|).")
+      .def_property_readonly(
+          "gradient_magnitudes",
+          [](py::object self) { return self.cast<PySimulation&>().view(self, "gradient_magnitudes"); },
+          "(N,) float32 read-only view of |grad f| at the particles (volume; 1 on a mesh).")
       .def_property_readonly(
           "rules", [](std::shared_ptr<PySimulation> self) { return RuleMap{self}; },
           "The rules by name: sim.rules['pcd'].k = 0.2; sim.rules['prefer'].enabled = True.")
