@@ -52,3 +52,22 @@ if(KINVIS_BUILD_PYTHON)
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;KINVIS_EXE=$<TARGET_FILE:kinvis>;KINVIS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
+
+# The ParaView plugin's tests (tests/paraview, docs/paraview.md): pytest inside pvpython, and the
+# two-rank run under mpiexec + pvbatch, whenever ParaView is installed (scripts/install-deps does).
+find_program(KINVIS_PVPYTHON pvpython)
+find_program(KINVIS_PVBATCH pvbatch)
+find_program(KINVIS_MPIEXEC mpiexec)
+if(KINVIS_BUILD_PYTHON AND KINVIS_PVPYTHON)
+  set(paraview_env "KINVIS_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+  add_test(NAME paraview.filters
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview ${KINVIS_PVPYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/paraview/run_tests.py)
+  set_tests_properties(paraview.filters PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
+  if(KINVIS_PVBATCH AND KINVIS_MPIEXEC)
+    add_test(NAME paraview.two_ranks
+      COMMAND ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview mpiexec -n 2 ${KINVIS_PVBATCH}
+              ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_check.py)
+    set_tests_properties(paraview.two_ranks PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
+  endif()
+endif()

@@ -1,7 +1,8 @@
 """Conversions between kinvis objects and other Python libraries' (docs/python.md "Interop").
 
 Every function imports its library only when called, so kinvis needs none of them:
-meshio (python3-meshio), nibabel (python3-nibabel) and VTK (python3-vtk9).
+meshio (python3-meshio), nibabel (python3-nibabel) and VTK (python3-vtk9, or ParaView's own from
+python3-paraview: only the vtkmodules package is used).
 """
 
 import numpy as np
@@ -40,7 +41,7 @@ def volume_from_nibabel(image):
 
 def mesh_from_vtk(polydata):
     """A kinvis.Mesh from a vtkPolyData of triangles (run vtkTriangleFilter first for others)."""
-    from vtk.util import numpy_support
+    from vtkmodules.util import numpy_support
     points = numpy_support.vtk_to_numpy(polydata.GetPoints().GetData())
     polys = numpy_support.vtk_to_numpy(polydata.GetPolys().GetData())
     if polys.size % 4 or np.any(polys[::4] != 3):
@@ -50,37 +51,54 @@ def mesh_from_vtk(polydata):
 
 
 def volume_from_vtk(image, array=None):
-    """A kinvis.Volume from a vtkImageData's point scalars (or the point array named `array`)."""
-    from vtk.util import numpy_support
-    data = image.GetPointData().GetArray(array) if array else image.GetPointData().GetScalars()
+    """A kinvis.Volume from a vtkImageData's point scalars (or the point array named `array`, or
+    a vtkDataArray given itself). The world placement is the image's: origin, spacing and, for a
+    piece of a larger image (its extent starting past 0, as ParaView hands each MPI rank), where
+    the piece lies."""
+    from vtkmodules.util import numpy_support
+    if array is None:
+        data = image.GetPointData().GetScalars()
+    elif isinstance(array, str):
+        data = image.GetPointData().GetArray(array)
+    else:
+        data = array
     if data is None:
-        raise ValueError("vtkImageData: no point scalars" + (f" named {array!r}" if array else ""))
+        raise ValueError("vtkImageData: no point scalars" + (f" named {array!r}" if isinstance(array, str) else ""))
     if data.GetNumberOfComponents() != 1:
         raise ValueError("vtkImageData: expected one component per point")
     nx, ny, nz = image.GetDimensions()
     values = numpy_support.vtk_to_numpy(data).reshape(nz, ny, nx)
-    return Volume(np.ascontiguousarray(values), spacing=image.GetSpacing(), origin=image.GetOrigin())
+    spacing = image.GetSpacing()
+    extent = image.GetExtent()
+    origin = [image.GetOrigin()[a] + extent[2 * a] * spacing[a] for a in range(3)]
+    return Volume(np.ascontiguousarray(values), spacing=spacing, origin=tuple(origin))
 
 
 def particles_to_vtk(simulation: Simulation):
-    """The particles as a vtkPolyData of vertex cells with point arrays Direction, Age and Id."""
-    import vtk
-    from vtk.util import numpy_support
+    """The particles as a vtkPolyData of vertex cells with point arrays Direction, Normal, Age,
+    Id, k1, k2, Curvature (sqrt(k1^2 + k2^2), what curvature colouring maps) and
+    GradientMagnitude (|grad f|, what gradient colouring maps; 1 on a mesh)."""
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
     positions = np.array(simulation.positions, dtype=np.float32)
     n = len(positions)
-    points = vtk.vtkPoints()
+    points = vtkPoints()
     points.SetData(numpy_support.numpy_to_vtk(positions, deep=True))
-    cells = vtk.vtkCellArray()
+    cells = vtkCellArray()
     connectivity = np.empty(2 * n, dtype=np.int64)
     connectivity[0::2] = 1
     connectivity[1::2] = np.arange(n)
     cells.SetCells(n, numpy_support.numpy_to_vtkIdTypeArray(connectivity, deep=True))
-    out = vtk.vtkPolyData()
+    out = vtkPolyData()
     out.SetPoints(points)
     out.SetVerts(cells)
-    for name, values in (("Direction", simulation.directions), ("Age", simulation.ages),
-                         ("Id", simulation.ids.astype(np.int64))):
-        array = numpy_support.numpy_to_vtk(np.array(values), deep=True)
+    k = np.array(simulation.curvatures)
+    for name, values in (("Direction", simulation.directions), ("Normal", simulation.normals),
+                         ("Age", simulation.ages), ("Id", simulation.ids.astype(np.int64)),
+                         ("k1", k[:, 0]), ("k2", k[:, 1]), ("Curvature", np.hypot(k[:, 0], k[:, 1])),
+                         ("GradientMagnitude", simulation.gradient_magnitudes)):
+        array = numpy_support.numpy_to_vtk(np.ascontiguousarray(values), deep=True)
         array.SetName(name)
         out.GetPointData().AddArray(array)
     return out
