@@ -125,7 +125,7 @@ void meshes() {
 }
 
 void volumes() {
-  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=6"));
+  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=8"));
   const fs::path tmp = gOut / ".tmp";
   fs::create_directories(tmp);
   for (const char* ext : {"mha", "nrrd", "nii", "vtk"}) {
@@ -231,7 +231,7 @@ void bakeFiles() {
   put("bake_texture_layers", "surface-frames.bin", slurp(tmp));
   fs::remove(tmp);
 
-  put("bake_volume_bin", "volume.bin", encodeScalarVolume(makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=5"))));
+  put("bake_volume_bin", "volume.bin", encodeScalarVolume(makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=8"))));
 
   const Vec3i dims(8, 8, 8);
   std::vector<uint8_t> frames(size_t(dims.prod()) * 8);

@@ -75,7 +75,11 @@ void respond(int fd, int status, const std::string& reason, const std::string& t
 }
 
 void respondError(int fd, int status, const std::string& reason, const std::string& message) {
-  respond(fd, status, reason, "application/json", nlohmann::json{{"error", message}}.dump() + "\n");
+  // Messages quote the request (its path, a CSV line): bytes that are not UTF-8 are replaced, as
+  // dump() would otherwise throw, out of the connection's thread, and end the server
+  // (fuzz_study_http).
+  respond(fd, status, reason, "application/json",
+          nlohmann::json{{"error", message}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 // Reads one request (headers and a Content-Length body); false on a malformed or stalled one.
@@ -308,7 +312,11 @@ void runServe(const ServeCli& cli) {
     // One thread per connection: a browser's idle preconnection must not hold up the others.
     // Requests share nothing but the file system (each session stores its own results file).
     std::thread([client, root] {
-      handle(client, root);
+      try {
+        handle(client, root);
+      } catch (const std::exception& e) {  // never out of the thread: that would end the server
+        log::warning(std::string("study: request failed: ") + e.what());
+      }
       ::shutdown(client, SHUT_WR);
       ::close(client);
     }).detach();

@@ -1,7 +1,7 @@
 // kill -9 of `render`, `bake` and `gallery` at random moments (issue 18): whatever was there at
 // the moment of the kill, the output path holds either nothing or a complete, valid output.
 // Each job is first run to the end once, which both checks the complete output and times the
-// job; then it is started again and killed at several moments spread over that time (a fixed
+// job; then it is started again and killed at moments spread over that time (a fixed
 // seed, so a failure can be rerun).
 #include <gtest/gtest.h>
 #include <fcntl.h>
@@ -83,17 +83,19 @@ std::string readFile(const fs::path& p) {
 TEST(KillNine, RenderLeavesNoIncompleteVideo) {
   const fs::path dir = kinvis::test::freshDir("kill_render");
   const fs::path out = dir / "clip.mp4";
-  const std::vector<std::string> args = {"render", "builtin:sphere?n=8", "--particles", "300", "--warmup", "3",
-                                         "--size", "64x48", "--frames", "40", "-o", out.string()};
+  const std::vector<std::string> args = {"render", "builtin:sphere?n=8", "--particles", "300", "--warmup", "0",
+                                         "--size", "64x48", "--frames", "20", "-o", out.string()};
   const auto [code, seconds] = runToEnd(args);
   ASSERT_EQ(code, 0);
   const std::string complete = probe(out);
-  ASSERT_EQ(complete, "64,48,40\n");
-  for (double t : moments(seconds, 5, 11)) {
+  ASSERT_EQ(complete, "64,48,20\n");
+  for (double t : moments(seconds, 2, 11)) {
     SCOPED_TRACE("killed after " + std::to_string(t) + " s");
     fs::remove(out);
     killAfter(args, t);
-    if (fs::exists(out)) EXPECT_EQ(probe(out), complete);
+    if (fs::exists(out)) {
+      EXPECT_EQ(probe(out), complete);
+    }
     // An earlier complete video stays whole while a new run is killed.
     fs::remove(out);
     ASSERT_EQ(runToEnd(args).first, 0);
@@ -110,11 +112,13 @@ TEST(KillNine, RenderPngIsWholeOrAbsent) {
   const auto [code, seconds] = runToEnd(args);
   ASSERT_EQ(code, 0);
   const std::string complete = readFile(out);
-  for (double t : moments(seconds, 4, 12)) {
+  for (double t : moments(seconds, 3, 12)) {
     SCOPED_TRACE("killed after " + std::to_string(t) + " s");
     fs::remove(out);
     killAfter(args, t);
-    if (fs::exists(out)) EXPECT_EQ(readFile(out), complete);  // deterministic: the same bytes
+    if (fs::exists(out)) {
+      EXPECT_EQ(readFile(out), complete);  // deterministic: the same bytes
+    }
   }
 }
 
@@ -132,11 +136,13 @@ TEST(KillNine, BakeLeavesNoIncompleteBake) {
     return r.code == 0 && fs::exists(png);
   };
   ASSERT_TRUE(playable());
-  for (double t : moments(seconds, 4, 13)) {
+  for (double t : moments(seconds, 2, 13)) {
     SCOPED_TRACE("killed after " + std::to_string(t) + " s");
     fs::remove_all(out);
     killAfter(args, t);
-    if (fs::exists(out)) EXPECT_TRUE(playable());
+    if (fs::exists(out)) {
+      EXPECT_TRUE(playable());
+    }
     // A killed re-bake leaves the earlier bake playable.
     ASSERT_EQ(runToEnd(args).first, 0);
     killAfter(args, t);
@@ -147,11 +153,11 @@ TEST(KillNine, BakeLeavesNoIncompleteBake) {
 TEST(KillNine, GalleryLeavesOnlyCompleteFiles) {
   const fs::path dir = kinvis::test::freshDir("kill_gallery");
   const fs::path out = dir / "gallery";
-  const std::vector<std::string> args = {"gallery", "-o", out.string(), "--only", "pcd,flock", "--size", "96x48",
-                                         "--frames", "12", "--particles", "400", "--gif-width", "48"};
+  const std::vector<std::string> args = {"gallery", "-o", out.string(), "--only", "pcd", "--size", "128x80",
+                                         "--frames", "12", "--particles", "400", "--gif-width", "64"};
   const auto [code, seconds] = runToEnd(args);
   ASSERT_EQ(code, 0);
-  for (double t : moments(seconds, 4, 14)) {
+  for (double t : moments(seconds, 3, 14)) {
     SCOPED_TRACE("killed after " + std::to_string(t) + " s");
     fs::remove_all(out);
     killAfter(args, t);

@@ -84,6 +84,7 @@ class BinaryReader {
   /// Reads raw bytes.
   void getRaw(void* out, size_t size) {
     if (size > bytes_.size() - pos_) fail(pos_, "truncated: " + std::to_string(size) + " more bytes expected");
+    if (size == 0) return;  // `out` may be an empty vector's null data() (memcpy's UB, fuzz_bake_tracks)
     std::memcpy(out, bytes_.data() + pos_, size);
     pos_ += size;
   }

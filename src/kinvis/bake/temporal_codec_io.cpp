@@ -104,7 +104,10 @@ EncodedVolumeSequence readEncodedSequence(std::istream& in, const std::string& s
   s.blockFrames_ = r.i32("the frames per block");
   const int32_t blockCount = r.i32("the block count");
   const uint64_t wordCount = r.u64("the word count");
-  if (s.dims_.minCoeff() < 1 || int64_t(s.dims_.x()) * s.dims_.y() * s.dims_.z() > kMaxVoxels)
+  // Each factor checked before the product: three int32 sizes overflow int64 together
+  // (fuzz_bake_temporal_codec: signed overflow, undefined behaviour).
+  if (s.dims_.minCoeff() < 1 || s.dims_.maxCoeff() > kMaxVoxels ||
+      double(s.dims_.x()) * s.dims_.y() * s.dims_.z() > double(kMaxVoxels))
     r.fail("inconsistent header: expected dimensions >= 1 and at most 2^28 voxels");
   if (s.frameCount_ < 1) r.fail("inconsistent header: expected at least one frame");
   if (s.ratio_ != 1 && s.ratio_ != 2 && s.ratio_ != 4 && s.ratio_ != 8)

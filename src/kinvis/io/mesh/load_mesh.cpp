@@ -98,7 +98,8 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (ext == ".ply") meshio::checkPlyLength(path, bytes);
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
   if (ext == ".off") meshio::checkOff(path, bytes);
-  if (ext == ".glb") meshio::checkGlb(path, bytes);
+  if (ext == ".glb") meshio::checkGlb(path, bytes), meshio::checkGlbJson(path, bytes);
+  if (ext == ".gltf") meshio::checkGltf(path, bytes);
 
   Assimp::Importer importer;
   // Positions and UVs only: normals would keep STL facets from welding (trap 6). UV seams split

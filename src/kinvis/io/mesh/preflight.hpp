@@ -23,6 +23,13 @@ void checkOff(const std::string& path, const std::string& bytes);
 /// glTF 2.0 with a JSON first chunk. bytes: the whole file.
 void checkGlb(const std::string& path, const std::string& bytes);
 
+/// Throws InputError when a .gltf is not well-formed JSON with an asset.version (assimp reads
+/// past its buffer on some broken JSON). bytes: the whole file.
+void checkGltf(const std::string& path, const std::string& bytes);
+/// The same for a GLB's JSON chunk; call after checkGlb.
+void checkGlbJson(const std::string& path, const std::string& bytes);
+/// The JSON check itself; `where` goes into the error ("byte 20").
+void checkGltfJson(const std::string& path, const std::string& json, const std::string& where);
 /// True when bytes look like an ASCII STL ("solid" followed by text facets).
 bool isAsciiStl(const std::string& bytes);
 

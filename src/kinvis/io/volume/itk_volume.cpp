@@ -161,6 +161,7 @@ bool hasAnatomicalOrientation(const itk::MetaDataDictionary& dict) {
 }
 
 ScalarVolume readDicomDirectory(const std::string& dir) {
+  checkDicomDirectory(dir);
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
   names->SetDirectory(dir);
@@ -216,6 +217,12 @@ ScalarVolume readImageVolume(const std::string& path) {
     return v;
   } catch (const itk::ExceptionObject& e) {
     throw InputError(path, "", "cannot read the volume: " + shortMessage(e));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // ITK's readers throw standard exceptions too on some malformed headers (a MetaImage file
+    // pattern made MetaIO throw std::length_error): still the file's fault, still one line.
+    throw InputError(path, "", std::string("cannot read the volume: ") + e.what());
   }
 }
 

@@ -22,6 +22,13 @@ std::vector<double> parseTriple(const std::string& text, const std::string& opti
     if (part.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v) || (integer && v != std::floor(v)))
       throw InputError(option, "", "expected three positive " + std::string(integer ? "integers" : "numbers") +
                                        " X,Y,Z, got '" + text + "'");
+    // Bounded like a file header's fields (volume_header.hpp VolumeLimits): a size that does not
+    // fit an int (fuzz_volume_raw: --dims 72,2666666666666666666,2, undefined behaviour in the
+    // conversion) or a spacing no render can use.
+    if (integer && v > 1048576)
+      throw InputError(option, "", "at most 1048576 samples per axis, got '" + text + "'");
+    if (!integer && (v < 1e-9 || v > 1e6))
+      throw InputError(option, "", "spacings must lie in [1e-9, 1e6], got '" + text + "'");
     out.push_back(v);
   }
   if (out.size() != 3)
@@ -59,6 +66,8 @@ ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw)
   if (raw.endian != "little" && raw.endian != "big")
     throw InputError("--endian", "", "expected little or big, got '" + raw.endian + "'");
 
+  if (d[0] * d[1] * d[2] > 4294967296.0)
+    throw InputError("--dims", "", "more than 2^32 voxels: '" + raw.dims + "'");
   ScalarVolume v;
   v.dims = Vec3i(int(d[0]), int(d[1]), int(d[2]));
   v.spacing = Vec3d(s[0], s[1], s[2]);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
@@ -89,6 +90,21 @@ double product(const std::vector<double>& v) {
 /// MetaImage: `Key = value` lines up to ElementDataFile, which comes last.
 void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   const std::string h = head(path, 65536);
+  // MetaIO reads each key up to the next '=', across line ends, and copies it into a 255-byte
+  // field name with strcpy: a longer one overflows it (fuzz_volume_mha; glibc aborts). Keys are
+  // short names (DimSize, ElementSpacing), so a long one is refused here.
+  for (size_t pos = 0; pos < h.size();) {
+    const size_t eq = h.find('=', pos);
+    if (eq == std::string::npos) break;
+    if (eq - pos > 200)
+      throw InputError(path, at(int(std::count(h.begin(), h.begin() + long(pos), '\n')) + 1),
+                       "expected KEY = VALUE, found " + std::to_string(eq - pos) +
+                           " bytes before the next '='");
+    if (trim(h.substr(pos, eq - pos)) == "ElementDataFile") break;
+    const size_t end = h.find('\n', eq);
+    if (end == std::string::npos) break;
+    pos = end + 1;
+  }
   std::map<std::string, Field> fields;
   std::istringstream in(h);
   int line = 0;
@@ -134,13 +150,26 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   const Field* comp = get({"CompressedData"});
   const bool compressed = comp && lower(trim(comp->value)) == "true";
   const std::string name = trim(data->value);
-  if (name == "LOCAL")
+  if (name == "LOCAL") {
     checkVoxelsFitFile(path, at(data->line), product(sizes),
                        sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed, limits);
-  else if (name != "LIST" && name.find('%') == std::string::npos &&
-           name.find(' ') == std::string::npos && std::filesystem::exists(sibling(path, name)))
+  } else if (name.find('%') != std::string::npos) {
+    // A numbered file list, `slice%03d.raw FIRST LAST [STEP]`. MetaIO hands the pattern to
+    // printf as it is: anything but one integer conversion is undefined behaviour there (a
+    // fuzzed `%L` made it throw from inside ITK), so only that form goes on.
+    static const std::regex pattern(R"(^[^%\s]*%0?[0-9]{0,2}d[^%\s]* +-?[0-9]+ +-?[0-9]+( +-?[0-9]+)?$)");
+    if (!std::regex_match(name, pattern))
+      throw InputError(path, at(data->line),
+                       "ElementDataFile '" + name +
+                           "': a file pattern is NAME%0Nd.EXT FIRST LAST [STEP], one %d");
+  } else if (name != "LIST" && name.find(' ') == std::string::npos) {
+    // One data file beside the header: it must be there (else ITK allocates the whole declared
+    // volume before finding out), and big enough.
+    if (!std::filesystem::is_regular_file(sibling(path, name)))
+      throw InputError(path, at(data->line), "ElementDataFile '" + name + "' is not a file beside the header");
     checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)),
                        compressed, limits);
+  }
 }
 
 /// NRRD: a magic line, then `key: value` lines up to a blank line.

@@ -10,4 +10,10 @@ namespace kinvis {
 /// binary .vtk file holds fewer than `imageBytes` bytes of samples after its header.
 void preflightVolumeFile(const std::string& path, size_t imageBytes);
 
+/// Throws InputError(path, "byte N", ...) when a DICOM Part 10 file declares an element longer
+/// than the rest of the file (GDCM would allocate it first). Files it cannot follow pass.
+void checkDicomLengths(const std::string& path);
+/// checkDicomLengths on every regular file of a series directory.
+void checkDicomDirectory(const std::string& dir);
+
 }  // namespace kinvis

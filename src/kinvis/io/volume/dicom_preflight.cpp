@@ -1,0 +1,96 @@
+// DICOM element lengths, checked before GDCM reads a file: GDCM allocates (and clears) whatever
+// length an element declares, so a 1 KB file declaring a 3 GB element took half a minute to be
+// refused (fuzz_volume_dicom; tests/io/regressions/dicom_element_length_huge/). The walk covers
+// the file meta group (explicit VR) and the data set in explicit or implicit VR little endian,
+// and stops, accepting, at anything it does not follow (an undefined length, big endian,
+// deflate) and at files without the Part 10 preamble: it only refuses a defined length that runs past the end of the file.
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "kinvis/core/error.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
+
+namespace kinvis {
+
+namespace {
+
+uint16_t u16(const std::string& b, size_t at) {
+  uint16_t v;
+  std::memcpy(&v, b.data() + at, 2);
+  return v;
+}
+uint32_t u32(const std::string& b, size_t at) {
+  uint32_t v;
+  std::memcpy(&v, b.data() + at, 4);
+  return v;
+}
+
+bool longVr(const std::string& vr) {
+  for (const char* l : {"OB", "OW", "OF", "OD", "OL", "OV", "SQ", "UT", "UN", "UC", "UR", "SV", "UV"})
+    if (vr == l) return true;
+  return false;
+}
+
+bool isVr(const std::string& vr) {
+  return vr.size() == 2 && vr[0] >= 'A' && vr[0] <= 'Z' && vr[1] >= 'A' && vr[1] <= 'Z';
+}
+
+}  // namespace
+
+void checkDicomLengths(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string b = ss.str();
+  // Only Part 10 files (preamble and "DICM"): anything else in the directory is GDCM's to skip.
+  if (b.size() < 132 || b.compare(128, 4, "DICM") != 0) return;
+  size_t pos = 132;
+  bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
+  bool metaDone = false;
+  std::string syntax;
+  while (pos + 8 <= b.size()) {
+    const uint16_t group = u16(b, pos);
+    if (group == 0xFFFE) return;  // items and delimiters: nested data, not followed
+    if (!metaDone && group != 0x0002) {
+      metaDone = true;
+      // Implicit VR little endian is 1.2.840.10008.1.2 exactly; explicit LE ...1.2.1; others stop.
+      while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+      if (syntax == "1.2.840.10008.1.2") explicitVr = false;
+      else if (syntax != "1.2.840.10008.1.2.1" && !syntax.empty()) return;
+    }
+    uint64_t length = 0;
+    size_t header = 0;
+    const std::string vr = b.substr(pos + 4, 2);
+    if (explicitVr) {
+      if (!isVr(vr)) return;  // not what it claims: GDCM says so itself
+      if (longVr(vr)) {
+        if (pos + 12 > b.size()) return;
+        length = u32(b, pos + 8), header = 12;
+      } else {
+        length = u16(b, pos + 6), header = 8;
+      }
+    } else {
+      length = u32(b, pos + 4), header = 8;
+    }
+    if (length == 0xFFFFFFFFu) return;  // undefined length (sequences, encapsulated pixels)
+    if (pos + header + length > b.size())
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM element (" + std::to_string(group) + "," + std::to_string(u16(b, pos + 2)) +
+                           ") declares " + std::to_string(length) + " bytes, past the end of the file (" +
+                           std::to_string(b.size()) + " bytes)");
+    if (group == 0x0002 && u16(b, pos + 2) == 0x0010) syntax = b.substr(pos + header, size_t(length));
+    pos += header + size_t(length);
+  }
+}
+
+void checkDicomDirectory(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file(ec)) checkDicomLengths(e.path().string());
+}
+
+}  // namespace kinvis
