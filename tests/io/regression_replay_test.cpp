@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -77,6 +78,58 @@ TEST(RegressionReplay, EveryFileIsOneLineAndExitCodeTwo) {
     expectOneLineError(render, file, "render");
     EXPECT_FALSE(fs::exists(png)) << file;
   }
+}
+
+// Directories there are DICOM series (a fuzz finding is the series' one file).
+TEST(RegressionReplay, EverySeriesDirectoryIsOneLine) {
+  const fs::path dir = kinvis::test::freshDir("regression_series");
+  int series = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/io/regressions")) {
+    if (!e.is_directory()) continue;
+    ++series;
+    const fs::path input = dir / e.path().filename();
+    fs::copy(e.path(), input, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const Outcome info = runKinvis("info '" + input.string() + "'", dir);
+    expectOneLineError(info, e.path(), "info");
+    const fs::path png = dir / "out.png";
+    const Outcome render = runKinvis("render '" + input.string() + "' -o '" + png.string() + "'", dir);
+    expectOneLineError(render, e.path(), "render");
+    EXPECT_FALSE(fs::exists(png));
+  }
+  EXPECT_GE(series, 1);
+}
+
+// Raw-volume findings of fuzz_volume_raw (tests/regressions/fuzz/volume_raw_*): the first line is
+// the options DIMS;TYPE;SPACING;HEADER;ENDIAN, the rest the file, as the fuzz target reads them.
+TEST(RegressionReplay, RawVolumeOptionsFromTheFuzzerAreOneLine) {
+  const fs::path dir = kinvis::test::freshDir("regression_raw");
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/regressions/fuzz")) {
+    if (e.path().filename().string().rfind("volume_raw_", 0) != 0) continue;
+    ++count;
+    const std::string all = slurp(e.path());
+    const size_t newline = all.find('\n');
+    ASSERT_NE(newline, std::string::npos);
+    std::vector<std::string> f;
+    std::stringstream options(all.substr(0, newline));
+    for (std::string x; std::getline(options, x, ';');) f.push_back(x);
+    f.resize(5);
+    const fs::path input = dir / "input.raw";
+    std::ofstream(input, std::ios::binary) << all.substr(newline + 1);
+    auto quoted = [](const std::string& v) {
+      std::string q;
+      for (char c : v) q += (std::isalnum(static_cast<unsigned char>(c)) || c == ',' || c == '.' || c == '-') ? std::string(1, c) : "";
+      return "'" + q + "'";
+    };
+    std::string args = "info '" + input.string() + "' --dims " + quoted(f[0].empty() ? "1,1,1" : f[0]) +
+                       " --type " + quoted(f[1]);
+    if (!f[2].empty()) args += " --spacing " + quoted(f[2]);
+    const Outcome o = runKinvis(args, dir);
+    SCOPED_TRACE(e.path().filename().string() + ": " + args);
+    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  }
+  EXPECT_GE(count, 1);
 }
 
 TEST(RegressionReplay, DirectoryWithoutDicomSeriesIsOneLine) {
