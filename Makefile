@@ -33,7 +33,9 @@ sanitize:
 # writes the seeds and runs each target FUZZ_SECONDS (default 180) in turn. Not part of `test`.
 FUZZ_CMAKE = CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz \
 	-DKINVIS_FUZZ=ON -DKINVIS_BUILD_TESTS=OFF -DKINVIS_BUILD_BENCH=OFF -DKINVIS_BUILD_RENDER=OFF $(CMAKE_FLAGS)
-fuzz-build: deps
+CLANG_DEPS = clang-14 libclang-rt-14-dev libomp-14-dev
+fuzz-build:
+	scripts/install-deps $(CLANG_DEPS)
 	$(FUZZ_CMAKE) >/dev/null
 	cmake --build build-fuzz -j $(JOBS)
 	scripts/make-fuzz-seeds build-fuzz
@@ -44,7 +46,8 @@ fuzz: fuzz-build
 # ThreadSanitizer (clang, LLVM's libomp + Archer so OpenMP is understood): the simulation, the PTF
 # rebuilder, the viewer's worker threads and the study server, on their tests. Not part of `test`.
 TSAN_TESTS = kinvis_particles_tests kinvis_volume_tests kinvis_viewer_tests kinvis_study_tests kinvis_core_tests
-tsan: deps
+tsan:
+	scripts/install-deps $(CLANG_DEPS)
 	CC=clang-14 CXX=clang++-14 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DKINVIS_TSAN=ON \
 	  -DKINVIS_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	cmake --build build-tsan -j $(JOBS) --target kinvis $(TSAN_TESTS)

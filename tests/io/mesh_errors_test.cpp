@@ -151,7 +151,7 @@ TEST(MeshErrors, NotAMesh) {
   expectInputError(writeFile("text.ply", text), "not a PLY file");
   expectInputError(writeFile("text.obj", text), "no triangles");
   expectInputError(writeFile("text.off", text), "not an OFF file");
-  expectInputError(writeFile("text.gltf", text), "cannot read mesh");
+  expectInputError(writeFile("text.gltf", text), "glTF JSON is not well formed");
   expectInputError(writeFile("text.glb", text), "not a GLB file");
   expectInputError(writeFile("text.stl", text), "truncated binary STL");
 }

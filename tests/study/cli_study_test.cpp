@@ -314,6 +314,18 @@ TEST_F(StudyCli, ServeGivesFilesRangesAndStoresPostedAnswers) {
   EXPECT_FALSE(fs::exists(*dir_ / "results/p007-abd.csv"));
   fs::remove(*dir_ / "results/p007-abc.csv");
 
+  // Requests fuzz_study_http found (tests/regressions/fuzz/study_http_*): each gets an HTTP
+  // error answer, and the server is still there for the next request.
+  int replayed = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/regressions/fuzz")) {
+    if (e.path().filename().string().rfind("study_http_", 0) != 0) continue;
+    ++replayed;
+    const std::string reply = http(port, readFile(e.path()));
+    EXPECT_EQ(reply.rfind("HTTP/1.1 4", 0), 0u) << e.path() << ": " << reply.substr(0, 200);
+    EXPECT_EQ(http(port, "GET / HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 200", 0), 0u) << e.path();
+  }
+  EXPECT_GE(replayed, 1);
+
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
