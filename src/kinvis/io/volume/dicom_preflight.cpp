@@ -66,7 +66,15 @@ void checkDicomLengths(const std::string& path) {
     size_t header = 0;
     const std::string vr = b.substr(pos + 4, 2);
     if (explicitVr) {
-      if (!isVr(vr)) return;  // not what it claims: GDCM says so itself
+      if (!isVr(vr)) {
+        // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
+        // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too; then stop.
+        if (pos + 8 + uint64_t(u32(b, pos + 4)) > b.size())
+          throw InputError(path, "byte " + std::to_string(pos),
+                           "DICOM element without a VR declares " + std::to_string(u32(b, pos + 4)) +
+                               " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
+        return;
+      }
       if (longVr(vr)) {
         if (pos + 12 > b.size()) return;
         length = u32(b, pos + 8), header = 12;
