@@ -19,11 +19,17 @@ std::vector<double> parseTriple(const std::string& text, const std::string& para
   while (std::getline(ss, part, ',')) {
     char* end = nullptr;
     const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v) || (integer && v != std::floor(v)) ||
-        (integer && v > 1e9))
+    if (part.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v) || (integer && v != std::floor(v)))
       throw ParameterError(parameter, "", "expected three positive " +
                                               std::string(integer ? "integers" : "numbers") +
                                               " X,Y,Z, got '" + text + "'");
+    // Bounded like a file header's fields (volume_header.hpp VolumeLimits): a size that does not
+    // fit an int (fuzz_volume_raw: --dims 72,2666666666666666666,2, undefined behaviour in the
+    // conversion) or a spacing no render can use.
+    if (integer && v > 1048576)
+      throw ParameterError(parameter, "", "at most 1048576 samples per axis, got '" + text + "'");
+    if (!integer && (v < 1e-9 || v > 1e6))
+      throw ParameterError(parameter, "", "spacings must lie in [1e-9, 1e6], got '" + text + "'");
     out.push_back(v);
   }
   if (out.size() != 3)
@@ -103,6 +109,8 @@ ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw)
   const std::string dimsText = std::to_string(raw.dims.x()) + "," + std::to_string(raw.dims.y()) + "," +
                                std::to_string(raw.dims.z());
 
+  if (d[0] * d[1] * d[2] > 4294967296.0)
+    throw InputError("--dims", "", "more than 2^32 voxels: '" + raw.dims + "'");
   ScalarVolume v;
   v.dims = raw.dims;
   v.spacing = raw.spacing;
