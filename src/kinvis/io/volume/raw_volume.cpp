@@ -109,8 +109,8 @@ ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw)
   const std::string dimsText = std::to_string(raw.dims.x()) + "," + std::to_string(raw.dims.y()) + "," +
                                std::to_string(raw.dims.z());
 
-  if (d[0] * d[1] * d[2] > 4294967296.0)
-    throw InputError("--dims", "", "more than 2^32 voxels: '" + raw.dims + "'");
+  if (double(raw.dims.x()) * double(raw.dims.y()) * double(raw.dims.z()) > 4294967296.0)
+    throw ParameterError("dims", "", "more than 2^32 voxels: '" + dimsText + "'");
   ScalarVolume v;
   v.dims = raw.dims;
   v.spacing = raw.spacing;
