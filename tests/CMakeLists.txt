@@ -64,6 +64,12 @@ if(KINVIS_BUILD_PYTHON AND KINVIS_PVPYTHON)
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview ${KINVIS_PVPYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/paraview/run_tests.py)
   set_tests_properties(paraview.filters PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
+  find_program(KINVIS_PARAVIEW_GUI paraview)
+  find_program(KINVIS_XVFB_RUN xvfb-run)
+  if(KINVIS_PARAVIEW_GUI AND KINVIS_XVFB_RUN)
+    add_test(NAME paraview.gui COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/gui_check.sh)
+    set_tests_properties(paraview.gui PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
+  endif()
   if(KINVIS_PVBATCH AND KINVIS_MPIEXEC)
     add_test(NAME paraview.two_ranks
       COMMAND ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview mpiexec -n 2 ${KINVIS_PVBATCH}

@@ -1,12 +1,11 @@
 """Makes docs/paraview.png: kinvis particles on a torus-like surface in ParaView, the paper's look
-(scripts/kinvis-paraview pvpython --force-offscreen-rendering paraview/screenshot.py OUT.png)."""
+(scripts/kinvis-paraview pvpython --force-offscreen-rendering paraview/scripts/screenshot.py OUT.png)."""
 import os
 import sys
 
 from paraview import simple
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from kinvis_look import show_particles  # noqa: E402
+from kinvis_look import show_particles  # noqa: E402  (paraview/python, on PYTHONPATH)
 
 simple.LoadPlugin(os.environ["KINVIS_PARAVIEW_PLUGIN"], ns=vars(simple))
 out = sys.argv[1] if len(sys.argv) > 1 else "paraview.png"

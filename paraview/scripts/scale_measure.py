@@ -1,5 +1,5 @@
 """Peak memory and step time per rank of the volume filter on an N^3 wavelet (docs/paraview.md,
-"Scale"): scripts/kinvis-paraview [mpiexec -n R] pvbatch paraview/scale_measure.py N BUDGET STEPS.
+"Scale"): scripts/kinvis-paraview [mpiexec -n R] pvbatch paraview/scripts/scale_measure.py N BUDGET STEPS.
 Prints one line per rank."""
 import os
 import resource

@@ -1,6 +1,6 @@
 """kinvis in ParaView: kinetic visualization filters (docs/paraview.md).
 
-Load in pvpython or pvbatch with LoadPlugin("paraview/kinvis_filters.py", ns=globals()), or in the
+Load in pvpython or pvbatch with LoadPlugin("paraview/plugins/kinvis_filters.py", ns=globals()), or in the
 GUI through Tools > Manage Plugins > Load New; start ParaView through scripts/kinvis-paraview so
 that the kinvis package and the start-up shim are found. Three filters:
 
