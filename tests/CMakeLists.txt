@@ -58,6 +58,7 @@ endif()
 find_program(KINVIS_PVPYTHON pvpython)
 find_program(KINVIS_PVBATCH pvbatch)
 find_program(KINVIS_MPIEXEC mpiexec)
+find_program(KINVIS_XVFB_RUN xvfb-run)
 if(KINVIS_BUILD_PYTHON AND KINVIS_PVPYTHON)
   set(paraview_env "KINVIS_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
   add_test(NAME paraview.filters
@@ -65,7 +66,6 @@ if(KINVIS_BUILD_PYTHON AND KINVIS_PVPYTHON)
             ${CMAKE_CURRENT_SOURCE_DIR}/paraview/run_tests.py)
   set_tests_properties(paraview.filters PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
   find_program(KINVIS_PARAVIEW_GUI paraview)
-  find_program(KINVIS_XVFB_RUN xvfb-run)
   if(KINVIS_PARAVIEW_GUI AND KINVIS_XVFB_RUN)
     add_test(NAME paraview.gui COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/gui_check.sh)
     set_tests_properties(paraview.gui PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
@@ -75,5 +75,14 @@ if(KINVIS_BUILD_PYTHON AND KINVIS_PVPYTHON)
       COMMAND ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview mpiexec -n 2 ${KINVIS_PVBATCH}
               ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_check.py)
     set_tests_properties(paraview.two_ranks PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
+    if(KINVIS_XVFB_RUN)
+      file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp/paraview_ranks_image)
+      add_test(NAME paraview.two_ranks_image
+        COMMAND ${KINVIS_XVFB_RUN} -a ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview mpiexec -x DISPLAY -n 2
+                ${KINVIS_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_image.py
+                ${CMAKE_CURRENT_BINARY_DIR}/tmp/paraview_ranks_image)
+      set_tests_properties(paraview.two_ranks_image PROPERTIES LABELS paraview TIMEOUT 300
+        ENVIRONMENT "${paraview_env}")
+    endif()
   endif()
 endif()
