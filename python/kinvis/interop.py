@@ -76,8 +76,8 @@ def volume_from_vtk(image, array=None):
 
 def particles_to_vtk(simulation: Simulation):
     """The particles as a vtkPolyData of vertex cells with point arrays Direction, Normal, Age,
-    Id, k1, k2, Curvature (sqrt(k1^2 + k2^2), what curvature colouring maps) and
-    GradientMagnitude (|grad f|, what gradient colouring maps; 1 on a mesh)."""
+    Id, k1, k2, Curvature (sqrt(k1^2 + k2^2), what curvature colouring maps), GradientMagnitude
+    (|grad f|, what gradient colouring maps; 1 on a mesh), PrincipalDirection and Anisotropy."""
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonCore import vtkPoints
     from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
@@ -97,7 +97,9 @@ def particles_to_vtk(simulation: Simulation):
     for name, values in (("Direction", simulation.directions), ("Normal", simulation.normals),
                          ("Age", simulation.ages), ("Id", simulation.ids.astype(np.int64)),
                          ("k1", k[:, 0]), ("k2", k[:, 1]), ("Curvature", np.hypot(k[:, 0], k[:, 1])),
-                         ("GradientMagnitude", simulation.gradient_magnitudes)):
+                         ("GradientMagnitude", simulation.gradient_magnitudes),
+                         ("PrincipalDirection", simulation.principal_directions),
+                         ("Anisotropy", simulation.anisotropies)):
         array = numpy_support.numpy_to_vtk(np.ascontiguousarray(values), deep=True)
         array.SetName(name)
         out.GetPointData().AddArray(array)

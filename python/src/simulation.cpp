@@ -55,6 +55,10 @@ class PySimulation {
       out = py::array_t<float>({n, py::ssize_t(2)}, curvatures_.data(), self);
     else if (name == "gradient_magnitudes")
       out = py::array_t<float>({n}, gradients_.data(), self);
+    else if (name == "principal_directions")
+      out = py::array_t<float>({n, py::ssize_t(3)}, principal_.data(), self);
+    else if (name == "anisotropies")
+      out = py::array_t<float>({n}, anisotropies_.data(), self);
     else
       out = py::array_t<float>({n}, ages_.data(), self);
     out.attr("setflags")(py::arg("write") = false);
@@ -75,9 +79,12 @@ class PySimulation {
     // the particles now are.
     const LocalFrames& f = sim_->frames();
     normals_.assign(3 * n, 0.f), curvatures_.assign(2 * n, 0.f), gradients_.assign(n, 0.f);
+    principal_.assign(3 * n, 0.f), anisotropies_.assign(n, 0.f);
     if (f.nx.size() == n)
       for (size_t i = 0; i < n; ++i) {
         normals_[3 * i] = f.nx[i], normals_[3 * i + 1] = f.ny[i], normals_[3 * i + 2] = f.nz[i];
+        principal_[3 * i] = f.cx[i], principal_[3 * i + 1] = f.cy[i], principal_[3 * i + 2] = f.cz[i];
+        anisotropies_[i] = f.anisotropy[i];
         curvatures_[2 * i] = f.k1[i], curvatures_[2 * i + 1] = f.k2[i];
         gradients_[i] = f.gradientMagnitude[i];
       }
@@ -86,7 +93,8 @@ class PySimulation {
  private:
   LoadedInput input_;
   std::unique_ptr<Simulation> sim_;
-  std::vector<float> positions_, directions_, ages_, normals_, curvatures_, gradients_;
+  std::vector<float> positions_, directions_, ages_, normals_, curvatures_, gradients_, principal_,
+      anisotropies_;
   std::vector<uint32_t> ids_;
 };
 
@@ -238,6 +246,14 @@ The same seed gives the same particles as `kinvis simulate --seed`.)doc")
           "curvatures", [](py::object self) { return self.cast<PySimulation&>().view(self, "curvatures"); },
           "(N, 2) float32 read-only view of the principal curvatures k1, k2 at the particles\n"
           "(1/world units, |k1| >= |k2|).")
+      .def_property_readonly(
+          "principal_directions",
+          [](py::object self) { return self.cast<PySimulation&>().view(self, "principal_directions"); },
+          "(N, 3) float32 read-only view of the unit first principal directions at the particles\n"
+          "(sign arbitrary), what the PCD rule follows.")
+      .def_property_readonly(
+          "anisotropies", [](py::object self) { return self.cast<PySimulation&>().view(self, "anisotropies"); },
+          "(N,) float32 read-only view of (|k1| - |k2|) / (|k1| + |k2|) at the particles, in [0, 1].")
       .def_property_readonly(
           "gradient_magnitudes",
           [](py::object self) { return self.cast<PySimulation&>().view(self, "gradient_magnitudes"); },

@@ -2,10 +2,11 @@
 `scripts/kinvis-paraview mpiexec -n 2 pvbatch tests/paraview/ranks_check.py`; docs/paraview.md).
 
 ParaView splits the image between the ranks; each simulates the particles of its piece, the budget
-divided by the pieces' level-set areas. Checked on rank 0 against one kinvis simulation of the
-whole image: the total count is the budget, the ids are unique, every particle lies on the level
-set, the nearest-neighbour spacing and its spread match the single run, and the piece boundary
-holds neither a gap nor more than twice its share of particles. Prints the measured values; exit code 1 on failure."""
+divided by the pieces' level-set areas. Checked on rank 0 against kinvis simulations of the whole
+image: the total count is the budget, the ids are unique, every particle lies on the level set,
+nn_distance_cv, pcd_alignment and direction_consistency (DESIGN.md's definitions) are within 0.05 of
+single runs' (the mean of five seeds), the mean spacing within 10 %, and the piece boundary holds
+neither a gap nor more than twice its share of particles. Prints the measured values; exit code 1 on failure."""
 import os
 import sys
 
@@ -26,7 +27,9 @@ particles = KineticParticlesVolume(Input=wavelet, Particles=BUDGET, Seed=SEED, I
 particles.UpdatePipeline(float(STEPS))
 merged = servermanager.Fetch(particles)
 points = numpy_support.vtk_to_numpy(merged.GetPoints().GetData())
-ids = numpy_support.vtk_to_numpy(merged.GetPointData().GetArray("Id"))
+point_data = merged.GetPointData()
+ids, directions, principal, anisotropy = (numpy_support.vtk_to_numpy(point_data.GetArray(name)) for name in
+                                           ("Id", "Direction", "PrincipalDirection", "Anisotropy"))
 probe = ResampleWithDataset(SourceDataArrays=wavelet, DestinationMesh=particles)
 probe.UpdatePipeline(float(STEPS))
 sampled = numpy_support.vtk_to_numpy(servermanager.Fetch(probe).GetPointData().GetArray("RTData"))
@@ -37,8 +40,8 @@ from vtkmodules.vtkImagingCore import vtkRTAnalyticSource  # noqa: E402
 source = vtkRTAnalyticSource()
 source.SetWholeExtent(-16, 16, -16, 16, -16, 16)
 source.Update()
-whole = kinvis.Simulation(kinvis.interop.volume_from_vtk(source.GetOutput()), iso=ISO,
-                          particles=BUDGET, seed=SEED)
+volume = kinvis.interop.volume_from_vtk(source.GetOutput())
+whole = kinvis.Simulation(volume, iso=ISO, particles=BUDGET, seed=SEED)
 whole.step(STEPS)
 single = np.array(whole.positions)
 
@@ -49,21 +52,63 @@ def nearest(p):
     return d.min(axis=1)
 
 
+def pcd_alignment(d, c, anisotropy):
+    """DESIGN.md: mean |d . c| over particles whose anisotropy > 0.2."""
+    keep = anisotropy > 0.2
+    return float(np.mean(np.abs(np.einsum("ij,ij->i", d[keep], c[keep]))))
+
+
+def direction_consistency(p, d, radius):
+    """DESIGN.md: mean over particles with a neighbour within `radius` of d . F/|F|, F the sum of
+    the neighbours' directions weighted by 1 - distance/radius."""
+    distance = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
+    weight = np.clip(1 - distance / radius, 0, None)
+    np.fill_diagonal(weight, 0)
+    f = weight @ d
+    norm = np.linalg.norm(f, axis=1)
+    has = norm > 0
+    return float(np.mean(np.einsum("ij,ij->i", d[has], f[has]) / norm[has]))
+
+
 def near_seam(p, width=1.0):
     """Share of particles within `width` of z = 0, where ParaView cuts a 2-rank image in two."""
     return float(np.mean(np.abs(p[:, 2]) < width))
 
 
 nn_split, nn_single = nearest(points), nearest(single)
+radius = whole.metrics()["flock_radius"] * whole.spacing  # world units, the single run's
+
+
+def spacing_cv(p):
+    nn = nearest(p)
+    return float(nn.std() / nn.mean())
+
+
+def shape_metrics(p, d, c, anisotropy):
+    return {"nn_distance_cv": spacing_cv(p), "pcd_alignment": pcd_alignment(d, c, anisotropy),
+            "direction_consistency": direction_consistency(p, d, radius)}
+
+
+# One rank's values vary with the seed (direction_consistency by 0.06 at 20 steps here), so the
+# two-rank run is compared with the mean of five single runs.
+singles = []
+for seed in range(SEED, SEED + 5):
+    run = kinvis.Simulation(volume, iso=ISO, particles=BUDGET, seed=seed)
+    run.step(STEPS)
+    singles.append(shape_metrics(np.array(run.positions), np.array(run.directions),
+                                 np.array(run.principal_directions), np.array(run.anisotropies)))
+split_metrics = shape_metrics(points, directions, principal, anisotropy)
 measured = {
     "ranks": ranks,
     "count": len(points),
     "unique_ids": len(np.unique(ids)),
     "median_abs_value_minus_iso": float(np.median(np.abs(sampled - ISO))),
     "nn_distance_mean": (float(nn_split.mean()), float(nn_single.mean())),
-    "nn_distance_cv": (float(nn_split.std() / nn_split.mean()), float(nn_single.std() / nn_single.mean())),
     "share_near_seam": (near_seam(points), near_seam(single)),
 }
+for metric in ("nn_distance_cv", "pcd_alignment", "direction_consistency"):
+    values = [m[metric] for m in singles]
+    measured[metric] = (split_metrics[metric], float(np.mean(values)), (float(min(values)), float(max(values))))
 print("kinvis ranks check:", measured, flush=True)
 
 failures = []
@@ -75,9 +120,10 @@ if len(np.unique(ids)) != len(ids):
     failures.append("particle ids repeat across ranks")
 if not measured["median_abs_value_minus_iso"] < 6.0:
     failures.append("particles off the level set")
-cv_split, cv_single = measured["nn_distance_cv"]
-if abs(cv_split - cv_single) > 0.05:
-    failures.append(f"nn_distance_cv {cv_split:.3f} against {cv_single:.3f} on one rank")
+for metric in ("nn_distance_cv", "pcd_alignment", "direction_consistency"):
+    split_value, single_mean, _ = measured[metric]
+    if abs(split_value - single_mean) > 0.05:
+        failures.append(f"{metric} {split_value:.3f} against {single_mean:.3f} on one rank (mean of 5 seeds)")
 mean_split, mean_single = measured["nn_distance_mean"]
 if abs(mean_split / mean_single - 1) > 0.1:
     failures.append(f"nn_distance_mean {mean_split:.3f} against {mean_single:.3f} on one rank")
