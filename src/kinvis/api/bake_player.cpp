@@ -182,7 +182,11 @@ void BakePlayer::buildInstances(const CameraView& view, int frame, const PlaySet
   appearance_.setStyle(style);
   ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
   info.hiddenSide = scene_->hiddenSideSign(view);
-  const AppearanceInput tracks{px_, py_, pz_, dx_, dy_, dz_, id_, nx_, ny_, nz_};
+  AppearanceInput tracks;
+  tracks.px = px_, tracks.py = py_, tracks.pz = pz_;
+  tracks.dx = dx_, tracks.dy = dy_, tracks.dz = dz_;
+  tracks.id = id_;
+  tracks.nx = nx_, tracks.ny = ny_, tracks.nz = nz_;
   appearance_.update(tracks, info, instances_);
 }
 

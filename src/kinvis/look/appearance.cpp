@@ -29,8 +29,10 @@ Vec3f unpackRgba(uint32_t rgba) {
 AppearanceInput appearanceInput(const ParticleSet& particles, const LocalFrames& frames,
                                 const float* density) {
   const size_t n = particles.size();
-  AppearanceInput in{particles.px, particles.py, particles.pz, particles.dx, particles.dy,
-                     particles.dz, particles.id};
+  AppearanceInput in;
+  in.px = particles.px, in.py = particles.py, in.pz = particles.pz;
+  in.dx = particles.dx, in.dy = particles.dy, in.dz = particles.dz;
+  in.id = particles.id;
   if (frames.nx.size() == n) in.nx = frames.nx, in.ny = frames.ny, in.nz = frames.nz;
   if (frames.k1.size() == n) in.k1 = frames.k1, in.k2 = frames.k2;
   if (frames.gradientMagnitude.size() == n) in.gradientMagnitude = frames.gradientMagnitude;
