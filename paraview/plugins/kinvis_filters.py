@@ -94,10 +94,11 @@ class _ParticleFilter(VTKPythonAlgorithmBase):
             restart = _any_rank(ranks, restart)
         if restart:
             source = self._source(data)
-            if ranks is not None:
-                keywords["particles"] = _share_of_budget(ranks, source, keywords)
-                keywords["seed"] = keywords["seed"] + 7919 * ranks.GetLocalProcessId()
-            self._simulation = kinvis.Simulation(source, **keywords) if keywords["particles"] > 0 else None
+            if ranks is None:
+                self._simulation = kinvis.Simulation(source, **keywords)
+            else:
+                keywords["seed"] += 7919 * ranks.GetLocalProcessId()
+                self._simulation = _share_of_budget(ranks, source, keywords)
             self._made_for = made_for
         output = vtkPolyData.GetData(out_info, 0)
         if self._simulation is None:  # a piece with none of the level sets in it
@@ -113,20 +114,20 @@ class _ParticleFilter(VTKPythonAlgorithmBase):
 
     # -- properties shared by both filters (added to each class by _with_simulation_properties) --
 
-    def SetParticles(self, value):
-        if value != self._particles:
-            self._particles = int(value)
+    def _set(self, attribute, value):
+        """Sets a simulation setting; a change makes the next request start again."""
+        if getattr(self, attribute) != value:
+            setattr(self, attribute, value)
             self._changed()
+
+    def SetParticles(self, value):
+        self._set("_particles", int(value))
 
     def SetSeed(self, value):
-        if value != self._seed:
-            self._seed = int(value)
-            self._changed()
+        self._set("_seed", int(value))
 
     def SetSpeed(self, value):
-        if value != self._speed:
-            self._speed = float(value)
-            self._changed()
+        self._set("_speed", float(value))
 
     def SetSteps(self, value):
         if value != self._steps:
@@ -134,14 +135,10 @@ class _ParticleFilter(VTKPythonAlgorithmBase):
             self.Modified()
 
     def _set_rule(self, rule, on):
-        if self._enabled.get(rule) != bool(on):
-            self._enabled[rule] = bool(on)
-            self._changed()
+        self._set("_enabled", dict(self._enabled, **{rule: bool(on)}))
 
     def _set_parameter(self, key, value):
-        if self._parameters.get(key) != float(value):
-            self._parameters[key] = float(value)
-            self._changed()
+        self._set("_parameters", dict(self._parameters, **{key: float(value)}))
 
 
 def _ranks():
@@ -167,22 +164,25 @@ def _any_rank(controller, flag):
 
 
 def _share_of_budget(controller, source, keywords):
-    """This rank's particles: the budget divided by each piece's level-set area (largest
-    remainders, so the ranks' counts add up to the budget exactly)."""
-    probe = dict(keywords, particles=1)
+    """This rank's simulation, with its share of the budget: the budget divided by each piece's
+    level-set area (largest remainders, so the ranks' counts add up to the budget exactly). None
+    where the piece gets no particles. The piece's fields are computed once: the one-particle probe
+    that measures the area hands its input to the real simulation."""
     try:
-        area = kinvis.Simulation(source, **probe).spacing ** 2  # spacing = sqrt(area / particles)
+        probe = kinvis.Simulation(source, **dict(keywords, particles=1))
+        area = probe.spacing ** 2  # spacing = sqrt(area / particles)
     except ValueError:  # no level set in this piece
-        area = 0.0
+        probe, area = None, 0.0
     areas = np.array(_all_gather(controller, area))
     budget = keywords["particles"]
     if areas.sum() <= 0:
-        return 0
+        return None
     exact = budget * areas / areas.sum()
     counts = np.floor(exact).astype(int)
     left = budget - counts.sum()
     counts[np.argsort(-(exact - counts), kind="stable")[:left]] += 1
-    return int(counts[controller.GetLocalProcessId()])
+    count = int(counts[controller.GetLocalProcessId()])
+    return probe.with_particles(count) if count > 0 else None
 
 
 def _label(text):
@@ -350,9 +350,7 @@ class KineticParticlesVolume(_ParticleFilter):
     @smdomain.filelist()
     @smhint.filechooser(extensions="txt", file_description="kinvis particle transfer function")
     def SetParticleTF(self, path):
-        if path != self._ptf:
-            self._ptf = path
-            self._changed()
+        self._set("_ptf", path)
 
 
 @smproxy.filter(name="KinvisPrincipalCurvature", label="Principal Curvature")

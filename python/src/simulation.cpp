@@ -14,7 +14,7 @@ namespace {
 class PySimulation {
  public:
   PySimulation(LoadedInput input, const SimulationSetup& setup)
-      : input_(std::move(input)), sim_(makeSimulation(setup, input_.domain)) {
+      : input_(std::move(input)), setup_(setup), sim_(makeSimulation(setup, input_.domain)) {
     mirror();
   }
 
@@ -39,30 +39,25 @@ class PySimulation {
   Simulation& simulation() { return *sim_; }
   const LoadedInput& input() const { return input_; }
 
-  py::array view(py::object self, const char* which) {
-    py::array out;
-    const py::ssize_t n = py::ssize_t(sim_->particles().size());
-    const std::string name = which;
-    if (name == "positions")
-      out = py::array_t<float>({n, py::ssize_t(3)}, positions_.data(), self);
-    else if (name == "directions")
-      out = py::array_t<float>({n, py::ssize_t(3)}, directions_.data(), self);
-    else if (name == "ids")
-      out = py::array_t<uint32_t>({n}, ids_.data(), self);
-    else if (name == "normals")
-      out = py::array_t<float>({n, py::ssize_t(3)}, normals_.data(), self);
-    else if (name == "curvatures")
-      out = py::array_t<float>({n, py::ssize_t(2)}, curvatures_.data(), self);
-    else if (name == "gradient_magnitudes")
-      out = py::array_t<float>({n}, gradients_.data(), self);
-    else if (name == "principal_directions")
-      out = py::array_t<float>({n, py::ssize_t(3)}, principal_.data(), self);
-    else if (name == "anisotropies")
-      out = py::array_t<float>({n}, anisotropies_.data(), self);
-    else
-      out = py::array_t<float>({n}, ages_.data(), self);
+  /// A read-only NumPy view of one of the buffers mirror() fills, (N,) or (N, columns), kept alive
+  /// by the Python simulation object `self`.
+  template <class T>
+  static py::array view(py::object self, std::vector<T> PySimulation::*buffer, py::ssize_t columns) {
+    PySimulation& sim = self.cast<PySimulation&>();
+    const py::ssize_t n = py::ssize_t(sim.sim_->particles().size());
+    std::vector<py::ssize_t> shape{n};
+    if (columns > 1) shape.push_back(columns);
+    py::array out = py::array_t<T>(shape, (sim.*buffer).data(), self);
     out.attr("setflags")(py::arg("write") = false);
     return out;
+  }
+
+  /// A new simulation on the same input (the same domain, shared, not rebuilt) and the same setup,
+  /// with another particle budget.
+  std::shared_ptr<PySimulation> withParticles(size_t particles) const {
+    SimulationSetup setup = setup_;
+    setup.options.particles = particles;
+    return std::make_shared<PySimulation>(input_, setup);
   }
 
   void mirror() {
@@ -90,12 +85,15 @@ class PySimulation {
       }
   }
 
- private:
-  LoadedInput input_;
-  std::unique_ptr<Simulation> sim_;
+  // The buffers mirror() fills and the NumPy views look at (each property names its own).
   std::vector<float> positions_, directions_, ages_, normals_, curvatures_, gradients_, principal_,
       anisotropies_;
   std::vector<uint32_t> ids_;
+
+ private:
+  LoadedInput input_;
+  SimulationSetup setup_;
+  std::unique_ptr<Simulation> sim_;
 };
 
 /// sim.rules["pcd"]: a rule's on/off switch and parameters as attributes (range-checked).
@@ -224,39 +222,50 @@ The same seed gives the same particles as `kinvis simulate --seed`.)doc")
              return std::make_shared<PySimulation>(std::move(input), setup);
            }),
            py::arg("source"))
+      .def(
+          "with_particles",
+          [](const PySimulation& s, size_t particles) {
+            if (particles == 0) throw ParameterError("particles", "", "expected at least 1 particle");
+            py::gil_scoped_release release;
+            return s.withParticles(particles);
+          },
+          py::arg("particles"),
+          "A new Simulation, from step 0, on the same input and with the same keywords but another\n"
+          "particle budget. The mesh or volume's derived data (curvature, fields) is shared, not\n"
+          "computed again.")
       .def("step", &PySimulation::step, py::arg("steps") = 1,
            "Runs `steps` steps with the GIL released; Ctrl-C raises KeyboardInterrupt within 0.1 s.")
       .def_property_readonly(
-          "positions", [](py::object self) { return self.cast<PySimulation&>().view(self, "positions"); },
+          "positions", [](py::object self) { return PySimulation::view(self, &PySimulation::positions_, 3); },
           "(N, 3) float32 read-only view of the positions (slots may reorder each step: follow `ids`).")
       .def_property_readonly(
-          "directions", [](py::object self) { return self.cast<PySimulation&>().view(self, "directions"); },
+          "directions", [](py::object self) { return PySimulation::view(self, &PySimulation::directions_, 3); },
           "(N, 3) float32 read-only view of the unit directions of motion.")
       .def_property_readonly(
-          "ids", [](py::object self) { return self.cast<PySimulation&>().view(self, "ids"); },
+          "ids", [](py::object self) { return PySimulation::view(self, &PySimulation::ids_, 1); },
           "(N,) uint32 read-only view of the particle ids (unique over the run, never reused).")
       .def_property_readonly(
-          "ages", [](py::object self) { return self.cast<PySimulation&>().view(self, "ages"); },
+          "ages", [](py::object self) { return PySimulation::view(self, &PySimulation::ages_, 1); },
           "(N,) float32 read-only view of the particle ages, in steps.")
       .def_property_readonly(
-          "normals", [](py::object self) { return self.cast<PySimulation&>().view(self, "normals"); },
+          "normals", [](py::object self) { return PySimulation::view(self, &PySimulation::normals_, 3); },
           "(N, 3) float32 read-only view of the unit surface normals at the particles (volume: along\n"
           "the gradient).")
       .def_property_readonly(
-          "curvatures", [](py::object self) { return self.cast<PySimulation&>().view(self, "curvatures"); },
+          "curvatures", [](py::object self) { return PySimulation::view(self, &PySimulation::curvatures_, 2); },
           "(N, 2) float32 read-only view of the principal curvatures k1, k2 at the particles\n"
           "(1/world units, |k1| >= |k2|).")
       .def_property_readonly(
           "principal_directions",
-          [](py::object self) { return self.cast<PySimulation&>().view(self, "principal_directions"); },
+          [](py::object self) { return PySimulation::view(self, &PySimulation::principal_, 3); },
           "(N, 3) float32 read-only view of the unit first principal directions at the particles\n"
           "(sign arbitrary), what the PCD rule follows.")
       .def_property_readonly(
-          "anisotropies", [](py::object self) { return self.cast<PySimulation&>().view(self, "anisotropies"); },
+          "anisotropies", [](py::object self) { return PySimulation::view(self, &PySimulation::anisotropies_, 1); },
           "(N,) float32 read-only view of (|k1| - |k2|) / (|k1| + |k2|) at the particles, in [0, 1].")
       .def_property_readonly(
           "gradient_magnitudes",
-          [](py::object self) { return self.cast<PySimulation&>().view(self, "gradient_magnitudes"); },
+          [](py::object self) { return PySimulation::view(self, &PySimulation::gradients_, 1); },
           "(N,) float32 read-only view of |grad f| at the particles (volume; 1 on a mesh).")
       .def_property_readonly(
           "rules", [](std::shared_ptr<PySimulation> self) { return RuleMap{self}; },

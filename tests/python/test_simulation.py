@@ -107,3 +107,16 @@ def test_ctrl_c_interrupts_a_long_step_within_a_second(torus):
     # Generous bound for a loaded test machine; the poll itself is every 0.1 s.
     assert time.monotonic() - start < 0.5 + 2.0
     assert 0 < sim.step_count < 10 ** 7
+
+
+def test_with_particles_is_a_fresh_simulation_on_the_same_input(torus):
+    sim = kinvis.Simulation(torus, particles=300, seed=5, rules=["pcd", "repel"], parameters={"pcd.k": 0.3})
+    sim.step(4)
+    other = sim.with_particles(700)
+    fresh = kinvis.Simulation(torus, particles=700, seed=5, rules=["pcd", "repel"], parameters={"pcd.k": 0.3})
+    assert other.step_count == 0 and len(other) == 700 and len(sim) == 300
+    other.step(10), fresh.step(10)
+    np.testing.assert_array_equal(other.positions, fresh.positions)
+    assert other.rules["pcd"].k == pytest.approx(0.3)
+    with pytest.raises(ValueError, match="particles"):
+        sim.with_particles(0)
