@@ -51,6 +51,7 @@ nlohmann::json metricsJson(const SimulationMetrics& m, Simulation& sim, double s
   j["nn_distance_mean"] = m.nnDistanceMean;
   j["speed_error_max"] = m.speedError;
   j["nan_count"] = m.nanCount;
+  j["curvature_density_ratio"] = m.curvatureDensityRatio;
   j["respawns"] = sim.respawnCount();
   j["spacing"] = sim.spacing();
   j["speed"] = sim.speed();

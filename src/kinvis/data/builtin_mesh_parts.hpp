@@ -19,6 +19,8 @@ double signedVolume(const TriMesh& mesh);
 
 /// The paper's distorted sphere (Sec. VI): keys n, seed, amp, bumps.
 TriMesh makeSphere(const BuiltinSpec& spec);
+/// The unit geodesic sphere scaled to semi-axes a, b, c along x, y, z: keys a, b, c, n.
+TriMesh makeEllipsoid(const BuiltinSpec& spec);
 /// Torus around the z axis: keys R, r, n, jitter, seed.
 TriMesh makeTorus(const BuiltinSpec& spec);
 /// Open tube along z: keys r, h, n.

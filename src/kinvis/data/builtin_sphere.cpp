@@ -1,5 +1,7 @@
 // The paper's distorted sphere (Sec. VI lists a 15,872-polygon one): a geodesic icosphere
-// displaced radially by a sum of smooth random bumps, so curvature directions are well defined.
+// displaced radially by a sum of smooth random bumps, so curvature directions are well defined;
+// and the same geodesic sphere scaled into a triaxial ellipsoid (curvature that varies smoothly
+// over a factor of about ten, four umbilic points).
 #include <cmath>
 
 #include "kinvis/data/builtin_mesh_parts.hpp"
@@ -18,15 +20,8 @@ const int kIcoFaces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {
                               {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
                               {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
 
-}  // namespace
-
-TriMesh makeSphere(const BuiltinSpec& spec) {
-  spec.rejectUnused({"n", "seed", "amp", "bumps"});
-  const int n = int(spec.getInt("n", 28, 1, 1024));
-  const uint64_t seed = spec.getUint("seed", 1);
-  const double amp = spec.getDouble("amp", 0.12, 0.0, 0.5);
-  const int bumpCount = int(spec.getInt("bumps", 14, 0, 1000));
-
+// The unit geodesic sphere of frequency n (20 n^2 triangles), welded, outward.
+TriMesh geodesicSphere(int n) {
   // Geodesic subdivision: point (a, b, c) of a face is (a A + b B + c C) / n. Points on a shared
   // edge get bit-identical coordinates from both faces (the sum of two terms commutes), so an
   // exact weld joins them.
@@ -50,6 +45,18 @@ TriMesh makeSphere(const BuiltinSpec& spec) {
       }
   }
   cleanMesh(mesh, CleanOptions{.weld = true, .dropUnused = true});
+  return mesh;
+}
+
+}  // namespace
+
+TriMesh makeSphere(const BuiltinSpec& spec) {
+  spec.rejectUnused({"n", "seed", "amp", "bumps"});
+  const int n = int(spec.getInt("n", 28, 1, 1024));
+  const uint64_t seed = spec.getUint("seed", 1);
+  const double amp = spec.getDouble("amp", 0.12, 0.0, 0.5);
+  const int bumpCount = int(spec.getInt("bumps", 14, 0, 1000));
+  TriMesh mesh = geodesicSphere(n);
 
   // Smooth bumps: d(p) = sum_k w_k exp(-(1 - p.c_k) / s_k^2), then scaled so max |d| = amp.
   struct Bump {
@@ -75,6 +82,18 @@ TriMesh makeSphere(const BuiltinSpec& spec) {
   const double scale = maxAbs > 0 ? amp / maxAbs : 0.0;
   for (size_t v = 0; v < d.size(); ++v)
     mesh.positions[v] = (mesh.positions[v].cast<double>() * (1.0 + scale * d[v])).cast<float>();
+  return mesh;
+}
+
+TriMesh makeEllipsoid(const BuiltinSpec& spec) {
+  spec.rejectUnused({"a", "b", "c", "n"});
+  const double a = spec.getDouble("a", 1.0, 1e-6, 1e6);
+  const double b = spec.getDouble("b", 0.7, 1e-6, 1e6);
+  const double c = spec.getDouble("c", 0.45, 1e-6, 1e6);
+  const int n = int(spec.getInt("n", 36, 1, 1024));
+  // A positive scale of every axis keeps the geodesic sphere's outward orientation.
+  TriMesh mesh = geodesicSphere(n);
+  for (Vec3f& p : mesh.positions) p = Vec3f(float(a * p.x()), float(b * p.y()), float(c * p.z()));
   return mesh;
 }
 

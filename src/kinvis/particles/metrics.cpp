@@ -42,6 +42,23 @@ SimulationMetrics measure(Simulation& sim) {
   m.surfaceDistanceMaxRel = m.surfaceDistanceMax / std::max(1e-30f, domain.bounds().diagonal());
   m.pcdAlignment = m.pcdSamples ? alignSum / m.pcdSamples : 0;
   m.directionConsistency = consistCount ? consistSum / consistCount : 0;
+  // Quarters by area: the quartiles of |k1| over the spawn sites, which are uniform by area.
+  std::vector<float> k1 = sim.siteCurvatures();
+  if (k1.size() >= 4) {
+    std::nth_element(k1.begin(), k1.begin() + k1.size() / 4, k1.end());
+    const float low = k1[k1.size() / 4];
+    std::nth_element(k1.begin(), k1.begin() + 3 * k1.size() / 4, k1.end());
+    const float high = k1[3 * k1.size() / 4];
+    if (high > 1.01f * low) {
+      size_t inLow = 0, inHigh = 0;
+      for (size_t i = 0; i < p.size(); ++i) {
+        const float k = std::abs(fr.k1[i]);
+        inLow += k <= low;
+        inHigh += k >= high;
+      }
+      m.curvatureDensityRatio = double(inLow) / double(std::max<size_t>(inHigh, 1));
+    }
+  }
   if (nnCount > 1) {
     m.nnDistanceMean = nnSum / nnCount;
     const double var = std::max(0.0, nnSum2 / nnCount - m.nnDistanceMean * m.nnDistanceMean);

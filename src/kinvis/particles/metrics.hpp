@@ -20,6 +20,10 @@ struct SimulationMetrics {
   double nnDistanceMean = 0;          ///< world units
   double speedError = 0;              ///< max | |d| - 1 | over particles
   size_t nanCount = 0;                ///< particles with a non-finite position or direction
+  /// Particles per area in the quarter of the surface (by area) with the lowest |k1| over that in
+  /// the quarter with the highest (uniform: 1; density.curvature > 0 raises it); 1 where |k1| does
+  /// not vary over the surface (its quartiles agree to 1 %).
+  double curvatureDensityRatio = 1;
 };
 
 /// Refreshes the simulation's frames and neighbour sums and measures the current state.

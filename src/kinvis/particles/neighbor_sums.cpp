@@ -19,7 +19,7 @@ namespace {
 
 // One thread's gather buffers for a 27-cell block (grown as needed, never shrunk).
 struct Block {
-  std::vector<float> x, y, z, dx, dy, dz, mask;
+  std::vector<float> x, y, z, dx, dy, dz, mask, charge;
 };
 
 // The pair loop works on whole vectors of 16 floats (GCC/Clang vector extensions: one AVX-512
@@ -75,6 +75,7 @@ void Simulation::computeNeighbors() {
   const float invFlockR2 = 1.f / flockR2, s2 = spacing_ * spacing_;
   const float soft2 = 1e-4f * s2;  // keeps 1/r^3 finite for coincident particles
   const size_t cells = grid_.cellCount();
+  const bool charged = charge_.size() == n;
 
   // The distinct labels of each cell, once per step (particles of a cell mostly share one or two
   // patches), so the per-block label work below is over a few labels, not every particle.
@@ -138,14 +139,17 @@ void Simulation::computeNeighbors() {
       // span of slots, so this is at most 9 short copies per array, done in whole vectors (a copy
       // may run past its span; the next span or the padding overwrites the excess).
       const size_t padded = (m + kLanes - 1) / kLanes * kLanes;
-      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz, &block.mask})
+      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz, &block.mask, &block.charge})
         if (a->size() < padded + kLanes) a->resize(padded + kLanes);
-      const float* src[6] = {p.px.data(), p.py.data(), p.pz.data(), p.dx.data(), p.dy.data(), p.dz.data()};
-      float* dst[6] = {block.x.data(), block.y.data(), block.z.data(), block.dx.data(), block.dy.data(), block.dz.data()};
+      const float* src[7] = {p.px.data(), p.py.data(), p.pz.data(), p.dx.data(),
+                             p.dy.data(), p.dz.data(), charged ? charge_.data() : nullptr};
+      float* dst[7] = {block.x.data(),  block.y.data(),  block.z.data(),     block.dx.data(),
+                       block.dy.data(), block.dz.data(), block.charge.data()};
+      const int arrays = charged ? 7 : 6;
       size_t at = 0;
       for (const NeighborGrid::Row& row : grid_.neighborRows(c)) {
         const uint32_t b0 = grid_.cellBegin(row.first), len = grid_.cellBegin(row.last) - b0;
-        for (int a = 0; a < 6; ++a) {
+        for (int a = 0; a < arrays; ++a) {
           uint32_t j = 0;
           for (; j < len && b0 + j + kLanes <= n; j += kLanes) std::memcpy(dst[a] + at + j, src[a] + b0 + j, sizeof(float) * kLanes);
           for (; j < len; ++j) dst[a][at + j] = src[a][b0 + j];  // the end of the arrays
@@ -160,6 +164,10 @@ void Simulation::computeNeighbors() {
       }
       for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz})
         std::fill(a->begin() + m, a->begin() + padded, 0.f);
+      // Repulsion charges: 1 unless the density rule weights curvature (x 1 is exact, so the
+      // uncharged sums are the same bits as without charges). A charge q also widens the
+      // particle's repulsion radius by sqrt(q) (Simulation caps q so that stays inside a cell).
+      std::fill(block.charge.begin() + (charged ? m : 0), block.charge.begin() + padded, 1.f);
       std::fill(block.mask.begin(), block.mask.begin() + m, 1.f);
       std::fill(block.mask.begin() + m, block.mask.begin() + padded, 0.f);
 
@@ -169,6 +177,7 @@ void Simulation::computeNeighbors() {
       const float* bdx = block.dx.data();
       const float* bdy = block.dy.data();
       const float* bdz = block.dz.data();
+      const float* bq = block.charge.data();
       float* mask = block.mask.data();
       for (uint32_t i = grid_.cellBegin(c); i < grid_.cellEnd(c); ++i) {
         if (!allTouch) {
@@ -183,7 +192,8 @@ void Simulation::computeNeighbors() {
           const Floats d2 = ex * ex + ey * ey + ez * ez;
           const Floats live = d2 > zero ? load(mask + j) : zero;  // excludes the particle itself
           const Floats inFlock = d2 < flockR2 ? live : zero;
-          const Floats inRepel = d2 < repelR2 ? live : zero;
+          // A charged particle repels out to its own target spacing (radius x sqrt(charge)).
+          const Floats inRepel = d2 < repelR2 * load(bq + j) ? live : zero;
           // One root serves both kernels: with soft = d2 + soft2, d2 / sqrt(soft) is the distance
           // to within soft2 / (2 d2) relative (5e-5 at one spacing), and s2 / soft^1.5 is the
           // softened inverse-square force.
@@ -192,7 +202,7 @@ void Simulation::computeNeighbors() {
           fx += w * load(bdx + j), fy += w * load(bdy + j), fz += w * load(bdz + j), ws += w;
           const Floats q = 1.f - d2 * invFlockR2;
           dens += inFlock * q * q;
-          const Floats inv = inRepel * s2 * invRoot * invRoot * invRoot;
+          const Floats inv = inRepel * load(bq + j) * s2 * invRoot * invRoot * invRoot;
           rx -= inv * ex, ry -= inv * ey, rz -= inv * ez;
           nearest2 = live > zero && d2 < nearest2 ? d2 : nearest2;
         }

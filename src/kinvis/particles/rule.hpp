@@ -16,7 +16,7 @@ namespace kinvis {
 struct NeighborSums {
   std::vector<float> fx, fy, fz;  ///< sum of w_j * d_j, w_j = 1 - r_ij / R_flock (Eq. 3's F, unnormalized)
   std::vector<float> wsum;        ///< sum of w_j (flocking weights)
-  std::vector<float> rx, ry, rz;  ///< sum of -s^2 (p_j - p_i) / r_ij^3 over r_ij < R_repel (s = spacing)
+  std::vector<float> rx, ry, rz;  ///< sum of -s^2 q_j (p_j - p_i) / r_ij^3 over r_ij < R_repel (s = spacing, q_j the charge: 1 unless density.curvature > 0)
   std::vector<float> density;     ///< sum of (1 - r^2/R^2)^2 over neighbours within R_flock, self excluded
   std::vector<float> nearest;     ///< distance to the nearest surface neighbour (inf if none)
 
@@ -37,6 +37,11 @@ struct RuleContext {
   float lifetime;         ///< mean lifetime in steps (0 = forever)
   std::vector<uint8_t>& respawn;  ///< set to 1 to respawn a slot at the end of the step
   const std::function<float(const Vec3f&)>& removalWeight;  ///< may be empty (= 1)
+  /// Median |k1| over the domain by area (Simulation::typicalCurvature); 0 when not measured.
+  float typicalCurvature = 0;
+  /// Area mean of 1 / (density rule's curvature weight): removal is scaled by weight x this, so a
+  /// particle at its curvature-weighted target density is removed at `rate` (1 when off).
+  float curvatureNorm = 1;
 };
 
 /// Sets slot i's direction to d projected on the tangent plane of normal n, unit length; keeps

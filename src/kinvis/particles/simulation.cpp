@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/particles/rules/rules.hpp"
 
 namespace kinvis {
 
@@ -95,6 +96,77 @@ void Simulation::indexSites() {
   }
   siteCellStart_.push_back(uint32_t(keyed.size()));
   sites_ = std::move(sorted);
+  siteCurvature_.clear();  // sampled again on first use
+  curvatureStrength_ = -1;
+}
+
+const std::vector<float>& Simulation::siteCurvatures() {
+  if (!siteCurvature_.empty() || sites_.empty()) return siteCurvature_;
+  // In chunks, so a large budget's millions of sites need no second particle set of that size.
+  siteCurvature_.resize(sites_.size());
+  constexpr size_t kChunk = 65536;
+  ParticleSet probe;
+  LocalFrames frames;
+  for (size_t first = 0; first < sites_.size(); first += kChunk) {
+    const size_t count = std::min(kChunk, sites_.size() - first);
+    probe.resize(count);
+    for (size_t k = 0; k < count; ++k) {
+      Rng rng(options_.seed, first + k, 0xc0a7);
+      domain_->place(probe, k, sites_[first + k], rng);
+    }
+    domain_->sampleFrames(probe, frames);
+    for (size_t k = 0; k < count; ++k) {
+      const float k1 = std::abs(frames.k1[k]);
+      siteCurvature_[first + k] = std::isfinite(k1) ? k1 : 0.f;
+    }
+  }
+  std::vector<float> sorted = siteCurvature_;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  typicalCurvature_ = sorted[sorted.size() / 2];
+  return siteCurvature_;
+}
+
+float Simulation::typicalCurvature() {
+  siteCurvatures();
+  return typicalCurvature_;
+}
+
+void Simulation::updateCurvatureWeights() {
+  const auto* density = dynamic_cast<const DensityRule*>(rule("density"));
+  const float strength = density && density->enabled ? density->curvature : 0.f;
+  if (!(strength > 0)) {
+    curvatureStrength_ = 0;
+    curvatureNorm_ = 1;
+    cellCurvatureShare_.clear();
+    charge_.clear();
+    return;
+  }
+  if (strength != curvatureStrength_) {
+    // Each cell's share of the budget: its area (sites) over the weight, so the steady state has
+    // density proportional to 1 / weight; the norm is the area mean of 1 / weight.
+    const std::vector<float>& k1 = siteCurvatures();
+    const size_t cells = siteCellKey_.size();
+    cellCurvatureShare_.assign(cells, 0.0);
+    double sum = 0;
+    for (size_t c = 0; c < cells; ++c) {
+      for (uint32_t k = siteCellStart_[c]; k < siteCellStart_[c + 1]; ++k)
+        cellCurvatureShare_[c] += 1.0 / density->curvatureWeight(k1[k], typicalCurvature_);
+      sum += cellCurvatureShare_[c];
+    }
+    curvatureNorm_ = sites_.empty() ? 1.f : float(sum / double(sites_.size()));
+    curvatureStrength_ = strength;
+  }
+  // Repulsion charges in proportion to the weight (the area each particle should cover): with
+  // density ~ 1 / weight the charge density is even, so repulsion does not push particles back
+  // into the curved regions the weights empty. A charge also widens the particle's repulsion
+  // radius by its square root (its target spacing), capped so the radius stays within one grid
+  // cell, where the neighbour pass looks.
+  const float cell = std::max(options_.flockRadius, options_.repelRadius) / options_.repelRadius;
+  const float maxCharge = cell * cell;
+  const size_t n = particles_.size();
+  charge_.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    charge_[i] = std::min(maxCharge, density->curvatureWeight(frames_.k1[i], typicalCurvature_) * curvatureNorm_);
 }
 
 Rule* Simulation::rule(const std::string& name) {
@@ -124,6 +196,7 @@ void Simulation::bin() {
 void Simulation::refresh() {
   bin();
   domain_->sampleFrames(particles_, frames_);
+  updateCurvatureWeights();
   computeNeighbors();
 }
 
@@ -140,7 +213,8 @@ void Simulation::step() {
   std::fill(respawn_.begin(), respawn_.end(), uint8_t(0));
   RuleContext context{particles_, frames_,           sums_,    *domain_, spacing_,
                       step_,      options_.seed,     expectedDensity(), options_.lifetime,
-                      respawn_,   removalWeight_};
+                      respawn_,   removalWeight_,    curvatureStrength_ > 0 ? typicalCurvature_ : 0.f,
+                      curvatureNorm_};
   for (auto& r : rules_)
     if (r->enabled) r->apply(context);
   domain_->advance(particles_, speed_);
@@ -156,12 +230,14 @@ void Simulation::respawnMarked() {
   if (marked.empty()) return;
 
   // Sec. IV-D: reborn where the density was lowest in the previous step. The grid still holds
-  // that step's counts; a cell's deficit is its share of the budget (by area) minus its count.
+  // that step's counts; a cell's deficit is its share of the budget (by area, over the density
+  // rule's curvature weight when that is on) minus its count.
   const size_t cells = siteCellKey_.size();
+  const bool curved = curvatureStrength_ > 0 && cellCurvatureShare_.size() == cells;
   std::vector<double> share(cells);
   double shareSum = 0;
   for (size_t c = 0; c < cells; ++c) {
-    const double sites = siteCellStart_[c + 1] - siteCellStart_[c];
+    const double sites = curved ? cellCurvatureShare_[c] : siteCellStart_[c + 1] - siteCellStart_[c];
     const double weight = spawnWeight_ ? std::max(0.f, spawnWeight_(sites_[siteCellStart_[c]].position)) : 1.0;
     shareSum += share[c] = sites * weight;
   }

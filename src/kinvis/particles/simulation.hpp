@@ -86,6 +86,13 @@ class Simulation {
   static size_t spawnSiteCount(size_t particles);
   /// Particles respawned by density control or lifetime over the whole run.
   uint64_t respawnCount() const { return respawns_; }
+  /// The spawn sites (uniform by area over the domain), sorted by grid cell.
+  const std::vector<SpawnSite>& spawnSites() const { return sites_; }
+  /// |k1| at each spawn site (the same order), sampled on first use after a domain change.
+  const std::vector<float>& siteCurvatures();
+  /// The median |k1| over the domain by area (from the spawn sites): the unit of the density
+  /// rule's curvature factor.
+  float typicalCurvature();
 
   /// Extra removal weight per particle for density control (e.g. 0 inside the view, large
   /// outside; Sec. IV-D's visibility factor). Called with the world position; empty = 1.
@@ -100,6 +107,7 @@ class Simulation {
   void respawnMarked();
   void indexSites();
   void configureGrid();
+  void updateCurvatureWeights();
   float drawLifetime(Rng& rng) const;
 
   std::shared_ptr<const Domain> domain_;
@@ -117,6 +125,13 @@ class Simulation {
   std::vector<uint32_t> siteCellStart_;   // sites of cell c: [start[c], start[c+1])
   std::vector<uint32_t> siteCellCount_;   // particles in each cell that has sites (scratch)
   std::vector<uint32_t> order_;
+  // Sec. IV-D's curvature factor: |k1| per site, its median, and, for the density rule's current
+  // strength (cached; < 0 = not computed), each site cell's sum of 1 / weight, the area mean of
+  // 1 / weight, and the repulsion charge of each slot (empty = all 1).
+  std::vector<float> siteCurvature_;
+  float typicalCurvature_ = 0, curvatureStrength_ = -1, curvatureNorm_ = 1;
+  std::vector<double> cellCurvatureShare_;
+  std::vector<float> charge_;
   std::function<float(const Vec3f&)> removalWeight_, spawnWeight_;
   float spacing_ = 0, speed_ = 0;
   uint64_t step_ = 0, respawns_ = 0;

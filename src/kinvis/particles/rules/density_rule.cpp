@@ -16,7 +16,7 @@ void DensityRule::apply(RuleContext& ctx) {
       continue;
     }
     float weight = std::pow(ctx.neighbors.density[i] * invExpected, exponent);
-    if (curvature > 0) weight *= 1 + curvature * std::abs(ctx.frames.k1[i]) * ctx.spacing;
+    if (curvature > 0) weight *= curvatureWeight(ctx.frames.k1[i], ctx.typicalCurvature) * ctx.curvatureNorm;
     if (ctx.removalWeight) weight *= ctx.removalWeight(p.position(i));
     // One draw per particle and step, keyed by its id: independent of slot order and threads.
     Rng rng(ctx.seed, p.id[i], ctx.step * 2 + 1);
@@ -26,7 +26,7 @@ void DensityRule::apply(RuleContext& ctx) {
 
 std::vector<RuleParam> DensityRule::params() {
   return {{"rate", &rate, 0, 0.1f, "removal probability per step at the mean density"},
-          {"curvature", &curvature, 0, 10, "extra removal per unit of |k1| x spacing"},
+          {"curvature", &curvature, 0, 4, "density counted (1 + |k1| / median |k1|)^this times: fewer particles where curved"},
           {"exponent", &exponent, 0.5f, 4, "removal grows as (density / mean)^exponent"}};
 }
 

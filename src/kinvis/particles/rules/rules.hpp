@@ -1,5 +1,7 @@
 #pragma once
 // The rules of Sec. IV, one class per file in this directory.
+#include <cmath>
+
 #include "kinvis/particles/rule.hpp"
 
 namespace kinvis {
@@ -50,13 +52,22 @@ class RepelRule final : public Rule {
 /// Sec. IV-D, density control by lifetimes: each step a particle is removed with probability
 /// proportional to its local density (scaled by curvature magnitude and the caller's visibility
 /// weight), or when its lifetime ends; removed particles are reborn where the density was lowest.
+/// With `curvature` > 0 the density of a particle is counted `curvatureWeight` times, and the
+/// Simulation fills the surface towards the same weights (a share of the budget proportional to
+/// area / weight, and repulsion charges proportional to the weight), so high |k1| holds fewer
+/// particles: the paper's "further prune" (docs/particles.md).
 class DensityRule final : public Rule {
  public:
   std::string name() const override { return "density"; }
   void apply(RuleContext& context) override;
   std::vector<RuleParam> params() override;
+  /// (1 + |k1| / typical)^curvature: how many times a particle's density counts at curvature k1
+  /// (`typical` = the domain's median |k1|; 1 when that is 0 or the factor is off).
+  float curvatureWeight(float k1, float typical) const {
+    return curvature > 0 && typical > 0 ? std::pow(1.f + std::abs(k1) / typical, curvature) : 1.f;
+  }
   float rate = 0.004f;      ///< removal probability per step at the mean density
-  float curvature = 0.0f;   ///< extra weight per unit of |k1| x spacing (0 = off)
+  float curvature = 0.0f;   ///< exponent of the curvature weight (0 = off; 2 = the documented strength)
   float exponent = 1.0f;    ///< removal ~ (density / mean)^exponent; 1 = proportional (the paper)
 };
 
