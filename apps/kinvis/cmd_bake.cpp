@@ -190,7 +190,9 @@ void runBake(BakeCli cli) {
   manifest.info["loop"] = {{"frames", loop.frames}, {"steps_per_frame", loop.stepsPerFrame},
                            {"fps", cli.fps}, {"particles_per_frame", double(loop.samples.size()) / loop.frames},
                            {"particles", loop.particleCount}, {"budget", sim->particles().size()},
-                           {"lifetime_steps", cli.sim.lifetime}, {"load_and_simulate_seconds", simSeconds}};
+                           {"lifetime_steps", cli.sim.lifetime}, {"load_and_simulate_seconds", simSeconds},
+                           {"direction_consistency",
+                            loopDirectionConsistency(loop, sim->options().flockRadius * sim->spacing())}};
   const Box3 box = input.domain->bounds();
   manifest.info["bounds"] = {{box.lo.x(), box.lo.y(), box.lo.z()}, {box.hi.x(), box.hi.y(), box.hi.z()}};
   if (const auto* surface = dynamic_cast<const SurfaceDomain*>(input.domain.get())) {

@@ -10,6 +10,8 @@
 
 #include "kinvis/bake/loop.hpp"
 #include "kinvis/data/builtin_meshes.hpp"
+#include "kinvis/core/rng.hpp"
+#include "kinvis/particles/metrics.hpp"
 #include "kinvis/particles/surface_domain.hpp"
 
 namespace kinvis {
@@ -88,6 +90,55 @@ TEST(Loop, RejectsLifetimesLongerThanTheLoop) {
   sim.lifetime = 0;  // immortal particles cannot loop
   Simulation forever(domain, sim);
   EXPECT_THROW(recordLoop(forever, options), std::invalid_argument);
+}
+
+TEST(Loop, BakedTracksAreAsCoherentAsTheLiveSimulation) {
+  // Loop lifetimes must fit in the loop, so every baked particle is young. Born in a random
+  // direction, the tracks were incoherent (0.26 here against 0.78 live; issue 15). Newborns now
+  // take the local flow at the least crowded of a few sites, so the default 64-frame loop is
+  // within 0.05 of the live simulation of the same scene over the same steps.
+  static auto domain = std::make_shared<SurfaceDomain>(makeBuiltinMesh(parseBuiltinSpec("builtin:sphere")));
+  for (uint64_t seed : {1, 2}) {
+    SCOPED_TRACE(seed);
+    LoopOptions options;  // the bake's defaults: 64 frames, 1 step per frame, 200 warm-up steps
+    SimulationOptions sim;
+    sim.particles = 3000;
+    sim.seed = seed;
+    sim.lifetime = maxLoopLifetime(options);
+    Simulation baked(domain, sim);
+    const LoopedSequence loop = recordLoop(baked, options);
+    const double bakedConsistency = loopDirectionConsistency(loop, sim.flockRadius * baked.spacing());
+
+    sim.lifetime = SimulationOptions{}.lifetime;
+    Simulation live(domain, sim);
+    for (int s = 0; s < options.warmupSteps; ++s) live.step();
+    double liveConsistency = 0;
+    int snapshots = 0;
+    for (int s = 0; s < 2 * options.frames; ++s) {  // one snapshot is noisy: flocks merge and part
+      live.step();
+      if (s % 8 == 7) liveConsistency += measure(live).directionConsistency, ++snapshots;
+    }
+    liveConsistency /= snapshots;
+    EXPECT_GT(liveConsistency, 0.7);
+    EXPECT_NEAR(bakedConsistency, liveConsistency, 0.05);
+  }
+}
+
+TEST(Loop, DirectionConsistencyOfAFrame) {
+  // One flow: 1; random directions: about 0; opposite normals are not neighbours.
+  LoopedSequence loop;
+  loop.frames = 1;
+  Rng rng(7, 0);
+  for (int i = 0; i < 2000; ++i) {
+    const float x = rng.uniform(), y = rng.uniform();
+    const float a = 6.2831853f * rng.uniform();
+    loop.samples.push_back({x, y, 0, 1, 0, 0, 0, 0, 1, -1, 0, 0, 0, uint32_t(i), 0});
+    loop.samples.push_back({x, y, 0.001f, std::cos(a), std::sin(a), 0, 0, 0, -1, -1, 0, 0, 0, uint32_t(5000 + i), 0});
+  }
+  loop.frameStart = {0, uint32_t(loop.samples.size())};
+  // Half the samples (normal +z) all head +x; the other half (normal -z) are random.
+  const double c = loopDirectionConsistency(loop, 0, 0.05f);
+  EXPECT_NEAR(c, 0.5, 0.05);
 }
 
 TEST(LevelRank, LevelsNestAndHaveTheirDensity) {

@@ -80,6 +80,33 @@ std::vector<float> finalState(int threads, uint64_t seed) {
   return out;
 }
 
+TEST(Simulation, NewbornsTakeTheLocalFlow) {
+  // Sec. IV-C from the first frame: a reborn particle heads with the flock around its birthplace
+  // (it used to start in a random direction: about 0 here).
+  auto sim = makeSim("builtin:sphere", 3000, {"flock", "repel", "density"}, 1, SimulationOptions{.lifetime = 30});
+  runFor(*sim, 150);
+  const ParticleSet& p = sim->particles();
+  const NeighborSums& s = sim->neighbors();
+  double sum = 0;
+  int newborns = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3f f(s.fx[i], s.fy[i], s.fz[i]);
+    if (p.age[i] > 1 || !(f.norm() > 0)) continue;
+    sum += p.direction(i).dot(f.normalized());
+    ++newborns;
+  }
+  ASSERT_GT(newborns, 50);
+  EXPECT_GT(sum / newborns, 0.8);
+}
+
+TEST(Simulation, NewbornsLandAwayFromTheirNeighbours) {
+  // Reborn at the least crowded of a few sites in a cell short of particles: short lives (many
+  // births) keep the spacing about as even as long ones.
+  auto shortLived = makeSim("builtin:sphere", 3000, {"pcd", "flock", "repel", "density"}, 1,
+                            SimulationOptions{.lifetime = 40});
+  EXPECT_LT(runFor(*shortLived, 300).nnDistanceCv, 0.27);  // 0.30 when any site of the cell would do
+}
+
 TEST(Simulation, SameSeedGivesIdenticalResultsOnOneAndTwoThreads) {
   const auto one = finalState(1, 7), two = finalState(2, 7);
   EXPECT_EQ(one, two);

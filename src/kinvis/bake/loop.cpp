@@ -14,6 +14,51 @@ float maxLoopLifetime(const LoopOptions& options) {
   return float(std::max(options.frames - 2, 0) * options.stepsPerFrame) / 1.5f;
 }
 
+double loopDirectionConsistency(const LoopedSequence& loop, int f, float radius) {
+  const LoopSample* s = loop.frame(f);
+  const size_t n = loop.frameSize(f);
+  if (n < 2 || !(radius > 0)) return 0;
+  // Samples sorted by a grid cell of edge `radius`; each sample looks in the 27 cells around it.
+  const float inv = 1.f / radius;
+  auto cellOf = [&](float x) { return int64_t(std::floor(x * inv)); };
+  auto keyOf = [](int64_t x, int64_t y, int64_t z) {
+    return (uint64_t(x + (1 << 20)) << 42) | (uint64_t(y + (1 << 20)) << 21) | uint64_t(z + (1 << 20));
+  };
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  for (size_t i = 0; i < n; ++i) keyed[i] = {keyOf(cellOf(s[i].x), cellOf(s[i].y), cellOf(s[i].z)), uint32_t(i)};
+  std::sort(keyed.begin(), keyed.end());
+  double sum = 0;
+  size_t counted = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3f p(s[i].x, s[i].y, s[i].z), d(s[i].dx, s[i].dy, s[i].dz), normal(s[i].nx, s[i].ny, s[i].nz);
+    const int64_t cx = cellOf(p.x()), cy = cellOf(p.y()), cz = cellOf(p.z());
+    Vec3f flock = Vec3f::Zero();
+    for (int64_t dz = -1; dz <= 1; ++dz)
+      for (int64_t dy = -1; dy <= 1; ++dy)
+        for (int64_t dx = -1; dx <= 1; ++dx) {
+          const uint64_t key = keyOf(cx + dx, cy + dy, cz + dz);
+          auto it = std::lower_bound(keyed.begin(), keyed.end(), std::make_pair(key, uint32_t(0)));
+          for (; it != keyed.end() && it->first == key; ++it) {
+            const LoopSample& o = s[it->second];
+            if (it->second == i || normal.dot(Vec3f(o.nx, o.ny, o.nz)) <= 0) continue;
+            const float r = (Vec3f(o.x, o.y, o.z) - p).norm();
+            if (r < radius) flock += (1.f - r / radius) * Vec3f(o.dx, o.dy, o.dz);
+          }
+        }
+    const float len = flock.norm();
+    if (!(len > 0)) continue;
+    sum += d.dot(flock) / len;
+    ++counted;
+  }
+  return counted ? sum / double(counted) : 0;
+}
+
+double loopDirectionConsistency(const LoopedSequence& loop, float radius) {
+  double sum = 0;
+  for (int f = 0; f < loop.frames; ++f) sum += loopDirectionConsistency(loop, f, radius);
+  return loop.frames > 0 ? sum / loop.frames : 0;
+}
+
 float levelRank(uint32_t id) {
   // A 32-bit integer hash (splitmix-style finaliser): ids are consecutive, ranks must not be.
   uint32_t h = id + 0x9e3779b9u;

@@ -65,6 +65,14 @@ struct LoopTransition {
 /// Compares loop frame f with the next (wrapping at the end).
 LoopTransition loopTransition(const LoopedSequence& loop, int f);
 
+/// Direction consistency (DESIGN.md, as SimulationMetrics::directionConsistency) of loop frame f:
+/// the mean of d . F / |F| over its samples, F = sum (1 - r / radius) d_j over the other samples
+/// within `radius` (world units; the simulation's flocking radius) whose normals agree in sign.
+/// Random directions: 0; one flow: 1.
+double loopDirectionConsistency(const LoopedSequence& loop, int f, float radius);
+/// The mean of loopDirectionConsistency over every frame of the loop.
+double loopDirectionConsistency(const LoopedSequence& loop, float radius);
+
 /// Rank of a particle in [0, 1) from its id: density level l keeps ranks below levelDensity(l),
 /// so each level's particles are a subset of the previous level's (Praun et al.'s nesting).
 float levelRank(uint32_t id);

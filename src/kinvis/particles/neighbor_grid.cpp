@@ -40,6 +40,24 @@ void NeighborGrid::countsAt(const std::vector<uint64_t>& sortedKeys, std::vector
   }
 }
 
+std::array<NeighborGrid::Row, 9> NeighborGrid::rowsAround(float x, float y, float z) const {
+  std::array<Row, 9> rows{};
+  const uint64_t key = keyOf(x, y, z);
+  const int64_t ix = axisOf(key, 0), iy = axisOf(key, 1), iz = axisOf(key, 2);
+  int r = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy, ++r) {
+      const int64_t ry = iy + dy, rz = iz + dz;
+      if (ry < 0 || ry > kAxisMax || rz < 0 || rz > kAxisMax) continue;
+      const uint64_t lo = packBiased(std::max<int64_t>(ix - 1, 0), ry, rz);
+      const uint64_t hi = packBiased(std::min(ix + 1, kAxisMax), ry, rz);
+      const auto first = std::lower_bound(cellKey_.begin(), cellKey_.end(), lo);
+      const auto last = std::upper_bound(first, cellKey_.end(), hi);
+      rows[r] = {uint32_t(first - cellKey_.begin()), uint32_t(last - cellKey_.begin())};
+    }
+  return rows;
+}
+
 void NeighborGrid::build(const float* x, const float* y, const float* z, size_t n,
                          std::vector<uint32_t>& order) {
   cellKey_.clear();

@@ -34,6 +34,9 @@ class NeighborGrid {
   /// The occupied cells of the 3x3x3 block around c, as its 9 x-rows (c's own row included).
   /// The slots of a row are one span: [cellBegin(first), cellBegin(last)).
   const std::array<Row, 9>& neighborRows(size_t c) const { return rows_[c]; }
+  /// The occupied cells of the 3x3x3 block around any point (its cell may be empty), as 9 x-rows
+  /// like neighborRows: the slots of a row are [cellBegin(first), cellBegin(last)).
+  std::array<Row, 9> rowsAround(float x, float y, float z) const;
   /// Cell edge length, world units.
   float cellSize() const { return cellSize_; }
   /// Key of the cell containing point p (for lookups of other grids on the same geometry).

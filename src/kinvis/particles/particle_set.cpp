@@ -34,6 +34,7 @@ void ParticleSet::permute(const std::vector<uint32_t>& order) {
 void LocalFrames::resize(size_t n) {
   for (auto* a : {&nx, &ny, &nz, &cx, &cy, &cz, &anisotropy, &k1, &k2, &gradientMagnitude})
     a->resize(n, 0.f);
+  for (auto* a : {&gx, &gy, &gz, &guide}) a->resize(wantGuide ? n : 0, 0.f);
 }
 
 }  // namespace kinvis

@@ -46,6 +46,12 @@ struct LocalFrames {
   std::vector<float> anisotropy;  ///< (|k1| - |k2|) / (|k1| + |k2|), the PCD confidence c_m in [0,1]
   std::vector<float> k1, k2;      ///< principal curvatures, 1/world units, |k1| >= |k2|
   std::vector<float> gradientMagnitude;  ///< volume: |grad f|; surface: 1
+  /// Filled only when `wantGuide` is set before sampling (pcd.fill > 0): the smooth line field
+  /// that agrees with the first principal direction where defined and fills umbilic and flat
+  /// regions (mesh/line_field.hpp; volumes: the principal direction itself), and its coherence.
+  bool wantGuide = false;
+  std::vector<float> gx, gy, gz;  ///< unit guide direction (sign arbitrary), tangent
+  std::vector<float> guide;       ///< its coherence in [0, 1] (0: no guidance)
 
   /// Resizes every array to n entries.
   void resize(size_t n);
@@ -53,6 +59,8 @@ struct LocalFrames {
   Vec3f normal(size_t i) const { return {nx[i], ny[i], nz[i]}; }
   /// First principal direction at slot i.
   Vec3f pcd(size_t i) const { return {cx[i], cy[i], cz[i]}; }
+  /// Guide direction at slot i (wantGuide).
+  Vec3f guideDirection(size_t i) const { return {gx[i], gy[i], gz[i]}; }
 };
 
 }  // namespace kinvis

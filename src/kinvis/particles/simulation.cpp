@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "kinvis/core/error.hpp"
@@ -195,12 +196,16 @@ void Simulation::bin() {
 
 void Simulation::refresh() {
   bin();
-  domain_->sampleFrames(particles_, frames_);
+  refreshFrames();
   updateCurvatureWeights();
   computeNeighbors();
 }
 
-void Simulation::refreshFrames() { domain_->sampleFrames(particles_, frames_); }
+void Simulation::refreshFrames() {
+  const auto* pcd = dynamic_cast<const PcdRule*>(rule("pcd"));
+  frames_.wantGuide = pcd && pcd->enabled && pcd->fill > 0;  // the filling line field, if asked
+  domain_->sampleFrames(particles_, frames_);
+}
 
 float Simulation::expectedDensity() const {
   // Integral of (1 - r^2/R^2)^2 over a disc of radius R at 1/spacing^2 particles per area.
@@ -249,23 +254,92 @@ void Simulation::respawnMarked() {
     total += std::max(0.0, perShare * share[c] - siteCellCount_[c]);
     cumulative[c] = total;
   }
+  // Within the cell, the best of a few sites: the one furthest from the surviving particles
+  // (Mitchell's best candidate), so a newborn does not land on top of a neighbour, whose
+  // repulsion would then turn both away from the flow.
+  auto clearance = [&](const Vec3f& q) {
+    float nearest2 = std::numeric_limits<float>::infinity();
+    for (const NeighborGrid::Row& row : grid_.rowsAround(q.x(), q.y(), q.z()))
+      for (uint32_t j = grid_.cellBegin(row.first); j < grid_.cellBegin(row.last); ++j)
+        if (!respawn_[j]) nearest2 = std::min(nearest2, (particles_.position(j) - q).squaredNorm());
+    return nearest2;
+  };
+  constexpr int kCandidates = 8;
   Rng rng(options_.seed, step_, 0x4e5b);
   for (uint32_t i : marked) {
-    size_t site;
+    size_t site = 0;
+    size_t first = 0, count = sites_.size();  // no cell short of its share: anywhere by area
     if (total > 0) {
       const double target = rng.uniformDouble() * total;
       const size_t c = std::min<size_t>(
           std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin(), cells - 1);
-      site = siteCellStart_[c] + rng.below(siteCellStart_[c + 1] - siteCellStart_[c]);
-    } else {  // no cell short of its share: anywhere by area
-      site = rng.below(sites_.size());
+      first = siteCellStart_[c], count = siteCellStart_[c + 1] - siteCellStart_[c];
+    }
+    float best = -1;
+    for (int k = 0; k < kCandidates; ++k) {
+      const size_t candidate = first + rng.below(count);
+      const float d2 = clearance(sites_[candidate].position);
+      if (d2 > best) best = d2, site = candidate;
     }
     domain_->place(particles_, i, sites_[site], rng);
     particles_.id[i] = nextId_++;
     particles_.age[i] = 0;
     particles_.lifetime[i] = drawLifetime(rng);
   }
+  orientNewborns(marked);
   respawns_ += marked.size();
+}
+
+void Simulation::orientNewborns(const std::vector<uint32_t>& born) {
+  // A newborn takes the local flow (Sec. IV-C's flock vector at its birthplace): the weighted
+  // mean direction of the surviving surface neighbours within the flocking radius, so it moves
+  // with the flock from its first step. Where the neighbours' directions cancel or there are
+  // none, it follows the first principal direction (sign from its random draw) where that is
+  // defined, else keeps the random direction. The grid and labels are this step's (positions
+  // moved one step since: well inside the radius).
+  if (born.empty() || grid_.cellCount() == 0) return;
+  ParticleSet fresh;
+  fresh.resize(born.size());
+  for (size_t k = 0; k < born.size(); ++k) {
+    const uint32_t i = born[k];
+    fresh.setPosition(k, particles_.position(i));
+    fresh.setDirection(k, particles_.direction(i));
+    fresh.face[k] = particles_.face[i], fresh.u[k] = particles_.u[i], fresh.v[k] = particles_.v[i];
+    fresh.iso[k] = particles_.iso[i], fresh.id[k] = particles_.id[i];
+    fresh.age[k] = 0, fresh.lifetime[k] = particles_.lifetime[i];
+  }
+  LocalFrames frames;
+  domain_->sampleFrames(fresh, frames);
+  std::vector<uint32_t> labels;
+  domain_->sheetLabels(fresh, grid_.cellSize(), labels);
+  const float radius = options_.flockRadius * spacing_, radius2 = radius * radius;
+  for (size_t k = 0; k < born.size(); ++k) {
+    const Vec3f q = fresh.position(k), normal = frames.normal(k);
+    Vec3f flock = Vec3f::Zero();
+    float weights = 0;
+    for (const NeighborGrid::Row& row : grid_.rowsAround(q.x(), q.y(), q.z()))
+      for (uint32_t j = grid_.cellBegin(row.first); j < grid_.cellBegin(row.last); ++j) {
+        if (respawn_[j]) continue;  // reborn this step: no flow of its own yet
+        const Vec3f e = particles_.position(j) - q;
+        const float r2 = e.squaredNorm();
+        if (!(r2 < radius2)) continue;
+        if (labels_[j] != labels[k] && !domain_->sheetsTouch(labels[k], labels_[j])) continue;
+        const float w = 1.f - std::sqrt(r2) / radius;
+        flock += w * particles_.direction(j);
+        weights += w;
+      }
+    flock -= flock.dot(normal) * normal;
+    Vec3f d;
+    if (weights > 0 && flock.norm() > 0.1f * weights) {
+      d = flock;
+    } else if (frames.anisotropy[k] > 0.2f) {
+      d = frames.pcd(k);
+      if (d.dot(fresh.direction(k)) < 0) d = -d;
+    } else {
+      continue;
+    }
+    setTangentDirection(particles_, born[k], d, normal);
+  }
 }
 
 }  // namespace kinvis

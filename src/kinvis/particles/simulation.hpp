@@ -105,6 +105,7 @@ class Simulation {
   void bin();
   void computeNeighbors();
   void respawnMarked();
+  void orientNewborns(const std::vector<uint32_t>& born);
   void indexSites();
   void configureGrid();
   void updateCurvatureWeights();

@@ -99,9 +99,15 @@ void SurfaceDomain::place(ParticleSet& particles, size_t i, const SpawnSite& sit
   particles.setDirection(i, std::cos(angle) * t1 + std::sin(angle) * t2);
 }
 
+const LineField& SurfaceDomain::lineField() const {
+  std::call_once(lineFieldOnce_, [&] { lineField_ = smoothLineField(mesh_, curvature_, flatCurvature_); });
+  return lineField_;
+}
+
 void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) const {
   const size_t n = p.size();
   frames.resize(n);
+  const LineField* field = frames.wantGuide ? &lineField() : nullptr;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (size_t i = 0; i < n; ++i) {
     const auto& t = mesh_.triangles[p.face[i]];
@@ -120,6 +126,17 @@ void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) cons
     frames.k1[i] = pf.k1, frames.k2[i] = pf.k2;
     frames.anisotropy[i] = pf.anisotropy;
     frames.gradientMagnitude[i] = 1.f;
+    if (field) {
+      std::array<float, 6> x{};
+      float weight = 0;
+      for (int k = 0; k < 3; ++k) {
+        for (int c = 0; c < 6; ++c) x[c] += w[k] * field->tensor[t[k]][c];
+        weight += w[k] * field->weight[t[k]];
+      }
+      const LineDirection g = lineDirection(x, weight, normal);
+      frames.gx[i] = g.direction.x(), frames.gy[i] = g.direction.y(), frames.gz[i] = g.direction.z();
+      frames.guide[i] = g.coherence;
+    }
   }
 }
 

@@ -4,9 +4,11 @@
 // boundary and non-manifold edges reflect it. Curvature is a per-vertex tensor, interpolated
 // inside a triangle (so the first principal direction is never averaged with a flipped sign).
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "kinvis/mesh/curvature.hpp"
+#include "kinvis/mesh/line_field.hpp"
 #include "kinvis/mesh/topology.hpp"
 #include "kinvis/mesh/tri_mesh.hpp"
 #include "kinvis/particles/domain.hpp"
@@ -52,6 +54,8 @@ class SurfaceDomain final : public Domain {
   const MeshTopology& topology() const { return topology_; }
   /// Per-vertex curvature.
   const VertexCurvature& curvature() const { return curvature_; }
+  /// The smooth line field that fills umbilic and flat regions (solved on first use).
+  const LineField& lineField() const;
 
  private:
   void init();
@@ -68,6 +72,9 @@ class SurfaceDomain final : public Domain {
   // Per vertex, float copies for the particle loop: tensor (xx, xy, xz, yy, yz, zz), normal.
   std::vector<std::array<float, 6>> tensor_;
   std::vector<Vec3f> vertexNormal_;
+
+  mutable std::once_flag lineFieldOnce_;
+  mutable LineField lineField_;
 
   // Geodesic patches for the surface-neighbour test, rebuilt when the radius changes.
   mutable float patchRadius_ = -1;

@@ -256,6 +256,10 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
       frames.gradientMagnitude[i] = fr.gradientMagnitude;
     }
   }
+  if (frames.wantGuide)  // no fill on level sets yet: the guide is the principal direction
+    for (size_t i = 0; i < n; ++i)
+      frames.gx[i] = frames.cx[i], frames.gy[i] = frames.cy[i], frames.gz[i] = frames.cz[i],
+      frames.guide[i] = frames.anisotropy[i];
 }
 
 void VolumeDomain::advance(ParticleSet& particles, float distance) const {

@@ -7,13 +7,17 @@
 namespace kinvis {
 
 /// Sec. IV-B, Eq. 2: D <- (1 - k c_m) D + k c_m C, C the first principal direction with its sign
-/// chosen to agree with D, c_m the confidence (anisotropy) at the particle.
+/// chosen to agree with D, c_m the confidence (anisotropy) at the particle. With `fill` > 0
+/// (beyond the paper, its Sec. IX limitation) the rest of the weight, k (1 - c_m) fill g_c, goes
+/// to G, the smooth line field that agrees with C where it is defined and fills umbilic and flat
+/// regions (mesh/line_field.hpp), g_c its coherence there.
 class PcdRule final : public Rule {
  public:
   std::string name() const override { return "pcd"; }
   void apply(RuleContext& context) override;
   std::vector<RuleParam> params() override;
-  float k = 0.15f;  ///< k_c, blend per step in [0, 1]
+  float k = 0.15f;    ///< k_c, blend per step in [0, 1]
+  float fill = 0.0f;  ///< weight of the filling line field where c_m is low, [0, 1] (0 = off)
 };
 
 /// Sec. IV-C, Eq. 3: D <- (1 - k) D + k F, F the distance-weighted mean direction of the
