@@ -2,6 +2,7 @@
 // (torus) exactly on the analytic surface with known curvature.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -57,6 +58,38 @@ TEST(BuiltinSphere, ResolutionAndAmplitude) {
   EXPECT_EQ(m.faceCount(), 20 * 16);
   expectClosed(m, 2);
   for (const Vec3f& p : m.positions) EXPECT_NEAR(p.norm(), 1.f, 1e-6);
+}
+
+TEST(BuiltinEllipsoid, ClosedOutwardOnTheEllipsoid) {
+  const TriMesh m = make("builtin:ellipsoid?a=1.2&b=0.8&c=0.5&n=20");
+  EXPECT_EQ(m.faceCount(), 20 * 20 * 20);
+  expectClosed(m, 2);
+  for (const Vec3f& p : m.positions) {
+    const double q = std::pow(p.x() / 1.2, 2) + std::pow(p.y() / 0.8, 2) + std::pow(p.z() / 0.5, 2);
+    ASSERT_NEAR(q, 1.0, 1e-5);
+  }
+  // Outward: each face normal agrees with the ellipsoid's gradient at its centroid.
+  for (int32_t f = 0; f < m.faceCount(); ++f) {
+    const Vec3d c = centroid(m, f);
+    const Vec3d grad(c.x() / 1.44, c.y() / 0.64, c.z() / 0.25);
+    ASSERT_GT(m.faceNormal(f).cast<double>().dot(grad.normalized()), 0.9) << "face " << f;
+  }
+}
+
+TEST(BuiltinCapsule, ClosedOutwardWithTheCapsuleArea) {
+  const double r = 0.5, h = 1.0;
+  const TriMesh m = make("builtin:capsule?r=0.5&h=1&n=96");
+  expectClosed(m, 2);
+  EXPECT_NEAR(m.area() / (4 * kPi * r * r + 2 * kPi * r * h), 1.0, 0.01);
+  for (const Vec3f& p : m.positions) {  // distance r from the axis segment
+    const double z = std::clamp(double(p.z()), -h / 2, h / 2);
+    ASSERT_NEAR((p.cast<double>() - Vec3d(0, 0, z)).norm(), r, 1e-5);
+  }
+  for (int32_t f = 0; f < m.faceCount(); ++f) {
+    const Vec3d c = centroid(m, f);
+    const Vec3d out = c - Vec3d(0, 0, std::clamp(c.z(), -h / 2, h / 2));
+    ASSERT_GT(m.faceNormal(f).cast<double>().dot(out.normalized()), 0.9) << "face " << f;
+  }
 }
 
 TEST(BuiltinTorus, AreaMatchesAndClosedGenusOne) {

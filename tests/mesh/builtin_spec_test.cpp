@@ -97,7 +97,7 @@ TEST(BuiltinSpec, BuiltinMeshesRejectUnknownKeysAndNames) {
     inputErrorOf([&] { makeBuiltinMesh(parseBuiltinSpec("builtin:" + name + "?bogus=1")); });
   }
   EXPECT_FALSE(isBuiltinMeshName("teapot"));
-  EXPECT_NE(inputErrorOf([] { makeBuiltinMesh(parseBuiltinSpec("builtin:teapot")); }).find("sphere, torus"),
+  EXPECT_NE(inputErrorOf([] { makeBuiltinMesh(parseBuiltinSpec("builtin:teapot")); }).find("sphere, ellipsoid, capsule, torus"),
             std::string::npos);
   inputErrorOf([] { makeBuiltinMesh(parseBuiltinSpec("builtin:torus?R=1&r=1")); });
   inputErrorOf([] { makeBuiltinMesh(parseBuiltinSpec("builtin:torus?jitter=2")); });

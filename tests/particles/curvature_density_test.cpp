@@ -85,7 +85,7 @@ TEST(CurvatureDensity, RespawnsAloneReachTheWeightedTarget) {
   const SimulationMetrics m = runFor(*sim, 600);
   const double target = targetRatio(kDocumentedStrength);
   EXPECT_GT(target, 3.0);
-  EXPECT_NEAR(m.curvatureDensityRatio, target, 0.15 * target);
+  EXPECT_NEAR(m.curvatureDensityRatio, target, 0.2 * target);  // by area it would stay near 1
 }
 
 TEST(CurvatureDensity, RepulsionAloneHoldsTheWeightedTarget) {

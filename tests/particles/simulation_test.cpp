@@ -104,7 +104,8 @@ TEST(Simulation, NewbornsLandAwayFromTheirNeighbours) {
   // births) keep the spacing about as even as long ones.
   auto shortLived = makeSim("builtin:sphere", 3000, {"pcd", "flock", "repel", "density"}, 1,
                             SimulationOptions{.lifetime = 40});
-  EXPECT_LT(runFor(*shortLived, 300).nnDistanceCv, 0.27);  // 0.30 when any site of the cell would do
+  // 0.39 with the old respawn (any site of the cell, a random direction).
+  EXPECT_LT(runFor(*shortLived, 300).nnDistanceCv, 0.27);
 }
 
 TEST(Simulation, SameSeedGivesIdenticalResultsOnOneAndTwoThreads) {

@@ -21,6 +21,8 @@ double signedVolume(const TriMesh& mesh);
 TriMesh makeSphere(const BuiltinSpec& spec);
 /// The unit geodesic sphere scaled to semi-axes a, b, c along x, y, z: keys a, b, c, n.
 TriMesh makeEllipsoid(const BuiltinSpec& spec);
+/// Sphere-capped cylinder along z (closed; the caps are umbilic everywhere): keys r, h, n.
+TriMesh makeCapsule(const BuiltinSpec& spec);
 /// Torus around the z axis: keys R, r, n, jitter, seed.
 TriMesh makeTorus(const BuiltinSpec& spec);
 /// Open tube along z: keys r, h, n.

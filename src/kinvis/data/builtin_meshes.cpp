@@ -46,8 +46,8 @@ double signedVolume(const TriMesh& mesh) {
 }  // namespace builtin
 
 const std::vector<std::string>& builtinMeshNames() {
-  static const std::vector<std::string> names = {"sphere", "ellipsoid", "torus",      "cylinder",
-                                                 "plane",  "sheets",    "heightfield"};
+  static const std::vector<std::string> names = {"sphere", "ellipsoid", "capsule", "torus",
+                                                 "cylinder", "plane", "sheets", "heightfield"};
   return names;
 }
 
@@ -59,6 +59,7 @@ bool isBuiltinMeshName(const std::string& name) {
 TriMesh makeBuiltinMesh(const BuiltinSpec& spec) {
   if (spec.name == "sphere") return builtin::makeSphere(spec);
   if (spec.name == "ellipsoid") return builtin::makeEllipsoid(spec);
+  if (spec.name == "capsule") return builtin::makeCapsule(spec);
   if (spec.name == "torus") return builtin::makeTorus(spec);
   if (spec.name == "cylinder") return builtin::makeCylinder(spec);
   if (spec.name == "plane") return builtin::makePlane(spec);

@@ -1,12 +1,13 @@
 #pragma once
 // Builtin triangle meshes (no file-format library): the paper's distorted sphere (Sec. VI), an
-// ellipsoid (curvature varying over the surface, four umbilic points), a torus
-// with known curvature, open cylinder, plane, two parallel sheets, and the user-study height
-// field (Sec. VII). Closed shapes are welded, consistently oriented, with outward normals.
+// ellipsoid (curvature varying over the surface, four umbilic points), a capsule (a cylinder with
+// hemispherical, umbilic caps), a torus with known curvature, open cylinder, plane, two parallel
+// sheets, and the user-study height field (Sec. VII). Closed shapes are welded, consistently
+// oriented, with outward normals.
 //
-// Frames (world units): sphere at the origin, radius ~1; ellipsoid at the origin with its semi-axes
-// along x, y, z; torus around the z axis in the xy plane;
-// cylinder along z from -h/2 to h/2; plane, sheets and heightfield over the square
+// Frames (world units): sphere at the origin, radius ~1; ellipsoid at the origin with its
+// semi-axes along x, y, z; capsule and cylinder along z, centred, the cylinder from -h/2 to h/2;
+// torus around the z axis in the xy plane; plane, sheets and heightfield over the square
 // [-size/2, size/2]^2 in xy with normals towards +z.
 #include <string>
 #include <vector>
@@ -17,7 +18,7 @@
 
 namespace kinvis {
 
-/// Names makeBuiltinMesh accepts: sphere, ellipsoid, torus, cylinder, plane, sheets, heightfield.
+/// Names makeBuiltinMesh accepts: sphere, ellipsoid, capsule, torus, cylinder, plane, sheets, heightfield.
 const std::vector<std::string>& builtinMeshNames();
 
 /// True when name is one of builtinMeshNames().
@@ -26,7 +27,8 @@ bool isBuiltinMeshName(const std::string& name);
 /// Builds the builtin mesh spec.name with its parameters; unknown names, unknown keys and
 /// out-of-range values throw InputError. Deterministic for a given spec (seed= where random).
 /// Keys: sphere n=28 (icosahedron frequency, 20 n^2 triangles) seed=1 amp=0.12 bumps=14;
-/// ellipsoid a=1 b=0.7 c=0.45 (semi-axes along x, y, z) n=36;
+/// ellipsoid a=1 b=0.7 c=0.45 (semi-axes along x, y, z) n=36; capsule r=0.5 h=1 (the straight
+/// part's length) n=64;
 /// torus R=1 r=0.4 n=96 (segments around z) jitter=0 seed=1; cylinder r=0.5 h=2 n=64;
 /// plane size=2 n=64; sheets size=2 gap=0.5 n=32; heightfield size=2 n=128 seed=1
 /// peaks=3 valleys=3 height=0.25.

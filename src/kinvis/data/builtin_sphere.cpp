@@ -2,7 +2,9 @@
 // displaced radially by a sum of smooth random bumps, so curvature directions are well defined;
 // and the same geodesic sphere scaled into a triaxial ellipsoid (curvature that varies smoothly
 // over a factor of about ten, four umbilic points).
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "kinvis/data/builtin_mesh_parts.hpp"
 
@@ -94,6 +96,33 @@ TriMesh makeEllipsoid(const BuiltinSpec& spec) {
   // A positive scale of every axis keeps the geodesic sphere's outward orientation.
   TriMesh mesh = geodesicSphere(n);
   for (Vec3f& p : mesh.positions) p = Vec3f(float(a * p.x()), float(b * p.y()), float(c * p.z()));
+  return mesh;
+}
+
+TriMesh makeCapsule(const BuiltinSpec& spec) {
+  spec.rejectUnused({"r", "h", "n"});
+  const double r = spec.getDouble("r", 0.5, 1e-6, 1e6);
+  const double h = spec.getDouble("h", 1.0, 0.0, 1e6);
+  const int n = int(spec.getInt("n", 64, 3, 8192));
+  // A surface of revolution about z whose profile, by arclength s from the bottom pole, is a
+  // quarter circle, a straight side of length h and a quarter circle; rows keep cells square.
+  const double quarter = 0.5 * std::numbers::pi * r, length = 2 * quarter + h;
+  const int rows = int(std::clamp<double>(std::lround(length / (2 * std::numbers::pi * r / n)), 2, 8192));
+  TriMesh mesh = gridMesh(n, rows, true, false, [&](int i, int j) {
+    const double u = 2 * std::numbers::pi * i / n, s = length * j / rows;
+    double rho, z;
+    if (s < quarter) {
+      rho = r * std::sin(s / r), z = -0.5 * h - r * std::cos(s / r);
+    } else if (s <= quarter + h) {
+      rho = r, z = -0.5 * h + (s - quarter);
+    } else {
+      const double a = (s - quarter - h) / r;
+      rho = r * std::cos(a), z = 0.5 * h + r * std::sin(a);
+    }
+    if (j == 0 || j == rows) rho = 0, z = (j == 0 ? -1 : 1) * (0.5 * h + r);  // one point per pole
+    return Vec3d(rho * std::cos(u), rho * std::sin(u), z);
+  });
+  cleanMesh(mesh, CleanOptions{.weld = true, .dropUnused = true});  // poles: one vertex, no slivers
   return mesh;
 }
 

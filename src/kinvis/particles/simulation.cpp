@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rules/rules.hpp"
@@ -256,12 +257,23 @@ void Simulation::respawnMarked() {
   }
   // Within the cell, the best of a few sites: the one furthest from the surviving particles
   // (Mitchell's best candidate), so a newborn does not land on top of a neighbour, whose
-  // repulsion would then turn both away from the flow.
+  // repulsion would then turn both away from the flow. The neighbours are the survivors and the
+  // particles born earlier in this step (else the newborns of one cell would pick one spot).
+  std::unordered_map<uint64_t, std::vector<Vec3f>> born;
+  const float cell = grid_.cellSize();
   auto clearance = [&](const Vec3f& q) {
     float nearest2 = std::numeric_limits<float>::infinity();
     for (const NeighborGrid::Row& row : grid_.rowsAround(q.x(), q.y(), q.z()))
       for (uint32_t j = grid_.cellBegin(row.first); j < grid_.cellBegin(row.last); ++j)
         if (!respawn_[j]) nearest2 = std::min(nearest2, (particles_.position(j) - q).squaredNorm());
+    if (!born.empty())
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const auto it = born.find(grid_.keyOf(q.x() + dx * cell, q.y() + dy * cell, q.z() + dz * cell));
+            if (it == born.end()) continue;
+            for (const Vec3f& b : it->second) nearest2 = std::min(nearest2, (b - q).squaredNorm());
+          }
     return nearest2;
   };
   constexpr int kCandidates = 8;
@@ -282,6 +294,8 @@ void Simulation::respawnMarked() {
       if (d2 > best) best = d2, site = candidate;
     }
     domain_->place(particles_, i, sites_[site], rng);
+    const Vec3f q = particles_.position(i);
+    born[grid_.keyOf(q.x(), q.y(), q.z())].push_back(q);
     particles_.id[i] = nextId_++;
     particles_.age[i] = 0;
     particles_.lifetime[i] = drawLifetime(rng);
