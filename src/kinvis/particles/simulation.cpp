@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <unordered_map>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rules/rules.hpp"
@@ -257,45 +256,64 @@ void Simulation::respawnMarked() {
   }
   // Within the cell, the best of a few sites: the one furthest from the surviving particles
   // (Mitchell's best candidate), so a newborn does not land on top of a neighbour, whose
-  // repulsion would then turn both away from the flow. The neighbours are the survivors and the
-  // particles born earlier in this step (else the newborns of one cell would pick one spot).
-  std::unordered_map<uint64_t, std::vector<Vec3f>> born;
-  const float cell = grid_.cellSize();
-  auto clearance = [&](const Vec3f& q) {
-    float nearest2 = std::numeric_limits<float>::infinity();
+  // repulsion would then turn both away from the flow. The neighbours are the survivors around
+  // (measured for every candidate at once, in parallel) and the particles born earlier in this
+  // step in the same cell (else the newborns of one cell would all pick one spot). Each newborn
+  // draws from its own stream (step, rank in this step), so no result depends on the threads.
+  constexpr int kCandidates = 8;
+  const size_t m = marked.size();
+  std::vector<uint32_t> cellOf(m, ~0u), candidate(m * kCandidates);
+  std::vector<float> clearance(m * kCandidates);
+  const uint64_t salt = mix64(step_) ^ 0x4e5b;
+#pragma omp parallel if (m >= 256)
+  {
+  std::vector<Vec3f> around;  // the survivors of the candidates' 27-cell block
+  auto gather = [&](const Vec3f& q) {
+    around.clear();
     for (const NeighborGrid::Row& row : grid_.rowsAround(q.x(), q.y(), q.z()))
       for (uint32_t j = grid_.cellBegin(row.first); j < grid_.cellBegin(row.last); ++j)
-        if (!respawn_[j]) nearest2 = std::min(nearest2, (particles_.position(j) - q).squaredNorm());
-    if (!born.empty())
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const auto it = born.find(grid_.keyOf(q.x() + dx * cell, q.y() + dy * cell, q.z() + dz * cell));
-            if (it == born.end()) continue;
-            for (const Vec3f& b : it->second) nearest2 = std::min(nearest2, (b - q).squaredNorm());
-          }
-    return nearest2;
+        if (!respawn_[j]) around.push_back(particles_.position(j));
   };
-  constexpr int kCandidates = 8;
-  Rng rng(options_.seed, step_, 0x4e5b);
-  for (uint32_t i : marked) {
-    size_t site = 0;
+#pragma omp for schedule(dynamic, 32)
+  for (size_t k = 0; k < m; ++k) {
+    Rng rng(options_.seed, k, salt);
     size_t first = 0, count = sites_.size();  // no cell short of its share: anywhere by area
     if (total > 0) {
       const double target = rng.uniformDouble() * total;
       const size_t c = std::min<size_t>(
           std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin(), cells - 1);
       first = siteCellStart_[c], count = siteCellStart_[c + 1] - siteCellStart_[c];
+      cellOf[k] = uint32_t(c);
     }
+    // A site cell is a grid cell: its candidates share one block.
+    if (cellOf[k] != ~0u) gather(sites_[first].position);
+    for (int t = 0; t < kCandidates; ++t) {
+      const uint32_t site = uint32_t(first + rng.below(count));
+      const Vec3f q = sites_[site].position;
+      if (cellOf[k] == ~0u) gather(q);
+      float nearest2 = std::numeric_limits<float>::infinity();
+      for (const Vec3f& o : around) nearest2 = std::min(nearest2, (o - q).squaredNorm());
+      candidate[k * kCandidates + t] = site;
+      clearance[k * kCandidates + t] = nearest2;
+    }
+  }
+  }
+  std::vector<std::pair<uint32_t, Vec3f>> born;  // (site cell, position), this step
+  for (size_t k = 0; k < m; ++k) {
+    const uint32_t i = marked[k];
+    size_t site = candidate[k * kCandidates];
     float best = -1;
-    for (int k = 0; k < kCandidates; ++k) {
-      const size_t candidate = first + rng.below(count);
-      const float d2 = clearance(sites_[candidate].position);
-      if (d2 > best) best = d2, site = candidate;
+    for (int t = 0; t < kCandidates; ++t) {
+      const uint32_t s = candidate[k * kCandidates + t];
+      float d2 = clearance[k * kCandidates + t];
+      if (cellOf[k] != ~0u)
+        for (const auto& [c, b] : born)
+          if (c == cellOf[k]) d2 = std::min(d2, (b - sites_[s].position).squaredNorm());
+      if (d2 > best) best = d2, site = s;
     }
+    Rng rng(options_.seed, k, salt ^ 0x91ace);
     domain_->place(particles_, i, sites_[site], rng);
-    const Vec3f q = particles_.position(i);
-    born[grid_.keyOf(q.x(), q.y(), q.z())].push_back(q);
+    if (cellOf[k] != ~0u) born.emplace_back(cellOf[k], particles_.position(i));
     particles_.id[i] = nextId_++;
     particles_.age[i] = 0;
     particles_.lifetime[i] = drawLifetime(rng);
@@ -327,6 +345,7 @@ void Simulation::orientNewborns(const std::vector<uint32_t>& born) {
   std::vector<uint32_t> labels;
   domain_->sheetLabels(fresh, grid_.cellSize(), labels);
   const float radius = options_.flockRadius * spacing_, radius2 = radius * radius;
+#pragma omp parallel for schedule(dynamic, 32) if (born.size() >= 256)
   for (size_t k = 0; k < born.size(); ++k) {
     const Vec3f q = fresh.position(k), normal = frames.normal(k);
     Vec3f flock = Vec3f::Zero();
