@@ -95,6 +95,7 @@ TEST_F(SceneTest, StrokeCoversMorePixelsAlongTheMotionThanAPoint) {
   ParticleStyle style;
   style.sizePixels = 4;
   style.strokeFrames = 6;
+  style.strokeWidth = 1;  // the full size: this test is about the length
   const Image empty = render({});
   // A particle moving in +x over the front of the sphere, several frames.
   Appearance appearance(style);
@@ -115,6 +116,30 @@ TEST_F(SceneTest, StrokeCoversMorePixelsAlongTheMotionThanAPoint) {
   EXPECT_GT(strokePixels, 2 * pointPixels);
   const Vec2f extent = test::differenceExtent(stroke, empty);
   EXPECT_GT(extent.x(), 2.5f * extent.y());  // long along x, the direction of motion
+}
+
+TEST_F(SceneTest, DefaultStrokesAreLongAndThin) {
+  // Interrante found stroke length critical (Sec. IV-F): a default stroke is several particle
+  // sizes long and a fraction of one wide, not a blob about one size long (issue 15: it was
+  // 6 frames of motion at the full size).
+  ParticleStyle style;
+  style.sizePixels = 4;
+  style.shape = ParticleShape::Stroke;
+  const Image empty = render({});
+  Appearance appearance(style);
+  ParticleSet p = test::particles(1);
+  // 1.5 pixels per frame across the front of the sphere: the default speed (0.002 x the box
+  // diagonal per step) in the default view, where the sphere fills about half the picture.
+  const float step = 1.5f * view_.worldPerPixel;
+  std::vector<ParticleInstance> inst;
+  for (int f = 0; f <= 40; ++f) {
+    p.setPosition(0, Vec3f(-0.3f + step * f, 0.0f, 1.0f));
+    p.setDirection(0, Vec3f(1, 0, 0));
+    inst = look(p, style, &appearance);
+  }
+  const Vec2f extent = test::differenceExtent(render(inst, ParticleShape::Stroke), empty);
+  EXPECT_GT(extent.x(), 4.0f * style.sizePixels);  // 21 px; with 6 frames at the full size: 14
+  EXPECT_GT(extent.x(), 6.0f * extent.y());        // 21 x 1 px; before: 14 x 3
 }
 
 TEST_F(SceneTest, ConsecutiveFramesDifferOnlyWhereParticlesAre) {

@@ -136,7 +136,7 @@ void Appearance::update(const ParticleSet& particles, const LocalFrames& frames,
     }
     ParticleInstance& inst = out[i];
     inst.x = p.x(), inst.y = p.y(), inst.z = p.z();
-    inst.size = size;
+    inst.size = style_.shape == ParticleShape::Stroke ? style_.strokeWidth * size : size;
     const Vec3f axis = style_.shape == ParticleShape::Stroke ? tail : normal;
     inst.ax = axis.x(), inst.ay = axis.y(), inst.az = axis.z();
     inst.rgba = packRgba(c);

@@ -34,7 +34,10 @@ struct ParticleStyle {
   ParticleShape shape = ParticleShape::Point;
   float sizePixels = 4.0f;      ///< diameter in pixels (world shapes: at the camera's target distance)
   float colorBlend = 0.35f;     ///< weight of this frame's colour against the previous one, (0,1]
-  float strokeFrames = 6.0f;    ///< stroke length as frames of recent motion
+  float strokeFrames = 12.0f;   ///< stroke length as frames of recent motion (a long, thin mark:
+                                ///< about 4 particle sizes at the default speed and view)
+  float strokeWidth = 0.55f;    ///< stroke width / the particle size (a stroke covers about what
+                                ///< a round point of that size does)
   float ambient = 0.6f;         ///< the particles' own light: ambient term (keeps them bright in shadow)
   float diffuse = 0.45f;        ///< the particles' own light: diffuse term
   float scalarMax = 0.0f;       ///< top of the colour map's scalar range; 0 = fixed at the first frame
