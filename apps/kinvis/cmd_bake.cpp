@@ -24,7 +24,6 @@ struct BakeCli {
 
 void runBake(BakeCli cli) {
   if (cli.sim.lifetime >= 0) cli.bake.lifetime = cli.sim.lifetime;
-  cli.sim.defaultPtf = bakeDefaultPtf;  // a volume bake keeps every level set for play to choose
   checkBakeSettings(cli.bake);          // bad options fail before any work
   BakeDirWriter out(cli.output);        // a bad -o fails before any work
   installInterruptHandler();

@@ -38,7 +38,7 @@ void playToFile(const PlayCli& cli) {
   std::shared_ptr<const BakeData> reference;
   if (!cli.reference.empty()) reference = loadBakeShared(cli.reference, cli.tracks);
   applyPlayPtf(cli, *data, options.play);
-  options.tf = renderingTf(cli.tf, data->manifest.info.value("input", ""));
+  options.tf = playingTf(cli.tf, *data);
   const int frames = cli.frames > 0 ? cli.frames : (sinkKindOf(cli.output) == SinkKind::Png ? 1 : 2 * data->frames);
   ProgressBar progress(frames);
   const RunControl control = commandLineControl(progress);

@@ -53,7 +53,7 @@ class PlayWindow {
     if (!ImGui_ImplGlfw_InitForOpenGL(window_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450 core")) {
       throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
     }
-    player_ = std::make_unique<BakePlayer>(data_, renderingTf(cli.tf, data_->manifest.info.value("input", "")));
+    player_ = std::make_unique<BakePlayer>(data_, playingTf(cli.tf, *data_));
     camera_ = std::make_unique<CameraControl>(data_->bounds, cli.camera.empty() ? data_->camera : cli.camera,
                                               float(width) / float(height), data_->view);
   }

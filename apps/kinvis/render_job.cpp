@@ -46,16 +46,12 @@ void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
   addSurfaceTextureOptions(cmd, cli.texture);
 }
 
-TransferFunction renderingTf(const std::string& spec, const std::string& input) {
-  if (!spec.empty()) return TransferFunction::loadOrPreset(spec);
-  if (input.rfind("builtin:orbital", 0) == 0) return TransferFunction::preset("orbital");
-  if (input.rfind("builtin:jet", 0) == 0) return TransferFunction::preset("hot");
-  return TransferFunction::preset("grey");
+TransferFunction renderingTf(const std::string& spec, const LoadedInput& input) {
+  return spec.empty() ? defaultRenderingTf(input) : TransferFunction::loadOrPreset(spec);
 }
 
-TransferFunction renderingTf(const std::string& spec, const LoadedInput& input) {
-  if (!spec.empty()) return TransferFunction::loadOrPreset(spec);
-  return input.volume ? defaultRenderingTf(input) : renderingTf(spec, input.name);
+TransferFunction playingTf(const std::string& spec, const BakeData& data) {
+  return spec.empty() ? defaultPlayTf(data) : TransferFunction::loadOrPreset(spec);
 }
 
 void parseSize(const std::string& text, int& width, int& height) {

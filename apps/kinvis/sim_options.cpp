@@ -112,7 +112,8 @@ InputOptions inputOptions(const SimulationCli& cli) {
       throw ParameterError(given, "", std::string("applies to volumes only, and '") + cli.input + "' is a mesh");
   }
   in.raw = parseRawVolumeOptions({cli.dims, cli.type, cli.spacingText, cli.headerBytes, cli.endian});
-  in.levels.isovalues = parseIsovalues(cli.iso);
+  in.levels.allLevelSets = cli.iso == "all";
+  if (!in.levels.allLevelSets) in.levels.isovalues = parseIsovalues(cli.iso);
   in.levels.ptfFile = cli.ptf;
   in.levels.scale = cli.scale;
   in.levels.maxMemoryBytes = parseByteSize(cli.maxMemory);

@@ -40,7 +40,7 @@ py::dict bake(py::object source, const std::string& directory, py::kwargs kwargs
   const bool budgetGiven = options.contains("particles");
   checkBakeSettings(s);
   BakeDirWriter out(directory);  // a bad directory fails before any work
-  LoadedInput input = inputOf(source, options, bakeDefaultPtf);
+  LoadedInput input = inputOf(source, options);
   SimulationSetup setup = simulationSetupOf(options);
   if (!budgetGiven) setup.options.particles = 0;  // chosen for play's start view
   rejectUnknown(options, "bake");

@@ -226,7 +226,11 @@ LoadedInput inputOf(py::handle source, const py::dict& options,
   levels.defaultPtf = std::move(defaultPtf);
   if (options.contains("iso")) {
     py::object iso = options["iso"];
-    if (!iso.is_none())
+    if (py::isinstance<py::str>(iso)) {
+      if (iso.cast<std::string>() != "all")
+        throw ParameterError("iso", "", "'" + iso.cast<std::string>() + "': expected isovalues or 'all'");
+      levels.allLevelSets = true;
+    } else if (!iso.is_none())
       levels.isovalues = py::isinstance<py::float_>(iso) || py::isinstance<py::int_>(iso)
                              ? std::vector<double>{iso.cast<double>()}
                              : iso.cast<std::vector<double>>();

@@ -28,7 +28,7 @@ def test_bake_then_play_a_surface(tmp_path, cli, torus):
 def test_bake_of_a_volume_array_shades_its_field_and_plays_a_level(tmp_path):
     volume = kinvis.Volume(sphere_field(28))
     bake = tmp_path / "ball.bake"
-    summary = kinvis.bake(volume, str(bake), loop=6, volume_size=24, particles=800, warmup=5, scale=1.5)
+    summary = kinvis.bake(volume, str(bake), loop=6, volume_size=24, particles=800, warmup=5, scale=1.5, iso="all")
     assert summary["kind"] == "volume"
     manifest = json.loads((bake / "manifest.json").read_text())
     assert manifest["volume"]["field_scale"] == pytest.approx(1.5)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -157,8 +158,9 @@ TEST(CliBake, DamagedOrNewerBakesAreOneLineAndExitTwo) {
 }
 
 TEST(CliBake, VolumeParticleTfChosenAtPlaybackSelectsParticles) {
+  // --iso all: particles on every level set, for play to choose among (Sec. V-B).
   const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume") / "bake";
-  Result r = kinvis(kVolumeBake + "-o '" + dir.string() + "'");
+  Result r = kinvis(kVolumeBake + "--iso all -o '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto m = readJson(dir / "manifest.json");
   EXPECT_EQ(m["kind"], "volume");
@@ -183,6 +185,51 @@ TEST(CliBake, VolumeParticleTfChosenAtPlaybackSelectsParticles) {
   const Rgb low = shot("low", "--iso 0.05"), mid = shot("mid", "--iso 0.3");
   EXPECT_GT(redPixels(low), 20);
   EXPECT_GT(meanDifference(low, mid), 0.5);  // different level sets show different particles
+}
+
+// Mean contrast |A - B| / |C - B| over the particle pixels (where C differs from B): A the
+// particles over the volume rendering, B the volume rendering alone, C the particles alone. 1: the
+// particles show as if nothing covered them; 0: they are hidden.
+double particleContrast(const Rgb& a, const Rgb& b, const Rgb& c, int* pixels) {
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i + 2 < c.data.size(); i += 3) {
+    double cb = 0, ab = 0;
+    for (int k = 0; k < 3; ++k) {
+      cb += std::pow((double(c.data[i + k]) - b.data[i + k]) / 255.0, 2);
+      ab += std::pow((double(a.data[i + k]) - b.data[i + k]) / 255.0, 2);
+    }
+    if (std::sqrt(cb) < 0.1) continue;
+    sum += std::min(1.5, std::sqrt(ab / cb));
+    ++n;
+  }
+  *pixels = n;
+  return n ? sum / n : 0;
+}
+
+TEST(CliBake, PlayedVolumeBakeShowsItsParticlesAsRenderDoes) {
+  // A volume bake at its defaults simulates the level sets `render` shows and play draws them
+  // with render's volume rendering: the particles stand out (the same contrast as a live volume
+  // render asks for). Before, a default bake spread its particles over every level set and play
+  // drew them in a grey fog: faint smears, mostly at the silhouettes.
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume_shows") / "bake";
+  const Result r = kinvis("bake 'builtin:orbital?n=48' --loop 12 --volume-size 64 --warmup 40 -o '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = readJson(dir / "manifest.json");
+  ASSERT_TRUE(m["volume"].contains("ptf"));
+  EXPECT_LT(m["volume"]["ptf"]["scalars"].size(), 8u);  // a narrow peak, not every value
+  auto shot = [&](const std::string& name, const std::string& options) {
+    const fs::path png = dir.parent_path() / (name + ".png");
+    const Result p = kinvis("play '" + dir.string() + "' --particle-color 0.1,0.95,0.2 --size 240x180 " + options +
+                            " -o '" + png.string() + "'");
+    EXPECT_EQ(p.code, 0) << p.output;
+    return readPng(png, 240, 180);
+  };
+  const Rgb a = shot("with", ""), b = shot("volume", "--iso 1e6"), c = shot("particles", "--volume-opacity 0");
+  int pixels = 0;
+  const double contrast = particleContrast(a, b, c, &pixels);
+  EXPECT_GT(pixels, 800);
+  EXPECT_GE(contrast, 0.5) << pixels << " particle pixels";
 }
 
 TEST(CliBake, PlayedFramesLoseQualityWithCompression) {

@@ -146,7 +146,6 @@ void checkBakeSettings(const BakeSettings& s) {
   (void)parseSurfaceTexture(s.texture, s.texture.spec, 1.0f);
 }
 
-ParticleTransferFunction bakeDefaultPtf(const ScalarVolume& volume) { return ParticleTransferFunction::everywhere(volume); }
 
 BakeSummary bakeToDirectory(const BakeSettings& settings, const LoadedInput& input, SimulationSetup setup,
                             BakeDirWriter& out, const RunControl& control) {
@@ -183,7 +182,9 @@ BakeSummary bakeToDirectory(const BakeSettings& settings, const LoadedInput& inp
   manifest.info["loop"] = {{"frames", loop.frames}, {"steps_per_frame", loop.stepsPerFrame},
                            {"fps", settings.fps}, {"particles_per_frame", double(loop.samples.size()) / loop.frames},
                            {"particles", loop.particleCount}, {"budget", sim->particles().size()},
-                           {"lifetime_steps", setup.options.lifetime}, {"load_and_simulate_seconds", simSeconds}};
+                           {"lifetime_steps", setup.options.lifetime}, {"load_and_simulate_seconds", simSeconds},
+                           {"direction_consistency",
+                            loopDirectionConsistency(loop, sim->options().flockRadius * sim->spacing())}};
   const Box3 box = input.domain->bounds();
   manifest.info["bounds"] = {{box.lo.x(), box.lo.y(), box.lo.z()}, {box.hi.x(), box.hi.y(), box.hi.z()}};
   if (const auto* surface = dynamic_cast<const SurfaceDomain*>(input.domain.get())) {
@@ -195,6 +196,11 @@ BakeSummary bakeToDirectory(const BakeSettings& settings, const LoadedInput& inp
     manifest.info["levels"] = 1;
     bakeVolume(settings, *input.volume, loop, out, manifest);
     manifest.info["volume"]["field_scale"] = input.fieldScale;  // play shades the same field
+    // The level sets the particles were simulated on: play shows them as `render` does.
+    const ParticleTransferFunction& ptf = static_cast<const VolumeDomain&>(*input.domain).ptf();
+    manifest.info["volume"]["ptf"] = {{"scalars", ptf.scalars()}, {"weights", ptf.weights()}};
+    // And the volume rendering `render` gives this input, so that play at its defaults looks the same.
+    manifest.info["volume"]["rendering_tf"] = defaultRenderingTf(input, false).toText();
   }
   control.check();
   manifest.info["bake_seconds"] = clock.seconds();

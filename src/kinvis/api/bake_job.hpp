@@ -37,10 +37,6 @@ struct BakeSettings {
 /// Throws ParameterError("loop" | "levels" | ..., ...) for a setting out of range.
 void checkBakeSettings(const BakeSettings& settings);
 
-/// The particle transfer function a volume bake uses when none is given: every value, so that
-/// play can choose which level sets to show (Sec. V-B).
-ParticleTransferFunction bakeDefaultPtf(const ScalarVolume& volume);
-
 /// What was baked.
 struct BakeSummary {
   std::string kind;        ///< "surface" or "volume"

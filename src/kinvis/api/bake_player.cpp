@@ -1,5 +1,7 @@
 #include "kinvis/api/bake_player.hpp"
 
+#include "kinvis/api/render_sequence.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -66,6 +68,17 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
     if (!(fieldOptions.scale >= 0.25f && fieldOptions.scale <= 16))
       throw InputError(manifest, "/volume/field_scale", "expected 0.25 to 16 voxels");
     data.fields = std::make_shared<const VolumeFields>(*data.volume, fieldOptions);
+    if (data.manifest.info["volume"].contains("ptf")) {
+      const auto scalars = field<std::vector<double>>(data, P("/volume/ptf/scalars"));
+      const auto weights = field<std::vector<double>>(data, P("/volume/ptf/weights"));
+      bool valid = scalars.size() == weights.size() && scalars.size() >= 2;
+      for (size_t i = 0; valid && i < scalars.size(); ++i)
+        valid = std::isfinite(scalars[i]) && weights[i] >= 0 && weights[i] <= 1 && (i == 0 || scalars[i] >= scalars[i - 1]);
+      if (!valid) throw InputError(manifest, "/volume/ptf", "expected as many weights in [0, 1] as increasing scalars");
+      data.bakedPtf = ParticleTransferFunction(scalars, weights);
+    }
+    if (data.manifest.info["volume"].contains("rendering_tf"))
+      data.renderingTf = TransferFunction::parse(field<std::string>(data, P("/volume/rendering_tf")), manifest);
     const std::string path = fileIn(data, "particles-volume.bin");
     std::ifstream file(path, std::ios::binary);
     data.particles = readEncodedSequence(file, path);
@@ -96,6 +109,10 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
     if (data.tracks.frames != data.frames) throw InputError(fileIn(data, "tracks.bin"), "", "frame count does not match manifest.json");
   }
   return data;
+}
+
+TransferFunction defaultPlayTf(const BakeData& data) {
+  return data.renderingTf ? *data.renderingTf : presetTfFor(data.manifest.info.value("input", ""));
 }
 
 LevelBlend levelBlendFor(float density, int levels) {

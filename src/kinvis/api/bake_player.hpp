@@ -46,6 +46,12 @@ struct BakeData {
   /// volume: its reconstructed fields (at the bake's derivative scale), which the ray caster
   /// classifies and shades as `render` does, so a played volume looks like a rendered one.
   std::shared_ptr<const VolumeFields> fields;
+  /// volume: the particle TF the bake simulated (bakes before it was recorded: none, read as every
+  /// value). Play's default: its level sets drawn as `render` draws them.
+  std::optional<ParticleTransferFunction> bakedPtf;
+  /// volume: the rendering TF `render` gives the baked input (bakes before it was recorded: the
+  /// input name's preset); play's default.
+  std::optional<TransferFunction> renderingTf;
   std::optional<EncodedVolumeSequence> particles;  ///< volume: the particle volume sequence
   ParticleVolumeGrid grid;                         ///< volume: where the particle volume lies
   LoopedSequence tracks;  ///< looped tracks (loaded only when asked)
@@ -56,6 +62,9 @@ struct BakeData {
 
 /// Loads DIR (tracks only when `withTracks`); InputError for a missing, old or damaged bake.
 BakeData loadBake(const std::string& dir, bool withTracks);
+
+/// The volume rendering `play` shows by default: the one `render` gives the baked input.
+TransferFunction defaultPlayTf(const BakeData& data);
 
 /// What playback shows, changeable every frame.
 struct PlaySettings {

@@ -49,10 +49,12 @@ LoadedInput makeVolumeInput(std::shared_ptr<const ScalarVolume> shared, const Le
                             std::string name) {
   if (!levels.isovalues.empty() && !levels.ptfFile.empty())
     throw ParameterError("iso", "", "give isovalues or a PTF file, not both");
+  if (levels.allLevelSets && (!levels.isovalues.empty() || !levels.ptfFile.empty()))
+    throw ParameterError("iso", "", "'all' takes no isovalues and no PTF file beside it");
   FieldOptions fields;
   fields.scale = levels.scale;
   fields.maxMemoryBytes = levels.maxMemoryBytes;
-  const bool given = !levels.isovalues.empty() || !levels.ptfFile.empty() || levels.ptf;
+  const bool given = !levels.isovalues.empty() || !levels.ptfFile.empty() || levels.ptf || levels.allLevelSets;
   const bool byDefault = !given && levels.defaultPtf;
   LoadedInput in;
   in.name = std::move(name);
@@ -64,8 +66,9 @@ LoadedInput makeVolumeInput(std::shared_ptr<const ScalarVolume> shared, const Le
   }
   in.levelSetsChosen = given || !in.builtin;
   in.fieldScale = levels.scale;
-  ParticleTransferFunction ptf = levels.ptf      ? *levels.ptf
-                                 : byDefault     ? levels.defaultPtf(*shared)
+  ParticleTransferFunction ptf = levels.ptf            ? *levels.ptf
+                                 : levels.allLevelSets ? ParticleTransferFunction::everywhere(*shared)
+                                 : byDefault           ? levels.defaultPtf(*shared)
                                                  : makeParticleTf(*shared, levels.isovalues, levels.ptfFile);
   in.domain = std::make_shared<VolumeDomain>(*shared, std::move(ptf), fields);
   in.volume = std::move(shared);

@@ -22,6 +22,9 @@ struct LevelSetOptions {
   std::vector<double> isovalues;  ///< narrow PTF peaks at these values (iso)
   std::string ptfFile;            ///< a particle transfer function file (ptf); not with isovalues
   std::optional<ParticleTransferFunction> ptf;  ///< a PTF built by the caller; wins over both
+  /// Particles on every level set (weight 1 over the whole value range, iso "all"): a volume bake
+  /// for play to choose among (Sec. V-B). Not with isovalues or a PTF file.
+  bool allLevelSets = false;
   float scale = 1.0f;             ///< derivative kernel sigma, in smallest spacings (scale)
   size_t maxMemoryBytes = size_t(3) << 30;  ///< budget for the derived fields (max_memory)
   /// The PTF when none of the above is given; empty = a narrow peak at the default isovalue

@@ -19,6 +19,7 @@ std::vector<MetricValue> metricValues(const SimulationMetrics& m, const Simulati
       {"nn_distance_mean", m.nnDistanceMean},
       {"speed_error_max", m.speedError},
       {"nan_count", double(m.nanCount)},
+      {"curvature_density_ratio", m.curvatureDensityRatio},
       {"respawns", double(sim.respawnCount())},
       {"spacing", sim.spacing()},
       {"speed", sim.speed()},

@@ -81,7 +81,7 @@ std::vector<OptionSpec> makeSchema() {
       number("repel_radius", sim, 0.5, 10, "1.5", "repulsion radius, in mean spacings", true),
       integer("threads", sim, 0, 4096, "0", "worker threads (0 = all cores)"),
       // Volume inputs (Sec. IV-D's particle transfer function, docs/volumes.md).
-      text("iso", vol, "", "volume: particles on these level sets, V[,V2...] (a narrow PTF)"),
+      text("iso", vol, "", "volume: particles on these level sets, V[,V2...] (a narrow PTF), or all (a bake for play to choose)"),
       text("ptf", vol, "", "volume: particle transfer function file (Sec. IV-D, docs/volumes.md)"),
       number("scale", vol, 0.25, 16, "1", "volume: derivative kernel sigma, in voxels (default 1)"),
       text("max_memory", vol, "3G", "volume: budget for derived fields, e.g. 1.5G (default 3G)"),

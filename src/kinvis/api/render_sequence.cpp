@@ -34,16 +34,21 @@ void checkRenderSettings(const RenderSettings& s) {
   (void)parseSurfaceTexture(s.texture, s.texture.spec, 1.0f);
 }
 
-TransferFunction defaultRenderingTf(const LoadedInput& input) {
+TransferFunction presetTfFor(const std::string& inputName) {
+  if (inputName.rfind("builtin:orbital", 0) == 0) return TransferFunction::preset("orbital");
+  if (inputName.rfind("builtin:jet", 0) == 0) return TransferFunction::preset("hot");
+  return TransferFunction::preset("grey");
+}
+
+TransferFunction defaultRenderingTf(const LoadedInput& input, bool announce) {
   const auto* volume = dynamic_cast<const VolumeDomain*>(input.domain.get());
   if (volume && input.volume && input.levelSetsChosen) {
-    log::info("volume rendering: translucent shells at the particles' level sets (" + log::spelled("tf") +
-              " to change)");
+    if (announce)
+      log::info("volume rendering: translucent shells at the particles' level sets (" + log::spelled("tf") +
+                " to change)");
     return levelSetTf(volume->fields(), volume->ptf(), input.volume->valueRange(), borderMedian(*input.volume));
   }
-  if (input.name.rfind("builtin:orbital", 0) == 0) return TransferFunction::preset("orbital");
-  if (input.name.rfind("builtin:jet", 0) == 0) return TransferFunction::preset("hot");
-  return TransferFunction::preset("grey");
+  return presetTfFor(input.name);
 }
 
 SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input, SimulationSetup setup,

@@ -69,7 +69,10 @@ struct SequenceResult {
 /// The rendering TF a volume input gets by default: when its level sets are the caller's or
 /// chosen from a file's data, translucent shells at them (levelSetTf, docs/volumes.md); else
 /// the builtin's preset (builtin:orbital -> orbital, builtin:jet -> hot, else grey).
-TransferFunction defaultRenderingTf(const LoadedInput& input);
+TransferFunction defaultRenderingTf(const LoadedInput& input, bool announce = true);
+/// The preset a volume input's name asks for when no level sets were chosen: the builtins' own
+/// (orbital, hot for the jet), else grey.
+TransferFunction presetTfFor(const std::string& inputName);
 
 /// Simulates and renders `frames` frames (warm-up, orbit, view budget as `settings` say), handing
 /// each to `onFrame`. The simulation is built from `simulation` with the particle budget (when

@@ -150,7 +150,7 @@ void Appearance::update(const AppearanceInput& particles, const ViewInfo& view,
     }
     ParticleInstance& inst = out[i];
     inst.x = p.x(), inst.y = p.y(), inst.z = p.z();
-    inst.size = size;
+    inst.size = style_.shape == ParticleShape::Stroke ? style_.strokeWidth * size : size;
     const Vec3f axis = style_.shape == ParticleShape::Stroke ? tail : normal;
     inst.ax = axis.x(), inst.ay = axis.y(), inst.az = axis.z();
     inst.rgba = packRgba(c);

@@ -33,7 +33,8 @@ class Sheets {
 };
 
 /// Interface of SurfaceDomain and VolumeDomain. Every member is const and keeps no state between
-/// calls, so one domain may serve any number of simulations on any threads.
+/// calls (a surface's filling line field is solved once, on first use, under std::call_once, and
+/// never changes), so one domain may serve any number of simulations on any threads.
 class Domain {
  public:
   virtual ~Domain() = default;

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/particles/rules/rules.hpp"
 
 namespace kinvis {
 
@@ -96,6 +98,77 @@ void Simulation::indexSites() {
   }
   siteCellStart_.push_back(uint32_t(keyed.size()));
   sites_ = std::move(sorted);
+  siteCurvature_.clear();  // sampled again on first use
+  curvatureStrength_ = -1;
+}
+
+const std::vector<float>& Simulation::siteCurvatures() {
+  if (!siteCurvature_.empty() || sites_.empty()) return siteCurvature_;
+  // In chunks, so a large budget's millions of sites need no second particle set of that size.
+  siteCurvature_.resize(sites_.size());
+  constexpr size_t kChunk = 65536;
+  ParticleSet probe;
+  LocalFrames frames;
+  for (size_t first = 0; first < sites_.size(); first += kChunk) {
+    const size_t count = std::min(kChunk, sites_.size() - first);
+    probe.resize(count);
+    for (size_t k = 0; k < count; ++k) {
+      Rng rng(options_.seed, first + k, 0xc0a7);
+      domain_->place(probe, k, sites_[first + k], rng);
+    }
+    domain_->sampleFrames(probe, frames);
+    for (size_t k = 0; k < count; ++k) {
+      const float k1 = std::abs(frames.k1[k]);
+      siteCurvature_[first + k] = std::isfinite(k1) ? k1 : 0.f;
+    }
+  }
+  std::vector<float> sorted = siteCurvature_;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  typicalCurvature_ = sorted[sorted.size() / 2];
+  return siteCurvature_;
+}
+
+float Simulation::typicalCurvature() {
+  siteCurvatures();
+  return typicalCurvature_;
+}
+
+void Simulation::updateCurvatureWeights() {
+  const auto* density = dynamic_cast<const DensityRule*>(rule("density"));
+  const float strength = density && density->enabled ? density->curvature : 0.f;
+  if (!(strength > 0)) {
+    curvatureStrength_ = 0;
+    curvatureNorm_ = 1;
+    cellCurvatureShare_.clear();
+    charge_.clear();
+    return;
+  }
+  if (strength != curvatureStrength_) {
+    // Each cell's share of the budget: its area (sites) over the weight, so the steady state has
+    // density proportional to 1 / weight; the norm is the area mean of 1 / weight.
+    const std::vector<float>& k1 = siteCurvatures();
+    const size_t cells = siteCellKey_.size();
+    cellCurvatureShare_.assign(cells, 0.0);
+    double sum = 0;
+    for (size_t c = 0; c < cells; ++c) {
+      for (uint32_t k = siteCellStart_[c]; k < siteCellStart_[c + 1]; ++k)
+        cellCurvatureShare_[c] += 1.0 / density->curvatureWeight(k1[k], typicalCurvature_);
+      sum += cellCurvatureShare_[c];
+    }
+    curvatureNorm_ = sites_.empty() ? 1.f : float(sum / double(sites_.size()));
+    curvatureStrength_ = strength;
+  }
+  // Repulsion charges in proportion to the weight (the area each particle should cover): with
+  // density ~ 1 / weight the charge density is even, so repulsion does not push particles back
+  // into the curved regions the weights empty. A charge also widens the particle's repulsion
+  // radius by its square root (its target spacing), capped so the radius stays within one grid
+  // cell, where the neighbour pass looks.
+  const float cell = std::max(options_.flockRadius, options_.repelRadius) / options_.repelRadius;
+  const float maxCharge = cell * cell;
+  const size_t n = particles_.size();
+  charge_.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    charge_[i] = std::min(maxCharge, density->curvatureWeight(frames_.k1[i], typicalCurvature_) * curvatureNorm_);
 }
 
 Rule* Simulation::rule(const std::string& name) {
@@ -128,11 +201,16 @@ void Simulation::bin() {
 
 void Simulation::refresh() {
   bin();
-  domain_->sampleFrames(particles_, frames_);
+  refreshFrames();
+  updateCurvatureWeights();
   computeNeighbors();
 }
 
-void Simulation::refreshFrames() { domain_->sampleFrames(particles_, frames_); }
+void Simulation::refreshFrames() {
+  const auto* pcd = dynamic_cast<const PcdRule*>(rule("pcd"));
+  frames_.wantGuide = pcd && pcd->enabled && pcd->fill > 0;  // the filling line field, if asked
+  domain_->sampleFrames(particles_, frames_);
+}
 
 float Simulation::expectedDensity() const {
   // Integral of (1 - r^2/R^2)^2 over a disc of radius R at 1/spacing^2 particles per area.
@@ -145,7 +223,8 @@ void Simulation::step() {
   std::fill(respawn_.begin(), respawn_.end(), uint8_t(0));
   RuleContext context{particles_, frames_,           sums_,    *domain_, spacing_,
                       step_,      options_.seed,     expectedDensity(), options_.lifetime,
-                      respawn_,   removalWeight_};
+                      respawn_,   removalWeight_,    curvatureStrength_ > 0 ? typicalCurvature_ : 0.f,
+                      curvatureNorm_};
   for (auto& r : rules_)
     if (r->enabled) r->apply(context);
   domain_->advance(particles_, speed_);
@@ -161,12 +240,14 @@ void Simulation::respawnMarked() {
   if (marked.empty()) return;
 
   // Sec. IV-D: reborn where the density was lowest in the previous step. The grid still holds
-  // that step's counts; a cell's deficit is its share of the budget (by area) minus its count.
+  // that step's counts; a cell's deficit is its share of the budget (by area, over the density
+  // rule's curvature weight when that is on) minus its count.
   const size_t cells = siteCellKey_.size();
+  const bool curved = curvatureStrength_ > 0 && cellCurvatureShare_.size() == cells;
   std::vector<double> share(cells);
   double shareSum = 0;
   for (size_t c = 0; c < cells; ++c) {
-    const double sites = siteCellStart_[c + 1] - siteCellStart_[c];
+    const double sites = curved ? cellCurvatureShare_[c] : siteCellStart_[c + 1] - siteCellStart_[c];
     const double weight = spawnWeight_ ? std::max(0.f, spawnWeight_(sites_[siteCellStart_[c]].position)) : 1.0;
     shareSum += share[c] = sites * weight;
   }
@@ -178,23 +259,125 @@ void Simulation::respawnMarked() {
     total += std::max(0.0, perShare * share[c] - siteCellCount_[c]);
     cumulative[c] = total;
   }
-  Rng rng(options_.seed, step_, 0x4e5b);
-  for (uint32_t i : marked) {
-    size_t site;
+  // Within the cell, the best of a few sites: the one furthest from the surviving particles
+  // (Mitchell's best candidate), so a newborn does not land on top of a neighbour, whose
+  // repulsion would then turn both away from the flow. The neighbours are the survivors around
+  // (measured for every candidate at once, in parallel) and the particles born earlier in this
+  // step in the same cell (else the newborns of one cell would all pick one spot). Each newborn
+  // draws from its own stream (step, rank in this step), so no result depends on the threads.
+  constexpr int kCandidates = 8;
+  const size_t m = marked.size();
+  std::vector<uint32_t> cellOf(m, ~0u), candidate(m * kCandidates);
+  std::vector<float> clearance(m * kCandidates);
+  const uint64_t salt = mix64(step_) ^ 0x4e5b;
+#pragma omp parallel if (m >= 256)
+  {
+  std::vector<Vec3f> around;  // the survivors of the candidates' 27-cell block
+  auto gather = [&](const Vec3f& q) {
+    around.clear();
+    for (const NeighborGrid::Row& row : grid_.rowsAround(q.x(), q.y(), q.z()))
+      for (uint32_t j = grid_.cellBegin(row.first); j < grid_.cellBegin(row.last); ++j)
+        if (!respawn_[j]) around.push_back(particles_.position(j));
+  };
+#pragma omp for schedule(dynamic, 32)
+  for (size_t k = 0; k < m; ++k) {
+    Rng rng(options_.seed, k, salt);
+    size_t first = 0, count = sites_.size();  // no cell short of its share: anywhere by area
     if (total > 0) {
       const double target = rng.uniformDouble() * total;
       const size_t c = std::min<size_t>(
           std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin(), cells - 1);
-      site = siteCellStart_[c] + rng.below(siteCellStart_[c + 1] - siteCellStart_[c]);
-    } else {  // no cell short of its share: anywhere by area
-      site = rng.below(sites_.size());
+      first = siteCellStart_[c], count = siteCellStart_[c + 1] - siteCellStart_[c];
+      cellOf[k] = uint32_t(c);
     }
+    // A site cell is a grid cell: its candidates share one block.
+    if (cellOf[k] != ~0u) gather(sites_[first].position);
+    for (int t = 0; t < kCandidates; ++t) {
+      const uint32_t site = uint32_t(first + rng.below(count));
+      const Vec3f q = sites_[site].position;
+      if (cellOf[k] == ~0u) gather(q);
+      float nearest2 = std::numeric_limits<float>::infinity();
+      for (const Vec3f& o : around) nearest2 = std::min(nearest2, (o - q).squaredNorm());
+      candidate[k * kCandidates + t] = site;
+      clearance[k * kCandidates + t] = nearest2;
+    }
+  }
+  }
+  std::vector<std::pair<uint32_t, Vec3f>> born;  // (site cell, position), this step
+  for (size_t k = 0; k < m; ++k) {
+    const uint32_t i = marked[k];
+    size_t site = candidate[k * kCandidates];
+    float best = -1;
+    for (int t = 0; t < kCandidates; ++t) {
+      const uint32_t s = candidate[k * kCandidates + t];
+      float d2 = clearance[k * kCandidates + t];
+      if (cellOf[k] != ~0u)
+        for (const auto& [c, b] : born)
+          if (c == cellOf[k]) d2 = std::min(d2, (b - sites_[s].position).squaredNorm());
+      if (d2 > best) best = d2, site = s;
+    }
+    Rng rng(options_.seed, k, salt ^ 0x91ace);
     domain_->place(particles_, i, sites_[site], rng);
+    if (cellOf[k] != ~0u) born.emplace_back(cellOf[k], particles_.position(i));
     particles_.id[i] = nextId_++;
     particles_.age[i] = 0;
     particles_.lifetime[i] = drawLifetime(rng);
   }
+  orientNewborns(marked);
   respawns_ += marked.size();
+}
+
+void Simulation::orientNewborns(const std::vector<uint32_t>& born) {
+  // A newborn takes the local flow (Sec. IV-C's flock vector at its birthplace): the weighted
+  // mean direction of the surviving surface neighbours within the flocking radius, so it moves
+  // with the flock from its first step. Where the neighbours' directions cancel or there are
+  // none, it follows the first principal direction (sign from its random draw) where that is
+  // defined, else keeps the random direction. The grid and labels are this step's (positions
+  // moved one step since: well inside the radius).
+  if (born.empty() || grid_.cellCount() == 0) return;
+  ParticleSet fresh;
+  fresh.resize(born.size());
+  for (size_t k = 0; k < born.size(); ++k) {
+    const uint32_t i = born[k];
+    fresh.setPosition(k, particles_.position(i));
+    fresh.setDirection(k, particles_.direction(i));
+    fresh.face[k] = particles_.face[i], fresh.u[k] = particles_.u[i], fresh.v[k] = particles_.v[i];
+    fresh.iso[k] = particles_.iso[i], fresh.id[k] = particles_.id[i];
+    fresh.age[k] = 0, fresh.lifetime[k] = particles_.lifetime[i];
+  }
+  LocalFrames frames;
+  domain_->sampleFrames(fresh, frames);
+  std::vector<uint32_t> labels;
+  sheets_->label(fresh, labels);
+  const float radius = options_.flockRadius * spacing_, radius2 = radius * radius;
+#pragma omp parallel for schedule(dynamic, 32) if (born.size() >= 256)
+  for (size_t k = 0; k < born.size(); ++k) {
+    const Vec3f q = fresh.position(k), normal = frames.normal(k);
+    Vec3f flock = Vec3f::Zero();
+    float weights = 0;
+    for (const NeighborGrid::Row& row : grid_.rowsAround(q.x(), q.y(), q.z()))
+      for (uint32_t j = grid_.cellBegin(row.first); j < grid_.cellBegin(row.last); ++j) {
+        if (respawn_[j]) continue;  // reborn this step: no flow of its own yet
+        const Vec3f e = particles_.position(j) - q;
+        const float r2 = e.squaredNorm();
+        if (!(r2 < radius2)) continue;
+        if (labels_[j] != labels[k] && !sheets_->touch(labels[k], labels_[j])) continue;
+        const float w = 1.f - std::sqrt(r2) / radius;
+        flock += w * particles_.direction(j);
+        weights += w;
+      }
+    flock -= flock.dot(normal) * normal;
+    Vec3f d;
+    if (weights > 0 && flock.norm() > 0.1f * weights) {
+      d = flock;
+    } else if (frames.anisotropy[k] > 0.2f) {
+      d = frames.pcd(k);
+      if (d.dot(fresh.direction(k)) < 0) d = -d;
+    } else {
+      continue;
+    }
+    setTangentDirection(particles_, born[k], d, normal);
+  }
 }
 
 }  // namespace kinvis

@@ -102,9 +102,15 @@ void SurfaceDomain::place(ParticleSet& particles, size_t i, const SpawnSite& sit
   particles.setDirection(i, std::cos(angle) * t1 + std::sin(angle) * t2);
 }
 
+const LineField& SurfaceDomain::lineField() const {
+  std::call_once(lineFieldOnce_, [&] { lineField_ = smoothLineField(mesh_, curvature_, flatCurvature_); });
+  return lineField_;
+}
+
 void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) const {
   const size_t n = p.size();
   frames.resize(n);
+  const LineField* field = frames.wantGuide ? &lineField() : nullptr;
   // In batches, as the volume domain does: the interpolation (gathers from three vertex records)
   // first, then the frame solve over the batch as one vectorised loop.
   constexpr size_t kBatch = 128;
@@ -142,6 +148,21 @@ void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) cons
       frames.k1[i] = pf.k1, frames.k2[i] = pf.k2;
       frames.anisotropy[i] = pf.anisotropy;
       frames.gradientMagnitude[i] = 1.f;
+    }
+    if (!field) continue;
+    for (size_t k = 0; k < count; ++k) {  // the filling line field, interpolated as the tensor is
+      const size_t i = i0 + k;
+      const FaceRecord& face = faces_[p.face[i]];
+      const float w[3] = {1 - p.u[i] - p.v[i], p.u[i], p.v[i]};
+      std::array<float, 6> x{};
+      float weight = 0;
+      for (int c = 0; c < 3; ++c) {
+        for (int e = 0; e < 6; ++e) x[e] += w[c] * field->tensor[face.vertex[c]][e];
+        weight += w[c] * field->weight[face.vertex[c]];
+      }
+      const LineDirection g = lineDirection(x, weight, frames.normal(i));
+      frames.gx[i] = g.direction.x(), frames.gy[i] = g.direction.y(), frames.gz[i] = g.direction.z();
+      frames.guide[i] = g.coherence;
     }
   }
 }
