@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "support/user_volumes.hpp"
 
 namespace {
 
@@ -207,29 +208,35 @@ double particleContrast(const Rgb& a, const Rgb& b, const Rgb& c, int* pixels) {
   return n ? sum / n : 0;
 }
 
-TEST(CliBake, PlayedVolumeBakeShowsItsParticlesAsRenderDoes) {
-  // A volume bake at its defaults simulates the level sets `render` shows and play draws them
-  // with render's volume rendering: the particles stand out (the same contrast as a live volume
-  // render asks for). Before, a default bake spread its particles over every level set and play
-  // drew them in a grey fog: faint smears, mostly at the silhouettes.
-  const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume_shows") / "bake";
-  const Result r = kinvis("bake 'builtin:orbital?n=48' --loop 12 --volume-size 64 --warmup 40 -o '" + dir.string() + "'");
+TEST(CliBake, PlayedVolumeBakeOfAScanShowsItsParticlesAsRenderDoes) {
+  // A bake of an MRI-like head at its defaults simulates the level set `render` chooses (Otsu),
+  // with room between the splats, and play draws it with render's volume rendering and each splat
+  // opaque at its core: the particles stand out (contrast 0.47 here; about half the particle
+  // pixels are particles on the far side, behind the shell, as they should be). Before, a default
+  // bake spread its particles over every level set and play drew them in a grey fog: faint
+  // smears, mostly at the silhouettes (contrast 0.21 on the same head).
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume_shows");
+  ::kinvis::test::UserVolume head = ::kinvis::test::mriHead();
+  ::kinvis::test::writeUserVolume(head, dir.string());
+  const fs::path bake = dir / "head.bake";
+  const Result r = kinvis("bake '" + head.path + "' --loop 12 --warmup 40 -o '" + bake.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  const auto m = readJson(dir / "manifest.json");
+  const auto m = readJson(bake / "manifest.json");
   ASSERT_TRUE(m["volume"].contains("ptf"));
   EXPECT_LT(m["volume"]["ptf"]["scalars"].size(), 8u);  // a narrow peak, not every value
+  EXPECT_TRUE(m["volume"].contains("rendering_tf"));
   auto shot = [&](const std::string& name, const std::string& options) {
-    const fs::path png = dir.parent_path() / (name + ".png");
-    const Result p = kinvis("play '" + dir.string() + "' --particle-color 0.1,0.95,0.2 --size 240x180 " + options +
+    const fs::path png = dir / (name + ".png");
+    const Result p = kinvis("play '" + bake.string() + "' --particle-color 0.1,0.95,0.2 --size 400x300 " + options +
                             " -o '" + png.string() + "'");
     EXPECT_EQ(p.code, 0) << p.output;
-    return readPng(png, 240, 180);
+    return readPng(png, 400, 300);
   };
   const Rgb a = shot("with", ""), b = shot("volume", "--iso 1e6"), c = shot("particles", "--volume-opacity 0");
   int pixels = 0;
   const double contrast = particleContrast(a, b, c, &pixels);
-  EXPECT_GT(pixels, 800);
-  EXPECT_GE(contrast, 0.5) << pixels << " particle pixels";
+  EXPECT_GT(pixels, 5000);
+  EXPECT_GE(contrast, 0.42) << pixels << " particle pixels";
 }
 
 TEST(CliBake, PlayedFramesLoseQualityWithCompression) {

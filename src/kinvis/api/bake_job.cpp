@@ -1,9 +1,11 @@
 #include "kinvis/api/bake_job.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "kinvis/api/render_sequence.hpp"
 #include "kinvis/api/start_view.hpp"
 #include "kinvis/bake/image_quality.hpp"
 #include "kinvis/bake/loop.hpp"
@@ -164,8 +166,25 @@ BakeSummary bakeToDirectory(const BakeSettings& settings, const LoadedInput& inp
   float particleSize = 0;
   const Camera playCamera = startCamera(input, settings.camera, float(kBakeViewWidth) / kBakeViewHeight);
   setup.down = -playCamera.up;
-  const std::string chosen = applyParticleDefaults(setup.options.particles, particleSize, *input.domain,
-                                                   playCamera.view(kBakeViewWidth, kBakeViewHeight));
+  const bool countChosen = setup.options.particles == 0;
+  std::string chosen = applyParticleDefaults(setup.options.particles, particleSize, *input.domain,
+                                             playCamera.view(kBakeViewWidth, kBakeViewHeight));
+  if (countChosen && input.volume) {
+    // Splatted particles need room of their own: at the view's count they can overlap into a coat
+    // over the level set, and a played texture then shows a surface, not moving particles. At most
+    // one particle per (kSplatSpacing splat radii)^2 of level set.
+    constexpr double kSplatSpacing = 3.5;
+    const double voxel = particleGridFor(*input.volume, settings.volumeSize).voxelSize;
+    const double spacing = kSplatSpacing * settings.voxelRadius * voxel;
+    const size_t roomy = std::max<size_t>(1, size_t(input.domain->area() / (spacing * spacing)));
+    if (roomy < setup.options.particles) {
+      setup.options.particles = roomy;
+      char line[200];
+      std::snprintf(line, sizeof line, "%zu particles: a mean spacing of %.1f splat radii in the particle volume; ",
+                    roomy, kSplatSpacing);
+      chosen = line + log::spelled("particles") + " to change";
+    }
+  }
   auto sim = makeSimulation(setup, input.domain);
   if (!chosen.empty()) log::info(chosen);
   control.check();

@@ -52,6 +52,7 @@ uniform sampler1D u_ptf;           // particle TF over the value range, 256 entr
 uniform mat4 u_particleTexFromVolumeTex;
 uniform vec3 u_particleColor;
 uniform float u_particleOpacity;
+uniform float u_particleRefStep;  // the particle grid's voxel: a particle's opacity is per its own voxels
 uniform float u_refStep;
 #endif
 out vec4 o_color;
@@ -149,7 +150,7 @@ void main() {
                                  u_particleOpacity, 0.0, 1.0);
     float alphaP = 0.0;
     if (alphaParticleVoxel > 0.001)
-      alphaP = 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), (tEnd - tPrev) / u_refStep);
+      alphaP = 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), (tEnd - tPrev) / u_particleRefStep);
     vec3 colP = u_particleColor;
     if (alpha > 0.0005 || alphaP > 0.0) {
 #else
@@ -408,6 +409,7 @@ void VolumePass::uploadPreintegration(float opacityScale) {
 void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid) {
   const bool changed = (texture3d != 0) != (particleTex_ != 0);
   particleTex_ = texture3d;
+  particleVoxel_ = grid.voxelSize;
   // particle tex = ((world - origin) / voxelSize + 0.5) / dims, world = volume tex mapped back.
   const Vec3f scale = (grid.voxelSize * grid.dims.cast<float>()).cwiseInverse();
   Mat4f particleTexFromWorld = Mat4f::Identity();
@@ -524,6 +526,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_particleTexFromVolumeTex", particleTexFromVolumeTex_);
   program.set("u_particleColor", style.particleColor);
   program.set("u_particleOpacity", style.particleOpacity);
+  program.set("u_particleRefStep", particleVoxel_ > 0 ? particleVoxel_ : minSpacing_);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(8, preintS_);

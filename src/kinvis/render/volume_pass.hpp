@@ -34,7 +34,9 @@ struct VolumeStyle {
   float shininess = 30.0f;   ///< Blinn-Phong exponent
   float opacityScale = 1.0f; ///< multiplies every TF opacity (per voxel of the smallest spacing)
   Vec3f particleColor{1.0f, 0.5f, 0.05f};  ///< volume particle texture colour, linear RGB [0, 1]
-  float particleOpacity = 1.0f;  ///< opacity of a full (255) particle texel (per voxel of the smallest spacing)
+  /// Opacity of a full (255) particle texel per voxel of the particle grid, clamped to 1: at 3 the
+  /// inner part of each splat is opaque, so a baked particle shows as solid as a drawn one.
+  float particleOpacity = 3.0f;
   /// Rays stop this far (smallest spacings, along the level set's normal) in front of drawn
   /// particles, so the surface a particle lies on never hides it (docs/volumes.md "Compositing").
   float particleToleranceVoxels = 1.5f;
@@ -99,6 +101,7 @@ class VolumePass {
   DepthCopy depth_;  // what is drawn already: the rays stop there
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
   GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
+  float particleVoxel_ = 0;    // its voxel size, world units
   Mat4f particleTexFromVolumeTex_ = Mat4f::Identity();
   std::vector<uint8_t> tfAlpha_, ptfTable_;  // opacity / weight tables, for brick occupancy
   static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
