@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test demo bench sanitize fuzz fuzz-build tsan clean
+.PHONY: deps configure build test demo bench soak sanitize fuzz fuzz-build tsan clean
 
 deps:
 	scripts/install-deps
@@ -26,6 +26,12 @@ demo: configure
 
 bench: build
 	$(BUILD)/apps/kinvis/kinvis bench --out $(BUILD)/bench.json
+
+# Soak benchmark (scripts/soak, docs/PERFORMANCE.md): 1 M steps on a mesh and on a volume with every
+# rule on; no NaN, the count constant, on the surface, resident memory flat. Minutes; not in `test`.
+soak: configure
+	cmake --build $(BUILD) -j $(JOBS) --target kinvis
+	scripts/soak --kinvis $(BUILD)/apps/kinvis/kinvis --out $(BUILD)/soak
 
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
 sanitize:
