@@ -63,8 +63,8 @@ class _ParticleFilter(VTKPythonAlgorithmBase):
         """The kinvis.Mesh or kinvis.Volume of the input data."""
         raise NotImplementedError
 
-    def _extra(self):
-        """Keywords of this kind of input (level sets of a volume)."""
+    def _extra(self, data, input_info, ranks):
+        """Keywords of this kind of input (level sets of a volume, a rank's piece of it)."""
         return {}
 
     def _changed(self):
@@ -85,11 +85,11 @@ class _ParticleFilter(VTKPythonAlgorithmBase):
         step = max(0, min(self._steps, int(round(time))))
         data = self._input(in_info[0])
         keywords = self._settings()
-        keywords.update(self._extra())
+        ranks = _ranks()
+        keywords.update(self._extra(data, in_info[0].GetInformationObject(0), ranks))
         made_for = (data.GetMTime(), repr(sorted(keywords.items())))
         restart = (self._made_for != made_for or
                    (self._simulation is not None and step < self._simulation.step_count))
-        ranks = _ranks()
         if ranks is not None:  # every rank restarts together: the budget split is collective
             restart = _any_rank(ranks, restart)
         if restart:
@@ -183,6 +183,30 @@ def _share_of_budget(controller, source, keywords):
     counts[np.argsort(-(exact - counts), kind="stable")[:left]] += 1
     count = int(counts[controller.GetLocalProcessId()])
     return probe.with_particles(count) if count > 0 else None
+
+
+def _owned_box(image):
+    """The world box (lo, hi) of the cells a piece of an image owns (its cells that are not ghost
+    cells), or None when the piece has no ghost cells or owns none."""
+    ghosts = image.GetCellGhostArray()
+    if ghosts is None:
+        return None
+    dims = [max(n - 1, 1) for n in image.GetDimensions()]
+    owned = np.argwhere(numpy_support.vtk_to_numpy(ghosts).reshape(dims[::-1]) == 0)
+    if len(owned) == 0:
+        return None
+    extent, origin, spacing = image.GetExtent(), image.GetOrigin(), image.GetSpacing()
+    lo, hi = owned.min(axis=0)[::-1], owned.max(axis=0)[::-1] + 1  # cell (z, y, x) -> point (x, y, z)
+    def world(index, a):
+        return origin[a] + (extent[2 * a] + min(int(index[a]), extent[2 * a + 1] - extent[2 * a])) * spacing[a]
+    return tuple(world(lo, a) for a in range(3)), tuple(world(hi, a) for a in range(3))
+
+
+def _whole_diagonal(image, input_info):
+    """Length of the whole image's diagonal (all pieces), world units."""
+    whole = input_info.Get(vtkStreamingDemandDrivenPipeline.WHOLE_EXTENT())
+    spacing = image.GetSpacing()
+    return float(np.linalg.norm([(whole[2 * a + 1] - whole[2 * a]) * spacing[a] for a in range(3)]))
 
 
 def _label(text):
@@ -305,6 +329,7 @@ class KineticParticlesVolume(_ParticleFilter):
         self._isovalues = []
         self._ptf = ""
         self._array = ""  # the point array; "" = the active scalars
+        self._scale = 1.0
         self._particles = 1500
 
     def _input(self, input_info):
@@ -314,10 +339,36 @@ class KineticParticlesVolume(_ParticleFilter):
         # (vtkAlgorithm::GetInputArrayToProcess is not reachable from Python: the name is kept.)
         return interop.volume_from_vtk(data, self._array or None)
 
-    def _extra(self):
+    def _extra(self, data, input_info, ranks):
+        keywords = {"scale": self._scale}
         if self._isovalues:
-            return {"iso": list(self._isovalues)}
-        return {"ptf": self._ptf} if self._ptf else {}
+            keywords["iso"] = list(self._isovalues)
+        elif self._ptf:
+            keywords["ptf"] = self._ptf
+        if ranks is not None:
+            # A piece: particles live in the cells it owns; its ghost layers only shape the fields.
+            owned = _owned_box(data)
+            if owned is not None:
+                keywords["owned_box"] = owned
+            if self._speed <= 0:  # the whole image's default speed, not the piece's
+                keywords["speed"] = kinvis.DEFAULT_SPEED_PER_DIAGONAL * _whole_diagonal(data, input_info)
+        return keywords
+
+    def RequestUpdateExtent(self, request, in_info, out_info):
+        # Ghost layers, so that the fields (gradient, Hessian) are two-sided at the piece's
+        # boundary: the derivative kernels' reach at this scale (kinvis.field_margin).
+        ghosts = vtkStreamingDemandDrivenPipeline.UPDATE_NUMBER_OF_GHOST_LEVELS()
+        out = out_info.GetInformationObject(0)
+        asked = out.Get(ghosts) if out.Has(ghosts) else 0
+        in_info[0].GetInformationObject(0).Set(ghosts, asked + kinvis.field_margin(self._scale))
+        return 1
+
+    @smproperty.doublevector(name="Scale", default_values=1.0)
+    @smdomain.doublerange(min=0.25, max=16.0)
+    @smhint.xml("<Documentation>Derivative kernel sigma, in voxels: larger smooths the normals and"
+                " curvature of noisy data.</Documentation>")
+    def SetScale(self, value):
+        self._set("_scale", float(value))
 
     @smproperty.xml("""
         <StringVectorProperty name="Scalars" command="SetInputArrayToProcess"

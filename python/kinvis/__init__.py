@@ -16,6 +16,7 @@ Bad input raises kinvis.InputError (a ValueError) with the command line's one-li
 """
 
 from ._kinvis import (  # noqa: F401
+    DEFAULT_SPEED_PER_DIAGONAL,
     InputError,
     Mesh,
     Rule,
@@ -25,6 +26,7 @@ from ._kinvis import (  # noqa: F401
     bake,
     builtin,
     curvature,
+    field_margin,
     play,
     render,
     render_keywords,
@@ -37,6 +39,7 @@ from ._kinvis import (  # noqa: F401
 from . import interop  # noqa: F401
 
 __all__ = [
+    "DEFAULT_SPEED_PER_DIAGONAL",
     "InputError",
     "Mesh",
     "Rule",
@@ -46,6 +49,7 @@ __all__ = [
     "bake",
     "builtin",
     "curvature",
+    "field_margin",
     "interop",
     "play",
     "render",

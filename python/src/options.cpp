@@ -212,6 +212,28 @@ RenderSettings renderSettingsOf(py::dict& options) {
   return settings;
 }
 
+namespace {
+
+/// owned_box=(lo, hi): two (x, y, z) world corners.
+Box3 ownedBoxOf(py::handle value) {
+  std::vector<std::vector<float>> corners;
+  try {
+    corners = value.cast<std::vector<std::vector<float>>>();
+  } catch (const py::cast_error&) {
+    corners.clear();
+  }
+  if (corners.size() != 2 || corners[0].size() != 3 || corners[1].size() != 3)
+    throw ParameterError("owned_box", "", "expected two (x, y, z) world corners, (lo, hi)");
+  Box3 box;
+  box.lo = Vec3f(corners[0][0], corners[0][1], corners[0][2]);
+  box.hi = Vec3f(corners[1][0], corners[1][1], corners[1][2]);
+  if (!box.lo.allFinite() || !box.hi.allFinite() || box.empty())
+    throw ParameterError("owned_box", "", "expected finite corners with lo <= hi on every axis");
+  return box;
+}
+
+}  // namespace
+
 void rejectUnknown(const py::dict& options, const char* function) {
   if (options.empty()) return;
   std::string names;
@@ -238,11 +260,14 @@ LoadedInput inputOf(py::handle source, const py::dict& options,
     levels.maxMemoryBytes = py::isinstance<py::str>(mm) ? parseByteSize(mm.cast<std::string>())
                                                         : mm.cast<size_t>();
   }
-  for (const char* key : {"iso", "ptf", "scale", "max_memory"})
+  if (options.contains("owned_box") && !options["owned_box"].is_none()) levels.ownedBox = ownedBoxOf(options["owned_box"]);
+  for (const char* key : {"iso", "ptf", "scale", "max_memory", "owned_box"})
     if (options.contains(key)) PyDict_DelItemString(options.ptr(), key);
-  const bool levelOptions = !levels.isovalues.empty() || !levels.ptfFile.empty();
+  const bool levelOptions = !levels.isovalues.empty() || !levels.ptfFile.empty() || levels.ownedBox;
   if (py::isinstance<Mesh>(source)) {
-    if (levelOptions) throw ParameterError(levels.isovalues.empty() ? "ptf" : "iso", "", "applies to volumes only");
+    if (levelOptions)
+      throw ParameterError(!levels.isovalues.empty() ? "iso" : !levels.ptfFile.empty() ? "ptf" : "owned_box", "",
+                           "applies to volumes only");
     return source.cast<const Mesh&>().input();
   }
   if (py::isinstance<Volume>(source)) {
@@ -263,9 +288,13 @@ LoadedInput inputOf(py::handle source, const py::dict& options,
 void bindOptions(py::module_& m) {
   m.def("simulation_keywords", [] { return describe(simulationKeywords()); },
         "The keyword arguments of Simulation, render and render_video that set the simulation, as (name, doc) pairs;\n"
-        "volumes also take iso=, ptf=, scale=, max_memory=.");
+        "volumes also take iso=, ptf=, scale=, max_memory=, owned_box=.");
   m.def("render_keywords", [] { return describe(renderKeywords()); },
         "The keyword arguments of render and render_video that set the picture, as (name, doc) pairs.");
+  m.attr("DEFAULT_SPEED_PER_DIAGONAL") = kDefaultSpeedPerDiagonal;
+  m.def("field_margin", &fieldMarginSamples, py::arg("scale") = 1.0,
+        "Ghost layers (grid samples along each axis) a piece of a volume needs beyond its owned_box= for its\n"
+        "fields there to be the whole volume's, at derivative scale= (docs/paraview.md).");
 }
 
 }  // namespace kinvis::python

@@ -65,7 +65,7 @@ source: a Mesh, a Volume, or a path / builtin:NAME string. frames: frames render
 simulation runs warmup steps first, then steps_per_frame between frames). Keywords: those of
 kinvis.render_keywords() (width=1024, height=768, camera=, shape=, color=, tf=, ...) and of
 kinvis.simulation_keywords() (particles: from the view when not given, seed=, rules=, ...);
-volumes also take iso=, ptf=, scale=, max_memory=; draw_particles=False draws the scene alone.
+volumes also take iso=, ptf=, scale=, max_memory=, owned_box=; draw_particles=False draws the scene alone.
 Needs OpenGL (headless EGL); runs with the GIL released.)doc");
   m.def("render_video", &renderVideo, py::arg("source"), py::arg("path"), py::arg("frames") = 150,
         py::arg("fps") = 30.0, py::arg("progress") = py::none(),

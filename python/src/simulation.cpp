@@ -208,7 +208,9 @@ void bindSimulation(py::module_& m) {
 
 Simulation(source, **keywords): source a Mesh, a Volume, or a path / builtin:NAME string.
 Keywords: see kinvis.simulation_keywords() (particles=10000, seed=1, speed=, rules=, pcd=, ...);
-volumes also take iso= (a value or a list), ptf= (a file), scale=, max_memory=.
+volumes also take iso= (a value or a list), ptf= (a file), scale=, max_memory=,
+owned_box=((x0, y0, z0), (x1, y1, z1)) (the world box particles are born and move in; the samples outside it
+only shape the fields: one MPI rank's piece with its ghost layers).
 The same seed gives the same particles as `kinvis simulate --seed`.)doc")
       .def(py::init([](py::object source, py::kwargs kwargs) {
              py::dict options = kwargs.attr("copy")();

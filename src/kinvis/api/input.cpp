@@ -67,7 +67,7 @@ LoadedInput makeVolumeInput(std::shared_ptr<const ScalarVolume> shared, const Le
   ParticleTransferFunction ptf = levels.ptf      ? *levels.ptf
                                  : byDefault     ? levels.defaultPtf(*shared)
                                                  : makeParticleTf(*shared, levels.isovalues, levels.ptfFile);
-  in.domain = std::make_shared<VolumeDomain>(*shared, std::move(ptf), fields);
+  in.domain = std::make_shared<VolumeDomain>(*shared, std::move(ptf), fields, levels.ownedBox);
   in.volume = std::move(shared);
   return in;
 }

@@ -17,13 +17,17 @@
 namespace kinvis {
 
 /// Which level sets of a volume the particles live on, and how its fields are derived
-/// (API parameters iso, ptf, scale, max_memory).
+/// (API parameters iso, ptf, scale, max_memory, owned_box).
 struct LevelSetOptions {
   std::vector<double> isovalues;  ///< narrow PTF peaks at these values (iso)
   std::string ptfFile;            ///< a particle transfer function file (ptf); not with isovalues
   std::optional<ParticleTransferFunction> ptf;  ///< a PTF built by the caller; wins over both
   float scale = 1.0f;             ///< derivative kernel sigma, in smallest spacings (scale)
   size_t maxMemoryBytes = size_t(3) << 30;  ///< budget for the derived fields (max_memory)
+  /// World box particles are born and move in (owned_box): one MPI rank's piece of a larger
+  /// volume, whose samples outside the box are ghost layers that only shape the fields (their
+  /// derivatives are then two-sided up to the box). nullopt = the whole volume.
+  std::optional<Box3> ownedBox;
   /// The PTF when none of the above is given; empty = a narrow peak at the default isovalue
   /// (the builtin's, else Otsu's threshold of the data, logged).
   std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf;

@@ -19,7 +19,7 @@ Simulation::Simulation(std::shared_ptr<const Domain> domain, SimulationOptions o
   if (options_.particles == 0) throw ParameterError("particles", "", "expected at least 1 particle");
   const size_t n = options_.particles;
   configureGrid();
-  speed_ = options_.speed > 0 ? options_.speed : 0.002f * domain_->bounds().diagonal();
+  speed_ = options_.speed > 0 ? options_.speed : kDefaultSpeedPerDiagonal * domain_->bounds().diagonal();
   for (const std::string& name : ruleNames()) rules_.push_back(makeRule(name));
 
   sites_ = domain_->spawnSites(spawnSiteCount(n), options_.seed);

@@ -14,11 +14,14 @@
 
 namespace kinvis {
 
+/// The default speed, world units per step, as a share of the domain's bounding-box diagonal.
+inline constexpr float kDefaultSpeedPerDiagonal = 0.002f;
+
 /// Settings of a Simulation that are not rule parameters.
 struct SimulationOptions {
   size_t particles = 10000;  ///< the budget (constant)
   uint64_t seed = 1;
-  float speed = 0;           ///< world units per step; <= 0: 0.002 x the bounding-box diagonal
+  float speed = 0;           ///< world units per step; <= 0: kDefaultSpeedPerDiagonal x the bounding-box diagonal
   float flockRadius = 2.5f;  ///< flocking / density radius, in mean spacings
   float repelRadius = 1.5f;  ///< repulsion radius, in mean spacings
   float lifetime = 400;      ///< mean lifetime in steps (uniform in [0.5, 1.5] x this); 0 = forever

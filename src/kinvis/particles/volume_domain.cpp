@@ -36,24 +36,57 @@ uint32_t axisClass(const Vec3f& g) {
 
 }  // namespace
 
+namespace {
+
+bool contains(const Box3& box, const Vec3f& p) {
+  return (p.array() >= box.lo.array()).all() && (p.array() <= box.hi.array()).all();
+}
+
+/// The points in both boxes (an empty box when they do not meet).
+Box3 intersection(const Box3& a, const Box3& b) {
+  Box3 both;
+  both.lo = a.lo.cwiseMax(b.lo);
+  both.hi = a.hi.cwiseMin(b.hi);
+  return (both.lo.array() <= both.hi.array()).all() ? both : Box3{};
+}
+
+/// The owned box, checked: finite, lo <= hi, and meeting the grid's box.
+std::optional<Box3> checkedOwned(std::optional<Box3> owned, const Box3& bounds, const std::string& source) {
+  if (!owned) return owned;
+  if (!owned->lo.allFinite() || !owned->hi.allFinite() || owned->empty())
+    throw InputError(source, "", "expected an owned box with finite corners, lo <= hi on every axis");
+  if (intersection(bounds, *owned).empty())
+    throw InputError(source, "", "expected the owned box to overlap the volume's world box");
+  return owned;
+}
+
+}  // namespace
+
 VolumeDomain::VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf,
-                           const FieldOptions& fieldOptions)
+                           const FieldOptions& fieldOptions, std::optional<Box3> owned)
     : fields_(std::make_shared<const VolumeFields>(volume, fieldOptions)),
       source_(volume.source),
       ptf_(std::move(ptf)),
-      bounds_(volume.bounds()) {
+      bounds_(volume.bounds()),
+      owned_(checkedOwned(std::move(owned), bounds_, source_)) {
   buildSpawnDistribution();
 }
 
 VolumeDomain::VolumeDomain(std::shared_ptr<const VolumeFields> fields, ParticleTransferFunction ptf,
-                           const Box3& bounds, std::string source)
-    : fields_(std::move(fields)), source_(std::move(source)), ptf_(std::move(ptf)), bounds_(bounds) {
+                           const Box3& bounds, std::string source, std::optional<Box3> owned)
+    : fields_(std::move(fields)),
+      source_(std::move(source)),
+      ptf_(std::move(ptf)),
+      bounds_(bounds),
+      owned_(checkedOwned(std::move(owned), bounds_, source_)) {
   KINVIS_CHECK(fields_ != nullptr, "a volume domain needs fields");
   buildSpawnDistribution();
 }
 
+Box3 VolumeDomain::bounds() const { return owned_ ? intersection(bounds_, *owned_) : bounds_; }
+
 std::shared_ptr<VolumeDomain> VolumeDomain::withPtf(ParticleTransferFunction ptf) const {
-  return std::make_shared<VolumeDomain>(fields_, std::move(ptf), bounds_, source_);
+  return std::make_shared<VolumeDomain>(fields_, std::move(ptf), bounds_, source_, owned_);
 }
 
 bool VolumeDomain::admits(const ParticleSet& particles, size_t i) const {
@@ -90,7 +123,10 @@ void VolumeDomain::buildSpawnDistribution() {
           gsum += fields.gradientAt(ii, jj, kk).norm();
         }
         if (!(hi > lo) || hi < slo || lo > shi) continue;
-        const double areaPerScalar = gsum / 8.0 * cellVolume / (double(hi) - double(lo));
+        // Only the part of the cell in the owned box is this domain's.
+        const double share = owned_ ? ownedShare(i, j, k) : 1.0;
+        if (!(share > 0)) continue;
+        const double areaPerScalar = share * gsum / 8.0 * cellVolume / (double(hi) - double(lo));
         double w = 0;
         for (size_t b = 0; b < nb; ++b) {
           const auto& band = ptf_.bands()[b];
@@ -124,12 +160,25 @@ void VolumeDomain::buildSpawnDistribution() {
                                         "of the volume (no cell crosses its non-zero values)");
 }
 
-bool VolumeDomain::insideGrid(const Vec3f& p) const {
+bool VolumeDomain::insideDomain(const Vec3f& p) const {
   const Vec3f q = fields_->indexFromWorld(p);
   const Vec3i& d = fields_->dims();
   for (int a = 0; a < 3; ++a)
     if (!(q[a] >= 0.f && q[a] <= float(d[a] - 1))) return false;
-  return true;
+  return !owned_ || contains(*owned_, p);
+}
+
+double VolumeDomain::ownedShare(int i, int j, int k) const {
+  Box3 cell;
+  for (int c = 0; c < 8; ++c)
+    cell.extend(fields_->worldFromIndex(Vec3f(float(i + (c & 1)), float(j + ((c >> 1) & 1)), float(k + (c >> 2)))));
+  const Box3 in = intersection(cell, *owned_);
+  if (in.empty()) return 0;
+  const Vec3f size = cell.hi - cell.lo, part = in.hi - in.lo;
+  double share = 1;
+  for (int a = 0; a < 3; ++a)
+    if (size[a] > 0) share *= double(part[a]) / double(size[a]);
+  return share;
 }
 
 namespace {
@@ -162,7 +211,7 @@ bool VolumeDomain::project(Vec3f& p, float iso, int maxIterations, float toleran
     switch (newtonStep(p, f - iso, g, tolerance, maxStep, it == maxIterations)) {
       case NewtonStep::kConverged:
         if (gradient) *gradient = g;
-        return insideGrid(p);
+        return insideDomain(p);
       case NewtonStep::kFailed:
         return false;
       case NewtonStep::kMoved:
@@ -292,8 +341,8 @@ void VolumeDomain::advance(ParticleSet& particles, float distance) const {
     for (size_t k = 0; k < count; ++k) {
       const size_t i = i0 + k;
       Vec3f d = particles.direction(i);
-      if (state[k] != NewtonStep::kConverged || !insideGrid(p[k])) {
-        // Off the grid or no gradient: stay, turn around (a reflecting boundary).
+      if (state[k] != NewtonStep::kConverged || !insideDomain(p[k])) {
+        // Off the grid or the owned box, or no gradient: stay, turn around (a reflecting boundary).
         p[k] = particles.position(i);
         d = -d;
         float f;

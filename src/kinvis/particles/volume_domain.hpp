@@ -5,7 +5,10 @@
 // set with Newton steps along the gradient. Where particles are born follows the particle transfer
 // function by the coarea formula: density per volume ~ PTF(f) |grad f|, i.e. per unit level-set
 // area ~ PTF(iso). Curvature comes from the Hessian projected on the tangent plane (Kindlmann 2003).
+// An owned box (one MPI rank's piece of a larger volume, docs/paraview.md) limits where particles
+// are born and move; the samples outside it (ghost layers) still shape the fields inside.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,19 +22,26 @@ namespace kinvis {
 /// The Domain of a scalar volume and a particle transfer function.
 class VolumeDomain : public Domain {
  public:
-  /// Precomputes the derived fields and the spawn distribution. Throws InputError for an invalid
-  /// volume, a budget the fields do not fit, or a PTF that selects no level set of the volume.
-  VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf, const FieldOptions& fieldOptions = {});
+  /// Precomputes the derived fields and the spawn distribution. `owned` (world units) is the box
+  /// particles are born and move in; nullopt = the whole grid. Throws InputError for an invalid
+  /// volume, a budget the fields do not fit, an owned box that misses the grid, or a PTF that
+  /// selects no level set in the owned part of the volume.
+  VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf, const FieldOptions& fieldOptions = {},
+               std::optional<Box3> owned = std::nullopt);
   /// Reuses already computed fields (no gradient, Hessian or curvature work): only the spawn
-  /// distribution of `ptf` is computed. `bounds` is the volume's world box; `source` names the
-  /// volume in messages. Throws InputError for a PTF that selects no level set.
+  /// distribution of `ptf` is computed. `bounds` is the volume's world box, `owned` as above;
+  /// `source` names the volume in messages. Throws InputError for a PTF that selects no level set.
   VolumeDomain(std::shared_ptr<const VolumeFields> fields, ParticleTransferFunction ptf, const Box3& bounds,
-               std::string source);
+               std::string source, std::optional<Box3> owned = std::nullopt);
   /// The same volume with another PTF, sharing this domain's fields (a live PTF edit).
   std::shared_ptr<VolumeDomain> withPtf(ParticleTransferFunction ptf) const;
 
-  Box3 bounds() const override { return bounds_; }
-  /// Sum over PTF bands of the band's PTF-weighted mean level-set area, world units^2.
+  /// The volume's world box, or its part in the owned box.
+  Box3 bounds() const override;
+  /// The owned box particles are born and move in (world units); nullopt = the whole grid.
+  const std::optional<Box3>& owned() const { return owned_; }
+  /// Sum over PTF bands of the band's PTF-weighted mean level-set area in the owned box, world
+  /// units^2 (cells cut by the box count by the share of their world box inside it).
   double area() const override { return area_; }
   std::vector<SpawnSite> spawnSites(size_t count, uint64_t seed) const override;
   void place(ParticleSet& particles, size_t i, const SpawnSite& site, Rng& rng) const override;
@@ -47,7 +57,7 @@ class VolumeDomain : public Domain {
   double surfaceDistance(const ParticleSet& particles, size_t i) const override;
 
   /// Moves p along the gradient onto the level set f = iso (Newton); true when it ends within
-  /// `tolerance` world units of it and inside the grid; *gradient (if given) gets grad f there.
+  /// `tolerance` world units of it and inside the grid and the owned box; *gradient (if given) gets grad f there.
   bool project(Vec3f& p, float iso, int maxIterations, float tolerance, Vec3f* gradient = nullptr) const;
   /// The precomputed fields.
   const VolumeFields& fields() const { return *fields_; }
@@ -59,13 +69,17 @@ class VolumeDomain : public Domain {
   size_t spawnCellCount() const { return spawnCells_.size(); }
 
  private:
-  bool insideGrid(const Vec3f& p) const;
+  /// Inside the grid and the owned box: where particles may be.
+  bool insideDomain(const Vec3f& p) const;
+  /// The share of grid cell (i, j, k)'s world box inside the owned box (1 without one).
+  double ownedShare(int i, int j, int k) const;
   void buildSpawnDistribution();
 
   std::shared_ptr<const VolumeFields> fields_;
   std::string source_;
   ParticleTransferFunction ptf_;
   Box3 bounds_;
+  std::optional<Box3> owned_;
   double area_ = 0;
   float eps_ = 0;                     // curvature below which a direction is undefined
   std::vector<uint32_t> spawnCells_;  // linear index of the lower corner of each spawn cell

@@ -21,10 +21,13 @@ struct Kernels {
   std::vector<float> k0, k1, k2;  // index i + r
 };
 
+/// Taps each side of the kernels at sigma (voxels).
+int kernelRadius(double sigma) { return std::max(1, int(std::ceil(3.0 * std::max(sigma, 0.5)))); }
+
 Kernels makeKernels(double sigma) {
   Kernels k;
   sigma = std::max(sigma, 0.5);
-  k.r = std::max(1, int(std::ceil(3.0 * sigma)));
+  k.r = kernelRadius(sigma);
   const int n = 2 * k.r + 1;
   std::vector<double> e(n), g1(n), g2(n);
   double s0 = 0, s2 = 0;
@@ -56,6 +59,11 @@ size_t chunkBytes(const Vec3i& dims, int rz) {
 }
 
 }  // namespace
+
+int fieldMarginSamples(double scale) {
+  // sigma along the finest axis is `scale` voxels, coarser axes have fewer; label maps >= 1.
+  return kernelRadius(std::max(scale, 1.0)) + 1;
+}
 
 size_t parseByteSize(const std::string& text, const std::string& parameter) {
   char* end = nullptr;

@@ -34,6 +34,11 @@ size_t parseByteSize(const std::string& text, const std::string& parameter = "ma
 /// with a header's dims before any sample is read. source names the volume in the message.
 void checkFieldsFitBudget(const std::string& source, const Vec3i& dims, const FieldOptions& options);
 
+/// Grid samples beyond a region that the fields inside it read, along each axis: the derivative
+/// kernels' radius at `scale` (label maps at least 1), plus one for a Hessian differenced from the
+/// gradient. A piece of a volume with this many ghost layers has the whole volume's fields inside.
+int fieldMarginSamples(double scale);
+
 /// Precomputed value + gradient (+ Hessian) of a volume, sampled at world positions.
 class VolumeFields {
  public:
