@@ -1,12 +1,14 @@
 """The volume filter on two MPI ranks (run by CTest as
 `scripts/kinvis-paraview mpiexec -n 2 pvbatch tests/paraview/ranks_check.py`; docs/paraview.md).
 
-ParaView splits the image between the ranks; each simulates the particles of its piece, the budget
-divided by the pieces' level-set areas. Checked on rank 0 against kinvis simulations of the whole
-image: the total count is the budget, the ids are unique, every particle lies on the level set,
-nn_distance_cv, pcd_alignment and direction_consistency (DESIGN.md's definitions) are within 0.05 of
-single runs' (the mean of five seeds), the mean spacing within 10 %, and the piece boundary holds
-neither a gap nor more than twice its share of particles. Prints the measured values; exit code 1 on failure."""
+ParaView splits the image between the ranks (z <= 0 and z >= 0) and hands each its piece with ghost
+layers; each simulates the particles of the cells it owns, the budget divided by the pieces'
+level-set areas. Checked on rank 0 against kinvis simulations of the whole image: the total count
+is the budget, the ids are unique, each rank's particles lie in its own half, every particle lies
+on the level set, nn_distance_cv, pcd_alignment and direction_consistency (DESIGN.md's definitions)
+are within 0.05 of single runs' (the mean of five seeds), the mean spacing within 2 %, and the
+piece boundary holds neither a gap nor more than twice its share of particles. Prints the measured
+values; exit code 1 on failure."""
 import os
 import sys
 
@@ -102,6 +104,9 @@ measured = {
     "ranks": ranks,
     "count": len(points),
     "unique_ids": len(np.unique(ids)),
+    # ids are id x ranks + rank: rank 0 owns z <= 0, rank 1 z >= 0 (world units).
+    "z_range_per_rank": [(float(points[ids % ranks == r, 2].min()), float(points[ids % ranks == r, 2].max()))
+                         for r in range(ranks)],
     "median_abs_value_minus_iso": float(np.median(np.abs(sampled - ISO))),
     "nn_distance_mean": (float(nn_split.mean()), float(nn_single.mean())),
     "share_near_seam": (near_seam(points), near_seam(single)),
@@ -118,6 +123,10 @@ if len(points) != BUDGET:
     failures.append(f"{len(points)} particles, expected the budget {BUDGET}")
 if len(np.unique(ids)) != len(ids):
     failures.append("particle ids repeat across ranks")
+if ranks == 2:
+    (_, top0), (bottom1, _) = measured["z_range_per_rank"]
+    if top0 > 1e-4 or bottom1 < -1e-4:
+        failures.append(f"a rank's particles left the half it owns: rank 0 up to z {top0:.4f}, rank 1 down to {bottom1:.4f}")
 if not measured["median_abs_value_minus_iso"] < 6.0:
     failures.append("particles off the level set")
 for metric in ("nn_distance_cv", "pcd_alignment", "direction_consistency"):
@@ -125,11 +134,13 @@ for metric in ("nn_distance_cv", "pcd_alignment", "direction_consistency"):
     if abs(split_value - single_mean) > 0.05:
         failures.append(f"{metric} {split_value:.3f} against {single_mean:.3f} on one rank (mean of 5 seeds)")
 mean_split, mean_single = measured["nn_distance_mean"]
-if abs(mean_split / mean_single - 1) > 0.1:
+if abs(mean_split / mean_single - 1) > 0.02:
     failures.append(f"nn_distance_mean {mean_split:.3f} against {mean_single:.3f} on one rank")
-# Particles do not move between ranks yet (docs/paraview.md): at a piece boundary they turn back
-# as at the image's edge, and the strip beside it holds about 1.5 times its share here. The bound
-# guards against worse (a boundary that traps particles, or one they never reach).
+# Particles do not move between ranks yet (docs/paraview.md): at the boundary of the region a rank
+# owns they turn back as at the image's edge, and the rules (which see no neighbours across it)
+# gather them there: the strip beside it holds about 1.5 times its share here, with or without
+# ghost layers; with the rules off it holds its share. The bound guards against worse (a boundary
+# that traps particles, or one they never reach).
 seam_split, seam_single = measured["share_near_seam"]
 if not 0.5 * seam_single <= seam_split <= 2.0 * seam_single:
     failures.append(f"{seam_split:.3f} of the particles near the piece boundary, {seam_single:.3f} on one rank")
