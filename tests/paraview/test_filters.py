@@ -98,6 +98,14 @@ def test_volume_particles_lie_on_the_chosen_level_set(pv):
     assert np.median(np.abs(sampled - 160.0)) < 6.0 and abs(np.mean(sampled - 160.0)) < 2.0
     assert np.all(got["GradientMagnitude"] > 0)
     assert got["points"].min() >= -16.01 and got["points"].max() <= 16.01
+    # Scale is the package's scale= (the derivative kernel's sigma).
+    particles.Scale = 2.0
+    smoother = arrays(fetch(particles, 15.0))
+    sim = kinvis.Simulation(kinvis.interop.volume_from_vtk(image, "RTData"), iso=160.0, particles=1200, seed=1,
+                            scale=2.0)
+    sim.step(15)
+    np.testing.assert_array_equal(smoother["points"], sim.positions[np.argsort(sim.ids)])
+    assert not np.array_equal(smoother["points"], got["points"])
 
 
 def test_principal_curvature_of_a_sphere(pv):
