@@ -192,14 +192,17 @@ def _owned_box(image):
     if ghosts is None:
         return None
     dims = [max(n - 1, 1) for n in image.GetDimensions()]
-    owned = np.argwhere(numpy_support.vtk_to_numpy(ghosts).reshape(dims[::-1]) == 0)
-    if len(owned) == 0:
+    owned = numpy_support.vtk_to_numpy(ghosts).reshape(dims[::-1]) == 0  # cells, (z, y, x)
+    # The owned cells form a box: its cell range along each axis, from the axis' projection (no
+    # index list of every cell, which would be 24 bytes a cell).
+    cells = [np.flatnonzero(owned.any(axis=tuple(b for b in range(3) if b != 2 - a))) for a in range(3)]
+    if any(len(c) == 0 for c in cells):
         return None
     extent, origin, spacing = image.GetExtent(), image.GetOrigin(), image.GetSpacing()
-    lo, hi = owned.min(axis=0)[::-1], owned.max(axis=0)[::-1] + 1  # cell (z, y, x) -> point (x, y, z)
     def world(index, a):
-        return origin[a] + (extent[2 * a] + min(int(index[a]), extent[2 * a + 1] - extent[2 * a])) * spacing[a]
-    return tuple(world(lo, a) for a in range(3)), tuple(world(hi, a) for a in range(3))
+        return origin[a] + (extent[2 * a] + min(int(index), extent[2 * a + 1] - extent[2 * a])) * spacing[a]
+    return (tuple(world(cells[a][0], a) for a in range(3)),  # the lower point of the first cell
+            tuple(world(cells[a][-1] + 1, a) for a in range(3)))  # the upper point of the last
 
 
 def _whole_diagonal(image, input_info):
