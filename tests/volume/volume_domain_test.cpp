@@ -1,5 +1,5 @@
 // VolumeDomain: the level-set constraint (Sec. IV-A, Eq. 1), coarea spawning by the PTF (IV-D),
-// sheet labels, and world-space behaviour independent of spacing and direction cosines.
+// sheet labels, world-space behaviour independent of spacing and direction cosines, and an owned box.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -188,6 +188,44 @@ TEST(VolumeDomain, RejectsAPtfThatSelectsNothing) {
   EXPECT_THROW(makeParticleTf(v, {5.0}, ""), InputError);
   const auto ptf = makeParticleTf(v, {}, "");  // default: the suggested isovalue
   EXPECT_EQ(ptf.bandOf(0.6), 0);
+}
+
+// One piece's owned box (docs/paraview.md): births and moves stay in it, and two boxes that split
+// the volume share its level-set area, cells cut by the split counting by their share.
+TEST(VolumeDomain, AnOwnedBoxHoldsBirthsAndMovesAndTheHalvesShareTheArea) {
+  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:torus-field?n=48"));
+  const auto ptf = ParticleTransferFunction::narrow({0.25}, 1e-5);
+  const VolumeDomain whole(v, ptf);
+  Box3 lower = v.bounds(), upper = v.bounds();
+  lower.hi.z() = upper.lo.z() = v.bounds().center().z() + 0.3f * float(v.minSpacing());  // cuts a cell
+  const VolumeDomain lowerDomain(v, ptf, {}, lower), upperDomain(v, ptf, {}, upper);
+  EXPECT_NEAR(lowerDomain.area() + upperDomain.area(), whole.area(), 1e-6 * whole.area());
+  EXPECT_NEAR(lowerDomain.area(), upperDomain.area(), 0.1 * whole.area());
+  EXPECT_FLOAT_EQ(lowerDomain.bounds().hi.z(), lower.hi.z());
+  ParticleSet ps = spawn(lowerDomain, 300, 4);
+  const float speed = 0.5f * lowerDomain.fields().voxel();
+  LocalFrames frames;
+  size_t nearCut = 0;
+  for (int step = 0; step <= 2000; ++step) {
+    for (size_t i = 0; i < ps.size(); ++i) {
+      ASSERT_LE(ps.position(i).z(), lower.hi.z() + 1e-5f) << "step " << step;
+      nearCut += lower.hi.z() - ps.position(i).z() < 2 * speed;
+    }
+    lowerDomain.sampleFrames(ps, frames);
+    for (size_t i = 0; i < ps.size(); ++i) {
+      const Vec3f d = ps.direction(i);
+      ps.setDirection(i, (d + 0.05f * frames.normal(i).cross(d)).normalized());
+    }
+    lowerDomain.advance(ps, speed);
+  }
+  EXPECT_GT(nearCut, 0u);  // they reach the box's face and turn back there
+  EXPECT_LT(maxSurfaceDistance(lowerDomain, ps), 0.01 * lowerDomain.fields().voxel());
+  // The same PTF on the same fields keeps the box.
+  EXPECT_FLOAT_EQ(lowerDomain.withPtf(ptf)->area(), lowerDomain.area());
+  Box3 away;
+  away.extend(v.bounds().hi + Vec3f::Constant(1));
+  away.extend(v.bounds().hi + Vec3f::Constant(2));
+  EXPECT_THROW(VolumeDomain(v, ptf, {}, away), InputError);
 }
 
 }  // namespace
