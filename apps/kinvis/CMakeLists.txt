@@ -6,27 +6,20 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT KINVIS_BUILD_RENDER)
   list(FILTER app_sources EXCLUDE REGEX "/(render|gallery|play)_.*\\.cpp$|/cmd_(render|demo|view|bake|play|gallery)\\.cpp$")
 endif()
-if(KINVIS_FUZZ)
-  # The fuzz targets (fuzz/) call the program's own parsers (presets, bake manifests, the study
-  # server) in process: everything but main() is a library there.
-  set(app_lib_sources ${app_sources})
-  list(FILTER app_lib_sources EXCLUDE REGEX "/main\\.cpp$")
-  add_library(kinvis_app STATIC ${app_lib_sources})
-  target_link_libraries(kinvis_app PUBLIC kinvis_api kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
-    CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
-  target_include_directories(kinvis_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  set(app_target kinvis_app)
-  add_executable(kinvis ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-  target_link_libraries(kinvis PRIVATE kinvis_app)
-else()
-  set(app_target kinvis)
-  add_executable(kinvis ${app_sources})
-endif()
-target_link_libraries(${app_target} PRIVATE kinvis_api kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
+# Everything but main() is a library: the fuzz targets (fuzz/) call the program's own parsers
+# (presets, bake manifests, the study server) in process, and tests/cli checks the command line's
+# settings against the library's setter.
+set(app_lib_sources ${app_sources})
+list(FILTER app_lib_sources EXCLUDE REGEX "/main\\.cpp$")
+add_library(kinvis_app STATIC ${app_lib_sources})
+target_link_libraries(kinvis_app PUBLIC kinvis_api kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+target_include_directories(kinvis_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(kinvis ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+target_link_libraries(kinvis PRIVATE kinvis_app)
 if(KINVIS_BUILD_RENDER)
-  target_link_libraries(${app_target} PRIVATE kinvis_render)
-  target_compile_definitions(${app_target} PRIVATE KINVIS_HAVE_RENDER=1)
+  target_link_libraries(kinvis_app PUBLIC kinvis_render)
+  target_compile_definitions(kinvis_app PUBLIC KINVIS_HAVE_RENDER=1)
 endif()
 
 # The study page (web/study) is compiled into the program; `kinvis study generate` writes it out.
@@ -38,8 +31,8 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp
   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp -DSRC=${study_web_dir}
           -DFILES=${study_web_list} -P ${study_web_dir}/embed.cmake
   DEPENDS ${study_web_paths} ${study_web_dir}/embed.cmake VERBATIM)
-target_sources(${app_target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp)
-target_include_directories(${app_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_sources(kinvis_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/study_web_files.cpp)
+target_include_directories(kinvis_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The interactive viewer (kinvis view): a GLFW window and a Dear ImGui panel. Debian's
 # libimgui-dev is a static library that already holds the GLFW and OpenGL3 backends.
@@ -47,7 +40,6 @@ if(KINVIS_BUILD_RENDER)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   file(GLOB viewer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*.cpp)
-  target_sources(kinvis PRIVATE ${viewer_sources})
-  target_include_directories(kinvis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(kinvis PRIVATE PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+  target_sources(kinvis_app PRIVATE ${viewer_sources})
+  target_link_libraries(kinvis_app PRIVATE PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
 endif()

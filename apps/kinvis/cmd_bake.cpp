@@ -17,20 +17,22 @@ namespace kinvis::app {
 namespace {
 
 struct BakeCli {
-  SimulationCli sim;
+  JobCli sim;
   std::string output;
   BakeSettings bake;
 };
 
-void runBake(BakeCli cli) {
-  if (cli.sim.lifetime >= 0) cli.bake.lifetime = cli.sim.lifetime;
-  cli.sim.defaultPtf = bakeDefaultPtf;  // a volume bake keeps every level set for play to choose
+void runBake(BakeCli cli, bool lifetimeGiven) {
+  JobOptions& options = cli.sim.options;
+  if (lifetimeGiven) cli.bake.lifetime = options.simulation.options.lifetime;
+  cli.bake.texture = options.render.texture;
+  options.levels.defaultPtf = bakeDefaultPtf;  // a volume bake keeps every level set for play to choose
   checkBakeSettings(cli.bake);          // bad options fail before any work
   BakeDirWriter out(cli.output);        // a bad -o fails before any work
   installInterruptHandler();
   RunControl control;
   control.cancelled = [] { return interruptRequested(); };
-  const BakeSummary summary = bakeToDirectory(cli.bake, loadInput(cli.sim), simulationSetup(cli.sim), out, control);
+  const BakeSummary summary = bakeToDirectory(cli.bake, loadInput(options), options.simulation, out, control);
   log::info("bake written to " + cli.output + " (" + summary.kind + ")");
 }
 
@@ -51,13 +53,13 @@ void addBakeCommand(CLI::App& app) {
   cmd->add_option("--radius", cli->bake.radius, "surface: particle disc radius, in mean particle spacings")->check(CLI::Range(0.01, 5.0));
   cmd->add_option("--voxel-radius", cli->bake.voxelRadius, "volume: particle ball radius, in particle-volume voxels")->check(CLI::Range(0.3, 8.0));
   cmd->add_option("--fps", cli->bake.fps, "playback frames per second stored in the bake")->check(CLI::Range(1.0, 240.0));
-  addSurfaceTextureOptions(*cmd, cli->bake.texture, /*withSize=*/false);  // the texture uses the bake's atlas
+  addSurfaceTextureOptions(*cmd, cli->sim.options, /*withSize=*/false);  // the texture uses the bake's atlas
   cmd->add_option("--camera", cli->bake.camera,
                   "the view play starts with (as render --camera: front, left, anterior..., az=, el=, "
                   "dist=); the default particle count is chosen for it at 1024x768");
-  cmd->callback([cli] {
+  cmd->callback([cli, cmd] {
     try {
-      runBake(*cli);
+      runBake(*cli, cmd->count("--lifetime") > 0);
     } catch (const Interrupted&) {
       std::fprintf(stderr, "\nkinvis: interrupted; no bake written\n");
       std::exit(130);

@@ -9,7 +9,7 @@ namespace kinvis::app {
 
 void addDemoCommand(CLI::App& app) {
   struct State {
-    RenderCli render;
+    JobOptions job;
     std::string output = "kinvis-demo.mp4";
     bool gif = false;
     bool volume = false;
@@ -19,12 +19,12 @@ void addDemoCommand(CLI::App& app) {
     double gifFps = 10;
   };
   auto state = std::make_shared<State>();
-  state->render.frames = 300;
-  state->render.orbit = 90;
-  state->render.warmup = 100;
-  state->render.camera = "dist=0.72";  // the sphere fills the frame (the fit allows any rotation)
-  state->render.color = "direction";   // Sec. IV-E: toward the viewer warm, receding cool
-  state->render.particleSize = 5;
+  setOptions(state->job, {{"frames", "300"},
+                          {"orbit", "90"},
+                          {"warmup", "100"},
+                          {"camera", "dist=0.72"},  // the sphere fills the frame (the fit allows any rotation)
+                          {"color", "direction"},   // Sec. IV-E: toward the viewer warm, receding cool
+                          {"particle_size", "5"}});
   CLI::App* cmd = app.add_subcommand(
       "demo", "render the builtin distorted sphere (or with --volume, an orbital field) with all rules to kinvis-demo.mp4");
   cmd->add_option("-o,--output", state->output, "output video (default kinvis-demo.mp4)");
@@ -37,28 +37,28 @@ void addDemoCommand(CLI::App& app) {
   cmd->add_option("--particles", state->particles, "particle budget (default 8000)")
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", state->seed, "random seed");
-  addRenderOptions(*cmd, state->render);
+  addRenderOptions(*cmd, state->job);
   cmd->callback([state, cmd] {
-    SimulationCli sim;
-    sim.input = "builtin:sphere";
+    JobOptions& job = state->job;
+    job.input = "builtin:sphere";
     if (state->volume) {
       // Fig. 9: two PTF peaks give particles on two nested level sets, over the DVR context.
-      sim.input = "builtin:orbital";
-      sim.iso = "0.2,0.45";
+      job.input = "builtin:orbital";
+      setOption(job, "iso", "0.2,0.45");
       // Ray casting costs per pixel: a smaller default frame keeps the demo near a minute.
-      if (cmd->count("--size") == 0) state->render.size = "800x600";
-      if (cmd->count("--frames") == 0) state->render.frames = 240;
-      if (cmd->count("--camera") == 0) state->render.camera = "dist=0.8";
+      if (cmd->count("--size") == 0) setOption(job, "size", "800x600");
+      if (cmd->count("--frames") == 0) setOption(job, "frames", "240");
+      if (cmd->count("--camera") == 0) setOption(job, "camera", "dist=0.8");
     }
-    sim.particles = state->particles;
-    sim.seed = state->seed;
+    job.simulation.options.particles = state->particles;
+    job.simulation.options.seed = state->seed;
     std::vector<RenderOutput> outputs{RenderOutput{state->output}};
     if (state->gif) {
       std::filesystem::path gif(state->output);
       gif.replace_extension(".gif");
       outputs.push_back(RenderOutput{gif.string(), state->gifFps, state->gifWidth});
     }
-    runRenderJob(state->render, sim, outputs);
+    runRenderJob(job, outputs);
   });
 }
 

@@ -36,11 +36,9 @@ struct GalleryCli {
   double gifFps = 10;
 };
 
-/// One half ready to run: the gallery's defaults overridden by the half's own arguments.
+/// One half ready to run: the gallery's defaults overridden by the half's own options.
 struct HalfJob {
-  SimulationCli sim;
-  RenderCli render;
-  RenderSettings settings;
+  JobOptions options;
   bool particles = true;
   std::string command;  ///< the `kinvis render` line that repeats it
 };
@@ -51,38 +49,21 @@ struct HalfRun {
   nlohmann::json metrics;
 };
 
-HalfJob parseHalf(const GalleryHalf& half, const GalleryCli& g, int width, int height) {
-  HalfJob job;
-  job.sim.particles = g.particles;
-  job.sim.seed = g.seed;
-  job.render.color = "direction";  // Sec. IV-E: toward the viewer warm, receding cool
-  CLI::App app;
-  addSimulationOptions(app, job.sim);
-  addRenderOptions(app, job.render);
-  try {
-    app.parse(half.args);
-  } catch (const CLI::ParseError& e) {
-    KINVIS_CHECK(false, "gallery half '" + half.args + "': " + e.what());
-  }
-  job.render.frames = g.frames;
-  job.settings = renderSettings(job.render);
-  job.particles = half.particles;
-  job.command = "kinvis render " + half.args + " --particles " + std::to_string(g.particles) +
-                " --seed " + std::to_string(g.seed) + " --frames " + std::to_string(g.frames) +
-                " --size " + std::to_string(width) + "x" + std::to_string(height) + " -o HALF.mp4" +
-                (half.particles ? "" : "  (the gallery draws this half without its particles)");
+HalfJob halfJob(const GalleryHalf& half, const GalleryCli& g, int width, int height) {
+  const GallerySettings settings{g.particles, g.seed, g.frames, width, height};
+  HalfJob job{galleryHalfOptions(half, settings), half.particles, galleryHalfCommand(half, settings)};
+  checkRenderSettings(job.options.render);
   return job;
 }
 
-HalfRun runHalf(const HalfJob& job, int width, int height, int frames) {
+HalfRun runHalf(const HalfJob& job) {
   HalfRun run;
+  const int frames = job.options.frames;
   run.frames.reserve(size_t(frames));
-  RenderSettings settings = job.settings;
-  settings.width = width, settings.height = height;
   RunControl control;  // Ctrl-C stops the gallery between steps (the handler is installed by run)
   control.cancelled = [] { return interruptRequested(); };
   SequenceResult result = renderSequence(
-      settings, loadInput(job.sim), simulationSetup(job.sim), frames,
+      job.options.render, loadInput(job.options), job.options.simulation, frames,
       [&](const Image& image) { run.frames.push_back(image); }, control, job.particles);
   if (job.particles) {
     Simulation& sim = *result.simulation;
@@ -151,12 +132,12 @@ GalleryResult renderClip(const GalleryClip& clip, const GalleryCli& g,
                          const GalleryLayout& layout) {
   GalleryResult r;
   r.clip = &clip;
-  const HalfJob leftJob = parseHalf(clip.left, g, layout.leftWidth, layout.halfHeight);
-  const HalfJob rightJob = parseHalf(clip.right, g, layout.rightWidth, layout.halfHeight);
+  const HalfJob leftJob = halfJob(clip.left, g, layout.leftWidth, layout.halfHeight);
+  const HalfJob rightJob = halfJob(clip.right, g, layout.rightWidth, layout.halfHeight);
   r.leftCommand = leftJob.command, r.rightCommand = rightJob.command;
   log::info("gallery: " + clip.name + ": rendering");
-  const HalfRun left = runHalf(leftJob, layout.leftWidth, layout.halfHeight, g.frames);
-  const HalfRun right = runHalf(rightJob, layout.rightWidth, layout.halfHeight, g.frames);
+  const HalfRun left = runHalf(leftJob);
+  const HalfRun right = runHalf(rightJob);
   r.left = left.metrics, r.right = right.metrics;
   checkGalleryResult(r);
 
@@ -192,8 +173,8 @@ void runGallery(const GalleryCli& g) {
                      "not found on PATH; install ffmpeg (Debian: apt-get install ffmpeg)");
   makeOutputDir(g.dir);
   for (const GalleryClip* clip : clips) {  // a bad entry in the table fails before any work
-    parseHalf(clip->left, g, layout.leftWidth, layout.halfHeight);
-    parseHalf(clip->right, g, layout.rightWidth, layout.halfHeight);
+    halfJob(clip->left, g, layout.leftWidth, layout.halfHeight);
+    halfJob(clip->right, g, layout.rightWidth, layout.halfHeight);
   }
   for (const char* ext : {".mp4", ".gif"})  // odd sizes and the like fail before any work
     makeFrameSink((fs::path(g.dir) / (std::string("probe") + ext)).string(),

@@ -6,19 +6,18 @@ namespace kinvis::app {
 
 void addRenderCommand(CLI::App& app) {
   struct State {
-    SimulationCli sim;
-    RenderCli render;
+    JobCli job;
     std::string output;
   };
   auto state = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
       "render", "simulate and render to a video or images without a window (batch mode)");
-  addSimulationOptions(*cmd, state->sim);
-  addRenderOptions(*cmd, state->render);
+  addSimulationOptions(*cmd, state->job);
+  addRenderOptions(*cmd, state->job.options);
   cmd->add_option("-o,--output", state->output,
                   "output: FILE.mp4, FILE.gif, FILE.png (one frame) or a pattern like frames/%04d.png")
       ->required();
-  cmd->callback([state] { runRenderJob(state->render, state->sim, {RenderOutput{state->output}}); });
+  cmd->callback([state] { runRenderJob(state->job.options, {RenderOutput{state->output}}); });
 }
 
 }  // namespace kinvis::app

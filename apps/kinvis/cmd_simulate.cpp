@@ -18,7 +18,7 @@ namespace kinvis::app {
 namespace {
 
 struct SimulateCli {
-  SimulationCli sim;
+  JobCli sim;
   uint64_t steps = 1000;
   std::string metrics, tracks;
   uint64_t trackEvery = 1;
@@ -58,13 +58,12 @@ void runSimulate(const SimulateCli& cli) {
   std::unique_ptr<TrackWriter> tracks;
   if (!cli.tracks.empty()) tracks = std::make_unique<TrackWriter>(cli.tracks);
 
-  const LoadedInput input = loadInput(cli.sim);
-  SimulationCli simCli = cli.sim;
+  const LoadedInput input = loadInput(cli.sim.options);
+  SimulationSetup setup = cli.sim.options.simulation;
 #ifdef KINVIS_HAVE_RENDER
-  simCli.down = -startCamera(input, "", 1.0f).up;  // down of the view `render` would start with
+  setup.down = -startCamera(input, "", 1.0f).up;  // down of the view `render` would start with
 #endif
-  auto domain = input.domain;
-  auto sim = makeSimulation(simCli, domain);
+  auto sim = makeSimulation(setup, input.domain);
   if (tracks) tracks->record(0, sim->particles());
   double seconds = 0;
   for (uint64_t s = 1; s <= cli.steps; ++s) {

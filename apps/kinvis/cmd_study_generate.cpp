@@ -25,6 +25,7 @@
 #include "kinvis/render/image.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "render_job.hpp"
+#include "schema_options.hpp"
 #include "sim_options.hpp"
 
 namespace kinvis::app {
@@ -48,11 +49,19 @@ struct GenerateCli {
   StudyDatasetOptions heightfield;
   int warmup = 60;
   int stepsPerFrame = 1;
-  SimulationCli sim;
+  JobOptions sim;  ///< the shared rule options (no input: the inputs are the height fields)
   std::string color = "constant", particleColor, shape = "point", background, surfaceColor;
   float particleSize = 3;
   bool gooch = false;
 };
+
+// The manifest's "rules": the rules asked for, comma-joined, or "defaults".
+std::string rulesText(const RuleSetup& rules) {
+  if (!rules.enabled) return "defaults";
+  std::string out;
+  for (const std::string& r : *rules.enabled) out += (out.empty() ? "" : ",") + r;
+  return out;
+}
 
 const std::set<std::string> kConditions = {"static", "kinetic", "particles"};
 
@@ -146,9 +155,9 @@ void renderDataset(const GenerateCli& cli, const Styles& styles, const StudyMani
       writePng(image, out);
       continue;
     }
-    SimulationCli sim = cli.sim;
-    sim.seed = simSeed;
-    auto simulation = makeSimulation(sim, domain);
+    SimulationSetup setup = cli.sim.simulation;
+    setup.options.seed = simSeed;
+    auto simulation = makeSimulation(setup, domain);
     Appearance appearance(styles.particles);
     std::vector<ParticleInstance> instances;
     const ViewInfo info{view.eye, view.lightDirWorld, view.worldPerPixel};
@@ -240,9 +249,9 @@ void runGenerate(const GenerateCli& cli) {
   setThreadCount(cli.sim.threads);
   // A dry run of the rule options, so a bad --set fails before any rendering.
   {
-    SimulationCli sim = cli.sim;
-    sim.particles = 16;
-    makeSimulation(sim, std::make_shared<SurfaceDomain>(loadMesh("builtin:plane?n=4")));
+    SimulationSetup setup = cli.sim.simulation;
+    setup.options.particles = 16;
+    makeSimulation(setup, std::make_shared<SurfaceDomain>(loadMesh("builtin:plane?n=4")));
   }
 
   StudyManifest m;
@@ -286,8 +295,8 @@ void runGenerate(const GenerateCli& cli) {
                            {"fps", cli.fps},
                            {"warmup_steps", cli.warmup},
                            {"steps_per_frame", cli.stepsPerFrame},
-                           {"particles", cli.sim.particles},
-                           {"rules", cli.sim.rules.empty() ? "defaults" : cli.sim.rules},
+                           {"particles", cli.sim.simulation.options.particles},
+                           {"rules", rulesText(cli.sim.simulation.rules)},
                            {"particle_size_px", cli.particleSize},
                            {"shape", cli.shape},
                            {"color", cli.color}};
@@ -309,8 +318,8 @@ void runGenerate(const GenerateCli& cli) {
 
 void addStudyGenerateCommand(CLI::App& study) {
   auto cli = std::make_shared<GenerateCli>();
-  cli->sim.particles = 3000;
-  cli->sim.rules = "pcd,flock,repel";  // Sec. VII: PCD following, flocking and magnetic repulsion
+  cli->sim.simulation.options.particles = 3000;
+  setOption(cli->sim, "rules", "pcd,flock,repel");  // Sec. VII: PCD following, flocking and magnetic repulsion
   CLI::App* cmd = study.add_subcommand(
       "generate",
       "make a depth study: height fields, static and kinetic stimuli, assignment, page");
@@ -352,31 +361,10 @@ void addStudyGenerateCommand(CLI::App& study) {
       ->check(CLI::Range(1, 1000));
   // The shared rule options (DESIGN.md), without the INPUT argument: the inputs are the height
   // fields.
-  SimulationCli& s = cli->sim;
-  cmd->add_option("--particles", s.particles, "particle budget (default 3000)")
-      ->check(CLI::Range(1, 10000000));
-  cmd->add_option("--speed", s.speed,
-                  "world units moved per step (default: 0.002 x bounding-box diagonal)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--pcd", s.pcd, "principal-curvature-direction weight (Eq. 2)")
-      ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--flock", s.flock, "flocking weight (Eq. 3)")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--repel", s.repel, "magnetic repulsion weight (Sec. IV-D)")
-      ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--prefer", s.prefer, "preferred direction X,Y,Z:K (Eq. 4)");
-  cmd->add_option("--density", s.density, "density control: on|off")
-      ->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--rules", s.rules,
-                  "exactly these rules (default pcd,flock,repel, the paper's study)");
-  cmd->add_option("--set", s.sets, "a rule parameter RULE.PARAM=VALUE; repeatable");
-  cmd->add_option("--lifetime", s.lifetime, "mean particle lifetime in steps (0 = forever)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--flock-radius", s.flockRadius, "flocking radius, mean spacings")
-      ->check(CLI::Range(0.5, 10.0));
-  cmd->add_option("--repel-radius", s.repelRadius, "repulsion radius, mean spacings")
-      ->check(CLI::Range(0.5, 10.0));
-  cmd->add_option("--threads", s.threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+  for (const OptionSpec& spec : optionSchema())
+    if (spec.group == "Simulation" && spec.name != "seed") addSchemaOption(*cmd, spec.name, cli->sim);
+  cmd->get_option("--particles")->description("particle budget (default 3000)");
+  cmd->get_option("--rules")->description("exactly these rules (default pcd,flock,repel, the paper's study)");
   // Appearance (as in `kinvis render`).
   cmd->add_option("--color", cli->color, "particle colour modes, '+'-combined (default constant)");
   cmd->add_option("--particle-color", cli->particleColor,

@@ -7,8 +7,8 @@
 namespace kinvis::app {
 
 void addViewOptions(CLI::App& cmd, ViewCli& cli) {
-  addSimulationOptions(cmd, cli.sim);
-  addRenderOptions(cmd, cli.render);
+  addSimulationOptions(cmd, cli.job);
+  addRenderOptions(cmd, cli.job.options);
   // In the viewer --frames means "stop after N frames" (unattended runs), never from a preset.
   if (CLI::Option* frames = cmd.get_option_no_throw("--frames"))
     frames->description("stop after N frames (unattended; default: run until the window closes)")

@@ -1,13 +1,26 @@
 // The table of Sec. VI's demonstration clips. Every half colours particles by direction
-// (Sec. IV-E) unless its arguments say otherwise; the gallery adds --particles, --frames, --size.
+// (Sec. IV-E) unless its options say otherwise; the gallery adds particles, seed, frames, size.
 #include "gallery_clips.hpp"
+
+#include "kinvis/core/error.hpp"
 
 namespace kinvis::app {
 
 namespace {
-const std::string kSphere = "builtin:sphere --camera dist=0.72 ";  // the paper's distorted sphere
-const std::string kTorusTexture =  // Fig. 17: principal directions are defined everywhere on a torus
-    "builtin:torus --camera up=0,0,1,el=35 --surface-texture lic:pcd2 --texture-size 1024 ";
+using Options = std::vector<OptionText>;
+const std::string kSphere = "builtin:sphere";  // the paper's distorted sphere
+const Options kSphereView{{"camera", "dist=0.72"}};
+// Options of the sphere's view followed by `more`.
+Options sphere(const Options& more) {
+  Options out = kSphereView;
+  out.insert(out.end(), more.begin(), more.end());
+  return out;
+}
+// Fig. 17: principal directions are defined everywhere on a torus.
+const Options kTorusTexture{{"camera", "up=0,0,1,el=35"}, {"surface_texture", "lic:pcd2"}, {"texture_size", "1024"}};
+const Options kTorusOrbit{{"camera", "up=0,0,1,el=35"}, {"orbit", "180"}};
+const Options kHeightfieldView{{"camera", "up=0,0,1,el=65"}};
+const Options kOrbital{{"iso", "0.2,0.45"}, {"camera", "dist=0.8"}, {"volume_step", "2"}};
 }  // namespace
 
 const std::vector<GalleryClip>& galleryClips() {
@@ -16,8 +29,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "PCD: random motion vs. following the first principal direction",
        "pcd.mpg: with no rules the particles wander in random directions and say little about the "
        "shape; following the first principal curvature direction (Sec. IV-B, Eq. 2) they trace it.",
-       {"without: random motion (no rules)", kSphere + "--rules none"},
-       {"with: first principal direction", kSphere + "--rules pcd"},
+       {"without: random motion (no rules)", kSphere, sphere({{"rules", "none"}})},
+       {"with: first principal direction", kSphere, sphere({{"rules", "pcd"}})},
        "pcd_alignment",
        GalleryExpect::Higher,
        0.15},
@@ -25,8 +38,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "Flocking: PCD alone vs. PCD + flocking",
        "flocking.mpg: PCD alone leaves each particle its own sign of the principal direction, so "
        "neighbours run against each other; flocking (Sec. IV-C, Eq. 3) makes them move together.",
-       {"without: PCD alone", kSphere + "--rules pcd"},
-       {"with: PCD + flocking", kSphere + "--rules pcd,flock"},
+       {"without: PCD alone", kSphere, sphere({{"rules", "pcd"}})},
+       {"with: PCD + flocking", kSphere, sphere({{"rules", "pcd,flock"}})},
        "direction_consistency",
        GalleryExpect::Higher,
        0.2},
@@ -35,9 +48,9 @@ const std::vector<GalleryClip>& galleryClips() {
        "The Venus sequence: a preferred direction (Sec. IV-C, Eq. 4) pointing down the screen "
        "makes particles run down the shape like water, while still leaning toward the "
        "principal direction. Checked: downward_flow, the mean of d . (0,-1,0) over the particles.",
-       {"without: PCD alone", kSphere + "--rules pcd"},
-       {"with: PCD + preferred direction down",
-        kSphere + "--rules pcd,prefer --prefer 0,-1,0:0.06"},
+       {"without: PCD alone", kSphere, sphere({{"rules", "pcd"}})},
+       {"with: PCD + preferred direction down", kSphere,
+        sphere({{"rules", "pcd,prefer"}, {"prefer", "0,-1,0:0.06"}})},
        "downward_flow",
        GalleryExpect::Higher,
        0.2},
@@ -46,8 +59,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "density.mpg: following the principal direction, particles gather along ridges and leave "
        "other regions empty (600 warm-up steps show it); magnetic repulsion (Sec. IV-D) spreads "
        "them evenly again. Checked: nn_distance_cv, lower is more even.",
-       {"without: PCD alone", kSphere + "--rules pcd --warmup 600"},
-       {"with: PCD + magnetic repulsion", kSphere + "--rules pcd,repel --warmup 600"},
+       {"without: PCD alone", kSphere, sphere({{"rules", "pcd"}, {"warmup", "600"}})},
+       {"with: PCD + magnetic repulsion", kSphere, sphere({{"rules", "pcd,repel"}, {"warmup", "600"}})},
        "nn_distance_cv",
        GalleryExpect::Lower,
        0.1},
@@ -55,8 +68,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "Particle size: too small vs. too large (shown, not checked)",
        "size.mpg: tiny particles are hard to see and do little; large ones cover the surface like "
        "splats and hide their own motion. Same simulation, all rules; only the size differs.",
-       {"1 pixel: hard to see", kSphere + "--particle-size 1"},
-       {"16 pixels: motion hidden", kSphere + "--particle-size 16"},
+       {"1 pixel: hard to see", kSphere, sphere({{"particle_size", "1"}})},
+       {"16 pixels: motion hidden", kSphere, sphere({{"particle_size", "16"}})},
        "",
        GalleryExpect::None,
        0},
@@ -64,8 +77,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "A still shaded image vs. the same with particles (shown, not checked)",
        "comparison.mpg: the height field of the user study (Sec. VII) seen from above is ambiguous "
        "as a still shaded image; the particles' motion adds the missing shape cues.",
-       {"still shaded image", "builtin:heightfield --camera up=0,0,1,el=65", false},
-       {"with particles, all rules", "builtin:heightfield --camera up=0,0,1,el=65"},
+       {"still shaded image", "builtin:heightfield", kHeightfieldView, false},
+       {"with particles, all rules", "builtin:heightfield", kHeightfieldView},
        "",
        GalleryExpect::None,
        0},
@@ -73,8 +86,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "View change: the camera orbits while particles flow (shown, not checked)",
        "mouse2.mpg: the view turns half a circle during the clip; the flow stays on the shape and "
        "keeps its direction as the view changes.",
-       {"shaded, orbiting", "builtin:torus --camera up=0,0,1,el=35 --orbit 180", false},
-       {"with particles, orbiting", "builtin:torus --camera up=0,0,1,el=35 --orbit 180"},
+       {"shaded, orbiting", "builtin:torus", kTorusOrbit, false},
+       {"with particles, orbiting", "builtin:torus", kTorusOrbit},
        "",
        GalleryExpect::None,
        0},
@@ -82,10 +95,8 @@ const std::vector<GalleryClip>& galleryClips() {
        "Volume: two level sets of builtin:orbital over DVR (shown, not checked)",
        "neghip.mpg, Fig. 9: direct volume rendering gives the context, particles on the level sets "
        "0.2 and 0.45 (a particle transfer function with two peaks, Sec. IV-D) show their shape.",
-       {"direct volume rendering alone",
-        "builtin:orbital --iso 0.2,0.45 --camera dist=0.8 --volume-step 2", false},
-       {"with particles on two level sets",
-        "builtin:orbital --iso 0.2,0.45 --camera dist=0.8 --volume-step 2"},
+       {"direct volume rendering alone", "builtin:orbital", kOrbital, false},
+       {"with particles on two level sets", "builtin:orbital", kOrbital},
        "",
        GalleryExpect::None,
        0},
@@ -96,13 +107,46 @@ const std::vector<GalleryClip>& galleryClips() {
        "same texture with particles following the first direction over it; the texture keeps the "
        "shading underneath and the particles stay visible. (b), particles alone, is the right half "
        "of the pcd clip.",
-       {"(a) texture along d2 alone", kTorusTexture, false},
-       {"(c) + particles along d1", kTorusTexture + "--rules pcd"},
+       {"(a) texture along d2 alone", "builtin:torus", kTorusTexture, false},
+       {"(c) + particles along d1", "builtin:torus", [] {
+         Options o = kTorusTexture;
+         o.push_back({"rules", "pcd"});
+         return o;
+       }()},
        "",
        GalleryExpect::None,
        0},
   };
   return clips;
+}
+
+JobOptions galleryHalfOptions(const GalleryHalf& half, const GallerySettings& settings) {
+  JobOptions job;
+  job.input = half.input;
+  setOption(job, "color", "direction");  // Sec. IV-E: toward the viewer warm, receding cool
+  try {
+    setOptions(job, half.options);
+    setOptions(job, galleryHalfOverrides(settings));
+  } catch (const InputError& e) {
+    KINVIS_CHECK(false, "gallery half '" + half.label + "': " + commandLineMessage(e));
+  }
+  return job;
+}
+
+std::vector<OptionText> galleryHalfOverrides(const GallerySettings& settings) {
+  return {{"particles", std::to_string(settings.particles)},
+          {"seed", std::to_string(settings.seed)},
+          {"frames", std::to_string(settings.frames)},
+          {"size", std::to_string(settings.width) + "x" + std::to_string(settings.height)}};
+}
+
+std::string galleryHalfCommand(const GalleryHalf& half, const GallerySettings& settings) {
+  std::vector<OptionText> options = {{"color", "direction"}};
+  options.insert(options.end(), half.options.begin(), half.options.end());
+  const std::vector<OptionText> overrides = galleryHalfOverrides(settings);
+  options.insert(options.end(), overrides.begin(), overrides.end());
+  return "kinvis render " + shellWord(half.input) + " " + commandLineWords(options) + " -o HALF.mp4" +
+         (half.particles ? "" : "  (the gallery draws this half without its particles)");
 }
 
 const std::vector<std::string>& galleryMissingClips() {

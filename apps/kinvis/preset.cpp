@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "kinvis/api/job_options.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rule.hpp"
 
@@ -57,9 +58,24 @@ std::vector<std::string> valueTexts(const toml::node& node, const std::string& p
   return {scalarText(node, path, key)};
 }
 
-class PresetApplier {
+// Where a preset's values go: a command's options (--preset) or job options (the viewer's
+// "load preset"). Names are the long option names of the file.
+class PresetTarget {
  public:
-  PresetApplier(CLI::App& command, std::string path) : command_(command), path_(std::move(path)) {}
+  virtual ~PresetTarget() = default;
+  /// One option's values from the preset, at `where` (line N) of `path`.
+  virtual void option(const std::string& name, const std::vector<std::string>& texts, const std::string& where) = 0;
+  /// The preset's rule parameters RULE.PARAM=VALUE, all of them, at the first one's line.
+  virtual void ruleParameters(const std::vector<std::string>& sets, const std::string& where) = 0;
+  /// Whether the weight option `name` (pcd, flock, repel, prefer) was given besides the preset,
+  /// so it wins over the preset's parameter of the same rule.
+  virtual bool weightGiven(const std::string& name) const = 0;
+};
+
+// Reads a preset and hands each value to a target.
+class PresetReader {
+ public:
+  PresetReader(PresetTarget& target, std::string path) : target_(target), path_(std::move(path)) {}
 
   void run() {
     {
@@ -86,17 +102,7 @@ class PresetApplier {
       else
         option(name, valueTexts(node, path_, name), node);
     }
-    // Preset parameters first, then the command line's, so the command line wins.
-    if (!sets_.empty()) {
-      CLI::Option* set = command_.get_option_no_throw("--set");
-      if (set && set->get_configurable()) {
-        std::vector<std::string> cli = set->results();
-        set->clear();
-        set->add_result(sets_);
-        set->add_result(cli);
-        runCallback(set, "rules", *setNode_);
-      }
-    }
+    if (!sets_.empty()) target_.ruleParameters(sets_, lineOf(*setNode_));
   }
 
  private:
@@ -171,12 +177,8 @@ class PresetApplier {
   // The weight options (--pcd 0.2, --prefer X,Y,Z:K) set these parameters; given on the command
   // line they win over the preset's.
   bool overriddenByWeightOption(const std::string& rule, const std::string& param) const {
-    std::string option;
-    if ((rule == "pcd" || rule == "flock" || rule == "repel") && param == "k") option = "--" + rule;
-    if (rule == "prefer") option = "--prefer";
-    if (option.empty()) return false;
-    const CLI::Option* o = command_.get_option_no_throw(option);
-    return o && o->count() > 0;
+    if ((rule == "pcd" || rule == "flock" || rule == "repel") && param == "k") return target_.weightGiven(rule);
+    return rule == "prefer" && target_.weightGiven("prefer");
   }
 
   // [camera]: the parts of a --camera spec (view = a view name first), and orbit.
@@ -216,21 +218,6 @@ class PresetApplier {
     if (first) option("camera", {spec}, *first);
   }
 
-  // Is `name` an option of any kinvis command (so a preset may carry it for another command)?
-  bool knownElsewhere(const std::string& name) const {
-    const CLI::App* parent = command_.get_parent();
-    if (!parent) return false;
-    for (const CLI::App* sub : parent->get_subcommands([](const CLI::App*) { return true; }))
-      if (sub != &command_ && findIn(*sub, name)) return true;
-    return false;
-  }
-
-  static const CLI::Option* findIn(const CLI::App& app, const std::string& name) {
-    if (const CLI::Option* o = app.get_option_no_throw("--" + name)) return o;
-    const CLI::Option* positional = app.get_option_no_throw(name);
-    return positional && positional->get_positional() ? positional : nullptr;
-  }
-
   void option(const std::string& name, const std::vector<std::string>& texts,
               const toml::node& node) {
     if (name == "preset" || name == "help")
@@ -240,32 +227,125 @@ class PresetApplier {
       if (!setNode_) setNode_ = &node;
       return;
     }
+    target_.option(name, texts, lineOf(node));
+  }
+
+  PresetTarget& target_;
+  std::string path_;
+  std::vector<std::string> sets_;
+  const toml::node* setNode_ = nullptr;
+};
+
+// Is `name` (a long option name) an option or the positional argument of `app`?
+const CLI::Option* findIn(const CLI::App& app, const std::string& name) {
+  if (const CLI::Option* o = app.get_option_no_throw("--" + name)) return o;
+  const CLI::Option* positional = app.get_option_no_throw(name);
+  return positional && positional->get_positional() ? positional : nullptr;
+}
+
+// Is `name` an option of any kinvis command but `command` (so a preset may carry it for another)?
+bool knownElsewhere(const CLI::App& command, const std::string& name) {
+  const CLI::App* parent = command.get_parent();
+  if (!parent) return false;
+  for (const CLI::App* sub : parent->get_subcommands([](const CLI::App*) { return true; }))
+    if (sub != &command && findIn(*sub, name)) return true;
+  return false;
+}
+
+InputError unknownKey(const std::string& path, const std::string& where, const std::string& name,
+                      const CLI::App& command) {
+  return InputError(path, where,
+                    "unknown key '" + name + "'; keys are the long option names of `kinvis " + command.get_name() +
+                        " --help`");
+}
+
+// --preset: fills the options of a command that its command line left unset; the option
+// callbacks set the values (through kinvis::setOption for the job options).
+class CommandTarget : public PresetTarget {
+ public:
+  CommandTarget(CLI::App& command, std::string path) : command_(command), path_(std::move(path)) {}
+
+  void option(const std::string& name, const std::vector<std::string>& texts, const std::string& where) override {
     CLI::Option* opt = const_cast<CLI::Option*>(findIn(command_, name));
     if (!opt) {
-      if (knownElsewhere(name)) return;
-      throw InputError(path_, lineOf(node),
-                       "unknown key '" + name +
-                           "'; keys are the long option names "
-                           "of `kinvis " +
-                           command_.get_name() + " --help`");
+      if (knownElsewhere(command_, name)) return;
+      throw unknownKey(path_, where, name, command_);
     }
     if (!opt->get_configurable() || opt->count() > 0) return;  // the command line wins
     opt->add_result(texts);
-    runCallback(opt, name, node);
+    runCallback(opt, name, where);
   }
 
-  void runCallback(CLI::Option* opt, const std::string& name, const toml::node& node) {
+  // Preset parameters first, then the command line's, so the command line wins.
+  void ruleParameters(const std::vector<std::string>& sets, const std::string& where) override {
+    CLI::Option* set = command_.get_option_no_throw("--set");
+    if (!set || !set->get_configurable()) return;
+    std::vector<std::string> cli = set->results();
+    set->clear();
+    set->add_result(sets);
+    set->add_result(cli);
+    runCallback(set, "rules", where);
+  }
+
+  bool weightGiven(const std::string& name) const override {
+    const CLI::Option* o = command_.get_option_no_throw("--" + name);
+    return o && o->count() > 0;
+  }
+
+ private:
+  void runCallback(CLI::Option* opt, const std::string& name, const std::string& where) {
     try {
       opt->run_callback();
     } catch (const CLI::ParseError& e) {
-      throw InputError(path_, lineOf(node), name + ": " + e.what());
+      throw InputError(path_, where, name + ": " + e.what());
+    } catch (const InputError& e) {
+      throw InputError(path_, where, name + ": " + commandLineMessage(e));
     }
   }
 
   CLI::App& command_;
   std::string path_;
-  std::vector<std::string> sets_;
-  const toml::node* setNode_ = nullptr;
+};
+
+// The viewer's "load preset": every value through kinvis::setOption into job options; keys
+// that are options of a kinvis command but not job options are skipped.
+class JobOptionsTarget : public PresetTarget {
+ public:
+  JobOptionsTarget(JobOptions& options, const CLI::App& command, std::string path)
+      : options_(options), command_(command), path_(std::move(path)) {}
+
+  void option(const std::string& name, const std::vector<std::string>& texts, const std::string& where) override {
+    std::string api = name;
+    std::replace(api.begin(), api.end(), '-', '_');
+    if (name == "input") {
+      if (texts.size() != 1) throw InputError(path_, where, "input: expected one value");
+      options_.input = texts[0];
+    } else if (findOptionSpec(api)) {
+      set(api, texts, name, where);
+    } else if (!findIn(command_, name) && !knownElsewhere(command_, name)) {
+      throw unknownKey(path_, where, name, command_);
+    }
+  }
+
+  void ruleParameters(const std::vector<std::string>& sets, const std::string& where) override {
+    set("set", sets, "rules", where);
+  }
+
+  bool weightGiven(const std::string&) const override { return false; }
+
+ private:
+  void set(const std::string& api, const std::vector<std::string>& texts, const std::string& name,
+           const std::string& where) {
+    try {
+      setOptionValues(options_, api, texts);
+    } catch (const InputError& e) {
+      throw InputError(path_, where, name + ": " + commandLineMessage(e));
+    }
+  }
+
+  JobOptions& options_;
+  const CLI::App& command_;
+  std::string path_;
 };
 
 std::string quoted(const std::string& text) {
@@ -300,7 +380,14 @@ void addPresetOption(CLI::App& command, std::string& path) {
 }
 
 void applyPreset(CLI::App& command, const std::string& path) {
-  PresetApplier(command, path).run();
+  CommandTarget target(command, path);
+  PresetReader(target, path).run();
+}
+
+JobOptions presetOptions(const std::string& path, const CLI::App& command, JobOptions options) {
+  JobOptionsTarget target(options, command, path);
+  PresetReader(target, path).run();
+  return options;
 }
 
 std::string shortestFloat(float x) {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "kinvis/api/job_options.hpp"
+
 namespace kinvis::app {
 
 /// Adds `--preset FILE` to `command`. When given, the file fills every option of the command
@@ -20,6 +22,12 @@ void addPresetOption(CLI::App& command, std::string& path);
 /// Reads the preset at `path` and fills the unset options of `command` (what --preset does).
 /// Throws InputError(path, "line N", ...) for syntax errors, unknown keys and bad values.
 void applyPreset(CLI::App& command, const std::string& path);
+
+/// The job options a preset gives on top of `options`, each value set through kinvis::setOption
+/// (what the viewer's "load preset" does: no command line, no command tree parsed). `command`
+/// only names the keys to skip: options of kinvis commands that are not job options (e.g.
+/// `steps` of `simulate`). InputError(path, "line N", ...) as applyPreset.
+JobOptions presetOptions(const std::string& path, const CLI::App& command, JobOptions options = {});
 
 /// Builds the text of a preset, one `key = value` line at a time (what the viewer saves).
 class PresetWriter {

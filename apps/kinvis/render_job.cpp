@@ -18,32 +18,15 @@
 #include "kinvis/volume/level_set_tf.hpp"
 #include "metrics_json.hpp"
 #include "schema_options.hpp"
+#include "surface_texture_options.hpp"
 #include "kinvis/api/start_view.hpp"
 
 namespace kinvis::app {
 
-void addRenderOptions(CLI::App& cmd, RenderCli& cli) {
-  addSchemaOption(cmd, "frames", cli.frames);
-  addSchemaOption(cmd, "fps", cli.fps);
-  addSchemaOption(cmd, "size", cli.size);
-  addSchemaOption(cmd, "warmup", cli.warmup);
-  addSchemaOption(cmd, "steps_per_frame", cli.stepsPerFrame);
-  addSchemaOption(cmd, "camera", cli.camera);
-  addSchemaOption(cmd, "orbit", cli.orbit);
-  addSchemaOption(cmd, "color", cli.color);
-  addSchemaOption(cmd, "color_smoothing", cli.colorSmoothing);
-  addSchemaOption(cmd, "particle_color", cli.particleColor);
-  addSchemaOption(cmd, "shape", cli.shape);
-  addSchemaOption(cmd, "particle_size", cli.particleSize);
-  addSchemaOption(cmd, "background", cli.background);
-  addSchemaOption(cmd, "surface_color", cli.surfaceColor);
-  addSchemaOption(cmd, "gooch", cli.gooch);
-  addSchemaOption(cmd, "tf", cli.tf);
-  addSchemaOption(cmd, "volume_step", cli.volumeStep);
-  addSchemaOption(cmd, "volume_opacity", cli.volumeOpacity);
-  addSchemaOption(cmd, "view_budget", cli.viewBudget);
-  addSchemaOption(cmd, "metrics", cli.metrics);
-  addSurfaceTextureOptions(cmd, cli.texture);
+void addRenderOptions(CLI::App& cmd, JobOptions& options) {
+  addSchemaGroup(cmd, "Rendering", options);
+  addSchemaGroup(cmd, "Volume rendering", options);
+  addSurfaceTextureOptions(cmd, options);
 }
 
 TransferFunction renderingTf(const std::string& spec, const std::string& input) {
@@ -58,46 +41,9 @@ TransferFunction renderingTf(const std::string& spec, const LoadedInput& input) 
   return input.volume ? defaultRenderingTf(input) : renderingTf(spec, input.name);
 }
 
-void parseSize(const std::string& text, int& width, int& height) {
-  const size_t x = text.find('x');
-  char* end1 = nullptr;
-  char* end2 = nullptr;
-  if (x != std::string::npos) {
-    const std::string w = text.substr(0, x), h = text.substr(x + 1);
-    width = int(std::strtol(w.c_str(), &end1, 10));
-    height = int(std::strtol(h.c_str(), &end2, 10));
-    if (!w.empty() && !h.empty() && *end1 == '\0' && *end2 == '\0' && width >= 8 &&
-        height >= 8 && width <= 8192 && height <= 8192)
-      return;
-  }
-  throw InputError("--size", "", "'" + text + "' is not WxH with 8..8192 pixels each (e.g. 1024x768)");
-}
-
-RenderSettings renderSettings(const RenderCli& cli) {
-  RenderSettings rs;
-  parseSize(cli.size, rs.width, rs.height);
-  rs.warmup = cli.warmup;
-  rs.stepsPerFrame = cli.stepsPerFrame;
-  rs.camera = cli.camera;
-  rs.orbit = cli.orbit;
-  ParticleStyle& style = rs.style;
-  style.shape = parseParticleShape(cli.shape, "shape");
-  style.colorModes = parseColorModes(cli.color, "color");
-  if (!cli.particleColor.empty()) style.color = parseColor(cli.particleColor, "particle_color");
-  style.colorBlend = cli.colorSmoothing;
-  style.sizePixels = cli.particleSize;  // 0: from the view (or kDefaultParticleSize)
-  SceneSettings& scene = rs.scene;
-  scene.shape = style.shape;
-  if (!cli.background.empty()) scene.background = parseColor(cli.background, "background");
-  if (!cli.surfaceColor.empty()) scene.surface.color = parseColor(cli.surfaceColor, "surface_color");
-  scene.surface.gooch = cli.gooch;
-  scene.volume.stepVoxels = cli.volumeStep;
-  scene.volume.opacityScale = cli.volumeOpacity;
-  if (!cli.tf.empty()) rs.tf = TransferFunction::loadOrPreset(cli.tf);  // a bad --tf fails before any work
-  rs.viewBudget = cli.viewBudget == "on";
-  rs.texture = cli.texture;
-  checkRenderSettings(rs);
-  return rs;
+RenderSettings renderSettings(const JobOptions& options) {
+  checkRenderSettings(options.render);
+  return options.render;
 }
 
 RunControl commandLineControl(ProgressBar& progress) {
@@ -108,8 +54,7 @@ RunControl commandLineControl(ProgressBar& progress) {
   return control;
 }
 
-void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
-                  const std::vector<RenderOutput>& outputs) {
+void runRenderJob(const JobOptions& cli, const std::vector<RenderOutput>& outputs) {
   // Every option and output is checked before any work, so a typo fails at once.
   const RenderSettings settings = renderSettings(cli);
   if (outputs.empty()) throw InputError("-o", "", "no output file given");
@@ -122,13 +67,13 @@ void runRenderJob(const RenderCli& cli, const SimulationCli& simCli,
   const RunControl control = commandLineControl(progress);
   try {
     SequenceResult result =
-        renderToFiles(settings, loadInput(simCli), simulationSetup(simCli), frames, files, control);
+        renderToFiles(settings, loadInput(cli), cli.simulation, frames, files, control);
     progress.finish();
     if (!cli.metrics.empty()) {
       nlohmann::json j =
           metricsJson(measure(*result.simulation), *result.simulation, result.stepSeconds);
       j["in_view_fraction"] = result.inViewFraction;  // as the viewer writes it
-      j["view_budget"] = cli.viewBudget == "on";
+      j["view_budget"] = cli.render.viewBudget;
       j["screen_down_flow"] = result.screenDownFlow;
       writeFileAtomic(cli.metrics, j.dump(2) + "\n");
     }

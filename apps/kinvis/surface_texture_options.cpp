@@ -4,13 +4,9 @@
 
 namespace kinvis::app {
 
-void addSurfaceTextureOptions(CLI::App& cmd, SurfaceTextureSettings& cli, bool withSize) {
-  addSchemaOption(cmd, "surface_texture", cli.spec);
-  addSchemaOption(cmd, "texture_length", cli.length);
-  addSchemaOption(cmd, "texture_density", cli.density);
-  addSchemaOption(cmd, "texture_width", cli.width);
-  addSchemaOption(cmd, "texture_strength", cli.strength);
-  if (withSize) addSchemaOption(cmd, "texture_size", cli.size);
+void addSurfaceTextureOptions(CLI::App& cmd, JobOptions& options, bool withSize) {
+  addSchemaGroup(cmd, optionSpec("surface_texture").group, options,
+                 withSize ? std::vector<std::string>{} : std::vector<std::string>{"texture_size"});
 }
 
 }  // namespace kinvis::app

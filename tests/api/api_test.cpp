@@ -152,5 +152,94 @@ TEST(OptionSchema, TheCommandLineTakesItsOptionsFromTheSchema) {
       << shape.output;
 }
 
+// The one setter: each option's text lands in its typed field, checked against the schema.
+TEST(JobOptionsSetter, FillsTheTypedSettingsTheSchemaNames) {
+  JobOptions o;
+  setOptions(o, {{"particles", "2500"},
+                 {"seed", "18446744073709551615"},  // all 64 bits, exactly
+                 {"pcd", "0.25"},
+                 {"prefer", "0,0,2:0.1"},
+                 {"density", "off"},
+                 {"rules", "pcd,prefer"},
+                 {"set", "density.rate=0.02"},
+                 {"set", "flock.k=0.3"},
+                 {"lifetime", "0"},
+                 {"iso", "0.2,0.45"},
+                 {"max_memory", "1.5G"},
+                 {"size", "320x200"},
+                 {"shape", "disc"},
+                 {"color", "direction+lighting"},
+                 {"background", "#ff0000"},
+                 {"gooch", "true"},
+                 {"tf", "bone"},
+                 {"view_budget", "off"},
+                 {"texture_size", "512"},
+                 {"frames", "12"}});
+  EXPECT_EQ(o.simulation.options.particles, 2500u);
+  EXPECT_EQ(o.simulation.options.seed, 18446744073709551615ull);
+  EXPECT_EQ(o.simulation.rules.pcd, 0.25f);
+  ASSERT_TRUE(o.simulation.rules.prefer && o.simulation.rules.prefer->direction);
+  EXPECT_EQ(*o.simulation.rules.prefer->direction, Vec3f(0, 0, 2));
+  EXPECT_EQ(o.simulation.rules.prefer->k, 0.1f);
+  EXPECT_EQ(o.simulation.rules.density, false);
+  EXPECT_EQ(o.simulation.rules.enabled, (std::vector<std::string>{"pcd", "prefer"}));
+  ASSERT_EQ(o.simulation.rules.parameters.size(), 2u);  // repeatable: both kept, in order
+  EXPECT_EQ(o.simulation.rules.parameters[1].rule + "." + o.simulation.rules.parameters[1].parameter, "flock.k");
+  EXPECT_EQ(o.simulation.options.lifetime, 0.0f);
+  EXPECT_EQ(o.levels.isovalues, (std::vector<double>{0.2, 0.45}));
+  EXPECT_EQ(o.levels.maxMemoryBytes, size_t(1.5 * (1 << 30)));
+  EXPECT_EQ(o.render.width, 320);
+  EXPECT_EQ(o.render.height, 200);
+  EXPECT_EQ(o.render.style.shape, ParticleShape::Disc);
+  EXPECT_EQ(o.render.scene.shape, ParticleShape::Disc);  // the scene follows the particles' shape
+  EXPECT_EQ(o.render.style.colorModes, uint32_t(kColorDirection | kColorLighting));
+  EXPECT_EQ(o.render.scene.background, Vec3f(1, 0, 0));
+  EXPECT_TRUE(o.render.scene.surface.gooch);
+  EXPECT_TRUE(o.render.tf.has_value());
+  EXPECT_EQ(o.tf, "bone");
+  EXPECT_FALSE(o.render.viewBudget);
+  EXPECT_EQ(o.render.texture.size, 512);
+  EXPECT_EQ(o.frames, 12);
+  // setOptionValues replaces a repeatable option's values.
+  setOptionValues(o, "set", {"repel.k=0.5"});
+  ASSERT_EQ(o.simulation.rules.parameters.size(), 1u);
+  EXPECT_EQ(o.simulation.rules.parameters[0].value, 0.5f);
+  // The defaults are the schema's.
+  const JobOptions d;
+  EXPECT_EQ(std::to_string(d.simulation.options.seed), optionSpec("seed").defaultText);
+  EXPECT_EQ(std::to_string(d.render.width) + "x" + std::to_string(d.render.height), optionSpec("size").defaultText);
+  EXPECT_EQ(d.render.texture.spec, optionSpec("surface_texture").defaultText);
+}
+
+TEST(JobOptionsSetter, AnUnknownNameOrABadValueIsOneLineInTheFrontEndsSpelling) {
+  JobOptions o;
+  EXPECT_EQ(messageOf([&] { setOption(o, "particels", "5"); }),
+            "parameter particels | --particels: unknown option; the options are those of docs/api.md \"Options\"");
+  EXPECT_EQ(messageOf([&] { setOption(o, "particles", "0"); }),
+            "parameter particles | --particles: 0 is out of range [1, 1e+08] (an integer)");
+  EXPECT_EQ(messageOf([&] { setOption(o, "pcd", "lots"); }), "parameter pcd | --pcd: 'lots' is not a number");
+  EXPECT_EQ(messageOf([&] { setOption(o, "endian", "middle"); }),
+            "parameter endian | --endian: 'middle': expected one of little, big");
+  EXPECT_EQ(messageOf([&] { setOption(o, "max_memory", "lots"); }).rfind("parameter max_memory | --max-memory: ", 0), 0u);
+  EXPECT_EQ(messageOf([&] { setOption(o, "size", "10x2"); }).rfind("parameter size | --size: '10x2' is not WxH", 0), 0u);
+  EXPECT_EQ(messageOf([&] { setOption(o, "set", "density"); }).rfind("parameter set | --set: 'density': expected", 0), 0u);
+  EXPECT_EQ(messageOf([&] { setOption(o, "gooch", "maybe"); }), "parameter gooch | --gooch: 'maybe': expected true or false");
+  // A failed value leaves the field as it was.
+  EXPECT_EQ(o.simulation.options.particles, SimulationOptions{0}.particles);
+  EXPECT_EQ(o.render.width, 1024);
+}
+
+TEST(JobOptionsSetter, EveryOptionSetsAFieldAndTheCommandLineWordsReadBack) {
+  for (const OptionSpec& s : optionSchema()) {
+    EXPECT_NE(s.apply, nullptr) << s.name;
+    EXPECT_EQ(s.repeatable, s.clear != nullptr) << s.name;
+  }
+  EXPECT_EQ(commandLineWords({{"camera", "up=0,0,1,el=35"}, {"particle_size", "16"}, {"gooch", "true"},
+                              {"view_budget", "off"}, {"gooch", "false"}, {"background", "dark blue"}}),
+            "--camera up=0,0,1,el=35 --particle-size 16 --gooch --view-budget off --background 'dark blue'");
+  EXPECT_EQ(shellWord("it's"), "'it'\\''s'");
+  EXPECT_THROW(commandLineWords({{"pcd", "2"}}), ParameterError);
+}
+
 }  // namespace
 }  // namespace kinvis

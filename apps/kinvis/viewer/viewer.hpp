@@ -10,14 +10,9 @@
 
 namespace kinvis::app {
 
-/// The render options' defaults in the viewer: those of `render` (--view-budget on in both).
-inline RenderCli viewerDefaults() { return RenderCli{}; }
-
 /// Values of the `view` options as parsed.
 struct ViewCli {
-  SimulationCli sim;
-  RenderCli render =
-      viewerDefaults();    ///< the render options: as `render`, but the budget follows the view
+  JobCli job;              ///< the job options: as `render`, but the budget follows the view
   std::string screenshot;  ///< PNG of the window after the last frame
   std::string script;      ///< timed actions (viewer_script.hpp)
   std::string record;      ///< MP4 recorded from the first frame

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "commands.hpp"
 #include "kinvis/api/option_schema.hpp"
 #include "kinvis/core/atomic_file.hpp"
 #include "kinvis/core/error.hpp"
@@ -12,7 +11,6 @@
 #include "kinvis/particles/volume_domain.hpp"
 #include "preset.hpp"
 #include "kinvis/render/view_budget.hpp"
-#include "kinvis/api/option_schema.hpp"
 #include "viewer/viewer_app.hpp"
 
 namespace kinvis::app {
@@ -164,7 +162,7 @@ void Viewer::startRecording(const std::string& path) {
       window_->framebufferSize(options.width, options.height), options.width &= ~1,
           options.height &= ~1;
     options.frames = 1;
-    options.fps = cli_.render.fps;
+    options.fps = cli_.job.options.fps;
     if (sinkKindOf(path) != SinkKind::Mp4)
       throw InputError(path, "", "recordings are MP4: expected a .mp4 name");
     recorder_ = makeFrameSink(path, options);
@@ -203,7 +201,7 @@ void Viewer::savePreset(const std::string& path) {
     }
   }
   PresetWriter w;
-  w.value("input", cli_.sim.input);
+  w.value("input", cli_.job.options.input);
   w.table("simulation");
   if (!ptf.empty()) w.value("ptf", ptf);
   w.value("particles", (long long)live_.budget);
@@ -278,41 +276,37 @@ void Viewer::savePreset(const std::string& path) {
 }
 
 void Viewer::loadPreset(const std::string& path) {
-  // Parse the preset as `kinvis view --preset FILE` would, with every command known (a preset
-  // may carry keys of `render` or `simulate`).
+  // The preset's values through the library's setter, as `kinvis view --preset FILE` would give
+  // them (keys of other commands, e.g. `steps` of `simulate`, are skipped).
   ViewCli next;
-  CLI::App root;
-  addCommands(root);
-  if (CLI::App* old = root.get_subcommand_ptr("view").get()) root.remove_subcommand(old);
-  CLI::App* view = root.add_subcommand("view");
-  addViewOptions(*view, next);
   try {
-    root.parse(std::vector<std::string>{path, "--preset", "view"});
-  } catch (const CLI::ParseError& e) {
-    status(path + ": " + e.what());
-    return;
+    next.job.options = presetOptions(path, command_);
   } catch (const InputError& e) {
-    status(e.what());
+    status(commandLineMessage(e));
     return;
   }
+  next.job.preset = path;
   // Outputs and unattended settings stay as this run was started.
+  const JobOptions& now = cli_.job.options;
+  JobOptions& options = next.job.options;
   next.screenshot = cli_.screenshot;
   next.script = cli_.script;
-  next.render.metrics = cli_.render.metrics;
+  options.metrics = now.metrics;
   next.record = cli_.record;
-  next.render.frames = cli_.render.frames;
+  options.frames = now.frames;
   next.lockStep = cli_.lockStep;
   next.hidePanel = !showPanel_;
-  const bool sameInput = !ptfEdited_ && next.sim.input == cli_.sim.input && next.sim.iso == cli_.sim.iso &&
-                         next.sim.ptf == cli_.sim.ptf && next.sim.scale == cli_.sim.scale &&
-                         next.sim.dims == cli_.sim.dims && next.sim.type == cli_.sim.type &&
-                         next.sim.spacingText == cli_.sim.spacingText;
+  const bool sameInput = !ptfEdited_ && options.input == now.input &&
+                         options.levels.isovalues == now.levels.isovalues &&
+                         options.levels.ptfFile == now.levels.ptfFile && options.levels.scale == now.levels.scale &&
+                         options.raw.dims == now.raw.dims && options.raw.type == now.raw.type &&
+                         options.raw.spacing == now.raw.spacing;
   try {
     openSession(next, sameInput);
     cli_ = next;
     status("preset loaded: " + path);
   } catch (const InputError& e) {
-    status(e.what());
+    status(commandLineMessage(e));
     if (!worker_) openSession(cli_, false);  // back to what was running
   }
 }

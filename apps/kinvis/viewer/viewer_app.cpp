@@ -27,9 +27,9 @@
 namespace kinvis::app {
 
 namespace {
-// The appearance options exactly as batch rendering parses them (render_job.cpp).
-void parseLook(const RenderCli& cli, ParticleStyle& style, SceneSettings& settings) {
-  const RenderSettings parsed = renderSettings(cli);
+// The appearance options exactly as batch rendering takes them (render_job.cpp).
+void parseLook(const JobOptions& options, ParticleStyle& style, SceneSettings& settings) {
+  const RenderSettings parsed = renderSettings(options);
   style = parsed.style;
   settings = parsed.scene;
   if (style.sizePixels <= 0) style.sizePixels = kDefaultParticleSize;
@@ -50,23 +50,23 @@ void checkWritable(const std::string& path) {
 Viewer::Viewer(const ViewCli& cli, CLI::App& command) : cli_(cli), command_(command) {
   // Everything that can be checked is checked before the window opens.
   if (!cli.script.empty()) script_ = readScript(cli.script);
-  int width = 0, height = 0;
-  parseSize(cli.render.size, width, height);
-  parseLook(cli.render, live_.style, live_.scene);  // also loads --tf and checks the texture options
+  const JobOptions& options = cli.job.options;
+  const int width = options.render.width, height = options.render.height;
+  parseLook(options, live_.style, live_.scene);  // also checks the texture options
   checkWritable(cli.screenshot);
-  checkWritable(cli.render.metrics);
+  checkWritable(options.metrics);
   if (!cli.record.empty() && sinkKindOf(cli.record) != SinkKind::Mp4)
     throw InputError(cli.record, "", "--record writes MP4: expected a name ending in .mp4");
-  frameLimit_ = cli.render.frames;
+  frameLimit_ = options.frames;
   showPanel_ = !cli.hidePanel;
   WindowContext::requireDisplay();
-  input_ = loadInput(cli.sim);  // before the window: a bad file fails without a flash
+  input_ = loadInput(options);  // before the window: a bad file fails without a flash
   box_ = input_.domain->bounds();
   const bool isSurface = dynamic_cast<const SurfaceDomain*>(input_.domain.get()) != nullptr;
-  checkSurfaceTexture(cli.render.texture, isSurface);
-  checkColorModes(parseColorModes(cli.render.color, "color"), isSurface, "color");
+  checkSurfaceTexture(options.render.texture, isSurface);
+  checkColorModes(options.render.style.colorModes, isSurface, "color");
 
-  window_ = std::make_unique<WindowContext>(width, height, "kinvis view - " + cli.sim.input,
+  window_ = std::make_unique<WindowContext>(width, height, "kinvis view - " + options.input,
                                             /*vsync=*/frameLimit_ == 0);
   log::debug("viewer OpenGL: " + window_->renderer());
   IMGUI_CHECKVERSION();
@@ -95,26 +95,27 @@ Viewer::~Viewer() {
 }
 
 void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
+  const JobOptions& options = cli.job.options;
   worker_.reset();
   if (!reuseInput) {
     scene_.reset();
     textures_.reset();
     textureGl_.clear();
-    input_ = loadInput(cli.sim);
+    input_ = loadInput(options);
     box_ = input_.domain->bounds();
   }
   int w = 0, h = 0;
   window_->framebufferSize(w, h);
   width_ = w, height_ = h;  // scripted actions of frame 0 run before the first frame is drawn
   camera_ = std::make_unique<CameraControl>(
-      box_, cli.render.camera, h > 0 ? float(w) / float(h) : 1.0f, viewConventionOf(input_));
+      box_, options.render.camera, h > 0 ? float(w) / float(h) : 1.0f, viewConventionOf(input_));
   // --particles and --particle-size from the start view if not given.
-  SimulationCli simCli = cli.sim;
-  simCli.down = -camera_->camera().up;  // the turntable keeps its up: "prefer" runs down the screen
-  float particleSize = cli.render.particleSize;
-  const std::string chosen = applyParticleDefaults(simCli.particles, particleSize, *input_.domain,
+  SimulationSetup setup = options.simulation;
+  setup.down = -camera_->camera().up;  // the turntable keeps its up: "prefer" runs down the screen
+  float particleSize = options.render.style.sizePixels;
+  const std::string chosen = applyParticleDefaults(setup.options.particles, particleSize, *input_.domain,
                                                    camera_->view(std::max(w, 8), std::max(h, 8)));
-  std::unique_ptr<Simulation> sim = makeSimulation(simCli, input_.domain);
+  std::unique_ptr<Simulation> sim = makeSimulation(setup, input_.domain);
   if (!chosen.empty()) log::info(chosen);
 
   live_.rules.clear();
@@ -133,14 +134,14 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   live_.lifetime = o.lifetime;
   live_.flockRadius = o.flockRadius;
   live_.repelRadius = o.repelRadius;
-  live_.viewBudget = cli.render.viewBudget == "on";
+  live_.viewBudget = options.render.viewBudget;
   live_.lockStep = cli.lockStep;
-  live_.stepsPerFrame = cli.render.stepsPerFrame;
-  parseLook(cli.render, live_.style, live_.scene);
+  live_.stepsPerFrame = options.render.stepsPerFrame;
+  parseLook(options, live_.style, live_.scene);
   live_.style.sizePixels = particleSize;
-  live_.tf = cli.render.tf;
+  live_.tf = options.tf;
 
-  const SurfaceTextureSettings& t = cli.render.texture;
+  const SurfaceTextureSettings& t = options.render.texture;
   if (textures_ && (t.length != textureCli_.length || t.density != textureCli_.density || t.width != textureCli_.width ||
                     t.size != textureCli_.size)) {  // a preset changed them: textures made anew
     textureGl_.clear();
@@ -162,7 +163,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
     scene_->setTransferFunction(renderingTf(live_.tf, input_));
   }
   live_.surfaceTexture = "none";
-  setSurfaceTexture(cli.render.texture.spec);
+  setSurfaceTexture(options.render.texture.spec);
   appearance_.reset();
   appearance_.setStyle(live_.style);
   styleChanged_ = true;
@@ -174,7 +175,7 @@ void Viewer::openSession(const ViewCli& cli, bool reuseInput) {
   ptfEdited_ = false;
   resetPtfEditor();
   budgetViewValid_ = false;
-  worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli.sim.threads),
+  worker_ = std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(options.threads),
                                                paused_ || live_.lockStep);
 }
 
@@ -380,7 +381,7 @@ ViewRegion Viewer::visibleRegion(const CameraView& view) const {
 }
 
 void Viewer::writeMetrics() {
-  if (cli_.render.metrics.empty()) return;
+  if (cli_.job.options.metrics.empty()) return;
   const double seconds = worker_->steppingSeconds();
   std::unique_ptr<Simulation> sim = worker_->stop();
   const SimulationMetrics m = measure(*sim);
@@ -392,9 +393,9 @@ void Viewer::writeMetrics() {
   j["ptf_rebuilds"] = ptfRebuilds_;
   j["ptf_rebuild_frames"] = ptfRebuildFrames_;
   j["ptf_rebuild_seconds"] = ptfRebuildSeconds_;
-  writeFileAtomic(cli_.render.metrics, j.dump(2) + "\n");
+  writeFileAtomic(cli_.job.options.metrics, j.dump(2) + "\n");
   worker_ =
-      std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli_.sim.threads), true);
+      std::make_unique<SimulationWorker>(std::move(sim), simulationThreads(cli_.job.options.threads), true);
 }
 
 void runViewer(const ViewCli& cli, CLI::App& command) {

@@ -1,9 +1,15 @@
 #include "kinvis/api/option_schema.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
+#include "kinvis/api/job_options.hpp"
 #include "kinvis/core/error.hpp"
+#include "kinvis/look/particle_style.hpp"
+#include "kinvis/volume/transfer_function.hpp"
+#include "kinvis/volume/volume_fields.hpp"
 
 namespace kinvis {
 namespace {
@@ -51,6 +57,33 @@ OptionSpec sliders(OptionSpec s, double lo, double hi) {
   return s;
 }
 
+using J = JobOptions;
+
+OptionSpec to(OptionSpec s, OptionApply apply) {
+  s.apply = apply;
+  return s;
+}
+
+OptionSpec repeatable(OptionSpec s, void (*clear)(JobOptions&)) {
+  s.repeatable = true, s.clear = clear;
+  return s;
+}
+
+// An Integer option's value: exact from the text when it is plain digits (seeds use all 64 bits).
+uint64_t integerOf(const std::string& text, double number) {
+  uint64_t value = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+  return r.ec == std::errc() && r.ptr == text.data() + text.size() ? value : uint64_t(number);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 OptionSpec exclusiveMin(OptionSpec s) {
   s.minExclusive = true;
   return s;
@@ -61,86 +94,149 @@ std::vector<OptionSpec> makeSchema() {
                     tex = "Oriented surface texture (Sec. VIII)";
   return {
       // The particles (Sec. IV).
-      integer("particles", sim, 1, 1e8, "",
+      to(integer("particles", sim, 1, 1e8, "",
               "particle budget (constant; default: a mean spacing of 7 px at the start view, "
               "docs/particles.md; without a view 10000)", true),
-      integer("seed", sim, 0, 1.8446744073709552e19, "1",
+         [](J& j, const std::string&, double v) { j.simulation.options.particles = size_t(v); }),
+      to(integer("seed", sim, 0, 1.8446744073709552e19, "1",
               "random seed; the same seed gives the same run on any thread count", true),
-      number("speed", sim, 0, kInf, "", "world units moved per step (default: 0.002 x bounding-box diagonal)", true),
-      number("pcd", sim, 0, 1, "", "principal-curvature-direction weight k_c (Eq. 2), enables the rule", true),
-      number("flock", sim, 0, 1, "", "flocking weight k_f (Eq. 3), enables the rule", true),
-      text("prefer", sim, "",
+         [](J& j, const std::string& t, double v) { j.simulation.options.seed = integerOf(t, v); }),
+      to(number("speed", sim, 0, kInf, "", "world units moved per step (default: 0.002 x bounding-box diagonal)", true),
+         [](J& j, const std::string&, double v) { j.simulation.options.speed = float(v); }),
+      to(number("pcd", sim, 0, 1, "", "principal-curvature-direction weight k_c (Eq. 2), enables the rule", true),
+         [](J& j, const std::string&, double v) { j.simulation.rules.pcd = float(v); }),
+      to(number("flock", sim, 0, 1, "", "flocking weight k_f (Eq. 3), enables the rule", true),
+         [](J& j, const std::string&, double v) { j.simulation.rules.flock = float(v); }),
+      to(text("prefer", sim, "",
            "preferred direction (Eq. 4), enables the rule: X,Y,Z:K (world) or down:K (down the view, "
            "the default direction)", true),
-      number("repel", sim, 0, 1, "", "magnetic repulsion weight (Sec. IV-D), enables the rule", true),
-      choice("density", sim, {"on", "off"}, "on", "density control by lifetimes: on|off", true),
-      text("rules", sim, "", "exactly these rules: comma list of pcd,flock,prefer,repel,density, or none", true),
-      text("set", sim, "", "a rule parameter RULE.PARAM=VALUE (e.g. density.rate=0.01); repeatable", true),
-      sliders(number("lifetime", sim, 0, kInf, "400", "mean particle lifetime in steps (0 = forever)", true), 0, 3000),
-      number("flock_radius", sim, 0.5, 10, "2.5", "flocking and density radius, in mean spacings", true),
-      number("repel_radius", sim, 0.5, 10, "1.5", "repulsion radius, in mean spacings", true),
-      integer("threads", sim, 0, 4096, "0", "worker threads (0 = all cores)"),
+         [](J& j, const std::string& t, double) {
+           if (!t.empty()) j.simulation.rules.prefer = parsePrefer(t);
+         }),
+      to(number("repel", sim, 0, 1, "", "magnetic repulsion weight (Sec. IV-D), enables the rule", true),
+         [](J& j, const std::string&, double v) { j.simulation.rules.repel = float(v); }),
+      to(choice("density", sim, {"on", "off"}, "on", "density control by lifetimes: on|off", true),
+         [](J& j, const std::string& t, double) { j.simulation.rules.density = t == "on"; }),
+      to(text("rules", sim, "", "exactly these rules: comma list of pcd,flock,prefer,repel,density, or none", true),
+         [](J& j, const std::string& t, double) {
+           if (!t.empty()) j.simulation.rules.enabled = splitList(t);
+         }),
+      repeatable(to(text("set", sim, "", "a rule parameter RULE.PARAM=VALUE (e.g. density.rate=0.01); repeatable", true),
+         [](J& j, const std::string& t, double) { j.simulation.rules.parameters.push_back(parseRuleAssignment(t)); }),
+                 [](J& j) { j.simulation.rules.parameters.clear(); }),
+      to(sliders(number("lifetime", sim, 0, kInf, "400", "mean particle lifetime in steps (0 = forever)", true), 0, 3000),
+         [](J& j, const std::string&, double v) { j.simulation.options.lifetime = float(v); }),
+      to(number("flock_radius", sim, 0.5, 10, "2.5", "flocking and density radius, in mean spacings", true),
+         [](J& j, const std::string&, double v) { j.simulation.options.flockRadius = float(v); }),
+      to(number("repel_radius", sim, 0.5, 10, "1.5", "repulsion radius, in mean spacings", true),
+         [](J& j, const std::string&, double v) { j.simulation.options.repelRadius = float(v); }),
+      to(integer("threads", sim, 0, 4096, "0", "worker threads (0 = all cores)"),
+         [](J& j, const std::string&, double v) { j.threads = int(v); }),
       // Volume inputs (Sec. IV-D's particle transfer function, docs/volumes.md).
-      text("iso", vol, "", "volume: particles on these level sets, V[,V2...] (a narrow PTF)"),
-      text("ptf", vol, "", "volume: particle transfer function file (Sec. IV-D, docs/volumes.md)"),
-      number("scale", vol, 0.25, 16, "1", "volume: derivative kernel sigma, in voxels (default 1)"),
-      text("max_memory", vol, "3G", "volume: budget for derived fields, e.g. 1.5G (default 3G)"),
-      text("dims", vol, "", "raw volume: samples X,Y,Z"),
-      choice("type", vol, {"u8", "i8", "u16", "i16", "u32", "i32", "f32", "f64"}, "",
+      to(text("iso", vol, "", "volume: particles on these level sets, V[,V2...] (a narrow PTF)"),
+         [](J& j, const std::string& t, double) { j.levels.isovalues = parseIsovalues(t); }),
+      to(text("ptf", vol, "", "volume: particle transfer function file (Sec. IV-D, docs/volumes.md)"),
+         [](J& j, const std::string& t, double) { j.levels.ptfFile = t; }),
+      to(number("scale", vol, 0.25, 16, "1", "volume: derivative kernel sigma, in voxels (default 1)"),
+         [](J& j, const std::string&, double v) { j.levels.scale = float(v); }),
+      to(text("max_memory", vol, "3G", "volume: budget for derived fields, e.g. 1.5G (default 3G)"),
+         [](J& j, const std::string& t, double) { j.levels.maxMemoryBytes = parseByteSize(t, "max_memory"); }),
+      to(text("dims", vol, "", "raw volume: samples X,Y,Z"),
+         [](J& j, const std::string& t, double) { j.raw.dims = t; }),
+      to(choice("type", vol, {"u8", "i8", "u16", "i16", "u32", "i32", "f32", "f64"}, "",
              "raw volume: u8 i8 u16 i16 u32 i32 f32 f64"),
-      text("spacing", vol, "", "raw volume: voxel size SX,SY,SZ (default 1,1,1)"),
-      integer("header_bytes", vol, 0, 1.8446744073709552e19, "0", "raw volume: bytes to skip before the samples"),
-      choice("endian", vol, {"little", "big"}, "little", "raw volume: little|big (default little)"),
+         [](J& j, const std::string& t, double) { j.raw.type = t; }),
+      to(text("spacing", vol, "", "raw volume: voxel size SX,SY,SZ (default 1,1,1)"),
+         [](J& j, const std::string& t, double) { j.raw.spacing = t; }),
+      to(integer("header_bytes", vol, 0, 1.8446744073709552e19, "0", "raw volume: bytes to skip before the samples"),
+         [](J& j, const std::string& t, double v) { j.raw.headerBytes = size_t(integerOf(t, v)); }),
+      to(choice("endian", vol, {"little", "big"}, "little", "raw volume: little|big (default little)"),
+         [](J& j, const std::string& t, double) { j.raw.endian = t; }),
       // Pictures (Sec. IV-E to IV-G).
-      integer("frames", ren, 1, 1e6, "", "frames to render (default: 1 for .png, else 150)"),
-      number("fps", ren, 1, 240, "30", "frames per second of the video"),
-      text("size", ren, "1024x768", "image size WxH in pixels (default 1024x768)", true),
-      integer("warmup", ren, 0, 1e8, "60", "steps simulated before the first frame (default 60)"),
-      sliders(integer("steps_per_frame", ren, 1, 10000, "1", "simulation steps between frames (default 1)", true),
+      to(integer("frames", ren, 1, 1e6, "", "frames to render (default: 1 for .png, else 150)"),
+         [](J& j, const std::string&, double v) { j.frames = int(v); }),
+      to(number("fps", ren, 1, 240, "30", "frames per second of the video"),
+         [](J& j, const std::string&, double v) { j.fps = v; }),
+      to(text("size", ren, "1024x768", "image size WxH in pixels (default 1024x768)", true),
+         [](J& j, const std::string& t, double) { parseSize(t, j.render.width, j.render.height); }),
+      to(integer("warmup", ren, 0, 1e8, "60", "steps simulated before the first frame (default 60)"),
+         [](J& j, const std::string&, double v) { j.render.warmup = int(v); }),
+      to(sliders(integer("steps_per_frame", ren, 1, 10000, "1", "simulation steps between frames (default 1)", true),
               1, 20),
-      text("camera", ren, "",
+         [](J& j, const std::string&, double v) { j.render.stepsPerFrame = int(v); }),
+      to(text("camera", ren, "",
            "a view (front|back|left|right|top|bottom; anterior|posterior|superior|inferior on oriented "
            "volumes) and/or az=DEG,el=DEG,dist=SCALE,fov=DEG,up=X,Y,Z or eye=X,Y,Z,target=X,Y,Z", true),
-      number("orbit", ren, -kInf, kInf, "0", "degrees the camera turns about the up axis over the sequence"),
-      text("color", ren, "constant",
+         [](J& j, const std::string& t, double) { j.render.camera = t; }),
+      to(number("orbit", ren, -kInf, kInf, "0", "degrees the camera turns about the up axis over the sequence"),
+         [](J& j, const std::string&, double v) { j.render.orbit = float(v); }),
+      to(text("color", ren, "constant",
            "particle colour modes, combined with '+': constant, lighting (Gooch warm/cool), direction "
            "(toward the viewer warmer), curvature, gradient, view (dark toward silhouettes)", true),
-      number("color_smoothing", ren, 0.01, 1, "0.35",
+         [](J& j, const std::string& t, double) { j.render.style.colorModes = parseColorModes(t, "color"); }),
+      to(number("color_smoothing", ren, 0.01, 1, "0.35",
              "weight of each frame's particle colour against the previous one, (0, 1]; 1 = no smoothing "
              "(default 0.35)", true),
-      text("particle_color", ren, "", "base particle colour: #rrggbb, R,G,B or a name", true),
-      choice("shape", ren, {"point", "perspective", "density", "disc", "stroke"}, "point",
+         [](J& j, const std::string&, double v) { j.render.style.colorBlend = float(v); }),
+      to(text("particle_color", ren, "", "base particle colour: #rrggbb, R,G,B or a name", true),
+         [](J& j, const std::string& t, double) {
+           if (!t.empty()) j.render.style.color = parseColor(t, "particle_color");
+         }),
+      to(choice("shape", ren, {"point", "perspective", "density", "disc", "stroke"}, "point",
              "particle shape: point, perspective, density, disc, stroke", true),
-      sliders(number("particle_size", ren, 0.5, 200, "",
+         [](J& j, const std::string& t, double) { j.render.style.shape = j.render.scene.shape = parseParticleShape(t, "shape"); }),
+      to(sliders(number("particle_size", ren, 0.5, 200, "",
                      "particle diameter in pixels (world shapes: at the target); default: 0.6 x the mean "
                      "spacing when the budget is not given, else 4", true),
               0.5, 30),
-      text("background", ren, "", "background colour: #rrggbb, R,G,B or a name", true),
-      text("surface_color", ren, "", "surface colour: #rrggbb, R,G,B or a name", true),
-      flag("gooch", ren, "Gooch warm/cool tone shading of the surface", true),
-      choice("view_budget", ren, {"on", "off"}, "on",
+         [](J& j, const std::string&, double v) { j.render.style.sizePixels = float(v); }),
+      to(text("background", ren, "", "background colour: #rrggbb, R,G,B or a name", true),
+         [](J& j, const std::string& t, double) {
+           if (!t.empty()) j.render.scene.background = parseColor(t, "background");
+         }),
+      to(text("surface_color", ren, "", "surface colour: #rrggbb, R,G,B or a name", true),
+         [](J& j, const std::string& t, double) {
+           if (!t.empty()) j.render.scene.surface.color = parseColor(t, "surface_color");
+         }),
+      to(flag("gooch", ren, "Gooch warm/cool tone shading of the surface", true),
+         [](J& j, const std::string&, double v) { j.render.scene.surface.gooch = v != 0; }),
+      to(choice("view_budget", ren, {"on", "off"}, "on",
              "zoom-aware budget (Sec. VIII): particles outside the view or on the hidden side are moved "
              "into view: on|off (default on)", true),
-      text("metrics", ren, "", "write the metrics JSON of the final state (as `simulate` does)"),
-      text("tf", dvr, "",
+         [](J& j, const std::string& t, double) { j.render.viewBudget = t == "on"; }),
+      to(text("metrics", ren, "", "write the metrics JSON of the final state (as `simulate` does)"),
+         [](J& j, const std::string& t, double) { j.metrics = t; }),
+      to(text("tf", dvr, "",
            "volume rendering transfer function: a file (docs/volumes.md) or a preset (grey, bone, tissue, "
            "hot, orbital)", true),
-      number("volume_step", dvr, 0.1, 4, "1", "ray step in voxels (default 1; smaller is finer)"),
-      sliders(number("volume_opacity", dvr, 0, 100, "1", "multiplies every TF opacity (default 1)"), 0, 5),
+         [](J& j, const std::string& t, double) {
+           j.tf = t;
+           j.render.tf = t.empty() ? std::nullopt : std::optional(TransferFunction::loadOrPreset(t));
+         }),
+      to(number("volume_step", dvr, 0.1, 4, "1", "ray step in voxels (default 1; smaller is finer)"),
+         [](J& j, const std::string&, double v) { j.render.scene.volume.stepVoxels = float(v); }),
+      to(sliders(number("volume_opacity", dvr, 0, 100, "1", "multiplies every TF opacity (default 1)"), 0, 5),
+         [](J& j, const std::string&, double v) { j.render.scene.volume.opacityScale = float(v); }),
       // Sec. VIII's static oriented texture.
-      choice("surface_texture", tex, {"none", "lic:pcd1", "lic:pcd2", "hatch:pcd1", "hatch:pcd2"}, "none",
+      to(choice("surface_texture", tex, {"none", "lic:pcd1", "lic:pcd2", "hatch:pcd1", "hatch:pcd2"}, "none",
              "static texture along a principal direction, fixed to the surface: none, lic:pcd1, lic:pcd2 "
              "(line integral convolution), hatch:pcd1, hatch:pcd2 (strokes)", true),
-      exclusiveMin(number("texture_length", tex, 0, 1, "0.03",
+         [](J& j, const std::string& t, double) { j.render.texture.spec = t; }),
+      to(exclusiveMin(number("texture_length", tex, 0, 1, "0.03",
                           "texture stroke length, fraction of the box diagonal (default 0.03)")),
-      number("texture_density", tex, 0, 1, "0",
+         [](J& j, const std::string&, double v) { j.render.texture.length = float(v); }),
+      to(number("texture_density", tex, 0, 1, "0",
              "lic: fraction of white noise; hatch: fraction of the surface under strokes; in (0,1) "
              "(default 0.5 lic, 0.3 hatch)"),
-      exclusiveMin(number("texture_width", tex, 0, 0.1, "0.003",
+         [](J& j, const std::string&, double v) { j.render.texture.density = float(v); }),
+      to(exclusiveMin(number("texture_width", tex, 0, 0.1, "0.003",
                           "hatch stroke width, fraction of the box diagonal (default 0.003)")),
-      number("texture_strength", tex, 0, 1, "1",
+         [](J& j, const std::string&, double v) { j.render.texture.width = float(v); }),
+      to(number("texture_strength", tex, 0, 1, "1",
              "how strongly the texture modulates the surface colour, 0..1 (default 1)"),
-      integer("texture_size", tex, 64, 8192, "2048", "texture atlas texels per side, 64..8192 (default 2048)"),
+         [](J& j, const std::string&, double v) { j.render.texture.strength = float(v); }),
+      to(integer("texture_size", tex, 64, 8192, "2048", "texture atlas texels per side, 64..8192 (default 2048)"),
+         [](J& j, const std::string&, double v) { j.render.texture.size = int(v); }),
   };
 }
 

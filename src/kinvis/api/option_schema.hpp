@@ -3,13 +3,20 @@
 // valid range or choices, default, one line of documentation and whether the viewer can change
 // it live. The command line adds its options from it (spelling, help, range checks), Python
 // checks its keyword arguments against it, the viewer's panel takes its slider ranges and its
-// list of live options from it, and presets are checked through the command line. Rule
-// parameters have their own table, Rule::params().
+// list of live options from it, and each row says which field of JobOptions it sets: the one
+// setter (job_options.hpp) that the command line, presets, the viewer's "load preset" and the
+// gallery share. Rule parameters have their own table, Rule::params().
 #include <limits>
 #include <string>
 #include <vector>
 
 namespace kinvis {
+
+struct JobOptions;
+
+/// Sets an option's field from its checked value: `text` as given, `number` its value for
+/// Number and Integer options (1 or 0 for a Flag).
+using OptionApply = void (*)(JobOptions& options, const std::string& text, double number);
 
 /// What values an option takes.
 enum class OptionKind {
@@ -36,6 +43,9 @@ struct OptionSpec {
   /// The viewer applies it while running and writes it from its live state when it saves a
   /// preset (other options given to `view` are copied into the preset as given).
   bool live = false;
+  bool repeatable = false;        ///< given any number of times, each value kept (`set`)
+  OptionApply apply = nullptr;    ///< the field of JobOptions it sets
+  void (*clear)(JobOptions&) = nullptr;  ///< repeatable: forgets the values given so far
 };
 
 /// Every job option, grouped, in the order help lists them.
