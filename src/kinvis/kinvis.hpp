@@ -17,6 +17,7 @@
 #include "kinvis/particles/simulation.hpp"  // Simulation
 #if KINVIS_HAVE_RENDER  // defined by the kinvis_api target when the renderer is built
 #include "kinvis/api/bake_job.hpp"          // bakeToDirectory (Sec. V)
+#include "kinvis/api/job_options.hpp"       // JobOptions, setOption: options by name from text
 #include "kinvis/api/play_job.hpp"          // playToFiles, BakePlayer
 #include "kinvis/api/render_sequence.hpp"   // renderSequence, renderToFiles (needs the renderer)
 #include "kinvis/api/start_view.hpp"        // startCamera

@@ -186,7 +186,7 @@ TEST(JobOptionsSetter, FillsTheTypedSettingsTheSchemaNames) {
   ASSERT_EQ(o.simulation.rules.parameters.size(), 2u);  // repeatable: both kept, in order
   EXPECT_EQ(o.simulation.rules.parameters[1].rule + "." + o.simulation.rules.parameters[1].parameter, "flock.k");
   EXPECT_EQ(o.simulation.options.lifetime, 0.0f);
-  EXPECT_EQ(o.levels.isovalues, (std::vector<double>{0.2, 0.45}));
+  EXPECT_EQ(o.levels.isovalues, (std::vector<double>{0.2f, 0.45f}));  // as --iso has always read them
   EXPECT_EQ(o.levels.maxMemoryBytes, size_t(1.5 * (1 << 30)));
   EXPECT_EQ(o.render.width, 320);
   EXPECT_EQ(o.render.height, 200);

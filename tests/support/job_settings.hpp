@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "kinvis/api/job_options.hpp"
+#include "kinvis/core/error.hpp"
 #include "render_job.hpp"
 #include "sim_options.hpp"
 

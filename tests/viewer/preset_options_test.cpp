@@ -70,8 +70,11 @@ TEST_F(PresetOptions, TheViewerPathGivesWhatRenderPresetGives) {
   EXPECT_EQ(viewer.simulation.options.lifetime, 120.0f);
   EXPECT_EQ(viewer.simulation.options.flockRadius, 3.0f);
   EXPECT_EQ(viewer.simulation.rules.enabled, (std::vector<std::string>{"flock", "density", "prefer"}));
-  ASSERT_EQ(viewer.simulation.rules.parameters.size(), 3u);  // set = [...], flock.k, prefer.k
-  EXPECT_EQ(viewer.simulation.rules.parameters[0].rule, "density");
+  std::vector<std::string> parameters;  // set = [...], [rules.flock] k, [rules.prefer] k
+  for (const RuleParameterValue& p : viewer.simulation.rules.parameters)
+    parameters.push_back(p.rule + "." + p.parameter + "=" + std::to_string(p.value));
+  std::sort(parameters.begin(), parameters.end());
+  EXPECT_EQ(parameters, (std::vector<std::string>{"density.rate=0.020000", "flock.k=0.400000", "prefer.k=0.200000"}));
   EXPECT_EQ(viewer.render.camera, "fov=40,az=60,el=15");
   EXPECT_EQ(viewer.render.orbit, 30.0f);
   EXPECT_EQ(viewer.render.style.colorModes, uint32_t(kColorDirection | kColorLighting));
