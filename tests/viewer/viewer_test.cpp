@@ -230,6 +230,32 @@ TEST(Viewer, SavedPresetGivesTheSameSettingsInBatchMode) {
     EXPECT_EQ(v[key], rendered[key]) << key;
 }
 
+// The panel's and the script's "load preset" sets the preset's values through the library's
+// setter: the running viewer ends with the settings `simulate --preset` reads from the file
+// (the key of `simulate` in it is skipped, not an error).
+TEST(Viewer, LoadedPresetGivesTheSettingsSimulateReadsFromIt) {
+  REQUIRE_XVFB();
+  const fs::path dir = tempDir("load_preset");
+  const fs::path preset = dir / "load.toml";
+  writeText(preset,
+            "input = \"builtin:sphere?n=16\"\n[simulation]\nparticles = 700\nseed = 9\nspeed = 0.01\n"
+            "lifetime = 90\nrepel-radius = 2\n[rules]\nenabled = [\"pcd\", \"flock\"]\n[rules.flock]\nk = 0.35\n"
+            "[options]\nsteps = 5\n");
+  writeText(dir / "s.txt", "0 load-preset " + preset.string() + "\n");
+  const Result r = view(kSphere + "--frames 3 --seed 2 --script '" + (dir / "s.txt").string() + "' --metrics '" +
+                        (dir / "view.json").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Result s = kinvis("simulate --preset '" + preset.string() + "' --steps 0 --metrics '" +
+                          (dir / "sim.json").string() + "'");
+  ASSERT_EQ(s.code, 0) << s.output;
+  const nlohmann::json v = readJson(dir / "view.json"), m = readJson(dir / "sim.json");
+  for (const char* key : {"particles", "seed", "speed", "lifetime", "flock_radius", "repel_radius", "rules"})
+    EXPECT_EQ(v[key], m[key]) << key;
+  EXPECT_EQ(v["particles"], 700) << "the preset's budget, not the command line's";
+  EXPECT_EQ(v["seed"], 9);
+  EXPECT_EQ(v["rules"]["enabled"], nlohmann::json::array({"pcd", "flock"}));
+}
+
 }  // namespace
 
 namespace {
