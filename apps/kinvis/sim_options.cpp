@@ -7,7 +7,8 @@
 namespace kinvis::app {
 
 void addSimulationOptions(CLI::App& cmd, JobCli& cli) {
-  cmd.add_option("input", cli.options.input, "mesh file, volume file, or builtin:NAME[?key=value&...]")
+  cmd.add_option("input", cli.options.input,
+                 "mesh file, volume file, or builtin:NAME[?key=value&...]")
       ->required();
   addSchemaGroup(cmd, "Simulation", cli.options);
   addSchemaGroup(cmd, "Volume input", cli.options);

@@ -18,7 +18,8 @@ constexpr size_t kFixedParticles = kDefaultParticleBudget;
 
 /// The options of a command as parsed: every job option, typed, and the preset file.
 struct JobCli {
-  JobOptions options;  ///< simulation.options.particles 0 = not given: from the view, else kFixedParticles
+  JobOptions
+      options;  ///< simulation.options.particles 0 = not given: from the view, else kFixedParticles
   std::string preset;  ///< TOML file; command line wins
 };
 

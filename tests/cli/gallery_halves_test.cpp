@@ -26,10 +26,12 @@ TEST(GalleryHalves, EachHalfIsTheCommandLineItPrints) {
     for (const GalleryHalf* half : {&clip.left, &clip.right}) {
       const std::string command = galleryHalfCommand(*half, g);
       const JobOptions parsed = test::renderCommandOptions(renderArguments(command));
-      EXPECT_EQ(test::settingsJson(galleryHalfOptions(*half, g)).dump(1), test::settingsJson(parsed).dump(1))
+      EXPECT_EQ(test::settingsJson(galleryHalfOptions(*half, g)).dump(1),
+                test::settingsJson(parsed).dump(1))
           << clip.name << ": " << command;
       EXPECT_EQ(command.find("-o HALF.mp4") != std::string::npos, true) << command;
-      EXPECT_EQ(command.find("without its particles") != std::string::npos, !half->particles) << command;
+      EXPECT_EQ(command.find("without its particles") != std::string::npos, !half->particles)
+          << command;
       ++halves;
     }
   }
@@ -56,10 +58,12 @@ TEST(GalleryHalves, TheWaterHalfHasItsRulesViewAndSize) {
   ASSERT_TRUE(o.simulation.rules.prefer && o.simulation.rules.prefer->direction);
   EXPECT_EQ(*o.simulation.rules.prefer->direction, Vec3f(0, -1, 0));
   EXPECT_EQ(o.simulation.rules.prefer->k, 0.06f);
-  const std::string command = galleryHalfCommand(water->right, GallerySettings{1234, 7, 33, 200, 160});
-  EXPECT_EQ(command,
-            "kinvis render builtin:sphere --color direction --camera dist=0.72 --rules pcd,prefer "
-            "--prefer 0,-1,0:0.06 --particles 1234 --seed 7 --frames 33 --size 200x160 -o HALF.mp4");
+  const std::string command =
+      galleryHalfCommand(water->right, GallerySettings{1234, 7, 33, 200, 160});
+  EXPECT_EQ(
+      command,
+      "kinvis render builtin:sphere --color direction --camera dist=0.72 --rules pcd,prefer "
+      "--prefer 0,-1,0:0.06 --particles 1234 --seed 7 --frames 33 --size 200x160 -o HALF.mp4");
 }
 
 }  // namespace

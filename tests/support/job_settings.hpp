@@ -3,7 +3,6 @@
 // options compare equal only when every field does), and the settings `kinvis render ARGS`
 // parses its command line into (the real command's options and preset, without running it).
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -17,7 +16,9 @@
 
 namespace kinvis::test {
 
-inline nlohmann::json vec(const Vec3f& v) { return {v.x(), v.y(), v.z()}; }
+inline nlohmann::json vec(const Vec3f& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 /// Every field of `o` that a job reads.
 inline nlohmann::json settingsJson(const JobOptions& o) {
@@ -30,13 +31,16 @@ inline nlohmann::json settingsJson(const JobOptions& o) {
   const RuleSetup& r = o.simulation.rules;
   nlohmann::json rules;
   rules["enabled"] = r.enabled ? nlohmann::json(*r.enabled) : nlohmann::json();
-  const auto orNull = [](const std::optional<float>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+  const auto orNull = [](const std::optional<float>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json();
+  };
   rules["pcd"] = orNull(r.pcd), rules["flock"] = orNull(r.flock), rules["repel"] = orNull(r.repel);
   if (r.prefer)
     rules["prefer"] = {r.prefer->direction ? vec(*r.prefer->direction) : nlohmann::json(),
                        orNull(r.prefer->k)};
   rules["density"] = r.density ? nlohmann::json(*r.density) : nlohmann::json();
-  for (const RuleParameterValue& p : r.parameters) rules["parameters"].push_back({p.rule, p.parameter, p.value});
+  for (const RuleParameterValue& p : r.parameters)
+    rules["parameters"].push_back({p.rule, p.parameter, p.value});
   j["rules"] = rules;
   j["down"] = vec(o.simulation.down);
   j["threads"] = o.threads;
@@ -45,10 +49,10 @@ inline nlohmann::json settingsJson(const JobOptions& o) {
   j["style"] = {uint32_t(g.style.shape), g.style.colorModes, vec(g.style.color), g.style.colorBlend,
                 g.style.sizePixels};
   j["scene"] = {vec(g.scene.background), vec(g.scene.surface.color), g.scene.surface.gooch,
-                uint32_t(g.scene.shape), g.scene.volume.stepVoxels, g.scene.volume.opacityScale};
+                uint32_t(g.scene.shape), g.scene.volume.stepVoxels,  g.scene.volume.opacityScale};
   j["tf"] = {o.tf, g.tf ? g.tf->toText() : ""};
-  j["texture"] = {g.texture.spec, g.texture.length, g.texture.density, g.texture.width, g.texture.strength,
-                  g.texture.size};
+  j["texture"] = {g.texture.spec,  g.texture.length,   g.texture.density,
+                  g.texture.width, g.texture.strength, g.texture.size};
   j["job"] = {o.frames, o.fps, o.metrics};
   return j;
 }
@@ -82,8 +86,10 @@ inline std::vector<std::string> shellWords(const std::string& line) {
     if (escaped) {
       word += c, escaped = false;
     } else if (quoted) {
-      if (c == '\'') quoted = false;
-      else word += c;
+      if (c == '\'')
+        quoted = false;
+      else
+        word += c;
     } else if (c == '\'') {
       quoted = inWord = true;
     } else if (c == '\\') {

@@ -26,7 +26,8 @@ std::optional<double> numberOf(const std::string& text) {
   return v;
 }
 
-float parseFloat(const std::string& text, const std::string& parameter, const std::string& expected) {
+float parseFloat(const std::string& text, const std::string& parameter,
+                 const std::string& expected) {
   const std::optional<double> v = numberOf(text);
   if (v && std::isfinite(float(*v))) return float(*v);
   throw ParameterError(parameter, "", "'" + text + "' is not a number; expected " + expected);
@@ -34,7 +35,8 @@ float parseFloat(const std::string& text, const std::string& parameter, const st
 
 const OptionSpec& specOf(const std::string& name) {
   if (const OptionSpec* spec = findOptionSpec(name)) return *spec;
-  throw ParameterError(name, "", "unknown option; the options are those of docs/api.md \"Options\"");
+  throw ParameterError(name, "",
+                       "unknown option; the options are those of docs/api.md \"Options\"");
 }
 
 void apply(JobOptions& options, const OptionSpec& spec, const std::string& text) {
@@ -83,7 +85,8 @@ void setOption(JobOptions& options, const std::string& name, const std::string& 
   apply(options, specOf(name), text);
 }
 
-void setOptionValues(JobOptions& options, const std::string& name, const std::vector<std::string>& texts) {
+void setOptionValues(JobOptions& options, const std::string& name,
+                     const std::vector<std::string>& texts) {
   const OptionSpec& spec = specOf(name);
   if (spec.repeatable) {
     spec.clear(options);
@@ -102,9 +105,12 @@ InputOptions inputOptions(const JobOptions& options) {
   in.input = options.input;
   // Raw-volume options given for a mesh are a mistake worth one clear line, not silence.
   if (options.raw.dims.empty() && !isVolumeInput(options.input)) {
-    const char* given = !options.raw.type.empty() ? "type" : !options.raw.spacing.empty() ? "spacing" : nullptr;
+    const char* given = !options.raw.type.empty()      ? "type"
+                        : !options.raw.spacing.empty() ? "spacing"
+                                                       : nullptr;
     if (given)
-      throw ParameterError(given, "", std::string("applies to volumes only, and '") + options.input + "' is a mesh");
+      throw ParameterError(
+          given, "", std::string("applies to volumes only, and '") + options.input + "' is a mesh");
   }
   in.raw = parseRawVolumeOptions(options.raw);
   in.levels = options.levels;
@@ -114,7 +120,8 @@ InputOptions inputOptions(const JobOptions& options) {
 std::string shellWord(const std::string& text) {
   bool plain = !text.empty();
   for (const char c : text)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string(",.:=_+-/#%@").find(c) == std::string::npos)
+    if (!std::isalnum(static_cast<unsigned char>(c)) &&
+        std::string(",.:=_+-/#%@").find(c) == std::string::npos)
       plain = false;
   if (plain) return text;
   std::string out = "'";
@@ -129,7 +136,8 @@ std::string commandLineWords(const std::vector<OptionText>& values) {
     const std::string problem = optionValueProblem(spec, text);
     if (!problem.empty()) throw ParameterError(name, "", problem);
     if (spec.kind == OptionKind::Flag) {
-      if (text == "true" || text == "1") out += (out.empty() ? "" : " ") + commandLineSpelling(name);
+      if (text == "true" || text == "1")
+        out += (out.empty() ? "" : " ") + commandLineSpelling(name);
       continue;
     }
     out += (out.empty() ? "" : " ") + commandLineSpelling(name) + " " + shellWord(text);
@@ -144,20 +152,22 @@ void parseSize(const std::string& text, int& width, int& height) {
   if (x != std::string::npos) {
     const std::string w = text.substr(0, x), h = text.substr(x + 1);
     const long wide = std::strtol(w.c_str(), &end1, 10), high = std::strtol(h.c_str(), &end2, 10);
-    if (!w.empty() && !h.empty() && *end1 == '\0' && *end2 == '\0' && wide >= 8 && high >= 8 && wide <= 8192 &&
-        high <= 8192) {
+    if (!w.empty() && !h.empty() && *end1 == '\0' && *end2 == '\0' && wide >= 8 && high >= 8 &&
+        wide <= 8192 && high <= 8192) {
       width = int(wide), height = int(high);
       return;
     }
   }
-  throw ParameterError("size", "", "'" + text + "' is not WxH with 8..8192 pixels each (e.g. 1024x768)");
+  throw ParameterError("size", "",
+                       "'" + text + "' is not WxH with 8..8192 pixels each (e.g. 1024x768)");
 }
 
 std::vector<double> parseIsovalues(const std::string& text) {
   std::vector<double> isos;
   for (const std::string& v : splitList(text, ','))
     isos.push_back(parseFloat(v, "iso", "isovalues V[,V2...]"));
-  if (!text.empty() && isos.empty()) throw ParameterError("iso", "", "'" + text + "': expected isovalues V[,V2...]");
+  if (!text.empty() && isos.empty())
+    throw ParameterError("iso", "", "'" + text + "': expected isovalues V[,V2...]");
   return isos;
 }
 
@@ -169,8 +179,9 @@ PreferSetup parsePrefer(const std::string& text) {
   if (head != "down") {
     const auto xyz = splitList(head, ',');
     if (xyz.size() != 3) throw ParameterError("prefer", "", "'" + text + "': expected " + expected);
-    prefer.direction = Vec3f(parseFloat(xyz[0], "prefer", expected), parseFloat(xyz[1], "prefer", expected),
-                             parseFloat(xyz[2], "prefer", expected));
+    prefer.direction =
+        Vec3f(parseFloat(xyz[0], "prefer", expected), parseFloat(xyz[1], "prefer", expected),
+              parseFloat(xyz[2], "prefer", expected));
     if (prefer.direction->norm() == 0)
       throw ParameterError("prefer", "", "the preferred direction is zero; expected " + expected);
   }

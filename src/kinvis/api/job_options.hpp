@@ -18,18 +18,19 @@ namespace kinvis {
 
 /// Every job option, typed. The defaults are the schema's.
 struct JobOptions {
-  std::string input;           ///< a mesh or volume file, or builtin:NAME?k=v
+  std::string input;  ///< a mesh or volume file, or builtin:NAME?k=v
   /// dims, type, spacing, header_bytes, endian as given: they are checked together
   /// (inputOptions), since type and spacing mean nothing without dims.
   RawVolumeText raw;
-  LevelSetOptions levels;      ///< iso, ptf, scale, max_memory
-  SimulationSetup simulation;  ///< particles (0 = from the view), seed, speed, rules, radii, lifetime
-  int threads = 0;             ///< worker threads (0 = all cores)
-  RenderSettings render;       ///< size, warmup, camera, look, tf (loaded), texture, ...
-  std::string tf;              ///< the tf option as given (render.tf holds it loaded)
-  int frames = 0;              ///< 0 = by the output: 1 for a .png, else 150
+  LevelSetOptions levels;  ///< iso, ptf, scale, max_memory
+  SimulationSetup
+      simulation;         ///< particles (0 = from the view), seed, speed, rules, radii, lifetime
+  int threads = 0;        ///< worker threads (0 = all cores)
+  RenderSettings render;  ///< size, warmup, camera, look, tf (loaded), texture, ...
+  std::string tf;         ///< the tf option as given (render.tf holds it loaded)
+  int frames = 0;         ///< 0 = by the output: 1 for a .png, else 150
   double fps = 30;
-  std::string metrics;         ///< metrics JSON of the final state ("" = none)
+  std::string metrics;  ///< metrics JSON of the final state ("" = none)
 };
 
 /// Sets the schema option `name` from `text`, as the command line spells its value: numbers
@@ -39,7 +40,8 @@ struct JobOptions {
 void setOption(JobOptions& options, const std::string& name, const std::string& text);
 /// Sets the option to exactly `texts`: a repeatable option forgets its earlier values first;
 /// any other takes one text. ParameterError(name, ...) as setOption.
-void setOptionValues(JobOptions& options, const std::string& name, const std::vector<std::string>& texts);
+void setOptionValues(JobOptions& options, const std::string& name,
+                     const std::vector<std::string>& texts);
 /// One option and its value as text, in the order given.
 using OptionText = std::pair<std::string, std::string>;
 /// setOption for each, in order.
