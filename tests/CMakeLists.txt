@@ -24,12 +24,12 @@ kinvis_add_tests(mesh LIBS kinvis_mesh kinvis_data)
 kinvis_add_tests(particles LIBS kinvis_particles kinvis_data)
 kinvis_add_tests(io LIBS kinvis_io)
 kinvis_add_tests(volume LIBS kinvis_volume kinvis_particles kinvis_data)
-kinvis_add_tests(cli LIBS kinvis_core)
+kinvis_add_tests(cli LIBS kinvis_core kinvis_app)
 kinvis_add_tests(bake LIBS kinvis_bake kinvis_data)
 if(KINVIS_BUILD_RENDER)
   kinvis_add_tests(api LIBS kinvis_api)
   kinvis_add_tests(render LIBS kinvis_render kinvis_play kinvis_bake kinvis_data kinvis_io)
-  kinvis_add_tests(viewer LIBS kinvis_core)
+  kinvis_add_tests(viewer LIBS kinvis_core kinvis_app)
 endif()
 kinvis_add_tests(study LIBS kinvis_study)
 add_subdirectory(study)
@@ -68,21 +68,21 @@ if(KINVIS_BUILD_PYTHON AND KINVIS_PVPYTHON)
   find_program(KINVIS_PARAVIEW_GUI paraview)
   if(KINVIS_PARAVIEW_GUI AND KINVIS_XVFB_RUN)
     add_test(NAME paraview.gui COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/gui_check.sh)
-    set_tests_properties(paraview.gui PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
+    # Display numbers of their own (the viewer tests take 100..899 by process id), and one X test
+    # of ParaView's at a time.
+    set_tests_properties(paraview.gui PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}"
+      RESOURCE_LOCK paraview_x)
   endif()
-  if(KINVIS_PVBATCH AND KINVIS_MPIEXEC)
+  if(KINVIS_PVBATCH AND KINVIS_MPIEXEC AND KINVIS_XVFB_RUN)
     add_test(NAME paraview.two_ranks
-      COMMAND ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview mpiexec -n 2 ${KINVIS_PVBATCH}
-              ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_check.py)
-    set_tests_properties(paraview.two_ranks PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}")
-    if(KINVIS_XVFB_RUN)
-      file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp/paraview_ranks_image)
-      add_test(NAME paraview.two_ranks_image
-        COMMAND ${KINVIS_XVFB_RUN} -a ${PROJECT_SOURCE_DIR}/scripts/kinvis-paraview mpiexec -x DISPLAY -n 2
-                ${KINVIS_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_image.py
-                ${CMAKE_CURRENT_BINARY_DIR}/tmp/paraview_ranks_image)
-      set_tests_properties(paraview.two_ranks_image PROPERTIES LABELS paraview TIMEOUT 300
-        ENVIRONMENT "${paraview_env}")
-    endif()
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/two_ranks.sh ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_check.py)
+    set_tests_properties(paraview.two_ranks PROPERTIES LABELS paraview TIMEOUT 300 ENVIRONMENT "${paraview_env}"
+      RESOURCE_LOCK paraview_x)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp/paraview_ranks_image)
+    add_test(NAME paraview.two_ranks_image
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/two_ranks.sh ${CMAKE_CURRENT_SOURCE_DIR}/paraview/ranks_image.py
+              ${CMAKE_CURRENT_BINARY_DIR}/tmp/paraview_ranks_image)
+    set_tests_properties(paraview.two_ranks_image PROPERTIES LABELS paraview TIMEOUT 300
+      ENVIRONMENT "${paraview_env}" RESOURCE_LOCK paraview_x)
   endif()
 endif()

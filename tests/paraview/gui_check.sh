@@ -10,7 +10,7 @@ for load in startup manager; do
   : > "$out"
   if [ "$load" = startup ]; then plugins="$root/paraview/plugins"; else plugins=""; fi
   KINVIS_GUI_CHECK_OUT="$out" KINVIS_GUI_CHECK_LOAD="$load" PV_PLUGIN_PATH="$plugins" \
-    xvfb-run -a "$root/scripts/kinvis-paraview" paraview --script="$root/tests/paraview/gui_check.py" --exit
+    xvfb-run -a -n 901 "$root/scripts/kinvis-paraview" paraview --script="$root/tests/paraview/gui_check.py" --exit
   count=$(cat "$out")
   [ "$count" = 300 ] || { echo "gui check ($load): expected 300 particles, got '${count}'" >&2; exit 1; }
   echo "gui check ($load): the GUI loaded the plugin and made $count particles"

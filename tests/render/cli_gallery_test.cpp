@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 using ::kinvis::test::kinvis;
 using Result = ::kinvis::test::RunResult;
 
-const std::vector<std::string> kClips = {"pcd",  "flocking",   "water", "density",
-                                         "size", "comparison", "view",  "volume", "texture"};
+const std::vector<std::string> kClips = {"pcd",  "flocking",   "water", "density", "curvature", "fill",
+                                         "size", "comparison", "view",  "volume",  "texture"};
 const int kWidth = 320, kHeight = 120, kFrames = 6;
 
 /// The clips with a check: metric, +1 (with must be higher) or -1 (lower), and the margin.
@@ -34,7 +34,8 @@ struct Expected {
 const std::vector<Expected> kChecked = {{"pcd", "pcd_alignment", +1, 0.15},
                                         {"flocking", "direction_consistency", +1, 0.2},
                                         {"water", "downward_flow", +1, 0.2},
-                                        {"density", "nn_distance_cv", -1, 0.1}};
+                                        {"density", "nn_distance_cv", -1, 0.1},
+                                        {"curvature", "curvature_density_ratio", +1, 0.3}};
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
