@@ -48,6 +48,22 @@ whole.step(STEPS)
 single = np.array(whole.positions)
 
 
+def values_at(p):
+    """The wavelet's samples interpolated (trilinear, as ResampleWithDataset does) at points p."""
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    from vtkmodules.vtkFiltersCore import vtkProbeFilter
+    where = vtkPoints()
+    where.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(p, dtype=np.float64), deep=1))
+    poly = vtkPolyData()
+    poly.SetPoints(where)
+    probe_filter = vtkProbeFilter()
+    probe_filter.SetInputData(poly)
+    probe_filter.SetSourceData(source.GetOutput())
+    probe_filter.Update()
+    return numpy_support.vtk_to_numpy(probe_filter.GetOutput().GetPointData().GetArray("RTData"))
+
+
 def nearest(p):
     d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
     np.fill_diagonal(d, np.inf)
@@ -108,6 +124,9 @@ measured = {
     "z_range_per_rank": [(float(points[ids % ranks == r, 2].min()), float(points[ids % ranks == r, 2].max()))
                          for r in range(ranks)],
     "median_abs_value_minus_iso": float(np.median(np.abs(sampled - ISO))),
+    # Every particle, against the one-rank run's worst: the same tolerance as on one machine.
+    "max_abs_value_minus_iso": (float(np.abs(values_at(points) - ISO).max()),
+                                float(np.abs(values_at(single) - ISO).max())),
     "nn_distance_mean": (float(nn_split.mean()), float(nn_single.mean())),
     "share_near_seam": (near_seam(points), near_seam(single)),
 }
@@ -129,6 +148,9 @@ if ranks == 2:
         failures.append(f"a rank's particles left the half it owns: rank 0 up to z {top0:.4f}, rank 1 down to {bottom1:.4f}")
 if not measured["median_abs_value_minus_iso"] < 6.0:
     failures.append("particles off the level set")
+split_worst, single_worst = measured["max_abs_value_minus_iso"]
+if not split_worst <= 1.5 * single_worst + 1.0:
+    failures.append(f"a particle {split_worst:.2f} off the level set, against {single_worst:.2f} at worst on one rank")
 for metric in ("nn_distance_cv", "pcd_alignment", "direction_consistency"):
     split_value, single_mean, _ = measured[metric]
     if abs(split_value - single_mean) > 0.05:
