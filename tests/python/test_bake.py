@@ -46,3 +46,18 @@ def test_bad_bakes_fail_before_any_work(tmp_path, torus):
     with pytest.raises(kinvis.InputError):
         kinvis.play(str(tmp_path / "missing.bake"), str(tmp_path / "x.png"))
     assert not (tmp_path / "x.png").exists()
+
+
+def test_iso_all_bakes_every_level_set_and_a_word_else_is_refused(tmp_path):
+    volume = kinvis.Volume(sphere_field(20))
+    every = kinvis.bake(volume, str(tmp_path / "all.bake"), loop=4, volume_size=16, particles=300, warmup=0,
+                        iso="all")
+    assert every["kind"] == "volume"
+    ptf = json.loads((tmp_path / "all.bake" / "manifest.json").read_text())["volume"]["ptf"]
+    assert min(ptf["weights"]) == 1.0  # weight 1 over the whole value range
+    chosen = kinvis.bake(volume, str(tmp_path / "one.bake"), loop=4, volume_size=16, particles=300, warmup=0)
+    narrow = json.loads((tmp_path / "one.bake" / "manifest.json").read_text())["volume"]["ptf"]
+    assert min(narrow["weights"]) == 0.0  # a peak at the chosen level set
+    with pytest.raises(kinvis.InputError, match="iso=: 'most': expected isovalues or 'all'"):
+        kinvis.bake(volume, str(tmp_path / "bad.bake"), iso="most")
+    assert not (tmp_path / "bad.bake").exists()
