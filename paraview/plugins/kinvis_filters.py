@@ -35,7 +35,7 @@ class _ParticleFilter(VTKPythonAlgorithmBase):
 
     def __init__(self, input_type):
         super().__init__(nInputPorts=1, nOutputPorts=1, inputType=input_type, outputType="vtkPolyData")
-        self._particles = 20000
+        self._particles = self.default_particles  # set with the properties (_simulation_properties)
         self._seed = 1
         self._speed = 0.0
         self._steps = 300
@@ -248,6 +248,8 @@ def _with_simulation_properties(cls, particles):
     def add(name, function):
         setattr(cls, name, function)
 
+    cls.default_particles = particles
+
     add("SetParticles", smproperty.intvector(name="Particles", default_values=particles)(
         smdomain.intrange(min=1, max=2000000)(_doc(
             "Particle budget: the count stays constant (Sec. IV-F).")(_setter(_ParticleFilter.SetParticles)))))
@@ -311,7 +313,6 @@ class KineticParticlesSurface(_ParticleFilter):
 
     def __init__(self):
         super().__init__("vtkPolyData")
-        self._particles = 20000
 
     def _input(self, input_info):
         return vtkPolyData.GetData(input_info, 0)
@@ -333,7 +334,6 @@ class KineticParticlesVolume(_ParticleFilter):
         self._ptf = ""
         self._array = ""  # the point array; "" = the active scalars
         self._scale = 1.0
-        self._particles = 1500
 
     def _input(self, input_info):
         return vtkImageData.GetData(input_info, 0)
