@@ -68,15 +68,6 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
     if (!(fieldOptions.scale >= 0.25f && fieldOptions.scale <= 16))
       throw InputError(manifest, "/volume/field_scale", "expected 0.25 to 16 voxels");
     data.fields = std::make_shared<const VolumeFields>(*data.volume, fieldOptions);
-    if (data.manifest.info["volume"].contains("ptf")) {
-      const auto scalars = field<std::vector<double>>(data, P("/volume/ptf/scalars"));
-      const auto weights = field<std::vector<double>>(data, P("/volume/ptf/weights"));
-      bool valid = scalars.size() == weights.size() && scalars.size() >= 2;
-      for (size_t i = 0; valid && i < scalars.size(); ++i)
-        valid = std::isfinite(scalars[i]) && weights[i] >= 0 && weights[i] <= 1 && (i == 0 || scalars[i] >= scalars[i - 1]);
-      if (!valid) throw InputError(manifest, "/volume/ptf", "expected as many weights in [0, 1] as increasing scalars");
-      data.bakedPtf = ParticleTransferFunction(scalars, weights);
-    }
     if (data.manifest.info["volume"].contains("rendering_tf"))
       data.renderingTf = TransferFunction::parse(field<std::string>(data, P("/volume/rendering_tf")), manifest);
     const std::string path = fileIn(data, "particles-volume.bin");

@@ -46,9 +46,6 @@ struct BakeData {
   /// volume: its reconstructed fields (at the bake's derivative scale), which the ray caster
   /// classifies and shades as `render` does, so a played volume looks like a rendered one.
   std::shared_ptr<const VolumeFields> fields;
-  /// volume: the particle TF the bake simulated (bakes before it was recorded: none, read as every
-  /// value). Play's default: its level sets drawn as `render` draws them.
-  std::optional<ParticleTransferFunction> bakedPtf;
   /// volume: the rendering TF `render` gives the baked input (bakes before it was recorded: the
   /// input name's preset); play's default.
   std::optional<TransferFunction> renderingTf;
