@@ -10,6 +10,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
 
 namespace kinvis {
 namespace {
@@ -69,6 +70,38 @@ TEST(VolumeFormats, DicomSeriesRoundTrips) {
   EXPECT_NEAR(r.spacing.z(), v.spacing.z(), 1e-3);
   EXPECT_LT((r.origin - v.origin).norm(), 1e-3);
   EXPECT_EQ(r.values, v.values);
+
+  // The same slices without the 128-byte preamble and "DICM" (older files): the length walk
+  // follows them from byte 0 and lets them through; GDCM reads the same series.
+  const auto bare = volumeDir() / "dicom-no-preamble";
+  std::filesystem::remove_all(bare);
+  std::filesystem::create_directories(bare);
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 132u);
+    ASSERT_EQ(bytes.compare(128, 4, "DICM"), 0);
+    std::ofstream(bare / e.path().filename(), std::ios::binary) << bytes.substr(132);
+  }
+  const ScalarVolume b = loadVolume(bare.string());
+  EXPECT_EQ(b.dims, v.dims);
+  EXPECT_EQ(b.values, v.values);
+}
+
+// The fuzz finding without a preamble (825 MB declared in a 1 KB file, which GDCM allocated for
+// 8 s) is refused by the length walk itself, before GDCM opens it; a text file is not walked.
+TEST(VolumeFormats, DicomLengthWalkFollowsFilesWithoutThePreamble) {
+  const std::string finding = std::string(KINVIS_SOURCE_DIR) +
+                              "/tests/io/regressions/dicom_no_preamble_element_length_huge/slice0000.dcm";
+  try {
+    checkDicomLengths(finding);
+    ADD_FAILURE() << "the walk let a 825568823-byte element in a 1006-byte file through";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 825568823 bytes"), std::string::npos) << e.what();
+  }
+  const std::string notes = (volumeDir() / "notes.txt").string();
+  std::ofstream(notes) << "Series of 40 slices, 0.5 mm, scanned 2026-12-01.\n";
+  EXPECT_NO_THROW(checkDicomLengths(notes));
 }
 
 RawVolumeOptions rawOpts(const std::string& dims, const std::string& type, const std::string& spacing = "",

@@ -3,7 +3,10 @@
 // refused (fuzz_volume_dicom; tests/io/regressions/dicom_element_length_huge/). The walk covers
 // the file meta group (explicit VR) and the data set in explicit or implicit VR little endian,
 // and stops, accepting, at anything it does not follow (an undefined length, big endian,
-// deflate) and at files without the Part 10 preamble: it only refuses a defined length that runs past the end of the file.
+// deflate): it only refuses a defined length that runs past the end of the file. Files without
+// the Part 10 preamble, which GDCM also reads, are walked from byte 0 when their first element
+// is in group 0000, 0002 or 0008, as a DICOM stream's first element is; any other file (a README
+// beside the slices) starts with a group no DICOM stream starts with and is left to GDCM.
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -46,16 +49,23 @@ void checkDicomLengths(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string b = ss.str();
-  // Only Part 10 files (preamble and "DICM"): anything else in the directory is GDCM's to skip.
-  if (b.size() < 132 || b.compare(128, 4, "DICM") != 0) return;
-  size_t pos = 132;
+  size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
   bool metaDone = false;
+  if (b.size() >= 132 && b.compare(128, 4, "DICM") == 0) {
+    pos = 132;
+  } else {
+    if (b.size() < 8) return;
+    const uint16_t first = u16(b, 0);
+    if (first != 0x0000 && first != 0x0002 && first != 0x0008) return;
+    // Without a meta group the stream's own first element tells explicit from implicit VR.
+    if (first == 0x0008) metaDone = true, explicitVr = isVr(b.substr(4, 2));
+  }
   std::string syntax;
   while (pos + 8 <= b.size()) {
     const uint16_t group = u16(b, pos);
     if (group == 0xFFFE) return;  // items and delimiters: nested data, not followed
-    if (!metaDone && group != 0x0002) {
+    if (!metaDone && group > 0x0002) {  // group 0000 (a command group) may come first
       metaDone = true;
       // Implicit VR little endian is 1.2.840.10008.1.2 exactly; explicit LE ...1.2.1; others stop.
       while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
