@@ -210,11 +210,12 @@ double particleContrast(const Rgb& a, const Rgb& b, const Rgb& c, int* pixels) {
 
 TEST(CliBake, PlayedVolumeBakeOfAScanShowsItsParticlesAsRenderDoes) {
   // A bake of an MRI-like head at its defaults simulates the level set `render` chooses (Otsu),
-  // with room between the splats, and play draws it with render's volume rendering and each splat
-  // opaque at its core: the particles stand out (contrast 0.47 here; about half the particle
-  // pixels are particles on the far side, behind the shell, as they should be). Before, a default
-  // bake spread its particles over every level set and play drew them in a grey fog: faint
-  // smears, mostly at the silhouettes (contrast 0.21 on the same head).
+  // with room between the splats, and play draws it with render's volume rendering, each splat
+  // opaque at its core and the shell it lies on not covering it (the particle layer read ahead by
+  // render's tolerance): the particles stand out (contrast 0.53 here, though about half the
+  // particle pixels are particles on the far side, behind the shell, as they should be; 0.47
+  // without the read-ahead). Before, a default bake spread its particles over every level set and
+  // play drew them in a grey fog: faint smears, mostly at the silhouettes (0.21 on the same head).
   const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume_shows");
   ::kinvis::test::UserVolume head = ::kinvis::test::mriHead();
   ::kinvis::test::writeUserVolume(head, dir.string());
@@ -236,7 +237,7 @@ TEST(CliBake, PlayedVolumeBakeOfAScanShowsItsParticlesAsRenderDoes) {
   int pixels = 0;
   const double contrast = particleContrast(a, b, c, &pixels);
   EXPECT_GT(pixels, 5000);
-  EXPECT_GE(contrast, 0.42) << pixels << " particle pixels";
+  EXPECT_GE(contrast, 0.5) << pixels << " particle pixels";
 }
 
 TEST(CliBake, PlayedFramesLoseQualityWithCompression) {

@@ -20,6 +20,7 @@ namespace {
 
 constexpr int kSize = 160;
 constexpr float kInner = 0.25f, kOuter = 0.7f;
+constexpr float kRadius = 1.5f;  // splat radius, particle-grid voxels
 
 /// Share of pixels in each region that show the particle colour, and their mean colour.
 struct RegionStats {
@@ -42,7 +43,7 @@ class VolumeParticlesRenderTest : public ::testing::Test {
     right_ = view_.viewFromWorld.block<1, 3>(0, 0).transpose();
     grid_ = particleGridFor(volume_, 64);
     frame_.resize(grid_.voxelCount());
-    splatParticles(twoLevels(), grid_, 1.5f, frame_.data());
+    splatParticles(twoLevels(), grid_, kRadius, frame_.data());
     glCreateTextures(GL_TEXTURE_3D, 1, &texture_);
     glTextureStorage3D(texture_, 1, GL_R8, grid_.dims.x(), grid_.dims.y(), grid_.dims.z());
     upload(frame_);
@@ -140,7 +141,7 @@ TEST_F(VolumeParticlesRenderTest, ParticleTfAtPlaybackHidesParticlesOutsideItsRa
   // The TF is clear, so every brick is empty for the DVR: particles show only because empty-space
   // skipping keeps the bricks the PTF admits.
   VolumePass pass(volume_, clearTf());
-  pass.setParticleVolume(texture_, grid_);
+  pass.setParticleVolume(texture_, grid_, kRadius);
   pass.setParticleTransferFunction(band(0.2, 0.3));  // the inner level only
   const Image inner = render(pass);
   EXPECT_GT(region(inner, 0, kDisc).particleShare, 0.9f);
@@ -165,7 +166,7 @@ TEST_F(VolumeParticlesRenderTest, ParticleTfAtPlaybackHidesParticlesOutsideItsRa
 TEST_F(VolumeParticlesRenderTest, TissueInFrontHidesParticlesBehindIt) {
   // An opaque blue ball |x| < 0.4 around the inner level: its particles are behind tissue.
   VolumePass pass(volume_, solidTf(0.4, 1.0f));
-  pass.setParticleVolume(texture_, grid_);
+  pass.setParticleVolume(texture_, grid_, kRadius);
   pass.setParticleTransferFunction(band(0.2, 0.75));  // both levels
   const Image image = render(pass);
   const RegionStats disc = region(image, 0, kDisc);
@@ -174,7 +175,7 @@ TEST_F(VolumeParticlesRenderTest, TissueInFrontHidesParticlesBehindIt) {
   EXPECT_GT(region(image, kRingLo, kRingHi).particleShare, 0.8f);  // outer particles, nothing in front
   // Semi-transparent tissue lets them through, tinted.
   VolumePass thin(volume_, solidTf(0.4, 0.02f));
-  thin.setParticleVolume(texture_, grid_);
+  thin.setParticleVolume(texture_, grid_, kRadius);
   thin.setParticleTransferFunction(band(0.2, 0.75));
   EXPECT_GT(region(render(thin), 0, kDisc).particleShare, 0.5f);
 }
@@ -184,20 +185,20 @@ TEST_F(VolumeParticlesRenderTest, ZeroParticleTfGivesTheImageWithoutParticles) {
   VolumePass plain(volume_, tf);
   const Image reference = render(plain);
   VolumePass withParticles(volume_, tf);
-  withParticles.setParticleVolume(texture_, grid_);
+  withParticles.setParticleVolume(texture_, grid_, kRadius);
   withParticles.setParticleTransferFunction(ParticleTransferFunction());  // all zero
   EXPECT_LE(maxDifference(render(withParticles), reference), 1.0f / 255 + 1e-6f);
   // The same pass with particles admitted differs, so the comparison can fail.
   withParticles.setParticleTransferFunction(band(0.2, 0.3));
   EXPECT_GT(test::differingPixels(render(withParticles), reference, 0.05f), 200);
   // Taking the particle volume away restores the plain image.
-  withParticles.setParticleVolume(0, grid_);
+  withParticles.setParticleVolume(0, grid_, kRadius);
   EXPECT_LE(maxDifference(render(withParticles), reference), 1.0f / 255 + 1e-6f);
 }
 
 TEST_F(VolumeParticlesRenderTest, SwitchingTheParticleTfNeedsOnlyTheSetter) {
   VolumePass pass(volume_, solidTf(0.5, 0.03f));
-  pass.setParticleVolume(texture_, grid_);
+  pass.setParticleVolume(texture_, grid_, kRadius);
   pass.setParticleTransferFunction(band(0.2, 0.3));
   const Image first = render(pass);
   pass.setParticleTransferFunction(band(0.65, 0.75));

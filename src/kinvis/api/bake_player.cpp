@@ -88,6 +88,9 @@ BakeData loadBake(const std::string& dir, bool withTracks) {
     data.grid.dims = Vec3i(dims[0], dims[1], dims[2]);
     data.grid.origin = Vec3f(origin[0], origin[1], origin[2]);
     data.grid.voxelSize = field<float>(data, P("/volume/voxel_size"));
+    data.splatRadiusVoxels = field<float>(data, P("/volume/particle_radius_voxels"));
+    if (!(data.splatRadiusVoxels >= 0.3f && data.splatRadiusVoxels <= 8))
+      throw InputError(manifest, "/volume/particle_radius_voxels", "expected 0.3 to 8 voxels");
     if (data.particles->dims() != data.grid.dims || data.particles->frameCount() != data.frames) {
       throw InputError(path, "", "particle volume does not match manifest.json (grid or frame count)");
     }
@@ -146,7 +149,7 @@ BakePlayer::BakePlayer(std::shared_ptr<const BakeData> shared, const TransferFun
     decoder_ = std::make_unique<TemporalVolumeDecoder>(*data.particles);
     allValues_ = ParticleTransferFunction::everywhere(*data.volume);  // scans the volume: once
     gpuBytes_ = decoder_->gpuBytes();
-    scene_->volumePass()->setParticleVolume(decoder_->texture(), data.grid);
+    scene_->volumePass()->setParticleVolume(decoder_->texture(), data.grid, data.splatRadiusVoxels);
   } else {
     const TextureLayers& t = data.layers;
     const int layers = t.frames * t.levels;
@@ -233,10 +236,10 @@ void BakePlayer::draw(const CameraView& view, SceneSettings settings, int frame,
       ptfInUse_ = ptf;
     }
     if (play.tracks) {
-      volume.setParticleVolume(0, data_.grid);
+      volume.setParticleVolume(0, data_.grid, data_.splatRadiusVoxels);
     } else {
       if (decoder_->frame() != frame) decoder_->decode(frame);
-      volume.setParticleVolume(decoder_->texture(), data_.grid);
+      volume.setParticleVolume(decoder_->texture(), data_.grid, data_.splatRadiusVoxels);
       settings.volume.particleColor = play.particleColor;
     }
   }

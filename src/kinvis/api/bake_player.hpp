@@ -54,6 +54,7 @@ struct BakeData {
   std::optional<TransferFunction> renderingTf;
   std::optional<EncodedVolumeSequence> particles;  ///< volume: the particle volume sequence
   ParticleVolumeGrid grid;                         ///< volume: where the particle volume lies
+  float splatRadiusVoxels = 1.2f;                  ///< volume: the particles' ball radius, grid voxels
   LoopedSequence tracks;  ///< looped tracks (loaded only when asked)
 
   /// True for a volume bake.

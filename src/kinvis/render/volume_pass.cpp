@@ -53,6 +53,7 @@ uniform mat4 u_particleTexFromVolumeTex;
 uniform vec3 u_particleColor;
 uniform float u_particleOpacity;
 uniform float u_particleRefStep;  // the particle grid's voxel: a particle's opacity is per its own voxels
+uniform float u_particleReach;    // world units a splat reaches before its centre
 uniform float u_refStep;
 #endif
 out vec4 o_color;
@@ -141,13 +142,23 @@ void main() {
     float alpha = c.a;
     vec3 col = c.rgb;
 #if KINVIS_PARTICLES
-    // Fig. 13's second layer: particle texel x PTF(scalar here) x opacity. The PTF table is read at
-    // texel centres (entry i <-> value i / 255), as the brick occupancy assumes.
-    vec3 q = pa + tEnd * pd;
+    // Fig. 13's second layer: particle texel x PTF(scalar there) x opacity, read ahead of the
+    // sample by the tolerance along the level set's normal that rays stop short of drawn particles
+    // (above), less the splat's reach before its centre (its radius and a texel of filtering): the
+    // translucent surface a splat lies on never covers it, while material farther in front still
+    // does. The PTF table is read at texel centres (entry i <-> value i / 255), as the brick
+    // occupancy assumes.
+    vec3 gAhead = texture(u_normals, p).xyz * 2.0 - 1.0;
+    float cosAhead = length(gAhead) > 0.05 ? abs(dot(normalize(gAhead), dir)) : 1.0;
+    float tAhead = tEnd + max(u_tolerance / max(cosAhead, 0.35) - u_particleReach, 0.0);
+    vec3 q = pa + tAhead * pd;
     float alphaParticleVoxel = 0.0;
-    if (all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0))))
-      alphaParticleVoxel = clamp(texture(u_particleTex, q).r * texture(u_ptf, (s * 255.0 + 0.5) / 256.0).r *
-                                 u_particleOpacity, 0.0, 1.0);
+    if (all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0)))) {
+      float texel = texture(u_particleTex, q).r;
+      if (texel > 0.0)
+        alphaParticleVoxel = clamp(texel * texture(u_ptf, (texture(u_volume, ta + tAhead * td).r * 255.0 + 0.5) / 256.0).r *
+                                   u_particleOpacity, 0.0, 1.0);
+    }
     float alphaP = 0.0;
     if (alphaParticleVoxel > 0.001)
       alphaP = 1.0 - pow(1.0 - min(alphaParticleVoxel, 0.9999), (tEnd - tPrev) / u_particleRefStep);
@@ -406,10 +417,11 @@ void VolumePass::uploadPreintegration(float opacityScale) {
   glTextureSubImage1D(preintS_, 0, 0, kPreint, GL_RED, GL_FLOAT, scalarTable.data());
 }
 
-void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid) {
+void VolumePass::setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid, float splatRadiusVoxels) {
   const bool changed = (texture3d != 0) != (particleTex_ != 0);
   particleTex_ = texture3d;
   particleVoxel_ = grid.voxelSize;
+  particleReach_ = (std::max(0.0f, splatRadiusVoxels) + 1.0f) * grid.voxelSize;  // radius and a texel of filtering
   // particle tex = ((world - origin) / voxelSize + 0.5) / dims, world = volume tex mapped back.
   const Vec3f scale = (grid.voxelSize * grid.dims.cast<float>()).cwiseInverse();
   Mat4f particleTexFromWorld = Mat4f::Identity();
@@ -527,6 +539,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_particleColor", style.particleColor);
   program.set("u_particleOpacity", style.particleOpacity);
   program.set("u_particleRefStep", particleVoxel_ > 0 ? particleVoxel_ : minSpacing_);
+  program.set("u_particleReach", particleReach_);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);
   glBindTextureUnit(8, preintS_);

@@ -62,7 +62,9 @@ class VolumePass {
   /// grid.dims texels spanning grid.textureBox() in world units; 0 hides particles. The caller
   /// owns the texture and may rewrite its contents between draws (only the handle is kept);
   /// samples outside the box count as 0 whatever its wrap mode. The first call builds the shader.
-  void setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid);
+  /// `splatRadiusVoxels`: the radius the particles were splatted with (grid voxels), for how far
+  /// ahead of tissue the particle layer is read (docs/volumes.md "Compositing").
+  void setParticleVolume(GLuint texture3d, const ParticleVolumeGrid& grid, float splatRadiusVoxels);
   /// Replaces the particle TF (absolute scalars), uploaded as a 256-entry table over the volume's
   /// value range: particles show where it is > 0, with that weight (Sec. V-B). No re-bake needed.
   /// Until it is called the PTF is all zero, so no particles show.
@@ -102,6 +104,7 @@ class VolumePass {
   GLuint ptf_ = 0;             // 256-entry R8 particle TF table (owned)
   GLuint particleTex_ = 0;     // the caller's particle texture, 0 = none (not owned)
   float particleVoxel_ = 0;    // its voxel size, world units
+  float particleReach_ = 0;    // world units a splat reaches before its centre
   Mat4f particleTexFromVolumeTex_ = Mat4f::Identity();
   std::vector<uint8_t> tfAlpha_, ptfTable_;  // opacity / weight tables, for brick occupancy
   static constexpr int kBrick = 8;             // voxels per brick edge (empty-space skipping)
