@@ -1,19 +1,21 @@
 // The filling line field (beyond the paper, its Sec. IX limitation): it agrees with the first
 // principal direction where that is defined, carries a direction into the umbilic regions of an
 // ellipsoid and over the caps of a capsule, and with pcd.fill on the particles there follow it
-// while the principal-direction alignment elsewhere stays.
+// while the principal-direction alignment elsewhere stays. The same for level sets
+// (particles/level_set_line_field.hpp) on a capsule-shaped level set.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/particles/rules/rules.hpp"
+#include "kinvis/particles/volume_domain.hpp"
 #include "sim_fixture.hpp"
 
 namespace kinvis {
 namespace {
 
 using test::builtinDomain;
-using test::makeSim;
 using test::runFor;
 
 float confidence(const VertexCurvature& c, int32_t v) {
@@ -86,8 +88,12 @@ struct UmbilicRun {
   double pcdAlignment = 0;        // the metric: where c_m > 0.2
 };
 
-UmbilicRun run(const std::string& spec, float fill, uint64_t seed, const std::vector<std::string>& rules) {
-  auto sim = makeSim(spec, 4000, rules, seed);
+UmbilicRun run(std::shared_ptr<const Domain> domain, float fill, uint64_t seed, const std::vector<std::string>& rules) {
+  SimulationOptions options;
+  options.particles = 4000;
+  options.seed = seed;
+  auto sim = std::make_unique<Simulation>(std::move(domain), options);
+  sim->setEnabledRules(rules);
   static_cast<PcdRule*>(sim->rule("pcd"))->fill = fill;
   runFor(*sim, 300);
   UmbilicRun r;
@@ -123,7 +129,7 @@ TEST(LineField, FillGuidesParticlesWherePcdCannotAndKeepsAlignmentElsewhere) {
   const std::vector<std::string> noFlock{"pcd", "repel", "density"};
   for (const char* spec : {"builtin:ellipsoid", "builtin:capsule"}) {
     SCOPED_TRACE(spec);
-    const UmbilicRun off = run(spec, 0, 1, noFlock), on = run(spec, 1, 1, noFlock);
+    const UmbilicRun off = run(builtinDomain(spec), 0, 1, noFlock), on = run(builtinDomain(spec), 1, 1, noFlock);
     EXPECT_GT(on.umbilicConsistency, off.umbilicConsistency + 0.1);
     EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.05);
     EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
@@ -132,9 +138,85 @@ TEST(LineField, FillGuidesParticlesWherePcdCannotAndKeepsAlignmentElsewhere) {
   // about 0.96 off, 0.84 on: the flock now turns round the poles); the fill makes that direction
   // the shape's (alignment with the field 0.64 -> 0.92) and the alignment elsewhere stays.
   const std::vector<std::string> all{"pcd", "flock", "repel", "density"};
-  const UmbilicRun off = run("builtin:capsule", 0, 1, all), on = run("builtin:capsule", 1, 1, all);
+  const UmbilicRun off = run(builtinDomain("builtin:capsule"), 0, 1, all),
+                   on = run(builtinDomain("builtin:capsule"), 1, 1, all);
   EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.15);
   EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
+}
+
+/// The level set of a builtin volume at its suggested isovalue, as `--iso` gives it.
+std::shared_ptr<const VolumeDomain> levelSetDomain(const std::string& spec) {
+  const ScalarVolume volume = makeBuiltinVolume(parseBuiltinSpec(spec));
+  const auto [lo, hi] = volume.valueRange();
+  return std::make_shared<VolumeDomain>(volume, ParticleTransferFunction::narrow({volume.suggestedIso}, 1e-4 * (hi - lo)));
+}
+
+/// Frames with the filling line field at `count` points spread over the domain.
+struct SampledField {
+  ParticleSet points;
+  LocalFrames frames;
+};
+SampledField sampleField(const Domain& domain, size_t count) {
+  SampledField s;
+  const std::vector<SpawnSite> sites = domain.spawnSites(count, 3);
+  s.points.resize(sites.size());
+  for (size_t i = 0; i < sites.size(); ++i) s.points.setPosition(i, sites[i].position);
+  s.frames.wantGuide = true;
+  domain.sampleFrames(s.points, s.frames);
+  return s;
+}
+
+TEST(LevelSetLineField, FollowsThePrincipalDirectionWhereDefinedAndFillsTheCaps) {
+  // A capsule-shaped level set: on the cylinder the first principal direction runs round it; on
+  // the hemispherical caps it is undefined, and the field carries the side's direction over them
+  // as circles round the poles.
+  const auto domain = levelSetDomain("builtin:capsule-field");
+  const SampledField s = sampleField(*domain, 6000);
+  double align = 0, around = 0, coherentCaps = 0, confidenceCaps = 0;
+  int defined = 0, caps = 0;
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    const Vec3f p = s.points.position(i), g = s.frames.guideDirection(i);
+    const float cm = s.frames.anisotropy[i];
+    if (cm > 0.3f) {
+      align += std::abs(g.dot(s.frames.pcd(i)));
+      ++defined;
+    } else if (cm < 0.1f && std::hypot(p.x(), p.y()) > 0.05f) {
+      around += std::abs(g.dot(Vec3f(-p.y(), p.x(), 0).normalized()));
+      coherentCaps += s.frames.guide[i];
+      confidenceCaps += cm;
+      ++caps;
+    }
+  }
+  ASSERT_GT(defined, 1500);
+  ASSERT_GT(caps, 1000);
+  EXPECT_GT(align / defined, 0.98);
+  EXPECT_GT(around / caps, 0.95);
+  EXPECT_GT(coherentCaps / caps, 0.3);
+  EXPECT_GT(coherentCaps, 3 * confidenceCaps);  // it guides where c_m did not
+  std::printf("capsule level set: alignment %.3f where defined, round the caps %.3f, coherence %.3f (c_m %.3f)\n",
+              align / defined, around / caps, coherentCaps / caps, confidenceCaps / caps);
+}
+
+TEST(LevelSetLineField, NoDirectionOnSphericalLevelSets) {
+  const auto domain = levelSetDomain("builtin:sphere-field?n=48");
+  const SampledField s = sampleField(*domain, 3000);
+  // Curvature is the same every way (c_m about 0): no direction anywhere, so none is made up.
+  double coherence = 0;
+  for (size_t i = 0; i < s.points.size(); ++i) coherence += s.frames.guide[i];
+  EXPECT_LT(coherence / double(s.points.size()), 0.2);
+}
+
+TEST(LevelSetLineField, FillGuidesParticlesOverTheCapsAndKeepsAlignmentElsewhere) {
+  const std::vector<std::string> noFlock{"pcd", "repel", "density"};
+  const auto domain = levelSetDomain("builtin:capsule-field");
+  const UmbilicRun off = run(domain, 0, 1, noFlock), on = run(domain, 1, 1, noFlock);
+  EXPECT_GT(on.umbilicConsistency, off.umbilicConsistency + 0.1);
+  EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.05);
+  EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
+  std::printf("capsule level set, fill off / on: consistency on the caps %.3f / %.3f, alignment with the field "
+              "%.3f / %.3f, pcd_alignment %.3f / %.3f\n",
+              off.umbilicConsistency, on.umbilicConsistency, off.umbilicAlignment, on.umbilicAlignment,
+              off.pcdAlignment, on.pcdAlignment);
 }
 
 }  // namespace

@@ -79,6 +79,7 @@ TEST(BuiltinVolumes, AllBuildAndRejectUnknownKeys) {
   }
   EXPECT_THROW(makeBuiltinVolume(parseBuiltinSpec("builtin:orbital?nn=3")), InputError);
   EXPECT_THROW(makeBuiltinVolume(parseBuiltinSpec("builtin:torus-field?R=0.3&r=0.5")), InputError);
+  EXPECT_THROW(makeBuiltinVolume(parseBuiltinSpec("builtin:capsule-field?r=0.5&l=0.6")), InputError);
   EXPECT_THROW(makeBuiltinVolume(parseBuiltinSpec("builtin:nothing")), InputError);
   // blobs depends on its seed, deterministically.
   const auto a = makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=16&seed=3"));

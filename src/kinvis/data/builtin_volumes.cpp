@@ -119,10 +119,23 @@ ScalarVolume torusField(const BuiltinSpec& spec) {
   return v;
 }
 
+ScalarVolume capsuleField(const BuiltinSpec& spec) {
+  spec.rejectUnused({"n", "r", "l"});
+  const int n = int(spec.getInt("n", 64, 8, 512));
+  const double r = spec.getDouble("r", 0.35, 0.01, 0.9);
+  const double l = spec.getDouble("l", 0.4, 0, 0.9);
+  if (r + l > 0.98) throw InputError(spec.text, "l", "expected r + l <= 0.98 (the capsule must fit in [-1, 1]^3)");
+  ScalarVolume v = cube(
+      [l](const Vec3d& p) { return std::hypot(std::hypot(p.x(), p.y()), std::max(std::abs(p.z()) - l, 0.0)); }, n,
+      spec.text);
+  v.suggestedIso = r;
+  return v;
+}
+
 }  // namespace
 
 const std::vector<std::string>& builtinVolumeNames() {
-  static const std::vector<std::string> names{"orbital", "jet", "blobs", "sphere-field", "torus-field"};
+  static const std::vector<std::string> names{"orbital", "jet", "blobs", "sphere-field", "torus-field", "capsule-field"};
   return names;
 }
 
@@ -138,6 +151,7 @@ ScalarVolume makeBuiltinVolume(const BuiltinSpec& spec) {
   else if (spec.name == "blobs") v = blobs(spec);
   else if (spec.name == "sphere-field") v = sphereField(spec);
   else if (spec.name == "torus-field") v = torusField(spec);
+  else if (spec.name == "capsule-field") v = capsuleField(spec);
   else {
     std::string list;
     for (const auto& n : builtinVolumeNames()) list += (list.empty() ? "" : ", ") + n;

@@ -16,7 +16,8 @@
 
 namespace kinvis {
 
-/// Names makeBuiltinVolume accepts: orbital, jet, blobs, sphere-field, torus-field.
+/// Names makeBuiltinVolume accepts: orbital, jet, blobs, sphere-field, torus-field,
+/// capsule-field.
 const std::vector<std::string>& builtinVolumeNames();
 
 /// True when name is one of builtinVolumeNames().

@@ -33,8 +33,9 @@ class Sheets {
 };
 
 /// Interface of SurfaceDomain and VolumeDomain. Every member is const and keeps no state between
-/// calls (a surface's filling line field is solved once, on first use, under std::call_once, and
-/// never changes), so one domain may serve any number of simulations on any threads.
+/// calls (the filling line field of a surface or volume is made once, on first use, under
+/// std::call_once, and never changes), so one domain may serve any number of simulations on any
+/// threads.
 class Domain {
  public:
   virtual ~Domain() = default;

@@ -48,7 +48,7 @@ struct LocalFrames {
   std::vector<float> gradientMagnitude;  ///< volume: |grad f|; surface: 1
   /// Filled only when `wantGuide` is set before sampling (pcd.fill > 0): the smooth line field
   /// that agrees with the first principal direction where defined and fills umbilic and flat
-  /// regions (mesh/line_field.hpp; volumes: the principal direction itself), and its coherence.
+  /// regions (mesh/line_field.hpp; volumes: particles/level_set_line_field.hpp), and its coherence.
   bool wantGuide = false;
   std::vector<float> gx, gy, gz;  ///< unit guide direction (sign arbitrary), tangent
   std::vector<float> guide;       ///< its coherence in [0, 1] (0: no guidance)

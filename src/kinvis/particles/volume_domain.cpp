@@ -307,10 +307,19 @@ void VolumeDomain::sampleFrames(const ParticleSet& particles, LocalFrames& frame
       frames.gradientMagnitude[i] = fr.gradientMagnitude;
     }
   }
-  if (frames.wantGuide)  // no fill on level sets yet: the guide is the principal direction
-    for (size_t i = 0; i < n; ++i)
-      frames.gx[i] = frames.cx[i], frames.gy[i] = frames.cy[i], frames.gz[i] = frames.cz[i],
-      frames.guide[i] = frames.anisotropy[i];
+  if (!frames.wantGuide) return;
+  const GridLineField& field = lineField();  // the filling line field, restricted to each tangent plane
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+  for (size_t i = 0; i < n; ++i) {
+    const LineDirection g = field.at(particles.position(i), frames.normal(i));
+    frames.gx[i] = g.direction.x(), frames.gy[i] = g.direction.y(), frames.gz[i] = g.direction.z();
+    frames.guide[i] = g.coherence;
+  }
+}
+
+const GridLineField& VolumeDomain::lineField() const {
+  std::call_once(lineFieldOnce_, [&] { lineField_ = GridLineField(*fields_, eps_); });
+  return lineField_;
 }
 
 void VolumeDomain::advance(ParticleSet& particles, float distance) const {

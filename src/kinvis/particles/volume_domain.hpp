@@ -8,11 +8,13 @@
 // An owned box (one MPI rank's piece of a larger volume, docs/paraview.md) limits where particles
 // are born and move; the samples outside it (ghost layers) still shape the fields inside.
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "kinvis/particles/domain.hpp"
+#include "kinvis/particles/level_set_line_field.hpp"
 #include "kinvis/volume/particle_tf.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 #include "kinvis/volume/volume_fields.hpp"
@@ -65,6 +67,9 @@ class VolumeDomain : public Domain {
   const std::shared_ptr<const VolumeFields>& sharedFields() const { return fields_; }
   /// The particle transfer function.
   const ParticleTransferFunction& ptf() const { return ptf_; }
+  /// The smooth line field that fills umbilic and flat regions of the level sets (built on first
+  /// use, under std::call_once: a shared domain stays race-free).
+  const GridLineField& lineField() const;
   /// Grid cells that can hold particles (PTF weight > 0).
   size_t spawnCellCount() const { return spawnCells_.size(); }
 
@@ -84,6 +89,8 @@ class VolumeDomain : public Domain {
   float eps_ = 0;                     // curvature below which a direction is undefined
   std::vector<uint32_t> spawnCells_;  // linear index of the lower corner of each spawn cell
   std::vector<double> spawnCdf_;      // inclusive prefix sum of the cell weights
+  mutable std::once_flag lineFieldOnce_;
+  mutable GridLineField lineField_;
 };
 
 }  // namespace kinvis
