@@ -23,52 +23,55 @@ float confidence(const VertexCurvature& c, int32_t v) {
   return float((a1 - a2) / (a1 + a2 + 1e-9));
 }
 
-TEST(LineField, FollowsThePrincipalDirectionWhereDefinedAndFillsUmbilicRegions) {
-  // Ellipsoid: four umbilic points, c_m falling to 0 around each.
-  const auto ellipsoid = builtinDomain("builtin:ellipsoid");
-  const VertexCurvature& c = ellipsoid->curvature();
-  const LineField& field = ellipsoid->lineField();
-  double align = 0, coherentDefined = 0, coherentUmbilic = 0, confidenceUmbilic = 0;
-  int defined = 0, umbilic = 0;
-  for (int32_t v = 0; v < c.size(); ++v) {
-    const LineDirection g = lineDirection(field.tensor[v], field.weight[v], c.normal[v].cast<float>());
-    const float cm = confidence(c, v);
+/// How a filling field agrees with the first principal direction where c_m > 0.3, and what it does
+/// where c_m < 0.1 off the z axis: its coherence, and its alignment with the circles round the
+/// axis (a capsule's caps).
+struct Agreement {
+  double align = 0, coherentDefined = 0, around = 0, coherentLow = 0, confidenceLow = 0;
+  int defined = 0, low = 0;
+  void add(const Vec3f& p, float cm, const Vec3f& pcd, const Vec3f& direction, float coherence) {
     if (cm > 0.3f) {
-      align += std::abs(g.direction.dot(c.d1[v].cast<float>()));
-      coherentDefined += g.coherence;
+      align += std::abs(direction.dot(pcd));
+      coherentDefined += coherence;
       ++defined;
-    } else if (cm < 0.1f) {
-      coherentUmbilic += g.coherence;
-      confidenceUmbilic += cm;
-      ++umbilic;
+    } else if (cm < 0.1f && std::hypot(p.x(), p.y()) > 0.05f) {
+      around += std::abs(direction.dot(Vec3f(-p.y(), p.x(), 0).normalized()));
+      coherentLow += coherence;
+      confidenceLow += cm;
+      ++low;
     }
   }
-  ASSERT_GT(defined, 5000);
-  ASSERT_GT(umbilic, 100);
-  EXPECT_GT(align / defined, 0.99);
-  EXPECT_GT(coherentDefined / defined, 0.9);
+};
+
+/// The agreement of a mesh's line field, at its vertices.
+Agreement meshAgreement(const SurfaceDomain& domain) {
+  const VertexCurvature& c = domain.curvature();
+  const LineField& field = domain.lineField();
+  Agreement a;
+  for (int32_t v = 0; v < c.size(); ++v) {
+    const LineDirection g = lineDirection(field.tensor[v], field.weight[v], c.normal[v].cast<float>());
+    a.add(domain.mesh().positions[v], confidence(c, v), c.d1[v].cast<float>(), g.direction, g.coherence);
+  }
+  return a;
+}
+
+TEST(LineField, FollowsThePrincipalDirectionWhereDefinedAndFillsUmbilicRegions) {
+  // Ellipsoid: four umbilic points, c_m falling to 0 around each.
+  const Agreement e = meshAgreement(*builtinDomain("builtin:ellipsoid"));
+  ASSERT_GT(e.defined, 5000);
+  ASSERT_GT(e.low, 100);
+  EXPECT_GT(e.align / e.defined, 0.99);
+  EXPECT_GT(e.coherentDefined / e.defined, 0.9);
   // Near the umbilics the field guides more than c_m did (both fall to 0 at the points: a line
   // field on a closed surface must have singularities there).
-  EXPECT_GT(coherentUmbilic, 3 * confidenceUmbilic);
+  EXPECT_GT(e.coherentLow, 3 * e.confidenceLow);
 
   // Capsule: no principal direction on its hemispherical caps; the field carries the side's
   // circumferential direction over them as circles round the poles.
-  const auto capsule = builtinDomain("builtin:capsule");
-  const VertexCurvature& cc = capsule->curvature();
-  const LineField& capField = capsule->lineField();
-  double around = 0, coherentCaps = 0;
-  int caps = 0;
-  for (int32_t v = 0; v < cc.size(); ++v) {
-    const Vec3f p = capsule->mesh().positions[v];
-    if (confidence(cc, v) >= 0.1f || std::hypot(p.x(), p.y()) < 0.05f) continue;
-    const LineDirection g = lineDirection(capField.tensor[v], capField.weight[v], cc.normal[v].cast<float>());
-    around += std::abs(g.direction.dot(Vec3f(-p.y(), p.x(), 0).normalized()));
-    coherentCaps += g.coherence;
-    ++caps;
-  }
-  ASSERT_GT(caps, 1000);
-  EXPECT_GT(around / caps, 0.98);
-  EXPECT_GT(coherentCaps / caps, 0.3);
+  const Agreement c = meshAgreement(*builtinDomain("builtin:capsule"));
+  ASSERT_GT(c.low, 1000);
+  EXPECT_GT(c.around / c.low, 0.98);
+  EXPECT_GT(c.coherentLow / c.low, 0.3);
 }
 
 TEST(LineField, NoDirectionOnASphere) {
@@ -170,31 +173,18 @@ TEST(LevelSetLineField, FollowsThePrincipalDirectionWhereDefinedAndFillsTheCaps)
   // A capsule-shaped level set: on the cylinder the first principal direction runs round it; on
   // the hemispherical caps it is undefined, and the field carries the side's direction over them
   // as circles round the poles.
-  const auto domain = levelSetDomain("builtin:capsule-field");
-  const SampledField s = sampleField(*domain, 6000);
-  double align = 0, around = 0, coherentCaps = 0, confidenceCaps = 0;
-  int defined = 0, caps = 0;
-  for (size_t i = 0; i < s.points.size(); ++i) {
-    const Vec3f p = s.points.position(i), g = s.frames.guideDirection(i);
-    const float cm = s.frames.anisotropy[i];
-    if (cm > 0.3f) {
-      align += std::abs(g.dot(s.frames.pcd(i)));
-      ++defined;
-    } else if (cm < 0.1f && std::hypot(p.x(), p.y()) > 0.05f) {
-      around += std::abs(g.dot(Vec3f(-p.y(), p.x(), 0).normalized()));
-      coherentCaps += s.frames.guide[i];
-      confidenceCaps += cm;
-      ++caps;
-    }
-  }
-  ASSERT_GT(defined, 1500);
-  ASSERT_GT(caps, 1000);
-  EXPECT_GT(align / defined, 0.98);
-  EXPECT_GT(around / caps, 0.95);
-  EXPECT_GT(coherentCaps / caps, 0.3);
-  EXPECT_GT(coherentCaps, 3 * confidenceCaps);  // it guides where c_m did not
+  const SampledField s = sampleField(*levelSetDomain("builtin:capsule-field"), 6000);
+  Agreement a;
+  for (size_t i = 0; i < s.points.size(); ++i)
+    a.add(s.points.position(i), s.frames.anisotropy[i], s.frames.pcd(i), s.frames.guideDirection(i), s.frames.guide[i]);
+  ASSERT_GT(a.defined, 1500);
+  ASSERT_GT(a.low, 1000);
+  EXPECT_GT(a.align / a.defined, 0.98);
+  EXPECT_GT(a.around / a.low, 0.95);
+  EXPECT_GT(a.coherentLow / a.low, 0.3);
+  EXPECT_GT(a.coherentLow, 3 * a.confidenceLow);  // it guides where c_m did not
   std::printf("capsule level set: alignment %.3f where defined, round the caps %.3f, coherence %.3f (c_m %.3f)\n",
-              align / defined, around / caps, coherentCaps / caps, confidenceCaps / caps);
+              a.align / a.defined, a.around / a.low, a.coherentLow / a.low, a.confidenceLow / a.low);
 }
 
 TEST(LevelSetLineField, NoDirectionOnSphericalLevelSets) {
