@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "kinvis/api/job_options.hpp"
 #include "kinvis/study/answers.hpp"
 
 namespace kinvis::app {
@@ -35,6 +36,13 @@ StudyManifest readManifest(const std::string& path);
 
 /// `kinvis study generate` (needs the renderer).
 void addStudyGenerateCommand(CLI::App& study);
+/// The appearance options `study generate` takes, by schema name (as `render` spells, checks and
+/// parses them): colour modes, particle colour, shape and size, background, surface colour, Gooch.
+const std::vector<std::string>& studyAppearanceOptions();
+/// Adds them to a command, set into `options` (render.style, render.scene) through the schema.
+void addStudyAppearanceOptions(CLI::App& command, JobOptions& options);
+/// The study's particle diameter in pixels when --particle-size is not given.
+inline constexpr float kStudyParticleSize = 3;
 /// `kinvis study analyze`.
 void addStudyAnalyzeCommand(CLI::App& study);
 /// `kinvis study serve`.

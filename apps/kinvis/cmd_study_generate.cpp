@@ -49,10 +49,9 @@ struct GenerateCli {
   StudyDatasetOptions heightfield;
   int warmup = 60;
   int stepsPerFrame = 1;
-  JobOptions sim;  ///< the shared rule options (no input: the inputs are the height fields)
-  std::string color = "constant", particleColor, shape = "point", background, surfaceColor;
-  float particleSize = 3;
-  bool gooch = false;
+  /// The shared rule options (no input: the inputs are the height fields) and the appearance
+  /// options (render.style, render.scene), all set through the schema as `render` sets them.
+  JobOptions sim;
 };
 
 // The manifest's "rules": the rules asked for, comma-joined, or "defaults".
@@ -123,16 +122,10 @@ struct Styles {
 
 Styles parseStyles(const GenerateCli& cli) {
   Styles s;
-  s.particles.shape = parseParticleShape(cli.shape, "shape");
-  s.particles.colorModes = parseColorModes(cli.color, "color");
-  if (!cli.particleColor.empty())
-    s.particles.color = parseColor(cli.particleColor, "particle_color");
-  s.particles.sizePixels = cli.particleSize;
+  s.particles = cli.sim.render.style;
   s.scene.shape = s.particles.shape;
-  if (!cli.background.empty()) s.scene.background = parseColor(cli.background, "background");
-  if (!cli.surfaceColor.empty())
-    s.scene.surface.color = parseColor(cli.surfaceColor, "surface_color");
-  s.scene.surface.gooch = cli.gooch;
+  s.scene.background = cli.sim.render.scene.background;
+  s.scene.surface = cli.sim.render.scene.surface;
   return s;
 }
 
@@ -297,9 +290,9 @@ void runGenerate(const GenerateCli& cli) {
                            {"steps_per_frame", cli.stepsPerFrame},
                            {"particles", cli.sim.simulation.options.particles},
                            {"rules", rulesText(cli.sim.simulation.rules)},
-                           {"particle_size_px", cli.particleSize},
-                           {"shape", cli.shape},
-                           {"color", cli.color}};
+                           {"particle_size_px", cli.sim.render.style.sizePixels},
+                           {"shape", particleShapeName(cli.sim.render.style.shape)},
+                           {"color", colorModesName(cli.sim.render.style.colorModes)}};
   const std::string json = manifest.dump(1);
   writeText(temp.path / kStudyManifestName, json + "\n");
   // The same manifest as a script, so index.html also works when opened straight from disk.
@@ -316,9 +309,22 @@ void runGenerate(const GenerateCli& cli) {
 
 }  // namespace
 
+const std::vector<std::string>& studyAppearanceOptions() {
+  static const std::vector<std::string> names{"color",      "particle_color", "shape", "particle_size",
+                                              "background", "surface_color",  "gooch"};
+  return names;
+}
+
+void addStudyAppearanceOptions(CLI::App& command, JobOptions& options) {
+  for (const std::string& name : studyAppearanceOptions()) addSchemaOption(command, name, options);
+  command.get_option("--particle-size")
+      ->description("particle diameter in pixels (default " + std::to_string(int(kStudyParticleSize)) + ")");
+}
+
 void addStudyGenerateCommand(CLI::App& study) {
   auto cli = std::make_shared<GenerateCli>();
   cli->sim.simulation.options.particles = 3000;
+  cli->sim.render.style.sizePixels = kStudyParticleSize;
   setOption(cli->sim, "rules", "pcd,flock,repel");  // Sec. VII: PCD following, flocking and magnetic repulsion
   CLI::App* cmd = study.add_subcommand(
       "generate",
@@ -365,17 +371,7 @@ void addStudyGenerateCommand(CLI::App& study) {
     if (spec.group == "Simulation" && spec.name != "seed") addSchemaOption(*cmd, spec.name, cli->sim);
   cmd->get_option("--particles")->description("particle budget (default 3000)");
   cmd->get_option("--rules")->description("exactly these rules (default pcd,flock,repel, the paper's study)");
-  // Appearance (as in `kinvis render`).
-  cmd->add_option("--color", cli->color, "particle colour modes, '+'-combined (default constant)");
-  cmd->add_option("--particle-color", cli->particleColor,
-                  "base particle colour: #rrggbb, R,G,B or a name");
-  cmd->add_option("--shape", cli->shape,
-                  "particle shape: point, perspective, density, disc, stroke");
-  cmd->add_option("--particle-size", cli->particleSize, "particle diameter in pixels (default 3)")
-      ->check(CLI::Range(0.5, 200.0));
-  cmd->add_option("--background", cli->background, "background colour");
-  cmd->add_option("--surface-color", cli->surfaceColor, "surface colour");
-  cmd->add_flag("--gooch", cli->gooch, "Gooch warm/cool tone shading of the surface");
+  addStudyAppearanceOptions(*cmd, cli->sim);
   cmd->callback([cli] { runGenerate(*cli); });
 }
 

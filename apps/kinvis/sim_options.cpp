@@ -12,6 +12,7 @@ void addSimulationOptions(CLI::App& cmd, JobCli& cli) {
       ->required();
   addSchemaGroup(cmd, "Simulation", cli.options);
   addSchemaGroup(cmd, "Volume input", cli.options);
+  addSchemaGroup(cmd, "Raw volume input", cli.options);
   addPresetOption(cmd, cli.preset);
 }
 

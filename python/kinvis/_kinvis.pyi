@@ -1,9 +1,72 @@
 """Type stubs of kinvis._kinvis, the compiled core of the kinvis package."""
 
-from typing import Callable, Iterator, Optional, Sequence, Tuple, Union
+from typing import Callable, Iterator, Mapping, Optional, Sequence, Tuple, TypedDict, Union, Unpack
 
 import numpy as np
 import numpy.typing as npt
+
+# The job options as keyword arguments (docs/python.md "Keywords"): one field per row of the
+# library's option schema (kinvis.option_schema(), whose python_type is the annotation here);
+# tests/python/test_keywords.py fails when a row has no field or a field no row.
+OptionText = Union[str, float, Sequence[object]]
+"""A text option: a str as the command line spells it, a number, or a sequence (items joined by commas)."""
+RepeatedText = Union[Mapping[str, float], Sequence[str], str]
+"""A repeatable option: {KEY: VALUE} or a list of KEY=VALUE texts."""
+
+class RawVolumeKeywords(TypedDict, total=False):
+    dims: OptionText
+    dtype: str
+    spacing: OptionText
+    header_bytes: int
+    endian: str
+
+class SimulationKeywords(RawVolumeKeywords, total=False):
+    particles: int
+    seed: int
+    speed: float
+    pcd: float
+    flock: float
+    prefer: OptionText
+    repel: float
+    density: Union[bool, str]
+    rules: OptionText
+    parameters: RepeatedText
+    lifetime: float
+    flock_radius: float
+    repel_radius: float
+    iso: OptionText
+    ptf: OptionText
+    scale: float
+    max_memory: OptionText
+    # No job option: the world direction prefer="down" means, and a volume piece's owned box.
+    down: Sequence[float]
+    owned_box: Sequence[Sequence[float]]
+
+class RenderKeywords(SimulationKeywords, total=False):
+    width: int
+    height: int
+    warmup: int
+    steps_per_frame: int
+    camera: OptionText
+    orbit: float
+    color: OptionText
+    color_smoothing: float
+    particle_color: OptionText
+    shape: str
+    particle_size: float
+    background: OptionText
+    surface_color: OptionText
+    gooch: bool
+    view_budget: Union[bool, str]
+    tf: OptionText
+    volume_step: float
+    volume_opacity: float
+    surface_texture: str
+    texture_length: float
+    texture_density: float
+    texture_width: float
+    texture_strength: float
+    texture_size: int
 
 class InputError(ValueError):
     """Bad input: the command line's one-line message, parameters spelled as keywords."""
@@ -30,14 +93,7 @@ class Volume:
         direction: Optional[npt.ArrayLike] = None,
     ) -> None: ...
     @staticmethod
-    def load(
-        path: str,
-        dims: Optional[Sequence[int]] = None,
-        dtype: str = "",
-        spacing: Optional[Sequence[float]] = None,
-        header_bytes: int = 0,
-        endian: str = "little",
-    ) -> "Volume": ...
+    def load(path: str, **keywords: Unpack[RawVolumeKeywords]) -> "Volume": ...
     @property
     def values(self) -> npt.NDArray[np.float32]: ...
     @property
@@ -69,7 +125,7 @@ class Rules:
     def keys(self) -> list[str]: ...
 
 class Simulation:
-    def __init__(self, source: Source, **keywords: object) -> None: ...
+    def __init__(self, source: Source, **keywords: Unpack[SimulationKeywords]) -> None: ...
     def step(self, steps: int = 1) -> None: ...
     def with_particles(self, particles: int) -> "Simulation": ...
     @property
@@ -104,14 +160,16 @@ def builtin(spec: str) -> Union[Mesh, Volume]: ...
 def curvature(
     mesh: Mesh, method: str = "height", rings: int = 2, degree: int = 3
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
-def render(source: Source, frames: int = 1, **keywords: object) -> npt.NDArray[np.uint8]: ...
+def render(
+    source: Source, frames: int = 1, *, draw_particles: bool = True, **keywords: Unpack[RenderKeywords]
+) -> npt.NDArray[np.uint8]: ...
 def render_video(
     source: Source,
     path: str,
     frames: int = 150,
     fps: float = 30.0,
     progress: Optional[Callable[[int, int], object]] = None,
-    **keywords: object,
+    **keywords: Unpack[RenderKeywords],
 ) -> None: ...
 def bake(source: Source, directory: str, **keywords: object) -> dict[str, object]: ...
 def play(
@@ -134,6 +192,7 @@ def play(
     tf: Optional[str] = None,
     iso: Optional[Sequence[float]] = None,
 ) -> dict[str, object]: ...
+def option_schema() -> list[dict[str, object]]: ...
 def simulation_keywords() -> list[Tuple[str, str]]: ...
 def rule_parameters() -> dict[str, dict[str, object]]: ...
 def render_keywords() -> list[Tuple[str, str]]: ...

@@ -40,10 +40,11 @@ py::dict bake(py::object source, const std::string& directory, py::kwargs kwargs
   const bool budgetGiven = options.contains("particles");
   checkBakeSettings(s);
   BakeDirWriter out(directory);  // a bad directory fails before any work
-  LoadedInput input = inputOf(source, options);
-  SimulationSetup setup = simulationSetupOf(options);
-  if (!budgetGiven) setup.options.particles = 0;  // chosen for play's start view
+  const JobOptions job = jobOptionsOf(options, simulationGroups());
   rejectUnknown(options, "bake");
+  LoadedInput input = inputOf(source, job);
+  SimulationSetup setup = job.simulation;
+  if (!budgetGiven) setup.options.particles = 0;  // chosen for play's start view
   SignalCheck signals;
   const RunControl control = pythonControl(signals, py::none());
   BakeSummary summary;

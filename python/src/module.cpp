@@ -57,17 +57,6 @@ RunControl pythonControl(SignalCheck& signals, const py::object& progress) {
 
 namespace {
 
-std::string pythonSpelling(const std::string& parameter) {
-  for (char c : parameter)
-    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.')) return parameter;
-  if (parameter.find('.') != std::string::npos) {  // a rule parameter: sim.rules["pcd"].k
-    const size_t dot = parameter.find('.');
-    return "rules[\"" + parameter.substr(0, dot) + "\"]." + parameter.substr(dot + 1);
-  }
-  if (parameter == "type") return "dtype=";  // a raw volume's sample type, as NumPy names it
-  return parameter + "=";
-}
-
 // The library's messages go to the standard `logging` module, logger "kinvis": info and debug
 // are silent unless the program configures logging, as Python users expect of a library, and
 // warnings reach stderr through logging's last-resort handler. The library logs only from the
@@ -168,22 +157,12 @@ Volume volumeFromArray(const py::array& values, const py::object& spacing, const
   return Volume{std::make_shared<const ScalarVolume>(std::move(v)), "array"};
 }
 
-Volume loadVolumeFile(const std::string& path, const py::object& dims, const std::string& dtype,
-                      const py::object& spacing, size_t headerBytes, const std::string& endian) {
-  RawVolumeOptions raw;
-  if (!dims.is_none()) {
-    const auto d = dims.cast<std::vector<int>>();
-    if (d.size() != 3) throw ParameterError("dims", "", "expected three sample counts (x, y, z)");
-    raw.dims = Vec3i(d[0], d[1], d[2]);
-    raw.type = parseRawSampleType(dtype.empty() ? "u8" : dtype);
-    raw.spacing = triple(spacing, "spacing", Vec3d(1, 1, 1));
-    raw.headerBytes = headerBytes;
-    if (endian != "little" && endian != "big")
-      throw ParameterError("endian", "", "expected 'little' or 'big', got '" + endian + "'");
-    raw.bigEndian = endian == "big";
-  } else if (!dtype.empty() || !spacing.is_none()) {
-    throw ParameterError(dtype.empty() ? "spacing" : "dtype", "", "applies to raw volumes only; give dims too");
-  }
+Volume loadVolumeFile(const std::string& path, py::kwargs kwargs) {
+  py::dict keywords = kwargs.attr("copy")();
+  if (keywords.contains("dims") && !keywords.contains("dtype")) keywords["dtype"] = "u8";
+  const JobOptions job = jobOptionsOf(keywords, {optionSpec("dims").group});
+  rejectUnknown(keywords, "Volume.load");
+  const RawVolumeOptions raw = parseRawVolumeOptions(job.raw);
   ScalarVolume v;
   {
     py::gil_scoped_release release;
@@ -290,9 +269,11 @@ directions of the x, y, z axes. Volume.load(path) reads NRRD, NIfTI, MetaImage, 
 directory, or a headerless raw file given dims=(X, Y, Z) and dtype='u8'|'i16'|...)doc")
       .def(py::init(&volumeFromArray), py::arg("array"), py::arg("spacing") = py::none(),
            py::arg("origin") = py::none(), py::arg("direction") = py::none())
-      .def_static("load", &loadVolumeFile, py::arg("path"), py::arg("dims") = py::none(), py::arg("dtype") = "",
-                  py::arg("spacing") = py::none(), py::arg("header_bytes") = 0, py::arg("endian") = "little",
-                  "Reads a volume file or DICOM directory; a headerless raw file needs dims and dtype.")
+      .def_static("load", &loadVolumeFile, py::arg("path"),
+                  ("Volume.load(path, **keywords): reads a volume file or DICOM directory. A headerless raw file\n"
+                   "needs dims=(x, y, z) (dtype= is then u8 unless given). Keywords, the raw-volume job options of\n"
+                   "kinvis.option_schema():\n" + keywordHelp({optionSpec("dims").group}))
+                      .c_str())
       .def_property_readonly("values", &volumeValues, "Read-only (Z, Y, X) float32 view of the samples.")
       .def_property_readonly("spacing", [](const Volume& v) { return std::vector<double>(v.volume->spacing.data(), v.volume->spacing.data() + 3); }, "Voxel size (x, y, z), world units.")
       .def_property_readonly("origin", [](const Volume& v) { return std::vector<double>(v.volume->origin.data(), v.volume->origin.data() + 3); }, "World position of voxel (0, 0, 0).")

@@ -60,25 +60,39 @@ class SignalCheck {
 /// called with the GIL held after each frame. Both must outlive the call.
 RunControl pythonControl(SignalCheck& signals, const py::object& progress);
 
-/// What render() and render_video() run: the input, the simulation and the picture settings,
-/// from their keyword arguments (the budget chosen from the view when `particles` is not given).
+/// What render() and render_video() run: the input, the simulation, the picture settings and the
+/// frames (and the video's rate), from their keyword arguments (the budget chosen from the view when `particles` is not given).
 struct RenderJob {
   LoadedInput input;
   SimulationSetup setup;
   RenderSettings settings;
+  int frames = 1;
+  double fps = 30;
 };
 RenderJob renderJobOf(py::handle source, py::dict& options, const char* function);
 
-/// The input a simulation or render runs on: a Mesh, a Volume (with the level-set keywords), or
-/// a path / builtin spec string loaded like the command line's INPUT. `defaultPtf`: a volume's
-/// particle TF when no level-set keyword is given (empty: the default isovalue).
-LoadedInput inputOf(py::handle source, const py::dict& options,
+/// The input a simulation or render runs on: a Mesh, a Volume (with the level-set options of
+/// `job`), or a path / builtin spec string loaded like the command line's INPUT (with the raw
+/// volume options too). `defaultPtf`: a volume's particle TF when no level-set keyword is given
+/// (empty: the default isovalue).
+LoadedInput inputOf(py::handle source, const JobOptions& job,
                     std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf = {});
 
-/// Keyword arguments as the library's settings; every key must be known (TypeError otherwise,
-/// naming the known ones). Keys are removed from `options` as they are used.
-SimulationSetup simulationSetupOf(py::dict& options);
-RenderSettings renderSettingsOf(py::dict& options);
+/// The schema groups whose options Simulation (and bake) take as keywords, and those render and
+/// render_video take.
+const std::vector<std::string>& simulationGroups();
+const std::vector<std::string>& renderGroups();
+/// The job options among keyword arguments: each schema row of `groups` (but `skip`) set from
+/// its Python keyword through kinvis::setOption, plus down= and owned_box=, the two keywords that
+/// are no job option. Keys are removed from `options` as they are used; the particle budget is
+/// kDefaultParticleBudget when not given.
+JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
+                        const std::vector<std::string>& skip = {});
+/// The help lines of those keywords, one per keyword: "particles: int in [1, 1e+08]; doc".
+std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip = {});
+/// A library parameter as Python spells it: the schema's keyword (max_memory=, dtype=,
+/// parameters=), a rule parameter as rules["pcd"].k.
+std::string pythonSpelling(const std::string& parameter);
 /// TypeError for any key left in `options`.
 void rejectUnknown(const py::dict& options, const char* function);
 

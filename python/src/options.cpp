@@ -1,218 +1,143 @@
-// Keyword arguments of kinvis.Simulation, kinvis.render and kinvis.render_video as the library's
-// typed settings. A keyword that is a job option takes its documentation and its range or choices
-// from the library's option schema (kinvis/api/option_schema.hpp), as the command line does; the
-// tables here only say which field it sets (kinvis.simulation_keywords(), kinvis.render_keywords()).
+// Keyword arguments of kinvis.Simulation, kinvis.render, kinvis.render_video and kinvis.bake as
+// the library's typed job options. Every keyword that is a job option is a row of the library's
+// option schema (kinvis/api/option_schema.hpp): its spelling, documentation, range and choices
+// come from there, and its Python value is written as the option's text and set through
+// kinvis::setOption, the setter the command line and presets use. There is no table here.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <functional>
-#include <map>
+#include <sstream>
 
-#include "kinvis/look/particle_style.hpp"
-#include "kinvis/volume/transfer_function.hpp"
-#include "kinvis/volume/volume_fields.hpp"
+#include "kinvis/api/job_options.hpp"
 #include "kinvis/api/option_schema.hpp"
 #include "module.hpp"
 
 namespace kinvis::python {
 namespace {
 
-template <class Settings>
-struct Keyword {
-  const char* name;
-  const char* doc;
-  std::function<void(Settings&, py::handle)> set;
-};
+std::string typeName(py::handle v) { return py::str(v.get_type().attr("__name__")); }
 
-std::optional<float> optionalFloat(py::handle v) {
-  if (v.is_none()) return std::nullopt;
-  return v.cast<float>();
+py::type_error wrongType(const std::string& keyword, const std::string& expected, py::handle v) {
+  return py::type_error(keyword + "=: expected " + expected + ", got " + typeName(v));
 }
 
-Vec3f vec3(py::handle v, const char* name) {
-  const auto list = v.cast<std::vector<float>>();
-  if (list.size() != 3) throw ParameterError(name, "", "expected three numbers (x, y, z)");
-  return Vec3f(list[0], list[1], list[2]);
+bool isNumber(py::handle v) {
+  if (py::isinstance<py::bool_>(v) || py::isinstance<py::str>(v) || PySequence_Check(v.ptr())) return false;
+  return PyIndex_Check(v.ptr()) || PyFloat_Check(v.ptr()) || py::hasattr(v, "__float__");
 }
 
-const std::vector<Keyword<SimulationSetup>>& simulationKeywords() {
-  using S = SimulationSetup;
-  static const std::vector<Keyword<S>> table = {
-      {"particles", nullptr,
-       [](S& s, py::handle v) { s.options.particles = v.cast<size_t>(); }},
-      {"seed", nullptr,
-       [](S& s, py::handle v) { s.options.seed = v.cast<uint64_t>(); }},
-      {"speed", nullptr,
-       [](S& s, py::handle v) { s.options.speed = v.cast<float>(); }},
-      {"lifetime", nullptr,
-       [](S& s, py::handle v) { s.options.lifetime = v.cast<float>(); }},
-      {"flock_radius", nullptr,
-       [](S& s, py::handle v) { s.options.flockRadius = v.cast<float>(); }},
-      {"repel_radius", nullptr,
-       [](S& s, py::handle v) { s.options.repelRadius = v.cast<float>(); }},
-      {"rules", "exactly these rules: a list of pcd, flock, prefer, repel, density ([] = none)",
-       [](S& s, py::handle v) {
-         if (py::isinstance<py::str>(v)) {
-           const std::string text = v.cast<std::string>();
-           std::vector<std::string> names;
-           size_t start = 0;
-           while (start <= text.size()) {
-             const size_t comma = text.find(',', start);
-             const std::string item = text.substr(start, comma - start);
-             if (!item.empty()) names.push_back(item);
-             if (comma == std::string::npos) break;
-             start = comma + 1;
-           }
-           s.rules.enabled = names;
-         } else {
-           s.rules.enabled = v.cast<std::vector<std::string>>();
-         }
-       }},
-      {"pcd", nullptr,
-       [](S& s, py::handle v) { s.rules.pcd = optionalFloat(v); }},
-      {"flock", nullptr,
-       [](S& s, py::handle v) { s.rules.flock = optionalFloat(v); }},
-      {"repel", nullptr,
-       [](S& s, py::handle v) { s.rules.repel = optionalFloat(v); }},
-      {"prefer", "preferred direction (Eq. 4), turns the rule on: 'down', (x, y, z), or a tuple ((x, y, z) | 'down', k)",
-       [](S& s, py::handle v) {
-         if (v.is_none()) return;
-         PreferSetup p;
-         py::handle direction = v;
-         if (py::isinstance<py::tuple>(v) && py::len(v) == 2) {
-           direction = v.cast<py::tuple>()[0];
-           p.k = v.cast<py::tuple>()[1].cast<float>();
-         }
-         if (py::isinstance<py::str>(direction)) {
-           if (direction.cast<std::string>() != "down")
-             throw ParameterError("prefer", "", "expected 'down' or a world direction (x, y, z)");
-         } else {
-           p.direction = vec3(direction, "prefer");
-         }
-         s.rules.prefer = p;
-       }},
-      {"density", "density control by lifetimes on (True) or off (False)",
-       [](S& s, py::handle v) {
-         if (!v.is_none()) s.rules.density = v.cast<bool>();
-       }},
-      {"parameters", "rule parameters {'density.rate': 0.01, ...}, each range-checked",
-       [](S& s, py::handle v) {
-         for (auto item : v.cast<py::dict>()) {
-           const std::string key = item.first.cast<std::string>();
-           const size_t dot = key.find('.');
-           if (dot == std::string::npos)
-             throw ParameterError("parameters", "", "'" + key + "': expected RULE.PARAM, e.g. density.rate");
-           s.rules.parameters.push_back({key.substr(0, dot), key.substr(dot + 1), item.second.cast<float>()});
-         }
-       }},
-      {"down", "the world direction 'down' means for prefer='down' (rendering: down the screen)",
-       [](S& s, py::handle v) { s.down = vec3(v, "down"); }},
-  };
-  return table;
+bool isSequence(py::handle v) {
+  return !py::isinstance<py::str>(v) && !py::isinstance<py::dict>(v) && PySequence_Check(v.ptr());
 }
 
-ParticleShape shapeOf(py::handle v) { return parseParticleShape(v.cast<std::string>(), "shape"); }
-
-Vec3f colorOf(py::handle v, const char* name) {
-  if (py::isinstance<py::str>(v)) return parseColor(v.cast<std::string>(), name);
-  return vec3(v, name);
+// A number as option text: integers exactly (seeds use 64 bits), reals as Python's shortest
+// round-trip spelling.
+std::string numberText(py::handle v) {
+  if (PyIndex_Check(v.ptr())) return py::str(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr())));
+  return py::repr(py::float_(py::reinterpret_borrow<py::object>(v)));
 }
 
-const std::vector<Keyword<RenderSettings>>& renderKeywords() {
-  using R = RenderSettings;
-  static const std::vector<Keyword<R>> table = {
-      {"width", "image width in pixels (8..8192)", [](R& r, py::handle v) { r.width = v.cast<int>(); }},
-      {"height", "image height in pixels (8..8192)", [](R& r, py::handle v) { r.height = v.cast<int>(); }},
-      {"warmup", nullptr, [](R& r, py::handle v) { r.warmup = v.cast<int>(); }},
-      {"steps_per_frame", nullptr, [](R& r, py::handle v) { r.stepsPerFrame = v.cast<int>(); }},
-      {"camera", nullptr,
-       [](R& r, py::handle v) { r.camera = v.cast<std::string>(); }},
-      {"orbit", nullptr,
-       [](R& r, py::handle v) { r.orbit = v.cast<float>(); }},
-      {"shape", nullptr,
-       [](R& r, py::handle v) { r.style.shape = shapeOf(v); }},
-      {"color", "particle colour modes joined by '+': constant, lighting, direction, curvature, gradient, view",
-       [](R& r, py::handle v) { r.style.colorModes = parseColorModes(v.cast<std::string>(), "color"); }},
-      {"particle_color", "base particle colour: '#rrggbb', a name, or (r, g, b) in [0, 1]",
-       [](R& r, py::handle v) { r.style.color = colorOf(v, "particle_color"); }},
-      {"particle_size", nullptr,
-       [](R& r, py::handle v) { r.style.sizePixels = v.cast<float>(); }},
-      {"color_smoothing", nullptr,
-       [](R& r, py::handle v) { r.style.colorBlend = v.cast<float>(); }},
-      {"background", nullptr, [](R& r, py::handle v) { r.scene.background = colorOf(v, "background"); }},
-      {"surface_color", nullptr, [](R& r, py::handle v) { r.scene.surface.color = colorOf(v, "surface_color"); }},
-      {"gooch", nullptr, [](R& r, py::handle v) { r.scene.surface.gooch = v.cast<bool>(); }},
-      {"tf", nullptr,
-       [](R& r, py::handle v) {
-         if (!v.is_none()) r.tf = TransferFunction::loadOrPreset(v.cast<std::string>());
-       }},
-      {"volume_step", nullptr, [](R& r, py::handle v) { r.scene.volume.stepVoxels = v.cast<float>(); }},
-      {"volume_opacity", nullptr, [](R& r, py::handle v) { r.scene.volume.opacityScale = v.cast<float>(); }},
-      {"view_budget", "zoom-aware budget (Sec. VIII): particles outside the view move into it",
-       [](R& r, py::handle v) { r.viewBudget = v.cast<bool>(); }},
-      {"surface_texture", nullptr,
-       [](R& r, py::handle v) { r.texture.spec = v.cast<std::string>(); }},
-  };
-  return table;
+bool isOnOff(const OptionSpec& spec) {
+  return spec.kind == OptionKind::Choice && spec.choices == std::vector<std::string>{"on", "off"};
 }
 
-/// The schema's checks of an option given as a Python value (numbers: range; strings: choices).
-void checkWithSchema(const char* name, py::handle value) {
-  const OptionSpec* spec = findOptionSpec(name);
-  if (!spec || value.is_none() || py::isinstance<py::bool_>(value)) return;
-  const bool numeric = spec->kind == OptionKind::Number || spec->kind == OptionKind::Integer;
-  if (numeric && (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)))
-    checkOptionValue(*spec, value.cast<double>());
-  if (spec->kind == OptionKind::Choice && py::isinstance<py::str>(value))
-    checkOptionChoice(*spec, value.cast<std::string>());
-}
-
-template <class Settings>
-const char* docOf(const Keyword<Settings>& k) {
-  if (k.doc) return k.doc;
-  return optionSpec(k.name).doc.c_str();
-}
-
-template <class Settings>
-void apply(const std::vector<Keyword<Settings>>& table, Settings& settings, py::dict& options) {
-  for (const Keyword<Settings>& k : table) {
-    if (!options.contains(k.name)) continue;
-    py::object value = options[k.name];
-    checkWithSchema(k.name, value);
-    try {
-      k.set(settings, value);
-    } catch (const py::cast_error&) {
-      throw py::type_error(std::string(k.name) + "=: cannot use a " +
-                           std::string(py::str(value.get_type().attr("__name__"))) + " (" + docOf(k) + ")");
-    }
-    PyDict_DelItemString(options.ptr(), k.name);
+// What a keyword of this kind takes, for a TypeError.
+std::string expected(const OptionSpec& spec) {
+  switch (spec.kind) {
+    case OptionKind::Number: return "a number";
+    case OptionKind::Integer: return "an integer";
+    case OptionKind::Flag: return "True or False";
+    case OptionKind::Choice: return isOnOff(spec) ? "True, False, 'on' or 'off'" : "a str";
+    case OptionKind::Text: return "a str, a number or a sequence of them";
   }
+  return "";
 }
 
-template <class Settings>
-py::list describe(const std::vector<Keyword<Settings>>& table) {
-  py::list out;
-  for (const Keyword<Settings>& k : table) out.append(py::make_tuple(k.name, docOf(k)));
+// One Python value as the option's text (docs/python.md "Keywords"): numbers as numbers, bools
+// as flags (on/off for an on|off choice), strings (and paths) as given, and for text options a
+// sequence as its items joined by commas ([] = none), a pair (VALUE, K) whose VALUE is a string or
+// a sequence as VALUE:K (prefer=((0, 0, -1), 0.2)).
+std::string textOf(const OptionSpec& spec, const std::string& keyword, py::handle v) {
+  if (py::isinstance<py::bool_>(v)) {
+    if (spec.kind == OptionKind::Flag) return v.cast<bool>() ? "true" : "false";
+    if (isOnOff(spec)) return v.cast<bool>() ? "on" : "off";
+    throw wrongType(keyword, expected(spec), v);
+  }
+  const bool numeric = spec.kind == OptionKind::Number || spec.kind == OptionKind::Integer;
+  if (isNumber(v)) {
+    if (numeric || spec.kind == OptionKind::Text) return numberText(v);
+    throw wrongType(keyword, expected(spec), v);
+  }
+  if (numeric || spec.kind == OptionKind::Flag) throw wrongType(keyword, expected(spec), v);
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::hasattr(v, "__fspath__") && spec.kind == OptionKind::Text)
+    return py::module_::import("os").attr("fspath")(v).cast<std::string>();
+  if (spec.kind != OptionKind::Text || !isSequence(v)) throw wrongType(keyword, expected(spec), v);
+  const py::sequence items = py::reinterpret_borrow<py::sequence>(v);
+  if (items.size() == 0) return "none";
+  if (items.size() == 2 && !isNumber(items[0]) && isNumber(items[1]))
+    return textOf(spec, keyword, items[0]) + ":" + numberText(items[1]);
+  std::string out;
+  for (py::handle item : items) {
+    if (!isNumber(item) && !py::isinstance<py::str>(item)) throw wrongType(keyword, expected(spec), item);
+    out += (out.empty() ? "" : ",") + textOf(spec, keyword, item);
+  }
   return out;
 }
 
-}  // namespace
-
-SimulationSetup simulationSetupOf(py::dict& options) {
-  SimulationSetup setup;
-  setup.options.particles = kDefaultParticleBudget;
-  apply(simulationKeywords(), setup, options);
-  return setup;
+// A repeatable option's texts: a dict {KEY: VALUE} as KEY=VALUE each (parameters={"pcd.k": 0.3}),
+// a sequence item by item, a string as one.
+std::vector<std::string> repeatedTexts(const OptionSpec& spec, const std::string& keyword, py::handle v) {
+  std::vector<std::string> texts;
+  if (py::isinstance<py::dict>(v)) {
+    for (auto item : py::reinterpret_borrow<py::dict>(v)) {
+      if (!py::isinstance<py::str>(item.first)) throw wrongType(keyword, "str keys", item.first);
+      texts.push_back(item.first.cast<std::string>() + "=" + textOf(spec, keyword, item.second));
+    }
+  } else if (isSequence(v)) {
+    for (py::handle item : py::reinterpret_borrow<py::sequence>(v)) texts.push_back(textOf(spec, keyword, item));
+  } else {
+    texts.push_back(textOf(spec, keyword, v));
+  }
+  return texts;
 }
 
-RenderSettings renderSettingsOf(py::dict& options) {
-  RenderSettings settings;
-  apply(renderKeywords(), settings, options);
-  settings.scene.shape = settings.style.shape;
-  checkRenderSettings(settings);
-  return settings;
+// Takes `keyword` out of `options`: its value, or None when it is not there.
+py::object take(py::dict& options, const std::string& keyword) {
+  if (!options.contains(keyword.c_str())) return py::none();
+  py::object value = options[keyword.c_str()];
+  PyDict_DelItemString(options.ptr(), keyword.c_str());
+  return value;
 }
 
-namespace {
+// A text of parts (size WxH as width=, height=): each part an integer in the option's range, the
+// parts not given from its default.
+void setParts(JobOptions& job, const OptionSpec& spec, const std::vector<std::string>& keywords, py::dict& options) {
+  std::vector<std::string> texts;
+  std::stringstream defaults(spec.defaultText);
+  for (std::string part; std::getline(defaults, part, 'x');) texts.push_back(part);
+  KINVIS_CHECK(texts.size() == keywords.size(), "option '" + spec.name + "' has a default for each part");
+  bool given = false;
+  for (size_t i = 0; i < keywords.size(); ++i) {
+    const py::object v = take(options, keywords[i]);
+    if (v.is_none()) continue;
+    if (!isNumber(v) || !PyIndex_Check(v.ptr())) throw wrongType(keywords[i], "an integer", v);
+    OptionSpec part = spec;
+    part.name = keywords[i], part.kind = OptionKind::Integer;
+    checkOptionValue(part, v.cast<double>());
+    texts[i] = numberText(v), given = true;
+  }
+  if (!given) return;
+  std::string text;
+  for (const std::string& t : texts) text += (text.empty() ? "" : "x") + t;
+  setOption(job, spec.name, text);
+}
+
+bool inGroups(const OptionSpec& spec, const std::vector<std::string>& groups) {
+  return std::find(groups.begin(), groups.end(), spec.group) != groups.end();
+}
 
 /// owned_box=(lo, hi): two (x, y, z) world corners.
 Box3 ownedBoxOf(py::handle value) {
@@ -232,46 +157,201 @@ Box3 ownedBoxOf(py::handle value) {
   return box;
 }
 
+Vec3f downOf(py::handle v) {
+  std::vector<float> xyz;
+  try {
+    xyz = v.cast<std::vector<float>>();
+  } catch (const py::cast_error&) {
+    xyz.clear();
+  }
+  if (xyz.size() != 3) throw ParameterError("down", "", "expected three numbers (x, y, z)");
+  return Vec3f(xyz[0], xyz[1], xyz[2]);
+}
+
+// A keyword's type as the stubs (_kinvis.pyi) annotate it; OptionText and RepeatedText are the
+// stubs' names for what textOf and repeatedTexts take.
+const char* pythonType(const OptionSpec& spec) {
+  if (pythonKeywords(spec).size() > 1) return "int";
+  if (spec.repeatable) return "RepeatedText";
+  switch (spec.kind) {
+    case OptionKind::Number: return "float";
+    case OptionKind::Integer: return "int";
+    case OptionKind::Flag: return "bool";
+    case OptionKind::Choice: return isOnOff(spec) ? "Union[bool, str]" : "str";
+    case OptionKind::Text: return "OptionText";
+  }
+  return "";
+}
+
+// The same in words, for help().
+std::string helpType(const OptionSpec& spec) {
+  const std::string type = pythonType(spec);
+  if (type == "RepeatedText") return "dict {KEY: VALUE} or a list of KEY=VALUE";
+  if (type == "OptionText") return "str or a sequence (items joined by commas)";
+  return type;
+}
+
+std::string shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// One keyword's line of help: "particles: int in [1, 1e+08]; particle budget (...)".
+std::string helpLine(const OptionSpec& spec, const std::string& keyword) {
+  const bool parts = pythonKeywords(spec).size() > 1;
+  std::string line = keyword + ": " + helpType(spec);
+  if (spec.kind == OptionKind::Number || spec.kind == OptionKind::Integer || parts)
+    line += std::string(" in ") + (spec.minExclusive ? "(" : "[") + shown(spec.min) + ", " + shown(spec.max) + "]";
+  if (isOnOff(spec)) line = keyword + ": bool or 'on'|'off'";
+  if (spec.kind == OptionKind::Choice && !isOnOff(spec)) {
+    std::string list;
+    for (const std::string& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+    line += " (" + list + ")";
+  }
+  return line + "; " + spec.doc;
+}
+
+// The (keyword, doc) pairs of the job options in `groups`.
+py::list describe(const std::vector<std::string>& groups) {
+  py::list out;
+  for (const OptionSpec& spec : optionSchema())
+    if (inGroups(spec, groups))
+      for (const std::string& k : pythonKeywords(spec)) out.append(py::make_tuple(k, spec.doc));
+  return out;
+}
+
+const char* kindName(OptionKind kind) {
+  switch (kind) {
+    case OptionKind::Number: return "number";
+    case OptionKind::Integer: return "integer";
+    case OptionKind::Flag: return "flag";
+    case OptionKind::Choice: return "choice";
+    case OptionKind::Text: return "text";
+  }
+  return "";
+}
+
+py::list schemaRows() {
+  py::list out;
+  for (const OptionSpec& spec : optionSchema()) {
+    const bool numeric = spec.kind == OptionKind::Number || spec.kind == OptionKind::Integer;
+    const bool parts = pythonKeywords(spec).size() > 1;
+    py::dict row;
+    row["name"] = spec.name;
+    row["keywords"] = pythonKeywords(spec);
+    row["elsewhere"] = spec.pythonElsewhere;
+    row["group"] = spec.group;
+    row["kind"] = kindName(spec.kind);
+    row["python_type"] = pythonType(spec);
+    row["min"] = numeric || parts ? py::object(py::float_(spec.min)) : py::none();
+    row["max"] = numeric || parts ? py::object(py::float_(spec.max)) : py::none();
+    row["min_exclusive"] = spec.minExclusive;
+    row["choices"] = spec.choices;
+    row["default"] = spec.defaultText;
+    row["doc"] = spec.doc;
+    row["repeatable"] = spec.repeatable;
+    out.append(row);
+  }
+  return out;
+}
+
 }  // namespace
+
+const std::vector<std::string>& simulationGroups() {
+  static const std::vector<std::string> groups{optionSpec("particles").group, optionSpec("iso").group,
+                                               optionSpec("dims").group};
+  return groups;
+}
+
+const std::vector<std::string>& renderGroups() {
+  static const std::vector<std::string> groups = [] {
+    std::vector<std::string> g = simulationGroups();
+    for (const char* name : {"size", "tf", "surface_texture"}) g.push_back(optionSpec(name).group);
+    return g;
+  }();
+  return groups;
+}
+
+JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
+                        const std::vector<std::string>& skip) {
+  JobOptions job;
+  job.simulation.options.particles = kDefaultParticleBudget;
+  for (const OptionSpec& spec : optionSchema()) {
+    if (!inGroups(spec, groups) || std::find(skip.begin(), skip.end(), spec.name) != skip.end()) continue;
+    const std::vector<std::string> keywords = pythonKeywords(spec);
+    if (keywords.size() > 1) {
+      setParts(job, spec, keywords, options);
+      continue;
+    }
+    if (keywords.empty()) continue;
+    const py::object value = take(options, keywords[0]);
+    if (value.is_none()) continue;
+    setOptionValues(job, spec.name,
+                    spec.repeatable ? repeatedTexts(spec, keywords[0], value)
+                                    : std::vector<std::string>{textOf(spec, keywords[0], value)});
+  }
+  if (const py::object box = take(options, "owned_box"); !box.is_none()) job.levels.ownedBox = ownedBoxOf(box);
+  if (const py::object down = take(options, "down"); !down.is_none()) job.simulation.down = downOf(down);
+  return job;
+}
+
+std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip) {
+  std::string out;
+  for (const OptionSpec& spec : optionSchema())
+    if (inGroups(spec, groups) && std::find(skip.begin(), skip.end(), spec.name) == skip.end())
+      for (const std::string& k : pythonKeywords(spec)) out += "  " + helpLine(spec, k) + "\n";
+  return out;
+}
+
+std::string pythonSpelling(const std::string& parameter) {
+  for (char c : parameter)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.')) return parameter;
+  if (parameter.find('.') != std::string::npos) {  // a rule parameter: sim.rules["pcd"].k
+    const size_t dot = parameter.find('.');
+    return "rules[\"" + parameter.substr(0, dot) + "\"]." + parameter.substr(dot + 1);
+  }
+  if (const OptionSpec* spec = findOptionSpec(parameter)) {
+    const std::vector<std::string> keywords = pythonKeywords(*spec);
+    if (keywords.empty()) return spec->pythonElsewhere;
+    std::string out;
+    for (const std::string& k : keywords) out += (out.empty() ? "" : ", ") + k + "=";
+    return out;
+  }
+  return parameter + "=";
+}
 
 void rejectUnknown(const py::dict& options, const char* function) {
   if (options.empty()) return;
   std::string names;
   for (auto item : options) names += (names.empty() ? "" : ", ") + item.first.cast<std::string>();
   throw py::type_error(std::string(function) + "() got unknown keyword argument(s): " + names +
-                       "; see kinvis.simulation_keywords() and kinvis.render_keywords()");
+                       "; see help(kinvis." + function + ") and kinvis.option_schema()");
 }
 
-LoadedInput inputOf(py::handle source, const py::dict& options,
+LoadedInput inputOf(py::handle source, const JobOptions& job,
                     std::function<ParticleTransferFunction(const ScalarVolume&)> defaultPtf) {
-  LevelSetOptions levels;
+  LevelSetOptions levels = job.levels;
   levels.defaultPtf = std::move(defaultPtf);
-  if (options.contains("iso")) {
-    py::object iso = options["iso"];
-    if (py::isinstance<py::str>(iso)) {
-      if (iso.cast<std::string>() != "all")
-        throw ParameterError("iso", "", "'" + iso.cast<std::string>() + "': expected isovalues or 'all'");
-      levels.allLevelSets = true;
-    } else if (!iso.is_none())
-      levels.isovalues = py::isinstance<py::float_>(iso) || py::isinstance<py::int_>(iso)
-                             ? std::vector<double>{iso.cast<double>()}
-                             : iso.cast<std::vector<double>>();
+  const bool raw = !job.raw.dims.empty() || !job.raw.type.empty() || !job.raw.spacing.empty();
+  if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
+    JobOptions file = job;
+    file.input = py::module_::import("os").attr("fspath")(source).cast<std::string>();
+    InputOptions in = inputOptions(file);
+    in.levels = levels;
+    py::gil_scoped_release release;
+    return loadInput(in);
   }
-  if (options.contains("ptf") && !options["ptf"].is_none()) levels.ptfFile = options["ptf"].cast<std::string>();
-  if (options.contains("scale")) levels.scale = options["scale"].cast<float>();
-  if (options.contains("max_memory")) {
-    py::object mm = options["max_memory"];
-    levels.maxMemoryBytes = py::isinstance<py::str>(mm) ? parseByteSize(mm.cast<std::string>())
-                                                        : mm.cast<size_t>();
-  }
-  if (options.contains("owned_box") && !options["owned_box"].is_none()) levels.ownedBox = ownedBoxOf(options["owned_box"]);
-  for (const char* key : {"iso", "ptf", "scale", "max_memory", "owned_box"})
-    if (options.contains(key)) PyDict_DelItemString(options.ptr(), key);
-  const bool levelOptions = !levels.isovalues.empty() || !levels.ptfFile.empty() || levels.ownedBox;
+  if (raw)
+    throw ParameterError(!job.raw.dims.empty() ? "dims" : !job.raw.type.empty() ? "type" : "spacing", "",
+                         "applies to a raw volume file given by its path only");
+  const bool levelOptions = !levels.isovalues.empty() || levels.allLevelSets || !levels.ptfFile.empty() || levels.ownedBox;
   if (py::isinstance<Mesh>(source)) {
     if (levelOptions)
-      throw ParameterError(!levels.isovalues.empty() ? "iso" : !levels.ptfFile.empty() ? "ptf" : "owned_box", "",
-                           "applies to volumes only");
+      throw ParameterError(!levels.isovalues.empty() || levels.allLevelSets ? "iso"
+                           : !levels.ptfFile.empty()                      ? "ptf"
+                                                                          : "owned_box",
+                           "", "applies to volumes only");
     return source.cast<const Mesh&>().input();
   }
   if (py::isinstance<Volume>(source)) {
@@ -279,22 +359,25 @@ LoadedInput inputOf(py::handle source, const py::dict& options,
     py::gil_scoped_release release;
     return volumeInput(v.volume, levels, v.name);
   }
-  if (py::isinstance<py::str>(source)) {
-    InputOptions in;
-    in.input = source.cast<std::string>();
-    in.levels = levels;
-    py::gil_scoped_release release;
-    return loadInput(in);
-  }
   throw py::type_error("expected a kinvis.Mesh, a kinvis.Volume, or a path or builtin:NAME string");
 }
 
 void bindOptions(py::module_& m) {
-  m.def("simulation_keywords", [] { return describe(simulationKeywords()); },
-        "The keyword arguments of Simulation, render and render_video that set the simulation, as (name, doc) pairs;\n"
-        "volumes also take iso=, ptf=, scale=, max_memory=, owned_box=.");
-  m.def("render_keywords", [] { return describe(renderKeywords()); },
-        "The keyword arguments of render and render_video that set the picture, as (name, doc) pairs.");
+  m.def("option_schema", &schemaRows,
+        "The job options (the library's one option schema, docs/api.md \"Options\") as dicts: name, the\n"
+        "Python keywords that set it (size: width and height) or where Python sets it instead\n"
+        "(elsewhere), group, kind, python_type, min, max, min_exclusive, choices, default, doc, repeatable.");
+  m.def("simulation_keywords", [] { return describe(simulationGroups()); },
+        "The job-option keywords of Simulation (and of render, render_video, bake) as (keyword, doc) pairs,\n"
+        "from kinvis.option_schema(); Simulation also takes down= and owned_box=.");
+  m.def("render_keywords", [] {
+          py::list all = describe(renderGroups()), out;
+          const py::list simulation = describe(simulationGroups());
+          for (py::handle row : all)
+            if (!simulation.contains(row)) out.append(row);
+          return out;
+        },
+        "The job-option keywords render and render_video add to simulation_keywords(), as (keyword, doc) pairs.");
   m.attr("DEFAULT_SPEED_PER_DIAGONAL") = kDefaultSpeedPerDiagonal;
   m.def("field_margin", &fieldMarginSamples, py::arg("scale") = 1.0,
         "Ghost layers (grid samples along each axis) a piece of a volume needs beyond its owned_box= for its\n"

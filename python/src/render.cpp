@@ -7,11 +7,21 @@
 
 namespace kinvis::python {
 
+namespace {
+
+// render() makes no video: its frame rate is no keyword of it.
+const std::vector<std::string> kRenderSkips{"fps"};
+
+}  // namespace
+
 RenderJob renderJobOf(py::handle source, py::dict& options, const char* function) {
   const bool budgetGiven = options.contains("particles");
-  RenderJob job{inputOf(source, options), simulationSetupOf(options), renderSettingsOf(options)};
-  if (!budgetGiven) job.setup.options.particles = 0;  // from the view, as `kinvis render`
+  const bool video = std::string(function) == "render_video";
+  const JobOptions given = jobOptionsOf(options, renderGroups(), video ? std::vector<std::string>{} : kRenderSkips);
   rejectUnknown(options, function);
+  RenderJob job{inputOf(source, given), given.simulation, given.render, given.frames, given.fps};
+  if (!budgetGiven) job.setup.options.particles = 0;  // from the view, as `kinvis render`
+  checkRenderSettings(job.settings);
   return job;
 }
 
@@ -28,51 +38,55 @@ py::array_t<uint8_t> rgba(const Image& image) {
   return out;
 }
 
-py::array_t<uint8_t> renderFrames(py::object source, int frames, py::kwargs kwargs) {
+py::array_t<uint8_t> renderFrames(py::object source, py::object frames, py::kwargs kwargs) {
   py::dict options = kwargs.attr("copy")();
   const bool particles = options.contains("draw_particles") ? options["draw_particles"].cast<bool>() : true;
   if (options.contains("draw_particles")) PyDict_DelItemString(options.ptr(), "draw_particles");
+  options["frames"] = frames;
   const RenderJob job = renderJobOf(source, options, "render");
-  if (frames < 1) throw ParameterError("frames", "", "must be at least 1");
   SignalCheck signals;
   const RunControl control = pythonControl(signals, py::none());
   Image last;
   {
     py::gil_scoped_release release;
-    renderSequence(job.settings, job.input, job.setup, frames, [&](const Image& image) { last = image; }, control,
+    renderSequence(job.settings, job.input, job.setup, job.frames, [&](const Image& image) { last = image; }, control,
                    particles);
   }
   return rgba(last);
 }
 
-void renderVideo(py::object source, const std::string& path, int frames, double fps, py::object progress,
+void renderVideo(py::object source, const std::string& path, py::object frames, py::object fps, py::object progress,
                  py::kwargs kwargs) {
   py::dict options = kwargs.attr("copy")();
+  options["frames"] = frames, options["fps"] = fps;
   const RenderJob job = renderJobOf(source, options, "render_video");
   SignalCheck signals;
   const RunControl control = pythonControl(signals, progress);
   py::gil_scoped_release release;
-  renderToFiles(job.settings, job.input, job.setup, frames, {VideoOutput{path, fps}}, control);
+  renderToFiles(job.settings, job.input, job.setup, job.frames, {VideoOutput{path, job.fps}}, control);
 }
 
 }  // namespace
 
 void bindRender(py::module_& m) {
-  m.def("render", &renderFrames, py::arg("source"), py::arg("frames") = 1,
-        R"doc(Simulates and renders; returns the last frame as an (height, width, 4) uint8 RGBA array.
+  static const std::string renderDoc =
+      R"doc(Simulates and renders; returns the last frame as an (height, width, 4) uint8 RGBA array.
 
 source: a Mesh, a Volume, or a path / builtin:NAME string. frames: frames rendered (the
-simulation runs warmup steps first, then steps_per_frame between frames). Keywords: those of
-kinvis.render_keywords() (width=1024, height=768, camera=, shape=, color=, tf=, ...) and of
-kinvis.simulation_keywords() (particles: from the view when not given, seed=, rules=, ...);
-volumes also take iso=, ptf=, scale=, max_memory=, owned_box=; draw_particles=False draws the scene alone.
-Needs OpenGL (headless EGL); runs with the GIL released.)doc");
-  m.def("render_video", &renderVideo, py::arg("source"), py::arg("path"), py::arg("frames") = 150,
-        py::arg("fps") = 30.0, py::arg("progress") = py::none(),
-        R"doc(Simulates and renders `frames` frames into `path` (.mp4, .webm, .gif, .png, or a %04d.png pattern).
+simulation runs warmup steps first, then steps_per_frame between frames); the particle budget is
+chosen from the view when particles= is not given. draw_particles=False draws the scene alone;
+down=(x, y, z) and owned_box=(lo, hi) as for Simulation. Needs OpenGL (headless EGL); runs with
+the GIL released. The job options (kinvis.option_schema(), checked as the command line checks them):
+)doc" + keywordHelp(renderGroups(), kRenderSkips);
+  m.def("render", &renderFrames, py::arg("source"), py::arg("frames") = 1, renderDoc.c_str());
+  static const std::string videoDoc =
+      R"doc(Simulates and renders `frames` frames into `path` (.mp4, .webm, .gif, .png, or a %04d.png pattern).
 
 progress: called as progress(done, total) after each frame. The file appears only when complete:
-an error or Ctrl-C (KeyboardInterrupt) leaves nothing at `path`. Keywords as for render().)doc");
+an error or Ctrl-C (KeyboardInterrupt) leaves nothing at `path`. Keywords as for render(), with fps=:
+)doc" + keywordHelp(renderGroups());
+  m.def("render_video", &renderVideo, py::arg("source"), py::arg("path"), py::arg("frames") = 150,
+        py::arg("fps") = 30.0, py::arg("progress") = py::none(), videoDoc.c_str());
 }
 
 }  // namespace kinvis::python

@@ -204,20 +204,25 @@ void bindSimulation(py::module_& m) {
         return names.attr("__iter__")();
       });
 
-  py::class_<PySimulation, std::shared_ptr<PySimulation>>(m, "Simulation", R"doc(The particle system of Sec. IV on a mesh or on the level sets of a volume.
+  static const std::string doc =
+      R"doc(The particle system of Sec. IV on a mesh or on the level sets of a volume.
 
 Simulation(source, **keywords): source a Mesh, a Volume, or a path / builtin:NAME string.
-Keywords: see kinvis.simulation_keywords() (particles=10000, seed=1, speed=, rules=, pcd=, ...);
-volumes also take iso= (a value or a list), ptf= (a file), scale=, max_memory=,
-owned_box=((x0, y0, z0), (x1, y1, z1)) (the world box particles are born and move in; the samples outside it
-only shape the fields: one MPI rank's piece with its ghost layers).
-The same seed gives the same particles as `kinvis simulate --seed`.)doc")
+The same seed gives the same particles as `kinvis simulate --seed`. Two keywords are no job
+option: down=(x, y, z), the world direction prefer='down' means (default: down the view render
+starts with), and owned_box=((x0, y0, z0), (x1, y1, z1)), the world box a volume's particles are
+born and move in (the samples outside it only shape the fields: one MPI rank's piece with its
+ghost layers). The others are the job options (kinvis.option_schema(), checked as the command
+line checks them); None leaves an option at its default:
+)doc" + keywordHelp(simulationGroups());
+  py::class_<PySimulation, std::shared_ptr<PySimulation>>(m, "Simulation", doc.c_str())
       .def(py::init([](py::object source, py::kwargs kwargs) {
              py::dict options = kwargs.attr("copy")();
-             LoadedInput input = inputOf(source, options);
              const bool downGiven = options.contains("down");
-             SimulationSetup setup = simulationSetupOf(options);
+             const JobOptions job = jobOptionsOf(options, simulationGroups());
              rejectUnknown(options, "Simulation");
+             LoadedInput input = inputOf(source, job);
+             SimulationSetup setup = job.simulation;
              // "down" is down the view `kinvis render` would start with, as `kinvis simulate` has it.
              if (!downGiven) setup.down = -startCamera(input, "", 1.0f).up;
              py::gil_scoped_release release;

@@ -39,7 +39,7 @@ def test_render_of_a_volume_from_an_array():
 
 
 def test_bad_render_keywords_raise_before_any_work(torus, tmp_path):
-    with pytest.raises(kinvis.InputError, match="width=: expected 8 to 8192 pixels"):
+    with pytest.raises(kinvis.InputError, match=r"width=: 4 is out of range \[8, 8192\]"):
         kinvis.render(torus, width=4)
     with pytest.raises(kinvis.InputError, match="shape=: 'blob': expected one of point, perspective"):
         kinvis.render(torus, shape="blob")

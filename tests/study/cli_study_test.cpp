@@ -204,6 +204,8 @@ TEST_F(StudyCli, BadInputExitsWithTwoAndOneLine) {
        "unknown condition"},
       {kGenerate + "--scoring nearest -o '" + (base / "c").string() + "'", "--scoring"},
       {kGenerate + "--set pcd.nothing=1 -o '" + (base / "d").string() + "'", "no parameter"},
+      {kGenerate + "--particle-size 500 -o '" + (base / "e").string() + "'",
+       "--particle-size: 500 is out of range [0.5, 200]"},
       {kGenerate + "-o '" + dir_->string() + "'", "not empty"},
       {"study analyze '" + (base / "missing.csv").string() + "' --manifest '" + dir_->string() +
            "'",

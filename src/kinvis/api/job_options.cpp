@@ -152,8 +152,9 @@ void parseSize(const std::string& text, int& width, int& height) {
   if (x != std::string::npos) {
     const std::string w = text.substr(0, x), h = text.substr(x + 1);
     const long wide = std::strtol(w.c_str(), &end1, 10), high = std::strtol(h.c_str(), &end2, 10);
-    if (!w.empty() && !h.empty() && *end1 == '\0' && *end2 == '\0' && wide >= 8 && high >= 8 &&
-        wide <= 8192 && high <= 8192) {
+    const OptionSpec& spec = optionSpec("size");
+    const auto inRange = [&](long v) { return v >= spec.min && v <= spec.max; };
+    if (!w.empty() && !h.empty() && *end1 == '\0' && *end2 == '\0' && inRange(wide) && inRange(high)) {
       width = int(wide), height = int(high);
       return;
     }
@@ -164,8 +165,12 @@ void parseSize(const std::string& text, int& width, int& height) {
 
 std::vector<double> parseIsovalues(const std::string& text) {
   std::vector<double> isos;
-  for (const std::string& v : splitList(text, ','))
-    isos.push_back(parseFloat(v, "iso", "isovalues V[,V2...]"));
+  for (const std::string& v : splitList(text, ',')) {
+    const std::optional<double> value = numberOf(v);
+    if (!value || !std::isfinite(float(*value)))
+      throw ParameterError("iso", "", "'" + v + "': expected isovalues or 'all' (V[,V2...])");
+    isos.push_back(float(*value));  // single precision, as the samples are
+  }
   if (!text.empty() && isos.empty())
     throw ParameterError("iso", "", "'" + text + "': expected isovalues V[,V2...]");
   return isos;

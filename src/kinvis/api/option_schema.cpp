@@ -89,8 +89,25 @@ OptionSpec exclusiveMin(OptionSpec s) {
   return s;
 }
 
+OptionSpec keyword(OptionSpec s, std::string pythonKeyword) {
+  s.keyword = std::move(pythonKeyword);
+  return s;
+}
+
+OptionSpec elsewhere(OptionSpec s, std::string pythonCall) {
+  s.pythonElsewhere = std::move(pythonCall);
+  return s;
+}
+
+// A text of integer parts joined by 'x', each in [min, max].
+OptionSpec parts(OptionSpec s, double min, double max, std::string pythonKeywords) {
+  s.min = min, s.max = max, s.keyword = std::move(pythonKeywords);
+  return s;
+}
+
 std::vector<OptionSpec> makeSchema() {
-  const std::string sim = "Simulation", vol = "Volume input", ren = "Rendering", dvr = "Volume rendering",
+  const std::string sim = "Simulation", vol = "Volume input", raw = "Raw volume input", ren = "Rendering",
+                    dvr = "Volume rendering",
                     tex = "Oriented surface texture (Sec. VIII)";
   return {
       // The particles (Sec. IV).
@@ -121,7 +138,7 @@ std::vector<OptionSpec> makeSchema() {
          [](J& j, const std::string& t, double) {
            if (!t.empty()) j.simulation.rules.enabled = splitList(t);
          }),
-      repeatable(to(text("set", sim, "", "a rule parameter RULE.PARAM=VALUE (e.g. density.rate=0.01); repeatable", true),
+      repeatable(to(keyword(text("set", sim, "", "a rule parameter RULE.PARAM=VALUE (e.g. density.rate=0.01); repeatable", true), "parameters"),
          [](J& j, const std::string& t, double) { j.simulation.rules.parameters.push_back(parseRuleAssignment(t)); }),
                  [](J& j) { j.simulation.rules.parameters.clear(); }),
       to(sliders(number("lifetime", sim, 0, kInf, "400", "mean particle lifetime in steps (0 = forever)", true), 0, 3000),
@@ -130,7 +147,7 @@ std::vector<OptionSpec> makeSchema() {
          [](J& j, const std::string&, double v) { j.simulation.options.flockRadius = float(v); }),
       to(number("repel_radius", sim, 0.5, 10, "1.5", "repulsion radius, in mean spacings", true),
          [](J& j, const std::string&, double v) { j.simulation.options.repelRadius = float(v); }),
-      to(integer("threads", sim, 0, 4096, "0", "worker threads (0 = all cores)"),
+      to(elsewhere(integer("threads", sim, 0, 4096, "0", "worker threads (0 = all cores)"), "kinvis.set_threads()"),
          [](J& j, const std::string&, double v) { j.threads = int(v); }),
       // Volume inputs (Sec. IV-D's particle transfer function, docs/volumes.md).
       to(text("iso", vol, "",
@@ -146,23 +163,24 @@ std::vector<OptionSpec> makeSchema() {
          [](J& j, const std::string&, double v) { j.levels.scale = float(v); }),
       to(text("max_memory", vol, "3G", "volume: budget for derived fields, e.g. 1.5G (default 3G)"),
          [](J& j, const std::string& t, double) { j.levels.maxMemoryBytes = parseByteSize(t, "max_memory"); }),
-      to(text("dims", vol, "", "raw volume: samples X,Y,Z"),
+      to(text("dims", raw, "", "raw volume: samples X,Y,Z"),
          [](J& j, const std::string& t, double) { j.raw.dims = t; }),
-      to(choice("type", vol, {"u8", "i8", "u16", "i16", "u32", "i32", "f32", "f64"}, "",
-             "raw volume: u8 i8 u16 i16 u32 i32 f32 f64"),
+      to(keyword(choice("type", raw, {"u8", "i8", "u16", "i16", "u32", "i32", "f32", "f64"}, "",
+                     "raw volume: u8 i8 u16 i16 u32 i32 f32 f64"), "dtype"),
          [](J& j, const std::string& t, double) { j.raw.type = t; }),
-      to(text("spacing", vol, "", "raw volume: voxel size SX,SY,SZ (default 1,1,1)"),
+      to(text("spacing", raw, "", "raw volume: voxel size SX,SY,SZ (default 1,1,1)"),
          [](J& j, const std::string& t, double) { j.raw.spacing = t; }),
-      to(integer("header_bytes", vol, 0, 1.8446744073709552e19, "0", "raw volume: bytes to skip before the samples"),
+      to(integer("header_bytes", raw, 0, 1.8446744073709552e19, "0", "raw volume: bytes to skip before the samples"),
          [](J& j, const std::string& t, double v) { j.raw.headerBytes = size_t(integerOf(t, v)); }),
-      to(choice("endian", vol, {"little", "big"}, "little", "raw volume: little|big (default little)"),
+      to(choice("endian", raw, {"little", "big"}, "little", "raw volume: little|big (default little)"),
          [](J& j, const std::string& t, double) { j.raw.endian = t; }),
       // Pictures (Sec. IV-E to IV-G).
       to(integer("frames", ren, 1, 1e6, "", "frames to render (default: 1 for .png, else 150)"),
          [](J& j, const std::string&, double v) { j.frames = int(v); }),
       to(number("fps", ren, 1, 240, "30", "frames per second of the video"),
          [](J& j, const std::string&, double v) { j.fps = v; }),
-      to(text("size", ren, "1024x768", "image size WxH in pixels (default 1024x768)", true),
+      to(parts(text("size", ren, "1024x768", "image size WxH in pixels, 8..8192 each (default 1024x768)", true), 8,
+               8192, "width,height"),
          [](J& j, const std::string& t, double) { parseSize(t, j.render.width, j.render.height); }),
       to(integer("warmup", ren, 0, 1e8, "60", "steps simulated before the first frame (default 60)"),
          [](J& j, const std::string&, double v) { j.render.warmup = int(v); }),
@@ -209,7 +227,8 @@ std::vector<OptionSpec> makeSchema() {
              "zoom-aware budget (Sec. VIII): particles outside the view or on the hidden side are moved "
              "into view: on|off (default on)", true),
          [](J& j, const std::string& t, double) { j.render.viewBudget = t == "on"; }),
-      to(text("metrics", ren, "", "write the metrics JSON of the final state (as `simulate` does)"),
+      to(elsewhere(text("metrics", ren, "", "write the metrics JSON of the final state (as `simulate` does)"),
+                   "Simulation.metrics()"),
          [](J& j, const std::string& t, double) { j.metrics = t; }),
       to(text("tf", dvr, "",
            "volume rendering transfer function: a file (docs/volumes.md) or a preset (grey, bone, tissue, "
@@ -286,6 +305,15 @@ void checkOptionChoice(const OptionSpec& spec, const std::string& value) {
     list += (list.empty() ? "" : ", ") + c;
   }
   throw ParameterError(spec.name, "", "'" + value + "': expected one of " + list);
+}
+
+std::vector<std::string> pythonKeywords(const OptionSpec& spec) {
+  if (!spec.pythonElsewhere.empty()) return {};
+  if (spec.keyword.empty()) return {spec.name};
+  std::vector<std::string> out;
+  std::stringstream ss(spec.keyword);
+  for (std::string k; std::getline(ss, k, ',');) out.push_back(k);
+  return out;
 }
 
 std::pair<double, double> sliderRange(const OptionSpec& spec) {

@@ -2,7 +2,7 @@
 // The one table of kinvis's job options (docs/api.md "Options"): each option's API name, kind,
 // valid range or choices, default, one line of documentation and whether the viewer can change
 // it live. The command line adds its options from it (spelling, help, range checks), Python
-// checks its keyword arguments against it, the viewer's panel takes its slider ranges and its
+// takes its keyword arguments (spelling, conversion, checks, docstrings) from it, the viewer's panel takes its slider ranges and its
 // list of live options from it, and each row says which field of JobOptions it sets: the one
 // setter (job_options.hpp) that the command line, presets, the viewer's "load preset" and the
 // gallery share. Rule parameters have their own table, Rule::params().
@@ -44,6 +44,13 @@ struct OptionSpec {
   /// preset (other options given to `view` are copied into the preset as given).
   bool live = false;
   bool repeatable = false;        ///< given any number of times, each value kept (`set`)
+  /// Python (docs/python.md): the keyword argument that sets it ("" = `name`). A text of integer
+  /// parts joined by 'x' (size's WxH, each part in [min, max]) is one keyword per part, listed
+  /// with commas: "width,height".
+  std::string keyword;
+  /// Python: where the option is set when no keyword argument sets it ("" = one does), e.g.
+  /// "kinvis.set_threads()".
+  std::string pythonElsewhere;
   OptionApply apply = nullptr;    ///< the field of JobOptions it sets
   void (*clear)(JobOptions&) = nullptr;  ///< repeatable: forgets the values given so far
 };
@@ -58,6 +65,9 @@ const OptionSpec* findOptionSpec(const std::string& name);
 void checkOptionValue(const OptionSpec& spec, double value);
 /// Throws ParameterError(spec.name, ...) unless `value` is one of a Choice option's choices.
 void checkOptionChoice(const OptionSpec& spec, const std::string& value);
+/// The Python keyword arguments of an option, one per part (size: width, height); none when
+/// `pythonElsewhere` names where Python sets it.
+std::vector<std::string> pythonKeywords(const OptionSpec& spec);
 /// The slider range of a Number option: [sliderMin, sliderMax], or [min, max] when not set.
 std::pair<double, double> sliderRange(const OptionSpec& spec);
 

@@ -1,5 +1,6 @@
 #include "kinvis/look/particle_style.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <sstream>
@@ -48,14 +49,22 @@ std::string particleShapeName(ParticleShape shape) {
   return "point";
 }
 
+namespace {
+// The colour modes by name, in the order colorModesName writes them ("gooch": lighting too).
+const std::vector<std::pair<std::string, uint32_t>>& colorModeNames() {
+  static const std::vector<std::pair<std::string, uint32_t>> names{
+      {"constant", kColorConstant}, {"lighting", kColorLighting}, {"direction", kColorDirection},
+      {"curvature", kColorCurvature}, {"gradient", kColorGradient}, {"view", kColorView},
+      {"gooch", kColorLighting}};
+  return names;
+}
+}  // namespace
+
 uint32_t parseColorModes(const std::string& text, const std::string& option) {
-  static const std::map<std::string, uint32_t> names{
-      {"constant", kColorConstant}, {"lighting", kColorLighting}, {"gooch", kColorLighting},
-      {"direction", kColorDirection}, {"curvature", kColorCurvature},
-      {"gradient", kColorGradient}, {"view", kColorView}};
   uint32_t modes = 0;
   for (const std::string& part : splitAny(text, "+,")) {
-    auto it = names.find(part);
+    const auto& names = colorModeNames();
+    auto it = std::find_if(names.begin(), names.end(), [&](const auto& n) { return n.first == part; });
     if (it == names.end())
       throw ParameterError(option, "", "unknown colour mode '" + part +
                                        "'; expected constant, lighting, direction, curvature, "
@@ -63,6 +72,16 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
     modes |= it->second;
   }
   return modes;
+}
+
+std::string colorModesName(uint32_t modes) {
+  std::string out;
+  for (const auto& [name, bit] : colorModeNames())
+    if (bit != kColorConstant && (modes & bit) && name != "gooch") {
+      out += (out.empty() ? "" : "+") + name;
+      modes &= ~bit;
+    }
+  return out.empty() ? "constant" : out;
 }
 
 void checkColorModes(uint32_t modes, bool isSurface, const std::string& option) {

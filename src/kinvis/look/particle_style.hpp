@@ -49,6 +49,8 @@ ParticleShape parseParticleShape(const std::string& text, const std::string& opt
 std::string particleShapeName(ParticleShape shape);
 /// Parses a '+'- or comma-separated list of constant, lighting, direction, curvature, gradient.
 uint32_t parseColorModes(const std::string& text, const std::string& option);
+/// The modes as parseColorModes reads them back: "direction+view", "constant" for none.
+std::string colorModesName(uint32_t modes);
 /// Checks that colour `modes` have the quantities they colour by: gradient (the volume's gradient
 /// magnitude) needs a volume input, so on a surface it throws InputError(option, ...) instead of
 /// silently giving one flat colour.
