@@ -88,7 +88,7 @@ const std::vector<std::string>& renderGroups();
 /// kDefaultParticleBudget when not given.
 JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
                         const std::vector<std::string>& skip = {});
-/// The help lines of those keywords, one per keyword: "particles: int in [1, 1e+08]; doc".
+/// The help lines of those keywords, one per keyword: "particles: an integer in [1, 1e+08]; doc".
 std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip = {});
 /// A library parameter as Python spells it: the schema's keyword (max_memory=, dtype=,
 /// parameters=), a rule parameter as rules["pcd"].k.

@@ -43,17 +43,29 @@ bool isOnOff(const OptionSpec& spec) {
   return spec.kind == OptionKind::Choice && spec.choices == std::vector<std::string>{"on", "off"};
 }
 
-// What a keyword of this kind takes, for a TypeError.
-std::string expected(const OptionSpec& spec) {
+// What a keyword takes: its annotation in the type stubs (_kinvis.pyi, whose OptionText and
+// RepeatedText name what textOf and repeatedTexts take) and the same in words, for help() and
+// TypeErrors.
+struct PythonKind {
+  const char* stub;
+  const char* words;
+};
+
+PythonKind pythonKind(const OptionSpec& spec) {
+  if (pythonKeywords(spec).size() > 1) return {"int", "an integer"};
+  if (spec.repeatable) return {"RepeatedText", "a dict {KEY: VALUE} or a list of KEY=VALUE texts"};
   switch (spec.kind) {
-    case OptionKind::Number: return "a number";
-    case OptionKind::Integer: return "an integer";
-    case OptionKind::Flag: return "True or False";
-    case OptionKind::Choice: return isOnOff(spec) ? "True, False, 'on' or 'off'" : "a str";
-    case OptionKind::Text: return "a str, a number or a sequence of them";
+    case OptionKind::Number: return {"float", "a number"};
+    case OptionKind::Integer: return {"int", "an integer"};
+    case OptionKind::Flag: return {"bool", "True or False"};
+    case OptionKind::Choice:
+      return isOnOff(spec) ? PythonKind{"Union[bool, str]", "True, False, 'on' or 'off'"} : PythonKind{"str", "a str"};
+    case OptionKind::Text: return {"OptionText", "a str, a number or a sequence of them"};
   }
-  return "";
+  return {"", ""};
 }
+
+std::string expected(const OptionSpec& spec) { return pythonKind(spec).words; }
 
 // One Python value as the option's text (docs/python.md "Keywords"): numbers as numbers, bools
 // as flags (on/off for an on|off choice), strings (and paths) as given, and for text options a
@@ -168,42 +180,18 @@ Vec3f downOf(py::handle v) {
   return Vec3f(xyz[0], xyz[1], xyz[2]);
 }
 
-// A keyword's type as the stubs (_kinvis.pyi) annotate it; OptionText and RepeatedText are the
-// stubs' names for what textOf and repeatedTexts take.
-const char* pythonType(const OptionSpec& spec) {
-  if (pythonKeywords(spec).size() > 1) return "int";
-  if (spec.repeatable) return "RepeatedText";
-  switch (spec.kind) {
-    case OptionKind::Number: return "float";
-    case OptionKind::Integer: return "int";
-    case OptionKind::Flag: return "bool";
-    case OptionKind::Choice: return isOnOff(spec) ? "Union[bool, str]" : "str";
-    case OptionKind::Text: return "OptionText";
-  }
-  return "";
-}
-
-// The same in words, for help().
-std::string helpType(const OptionSpec& spec) {
-  const std::string type = pythonType(spec);
-  if (type == "RepeatedText") return "dict {KEY: VALUE} or a list of KEY=VALUE";
-  if (type == "OptionText") return "str or a sequence (items joined by commas)";
-  return type;
-}
-
 std::string shown(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", v);
   return text;
 }
 
-// One keyword's line of help: "particles: int in [1, 1e+08]; particle budget (...)".
+// One keyword's line of help: "particles: an integer in [1, 1e+08]; particle budget (...)".
 std::string helpLine(const OptionSpec& spec, const std::string& keyword) {
   const bool parts = pythonKeywords(spec).size() > 1;
-  std::string line = keyword + ": " + helpType(spec);
+  std::string line = keyword + ": " + expected(spec);
   if (spec.kind == OptionKind::Number || spec.kind == OptionKind::Integer || parts)
     line += std::string(" in ") + (spec.minExclusive ? "(" : "[") + shown(spec.min) + ", " + shown(spec.max) + "]";
-  if (isOnOff(spec)) line = keyword + ": bool or 'on'|'off'";
   if (spec.kind == OptionKind::Choice && !isOnOff(spec)) {
     std::string list;
     for (const std::string& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
@@ -222,14 +210,8 @@ py::list describe(const std::vector<std::string>& groups) {
 }
 
 const char* kindName(OptionKind kind) {
-  switch (kind) {
-    case OptionKind::Number: return "number";
-    case OptionKind::Integer: return "integer";
-    case OptionKind::Flag: return "flag";
-    case OptionKind::Choice: return "choice";
-    case OptionKind::Text: return "text";
-  }
-  return "";
+  static const char* const names[] = {"number", "integer", "flag", "choice", "text"};  // OptionKind's order
+  return names[int(kind)];
 }
 
 py::list schemaRows() {
@@ -243,7 +225,7 @@ py::list schemaRows() {
     row["elsewhere"] = spec.pythonElsewhere;
     row["group"] = spec.group;
     row["kind"] = kindName(spec.kind);
-    row["python_type"] = pythonType(spec);
+    row["python_type"] = pythonKind(spec).stub;
     row["min"] = numeric || parts ? py::object(py::float_(spec.min)) : py::none();
     row["max"] = numeric || parts ? py::object(py::float_(spec.max)) : py::none();
     row["min_exclusive"] = spec.minExclusive;
