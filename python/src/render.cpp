@@ -21,6 +21,7 @@ RenderJob renderJobOf(py::handle source, py::dict& options, const char* function
   rejectUnknown(options, function);
   RenderJob job{inputOf(source, given), given.simulation, given.render, given.frames, given.fps};
   if (!budgetGiven) job.setup.options.particles = 0;  // from the view, as `kinvis render`
+  if (job.frames == 0) job.frames = video ? 150 : 1;  // frames=None: by the output, as `kinvis render`
   checkRenderSettings(job.settings);
   return job;
 }

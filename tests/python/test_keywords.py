@@ -8,6 +8,7 @@ import os
 import pathlib
 import re
 
+import numpy as np
 import pytest
 
 import kinvis
@@ -103,6 +104,22 @@ def test_the_raw_volume_keywords_are_those_of_volume_load(tmp_path):
     (tmp_path / "v.raw").write_bytes(bytes(range(8)))
     v = kinvis.Volume.load(str(tmp_path / "v.raw"), dims=[2, 2, 2], spacing=(1.0, 2.0, 3.0), endian="big")
     assert v.shape == (2, 2, 2) and v.spacing == [1.0, 2.0, 3.0] and v.value_range == (0.0, 7.0)
+
+
+def test_a_raw_volume_path_takes_the_raw_keywords_as_the_command_line_does(tmp_path, torus):
+    from conftest import sphere_field
+    path = tmp_path / "sphere.raw"
+    sphere_field(16).astype(">f4").tofile(path)
+    raw = dict(dims=(16, 16, 16), dtype="f32", endian="big", spacing=(1, 1, 1))
+    by_path = kinvis.Simulation(str(path), iso=4.0, particles=400, seed=3, **raw)
+    loaded = kinvis.Simulation(kinvis.Volume.load(str(path), **raw), iso=4.0, particles=400, seed=3)
+    in_memory = kinvis.Simulation(kinvis.Volume(sphere_field(16)), iso=4.0, particles=400, seed=3)
+    for sim in (by_path, loaded, in_memory):
+        sim.step(3)
+    np.testing.assert_array_equal(by_path.positions, loaded.positions)
+    np.testing.assert_array_equal(by_path.positions, in_memory.positions)  # the big-endian samples read right
+    with pytest.raises(kinvis.InputError, match=r"^dims=: applies to a raw volume file given by its path only"):
+        kinvis.Simulation(torus, dims=(16, 16, 16))
 
 
 def test_the_messages_are_the_command_lines_with_the_keyword_spelling(cli, torus):
