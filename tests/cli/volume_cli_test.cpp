@@ -117,13 +117,15 @@ TEST(VolumeCli, RawFileLoadsWithDimsAndTypeAndRejectsASizeMismatch) {
 TEST(VolumeCli, BadVolumeOptionsExitTwoWithOneLine) {
   const fs::path dir = tempDir("bad");
   const std::string out = (dir / "x.png").string();
-  const std::vector<std::pair<std::string, std::string>> cases{
+  std::vector<std::pair<std::string, std::string>> cases{
       {"simulate builtin:sphere --iso 0.3 --steps 2", "volumes only"},
       {"simulate builtin:orbital --iso 7 --steps 2", "value range"},
       {"simulate builtin:orbital --iso 0.3 --ptf /nonexistent.tf --steps 2", "--iso: give isovalues or a PTF file, not both"},
       {"simulate builtin:orbital --max-memory 12Q --steps 2", "--max-memory"},
-      {"render builtin:orbital --tf nosuchpreset --size 32x32 -o '" + out + "'", "preset"},
   };
+#ifdef KINVIS_HAVE_RENDER
+  cases.push_back({"render builtin:orbital --tf nosuchpreset --size 32x32 -o '" + out + "'", "preset"});
+#endif
   for (const auto& [args, what] : cases) {
     const Result r = kinvis(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
@@ -181,6 +183,9 @@ std::vector<unsigned char> readRgb(const fs::path& png, int width, int height) {
 TEST(VolumeCli, RenderShowsParticlesOnTheSphereOverTheVolume) {
   // Green particles on the level set |p| = 0.5 of the sphere field, a faint grey volume: green
   // pixels appear, and only inside the sphere's silhouette (the camera looks at the centre).
+#ifndef KINVIS_HAVE_RENDER
+  GTEST_SKIP() << "kinvis was built without the renderer";
+#endif
   const fs::path dir = tempDir("render");
   const fs::path png = dir / "sphere.png";
   const int w = 120, h = 120;

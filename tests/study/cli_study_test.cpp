@@ -72,6 +72,10 @@ class StudyCli : public ::testing::Test {
     const Result r = kinvis(kGenerate + "-o '" + dir_->string() + "'");
     ASSERT_EQ(r.code, 0) << r.output;
   }
+  // A skip in SetUpTestSuite does not skip the tests: each one needs the kit.
+  void SetUp() override {
+    if (!dir_) GTEST_SKIP() << "kinvis was built without the renderer";
+  }
   static void TearDownTestSuite() {
     if (dir_) fs::remove_all(dir_->parent_path());
     delete dir_;
