@@ -154,5 +154,12 @@ TEST(ParticleStyle, ParsesAndRejects) {
   EXPECT_THROW(parseColor("#12345z", "--c"), InputError);
 }
 
+TEST(ParticleStyle, ColourModeNamesReadBackToTheSameModes) {
+  for (uint32_t modes = 0; modes < 32; ++modes)
+    EXPECT_EQ(parseColorModes(colorModesName(modes), "--color"), modes) << colorModesName(modes);
+  EXPECT_EQ(colorModesName(parseColorModes("view+gooch+direction", "--color")), "lighting+direction+view");
+  EXPECT_EQ(colorModesName(kColorConstant), "constant");
+}
+
 }  // namespace
 }  // namespace kinvis

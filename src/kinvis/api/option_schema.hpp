@@ -2,10 +2,11 @@
 // The one table of kinvis's job options (docs/api.md "Options"): each option's API name, kind,
 // valid range or choices, default, one line of documentation and whether the viewer can change
 // it live. The command line adds its options from it (spelling, help, range checks), Python
-// takes its keyword arguments (spelling, conversion, checks, docstrings) from it, the viewer's panel takes its slider ranges and its
-// list of live options from it, and each row says which field of JobOptions it sets: the one
-// setter (job_options.hpp) that the command line, presets, the viewer's "load preset" and the
-// gallery share. Rule parameters have their own table, Rule::params().
+// takes its keyword arguments from it (spelling, checks, docstrings), the viewer's panel takes
+// its slider ranges and its list of live options from it, and each row says which field of
+// JobOptions it sets: the one setter (job_options.hpp) that the command line, presets, the
+// viewer's "load preset" and the gallery share. Rule parameters have their own table,
+// Rule::params().
 #include <limits>
 #include <string>
 #include <vector>

@@ -77,7 +77,7 @@ uint32_t parseColorModes(const std::string& text, const std::string& option) {
 std::string colorModesName(uint32_t modes) {
   std::string out;
   for (const auto& [name, bit] : colorModeNames())
-    if (bit != kColorConstant && (modes & bit) && name != "gooch") {
+    if (bit != kColorConstant && (modes & bit)) {  // "gooch" finds its bit cleared by "lighting"
       out += (out.empty() ? "" : "+") + name;
       modes &= ~bit;
     }
