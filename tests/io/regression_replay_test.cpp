@@ -44,6 +44,12 @@ Outcome runKinvis(const std::string& args, const fs::path& dir) {
   return o;
 }
 
+// Whether the program has `render` (a build without the renderer has not): its help lists it.
+bool hasRender(const fs::path& dir) {
+  const std::string help = runKinvis("--help", dir).out;
+  return help.find("\n  render ") != std::string::npos;
+}
+
 std::vector<fs::path> regressionFiles() {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/io/regressions"))
@@ -64,6 +70,7 @@ TEST(RegressionReplay, EveryFileIsOneLineAndExitCodeTwo) {
   const std::vector<fs::path> files = regressionFiles();
   ASSERT_GE(files.size(), 10u);
   const fs::path dir = kinvis::test::freshDir("regression_replay");
+  const bool render = hasRender(dir);
   for (const fs::path& file : files) {
     // Copied first, so the message names a file without shell-special characters in its path.
     const fs::path input = dir / file.filename();
@@ -71,11 +78,12 @@ TEST(RegressionReplay, EveryFileIsOneLineAndExitCodeTwo) {
     const Outcome info = runKinvis("info '" + input.string() + "'", dir);
     expectOneLineError(info, file, "info");
     EXPECT_TRUE(info.out.empty()) << info.out;
+    if (!render) continue;
     const fs::path png = dir / "out.png";
     fs::remove(png);
-    const Outcome render =
+    const Outcome rendered =
         runKinvis("render '" + input.string() + "' -o '" + png.string() + "'", dir);
-    expectOneLineError(render, file, "render");
+    expectOneLineError(rendered, file, "render");
     EXPECT_FALSE(fs::exists(png)) << file;
   }
 }
@@ -83,6 +91,7 @@ TEST(RegressionReplay, EveryFileIsOneLineAndExitCodeTwo) {
 // Directories there are DICOM series (a fuzz finding is the series' one file).
 TEST(RegressionReplay, EverySeriesDirectoryIsOneLine) {
   const fs::path dir = kinvis::test::freshDir("regression_series");
+  const bool render = hasRender(dir);
   int series = 0;
   for (const auto& e : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/io/regressions")) {
     if (!e.is_directory()) continue;
@@ -91,9 +100,10 @@ TEST(RegressionReplay, EverySeriesDirectoryIsOneLine) {
     fs::copy(e.path(), input, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     const Outcome info = runKinvis("info '" + input.string() + "'", dir);
     expectOneLineError(info, e.path(), "info");
+    if (!render) continue;
     const fs::path png = dir / "out.png";
-    const Outcome render = runKinvis("render '" + input.string() + "' -o '" + png.string() + "'", dir);
-    expectOneLineError(render, e.path(), "render");
+    const Outcome rendered = runKinvis("render '" + input.string() + "' -o '" + png.string() + "'", dir);
+    expectOneLineError(rendered, e.path(), "render");
     EXPECT_FALSE(fs::exists(png));
   }
   EXPECT_GE(series, 1);
