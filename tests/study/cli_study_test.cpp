@@ -72,6 +72,10 @@ class StudyCli : public ::testing::Test {
     const Result r = kinvis(kGenerate + "-o '" + dir_->string() + "'");
     ASSERT_EQ(r.code, 0) << r.output;
   }
+  // A skip in SetUpTestSuite does not skip the tests: each one needs the kit.
+  void SetUp() override {
+    if (!dir_) GTEST_SKIP() << "kinvis was built without the renderer";
+  }
   static void TearDownTestSuite() {
     if (dir_) fs::remove_all(dir_->parent_path());
     delete dir_;
@@ -204,6 +208,8 @@ TEST_F(StudyCli, BadInputExitsWithTwoAndOneLine) {
        "unknown condition"},
       {kGenerate + "--scoring nearest -o '" + (base / "c").string() + "'", "--scoring"},
       {kGenerate + "--set pcd.nothing=1 -o '" + (base / "d").string() + "'", "no parameter"},
+      {kGenerate + "--particle-size 500 -o '" + (base / "e").string() + "'",
+       "--particle-size: 500 is out of range [0.5, 200]"},
       {kGenerate + "-o '" + dir_->string() + "'", "not empty"},
       {"study analyze '" + (base / "missing.csv").string() + "' --manifest '" + dir_->string() +
            "'",
