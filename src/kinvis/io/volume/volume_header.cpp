@@ -115,6 +115,12 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     const size_t eq = text.find('=');
     if (eq == std::string::npos) continue;
     const std::string key = trim(text.substr(0, eq));
+    // MetaIO applies every line in turn, so a key given twice is checked here once and used by
+    // MetaIO twice: `NDims = 2147483648` and later `NDims = 3` had it read two billion spacings
+    // (fuzz_volume_mha, over a minute). No valid header repeats a key.
+    if (auto it = fields.find(key); it != fields.end())
+      throw InputError(path, at(line), "'" + key + "' given again (first at line " +
+                                           std::to_string(it->second.line) + "): expected each key once");
     fields[key] = Field{text.substr(eq + 1), line};
     if (key == "ElementDataFile") break;
   }
