@@ -121,6 +121,14 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     if (auto it = fields.find(key); it != fields.end())
       throw InputError(path, at(line), "'" + key + "' given again (first at line " +
                                            std::to_string(it->second.line) + "): expected each key once");
+    // MetaIO copies a text value (ObjectType, Comment, AnatomicalOrientation...) into a 255-byte
+    // buffer with strcpy as well (fuzz_volume_mha: `ObjectType = Image` and 500 binary bytes;
+    // glibc aborts). Numbers are parsed, not copied, so only a long value that is not a list of
+    // numbers is refused.
+    const std::string value = trim(text.substr(eq + 1));
+    if (value.size() > 250 && value.find_first_not_of("0123456789+-.eE \t\r") != std::string::npos)
+      throw InputError(path, at(line), "'" + key + "' has a value of " + std::to_string(value.size()) +
+                                           " bytes: expected at most 250");
     fields[key] = Field{text.substr(eq + 1), line};
     if (key == "ElementDataFile") break;
   }
