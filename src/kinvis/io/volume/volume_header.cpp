@@ -94,12 +94,13 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   // field name with strcpy: a longer one overflows it (fuzz_volume_mha; glibc aborts). Keys are
   // short names (DimSize, ElementSpacing), so a long one is refused here.
   for (size_t pos = 0; pos < h.size();) {
-    const size_t eq = h.find('=', pos);
-    if (eq == std::string::npos) break;
+    // With no '=' left, MetaIO takes the rest of the file as one key (fuzz_volume_mha: it aborted).
+    const size_t eq = std::min(h.find('=', pos), h.size());
+    if (eq == h.size() && h.size() - pos <= 200) break;
     if (eq - pos > 200)
       throw InputError(path, at(int(std::count(h.begin(), h.begin() + long(pos), '\n')) + 1),
                        "expected KEY = VALUE, found " + std::to_string(eq - pos) +
-                           " bytes before the next '='");
+                           (eq == h.size() ? " bytes without '='" : " bytes before the next '='"));
     if (trim(h.substr(pos, eq - pos)) == "ElementDataFile") break;
     const size_t end = h.find('\n', eq);
     if (end == std::string::npos) break;
