@@ -58,6 +58,15 @@ uniform float u_refStep;
 #endif
 out vec4 o_color;
 
+// The distance along the ray that covers the particle tolerance along the level set's normal at
+// texture position p (grazing rays capped at 1/0.35; where there is no normal, along the ray).
+float toleranceAlongNormal(vec3 p, vec3 dir) {
+  vec3 g = texture(u_normals, p).xyz * 2.0 - 1.0;
+  float gl = length(g);
+  float cosine = gl > 0.05 ? abs(dot(g / gl, dir)) : 1.0;
+  return u_tolerance / max(cosine, 0.35);
+}
+
 // Table coordinate of a normalised scalar: entry i holds K at s = i / (N - 1).
 float tableCoord(float s) { return (s * (PREINT - 1.0) + 0.5) / PREINT; }
 
@@ -103,10 +112,7 @@ void main() {
     // Something is drawn here (a particle): the ray stops short of it by the tolerance along the
     // level set's normal, so the translucent surface a particle lies on never covers it, while
     // material farther in front still does.
-    vec3 g = texture(u_normals, ta + tStop * td).xyz * 2.0 - 1.0;
-    float gl = length(g);
-    float cosine = gl > 0.05 ? abs(dot(g / gl, dir)) : 1.0;
-    tStop = max(tStop - u_tolerance / max(cosine, 0.35), 0.0);
+    tStop = max(tStop - toleranceAlongNormal(ta + tStop * td, dir), 0.0);
   }
 #if KINVIS_PARTICLES
   vec3 pa = (u_particleTexFromVolumeTex * vec4(ta, 1.0)).xyz;  // the ray in particle texture space
@@ -148,9 +154,7 @@ void main() {
     // translucent surface a splat lies on never covers it, while material farther in front still
     // does. The PTF table is read at texel centres (entry i <-> value i / 255), as the brick
     // occupancy assumes.
-    vec3 gAhead = texture(u_normals, p).xyz * 2.0 - 1.0;
-    float cosAhead = length(gAhead) > 0.05 ? abs(dot(normalize(gAhead), dir)) : 1.0;
-    float tAhead = tEnd + max(u_tolerance / max(cosAhead, 0.35) - u_particleReach, 0.0);
+    float tAhead = tEnd + max(toleranceAlongNormal(p, dir) - u_particleReach, 0.0);
     vec3 q = pa + tAhead * pd;
     float alphaParticleVoxel = 0.0;
     if (all(greaterThanEqual(q, vec3(0.0))) && all(lessThanEqual(q, vec3(1.0)))) {
