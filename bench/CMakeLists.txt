@@ -14,3 +14,6 @@ endforeach()
 # Writes a mesh as binary PLY in its own or a shuffled order (docs/PERFORMANCE.md, issue 19).
 add_executable(write_mesh_ply write_mesh_ply.cpp)
 target_link_libraries(write_mesh_ply PRIVATE kinvis_data kinvis_io)
+
+# Writes a synthetic CT-like head of N^3 u16 samples as MetaImage (docs/PERFORMANCE.md, issue 19).
+add_executable(write_scan write_scan.cpp)

@@ -109,9 +109,11 @@ void printVolume(const InfoCli& cli) {
   const ScalarVolume volume = loadVolume(cli.input, parseRawVolumeOptions(cli.raw));
   const VolumeInfo v = describeVolume(volume);
   const size_t budget = parseByteSize(cli.maxMemory);
-  const std::string fits = v.fieldBytes <= budget                 ? "with the Hessian"
-                           : v.fieldBytesWithoutHessian <= budget ? "without the Hessian (differenced from the gradient)"
-                                                                  : "no";
+  // What the particles on the chosen level set need: the bricks it may cross (docs/volumes.md
+  // "Fields by brick").
+  const std::string fits = v.isoBytes <= budget                 ? "with the Hessian"
+                           : v.isoBytesWithoutHessian <= budget ? "without the Hessian (differenced from the gradient)"
+                                                                : "no";
   // Only files that say so have an anatomical frame (NIfTI qform/sform, NRRD space, DICOM); the
   // default view follows it (docs/rendering.md "Views").
   const bool oriented = volume.oriented;
@@ -129,7 +131,9 @@ void printVolume(const InfoCli& cli) {
         {"iso", {{"value", v.iso.value}, {"reason", v.iso.reason}, {"from_data", v.iso.fromData}}},
         {"memory",
          {{"fields_bytes", v.fieldBytes}, {"fields_bytes_without_hessian", v.fieldBytesWithoutHessian},
-          {"max_memory_bytes", budget}, {"fits", fits}}}};
+          {"bricks", v.bricks}, {"iso_bricks", v.isoBricks}, {"iso_fields_bytes", v.isoBytes},
+          {"iso_fields_bytes_without_hessian", v.isoBytesWithoutHessian}, {"max_memory_bytes", budget},
+          {"fits", fits}}}};
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -150,8 +154,9 @@ void printVolume(const InfoCli& cli) {
             << "histogram:\n"
             << histogramText(v.histogram, v.iso.value)
             << "iso: " << formatIsovalue(v.iso.value) << " (" << v.iso.reason << ")\n"
-            << "field memory: " << mib(v.fieldBytes) << " with the Hessian, " << mib(v.fieldBytesWithoutHessian)
-            << " without; --max-memory " << mib(budget) << "; fits: " << fits << "\n";
+            << "field memory: " << mib(v.isoBytes) << " with the Hessian, " << mib(v.isoBytesWithoutHessian)
+            << " without, at the iso (" << v.isoBricks << " of " << v.bricks << " bricks; the whole grid "
+            << mib(v.fieldBytes) << "); --max-memory " << mib(budget) << "; fits: " << fits << "\n";
 }
 
 void runInfo(const InfoCli& cli) {

@@ -135,12 +135,15 @@ TEST(VolumeCli, BadVolumeOptionsExitTwoWithOneLine) {
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
-// Issue 19: a scan whose fields exceed --max-memory is refused from its header, before a sample
-// is read. The 1024^3 u16 data file is sparse (2 GiB that take no disk); reading it would need
-// 4 GiB for the float samples, which the address-space limit below forbids, so the run only
-// passes when the check comes first. (Sanitizer builds reserve terabytes of address space: no
-// limit there.)
+// Issue 19: a scan this process could not hold is refused from its header, before a sample is
+// read. The 1024^3 u16 data file is sparse (2 GiB that take no disk); its samples need 4 GiB as
+// floats, more than the address-space limit below allows, so the refusal must come from the
+// header, and a load attempted first would die. (Sanitizer builds reserve terabytes of address
+// space, so they cannot run under such a limit.)
 TEST(VolumeCli, TooLargeScanIsRefusedFromItsHeaderBeforeTheLoad) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "needs an address-space limit, which sanitizer builds cannot run under";
+#endif
   const fs::path dir = tempDir("too_large");
   const fs::path raw = dir / "scan.raw", mhd = dir / "scan.mhd";
   {
@@ -150,22 +153,37 @@ TEST(VolumeCli, TooLargeScanIsRefusedFromItsHeaderBeforeTheLoad) {
   }
   { std::ofstream create(raw); }
   fs::resize_file(raw, uintmax_t(2) << 30);
-#if defined(__SANITIZE_ADDRESS__)
-  const std::string limit;
-#else
-  const std::string limit = "ulimit -v 3000000;";  // KiB: under the 4 GiB a load would take
-#endif
+  const std::string limit = "ulimit -v 3000000;";  // KiB: under the 4 GiB of float samples
   const std::string metrics = (dir / "m.json").string();
   for (const std::string& input :
        {"'" + mhd.string() + "'", "'" + raw.string() + "' --dims 1024,1024,1024 --type u16"}) {
-    const Result r =
-        kinvis("simulate " + input + " --iso 100 --max-memory 3G --steps 2 --metrics '" + metrics + "'", limit);
+    const Result r = kinvis("simulate " + input + " --iso 100 --steps 2 --metrics '" + metrics + "'", limit);
     EXPECT_EQ(r.code, 2) << input << ": " << r.output;
-    EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("(1024x1024x1024) need at least"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("its 1024x1024x1024 samples need 4104 MiB as floats, more than the 2930 MiB of memory"),
+              std::string::npos)
+        << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_FALSE(fs::exists(metrics));
   }
+  fs::remove_all(dir);
+}
+
+// Issue 19: --max-memory bounds the fields near the chosen level sets; when those do not fit,
+// one line says how much they need, and nothing is written.
+TEST(VolumeCli, LevelSetFieldsOverTheBudgetGiveOneLine) {
+  const fs::path dir = tempDir("band_budget");
+  const std::string metrics = (dir / "m.json").string();
+  const Result r = kinvis("simulate 'builtin:sphere-field?n=96' --iso 0.5 --max-memory 2M --steps 2 --metrics '" +
+                          metrics + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.output.rfind("kinvis: --max-memory: the derived fields of builtin:sphere-field?n=96 (96x96x96) near "
+                           "the chosen level sets need ", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("more than the budget of 2 MiB"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(metrics));
+  // The whole grid's fields need 40 MiB with the Hessian; the level set's bricks take 13 MiB.
+  EXPECT_EQ(kinvis("simulate 'builtin:sphere-field?n=96' --iso 0.5 --max-memory 20M --steps 2 --metrics '" +
+                   metrics + "'").code, 0);
   fs::remove_all(dir);
 }
 

@@ -32,7 +32,10 @@ class UserScene {
  public:
   /// `asStored`: the ray caster shows the samples as stored with the grey preset and stops at the
   /// particles' depth (how kinvis drew volumes before the level-set TF and the shared field).
-  explicit UserScene(test::UserVolume& u, bool asStored = false) : user_(u), asStored_(asStored) {
+  /// `fullFields`: every brick of the fields is computed before the domain is made (what kinvis
+  /// did before the fields were computed by brick on first read).
+  explicit UserScene(test::UserVolume& u, bool asStored = false, bool fullFields = false)
+      : user_(u), asStored_(asStored) {
     RawVolumeOptions raw;
     if (u.name == "label-map") {
       raw.dims = u.volume.dims;
@@ -40,8 +43,16 @@ class UserScene {
     }
     volume_ = std::make_shared<ScalarVolume>(loadVolume(u.path, raw));
     const auto [lo, hi] = volume_->valueRange();
-    domain_ = std::make_shared<VolumeDomain>(
-        *volume_, ParticleTransferFunction::narrow({u.iso}, 1e-4 * (hi - lo)), FieldOptions{});
+    const ParticleTransferFunction ptf = ParticleTransferFunction::narrow({u.iso}, 1e-4 * (hi - lo));
+    if (fullFields) {
+      auto fields = std::make_shared<const VolumeFields>(volume_, FieldOptions{});
+      std::vector<uint32_t> all(size_t(fields->brickDims().prod()));
+      for (size_t b = 0; b < all.size(); ++b) all[b] = uint32_t(b);
+      fields->prepare(all);
+      domain_ = std::make_shared<VolumeDomain>(fields, ptf, volume_->bounds(), volume_->source);
+    } else {
+      domain_ = std::make_shared<VolumeDomain>(volume_, ptf, FieldOptions{});
+    }
     SimulationOptions options;
     options.particles = 2500;
     options.seed = 5;
@@ -226,6 +237,25 @@ TEST_F(UserVolumeRenderTest, ParticlesLieOnTheLevelSetThePictureShows) {
       worst = std::max(worst, std::abs(f - u.iso) / std::max(g.norm(), 1e-12f) / fields.voxel());
     }
     EXPECT_LT(worst, 0.05) << u.name;
+  }
+}
+
+// Issue 19: the fields are computed by brick, only where the level sets need them. On volumes small
+// enough for both, that gives the particles and the picture of fields computed everywhere first,
+// bit for bit, for each kind of user volume.
+TEST_F(UserVolumeRenderTest, FieldsByBrickDrawWhatFullFieldsDraw) {
+  for (test::UserVolume& u : volumes_) {
+    UserScene lazy(u), full(u, false, true);
+    const auto a = lazy.instances(ParticleShape::Disc), b = full.instances(ParticleShape::Disc);
+    ASSERT_EQ(a.size(), b.size()) << u.name;
+    const ParticleSet &pa = lazy.simulation().particles(), &pb = full.simulation().particles();
+    ASSERT_EQ(pa.size(), pb.size()) << u.name;
+    size_t different = 0;
+    for (size_t i = 0; i < pa.size(); ++i) different += pa.position(i) != pb.position(i);
+    EXPECT_EQ(different, 0u) << u.name;
+    const Image ia = lazy.render(a, ParticleShape::Disc, 1.0f, 0.5f), ib = full.render(b, ParticleShape::Disc, 1.0f, 0.5f);
+    EXPECT_EQ(ia.rgb, ib.rgb) << u.name;
+    EXPECT_LE(lazy.domain().fields().bricksComputed(), full.domain().fields().bricksComputed()) << u.name;
   }
 }
 

@@ -33,7 +33,6 @@ TEST(VolumeFields, ExactDerivativesOfAQuadraticOnARotatedAnisotropicGrid) {
     FieldOptions opt;
     opt.hessian = hessian;
     const VolumeFields fields(v, opt);
-    EXPECT_EQ(fields.hasHessian(), hessian);
     Rng rng(3);
     for (int s = 0; s < 50; ++s) {
       // Interior points (kernel support stays off the clamped border).
@@ -54,20 +53,8 @@ TEST(VolumeFields, ExactDerivativesOfAQuadraticOnARotatedAnisotropicGrid) {
       const double ex[6] = {0.6, 0.4, 0.0, -0.4, -0.1, 1.0};
       for (int c = 0; c < 6; ++c) EXPECT_NEAR(h[c], ex[c], 5e-3) << c;
     }
+    EXPECT_EQ(fields.hasHessian(), hessian);  // decided by the first brick computed
   }
-}
-
-TEST(VolumeFields, MemoryBudgetIsEnforced) {
-  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:sphere-field?n=32"));
-  FieldOptions opt;
-  opt.maxMemoryBytes = 1 << 16;
-  EXPECT_THROW(VolumeFields(v, opt), InputError);
-  // A budget with room for value + gradient but not the Hessian drops the Hessian.
-  opt.maxMemoryBytes = VolumeFields::bytesNeeded(v.voxelCount(), v.dims, false) + 1;
-  const VolumeFields fields(v, opt);
-  EXPECT_FALSE(fields.hasHessian());
-  opt.scale = -1;
-  EXPECT_THROW(VolumeFields(v, opt), InputError);
 }
 
 TEST(VolumeFields, ParsesMemorySizes) {

@@ -70,7 +70,7 @@ LoadedInput makeVolumeInput(std::shared_ptr<const ScalarVolume> shared, const Le
                                  : levels.allLevelSets ? ParticleTransferFunction::everywhere(*shared)
                                  : byDefault           ? levels.defaultPtf(*shared)
                                                  : makeParticleTf(*shared, levels.isovalues, levels.ptfFile);
-  in.domain = std::make_shared<VolumeDomain>(*shared, std::move(ptf), fields, levels.ownedBox);
+  in.domain = std::make_shared<VolumeDomain>(shared, std::move(ptf), fields, levels.ownedBox);
   in.volume = std::move(shared);
   return in;
 }
@@ -96,12 +96,9 @@ LoadedInput loadInput(const InputOptions& options) {
     in.builtin = isBuiltinSpec(options.input);
     return in;
   }
-  // From the header, before the samples are read: a scan whose fields cannot fit is refused at once.
-  FieldOptions fields;
-  fields.scale = options.levels.scale;
-  fields.maxMemoryBytes = options.levels.maxMemoryBytes;
-  if (const auto dims = volumeDimsFromHeader(options.input, options.raw))
-    checkFieldsFitBudget(options.input, *dims, fields);
+  // From the header, before the samples are read: a scan this machine cannot hold is refused at
+  // once. Whether the fields near its level sets fit --max-memory is known once the samples are.
+  if (const auto dims = volumeDimsFromHeader(options.input, options.raw)) checkVolumeFitsMemory(options.input, *dims);
   return makeVolumeInput(std::make_shared<const ScalarVolume>(loadVolume(options.input, options.raw)),
                          options.levels, options.input);
 }

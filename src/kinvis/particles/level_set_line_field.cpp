@@ -67,7 +67,7 @@ GridLineField::GridLineField(const VolumeFields& fields, float flat) {
     const Vec3f q = (step_ * Vec3f(float(i), float(j), float(k))).cwiseMin((d - Vec3i::Ones()).cast<float>());
     float f, h[6];
     Vec3f g;
-    fields.sample(fields.worldFromIndex(q), f, g, h);
+    fields.peekSample(fields.worldFromIndex(q), f, g, h);  // sparse nodes: bricks are not kept for them
     const LevelSetFrame fr = levelSetFrame(g, h, flat);
     const Vec3f d1 = fr.dir1, d2 = fr.normal.cross(fr.dir1);
     const float c = fr.anisotropy;

@@ -64,10 +64,14 @@ std::optional<Box3> checkedOwned(std::optional<Box3> owned, const Box3& bounds, 
 
 VolumeDomain::VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf,
                            const FieldOptions& fieldOptions, std::optional<Box3> owned)
+    : VolumeDomain(std::make_shared<const ScalarVolume>(volume), std::move(ptf), fieldOptions, std::move(owned)) {}
+
+VolumeDomain::VolumeDomain(std::shared_ptr<const ScalarVolume> volume, ParticleTransferFunction ptf,
+                           const FieldOptions& fieldOptions, std::optional<Box3> owned)
     : fields_(std::make_shared<const VolumeFields>(volume, fieldOptions)),
-      source_(volume.source),
+      source_(volume->source),
       ptf_(std::move(ptf)),
-      bounds_(volume.bounds()),
+      bounds_(volume->bounds()),
       owned_(checkedOwned(std::move(owned), bounds_, source_)) {
   buildSpawnDistribution();
 }
@@ -106,6 +110,14 @@ void VolumeDomain::buildSpawnDistribution() {
   const auto slo = supportLo, shi = supportHi;
   const double cellVolume = fields.cellVolume();
 
+  // Only bricks whose values can meet the PTF's support hold spawn cells: those are computed here
+  // (where the budget is checked), and no other brick is read.
+  const std::vector<uint32_t> reachable = fields.bricksMeeting(slo, shi);
+  fields.prepare(reachable);
+  std::vector<char> inBand(size_t(fields.brickDims().prod()), 0);
+  for (uint32_t b : reachable) inBand[b] = 1;
+  const int bricksX = fields.brickDims().x();
+
   // Coarea weights: a cell with corner values in [lo, hi] holds on average
   // (integral of |grad f| over the cell) / (hi - lo) of level-set area per unit of scalar.
   std::vector<std::vector<uint32_t>> cells(nz - 1);
@@ -114,31 +126,35 @@ void VolumeDomain::buildSpawnDistribution() {
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < nz - 1; ++k)
     for (int j = 0; j < ny - 1; ++j)
-      for (int i = 0; i < nx - 1; ++i) {
-        float lo = std::numeric_limits<float>::infinity(), hi = -lo, gsum = 0;
-        for (int c = 0; c < 8; ++c) {
-          const int ii = i + (c & 1), jj = j + ((c >> 1) & 1), kk = k + (c >> 2);
-          const float f = fields.valueAt(ii, jj, kk);
-          lo = std::min(lo, f), hi = std::max(hi, f);
-          gsum += fields.gradientAt(ii, jj, kk).norm();
-        }
-        if (!(hi > lo) || hi < slo || lo > shi) continue;
-        // Only the part of the cell in the owned box is this domain's.
-        const double share = owned_ ? ownedShare(i, j, k) : 1.0;
-        if (!(share > 0)) continue;
-        const double areaPerScalar = share * gsum / 8.0 * cellVolume / (double(hi) - double(lo));
-        double w = 0;
-        for (size_t b = 0; b < nb; ++b) {
-          const auto& band = ptf_.bands()[b];
-          const double a = std::max<double>(lo, band.first), e = std::min<double>(hi, band.second);
-          if (!(e > a)) continue;
-          const double wb = ptf_.integral(a, e) * areaPerScalar;
-          bandSums[k][b] += wb;
-          w += wb;
-        }
-        if (w > 0) {
-          cells[k].push_back(uint32_t((size_t(k) * ny + j) * nx + i));
-          weights[k].push_back(w);
+      for (int bi = 0; bi < bricksX; ++bi) {
+        if (!inBand[fields.brickOfCell(bi * VolumeFields::kBrickCells, j, k)]) continue;
+        const int iEnd = std::min(nx - 1, (bi + 1) * VolumeFields::kBrickCells);
+        for (int i = bi * VolumeFields::kBrickCells; i < iEnd; ++i) {
+          float lo = std::numeric_limits<float>::infinity(), hi = -lo, gsum = 0, f[8];
+          Vec3f g[8];
+          fields.cellCorners(i, j, k, f, g);
+          for (int c = 0; c < 8; ++c) {
+            lo = std::min(lo, f[c]), hi = std::max(hi, f[c]);
+            gsum += g[c].norm();
+          }
+          if (!(hi > lo) || hi < slo || lo > shi) continue;
+          // Only the part of the cell in the owned box is this domain's.
+          const double share = owned_ ? ownedShare(i, j, k) : 1.0;
+          if (!(share > 0)) continue;
+          const double areaPerScalar = share * gsum / 8.0 * cellVolume / (double(hi) - double(lo));
+          double w = 0;
+          for (size_t b = 0; b < nb; ++b) {
+            const auto& band = ptf_.bands()[b];
+            const double a = std::max<double>(lo, band.first), e = std::min<double>(hi, band.second);
+            if (!(e > a)) continue;
+            const double wb = ptf_.integral(a, e) * areaPerScalar;
+            bandSums[k][b] += wb;
+            w += wb;
+          }
+          if (w > 0) {
+            cells[k].push_back(uint32_t((size_t(k) * ny + j) * nx + i));
+            weights[k].push_back(w);
+          }
         }
       }
   double total = 0;
@@ -237,11 +253,9 @@ std::vector<SpawnSite> VolumeDomain::spawnSites(size_t count, uint64_t seed) con
                                 spawnCells_.size() - 1);
       const size_t lin = spawnCells_[c];
       const int i = int(lin % nx), j = int((lin / nx) % size_t(d.y())), k = int(lin / nxy);
-      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-      for (int q = 0; q < 8; ++q) {
-        const float f = fields_->valueAt(i + (q & 1), j + ((q >> 1) & 1), k + (q >> 2));
-        lo = std::min(lo, f), hi = std::max(hi, f);
-      }
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo, f[8];
+      fields_->cellCorners(i, j, k, f);
+      for (int q = 0; q < 8; ++q) lo = std::min(lo, f[q]), hi = std::max(hi, f[q]);
       const float iso = float(ptf_.sampleIn(lo, hi, rng.uniformDouble()));
       Vec3f p = fields_->worldFromIndex(Vec3f(float(i) + rng.uniform(), float(j) + rng.uniform(), float(k) + rng.uniform()));
       if (!project(p, iso, 12, tol)) continue;

@@ -24,12 +24,15 @@ namespace kinvis {
 /// The Domain of a scalar volume and a particle transfer function.
 class VolumeDomain : public Domain {
  public:
-  /// Precomputes the derived fields and the spawn distribution. `owned` (world units) is the box
+  /// Computes the derived fields near the PTF's level sets and the spawn distribution. `owned` (world units) is the box
   /// particles are born and move in; nullopt = the whole grid. Throws InputError for an invalid
   /// volume, a budget the fields do not fit, an owned box that misses the grid, or a PTF that
   /// selects no level set in the owned part of the volume.
   VolumeDomain(const ScalarVolume& volume, ParticleTransferFunction ptf, const FieldOptions& fieldOptions = {},
                std::optional<Box3> owned = std::nullopt);
+  /// The same, sharing the volume (the fields read its samples when they compute a brick).
+  VolumeDomain(std::shared_ptr<const ScalarVolume> volume, ParticleTransferFunction ptf,
+               const FieldOptions& fieldOptions = {}, std::optional<Box3> owned = std::nullopt);
   /// Reuses already computed fields (no gradient, Hessian or curvature work): only the spawn
   /// distribution of `ptf` is computed. `bounds` is the volume's world box, `owned` as above;
   /// `source` names the volume in messages. Throws InputError for a PTF that selects no level set.

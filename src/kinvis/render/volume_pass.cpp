@@ -257,18 +257,46 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   lo_ = lo, hi_ = hi > lo ? hi : lo + 1;
   const Vec3i d = volume.dims;
   std::vector<uint16_t> texels(volume.voxelCount());
+  std::vector<uint8_t> normals(4 * volume.voxelCount());
   const float s = 65535.0f / (hi_ - lo_);
-  // The value the TF classifies: the reconstructed field the particles live on when it is given
-  // (docs/volumes.md "One field"), else the samples as stored.
-  const Vec3i d0 = volume.dims;
+  const auto texel = [&](float v) { return uint16_t(std::clamp((v - lo_) * s + 0.5f, 0.0f, 65535.0f)); };
+  // Unit world-frame gradient per voxel, so shading costs one fetch.
+  const auto normal = [&](const Vec3f& gw, uint8_t* o) {
+    const float len = gw.norm();
+    const Vec3f n = len > 0 ? Vec3f(gw / len) : Vec3f::Zero();
+    for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255));
+    o[3] = 255;
+  };
+  if (fields) {
+    // The value the TF classifies and the shading normal: the reconstructed field the particles
+    // live on (docs/volumes.md "One field"), read once over the whole grid and not kept.
+    fields->sweep([&](const Vec3i& from, const Vec3i& to, const float* fg) {
+      for (int k = from.z(); k < to.z(); ++k)
+        for (int j = from.y(); j < to.y(); ++j)
+          for (int i = from.x(); i < to.x(); ++i, fg += 4) {
+            const size_t at = volume.linear(i, j, k);
+            texels[at] = texel(fg[0]);
+            normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
+          }
+    });
+  } else {
+    // The samples as stored, and central differences of them.
+    const Vec3i d0 = volume.dims;
+    const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < d0.z(); ++k)
-    for (int j = 0; j < d0.y(); ++j)
-      for (int i = 0; i < d0.x(); ++i) {
-        const size_t at = volume.linear(i, j, k);
-        const float v = fields ? fields->valueAt(i, j, k) : volume.values[at];
-        texels[at] = uint16_t(std::clamp((v - lo_) * s + 0.5f, 0.0f, 65535.0f));
-      }
+    for (int k = 0; k < d0.z(); ++k)
+      for (int j = 0; j < d0.y(); ++j)
+        for (int i = 0; i < d0.x(); ++i) {
+          const auto at = [&](int x, int y, int z) {
+            return volume.at(std::clamp(x, 0, d0.x() - 1), std::clamp(y, 0, d0.y() - 1), std::clamp(z, 0, d0.z() - 1));
+          };
+          const size_t n = volume.linear(i, j, k);
+          texels[n] = texel(volume.values[n]);
+          normal(M * Vec3f(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
+                           at(i, j, k + 1) - at(i, j, k - 1)),
+                 &normals[4 * n]);
+        }
+  }
   glCreateTextures(GL_TEXTURE_3D, 1, &volume_);
   glTextureStorage3D(volume_, 1, GL_R16, d.x(), d.y(), d.z());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -315,28 +343,7 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   m.topLeftCorner<3, 3>() = invDims.asDiagonal() * indexFromWorld;
   m.topRightCorner<3, 1>() = -(invDims.asDiagonal() * indexFromWorld * volume.origin) + 0.5 * invDims;
   texFromWorld_ = m.cast<float>();
-  // Unit world-frame gradient per voxel, so shading costs one fetch: the Gaussian-derivative
-  // gradient of the fields when given (smooth on 8-bit data and label maps), else central
-  // differences of the samples.
   {
-    const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
-    std::vector<uint8_t> normals(4 * volume.voxelCount());
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < d.z(); ++k)
-      for (int j = 0; j < d.y(); ++j)
-        for (int i = 0; i < d.x(); ++i) {
-          const auto at = [&](int x, int y, int z) {
-            return volume.at(std::clamp(x, 0, d.x() - 1), std::clamp(y, 0, d.y() - 1), std::clamp(z, 0, d.z() - 1));
-          };
-          const Vec3f gw = fields ? fields->gradientAt(i, j, k)
-                                  : Vec3f(M * Vec3f(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
-                                                    at(i, j, k + 1) - at(i, j, k - 1)));
-          const float len = gw.norm();
-          const Vec3f n = len > 0 ? Vec3f(gw / len) : Vec3f::Zero();
-          uint8_t* o = &normals[4 * volume.linear(i, j, k)];
-          for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255));
-          o[3] = 255;
-        }
     glCreateTextures(GL_TEXTURE_3D, 1, &normals_);
     glTextureStorage3D(normals_, 1, GL_RGBA8, d.x(), d.y(), d.z());
     glTextureSubImage3D(normals_, 0, 0, 0, 0, d.x(), d.y(), d.z(), GL_RGBA, GL_UNSIGNED_BYTE, normals.data());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "kinvis/volume/scalar_volume.hpp"
 
@@ -23,28 +24,65 @@ struct Shell {
 
 int latticeStride(const Vec3i& d);
 
-// How many grid samples of the reconstructed field lie in a value range (a fine histogram).
+// How many grid samples of the reconstructed field lie in a value range (a fine histogram of a
+// lattice of samples). Only bricks whose value bound meets a range are read, each once: the
+// others hold no sample in it. Bricks not computed yet are evaluated sample by sample on a sparse
+// lattice (nothing kept), computed and kept on the full one.
 class ValueCounts {
  public:
-  ValueCounts(const VolumeFields& fields, double lo, double hi) : lo_(lo), width_((hi > lo ? hi - lo : 1.0) / kBins) {
-    const Vec3i d = fields.dims();
-    const int stride = latticeStride(d);
-    const double weight = double(stride) * stride * stride;
-    std::vector<double> bins(kBins, 0.0);
-    for (int k = 0; k < d.z(); k += stride)
-      for (int j = 0; j < d.y(); j += stride)
-        for (int i = 0; i < d.x(); i += stride) bins[bin(fields.valueAt(i, j, k))] += weight;
-    below_.assign(kBins + 1, 0.0);
-    for (int b = 0; b < kBins; ++b) below_[b + 1] = below_[b] + bins[b];
-  }
+  ValueCounts(const VolumeFields& fields, double lo, double hi)
+      : fields_(fields), lo_(lo), width_((hi > lo ? hi - lo : 1.0) / kBins), stride_(latticeStride(fields.dims())),
+        lattice_(size_t(fields.brickDims().prod())), read_(lattice_.size(), 0) {}
   /// Samples with a value in [a, b] (whole bins).
-  double count(double a, double b) const { return below_[bin(b) + 1] - below_[bin(a)]; }
+  double count(double a, double b) const {
+    const int ba = bin(a), bb = bin(b);
+    // The bins' value range, a bin wider each side against rounding.
+    const double from = ba <= 1 ? -std::numeric_limits<double>::infinity() : lo_ + (ba - 1) * width_;
+    const double to = bb >= kBins - 2 ? std::numeric_limits<double>::infinity() : lo_ + (bb + 2) * width_;
+    const std::vector<uint32_t> bricks = fields_.bricksMeeting(from, to);
+    std::vector<uint32_t> unread;
+    for (uint32_t b : bricks)
+      if (!read_[b]) unread.push_back(b);
+#pragma omp parallel for schedule(dynamic, 4)
+    for (size_t n = 0; n < unread.size(); ++n) readBrick(unread[n]);
+    for (uint32_t b : unread) read_[b] = 1;
+    size_t inside = 0;
+    for (uint32_t b : bricks)
+      for (float v : lattice_[b]) {
+        const int k = bin(v);
+        inside += k >= ba && k <= bb;
+      }
+    return double(inside) * stride_ * stride_ * stride_;
+  }
 
  private:
   static constexpr int kBins = 8192;
   int bin(double v) const { return std::clamp(int((v - lo_) / width_), 0, kBins - 1); }
+  /// The lattice samples read from brick b (a sample belongs to the brick it is read from).
+  void readBrick(uint32_t b) const {
+    const Vec3i& bd = fields_.brickDims();
+    const Vec3i d = fields_.dims();
+    const int bi = int(b % uint32_t(bd.x())), bj = int((b / uint32_t(bd.x())) % uint32_t(bd.y())),
+              bk = int(b / uint32_t(bd.x() * bd.y()));
+    const auto range = [&](int brick, int a) {
+      const int first = brick * VolumeFields::kBrickCells;
+      const int last = brick == bd[a] - 1 ? d[a] : first + VolumeFields::kBrickCells;  // one past
+      return std::make_pair((first + stride_ - 1) / stride_ * stride_, last);
+    };
+    const auto [i0, i1] = range(bi, 0);
+    const auto [j0, j1] = range(bj, 1);
+    const auto [k0, k1] = range(bk, 2);
+    std::vector<float>& out = lattice_[b];
+    for (int k = k0; k < k1; k += stride_)
+      for (int j = j0; j < j1; j += stride_)
+        for (int i = i0; i < i1; i += stride_)
+          out.push_back(stride_ == 1 ? fields_.valueAt(i, j, k) : fields_.peekValue(i, j, k));
+  }
+  const VolumeFields& fields_;
   double lo_, width_;
-  std::vector<double> below_;
+  int stride_;
+  mutable std::vector<std::vector<float>> lattice_;
+  mutable std::vector<char> read_;
 };
 
 int latticeStride(const Vec3i& d) {
@@ -59,14 +97,19 @@ LevelSetCrossing levelSetCrossing(const VolumeFields& fields, double iso) {
   const Vec3i d = fields.dims();
   const int stride = latticeStride(d);
   std::vector<float> magnitudes;
+  // A crossing lies in a brick whose value bound holds the isovalue; no other brick is read.
+  std::vector<char> holds(size_t(fields.brickDims().prod()), 0);
+  for (uint32_t b : fields.bricksMeeting(iso, iso)) holds[b] = 1;
   for (int k = 0; k + 1 < d.z(); k += stride)
     for (int j = 0; j + 1 < d.y(); j += stride)
       for (int i = 0; i + 1 < d.x(); i += stride) {
-        const double f = fields.valueAt(i, j, k) - iso;
-        const bool crosses = f * (fields.valueAt(i + 1, j, k) - iso) <= 0 ||
-                             f * (fields.valueAt(i, j + 1, k) - iso) <= 0 ||
-                             f * (fields.valueAt(i, j, k + 1) - iso) <= 0;
-        if (crosses) magnitudes.push_back(fields.gradientAt(i, j, k).norm());
+        if (!holds[fields.brickOfCell(i, j, k)]) continue;
+        float v[8];
+        Vec3f g[8];
+        fields.cellCorners(i, j, k, v, g);
+        const double f = v[0] - iso;
+        const bool crosses = f * (v[1] - iso) <= 0 || f * (v[2] - iso) <= 0 || f * (v[4] - iso) <= 0;
+        if (crosses) magnitudes.push_back(g[0].norm());
       }
   LevelSetCrossing out;
   out.voxels = magnitudes.size() * size_t(stride) * size_t(stride) * size_t(stride);

@@ -1,64 +1,41 @@
 #include "kinvis/volume/volume_fields.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "kinvis/core/error.hpp"
 
 namespace kinvis {
 namespace {
 
-constexpr int kChunk = 8;  // z slices per parallel work item
-
-/// Sampled Gaussian derivative kernels of order 0, 1, 2 on taps -r..r, normalised so that they are
-/// exact on polynomials up to degree 2 (correlation: out[x] = sum_i k[i] in[x + i]).
-struct Kernels {
-  int r = 1;
-  std::vector<float> k0, k1, k2;  // index i + r
-};
+constexpr int kB = VolumeFields::kBrickCells;
+constexpr int kS = VolumeFields::kBrickSamples;
 
 /// Taps each side of the kernels at sigma (voxels).
 int kernelRadius(double sigma) { return std::max(1, int(std::ceil(3.0 * std::max(sigma, 0.5)))); }
 
-Kernels makeKernels(double sigma) {
-  Kernels k;
-  sigma = std::max(sigma, 0.5);
-  k.r = kernelRadius(sigma);
-  const int n = 2 * k.r + 1;
-  std::vector<double> e(n), g1(n), g2(n);
-  double s0 = 0, s2 = 0;
-  for (int i = -k.r; i <= k.r; ++i) {
-    e[i + k.r] = std::exp(-0.5 * i * i / (sigma * sigma));
-    s0 += e[i + k.r];
-    s2 += double(i) * i * e[i + k.r];
-  }
-  const double c = s2 / s0;  // makes the second-derivative kernel sum to zero
-  double m1 = 0, m2 = 0;
-  for (int i = -k.r; i <= k.r; ++i) {
-    g1[i + k.r] = i * e[i + k.r];
-    g2[i + k.r] = (double(i) * i - c) * e[i + k.r];
-    m1 += double(i) * g1[i + k.r];
-    m2 += double(i) * i * g2[i + k.r];
-  }
-  for (int i = 0; i < n; ++i) {
-    k.k0.push_back(float(e[i] / s0));
-    k.k1.push_back(float(g1[i] / m1));
-    k.k2.push_back(float(2.0 * g2[i] / m2));
-  }
-  return k;
+std::string mib(size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; }
+
+std::string dimsText(const Vec3i& d) {
+  return std::to_string(d.x()) + "x" + std::to_string(d.y()) + "x" + std::to_string(d.z());
 }
 
-size_t chunkBytes(const Vec3i& dims, int rz) {
-  const size_t slice = size_t(dims.x()) * size_t(dims.y());
-  const size_t m = size_t(kChunk + 2 * rz);
-  return (6 * m + 3 + 10) * slice * sizeof(float) + size_t(dims.x() + 64) * sizeof(float);
-}
+/// Bricks along an axis of n samples (n - 1 cells).
+int bricksAlong(int n) { return std::max(1, (n - 1 + kB - 1) / kB); }
 
 }  // namespace
+
+/// Per-thread buffers of computeBox.
+struct VolumeFields::Scratch {
+  std::vector<float> row, ax, bufs, acc;
+};
 
 int fieldMarginSamples(double scale) {
   // sigma along the finest axis is `scale` voxels, coarser axes have fewer; label maps >= 1.
@@ -84,23 +61,36 @@ size_t parseByteSize(const std::string& text, const std::string& parameter) {
 }
 
 size_t VolumeFields::bytesNeeded(size_t voxels, const Vec3i& dims, bool hessian) {
-  // Worst case kernel radius for scale <= 1 is 3; the chunk buffers are small next to the fields.
-  const size_t threads = size_t(std::max(1, omp_get_max_threads()));
-  return voxels * (hessian ? 40 : 16) + threads * chunkBytes(dims, 3);
+  // Every brick of the grid, with its one sample of overlap, and the tables.
+  const size_t bricks = size_t(bricksAlong(dims.x())) * size_t(bricksAlong(dims.y())) * size_t(bricksAlong(dims.z()));
+  const size_t perBrick = size_t(hessian ? 10 : 4) * kS * kS * kS * sizeof(float);
+  (void)voxels;
+  return bricks * perBrick + bricks * 32;
 }
 
-void checkFieldsFitBudget(const std::string& source, const Vec3i& dims, const FieldOptions& options) {
+void checkVolumeFitsMemory(const std::string& source, const Vec3i& dims) {
   const size_t voxels = size_t(dims.x()) * size_t(dims.y()) * size_t(dims.z());
-  const size_t withoutH = VolumeFields::bytesNeeded(voxels, dims, false);
-  const auto mib = [](size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
-  if (withoutH > options.maxMemoryBytes)
-    throw ParameterError("max_memory", "",
-                         "the derived fields of " + source + " (" + std::to_string(dims.x()) + "x" +
-                         std::to_string(dims.y()) + "x" + std::to_string(dims.z()) + ") need at least " +
-                         mib(withoutH) + ", more than the budget of " + mib(options.maxMemoryBytes));
+  const size_t bricks = size_t(bricksAlong(dims.x())) * size_t(bricksAlong(dims.y())) * size_t(bricksAlong(dims.z()));
+  const size_t need = voxels * sizeof(float) + bricks * 32;
+  // What this process may have: the machine's memory, or less under an address-space limit.
+  size_t limit = std::numeric_limits<size_t>::max();
+  const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && pageSize > 0) limit = size_t(pages) * size_t(pageSize);
+  struct rlimit space {};
+  if (getrlimit(RLIMIT_AS, &space) == 0 && space.rlim_cur != RLIM_INFINITY) limit = std::min(limit, size_t(space.rlim_cur));
+  if (need > limit)
+    throw InputError(source, "", "its " + dimsText(dims) + " samples need " + mib(need) +
+                                     " as floats, more than the " + mib(limit) +
+                                     " of memory this process may have (the machine's, or ulimit -v)");
 }
 
-VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& options) {
+VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& options)
+    : VolumeFields(std::make_shared<const ScalarVolume>(volume), options) {}
+
+VolumeFields::VolumeFields(std::shared_ptr<const ScalarVolume> shared, const FieldOptions& options)
+    : volume_(std::move(shared)), options_(options) {
+  KINVIS_CHECK(volume_ != nullptr, "fields need a volume");
+  const ScalarVolume& volume = *volume_;
   volume.validate();
   if (!(options.scale > 0) || !std::isfinite(options.scale))
     throw ParameterError("scale", "", "expected a positive derivative scale (voxels)");
@@ -109,118 +99,350 @@ VolumeFields::VolumeFields(const ScalarVolume& volume, const FieldOptions& optio
   const Mat3d w = volume.direction * volume.spacing.asDiagonal();
   worldFromIndex_ = w.cast<float>();
   indexFromWorld_ = w.inverse().cast<float>();
+  // Index derivatives -> world: grad_w = M grad_i, H_w = M H_i M^T with M = D S^-1.
+  worldFromIndexGradient_ = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
   voxel_ = float(volume.minSpacing());
   cellVolume_ = volume.spacing.prod();
   sigma_ = (options.scale * volume.minSpacing()) * volume.spacing.cwiseInverse();
   if (options.smoothLabelMaps && volume.looksLikeLabelMap()) sigma_ = sigma_.cwiseMax(1.0);
 
-  checkFieldsFitBudget(volume.source, dims_, options);
-  const size_t withH = bytesNeeded(volume.voxelCount(), dims_, true);
-  precompute(volume, options.hessian && withH <= options.maxMemoryBytes);
+  // Sampled Gaussian derivative kernels of order 0, 1, 2 on taps -r..r, normalised so that they
+  // are exact on polynomials up to degree 2 (correlation: out[x] = sum_i k[i] in[x + i]).
+  for (int a = 0; a < 3; ++a) {
+    Kernel& k = kernels_[a];
+    const double sigma = std::max(sigma_[a], 0.5);
+    k.r = kernelRadius(sigma);
+    const int n = 2 * k.r + 1;
+    std::vector<double> e(n), g1(n), g2(n);
+    double s0 = 0, s2 = 0;
+    for (int i = -k.r; i <= k.r; ++i) {
+      e[i + k.r] = std::exp(-0.5 * i * i / (sigma * sigma));
+      s0 += e[i + k.r];
+      s2 += double(i) * i * e[i + k.r];
+    }
+    const double c = s2 / s0;  // makes the second-derivative kernel sum to zero
+    double m1 = 0, m2 = 0;
+    for (int i = -k.r; i <= k.r; ++i) {
+      g1[i + k.r] = i * e[i + k.r];
+      g2[i + k.r] = (double(i) * i - c) * e[i + k.r];
+      m1 += double(i) * g1[i + k.r];
+      m2 += double(i) * i * g2[i + k.r];
+    }
+    for (int i = 0; i < n; ++i) {
+      k.k0.push_back(float(e[i] / s0));
+      k.k1.push_back(float(g1[i] / m1));
+      k.k2.push_back(float(2.0 * g2[i] / m2));
+    }
+  }
+
+  for (int a = 0; a < 3; ++a) brickDims_[a] = bricksAlong(dims_[a]);
+  const size_t bricks = size_t(brickDims_.prod());
+  bricks_.reset(new std::atomic<const float*>[bricks]);
+  for (size_t b = 0; b < bricks; ++b) bricks_[b].store(nullptr, std::memory_order_relaxed);
+  brickOnce_.reset(new std::once_flag[bricks]);
+  storage_.resize(bricks);
+  boundBricks();
 }
 
-void VolumeFields::precompute(const ScalarVolume& volume, bool storeHessian) {
-  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
-  const size_t slice = size_t(nx) * size_t(ny), voxels = volume.voxelCount();
-  const Kernels kx = makeKernels(sigma_.x()), ky = makeKernels(sigma_.y()), kz = makeKernels(sigma_.z());
-  fg_.assign(4 * voxels, 0.f);
-  if (storeHessian) hess_.assign(6 * voxels, 0.f);
-  // Index derivatives -> world: grad_w = M grad_i, H_w = M H_i M^T with M = D S^-1.
-  const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
-  const float* src = volume.values.data();
-  const int chunks = (nz + kChunk - 1) / kChunk;
+size_t VolumeFields::tableBytes() const {
+  const size_t bricks = size_t(brickDims_.prod());
+  return bricks * (sizeof(std::atomic<const float*>) + sizeof(std::once_flag) + sizeof(std::unique_ptr<float[]>) +
+                   2 * sizeof(float));
+}
 
-#pragma omp parallel
-  {
-    const int m = kChunk + 2 * kz.r;
-    std::vector<float> bufs(6 * size_t(m) * slice), ax(3 * slice), row(size_t(nx + 2 * kx.r));
-    std::vector<float> acc(10 * slice);
-#pragma omp for schedule(dynamic, 1)
-    for (int chunk = 0; chunk < chunks; ++chunk) {
-      const int z0 = chunk * kChunk, z1 = std::min(nz, z0 + kChunk);
-      const int zlo = z0 - kz.r, zhi = z1 + kz.r;
-      // xy passes of every slice the chunk's z taps read.
-      for (int zz = zlo; zz < zhi; ++zz) {
-        const float* s = src + size_t(std::clamp(zz, 0, nz - 1)) * slice;
-        for (int y = 0; y < ny; ++y) {
-          for (int x = -kx.r; x < nx + kx.r; ++x) row[x + kx.r] = s[size_t(y) * nx + std::clamp(x, 0, nx - 1)];
-          float* a0 = &ax[size_t(y) * nx];
-          float* a1 = a0 + slice;
-          float* a2 = a1 + slice;
-          for (int x = 0; x < nx; ++x) {
-            float v0 = 0, v1 = 0, v2 = 0;
-            for (int i = 0; i <= 2 * kx.r; ++i) {
-              const float v = row[x + i];
-              v0 += kx.k0[i] * v, v1 += kx.k1[i] * v, v2 += kx.k2[i] * v;
-            }
-            a0[x] = v0, a1[x] = v1, a2[x] = v2;
-          }
-        }
-        // b00, b01, b02 from a0; b10, b11 from a1; b20 from a2 (first index x order, second y).
-        float* b[6];
-        for (int c = 0; c < 6; ++c) b[c] = &bufs[(size_t(c) * m + size_t(zz - zlo)) * slice];
-        std::fill(b[0], b[0] + slice, 0.f);
-        for (int c = 1; c < 6; ++c) std::fill(b[c], b[c] + slice, 0.f);
-        for (int y = 0; y < ny; ++y) {
-          for (int j = 0; j <= 2 * ky.r; ++j) {
-            const size_t off = size_t(std::clamp(y + j - ky.r, 0, ny - 1)) * nx;
-            const float w0 = ky.k0[j], w1 = ky.k1[j], w2 = ky.k2[j];
-            const float *a0 = &ax[off], *a1 = a0 + slice, *a2 = a1 + slice;
-            float *o00 = b[0] + size_t(y) * nx, *o01 = b[1] + size_t(y) * nx, *o02 = b[2] + size_t(y) * nx;
-            float *o10 = b[3] + size_t(y) * nx, *o11 = b[4] + size_t(y) * nx, *o20 = b[5] + size_t(y) * nx;
-            for (int x = 0; x < nx; ++x) {
-              o00[x] += w0 * a0[x], o01[x] += w1 * a0[x], o02[x] += w2 * a0[x];
-              o10[x] += w0 * a1[x], o11[x] += w1 * a1[x], o20[x] += w0 * a2[x];
-            }
-          }
-        }
+void VolumeFields::boundBricks() {
+  // The smoothing kernel is non-negative and sums to one, so a smoothed value, and every trilinear
+  // blend of them, lies between the smallest and largest sample within the kernel's reach: the
+  // brick's samples widened by the radius along each axis. Separable: rows, then columns, then
+  // slices of bricks.
+  const ScalarVolume& v = *volume_;
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  const int bx = brickDims_.x(), by = brickDims_.y(), bz = brickDims_.z();
+  const int rx = kernels_[0].r, ry = kernels_[1].r, rz = kernels_[2].r;
+  const auto span = [](int brick, int r, int n) {
+    return std::make_pair(std::max(0, brick * kB - r), std::min(n - 1, brick * kB + kB + r));
+  };
+  // x: per (y, z) row and brick column.
+  std::vector<float> lo1(size_t(bx) * ny * nz), hi1(lo1.size());
+#pragma omp parallel for schedule(static)
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const float* row = &v.values[v.linear(0, y, z)];
+      for (int b = 0; b < bx; ++b) {
+        const auto [a, e] = span(b, rx, nx);
+        float lo = row[a], hi = row[a];
+        for (int x = a + 1; x <= e; ++x) lo = std::min(lo, row[x]), hi = std::max(hi, row[x]);
+        const size_t o = (size_t(z) * ny + y) * bx + b;
+        lo1[o] = lo, hi1[o] = hi;
       }
-      // z pass and conversion to the world frame.
-      for (int z = z0; z < z1; ++z) {
-        std::fill(acc.begin(), acc.end(), 0.f);
-        float* A[10];
-        for (int c = 0; c < 10; ++c) A[c] = &acc[size_t(c) * slice];
-        for (int t = 0; t <= 2 * kz.r; ++t) {
-          const size_t zl = size_t(z + t - kz.r - zlo);
-          const float w0 = kz.k0[t], w1 = kz.k1[t], w2 = kz.k2[t];
-          const float* b00 = &bufs[(0 * size_t(m) + zl) * slice];
-          const float* b01 = &bufs[(1 * size_t(m) + zl) * slice];
-          const float* b02 = &bufs[(2 * size_t(m) + zl) * slice];
-          const float* b10 = &bufs[(3 * size_t(m) + zl) * slice];
-          const float* b11 = &bufs[(4 * size_t(m) + zl) * slice];
-          const float* b20 = &bufs[(5 * size_t(m) + zl) * slice];
-          // A: f, fx, fy, fz, fxx, fxy, fxz, fyy, fyz, fzz (index units)
-          for (size_t n = 0; n < slice; ++n) {
-            A[0][n] += w0 * b00[n], A[3][n] += w1 * b00[n], A[9][n] += w2 * b00[n];
-            A[2][n] += w0 * b01[n], A[8][n] += w1 * b01[n], A[7][n] += w0 * b02[n];
-            A[1][n] += w0 * b10[n], A[6][n] += w1 * b10[n], A[5][n] += w0 * b11[n];
-            A[4][n] += w0 * b20[n];
-          }
+    }
+  // y: per z slice, brick column and brick row.
+  std::vector<float> lo2(size_t(bx) * by * nz), hi2(lo2.size());
+#pragma omp parallel for schedule(static)
+  for (int z = 0; z < nz; ++z)
+    for (int bj = 0; bj < by; ++bj) {
+      const auto [a, e] = span(bj, ry, ny);
+      for (int bi = 0; bi < bx; ++bi) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int y = a; y <= e; ++y) {
+          const size_t o = (size_t(z) * ny + y) * bx + bi;
+          lo = std::min(lo, lo1[o]), hi = std::max(hi, hi1[o]);
         }
-        float* out = &fg_[4 * size_t(z) * slice];
-        float* hout = storeHessian ? &hess_[6 * size_t(z) * slice] : nullptr;
-        for (size_t n = 0; n < slice; ++n) {
-          const Vec3f gi(A[1][n], A[2][n], A[3][n]);
-          const Vec3f gw = M * gi;
-          out[4 * n] = A[0][n];
-          out[4 * n + 1] = gw.x(), out[4 * n + 2] = gw.y(), out[4 * n + 3] = gw.z();
-          if (hout) {
-            Mat3f Hi;
-            Hi << A[4][n], A[5][n], A[6][n], A[5][n], A[7][n], A[8][n], A[6][n], A[8][n], A[9][n];
-            const Mat3f Hw = M * Hi * M.transpose();
-            float* h = hout + 6 * n;
-            h[0] = Hw(0, 0), h[1] = Hw(0, 1), h[2] = Hw(0, 2), h[3] = Hw(1, 1), h[4] = Hw(1, 2), h[5] = Hw(2, 2);
-          }
+        const size_t o = (size_t(z) * by + bj) * bx + bi;
+        lo2[o] = lo, hi2[o] = hi;
+      }
+    }
+  // z, and a margin for rounding in the sums.
+  const auto [vlo, vhi] = v.valueRange();
+  const float slack = 1e-5f * std::max({std::fabs(vlo), std::fabs(vhi), vhi - vlo, 1e-30f});
+  boundLo_.assign(size_t(bx) * by * bz, 0.f);
+  boundHi_.assign(boundLo_.size(), 0.f);
+#pragma omp parallel for schedule(static)
+  for (int bk = 0; bk < bz; ++bk) {
+    const auto [a, e] = span(bk, rz, nz);
+    for (int bj = 0; bj < by; ++bj)
+      for (int bi = 0; bi < bx; ++bi) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int z = a; z <= e; ++z) {
+          const size_t o = (size_t(z) * by + bj) * bx + bi;
+          lo = std::min(lo, lo2[o]), hi = std::max(hi, hi2[o]);
+        }
+        const uint32_t b = brickIndex(bi, bj, bk);
+        boundLo_[b] = lo - slack, boundHi_[b] = hi + slack;
+      }
+  }
+}
+
+void VolumeFields::computeBox(const Vec3i& lo, const Vec3i& hi, Orders orders, float* out, int stride,
+                              const Vec3i& pitch, Scratch& s) const {
+  const ScalarVolume& v = *volume_;
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  const Kernel &kx = kernels_[0], &ky = kernels_[1], &kz = kernels_[2];
+  const int bx = hi.x() - lo.x(), by = hi.y() - lo.y(), bz = hi.z() - lo.z();
+  const int ey = by + 2 * ky.r, ez = bz + 2 * kz.r;  // rows and slices the box's taps read
+  const bool gradient = orders != Orders::kValue, hessian = orders == Orders::kHessian;
+  const size_t plane = size_t(bx) * by;
+  // bufs: b00, b01, b02, b10, b11, b20 (first index the x order, second the y order) per slice.
+  const int nbuf = hessian ? 6 : gradient ? 3 : 1;
+  s.row.resize(size_t(bx + 2 * kx.r));
+  s.ax.resize(3 * size_t(bx) * ey);
+  s.bufs.resize(size_t(nbuf) * ez * plane);
+  s.acc.resize(10 * plane);
+  const size_t axPlane = size_t(bx) * ey;
+  float* const a0s = s.ax.data();
+  float* const a1s = a0s + axPlane;
+  float* const a2s = a1s + axPlane;
+  const auto buf = [&](int c, int slice) { return &s.bufs[(size_t(c) * ez + size_t(slice)) * plane]; };
+  // Buffer numbers: b00, b01, b02, b10, b11, b20; for the gradient alone b00, b01, b10.
+  const int i00 = 0, i01 = 1, i02 = 2, i10 = hessian ? 3 : 2, i11 = 4, i20 = 5;
+
+  for (int zs = 0; zs < ez; ++zs) {
+    const int zz = std::clamp(lo.z() - kz.r + zs, 0, nz - 1);
+    // x pass of every row the y taps read.
+    for (int ys = 0; ys < ey; ++ys) {
+      const float* src = &v.values[v.linear(0, std::clamp(lo.y() - ky.r + ys, 0, ny - 1), zz)];
+      for (int x = 0; x < bx + 2 * kx.r; ++x) s.row[x] = src[std::clamp(lo.x() - kx.r + x, 0, nx - 1)];
+      float* a0 = a0s + size_t(ys) * bx;
+      float* a1 = a1s + size_t(ys) * bx;
+      float* a2 = a2s + size_t(ys) * bx;
+      for (int x = 0; x < bx; ++x) {
+        float v0 = 0, v1 = 0, v2 = 0;
+        for (int i = 0; i <= 2 * kx.r; ++i) {
+          const float val = s.row[x + i];
+          v0 += kx.k0[i] * val;
+          if (gradient) v1 += kx.k1[i] * val;
+          if (hessian) v2 += kx.k2[i] * val;
+        }
+        a0[x] = v0, a1[x] = v1, a2[x] = v2;
+      }
+    }
+    // y pass.
+    float* o[6] = {};
+    o[i00] = buf(i00, zs);
+    if (gradient) o[i01] = buf(i01, zs), o[i10] = buf(i10, zs);
+    if (hessian) o[i02] = buf(i02, zs), o[i11] = buf(i11, zs), o[i20] = buf(i20, zs);
+    for (int c = 0; c < nbuf; ++c) std::fill(buf(c, zs), buf(c, zs) + plane, 0.f);
+    for (int y = 0; y < by; ++y) {
+      for (int j = 0; j <= 2 * ky.r; ++j) {
+        const size_t off = size_t(y + j) * bx;
+        const float w0 = ky.k0[j], w1 = ky.k1[j], w2 = ky.k2[j];
+        const float *a0 = a0s + off, *a1 = a1s + off, *a2 = a2s + off;
+        float* o00 = o[i00] + size_t(y) * bx;
+        for (int x = 0; x < bx; ++x) o00[x] += w0 * a0[x];
+        if (gradient) {
+          float *o01 = o[i01] + size_t(y) * bx, *o10 = o[i10] + size_t(y) * bx;
+          for (int x = 0; x < bx; ++x) o01[x] += w1 * a0[x], o10[x] += w0 * a1[x];
+        }
+        if (hessian) {
+          float *o02 = o[i02] + size_t(y) * bx, *o11 = o[i11] + size_t(y) * bx, *o20 = o[i20] + size_t(y) * bx;
+          for (int x = 0; x < bx; ++x) o02[x] += w2 * a0[x], o11[x] += w1 * a1[x], o20[x] += w0 * a2[x];
         }
       }
     }
   }
+  // z pass and conversion to the world frame.
+  const Mat3f& M = worldFromIndexGradient_;
+  float* A[10];
+  for (int c = 0; c < 10; ++c) A[c] = &s.acc[size_t(c) * plane];
+  for (int z = 0; z < bz; ++z) {
+    std::fill(s.acc.begin(), s.acc.end(), 0.f);
+    for (int t = 0; t <= 2 * kz.r; ++t) {
+      const int zl = z + t;
+      const float w0 = kz.k0[t], w1 = kz.k1[t], w2 = kz.k2[t];
+      // A: f, fx, fy, fz, fxx, fxy, fxz, fyy, fyz, fzz (index units)
+      const float* b00 = buf(i00, zl);
+      for (size_t n = 0; n < plane; ++n) A[0][n] += w0 * b00[n];
+      if (gradient) {
+        const float *b01 = buf(i01, zl), *b10 = buf(i10, zl);
+        for (size_t n = 0; n < plane; ++n) A[3][n] += w1 * b00[n], A[2][n] += w0 * b01[n], A[1][n] += w0 * b10[n];
+      }
+      if (hessian) {
+        const float *b01 = buf(i01, zl), *b02 = buf(i02, zl), *b10 = buf(i10, zl), *b11 = buf(i11, zl),
+                    *b20 = buf(i20, zl);
+        for (size_t n = 0; n < plane; ++n) {
+          A[9][n] += w2 * b00[n], A[8][n] += w1 * b01[n], A[7][n] += w0 * b02[n];
+          A[6][n] += w1 * b10[n], A[5][n] += w0 * b11[n], A[4][n] += w0 * b20[n];
+        }
+      }
+    }
+    for (int y = 0; y < by; ++y)
+      for (int x = 0; x < bx; ++x) {
+        const size_t n = size_t(y) * bx + x;
+        float* d = out + size_t(stride) * ((size_t(z) * pitch.y() + y) * pitch.x() + x);
+        d[0] = A[0][n];
+        if (!gradient) continue;
+        const Vec3f gw = M * Vec3f(A[1][n], A[2][n], A[3][n]);
+        d[1] = gw.x(), d[2] = gw.y(), d[3] = gw.z();
+        if (!hessian) continue;
+        Mat3f Hi;
+        Hi << A[4][n], A[5][n], A[6][n], A[5][n], A[7][n], A[8][n], A[6][n], A[8][n], A[9][n];
+        const Mat3f Hw = M * Hi * M.transpose();
+        float* h = d + 4;
+        h[0] = Hw(0, 0), h[1] = Hw(0, 1), h[2] = Hw(0, 2), h[3] = Hw(1, 1), h[4] = Hw(1, 2), h[5] = Hw(2, 2);
+      }
+  }
+}
+
+void VolumeFields::decideHessian(size_t newBricks) const {
+  std::call_once(hessianOnce_, [&] {
+    const size_t withH = brickBytesHeld_.load() + bytesFor(newBricks, true);
+    hessianMode_.store(options_.hessian && withH <= options_.maxMemoryBytes ? 1 : 2, std::memory_order_release);
+  });
+}
+
+const float* VolumeFields::computeBrick(uint32_t b) const {
+  decideHessian(1);
+  std::call_once(brickOnce_[b], [&] {
+    const bool hessian = hasHessian();
+    const int bk = int(b / uint32_t(brickDims_.x() * brickDims_.y()));
+    const int bj = int((b / uint32_t(brickDims_.x())) % uint32_t(brickDims_.y()));
+    const int bi = int(b % uint32_t(brickDims_.x()));
+    const Vec3i lo(bi * kB, bj * kB, bk * kB);
+    const Vec3i hi = (lo + Vec3i::Constant(kS)).cwiseMin(dims_);
+    const size_t floats = brickFloats(hessian);
+    std::unique_ptr<float[]> data(new float[floats]());
+    thread_local Scratch scratch;
+    computeBox(lo, hi, hessian ? Orders::kHessian : Orders::kGradient, data.get(), hessian ? 10 : 4,
+               Vec3i::Constant(kS), scratch);
+    storage_[b] = std::move(data);
+    brickBytesHeld_ += floats * sizeof(float);
+    ++bricksComputed_;
+    bricks_[b].store(storage_[b].get(), std::memory_order_release);
+  });
+  return bricks_[b].load(std::memory_order_acquire);
+}
+
+std::vector<uint32_t> VolumeFields::bricksMeeting(double lo, double hi) const {
+  std::vector<uint32_t> out;
+  for (uint32_t b = 0; b < uint32_t(boundLo_.size()); ++b)
+    if (double(boundHi_[b]) >= lo && double(boundLo_[b]) <= hi) out.push_back(b);
+  return out;
+}
+
+void VolumeFields::prepare(const std::vector<uint32_t>& bricks) const {
+  std::vector<uint32_t> todo;
+  for (uint32_t b : bricks)
+    if (!brickComputed(b)) todo.push_back(b);
+  std::sort(todo.begin(), todo.end());
+  todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+  decideHessian(todo.size());
+  const size_t need = brickBytesHeld_.load() + bytesFor(todo.size(), hasHessian());
+  if (need > options_.maxMemoryBytes)
+    throw ParameterError("max_memory", "",
+                         "the derived fields of " + volume_->source + " (" + dimsText(dims_) +
+                             ") near the chosen level sets need " + mib(need) + " (" +
+                             std::to_string(bricksComputed_.load() + todo.size()) + " of " +
+                             std::to_string(boundLo_.size()) + " bricks), more than the budget of " +
+                             mib(options_.maxMemoryBytes));
+#pragma omp parallel for schedule(dynamic, 4)
+  for (size_t n = 0; n < todo.size(); ++n) computeBrick(todo[n]);
+}
+
+const float* VolumeFields::sampleData(int i, int j, int k) const {
+  const int c[3] = {i, j, k};
+  int bc[3], local[3];
+  for (int a = 0; a < 3; ++a) {
+    bc[a] = std::min(c[a] / kB, brickDims_[a] - 1);
+    local[a] = c[a] - bc[a] * kB;
+  }
+  const float* brick = brickData(brickIndex(bc[0], bc[1], bc[2]));
+  const size_t stride = hasHessian() ? 10 : 4;
+  return brick + stride * ((size_t(local[2]) * kS + size_t(local[1])) * kS + size_t(local[0]));
+}
+
+float VolumeFields::peekValue(int i, int j, int k) const {
+  const uint32_t b = brickIndex(std::min(i / kB, brickDims_.x() - 1), std::min(j / kB, brickDims_.y() - 1),
+                                std::min(k / kB, brickDims_.z() - 1));
+  if (brickComputed(b)) return valueAt(i, j, k);
+  thread_local Scratch scratch;
+  float f = 0;
+  computeBox(Vec3i(i, j, k), Vec3i(i + 1, j + 1, k + 1), Orders::kValue, &f, 1, Vec3i::Ones(), scratch);
+  return f;
+}
+
+void VolumeFields::peekSample(const Vec3f& p, float& f, Vec3f& g, float h[6]) const {
+  int c[3];
+  float t[3];
+  locate(p, c, t);
+  if (brickComputed(brickOfCell(c[0], c[1], c[2]))) return sample(p, f, g, h);
+  // The Hessian from the kernels, also where the budget leaves it out of the bricks.
+  thread_local Scratch scratch;
+  float corners[8 * 10];
+  computeBox(Vec3i(c[0], c[1], c[2]), Vec3i(c[0] + 2, c[1] + 2, c[2] + 2), Orders::kHessian, corners, 10,
+             Vec3i(2, 2, 2), scratch);
+  fields_detail::interpolate(corners, 10, 2, 4, t, f, g, h);
+}
+
+void VolumeFields::sweep(const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const {
+  constexpr int kRows = 32, kSlices = 8;
+  const int ry = (dims_.y() + kRows - 1) / kRows, rz = (dims_.z() + kSlices - 1) / kSlices;
+#pragma omp parallel
+  {
+    Scratch scratch;
+    std::vector<float> out;
+#pragma omp for schedule(dynamic, 1) collapse(2)
+    for (int zb = 0; zb < rz; ++zb)
+      for (int yb = 0; yb < ry; ++yb) {
+        const Vec3i lo(0, yb * kRows, zb * kSlices);
+        const Vec3i hi(dims_.x(), std::min(dims_.y(), lo.y() + kRows), std::min(dims_.z(), lo.z() + kSlices));
+        const Vec3i size = hi - lo;
+        out.resize(4 * size_t(size.prod()));
+        computeBox(lo, hi, Orders::kGradient, out.data(), 4, size, scratch);
+        box(lo, hi, out.data());
+      }
+  }
 }
 
 void VolumeFields::sampleHessian(const Vec3f& p, float h[6]) const {
-  if (!hess_.empty()) {
+  if (hessianMode() == 0) decideHessian(0);
+  if (hasHessian()) {
+    int c[3];
     float t[3];
-    interpolateHessian(locate(p, t), t, h);
+    locate(p, c, t);
+    const float* data = cellData(c);
+    float f;
+    Vec3f g;
+    fields_detail::interpolate(data, 10, kS, size_t(kS) * kS, t, f, g, h);
     return;
   }
   // Central differences of the interpolated gradient, half a voxel along each world axis.

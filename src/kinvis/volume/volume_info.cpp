@@ -32,6 +32,12 @@ VolumeInfo describeVolume(const ScalarVolume& volume, int bins) {
   info.iso = chooseIso(volume);
   info.fieldBytes = VolumeFields::bytesNeeded(volume.voxelCount(), volume.dims, true);
   info.fieldBytesWithoutHessian = VolumeFields::bytesNeeded(volume.voxelCount(), volume.dims, false);
+  // The volume outlives the fields made here: they share it without owning it.
+  const VolumeFields fields(std::shared_ptr<const ScalarVolume>(&volume, [](const ScalarVolume*) {}), FieldOptions{});
+  info.bricks = size_t(fields.brickDims().prod());
+  info.isoBricks = fields.bricksMeeting(info.iso.value, info.iso.value).size();
+  info.isoBytes = fields.bytesFor(info.isoBricks, true);
+  info.isoBytesWithoutHessian = fields.bytesFor(info.isoBricks, false);
   return info;
 }
 

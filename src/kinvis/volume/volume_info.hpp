@@ -22,7 +22,11 @@ struct VolumeInfo {
   ValueHistogram histogram;            ///< for display (a few tens of bins)
   IsoChoice iso;                       ///< what kinvis uses without --iso / --ptf
   size_t fieldBytes = 0;               ///< derived fields with the Hessian (VolumeFields::bytesNeeded)
-  size_t fieldBytesWithoutHessian = 0; ///< the least the fields need (Hessian differenced)
+  size_t fieldBytesWithoutHessian = 0; ///< the whole grid without the Hessian (differenced)
+  size_t bricks = 0;                   ///< bricks of the fields (VolumeFields::kBrickCells cells on an edge)
+  size_t isoBricks = 0;                ///< bricks the level set at iso.value may cross: what its particles need
+  size_t isoBytes = 0;                 ///< those bricks' fields with the Hessian
+  size_t isoBytesWithoutHessian = 0;   ///< and without
 };
 
 /// Describes volume, its histogram in `bins` bins.
