@@ -22,42 +22,35 @@ namespace kinvis::app {
 namespace {
 
 void playToFile(const PlayCli& cli) {
-  PlayOptions options;
-  parseSize(cli.size, options.width, options.height);
-  preparePlay(cli, options.play, options.scene);
-  if (cli.particleSize <= 0) options.play.style.sizePixels = 0;  // the bake's choice
-  options.frames = cli.frames;
-  options.startFrame = cli.startFrame;
-  options.fps = cli.fps;
-  options.camera = cli.camera;
-  options.orbit = cli.orbit;
+  const JobOptions& given = cli.options;
   (void)sinkKindOf(cli.output);
-  if (!cli.metrics.empty()) AtomicFile probe(cli.metrics);  // a bad path fails before any work
+  const std::string& metrics = given.play.metrics;
+  if (!metrics.empty()) AtomicFile probe(metrics);  // a bad path fails before any work
 
-  const std::shared_ptr<const BakeData> data = loadBakeShared(cli.dir, cli.tracks);
+  const std::shared_ptr<const BakeData> data = loadBakeShared(cli.dir, given.play.tracks);
   std::shared_ptr<const BakeData> reference;
-  if (!cli.reference.empty()) reference = loadBakeShared(cli.reference, cli.tracks);
-  applyPlayPtf(cli, *data, options.play);
-  options.tf = playingTf(cli.tf, *data);
-  const int frames = cli.frames > 0 ? cli.frames : (sinkKindOf(cli.output) == SinkKind::Png ? 1 : 2 * data->frames);
+  if (!given.play.reference.empty()) reference = loadBakeShared(given.play.reference, given.play.tracks);
+  const PlayOptions options = playOptions(given, *data);
+  const int frames =
+      options.frames > 0 ? options.frames : (sinkKindOf(cli.output) == SinkKind::Png ? 1 : 2 * data->frames);
   ProgressBar progress(frames);
   const RunControl control = commandLineControl(progress);
   const PlayResult r = playToFiles(data, options, {VideoOutput{cli.output}}, control, reference);
   progress.finish();
   const double fps = r.drawSeconds > 0 ? r.frames / r.drawSeconds : 0;
-  if (!cli.metrics.empty()) {
+  if (!metrics.empty()) {
     nlohmann::json j = {{"frames", r.frames}, {"width", options.width}, {"height", options.height},
-                        {"mode", cli.tracks ? "tracks" : "texture"}, {"kind", data->manifest.kind},
+                        {"mode", options.play.tracks ? "tracks" : "texture"}, {"kind", data->manifest.kind},
                         {"frames_per_second", fps}, {"ms_per_frame", r.drawSeconds * 1000 / r.frames},
                         {"gpu_bytes", r.gpuBytes}, {"renderer", r.renderer},
                         {"density", options.play.density}};
     if (reference) {
-      j["reference"] = cli.reference;
+      j["reference"] = given.play.reference;
       j["psnr_db_mean"] = r.psnrMean;
       j["psnr_db_worst"] = r.psnrWorst;
       j["ssim_mean"] = r.ssimMean;
     }
-    writeFileAtomic(cli.metrics, j.dump(2) + "\n");
+    writeFileAtomic(metrics, j.dump(2) + "\n");
   }
 }
 

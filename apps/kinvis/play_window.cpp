@@ -30,22 +30,20 @@ namespace {
 class PlayWindow {
  public:
   explicit PlayWindow(const PlayCli& cli) : cli_(cli) {
-    int width = 0, height = 0;
-    parseSize(cli.size, width, height);
-    preparePlay(cli, play_, settings_);
     if (!cli.screenshot.empty()) AtomicFile probe(cli.screenshot);
     if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
       throw InputError("display", "", "no display to open a window on (DISPLAY is not set); use kinvis play DIR -o OUT.mp4");
     }
     data_ = loadBakeShared(cli.dir, /*withTracks=*/true);  // tracks too: the panel can switch to them
-    applyPlayPtf(cli, *data_, play_);
-    if (cli.particleSize <= 0) play_.style.sizePixels = data_->particleSize;
+    options_ = playOptions(cli.options, *data_);
+    play_ = options_.play, settings_ = options_.scene;
+    const int width = options_.width, height = options_.height;
     if (data_->isVolume()) {
       histogram_ = valueHistogram(*data_->volume, 96);
       resetPtfPoints(play_.ptf ? *play_.ptf : ParticleTransferFunction::everywhere(*data_->volume));
     }
-    fps_ = float(cli.fps > 0 ? cli.fps : data_->fps);
-    window_ = std::make_unique<WindowContext>(width, height, "kinvis play - " + cli.dir, cli.frames == 0);
+    fps_ = float(options_.fps > 0 ? options_.fps : data_->fps);
+    window_ = std::make_unique<WindowContext>(width, height, "kinvis play - " + cli.dir, options_.frames == 0);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
@@ -53,8 +51,8 @@ class PlayWindow {
     if (!ImGui_ImplGlfw_InitForOpenGL(window_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450 core")) {
       throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
     }
-    player_ = std::make_unique<BakePlayer>(data_, playingTf(cli.tf, *data_));
-    camera_ = std::make_unique<CameraControl>(data_->bounds, cli.camera.empty() ? data_->camera : cli.camera,
+    player_ = std::make_unique<BakePlayer>(data_, *options_.tf);
+    camera_ = std::make_unique<CameraControl>(data_->bounds, options_.camera.empty() ? data_->camera : options_.camera,
                                               float(width) / float(height), data_->view);
   }
 
@@ -67,16 +65,16 @@ class PlayWindow {
 
   void run() {
     Stopwatch clock;
-    double last = 0, playhead = cli_.startFrame;
+    double last = 0, playhead = options_.startFrame;
     int drawn = 0;
     while (!window_->shouldClose()) {
       window_->pollEvents();
       const double now = clock.seconds();
-      if (!paused_) playhead += cli_.frames > 0 ? 1.0 : (now - last) * fps_;  // unattended: one frame each
+      if (!paused_) playhead += options_.frames > 0 ? 1.0 : (now - last) * fps_;  // unattended: one frame each
       last = now;
-      const bool lastFrame = cli_.frames > 0 && drawn + 1 >= cli_.frames;
+      const bool lastFrame = options_.frames > 0 && drawn + 1 >= options_.frames;
       drawFrame(int(std::floor(playhead)), lastFrame);
-      if (++drawn >= cli_.frames && cli_.frames > 0) break;
+      if (++drawn >= options_.frames && options_.frames > 0) break;
     }
     if (drawn > 0) {
       char line[120];
@@ -185,6 +183,7 @@ class PlayWindow {
   }
 
   const PlayCli& cli_;
+  PlayOptions options_;  ///< as given, with the bake's defaults
   std::shared_ptr<const BakeData> data_;
   PlaySettings play_;
   SceneSettings settings_;

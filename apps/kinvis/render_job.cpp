@@ -33,10 +33,6 @@ TransferFunction renderingTf(const std::string& spec, const LoadedInput& input) 
   return spec.empty() ? defaultRenderingTf(input) : TransferFunction::loadOrPreset(spec);
 }
 
-TransferFunction playingTf(const std::string& spec, const BakeData& data) {
-  return spec.empty() ? defaultPlayTf(data) : TransferFunction::loadOrPreset(spec);
-}
-
 RenderSettings renderSettings(const JobOptions& options) {
   checkRenderSettings(options.render);
   return options.render;

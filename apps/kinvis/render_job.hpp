@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "kinvis/api/bake_player.hpp"
 #include "kinvis/api/render_sequence.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "kinvis/render/frame_sink.hpp"
@@ -21,9 +20,6 @@ namespace kinvis::app {
 /// The rendering TF of a loaded volume: `spec` (a file or preset name) when given, else
 /// defaultRenderingTf(input).
 TransferFunction renderingTf(const std::string& spec, const LoadedInput& input);
-/// The rendering TF of a played volume bake: `spec` when given, else defaultPlayTf(data), the one
-/// `render` gives the baked input.
-TransferFunction playingTf(const std::string& spec, const BakeData& data);
 
 /// One output of a job: a path and, for GIFs, its frame rate and width.
 struct RenderOutput {

@@ -1,14 +1,12 @@
 #include "schema_options.hpp"
 
-#include <algorithm>
-
 #include "kinvis/core/error.hpp"
 
 namespace kinvis::app {
 
 CLI::Option* addSchemaOption(CLI::App& command, const std::string& name, JobOptions& options) {
   const OptionSpec& spec = optionSpec(name);
-  const std::string spelling = commandLineSpelling(name);
+  const std::string spelling = commandLineSpelling(parameterName(spec));
   CLI::Option* option = nullptr;
   if (spec.kind == OptionKind::Flag) {
     option = command.add_flag_function(
@@ -41,9 +39,11 @@ CLI::Option* addSchemaOption(CLI::App& command, const std::string& name, JobOpti
 
 void addSchemaGroup(CLI::App& command, const std::string& group, JobOptions& options,
                     const std::vector<std::string>& skip) {
-  for (const OptionSpec& spec : optionSchema())
-    if (spec.group == group && std::find(skip.begin(), skip.end(), spec.name) == skip.end())
-      addSchemaOption(command, spec.name, options);
+  addSchemaRows(command, optionRows({group}, skip), options);
+}
+
+void addSchemaRows(CLI::App& command, const std::vector<const OptionSpec*>& rows, JobOptions& options) {
+  for (const OptionSpec* spec : rows) addSchemaOption(command, spec->name, options);
 }
 
 }  // namespace kinvis::app

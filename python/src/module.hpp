@@ -88,8 +88,13 @@ const std::vector<std::string>& renderGroups();
 /// kDefaultParticleBudget when not given.
 JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
                         const std::vector<std::string>& skip = {});
+/// The same for the schema rows `rows` (bakeRows(), playOptionRows()).
+JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows);
 /// The help lines of those keywords, one per keyword: "particles: an integer in [1, 1e+08]; doc".
 std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip = {});
+std::string keywordHelp(const std::vector<const OptionSpec*>& rows);
+/// The rows bake takes: the simulation's (simulationGroups()) and bakeOptionRows().
+const std::vector<const OptionSpec*>& bakeRows();
 /// A library parameter as Python spells it: the schema's keyword (max_memory=, dtype=,
 /// parameters=), a rule parameter as rules["pcd"].k.
 std::string pythonSpelling(const std::string& parameter);

@@ -1,11 +1,10 @@
-// Keyword arguments of kinvis.Simulation, kinvis.render, kinvis.render_video and kinvis.bake as
+// Keyword arguments of kinvis.Simulation, kinvis.render, kinvis.render_video, kinvis.bake and kinvis.play as
 // the library's typed job options. Every keyword that is a job option is a row of the library's
 // option schema (kinvis/api/option_schema.hpp): its spelling, documentation, range and choices
 // come from there, and its Python value is written as the option's text and set through
 // kinvis::setOption, the setter the command line and presets use. There is no table here.
 #include <pybind11/stl.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <sstream>
@@ -147,10 +146,6 @@ void setParts(JobOptions& job, const OptionSpec& spec, const std::vector<std::st
   setOption(job, spec.name, text);
 }
 
-bool inGroups(const OptionSpec& spec, const std::vector<std::string>& groups) {
-  return std::find(groups.begin(), groups.end(), spec.group) != groups.end();
-}
-
 /// owned_box=(lo, hi): two (x, y, z) world corners.
 Box3 ownedBoxOf(py::handle value) {
   std::vector<std::vector<float>> corners;
@@ -200,12 +195,11 @@ std::string helpLine(const OptionSpec& spec, const std::string& keyword) {
   return line + "; " + spec.doc;
 }
 
-// The (keyword, doc) pairs of the job options in `groups`.
-py::list describe(const std::vector<std::string>& groups) {
+// The (keyword, doc) pairs of the job options `rows`.
+py::list describe(const std::vector<const OptionSpec*>& rows) {
   py::list out;
-  for (const OptionSpec& spec : optionSchema())
-    if (inGroups(spec, groups))
-      for (const std::string& k : pythonKeywords(spec)) out.append(py::make_tuple(k, spec.doc));
+  for (const OptionSpec* spec : rows)
+    for (const std::string& k : pythonKeywords(*spec)) out.append(py::make_tuple(k, spec->doc));
   return out;
 }
 
@@ -221,6 +215,7 @@ py::list schemaRows() {
     const bool parts = pythonKeywords(spec).size() > 1;
     py::dict row;
     row["name"] = spec.name;
+    row["parameter"] = parameterName(spec);
     row["keywords"] = pythonKeywords(spec);
     row["elsewhere"] = spec.pythonElsewhere;
     row["group"] = spec.group;
@@ -257,10 +252,14 @@ const std::vector<std::string>& renderGroups() {
 
 JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
                         const std::vector<std::string>& skip) {
+  return jobOptionsOf(options, optionRows(groups, skip));
+}
+
+JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows) {
   JobOptions job;
   job.simulation.options.particles = kDefaultParticleBudget;
-  for (const OptionSpec& spec : optionSchema()) {
-    if (!inGroups(spec, groups) || std::find(skip.begin(), skip.end(), spec.name) != skip.end()) continue;
+  for (const OptionSpec* row : rows) {
+    const OptionSpec& spec = *row;
     const std::vector<std::string> keywords = pythonKeywords(spec);
     if (keywords.size() > 1) {
       setParts(job, spec, keywords, options);
@@ -279,11 +278,23 @@ JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& group
 }
 
 std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip) {
+  return keywordHelp(optionRows(groups, skip));
+}
+
+std::string keywordHelp(const std::vector<const OptionSpec*>& rows) {
   std::string out;
-  for (const OptionSpec& spec : optionSchema())
-    if (inGroups(spec, groups) && std::find(skip.begin(), skip.end(), spec.name) == skip.end())
-      for (const std::string& k : pythonKeywords(spec)) out += "  " + helpLine(spec, k) + "\n";
+  for (const OptionSpec* spec : rows)
+    for (const std::string& k : pythonKeywords(*spec)) out += "  " + helpLine(*spec, k) + "\n";
   return out;
+}
+
+const std::vector<const OptionSpec*>& bakeRows() {
+  static const std::vector<const OptionSpec*> rows = [] {
+    std::vector<const OptionSpec*> r = optionRows(simulationGroups());
+    r.insert(r.end(), bakeOptionRows().begin(), bakeOptionRows().end());
+    return r;
+  }();
+  return rows;
 }
 
 std::string pythonSpelling(const std::string& parameter) {
@@ -348,18 +359,23 @@ void bindOptions(py::module_& m) {
   m.def("option_schema", &schemaRows,
         "The job options (the library's one option schema, docs/api.md \"Options\") as dicts: name, the\n"
         "Python keywords that set it (size: width and height) or where Python sets it instead\n"
-        "(elsewhere), group, kind, python_type, min, max, min_exclusive, choices, default, doc, repeatable.");
-  m.def("simulation_keywords", [] { return describe(simulationGroups()); },
+        "(elsewhere), the parameter errors name (parameter), group, kind, python_type, min, max, min_exclusive,\n"
+        "choices, default, doc, repeatable.");
+  m.def("simulation_keywords", [] { return describe(optionRows(simulationGroups())); },
         "The job-option keywords of Simulation (and of render, render_video, bake) as (keyword, doc) pairs,\n"
         "from kinvis.option_schema(); Simulation also takes down= and owned_box=.");
   m.def("render_keywords", [] {
-          py::list all = describe(renderGroups()), out;
-          const py::list simulation = describe(simulationGroups());
+          py::list all = describe(optionRows(renderGroups())), out;
+          const py::list simulation = describe(optionRows(simulationGroups()));
           for (py::handle row : all)
             if (!simulation.contains(row)) out.append(row);
           return out;
         },
         "The job-option keywords render and render_video add to simulation_keywords(), as (keyword, doc) pairs.");
+  m.def("bake_keywords", [] { return describe(bakeOptionRows()); },
+        "The job-option keywords bake adds to simulation_keywords(), as (keyword, doc) pairs.");
+  m.def("play_keywords", [] { return describe(playOptionRows()); },
+        "The job-option keywords of play (its own and render's rows it shares), as (keyword, doc) pairs.");
   m.attr("DEFAULT_SPEED_PER_DIAGONAL") = kDefaultSpeedPerDiagonal;
   m.def("field_margin", &fieldMarginSamples, py::arg("scale") = 1.0,
         "Ghost layers (grid samples along each axis) a piece of a volume needs beyond its owned_box= for its\n"

@@ -2,6 +2,9 @@
 // front end's spelling, and the option schema the front ends are made from.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -141,6 +144,7 @@ TEST(OptionSchema, TheCommandLineTakesItsOptionsFromTheSchema) {
   const test::RunResult help = test::kinvis("render --help");
   for (const OptionSpec& s : optionSchema()) {
     if (s.name == "threads" || s.name == "header_bytes") continue;
+    if (s.group == optionSpec("loop").group || s.group == optionSpec("tracks").group) continue;  // bake's, play's
     EXPECT_NE(help.output.find(commandLineSpelling(s.name)), std::string::npos) << s.name;
   }
   const test::RunResult bad = test::kinvis("render builtin:sphere --pcd 1.5 -o /tmp/kinvis-never.png");
@@ -150,6 +154,71 @@ TEST(OptionSchema, TheCommandLineTakesItsOptionsFromTheSchema) {
   EXPECT_NE(shape.output.find("--shape: 'blob': expected one of point, perspective, density, disc, stroke"),
             std::string::npos)
       << shape.output;
+}
+
+// The long options in a command's help, as spelled there (--atlas-size).
+std::set<std::string> helpOptions(const std::string& help) {
+  std::set<std::string> out;
+  for (size_t at = help.find("--"); at != std::string::npos; at = help.find("--", at + 2)) {
+    if (at > 0 && help[at - 1] != ' ' && help[at - 1] != ',') continue;  // inside a word
+    size_t end = at + 2;
+    while (end < help.size() && (std::isalnum(static_cast<unsigned char>(help[end])) || help[end] == '-')) ++end;
+    out.insert(help.substr(at, end - at));
+  }
+  return out;
+}
+
+// A value the row's range refuses, as text.
+std::string outOfRange(const OptionSpec& s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", std::isfinite(s.max) ? s.max * 2 + 1 : s.minExclusive ? s.min : s.min - 1);
+  return text;
+}
+
+// `bake` and `play` take their options from the schema: their help lists exactly the rows they
+// take (bake: the simulation's groups and bakeOptionRows(); play: playOptionRows()) and their own
+// -o, DIR, --preset, --screenshot; each row's range is the row's, refused with the schema's message.
+TEST(OptionSchema, BakeAndPlayTakeTheirOptionsFromTheSchema) {
+  struct Command {
+    std::string name, prefix, suffix;
+    std::vector<const OptionSpec*> rows;
+    std::set<std::string> own;
+  };
+  std::vector<const OptionSpec*> bake = optionRows({"Simulation", "Volume input", "Raw volume input"});
+  bake.insert(bake.end(), bakeOptionRows().begin(), bakeOptionRows().end());
+  const std::vector<Command> commands = {
+      {"bake", "bake builtin:sphere ", " -o /tmp/kinvis-never.bake", bake, {"--help", "--output", "--preset"}},
+      {"play", "play /tmp/kinvis-never.bake ", " -o /tmp/kinvis-never.png", playOptionRows(),
+       {"--help", "--output", "--screenshot"}}};
+  for (const Command& c : commands) {
+    std::set<std::string> expected = c.own;
+    for (const OptionSpec* s : c.rows) {
+      const std::string spelling = commandLineSpelling(parameterName(*s));
+      EXPECT_TRUE(expected.insert(spelling).second) << c.name << ": two rows spelled " << spelling;
+    }
+    const test::RunResult help = test::kinvis(c.name + " --help");
+    ASSERT_EQ(help.code, 0) << help.output;
+    EXPECT_EQ(helpOptions(help.output), expected) << c.name;
+    for (const OptionSpec* s : c.rows) {
+      const std::string spelling = commandLineSpelling(parameterName(*s));
+      EXPECT_NE(help.output.find(spelling + " "), std::string::npos) << spelling;
+      EXPECT_NE(help.output.find(s->doc.substr(0, 40)), std::string::npos) << c.name << " " << spelling;
+      const bool bounded = std::isfinite(s->min) || std::isfinite(s->max);
+      std::string bad;
+      if ((s->kind == OptionKind::Number || s->kind == OptionKind::Integer) && bounded) bad = outOfRange(*s);
+      if (s->kind == OptionKind::Choice) bad = "bogus";
+      if (bad.empty()) continue;
+      const std::string problem = optionValueProblem(*s, bad);
+      ASSERT_FALSE(problem.empty()) << spelling << " " << bad << " is in the row's range";
+      const test::RunResult r = test::kinvis(c.prefix + spelling + " " + bad + c.suffix);
+      EXPECT_EQ(r.code, 2) << c.name << " " << spelling << ": " << r.output;
+      EXPECT_NE(r.output.find(spelling + ": " + problem), std::string::npos) << r.output << " vs " << problem;
+    }
+  }
+  // The rows of the same meaning are render's own, not copies: play's particle size is render's.
+  const auto& play = playOptionRows();
+  EXPECT_NE(std::find(play.begin(), play.end(), &optionSpec("particle_size")), play.end());
+  EXPECT_EQ(commandLineSpelling(parameterName(optionSpec("play_density"))), "--density");
 }
 
 // The one setter: each option's text lands in its typed field, checked against the schema.

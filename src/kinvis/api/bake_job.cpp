@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "kinvis/api/option_schema.hpp"
 #include "kinvis/api/render_sequence.hpp"
 #include "kinvis/api/start_view.hpp"
 #include "kinvis/bake/image_quality.hpp"
@@ -122,20 +123,19 @@ void bakeVolume(const BakeSettings& cli, const ScalarVolume& volume, const Loope
 }  // namespace
 
 void checkBakeSettings(const BakeSettings& s) {
-  auto range = [](bool ok, const char* name, const std::string& value, const char* expected) {
-    if (!ok) throw ParameterError(name, "", value + ": expected " + expected);
-  };
-  range(s.loop >= 4 && s.loop <= 4096, "loop", std::to_string(s.loop), "4 to 4096 frames");
-  range(s.levels >= 1 && s.levels <= 8, "levels", std::to_string(s.levels), "1 to 8");
-  range(s.atlasSize >= 64 && s.atlasSize <= 8192, "atlas_size", std::to_string(s.atlasSize), "64 to 8192 texels");
-  range(s.volumeSize >= 8 && s.volumeSize <= 512, "volume_size", std::to_string(s.volumeSize), "8 to 512 voxels");
-  range(s.compression == 1 || s.compression == 2 || s.compression == 4 || s.compression == 8, "compression",
-        std::to_string(s.compression), "1, 2, 4 or 8");
-  range(s.stepsPerFrame >= 1 && s.stepsPerFrame <= 100, "steps_per_frame", std::to_string(s.stepsPerFrame), "1 to 100");
-  range(s.warmup >= 0 && s.warmup <= 100000, "warmup", std::to_string(s.warmup), "0 to 100000 steps");
-  range(s.radius >= 0.01f && s.radius <= 5, "radius", std::to_string(s.radius), "0.01 to 5 mean spacings");
-  range(s.voxelRadius >= 0.3f && s.voxelRadius <= 8, "voxel_radius", std::to_string(s.voxelRadius), "0.3 to 8 voxels");
-  range(s.fps >= 1 && s.fps <= 240, "fps", std::to_string(s.fps), "1 to 240");
+  // The ranges are the schema's rows (option_schema.cpp), as the front ends check them.
+  for (const auto& [name, value] : std::initializer_list<std::pair<const char*, double>>{
+           {"loop", s.loop}, {"levels", s.levels}, {"atlas_size", s.atlasSize}, {"volume_size", s.volumeSize},
+           {"compression", s.compression}, {"bake_steps_per_frame", s.stepsPerFrame}, {"bake_warmup", s.warmup},
+           {"fps", s.fps}})
+    checkOptionValue(optionSpec(name), value);
+  // Single-precision fields: a bound given as text (radius 0.01) is in range once rounded too.
+  for (const auto& [name, value] : {std::pair<const char*, float>{"radius", s.radius}, {"voxel_radius", s.voxelRadius}}) {
+    const OptionSpec& spec = optionSpec(name);
+    if (!(value >= float(spec.min) && value <= float(spec.max))) checkOptionValue(spec, value);
+  }
+  if (s.compression & (s.compression - 1))
+    throw ParameterError("compression", "", std::to_string(s.compression) + ": expected 1, 2, 4 or 8");
   LoopOptions loop;
   loop.frames = s.loop, loop.stepsPerFrame = s.stepsPerFrame, loop.warmupSteps = s.warmup;
   const float longest = maxLoopLifetime(loop);

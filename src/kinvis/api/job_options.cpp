@@ -1,5 +1,6 @@
 #include "kinvis/api/job_options.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -41,12 +42,13 @@ const OptionSpec& specOf(const std::string& name) {
 
 void apply(JobOptions& options, const OptionSpec& spec, const std::string& text) {
   const std::string problem = optionValueProblem(spec, text);
-  if (!problem.empty()) throw ParameterError(spec.name, "", problem);
+  if (!problem.empty()) throw ParameterError(parameterName(spec), "", problem);
   double number = 0;
   if (spec.kind == OptionKind::Number || spec.kind == OptionKind::Integer) number = *numberOf(text);
   if (spec.kind == OptionKind::Flag) number = text == "true" || text == "1" ? 1 : 0;
   KINVIS_CHECK(spec.apply != nullptr, "option '" + spec.name + "' sets no field");
   spec.apply(options, text, number);
+  options.given.push_back(spec.name);
 }
 
 }  // namespace
@@ -91,13 +93,26 @@ void setOptionValues(JobOptions& options, const std::string& name,
   if (spec.repeatable) {
     spec.clear(options);
   } else if (texts.size() != 1) {
-    throw ParameterError(name, "", "expected one value, got " + std::to_string(texts.size()));
+    throw ParameterError(parameterName(spec), "", "expected one value, got " + std::to_string(texts.size()));
   }
   for (const std::string& text : texts) apply(options, spec, text);
 }
 
 void setOptions(JobOptions& options, const std::vector<OptionText>& values) {
   for (const auto& [name, text] : values) setOption(options, name, text);
+}
+
+bool optionGiven(const JobOptions& options, const std::string& name) {
+  return std::find(options.given.begin(), options.given.end(), name) != options.given.end();
+}
+
+BakeSettings bakeSettings(const JobOptions& options) {
+  BakeSettings s = options.bake;
+  s.fps = options.fps;
+  s.camera = options.render.camera;
+  s.texture = options.render.texture;
+  if (optionGiven(options, "lifetime")) s.lifetime = options.simulation.options.lifetime;
+  return s;
 }
 
 InputOptions inputOptions(const JobOptions& options) {
@@ -134,13 +149,13 @@ std::string commandLineWords(const std::vector<OptionText>& values) {
   for (const auto& [name, text] : values) {
     const OptionSpec& spec = specOf(name);
     const std::string problem = optionValueProblem(spec, text);
-    if (!problem.empty()) throw ParameterError(name, "", problem);
+    if (!problem.empty()) throw ParameterError(parameterName(spec), "", problem);
+    const std::string spelling = commandLineSpelling(parameterName(spec));
     if (spec.kind == OptionKind::Flag) {
-      if (text == "true" || text == "1")
-        out += (out.empty() ? "" : " ") + commandLineSpelling(name);
+      if (text == "true" || text == "1") out += (out.empty() ? "" : " ") + spelling;
       continue;
     }
-    out += (out.empty() ? "" : " ") + commandLineSpelling(name) + " " + shellWord(text);
+    out += (out.empty() ? "" : " ") + spelling + " " + shellWord(text);
   }
   return out;
 }

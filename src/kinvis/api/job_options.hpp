@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "kinvis/api/bake_job.hpp"
 #include "kinvis/api/input.hpp"
 #include "kinvis/api/option_schema.hpp"
 #include "kinvis/api/render_sequence.hpp"
@@ -15,6 +16,17 @@
 #include "kinvis/io/load_volume.hpp"
 
 namespace kinvis {
+
+/// The options of a play that render has no row for (Playback group); play takes render's rows for
+/// the rest (playOptions, play_job.hpp).
+struct PlayJobOptions {
+  int startFrame = 0;     ///< loop frame of the first output frame
+  double fps = 0;         ///< 0 = the bake's rate
+  float density = 1;      ///< fraction of the baked particles shown
+  bool tracks = false;    ///< draw the looped tracks as particles
+  std::string reference;  ///< a bake to compare every frame with ("" = none)
+  std::string metrics;    ///< playback timings as JSON ("" = none)
+};
 
 /// Every job option, typed. The defaults are the schema's.
 struct JobOptions {
@@ -31,7 +43,17 @@ struct JobOptions {
   int frames = 0;         ///< 0 = by the output: 1 for a .png, else 150
   double fps = 30;
   std::string metrics;  ///< metrics JSON of the final state ("" = none)
+  /// loop, levels, atlas_size, ... (Bake group); bakeSettings() adds the rows bake shares.
+  BakeSettings bake;
+  PlayJobOptions play;  ///< start_frame, play's fps and density, tracks, ... (Playback group)
+  std::vector<std::string> given;  ///< the names of the options set, in order (with repeats)
 };
+
+/// Whether the option `name` was set (from any front end, a preset included).
+bool optionGiven(const JobOptions& options, const std::string& name);
+/// How to bake: the Bake rows, and the rows bake shares with render and the simulation (camera,
+/// fps, the oriented texture, lifetime when given).
+BakeSettings bakeSettings(const JobOptions& options);
 
 /// Sets the schema option `name` from `text`, as the command line spells its value: numbers
 /// checked against the range, choices against the list, flags true|false, the rest parsed by

@@ -1,5 +1,6 @@
 #include "kinvis/api/option_schema.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -89,6 +90,11 @@ OptionSpec exclusiveMin(OptionSpec s) {
   return s;
 }
 
+OptionSpec spelled(OptionSpec s, std::string spelling) {
+  s.spelling = std::move(spelling);
+  return s;
+}
+
 OptionSpec keyword(OptionSpec s, std::string pythonKeyword) {
   s.keyword = std::move(pythonKeyword);
   return s;
@@ -108,7 +114,7 @@ OptionSpec parts(OptionSpec s, double min, double max, std::string pythonKeyword
 std::vector<OptionSpec> makeSchema() {
   const std::string sim = "Simulation", vol = "Volume input", raw = "Raw volume input", ren = "Rendering",
                     dvr = "Volume rendering",
-                    tex = "Oriented surface texture (Sec. VIII)";
+                    tex = "Oriented surface texture (Sec. VIII)", bake = "Bake", play = "Playback";
   return {
       // The particles (Sec. IV).
       to(integer("particles", sim, 1, 1e8, "",
@@ -175,9 +181,9 @@ std::vector<OptionSpec> makeSchema() {
       to(choice("endian", raw, {"little", "big"}, "little", "raw volume: little|big (default little)"),
          [](J& j, const std::string& t, double) { j.raw.endian = t; }),
       // Pictures (Sec. IV-E to IV-G).
-      to(integer("frames", ren, 1, 1e6, "", "frames to render (default: 1 for .png, else 150)"),
+      to(integer("frames", ren, 1, 1e6, "", "frames to render (default: 1 for .png, else 150; play: two loops)"),
          [](J& j, const std::string&, double v) { j.frames = int(v); }),
-      to(number("fps", ren, 1, 240, "30", "frames per second of the video"),
+      to(number("fps", ren, 1, 240, "30", "frames per second of the video (bake: the rate stored for play)"),
          [](J& j, const std::string&, double v) { j.fps = v; }),
       to(parts(text("size", ren, "1024x768", "image size WxH in pixels, 8..8192 each (default 1024x768)", true), 8,
                8192, "width,height"),
@@ -210,7 +216,7 @@ std::vector<OptionSpec> makeSchema() {
          [](J& j, const std::string& t, double) { j.render.style.shape = j.render.scene.shape = parseParticleShape(t, "shape"); }),
       to(sliders(number("particle_size", ren, 0.5, 200, "",
                      "particle diameter in pixels (world shapes: at the target); default: 0.6 x the mean "
-                     "spacing when the budget is not given, else 4", true),
+                     "spacing when the budget is not given, else 4; play: the bake's", true),
               0.5, 30),
          [](J& j, const std::string&, double v) { j.render.style.sizePixels = float(v); }),
       to(text("background", ren, "", "background colour: #rrggbb, R,G,B or a name", true),
@@ -237,7 +243,7 @@ std::vector<OptionSpec> makeSchema() {
            j.tf = t;
            j.render.tf = t.empty() ? std::nullopt : std::optional(TransferFunction::loadOrPreset(t));
          }),
-      to(number("volume_step", dvr, 0.1, 4, "1", "ray step in voxels (default 1; smaller is finer)"),
+      to(sliders(number("volume_step", dvr, 0.1, 8, "1", "ray step in voxels (default 1; smaller is finer)"), 0.1, 4),
          [](J& j, const std::string&, double v) { j.render.scene.volume.stepVoxels = float(v); }),
       to(sliders(number("volume_opacity", dvr, 0, 100, "1", "multiplies every TF opacity (default 1)"), 0, 5),
          [](J& j, const std::string&, double v) { j.render.scene.volume.opacityScale = float(v); }),
@@ -261,6 +267,44 @@ std::vector<OptionSpec> makeSchema() {
          [](J& j, const std::string&, double v) { j.render.texture.strength = float(v); }),
       to(integer("texture_size", tex, 64, 8192, "2048", "texture atlas texels per side, 64..8192 (default 2048)"),
          [](J& j, const std::string&, double v) { j.render.texture.size = int(v); }),
+      // Sec. V: a looped sequence baked once (`bake`; with camera, fps, lifetime and the texture
+      // above) ...
+      to(integer("loop", bake, 4, 4096, "64", "loop length in frames (particle lifetimes are kept shorter)"),
+         [](J& j, const std::string&, double v) { j.bake.loop = int(v); }),
+      to(integer("levels", bake, 1, 8, "3", "surface: density levels, each half the particles of the one before"),
+         [](J& j, const std::string&, double v) { j.bake.levels = int(v); }),
+      to(integer("atlas_size", bake, 64, 8192, "1024", "surface: texture atlas side, texels"),
+         [](J& j, const std::string&, double v) { j.bake.atlasSize = int(v); }),
+      to(integer("volume_size", bake, 8, 512, "128", "volume: longest side of the particle volume, voxels"),
+         [](J& j, const std::string&, double v) { j.bake.volumeSize = int(v); }),
+      to(integer("compression", bake, 1, 8, "4", "volume: temporal compression 1, 2, 4 or 8"),
+         [](J& j, const std::string&, double v) { j.bake.compression = int(v); }),
+      to(spelled(integer("bake_steps_per_frame", bake, 1, 100, "1", "simulation steps between frames"), "steps_per_frame"),
+         [](J& j, const std::string&, double v) { j.bake.stepsPerFrame = int(v); }),
+      to(spelled(integer("bake_warmup", bake, 0, 100000, "200", "steps simulated before the loop window"), "warmup"),
+         [](J& j, const std::string&, double v) { j.bake.warmup = int(v); }),
+      to(number("radius", bake, 0.01, 5, "0.3", "surface: particle disc radius, in mean particle spacings"),
+         [](J& j, const std::string&, double v) { j.bake.radius = float(v); }),
+      to(number("voxel_radius", bake, 0.3, 8, "1.2", "volume: particle ball radius, in particle-volume voxels"),
+         [](J& j, const std::string&, double v) { j.bake.voxelRadius = float(v); }),
+      // ... and played with no simulation (`play`; with render's look, scene and view rows).
+      to(integer("start_frame", play, 0, 1e9, "0", "loop frame of the first output frame"),
+         [](J& j, const std::string&, double v) { j.play.startFrame = int(v); }),
+      to(spelled(number("play_fps", play, 1, 240, "", "frames per second (default: the bake's)"), "fps"),
+         [](J& j, const std::string&, double v) { j.play.fps = v; }),
+      to(spelled(number("play_density", play, 0, 1, "1", "fraction of the baked particles shown (blends density levels)"),
+                 "density"),
+         [](J& j, const std::string&, double v) { j.play.density = float(v); }),
+      to(flag("tracks", play, "draw the looped tracks as particles instead of the textures"),
+         [](J& j, const std::string&, double v) { j.play.tracks = v != 0; }),
+      to(text("reference", play, "",
+              "a bake to play too (e.g. the uncompressed one): the PSNR and SSIM of every frame against it "
+              "go into the metrics"),
+         [](J& j, const std::string& t, double) { j.play.reference = t; }),
+      to(elsewhere(spelled(text("play_metrics", play, "", "write playback timings (frames/s, GPU bytes) as JSON"),
+                           "metrics"),
+                   "kinvis.play()"),
+         [](J& j, const std::string& t, double) { j.play.metrics = t; }),
   };
 }
 
@@ -294,7 +338,7 @@ void checkOptionValue(const OptionSpec& spec, double value) {
   const bool below = spec.minExclusive ? !(value > spec.min) : !(value >= spec.min);
   if (!std::isfinite(value) || below || !(value <= spec.max) || (integer && value != std::floor(value))) {
     const std::string range = std::string(spec.minExclusive ? "(" : "[") + shown(spec.min) + ", " + shown(spec.max) + "]";
-    throw ParameterError(spec.name, "", shown(value) + " is out of range " + range + (integer ? " (an integer)" : ""));
+    throw ParameterError(parameterName(spec), "", shown(value) + " is out of range " + range + (integer ? " (an integer)" : ""));
   }
 }
 
@@ -304,16 +348,44 @@ void checkOptionChoice(const OptionSpec& spec, const std::string& value) {
     if (c == value) return;
     list += (list.empty() ? "" : ", ") + c;
   }
-  throw ParameterError(spec.name, "", "'" + value + "': expected one of " + list);
+  throw ParameterError(parameterName(spec), "", "'" + value + "': expected one of " + list);
 }
 
 std::vector<std::string> pythonKeywords(const OptionSpec& spec) {
   if (!spec.pythonElsewhere.empty()) return {};
-  if (spec.keyword.empty()) return {spec.name};
+  if (spec.keyword.empty()) return {parameterName(spec)};
   std::vector<std::string> out;
   std::stringstream ss(spec.keyword);
   for (std::string k; std::getline(ss, k, ',');) out.push_back(k);
   return out;
+}
+
+const std::string& parameterName(const OptionSpec& spec) { return spec.spelling.empty() ? spec.name : spec.spelling; }
+
+std::vector<const OptionSpec*> optionRows(const std::vector<std::string>& groups, const std::vector<std::string>& skip,
+                                          const std::vector<std::string>& more) {
+  std::vector<const OptionSpec*> out;
+  const auto in = [](const std::vector<std::string>& list, const std::string& s) {
+    return std::find(list.begin(), list.end(), s) != list.end();
+  };
+  for (const OptionSpec& spec : optionSchema())
+    if (in(groups, spec.group) && !in(skip, spec.name)) out.push_back(&spec);
+  for (const std::string& name : more) out.push_back(&optionSpec(name));
+  return out;
+}
+
+const std::vector<const OptionSpec*>& bakeOptionRows() {
+  static const std::vector<const OptionSpec*> rows =
+      optionRows({optionSpec("loop").group, optionSpec("surface_texture").group}, {"texture_size"}, {"camera", "fps"});
+  return rows;
+}
+
+const std::vector<const OptionSpec*>& playOptionRows() {
+  static const std::vector<const OptionSpec*> rows =
+      optionRows({optionSpec("tracks").group}, {},
+                 {"frames", "size", "camera", "orbit", "particle_color", "shape", "color", "particle_size", "background",
+                  "surface_color", "gooch", "tf", "volume_step", "volume_opacity", "iso", "ptf"});
+  return rows;
 }
 
 std::pair<double, double> sliderRange(const OptionSpec& spec) {

@@ -5,8 +5,9 @@
 // takes its keyword arguments from it (spelling, checks, docstrings), the viewer's panel takes
 // its slider ranges and its list of live options from it, and each row says which field of
 // JobOptions it sets: the one setter (job_options.hpp) that the command line, presets, the
-// viewer's "load preset" and the gallery share. Rule parameters have their own table,
-// Rule::params().
+// viewer's "load preset" and the gallery share. `bake` and `play` take the rows of their own
+// groups and the rows of render's they share (bakeOptionRows, playOptionRows). Rule parameters
+// have their own table, Rule::params().
 #include <limits>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ enum class OptionKind {
 /// One option.
 struct OptionSpec {
   std::string name;   ///< API name, snake_case: particle_size
+  /// The parameter the front ends spell and errors name, when it is not `name`: an option of one
+  /// command spelled as another command's option of another meaning or default (play's density,
+  /// a fraction shown; bake's warmup). parameterName() gives it.
+  std::string spelling;
   std::string group;  ///< help section: "Simulation", "Volume input", "Rendering", ...
   OptionKind kind = OptionKind::Text;
   double min = -std::numeric_limits<double>::infinity();  ///< Number / Integer: valid range
@@ -69,6 +74,19 @@ void checkOptionChoice(const OptionSpec& spec, const std::string& value);
 /// The Python keyword arguments of an option, one per part (size: width, height); none when
 /// `pythonElsewhere` names where Python sets it.
 std::vector<std::string> pythonKeywords(const OptionSpec& spec);
+/// The parameter an option is spelled as and its errors name: `spelling`, else `name`.
+const std::string& parameterName(const OptionSpec& spec);
+/// The rows of `groups` (but `skip`), in the schema's order, then the rows named in `more`.
+std::vector<const OptionSpec*> optionRows(const std::vector<std::string>& groups,
+                                          const std::vector<std::string>& skip = {},
+                                          const std::vector<std::string>& more = {});
+/// The rows bake takes besides the simulation's (the groups Simulation, Volume input, Raw volume
+/// input): the Bake group, the oriented texture's but texture_size (the texture is in the bake's
+/// atlas), and render's camera and fps.
+const std::vector<const OptionSpec*>& bakeOptionRows();
+/// The rows play takes: the Playback group and render's rows of the same meaning (frames, size,
+/// camera, orbit, the particle look, the scene, tf, volume_step, volume_opacity, iso, ptf).
+const std::vector<const OptionSpec*>& playOptionRows();
 /// The slider range of a Number option: [sliderMin, sliderMax], or [min, max] when not set.
 std::pair<double, double> sliderRange(const OptionSpec& spec);
 

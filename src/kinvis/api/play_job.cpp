@@ -17,6 +17,36 @@ std::shared_ptr<const BakeData> loadBakeShared(const std::string& dir, bool with
   return std::make_shared<const BakeData>(loadBake(dir, withTracks));
 }
 
+PlayOptions playOptions(const JobOptions& j, const BakeData& data) {
+  PlayOptions o;
+  o.width = j.render.width, o.height = j.render.height;
+  o.frames = j.frames, o.startFrame = j.play.startFrame, o.fps = j.play.fps;
+  o.camera = j.render.camera, o.orbit = j.render.orbit;
+  o.play.density = j.play.density, o.play.tracks = j.play.tracks;
+  if (optionGiven(j, "particle_color")) o.play.particleColor = j.render.style.color;
+  o.play.style.shape = j.render.style.shape;
+  o.play.style.colorModes = j.render.style.colorModes;
+  o.play.style.sizePixels = j.render.style.sizePixels > 0 ? j.render.style.sizePixels : data.particleSize;
+  o.scene = j.render.scene;
+  o.scene.shape = o.play.style.shape;
+  o.scene.volume.particleColor = o.play.particleColor;
+  o.tf = j.render.tf ? *j.render.tf : defaultPlayTf(data);
+  const LevelSetOptions& levels = j.levels;
+  const bool iso = !levels.isovalues.empty() || levels.allLevelSets;
+  if (!iso && levels.ptfFile.empty()) return o;
+  if (!data.isVolume())
+    throw ParameterError(iso ? "iso" : "ptf", "", "applies to volume bakes; " + data.dir + " is a surface bake");
+  if (levels.allLevelSets) {
+    o.play.ptf = ParticleTransferFunction::everywhere(*data.volume);
+  } else if (iso) {  // particles of a whole-volume bake lie on every level: a visible band
+    const auto [lo, hi] = data.volume->valueRange();
+    o.play.ptf = ParticleTransferFunction::narrow(levels.isovalues, 0.02 * (double(hi) - double(lo)));
+  } else {
+    o.play.ptf = makeParticleTf(*data.volume, {}, levels.ptfFile);
+  }
+  return o;
+}
+
 PlayResult playToFiles(std::shared_ptr<const BakeData> data, const PlayOptions& o,
                        const std::vector<VideoOutput>& outputs, const RunControl& control,
                        std::shared_ptr<const BakeData> reference) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kinvis/api/bake_player.hpp"
+#include "kinvis/api/job_options.hpp"
 #include "kinvis/api/render_sequence.hpp"
 
 namespace kinvis {
@@ -35,6 +36,12 @@ struct PlayResult {
   /// Against a reference bake (when one was given): frame quality, mean and worst.
   double psnrMean = 0, psnrWorst = 0, ssimMean = 0;
 };
+
+/// How to play `data` with the play options (the rows of playOptionRows(), set in `options`):
+/// the bake's particle size and rendering TF where none is given; iso (all: every
+/// value) or ptf as the particle TF of a volume bake (ParameterError("iso" | "ptf") for a surface
+/// bake).
+PlayOptions playOptions(const JobOptions& options, const BakeData& data);
 
 /// Loads a bake (InputError for a missing, old or damaged one), shared.
 std::shared_ptr<const BakeData> loadBakeShared(const std::string& dir, bool withTracks);
