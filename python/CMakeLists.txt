@@ -12,9 +12,9 @@ if(NOT KINVIS_BUILD_RENDER)
   message(FATAL_ERROR "the Python package needs the renderer (KINVIS_BUILD_RENDER=ON) or KINVIS_BUILD_PYTHON=OFF")
 endif()
 
-# The pure-Python files and type stubs, copied next to the module at build time.
+# The pure-Python files, copied next to the module at build time.
 file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kinvis/*.py
-     ${CMAKE_CURRENT_SOURCE_DIR}/kinvis/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/kinvis/py.typed)
+     ${CMAKE_CURRENT_SOURCE_DIR}/kinvis/py.typed)
 set(copied "")
 foreach(f ${package_files})
   get_filename_component(name ${f} NAME)
@@ -25,3 +25,15 @@ foreach(f ${package_files})
 endforeach()
 add_custom_target(kinvis_python_files ALL DEPENDS ${copied})
 add_dependencies(kinvis_python kinvis_python_files)
+
+# The type stubs, written from their template once the module is built: the keyword TypedDicts
+# come from the module's option schema (write_stubs.py), so a new schema row needs no stub line.
+set(stubs ${CMAKE_BINARY_DIR}/python/kinvis/_kinvis.pyi)
+add_custom_command(OUTPUT ${stubs}
+  COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+          ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/write_stubs.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/kinvis/_kinvis.pyi.in ${stubs}
+  DEPENDS kinvis_python kinvis_python_files ${CMAKE_CURRENT_SOURCE_DIR}/write_stubs.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/kinvis/_kinvis.pyi.in
+  VERBATIM)
+add_custom_target(kinvis_python_stubs ALL DEPENDS ${stubs})

@@ -36,7 +36,7 @@ py::dict play(const std::string& directory, const std::string& path, py::object 
               py::object progress, py::kwargs kwargs) {
   py::dict options = kwargs.attr("copy")();
   options["frames"] = frames, options["fps"] = fps;
-  const JobOptions job = jobOptionsOf(options, playOptionRows());
+  const JobOptions job = jobOptionsOf(options, playOptionRows(), /*simulation=*/false);
   rejectUnknown(options, "play");
   std::shared_ptr<const BakeData> data, reference;
   {

@@ -82,14 +82,17 @@ LoadedInput inputOf(py::handle source, const JobOptions& job,
 /// render_video take.
 const std::vector<std::string>& simulationGroups();
 const std::vector<std::string>& renderGroups();
+/// The rows of renderGroups() render() does not take (fps: it makes no video).
+const std::vector<std::string>& renderSkips();
 /// The job options among keyword arguments: each schema row of `groups` (but `skip`) set from
 /// its Python keyword through kinvis::setOption, plus down= and owned_box=, the two keywords that
 /// are no job option. Keys are removed from `options` as they are used; the particle budget is
 /// kDefaultParticleBudget when not given.
 JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
                         const std::vector<std::string>& skip = {});
-/// The same for the schema rows `rows` (bakeRows(), playOptionRows()).
-JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows);
+/// The same for the schema rows `rows` (bakeRows(), playOptionRows()); down= and owned_box= only
+/// for a call that simulates (`simulation`).
+JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows, bool simulation = true);
 /// The help lines of those keywords, one per keyword: "particles: an integer in [1, 1e+08]; doc".
 std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip = {});
 std::string keywordHelp(const std::vector<const OptionSpec*>& rows);

@@ -208,6 +208,26 @@ const char* kindName(OptionKind kind) {
   return names[int(kind)];
 }
 
+bool among(const std::vector<const OptionSpec*>& rows, const OptionSpec& spec) {
+  for (const OptionSpec* r : rows)
+    if (r == &spec) return true;
+  return false;
+}
+
+// The Python functions that take a row's keywords (render_video's frames and fps, play's too, as
+// explicit arguments).
+std::vector<std::string> functionsOf(const OptionSpec& spec) {
+  std::vector<std::string> out;
+  if (pythonKeywords(spec).empty()) return out;
+  if (among(optionRows({optionSpec("dims").group}), spec)) out.push_back("Volume.load");
+  if (among(optionRows(simulationGroups()), spec)) out.push_back("Simulation");
+  if (among(optionRows(renderGroups(), renderSkips()), spec)) out.push_back("render");
+  if (among(optionRows(renderGroups()), spec)) out.push_back("render_video");
+  if (among(bakeRows(), spec)) out.push_back("bake");
+  if (among(playOptionRows(), spec)) out.push_back("play");
+  return out;
+}
+
 py::list schemaRows() {
   py::list out;
   for (const OptionSpec& spec : optionSchema()) {
@@ -228,6 +248,7 @@ py::list schemaRows() {
     row["default"] = spec.defaultText;
     row["doc"] = spec.doc;
     row["repeatable"] = spec.repeatable;
+    row["functions"] = functionsOf(spec);
     out.append(row);
   }
   return out;
@@ -255,7 +276,7 @@ JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& group
   return jobOptionsOf(options, optionRows(groups, skip));
 }
 
-JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows) {
+JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows, bool simulation) {
   JobOptions job;
   job.simulation.options.particles = kDefaultParticleBudget;
   for (const OptionSpec* row : rows) {
@@ -272,6 +293,7 @@ JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>&
                     spec.repeatable ? repeatedTexts(spec, keywords[0], value)
                                     : std::vector<std::string>{textOf(spec, keywords[0], value)});
   }
+  if (!simulation) return job;
   if (const py::object box = take(options, "owned_box"); !box.is_none()) job.levels.ownedBox = ownedBoxOf(box);
   if (const py::object down = take(options, "down"); !down.is_none()) job.simulation.down = downOf(down);
   return job;
@@ -360,7 +382,7 @@ void bindOptions(py::module_& m) {
         "The job options (the library's one option schema, docs/api.md \"Options\") as dicts: name, the\n"
         "Python keywords that set it (size: width and height) or where Python sets it instead\n"
         "(elsewhere), the parameter errors name (parameter), group, kind, python_type, min, max, min_exclusive,\n"
-        "choices, default, doc, repeatable.");
+        "choices, default, doc, repeatable, and the functions that take its keywords.");
   m.def("simulation_keywords", [] { return describe(optionRows(simulationGroups())); },
         "The job-option keywords of Simulation (and of render, render_video, bake) as (keyword, doc) pairs,\n"
         "from kinvis.option_schema(); Simulation also takes down= and owned_box=.");

@@ -7,17 +7,15 @@
 
 namespace kinvis::python {
 
-namespace {
-
-// render() makes no video: its frame rate is no keyword of it.
-const std::vector<std::string> kRenderSkips{"fps"};
-
-}  // namespace
+const std::vector<std::string>& renderSkips() {
+  static const std::vector<std::string> skips{"fps"};  // render() makes no video
+  return skips;
+}
 
 RenderJob renderJobOf(py::handle source, py::dict& options, const char* function) {
   const bool budgetGiven = options.contains("particles");
   const bool video = std::string(function) == "render_video";
-  const JobOptions given = jobOptionsOf(options, renderGroups(), video ? std::vector<std::string>{} : kRenderSkips);
+  const JobOptions given = jobOptionsOf(options, renderGroups(), video ? std::vector<std::string>{} : renderSkips());
   rejectUnknown(options, function);
   RenderJob job{inputOf(source, given), given.simulation, given.render, given.frames, given.fps};
   if (!budgetGiven) job.setup.options.particles = 0;  // from the view, as `kinvis render`
@@ -78,7 +76,7 @@ simulation runs warmup steps first, then steps_per_frame between frames); the pa
 chosen from the view when particles= is not given. draw_particles=False draws the scene alone;
 down=(x, y, z) and owned_box=(lo, hi) as for Simulation. Needs OpenGL (headless EGL); runs with
 the GIL released. The job options (kinvis.option_schema(), checked as the command line checks them):
-)doc" + keywordHelp(renderGroups(), kRenderSkips);
+)doc" + keywordHelp(renderGroups(), renderSkips());
   m.def("render", &renderFrames, py::arg("source"), py::arg("frames") = 1, renderDoc.c_str());
   static const std::string videoDoc =
       R"doc(Simulates and renders `frames` frames into `path` (.mp4, .webm, .gif, .png, or a %04d.png pattern).

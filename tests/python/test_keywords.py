@@ -1,6 +1,7 @@
 """The keyword arguments are the library's one option schema (docs/python.md "Keywords"): every
-row is a keyword (or says where Python sets it instead), with the schema's range or choices
-enforced under its Python spelling, listed by help(), and annotated in the type stubs."""
+row is a keyword of the functions it names (or says where Python sets it instead), with the
+schema's range or choices enforced under its Python spelling by each of them, listed by help(),
+and annotated in the type stubs written from the schema at build time."""
 
 import ast
 import math
@@ -16,13 +17,29 @@ import kinvis
 SCHEMA = kinvis.option_schema()
 SIMULATION = {k for k, _ in kinvis.simulation_keywords()}
 RENDER = SIMULATION | {k for k, _ in kinvis.render_keywords()}
-STUBS = pathlib.Path(os.environ.get("KINVIS_SOURCE_DIR", pathlib.Path(__file__).parents[2])) / "python/kinvis/_kinvis.pyi"
-# The explicit arguments of render_video (its other keywords are **keywords).
+BAKE = SIMULATION | {k for k, _ in kinvis.bake_keywords()}
+PLAY = {k for k, _ in kinvis.play_keywords()}
+# The stubs the build wrote from the schema (python/write_stubs.py), next to the module, and their template.
+STUBS = pathlib.Path(kinvis.__file__).parent / "_kinvis.pyi"
+TEMPLATE = pathlib.Path(os.environ.get("KINVIS_SOURCE_DIR", pathlib.Path(__file__).parents[2])) / "python/kinvis/_kinvis.pyi.in"
+# The explicit arguments of render_video and play (their other keywords are **keywords).
 VIDEO_ARGUMENTS = {"frames", "fps"}
+# Each function's TypedDict in the stubs.
+STUB_CLASSES = {"Volume.load": "RawVolumeKeywords", "Simulation": "SimulationKeywords", "render": "RenderKeywords",
+                "render_video": "RenderKeywords", "bake": "BakeKeywords", "play": "PlayKeywords"}
 
 
 def keyword_rows():
     return [(row, k) for row in SCHEMA for k in row["keywords"]]
+
+
+def keyword_calls():
+    """Every (row, keyword, function) where the function takes the row's keyword."""
+    return [(row, k, f) for row, k in keyword_rows() for f in row["functions"]]
+
+
+def keywords_of(function):
+    return {k for row, k, f in keyword_calls() if f == function}
 
 
 def out_of_range(row):
@@ -39,11 +56,30 @@ def out_of_range(row):
     return int(bad) if integer else float(bad)
 
 
-def call(keyword, value, tmp_path, torus):
-    """Gives one keyword to the call that takes it, with nothing else wrong."""
-    if keyword in VIDEO_ARGUMENTS - {"frames"}:
-        return kinvis.render_video(torus, str(tmp_path / "x.mp4"), **{keyword: value})
-    return kinvis.render(torus, **{keyword: value})
+def call(function, keyword, value, tmp_path, torus):
+    """Gives one keyword to `function`, with nothing else wrong (play: the keywords are checked
+    before the bake is read)."""
+    given = {keyword: value}
+    if function == "render":
+        return kinvis.render(torus, **given)
+    if function == "render_video":
+        return kinvis.render_video(torus, str(tmp_path / "x.mp4"), **given)
+    if function == "Simulation":
+        return kinvis.Simulation(torus, **given)
+    if function == "bake":
+        return kinvis.bake(torus, str(tmp_path / "b.bake"), **given)
+    if function == "play":
+        return kinvis.play(str(tmp_path / "none.bake"), str(tmp_path / "x.png"), **given)
+    assert function == "Volume.load", function
+    return kinvis.Volume.load(str(tmp_path / "v.raw"), **{"dims": (2, 2, 2), **given})
+
+
+def nothing_written(tmp_path):
+    return not any((tmp_path / name).exists() for name in ("x.mp4", "b.bake", "x.png"))
+
+
+def ids(v):
+    return v if isinstance(v, str) else ""
 
 
 def test_every_row_is_a_keyword_or_names_where_python_sets_it():
@@ -55,41 +91,68 @@ def test_every_row_is_a_keyword_or_names_where_python_sets_it():
             # "kinvis.set_threads()" or "Simulation.metrics()": a real function of the package.
             owner, _, name = row["elsewhere"].removesuffix("()").rpartition(".")
             assert hasattr(kinvis if owner == "kinvis" else getattr(kinvis, owner), name), row
-    # render() and render_video() take every keyword; no two rows share one.
-    keywords = [k for _, k in keyword_rows()]
-    assert len(keywords) == len(set(keywords))
-    assert set(keywords) == RENDER
+    # Every keyword is some function's; no two rows give a function the same keyword.
+    assert all(row["functions"] for row, _ in keyword_rows())
+    for function in STUB_CLASSES:
+        keywords = [k for _, k, f in keyword_calls() if f == function]
+        assert len(keywords) == len(set(keywords)), function
+    assert keywords_of("render_video") == RENDER and keywords_of("render") == RENDER - {"fps"}
+    assert keywords_of("Simulation") == SIMULATION
+    assert keywords_of("bake") == BAKE and keywords_of("play") == PLAY
     assert {"particles", "parameters", "dtype", "width", "height", "texture_size"} <= RENDER
+    assert {"loop", "levels", "atlas_size", "volume_size", "compression", "steps_per_frame", "warmup", "radius",
+            "voxel_radius", "fps", "camera", "lifetime", "surface_texture", "texture_length"} <= BAKE
+    assert "texture_size" not in BAKE  # the texture is in the bake's atlas
+    assert {"frames", "fps", "start_frame", "density", "tracks", "reference", "width", "height", "camera", "orbit",
+            "shape", "color", "particle_size", "particle_color", "tf", "iso", "ptf"} <= PLAY
 
 
-@pytest.mark.parametrize("row,keyword", [(r, k) for r, k in keyword_rows() if r["min"] is not None],
-                         ids=lambda v: v if isinstance(v, str) else "")
-def test_a_number_outside_the_schema_range_is_refused_under_its_keyword(row, keyword, tmp_path, torus):
+def test_play_takes_renders_rows_where_the_option_is_the_same():
+    rows = {(k, f): row["name"] for row, k, f in keyword_calls()}
+    for keyword in ("shape", "color", "particle_size", "particle_color", "iso", "ptf", "tf", "camera", "width"):
+        assert rows[(keyword, "play")] == rows[(keyword, "render")], keyword
+    # Where play means something else, its own row, spelled the same: density is a fraction shown.
+    density = next(row for row in SCHEMA if row["name"] == rows[("density", "play")])
+    assert density["group"] == "Playback" and density["parameter"] == "density" and density["kind"] == "number"
+    assert rows[("density", "Simulation")] == "density"
+
+
+@pytest.mark.parametrize("row,keyword,function", [c for c in keyword_calls() if c[0]["min"] is not None], ids=ids)
+def test_a_number_outside_the_schema_range_is_refused_under_its_keyword(row, keyword, function, tmp_path, torus):
     bad = out_of_range(row)
     with pytest.raises(kinvis.InputError, match=rf"^{keyword}=: ") as error:
-        call(keyword, bad, tmp_path, torus)
+        call(function, keyword, bad, tmp_path, torus)
     message = str(error.value)
     assert "out of range" in message or "is not a number" in message, message
     assert "\n" not in message and "--" not in message
-    assert not (tmp_path / "x.mp4").exists()
+    assert nothing_written(tmp_path)
 
 
-@pytest.mark.parametrize("row,keyword", [(r, k) for r, k in keyword_rows() if r["kind"] == "choice"],
-                         ids=lambda v: v if isinstance(v, str) else "")
-def test_a_value_outside_the_schema_choices_is_refused_under_its_keyword(row, keyword, tmp_path, torus):
+@pytest.mark.parametrize("row,keyword,function", [c for c in keyword_calls() if c[0]["kind"] == "choice"], ids=ids)
+def test_a_value_outside_the_schema_choices_is_refused_under_its_keyword(row, keyword, function, tmp_path, torus):
     with pytest.raises(kinvis.InputError, match=rf"^{keyword}=: 'bogus': expected one of {re.escape(', '.join(row['choices']))}$"):
-        call(keyword, "bogus", tmp_path, torus)
+        call(function, keyword, "bogus", tmp_path, torus)
+    assert nothing_written(tmp_path)
 
 
-@pytest.mark.parametrize("row,keyword", [(r, k) for r, k in keyword_rows() if r["kind"] in ("flag", "text")],
-                         ids=lambda v: v if isinstance(v, str) else "")
-def test_a_value_of_the_wrong_kind_is_refused_under_its_keyword(row, keyword, tmp_path, torus):
+@pytest.mark.parametrize("row,keyword,function", [c for c in keyword_calls() if c[0]["kind"] in ("flag", "text")],
+                         ids=ids)
+def test_a_value_of_the_wrong_kind_is_refused_under_its_keyword(row, keyword, function, tmp_path, torus):
     if row["repeatable"]:  # parameters=: a number is no RULE.PARAM=VALUE
         with pytest.raises(kinvis.InputError, match=rf"^{keyword}=: '5': expected RULE.PARAM=VALUE"):
-            call(keyword, 5, tmp_path, torus)
+            call(function, keyword, 5, tmp_path, torus)
         return
     with pytest.raises(TypeError, match=rf"^{keyword}=: expected "):
-        call(keyword, {"a": 1} if row["kind"] == "text" else "yes", tmp_path, torus)
+        call(function, keyword, {"a": 1} if row["kind"] == "text" else "yes", tmp_path, torus)
+    assert nothing_written(tmp_path)
+
+
+def test_play_and_volume_load_take_no_simulation_keyword(tmp_path):
+    for keyword, value in [("down", (0, 0, -1)), ("owned_box", ((0, 0, 0), (1, 1, 1))), ("particles", 100)]:
+        with pytest.raises(TypeError, match=rf"play\(\) got unknown keyword argument\(s\): {keyword}"):
+            kinvis.play(str(tmp_path / "none.bake"), str(tmp_path / "x.png"), **{keyword: value})
+        with pytest.raises(TypeError, match=rf"Volume.load\(\) got unknown keyword argument\(s\): {keyword}"):
+            kinvis.Volume.load(str(tmp_path / "v.raw"), dims=(2, 2, 2), **{keyword: value})
 
 
 def test_the_raw_volume_keywords_are_those_of_volume_load(tmp_path):
@@ -122,20 +185,32 @@ def test_a_raw_volume_path_takes_the_raw_keywords_as_the_command_line_does(tmp_p
         kinvis.Simulation(torus, dims=(16, 16, 16))
 
 
-def test_the_messages_are_the_command_lines_with_the_keyword_spelling(cli, torus):
-    for keyword, option, value in [("particles", "--particles", 0), ("texture_size", "--texture-size", 32),
-                                   ("shape", "--shape", "blob"), ("width", None, 4)]:
+def test_the_messages_are_the_command_lines_with_the_keyword_spelling(cli, torus, tmp_path):
+    never = str(tmp_path / "never")
+    calls = {"render": (lambda **k: kinvis.render(torus, **k), ["render", "builtin:torus", "-o", never + ".png"]),
+             "bake": (lambda **k: kinvis.bake(torus, never, **k), ["bake", "builtin:torus", "-o", never]),
+             "play": (lambda **k: kinvis.play(never, never + ".png", **k), ["play", never, "-o", never + ".png"])}
+    for function, keyword, option, value in [
+            ("render", "particles", "--particles", 0), ("render", "texture_size", "--texture-size", 32),
+            ("render", "shape", "--shape", "blob"), ("render", "width", None, 4), ("bake", "loop", "--loop", 2),
+            ("bake", "warmup", "--warmup", 100001), ("bake", "compression", "--compression", 3),
+            ("bake", "lifetime", "--lifetime", -1), ("play", "density", "--density", 1.5),
+            ("play", "particle_size", "--particle-size", 0.25), ("play", "shape", "--shape", "blob"),
+            ("play", "start_frame", "--start-frame", -1)]:
+        python_call, command = calls[function]
         with pytest.raises(kinvis.InputError) as error:
-            kinvis.render(torus, **{keyword: value})
+            python_call(**{keyword: value})
         python = str(error.value)
         assert python.startswith(keyword + "=: ")
         if option is None:
             assert python == f"{keyword}=: 4 is out of range [8, 8192] (an integer)"
             continue
-        result = cli("render", "builtin:torus", "-o", "x.png", option, value, check=False)
+        result = cli(*command, option, value, check=False)
         assert result.returncode == 2
         line = result.stderr.strip().splitlines()[-1]
         assert line.endswith(python[len(keyword) + 3:]), (line, python)
+        assert line.startswith(f"kinvis: {option}: ") or f" {option}: " in line, line
+    assert not os.path.exists(never) and not os.path.exists(never + ".png")
 
 
 def test_python_values_set_the_fields_their_option_texts_set(torus):
@@ -153,26 +228,22 @@ def test_python_values_set_the_fields_their_option_texts_set(torus):
 
 def test_help_lists_every_keyword_with_its_range_and_doc():
     docs = {"render": kinvis.render.__doc__, "render_video": kinvis.render_video.__doc__,
-            "Simulation": kinvis.Simulation.__doc__, "Volume.load": kinvis.Volume.load.__doc__}
-    for row, keyword in keyword_rows():
-        wanted = ["render_video"]
-        if keyword != "fps":
-            wanted.append("render")
-        if keyword in SIMULATION:
-            wanted.append("Simulation")
-        if row["group"] == "Raw volume input":
-            wanted.append("Volume.load")
-        for function in wanted:
-            line = next((l for l in docs[function].splitlines() if l.strip().startswith(keyword + ": ")), None)
-            assert line is not None, (function, keyword)
-            assert row["doc"] in line, (function, line)
-            if row["min"] is not None:
-                assert f"{row['min']:g}, {row['max']:g}]" in line, line
+            "Simulation": kinvis.Simulation.__doc__, "Volume.load": kinvis.Volume.load.__doc__,
+            "bake": kinvis.bake.__doc__, "play": kinvis.play.__doc__}
+    for row, keyword, function in keyword_calls():
+        lines = [l for l in docs[function].splitlines() if l.startswith("  " + keyword + ": ")]
+        assert len(lines) == 1, (function, keyword)
+        assert row["doc"] in lines[0], (function, lines[0])
+        if row["min"] is not None:
+            assert f"{row['min']:g}, {row['max']:g}]" in lines[0], lines[0]
+    # The functions list no keyword they do not take.
+    for function, doc in docs.items():
+        listed = {m.group(1) for m in re.finditer(r"^  (\w+): ", doc, re.M)}
+        assert listed == keywords_of(function), function
 
 
-def stub_fields():
+def stub_fields(tree):
     """The TypedDicts of the stubs: class name -> {field: annotation}, with inherited fields."""
-    tree = ast.parse(STUBS.read_text())
     classes = {}
     for node in tree.body:
         if isinstance(node, ast.ClassDef) and any(ast.unparse(b) == "TypedDict" or ast.unparse(b) in classes
@@ -188,24 +259,32 @@ def stub_fields():
 
 
 def test_the_stubs_annotate_every_keyword_with_the_schema_type():
-    classes = stub_fields()
-    render, simulation, raw = classes["RenderKeywords"], classes["SimulationKeywords"], classes["RawVolumeKeywords"]
-    not_options = {"down", "owned_box"}
-    for row, keyword in keyword_rows():
-        if keyword in VIDEO_ARGUMENTS:
-            continue
-        assert render.get(keyword) == row["python_type"], (keyword, render.get(keyword), row["python_type"])
-        if keyword in SIMULATION:
-            assert keyword in simulation, keyword
-        if row["group"] == "Raw volume input":
-            assert keyword in raw, keyword
-    # And no field the schema does not have.
-    assert set(render) - not_options == RENDER - VIDEO_ARGUMENTS
-    assert set(simulation) - not_options == SIMULATION
-    # The explicit arguments are annotated as their rows are.
     tree = ast.parse(STUBS.read_text())
-    video = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "render_video")
-    annotations = {a.arg: ast.unparse(a.annotation) for a in video.args.args}
-    types = {k: row["python_type"] for row, k in keyword_rows()}
-    for name in VIDEO_ARGUMENTS:
-        assert annotations[name] == types[name], name
+    classes = stub_fields(tree)
+    not_options = {"down": "Sequence[float]", "owned_box": "Sequence[Sequence[float]]"}
+    for function, name in STUB_CLASSES.items():
+        fields = classes[name]
+        explicit = VIDEO_ARGUMENTS if function in ("render_video", "play") else set()
+        wanted = {k: row["python_type"] for row, k, f in keyword_calls() if f == function and k not in explicit}
+        if function in ("Simulation", "render", "render_video", "bake"):
+            wanted.update(not_options)
+        if function == "render":
+            continue  # render_video's TypedDict; render has no fps at all
+        assert fields == wanted, (function, set(fields) ^ set(wanted))
+    # The explicit arguments are annotated as their rows are (play's may be None: the bake's).
+    functions = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for function, optional in [("render_video", False), ("play", True)]:
+        annotations = {a.arg: ast.unparse(a.annotation) for a in functions[function].args.args}
+        types = {k: row["python_type"] for row, k, f in keyword_calls() if f == function}
+        for name in VIDEO_ARGUMENTS:
+            assert annotations[name] == (f"Optional[{types[name]}]" if optional else types[name]), (function, name)
+        assert ast.unparse(functions[function].args.kwarg.annotation) == f"Unpack[{STUB_CLASSES[function]}]"
+
+
+def test_the_stub_template_has_no_keyword_field_of_its_own():
+    # A new schema row needs no line in the template: the build writes every field.
+    text = TEMPLATE.read_text()
+    assert text.count("@KEYWORDS@") == 1
+    template = stub_fields(ast.parse(text.replace("@KEYWORDS@", "")))
+    assert not [name for name in template if name.endswith("Keywords")], template
+    assert STUBS.read_text().startswith(text[:text.index("@KEYWORDS@")])
