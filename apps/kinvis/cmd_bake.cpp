@@ -9,8 +9,8 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/render/batch_control.hpp"
-#include "sim_options.hpp"
 #include "schema_options.hpp"
+#include "sim_options.hpp"
 
 namespace kinvis::app {
 
@@ -29,7 +29,8 @@ void runBake(const BakeCli& cli) {
   installInterruptHandler();
   RunControl control;
   control.cancelled = [] { return interruptRequested(); };
-  const BakeSummary summary = bakeToDirectory(bake, loadInput(options), options.simulation, out, control);
+  const BakeSummary summary =
+      bakeToDirectory(bake, loadInput(options), options.simulation, out, control);
   log::info("bake written to " + cli.output + " (" + summary.kind + ")");
 }
 
@@ -40,7 +41,8 @@ void addBakeCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bake", "precompute a looped particle sequence as textures (Sec. V) for kinvis play");
   addSimulationOptions(*cmd, cli->sim);
   cmd->add_option("-o,--output", cli->output, "bake directory to write")->required();
-  addSchemaRows(*cmd, bakeOptionRows(), cli->sim.options);  // loop, levels, ..., the texture, camera, fps
+  // loop, levels, ..., the oriented texture, camera, fps
+  addSchemaRows(*cmd, bakeOptionRows(), cli->sim.options);
   cmd->callback([cli] {
     try {
       runBake(*cli);

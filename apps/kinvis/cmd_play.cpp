@@ -29,20 +29,27 @@ void playToFile(const PlayCli& cli) {
 
   const std::shared_ptr<const BakeData> data = loadBakeShared(cli.dir, given.play.tracks);
   std::shared_ptr<const BakeData> reference;
-  if (!given.play.reference.empty()) reference = loadBakeShared(given.play.reference, given.play.tracks);
+  if (!given.play.reference.empty())
+    reference = loadBakeShared(given.play.reference, given.play.tracks);
   const PlayOptions options = playOptions(given, *data);
-  const int frames =
-      options.frames > 0 ? options.frames : (sinkKindOf(cli.output) == SinkKind::Png ? 1 : 2 * data->frames);
+  const int frames = options.frames > 0
+                         ? options.frames
+                         : (sinkKindOf(cli.output) == SinkKind::Png ? 1 : 2 * data->frames);
   ProgressBar progress(frames);
   const RunControl control = commandLineControl(progress);
   const PlayResult r = playToFiles(data, options, {VideoOutput{cli.output}}, control, reference);
   progress.finish();
   const double fps = r.drawSeconds > 0 ? r.frames / r.drawSeconds : 0;
   if (!metrics.empty()) {
-    nlohmann::json j = {{"frames", r.frames}, {"width", options.width}, {"height", options.height},
-                        {"mode", options.play.tracks ? "tracks" : "texture"}, {"kind", data->manifest.kind},
-                        {"frames_per_second", fps}, {"ms_per_frame", r.drawSeconds * 1000 / r.frames},
-                        {"gpu_bytes", r.gpuBytes}, {"renderer", r.renderer},
+    nlohmann::json j = {{"frames", r.frames},
+                        {"width", options.width},
+                        {"height", options.height},
+                        {"mode", options.play.tracks ? "tracks" : "texture"},
+                        {"kind", data->manifest.kind},
+                        {"frames_per_second", fps},
+                        {"ms_per_frame", r.drawSeconds * 1000 / r.frames},
+                        {"gpu_bytes", r.gpuBytes},
+                        {"renderer", r.renderer},
                         {"density", options.play.density}};
     if (reference) {
       j["reference"] = given.play.reference;

@@ -14,7 +14,7 @@ struct PlayCli {
   std::string dir;         ///< the bake directory
   std::string output;      ///< "" = open a window
   std::string screenshot;  ///< window: PNG of the last frame
-  JobOptions options;      ///< the play rows, set through kinvis::setOption (playOptions makes them settings)
+  JobOptions options;      ///< the play rows as set (playOptions makes them settings)
 };
 
 /// Adds the options (and the positional DIR) to the command.

@@ -43,7 +43,8 @@ class PlayWindow {
       resetPtfPoints(play_.ptf ? *play_.ptf : ParticleTransferFunction::everywhere(*data_->volume));
     }
     fps_ = float(options_.fps > 0 ? options_.fps : data_->fps);
-    window_ = std::make_unique<WindowContext>(width, height, "kinvis play - " + cli.dir, options_.frames == 0);
+    window_ = std::make_unique<WindowContext>(width, height, "kinvis play - " + cli.dir,
+                                              options_.frames == 0);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
@@ -52,8 +53,9 @@ class PlayWindow {
       throw InputError("display", "", "cannot start the panel's OpenGL backend (libGL.so.1 missing?)");
     }
     player_ = std::make_unique<BakePlayer>(data_, *options_.tf);
-    camera_ = std::make_unique<CameraControl>(data_->bounds, options_.camera.empty() ? data_->camera : options_.camera,
-                                              float(width) / float(height), data_->view);
+    camera_ = std::make_unique<CameraControl>(
+        data_->bounds, options_.camera.empty() ? data_->camera : options_.camera,
+        float(width) / float(height), data_->view);
   }
 
   ~PlayWindow() {
@@ -70,7 +72,8 @@ class PlayWindow {
     while (!window_->shouldClose()) {
       window_->pollEvents();
       const double now = clock.seconds();
-      if (!paused_) playhead += options_.frames > 0 ? 1.0 : (now - last) * fps_;  // unattended: one frame each
+      if (!paused_)
+        playhead += options_.frames > 0 ? 1.0 : (now - last) * fps_;  // unattended: one frame each
       last = now;
       const bool lastFrame = options_.frames > 0 && drawn + 1 >= options_.frames;
       drawFrame(int(std::floor(playhead)), lastFrame);

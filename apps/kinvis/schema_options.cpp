@@ -42,7 +42,8 @@ void addSchemaGroup(CLI::App& command, const std::string& group, JobOptions& opt
   addSchemaRows(command, optionRows({group}, skip), options);
 }
 
-void addSchemaRows(CLI::App& command, const std::vector<const OptionSpec*>& rows, JobOptions& options) {
+void addSchemaRows(CLI::App& command, const std::vector<const OptionSpec*>& rows,
+                   JobOptions& options) {
   for (const OptionSpec* spec : rows) addSchemaOption(command, spec->name, options);
 }
 

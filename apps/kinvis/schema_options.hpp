@@ -15,6 +15,7 @@ CLI::Option* addSchemaOption(CLI::App& command, const std::string& name, JobOpti
 void addSchemaGroup(CLI::App& command, const std::string& group, JobOptions& options,
                     const std::vector<std::string>& skip = {});
 /// Adds the schema options `rows` (bakeOptionRows(), playOptionRows()), in that order.
-void addSchemaRows(CLI::App& command, const std::vector<const OptionSpec*>& rows, JobOptions& options);
+void addSchemaRows(CLI::App& command, const std::vector<const OptionSpec*>& rows,
+                   JobOptions& options);
 
 }  // namespace kinvis::app

@@ -32,8 +32,8 @@ py::dict bake(py::object source, const std::string& directory, py::kwargs kwargs
                   py::arg("particles") = summary.particles, py::arg("seconds") = summary.seconds);
 }
 
-py::dict play(const std::string& directory, const std::string& path, py::object frames, py::object fps,
-              py::object progress, py::kwargs kwargs) {
+py::dict play(const std::string& directory, const std::string& path, py::object frames,
+              py::object fps, py::object progress, py::kwargs kwargs) {
   py::dict options = kwargs.attr("copy")();
   options["frames"] = frames, options["fps"] = fps;
   const JobOptions job = jobOptionsOf(options, playOptionRows(), /*simulation=*/false);
@@ -42,7 +42,8 @@ py::dict play(const std::string& directory, const std::string& path, py::object 
   {
     py::gil_scoped_release release;
     data = loadBakeShared(directory, job.play.tracks);
-    if (!job.play.reference.empty()) reference = loadBakeShared(job.play.reference, job.play.tracks);
+    if (!job.play.reference.empty())
+      reference = loadBakeShared(job.play.reference, job.play.tracks);
   }
   const PlayOptions o = playOptions(job, *data);
   SignalCheck signals;
@@ -55,7 +56,11 @@ py::dict play(const std::string& directory, const std::string& path, py::object 
   py::dict out(py::arg("frames") = r.frames, py::arg("draw_seconds") = r.drawSeconds,
                py::arg("gpu_bytes") = r.gpuBytes, py::arg("renderer") = r.renderer,
                py::arg("kind") = data->manifest.kind, py::arg("loop_frames") = data->frames);
-  if (reference) out["psnr_db_mean"] = r.psnrMean, out["psnr_db_worst"] = r.psnrWorst, out["ssim_mean"] = r.ssimMean;
+  if (reference) {
+    out["psnr_db_mean"] = r.psnrMean;
+    out["psnr_db_worst"] = r.psnrWorst;
+    out["ssim_mean"] = r.ssimMean;
+  }
   return out;
 }
 

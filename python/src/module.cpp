@@ -160,7 +160,8 @@ Volume volumeFromArray(const py::array& values, const py::object& spacing, const
 Volume loadVolumeFile(const std::string& path, py::kwargs kwargs) {
   py::dict keywords = kwargs.attr("copy")();
   if (keywords.contains("dims") && !keywords.contains("dtype")) keywords["dtype"] = "u8";
-  const JobOptions job = jobOptionsOf(keywords, optionRows({optionSpec("dims").group}), /*simulation=*/false);
+  const JobOptions job =
+      jobOptionsOf(keywords, optionRows({optionSpec("dims").group}), /*simulation=*/false);
   rejectUnknown(keywords, "Volume.load");
   const RawVolumeOptions raw = parseRawVolumeOptions(job.raw);
   ScalarVolume v;

@@ -92,7 +92,8 @@ JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& group
                         const std::vector<std::string>& skip = {});
 /// The same for the schema rows `rows` (bakeRows(), playOptionRows()); down= and owned_box= only
 /// for a call that simulates (`simulation`).
-JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows, bool simulation = true);
+JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows,
+                        bool simulation = true);
 /// The help lines of those keywords, one per keyword: "particles: an integer in [1, 1e+08]; doc".
 std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip = {});
 std::string keywordHelp(const std::vector<const OptionSpec*>& rows);

@@ -144,7 +144,8 @@ TEST(OptionSchema, TheCommandLineTakesItsOptionsFromTheSchema) {
   const test::RunResult help = test::kinvis("render --help");
   for (const OptionSpec& s : optionSchema()) {
     if (s.name == "threads" || s.name == "header_bytes") continue;
-    if (s.group == optionSpec("loop").group || s.group == optionSpec("tracks").group) continue;  // bake's, play's
+    if (s.group == optionSpec("loop").group || s.group == optionSpec("tracks").group)
+      continue;  // bake's, play's
     EXPECT_NE(help.output.find(commandLineSpelling(s.name)), std::string::npos) << s.name;
   }
   const test::RunResult bad = test::kinvis("render builtin:sphere --pcd 1.5 -o /tmp/kinvis-never.png");
@@ -162,7 +163,9 @@ std::set<std::string> helpOptions(const std::string& help) {
   for (size_t at = help.find("--"); at != std::string::npos; at = help.find("--", at + 2)) {
     if (at > 0 && help[at - 1] != ' ' && help[at - 1] != ',') continue;  // inside a word
     size_t end = at + 2;
-    while (end < help.size() && (std::isalnum(static_cast<unsigned char>(help[end])) || help[end] == '-')) ++end;
+    while (end < help.size() &&
+           (std::isalnum(static_cast<unsigned char>(help[end])) || help[end] == '-'))
+      ++end;
     out.insert(help.substr(at, end - at));
   }
   return out;
@@ -171,25 +174,36 @@ std::set<std::string> helpOptions(const std::string& help) {
 // A value the row's range refuses, as text.
 std::string outOfRange(const OptionSpec& s) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.17g", std::isfinite(s.max) ? s.max * 2 + 1 : s.minExclusive ? s.min : s.min - 1);
+  std::snprintf(text, sizeof text, "%.17g",
+                std::isfinite(s.max) ? s.max * 2 + 1
+                : s.minExclusive     ? s.min
+                                     : s.min - 1);
   return text;
 }
 
 // `bake` and `play` take their options from the schema: their help lists exactly the rows they
 // take (bake: the simulation's groups and bakeOptionRows(); play: playOptionRows()) and their own
-// -o, DIR, --preset, --screenshot; each row's range is the row's, refused with the schema's message.
+// -o, DIR, --preset, --screenshot; each row's range is the row's, refused with the schema's
+// message.
 TEST(OptionSchema, BakeAndPlayTakeTheirOptionsFromTheSchema) {
   struct Command {
     std::string name, prefix, suffix;
     std::vector<const OptionSpec*> rows;
     std::set<std::string> own;
   };
-  std::vector<const OptionSpec*> bake = optionRows({"Simulation", "Volume input", "Raw volume input"});
+  std::vector<const OptionSpec*> bake =
+      optionRows({"Simulation", "Volume input", "Raw volume input"});
   bake.insert(bake.end(), bakeOptionRows().begin(), bakeOptionRows().end());
-  const std::vector<Command> commands = {
-      {"bake", "bake builtin:sphere ", " -o /tmp/kinvis-never.bake", bake, {"--help", "--output", "--preset"}},
-      {"play", "play /tmp/kinvis-never.bake ", " -o /tmp/kinvis-never.png", playOptionRows(),
-       {"--help", "--output", "--screenshot"}}};
+  const std::vector<Command> commands = {{"bake",
+                                          "bake builtin:sphere ",
+                                          " -o /tmp/kinvis-never.bake",
+                                          bake,
+                                          {"--help", "--output", "--preset"}},
+                                         {"play",
+                                          "play /tmp/kinvis-never.bake ",
+                                          " -o /tmp/kinvis-never.png",
+                                          playOptionRows(),
+                                          {"--help", "--output", "--screenshot"}}};
   for (const Command& c : commands) {
     std::set<std::string> expected = c.own;
     for (const OptionSpec* s : c.rows) {
@@ -202,17 +216,20 @@ TEST(OptionSchema, BakeAndPlayTakeTheirOptionsFromTheSchema) {
     for (const OptionSpec* s : c.rows) {
       const std::string spelling = commandLineSpelling(parameterName(*s));
       EXPECT_NE(help.output.find(spelling + " "), std::string::npos) << spelling;
-      EXPECT_NE(help.output.find(s->doc.substr(0, 40)), std::string::npos) << c.name << " " << spelling;
+      EXPECT_NE(help.output.find(s->doc.substr(0, 40)), std::string::npos)
+          << c.name << " " << spelling;
       const bool bounded = std::isfinite(s->min) || std::isfinite(s->max);
       std::string bad;
-      if ((s->kind == OptionKind::Number || s->kind == OptionKind::Integer) && bounded) bad = outOfRange(*s);
+      if ((s->kind == OptionKind::Number || s->kind == OptionKind::Integer) && bounded)
+        bad = outOfRange(*s);
       if (s->kind == OptionKind::Choice) bad = "bogus";
       if (bad.empty()) continue;
       const std::string problem = optionValueProblem(*s, bad);
       ASSERT_FALSE(problem.empty()) << spelling << " " << bad << " is in the row's range";
       const test::RunResult r = test::kinvis(c.prefix + spelling + " " + bad + c.suffix);
       EXPECT_EQ(r.code, 2) << c.name << " " << spelling << ": " << r.output;
-      EXPECT_NE(r.output.find(spelling + ": " + problem), std::string::npos) << r.output << " vs " << problem;
+      EXPECT_NE(r.output.find(spelling + ": " + problem), std::string::npos)
+          << r.output << " vs " << problem;
     }
   }
   // The rows of the same meaning are render's own, not copies: play's particle size is render's.

@@ -11,11 +11,11 @@
 #include "kinvis/bake/image_quality.hpp"
 #include "kinvis/bake/loop.hpp"
 #include "kinvis/bake/oriented_texture.hpp"
+#include "kinvis/bake/surface_splat.hpp"
 #include "kinvis/bake/temporal_codec.hpp"
 #include "kinvis/bake/texture_bake.hpp"
 #include "kinvis/bake/track_file.hpp"
 #include "kinvis/bake/volume_splat.hpp"
-#include "kinvis/bake/surface_splat.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/core/timer.hpp"
@@ -125,17 +125,24 @@ void bakeVolume(const BakeSettings& cli, const ScalarVolume& volume, const Loope
 void checkBakeSettings(const BakeSettings& s) {
   // The ranges are the schema's rows (option_schema.cpp), as the front ends check them.
   for (const auto& [name, value] : std::initializer_list<std::pair<const char*, double>>{
-           {"loop", s.loop}, {"levels", s.levels}, {"atlas_size", s.atlasSize}, {"volume_size", s.volumeSize},
-           {"compression", s.compression}, {"bake_steps_per_frame", s.stepsPerFrame}, {"bake_warmup", s.warmup},
+           {"loop", s.loop},
+           {"levels", s.levels},
+           {"atlas_size", s.atlasSize},
+           {"volume_size", s.volumeSize},
+           {"compression", s.compression},
+           {"bake_steps_per_frame", s.stepsPerFrame},
+           {"bake_warmup", s.warmup},
            {"fps", s.fps}})
     checkOptionValue(optionSpec(name), value);
   // Single-precision fields: a bound given as text (radius 0.01) is in range once rounded too.
-  for (const auto& [name, value] : {std::pair<const char*, float>{"radius", s.radius}, {"voxel_radius", s.voxelRadius}}) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, float>{"radius", s.radius}, {"voxel_radius", s.voxelRadius}}) {
     const OptionSpec& spec = optionSpec(name);
     if (!(value >= float(spec.min) && value <= float(spec.max))) checkOptionValue(spec, value);
   }
   if (s.compression & (s.compression - 1))
-    throw ParameterError("compression", "", std::to_string(s.compression) + ": expected 1, 2, 4 or 8");
+    throw ParameterError("compression", "",
+                         std::to_string(s.compression) + ": expected 1, 2, 4 or 8");
   LoopOptions loop;
   loop.frames = s.loop, loop.stepsPerFrame = s.stepsPerFrame, loop.warmupSteps = s.warmup;
   const float longest = maxLoopLifetime(loop);

@@ -93,7 +93,8 @@ void setOptionValues(JobOptions& options, const std::string& name,
   if (spec.repeatable) {
     spec.clear(options);
   } else if (texts.size() != 1) {
-    throw ParameterError(parameterName(spec), "", "expected one value, got " + std::to_string(texts.size()));
+    throw ParameterError(parameterName(spec), "",
+                         "expected one value, got " + std::to_string(texts.size()));
   }
   for (const std::string& text : texts) apply(options, spec, text);
 }

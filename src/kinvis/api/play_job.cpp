@@ -26,7 +26,8 @@ PlayOptions playOptions(const JobOptions& j, const BakeData& data) {
   if (optionGiven(j, "particle_color")) o.play.particleColor = j.render.style.color;
   o.play.style.shape = j.render.style.shape;
   o.play.style.colorModes = j.render.style.colorModes;
-  o.play.style.sizePixels = j.render.style.sizePixels > 0 ? j.render.style.sizePixels : data.particleSize;
+  o.play.style.sizePixels =
+      j.render.style.sizePixels > 0 ? j.render.style.sizePixels : data.particleSize;
   o.scene = j.render.scene;
   o.scene.shape = o.play.style.shape;
   o.scene.volume.particleColor = o.play.particleColor;
@@ -35,12 +36,14 @@ PlayOptions playOptions(const JobOptions& j, const BakeData& data) {
   const bool iso = !levels.isovalues.empty() || levels.allLevelSets;
   if (!iso && levels.ptfFile.empty()) return o;
   if (!data.isVolume())
-    throw ParameterError(iso ? "iso" : "ptf", "", "applies to volume bakes; " + data.dir + " is a surface bake");
+    throw ParameterError(iso ? "iso" : "ptf", "",
+                         "applies to volume bakes; " + data.dir + " is a surface bake");
   if (levels.allLevelSets) {
     o.play.ptf = ParticleTransferFunction::everywhere(*data.volume);
   } else if (iso) {  // particles of a whole-volume bake lie on every level: a visible band
     const auto [lo, hi] = data.volume->valueRange();
-    o.play.ptf = ParticleTransferFunction::narrow(levels.isovalues, 0.02 * (double(hi) - double(lo)));
+    o.play.ptf =
+        ParticleTransferFunction::narrow(levels.isovalues, 0.02 * (double(hi) - double(lo)));
   } else {
     o.play.ptf = makeParticleTf(*data.volume, {}, levels.ptfFile);
   }
