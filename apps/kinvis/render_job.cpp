@@ -18,7 +18,6 @@
 #include "kinvis/volume/level_set_tf.hpp"
 #include "metrics_json.hpp"
 #include "schema_options.hpp"
-#include "surface_texture_options.hpp"
 #include "kinvis/api/start_view.hpp"
 
 namespace kinvis::app {
@@ -26,7 +25,7 @@ namespace kinvis::app {
 void addRenderOptions(CLI::App& cmd, JobOptions& options) {
   addSchemaGroup(cmd, "Rendering", options);
   addSchemaGroup(cmd, "Volume rendering", options);
-  addSurfaceTextureOptions(cmd, options);
+  addSchemaGroup(cmd, optionSpec("surface_texture").group, options);
 }
 
 TransferFunction renderingTf(const std::string& spec, const LoadedInput& input) {

@@ -14,7 +14,7 @@
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/surface_texture_gl.hpp"
 #include "kinvis/render/window_context.hpp"
-#include "surface_texture_options.hpp"
+#include "kinvis/api/job_options.hpp"
 #include "viewer/camera_control.hpp"
 #include "viewer/control_point_editor.hpp"
 #include "viewer/ptf_rebuilder.hpp"

@@ -10,7 +10,7 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/look/particle_style.hpp"
 #include "kinvis/particles/rule.hpp"
-#include "surface_texture_options.hpp"
+#include "kinvis/api/job_options.hpp"
 #include "viewer/camera_control.hpp"
 
 namespace kinvis::app {
