@@ -297,6 +297,38 @@ TEST(JobOptionsSetter, FillsTheTypedSettingsTheSchemaNames) {
   EXPECT_EQ(d.render.texture.spec, optionSpec("surface_texture").defaultText);
 }
 
+// bake's own rows set its settings; the rows it shares with render and the simulation come along.
+TEST(JobOptionsSetter, BakeSettingsAreTheBakeRowsAndTheRowsBakeShares) {
+  const BakeSettings d = bakeSettings(JobOptions{});
+  EXPECT_EQ(std::to_string(d.loop), optionSpec("loop").defaultText);
+  EXPECT_EQ(std::to_string(d.warmup), optionSpec("bake_warmup").defaultText);
+  EXPECT_EQ(std::to_string(d.compression), optionSpec("compression").defaultText);
+  EXPECT_FALSE(d.lifetime.has_value());  // the longest the loop allows
+  JobOptions o;
+  setOptions(o, {{"loop", "16"}, {"bake_warmup", "20"}, {"fps", "12"}, {"camera", "left"},
+                 {"surface_texture", "lic:pcd1"}, {"lifetime", "10"}, {"loop", "24"}});
+  const BakeSettings s = bakeSettings(o);
+  EXPECT_EQ(s.loop, 24);
+  EXPECT_EQ(s.warmup, 20);
+  EXPECT_EQ(o.render.warmup, 60);  // render's warm-up is another row
+  EXPECT_EQ(s.fps, 12);
+  EXPECT_EQ(s.camera, "left");
+  EXPECT_EQ(s.texture.spec, "lic:pcd1");
+  ASSERT_TRUE(s.lifetime.has_value());
+  EXPECT_EQ(*s.lifetime, 10.0f);
+  EXPECT_EQ(o.given, (std::vector<std::string>{"loop", "bake_warmup", "fps", "camera", "surface_texture", "lifetime"}));
+  // Errors name the spelling: bake's warm-up is --warmup, play's density --density.
+  EXPECT_EQ(messageOf([&] { setOption(o, "bake_warmup", "200000"); }),
+            "parameter warmup | --warmup: 200000 is out of range [0, 100000] (an integer)");
+  EXPECT_EQ(messageOf([&] { setOption(o, "play_density", "2"); }), "parameter density | --density: 2 is out of range [0, 1]");
+  EXPECT_EQ(messageOf([&] { checkBakeSettings(bakeSettings(o)); }), "no error");
+  o.bake.compression = 3;
+  EXPECT_EQ(messageOf([&] { checkBakeSettings(bakeSettings(o)); }),
+            "parameter compression | --compression: 3: expected 1, 2, 4 or 8");
+  o.bake.compression = 4, o.bake.radius = 0.01f;  // the row's bound, rounded to a float
+  EXPECT_EQ(messageOf([&] { checkBakeSettings(bakeSettings(o)); }), "no error");
+}
+
 TEST(JobOptionsSetter, AnUnknownNameOrABadValueIsOneLineInTheFrontEndsSpelling) {
   JobOptions o;
   EXPECT_EQ(messageOf([&] { setOption(o, "particels", "5"); }),

@@ -48,7 +48,7 @@ void apply(JobOptions& options, const OptionSpec& spec, const std::string& text)
   if (spec.kind == OptionKind::Flag) number = text == "true" || text == "1" ? 1 : 0;
   KINVIS_CHECK(spec.apply != nullptr, "option '" + spec.name + "' sets no field");
   spec.apply(options, text, number);
-  options.given.push_back(spec.name);
+  if (!optionGiven(options, spec.name)) options.given.push_back(spec.name);
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ struct JobOptions {
   /// loop, levels, atlas_size, ... (Bake group); bakeSettings() adds the rows bake shares.
   BakeSettings bake;
   PlayJobOptions play;  ///< start_frame, play's fps and density, tracks, ... (Playback group)
-  std::vector<std::string> given;  ///< the names of the options set, in order (with repeats)
+  std::vector<std::string> given;  ///< the names of the options set, each once, first given first
 };
 
 /// Whether the option `name` was set (from any front end, a preset included).
