@@ -1,11 +1,10 @@
-// Keyword arguments of kinvis.Simulation, kinvis.render, kinvis.render_video and kinvis.bake as
+// Keyword arguments of kinvis.Simulation, kinvis.render, kinvis.render_video, kinvis.bake and kinvis.play as
 // the library's typed job options. Every keyword that is a job option is a row of the library's
 // option schema (kinvis/api/option_schema.hpp): its spelling, documentation, range and choices
 // come from there, and its Python value is written as the option's text and set through
 // kinvis::setOption, the setter the command line and presets use. There is no table here.
 #include <pybind11/stl.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <sstream>
@@ -147,10 +146,6 @@ void setParts(JobOptions& job, const OptionSpec& spec, const std::vector<std::st
   setOption(job, spec.name, text);
 }
 
-bool inGroups(const OptionSpec& spec, const std::vector<std::string>& groups) {
-  return std::find(groups.begin(), groups.end(), spec.group) != groups.end();
-}
-
 /// owned_box=(lo, hi): two (x, y, z) world corners.
 Box3 ownedBoxOf(py::handle value) {
   std::vector<std::vector<float>> corners;
@@ -200,18 +195,37 @@ std::string helpLine(const OptionSpec& spec, const std::string& keyword) {
   return line + "; " + spec.doc;
 }
 
-// The (keyword, doc) pairs of the job options in `groups`.
-py::list describe(const std::vector<std::string>& groups) {
+// The (keyword, doc) pairs of the job options `rows`.
+py::list describe(const std::vector<const OptionSpec*>& rows) {
   py::list out;
-  for (const OptionSpec& spec : optionSchema())
-    if (inGroups(spec, groups))
-      for (const std::string& k : pythonKeywords(spec)) out.append(py::make_tuple(k, spec.doc));
+  for (const OptionSpec* spec : rows)
+    for (const std::string& k : pythonKeywords(*spec)) out.append(py::make_tuple(k, spec->doc));
   return out;
 }
 
 const char* kindName(OptionKind kind) {
   static const char* const names[] = {"number", "integer", "flag", "choice", "text"};  // OptionKind's order
   return names[int(kind)];
+}
+
+bool among(const std::vector<const OptionSpec*>& rows, const OptionSpec& spec) {
+  for (const OptionSpec* r : rows)
+    if (r == &spec) return true;
+  return false;
+}
+
+// The Python functions that take a row's keywords (render_video's frames and fps, play's too, as
+// explicit arguments).
+std::vector<std::string> functionsOf(const OptionSpec& spec) {
+  std::vector<std::string> out;
+  if (pythonKeywords(spec).empty()) return out;
+  if (among(optionRows({optionSpec("dims").group}), spec)) out.push_back("Volume.load");
+  if (among(optionRows(simulationGroups()), spec)) out.push_back("Simulation");
+  if (among(optionRows(renderGroups(), renderSkips()), spec)) out.push_back("render");
+  if (among(optionRows(renderGroups()), spec)) out.push_back("render_video");
+  if (among(bakeRows(), spec)) out.push_back("bake");
+  if (among(playOptionRows(), spec)) out.push_back("play");
+  return out;
 }
 
 py::list schemaRows() {
@@ -221,6 +235,7 @@ py::list schemaRows() {
     const bool parts = pythonKeywords(spec).size() > 1;
     py::dict row;
     row["name"] = spec.name;
+    row["parameter"] = parameterName(spec);
     row["keywords"] = pythonKeywords(spec);
     row["elsewhere"] = spec.pythonElsewhere;
     row["group"] = spec.group;
@@ -233,6 +248,7 @@ py::list schemaRows() {
     row["default"] = spec.defaultText;
     row["doc"] = spec.doc;
     row["repeatable"] = spec.repeatable;
+    row["functions"] = functionsOf(spec);
     out.append(row);
   }
   return out;
@@ -257,10 +273,14 @@ const std::vector<std::string>& renderGroups() {
 
 JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& groups,
                         const std::vector<std::string>& skip) {
+  return jobOptionsOf(options, optionRows(groups, skip));
+}
+
+JobOptions jobOptionsOf(py::dict& options, const std::vector<const OptionSpec*>& rows, bool simulation) {
   JobOptions job;
   job.simulation.options.particles = kDefaultParticleBudget;
-  for (const OptionSpec& spec : optionSchema()) {
-    if (!inGroups(spec, groups) || std::find(skip.begin(), skip.end(), spec.name) != skip.end()) continue;
+  for (const OptionSpec* row : rows) {
+    const OptionSpec& spec = *row;
     const std::vector<std::string> keywords = pythonKeywords(spec);
     if (keywords.size() > 1) {
       setParts(job, spec, keywords, options);
@@ -273,17 +293,30 @@ JobOptions jobOptionsOf(py::dict& options, const std::vector<std::string>& group
                     spec.repeatable ? repeatedTexts(spec, keywords[0], value)
                                     : std::vector<std::string>{textOf(spec, keywords[0], value)});
   }
+  if (!simulation) return job;
   if (const py::object box = take(options, "owned_box"); !box.is_none()) job.levels.ownedBox = ownedBoxOf(box);
   if (const py::object down = take(options, "down"); !down.is_none()) job.simulation.down = downOf(down);
   return job;
 }
 
 std::string keywordHelp(const std::vector<std::string>& groups, const std::vector<std::string>& skip) {
+  return keywordHelp(optionRows(groups, skip));
+}
+
+std::string keywordHelp(const std::vector<const OptionSpec*>& rows) {
   std::string out;
-  for (const OptionSpec& spec : optionSchema())
-    if (inGroups(spec, groups) && std::find(skip.begin(), skip.end(), spec.name) == skip.end())
-      for (const std::string& k : pythonKeywords(spec)) out += "  " + helpLine(spec, k) + "\n";
+  for (const OptionSpec* spec : rows)
+    for (const std::string& k : pythonKeywords(*spec)) out += "  " + helpLine(*spec, k) + "\n";
   return out;
+}
+
+const std::vector<const OptionSpec*>& bakeRows() {
+  static const std::vector<const OptionSpec*> rows = [] {
+    std::vector<const OptionSpec*> r = optionRows(simulationGroups());
+    r.insert(r.end(), bakeOptionRows().begin(), bakeOptionRows().end());
+    return r;
+  }();
+  return rows;
 }
 
 std::string pythonSpelling(const std::string& parameter) {
@@ -348,18 +381,23 @@ void bindOptions(py::module_& m) {
   m.def("option_schema", &schemaRows,
         "The job options (the library's one option schema, docs/api.md \"Options\") as dicts: name, the\n"
         "Python keywords that set it (size: width and height) or where Python sets it instead\n"
-        "(elsewhere), group, kind, python_type, min, max, min_exclusive, choices, default, doc, repeatable.");
-  m.def("simulation_keywords", [] { return describe(simulationGroups()); },
+        "(elsewhere), the parameter errors name (parameter), group, kind, python_type, min, max, min_exclusive,\n"
+        "choices, default, doc, repeatable, and the functions that take its keywords.");
+  m.def("simulation_keywords", [] { return describe(optionRows(simulationGroups())); },
         "The job-option keywords of Simulation (and of render, render_video, bake) as (keyword, doc) pairs,\n"
         "from kinvis.option_schema(); Simulation also takes down= and owned_box=.");
   m.def("render_keywords", [] {
-          py::list all = describe(renderGroups()), out;
-          const py::list simulation = describe(simulationGroups());
+          py::list all = describe(optionRows(renderGroups())), out;
+          const py::list simulation = describe(optionRows(simulationGroups()));
           for (py::handle row : all)
             if (!simulation.contains(row)) out.append(row);
           return out;
         },
         "The job-option keywords render and render_video add to simulation_keywords(), as (keyword, doc) pairs.");
+  m.def("bake_keywords", [] { return describe(bakeOptionRows()); },
+        "The job-option keywords bake adds to simulation_keywords(), as (keyword, doc) pairs.");
+  m.def("play_keywords", [] { return describe(playOptionRows()); },
+        "The job-option keywords of play (its own and render's rows it shares), as (keyword, doc) pairs.");
   m.attr("DEFAULT_SPEED_PER_DIAGONAL") = kDefaultSpeedPerDiagonal;
   m.def("field_margin", &fieldMarginSamples, py::arg("scale") = 1.0,
         "Ghost layers (grid samples along each axis) a piece of a volume needs beyond its owned_box= for its\n"

@@ -2,6 +2,9 @@
 // front end's spelling, and the option schema the front ends are made from.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -141,6 +144,8 @@ TEST(OptionSchema, TheCommandLineTakesItsOptionsFromTheSchema) {
   const test::RunResult help = test::kinvis("render --help");
   for (const OptionSpec& s : optionSchema()) {
     if (s.name == "threads" || s.name == "header_bytes") continue;
+    if (s.group == optionSpec("loop").group || s.group == optionSpec("tracks").group)
+      continue;  // bake's, play's
     EXPECT_NE(help.output.find(commandLineSpelling(s.name)), std::string::npos) << s.name;
   }
   const test::RunResult bad = test::kinvis("render builtin:sphere --pcd 1.5 -o /tmp/kinvis-never.png");
@@ -150,6 +155,87 @@ TEST(OptionSchema, TheCommandLineTakesItsOptionsFromTheSchema) {
   EXPECT_NE(shape.output.find("--shape: 'blob': expected one of point, perspective, density, disc, stroke"),
             std::string::npos)
       << shape.output;
+}
+
+// The long options in a command's help, as spelled there (--atlas-size).
+std::set<std::string> helpOptions(const std::string& help) {
+  std::set<std::string> out;
+  for (size_t at = help.find("--"); at != std::string::npos; at = help.find("--", at + 2)) {
+    if (at > 0 && help[at - 1] != ' ' && help[at - 1] != ',') continue;  // inside a word
+    size_t end = at + 2;
+    while (end < help.size() &&
+           (std::isalnum(static_cast<unsigned char>(help[end])) || help[end] == '-'))
+      ++end;
+    out.insert(help.substr(at, end - at));
+  }
+  return out;
+}
+
+// A value the row's range refuses, as text.
+std::string outOfRange(const OptionSpec& s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g",
+                std::isfinite(s.max) ? s.max * 2 + 1
+                : s.minExclusive     ? s.min
+                                     : s.min - 1);
+  return text;
+}
+
+// `bake` and `play` take their options from the schema: their help lists exactly the rows they
+// take (bake: the simulation's groups and bakeOptionRows(); play: playOptionRows()) and their own
+// -o, DIR, --preset, --screenshot; each row's range is the row's, refused with the schema's
+// message.
+TEST(OptionSchema, BakeAndPlayTakeTheirOptionsFromTheSchema) {
+  struct Command {
+    std::string name, prefix, suffix;
+    std::vector<const OptionSpec*> rows;
+    std::set<std::string> own;
+  };
+  std::vector<const OptionSpec*> bake =
+      optionRows({"Simulation", "Volume input", "Raw volume input"});
+  bake.insert(bake.end(), bakeOptionRows().begin(), bakeOptionRows().end());
+  const std::vector<Command> commands = {{"bake",
+                                          "bake builtin:sphere ",
+                                          " -o /tmp/kinvis-never.bake",
+                                          bake,
+                                          {"--help", "--output", "--preset"}},
+                                         {"play",
+                                          "play /tmp/kinvis-never.bake ",
+                                          " -o /tmp/kinvis-never.png",
+                                          playOptionRows(),
+                                          {"--help", "--output", "--screenshot"}}};
+  for (const Command& c : commands) {
+    std::set<std::string> expected = c.own;
+    for (const OptionSpec* s : c.rows) {
+      const std::string spelling = commandLineSpelling(parameterName(*s));
+      EXPECT_TRUE(expected.insert(spelling).second) << c.name << ": two rows spelled " << spelling;
+    }
+    const test::RunResult help = test::kinvis(c.name + " --help");
+    ASSERT_EQ(help.code, 0) << help.output;
+    EXPECT_EQ(helpOptions(help.output), expected) << c.name;
+    for (const OptionSpec* s : c.rows) {
+      const std::string spelling = commandLineSpelling(parameterName(*s));
+      EXPECT_NE(help.output.find(spelling + " "), std::string::npos) << spelling;
+      EXPECT_NE(help.output.find(s->doc.substr(0, 40)), std::string::npos)
+          << c.name << " " << spelling;
+      const bool bounded = std::isfinite(s->min) || std::isfinite(s->max);
+      std::string bad;
+      if ((s->kind == OptionKind::Number || s->kind == OptionKind::Integer) && bounded)
+        bad = outOfRange(*s);
+      if (s->kind == OptionKind::Choice) bad = "bogus";
+      if (bad.empty()) continue;
+      const std::string problem = optionValueProblem(*s, bad);
+      ASSERT_FALSE(problem.empty()) << spelling << " " << bad << " is in the row's range";
+      const test::RunResult r = test::kinvis(c.prefix + spelling + " " + bad + c.suffix);
+      EXPECT_EQ(r.code, 2) << c.name << " " << spelling << ": " << r.output;
+      EXPECT_NE(r.output.find(spelling + ": " + problem), std::string::npos)
+          << r.output << " vs " << problem;
+    }
+  }
+  // The rows of the same meaning are render's own, not copies: play's particle size is render's.
+  const auto& play = playOptionRows();
+  EXPECT_NE(std::find(play.begin(), play.end(), &optionSpec("particle_size")), play.end());
+  EXPECT_EQ(commandLineSpelling(parameterName(optionSpec("play_density"))), "--density");
 }
 
 // The one setter: each option's text lands in its typed field, checked against the schema.
@@ -209,6 +295,38 @@ TEST(JobOptionsSetter, FillsTheTypedSettingsTheSchemaNames) {
   EXPECT_EQ(std::to_string(d.simulation.options.seed), optionSpec("seed").defaultText);
   EXPECT_EQ(std::to_string(d.render.width) + "x" + std::to_string(d.render.height), optionSpec("size").defaultText);
   EXPECT_EQ(d.render.texture.spec, optionSpec("surface_texture").defaultText);
+}
+
+// bake's own rows set its settings; the rows it shares with render and the simulation come along.
+TEST(JobOptionsSetter, BakeSettingsAreTheBakeRowsAndTheRowsBakeShares) {
+  const BakeSettings d = bakeSettings(JobOptions{});
+  EXPECT_EQ(std::to_string(d.loop), optionSpec("loop").defaultText);
+  EXPECT_EQ(std::to_string(d.warmup), optionSpec("bake_warmup").defaultText);
+  EXPECT_EQ(std::to_string(d.compression), optionSpec("compression").defaultText);
+  EXPECT_FALSE(d.lifetime.has_value());  // the longest the loop allows
+  JobOptions o;
+  setOptions(o, {{"loop", "16"}, {"bake_warmup", "20"}, {"fps", "12"}, {"camera", "left"},
+                 {"surface_texture", "lic:pcd1"}, {"lifetime", "10"}, {"loop", "24"}});
+  const BakeSettings s = bakeSettings(o);
+  EXPECT_EQ(s.loop, 24);
+  EXPECT_EQ(s.warmup, 20);
+  EXPECT_EQ(o.render.warmup, 60);  // render's warm-up is another row
+  EXPECT_EQ(s.fps, 12);
+  EXPECT_EQ(s.camera, "left");
+  EXPECT_EQ(s.texture.spec, "lic:pcd1");
+  ASSERT_TRUE(s.lifetime.has_value());
+  EXPECT_EQ(*s.lifetime, 10.0f);
+  EXPECT_EQ(o.given, (std::vector<std::string>{"loop", "bake_warmup", "fps", "camera", "surface_texture", "lifetime"}));
+  // Errors name the spelling: bake's warm-up is --warmup, play's density --density.
+  EXPECT_EQ(messageOf([&] { setOption(o, "bake_warmup", "200000"); }),
+            "parameter warmup | --warmup: 200000 is out of range [0, 100000] (an integer)");
+  EXPECT_EQ(messageOf([&] { setOption(o, "play_density", "2"); }), "parameter density | --density: 2 is out of range [0, 1]");
+  EXPECT_EQ(messageOf([&] { checkBakeSettings(bakeSettings(o)); }), "no error");
+  o.bake.compression = 3;
+  EXPECT_EQ(messageOf([&] { checkBakeSettings(bakeSettings(o)); }),
+            "parameter compression | --compression: 3: expected 1, 2, 4 or 8");
+  o.bake.compression = 4, o.bake.radius = 0.01f;  // the row's bound, rounded to a float
+  EXPECT_EQ(messageOf([&] { checkBakeSettings(bakeSettings(o)); }), "no error");
 }
 
 TEST(JobOptionsSetter, AnUnknownNameOrABadValueIsOneLineInTheFrontEndsSpelling) {
