@@ -311,22 +311,23 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   const size_t nb = size_t(brickDims_.prod());
   brickMin_.assign(nb, 65535);
   brickMax_.assign(nb, 0);
-  for (int k = 0; k < d.z(); ++k)
-    for (int j = 0; j < d.y(); ++j)
-      for (int i = 0; i < d.x(); ++i) {
-        const uint16_t t = texels[volume.linear(i, j, k)];
-        // A voxel on a brick boundary belongs to the bricks on both sides.
-        const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
-        const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
-        const int k0 = std::max(0, (k - 1) / kBrick), k1 = std::min(brickDims_.z() - 1, k / kBrick);
-        for (int bk = k0; bk <= k1; ++bk)
+  // A voxel on a brick boundary belongs to the bricks on both sides: brick b holds voxels
+  // b kBrick .. (b + 1) kBrick. In parallel over slabs of bricks, each thread its own bricks.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int bk = 0; bk < brickDims_.z(); ++bk)
+    for (int k = bk * kBrick; k <= std::min(d.z() - 1, (bk + 1) * kBrick); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
+          const uint16_t t = texels[volume.linear(i, j, k)];
+          const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
+          const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
           for (int bj = j0; bj <= j1; ++bj)
             for (int bi = i0; bi <= i1; ++bi) {
               const size_t b = (size_t(bk) * brickDims_.y() + bj) * brickDims_.x() + bi;
               brickMin_[b] = std::min(brickMin_[b], t);
               brickMax_[b] = std::max(brickMax_[b], t);
             }
-      }
+        }
   glCreateTextures(GL_TEXTURE_3D, 1, &bricks_);
   glTextureStorage3D(bricks_, 1, GL_R8, brickDims_.x(), brickDims_.y(), brickDims_.z());
   glTextureParameteri(bricks_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);

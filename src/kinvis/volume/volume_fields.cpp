@@ -340,7 +340,7 @@ const float* VolumeFields::computeBrick(uint32_t b) const {
     const Vec3i lo(bi * kB, bj * kB, bk * kB);
     const Vec3i hi = (lo + Vec3i::Constant(kS)).cwiseMin(dims_);
     const size_t floats = brickFloats(hessian);
-    std::unique_ptr<float[]> data(new float[floats]());
+    std::unique_ptr<float[]> data(new float[floats]);  // every sample inside the grid is written
     thread_local Scratch scratch;
     computeBox(lo, hi, hessian ? Orders::kHessian : Orders::kGradient, data.get(), hessian ? 10 : 4,
                Vec3i::Constant(kS), scratch);
