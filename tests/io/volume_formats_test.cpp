@@ -57,6 +57,27 @@ TEST(VolumeFormats, ItkFormatsRoundTrip) {
   }
 }
 
+// Issue 19: a scan of more than 2^24 samples in a format that can stream is read slab by slab of
+// slices, so that it is held once, as floats, not beside ITK's whole copy. 300x240x240 is two
+// slabs, the second a partial one; every sample and the placement must come through.
+TEST(VolumeFormats, LargeScansAreReadInSlabsWithEverySample) {
+  ScalarVolume v;
+  v.dims = Vec3i(300, 240, 240);
+  v.spacing = Vec3d(0.5, 0.75, 1.25);
+  v.origin = Vec3d(-30.0, 15.0, 100.0);
+  v.direction = Eigen::AngleAxisd(0.3, Vec3d(1, 2, 0).normalized()).toRotationMatrix();
+  v.source = "test";
+  v.values.resize(v.voxelCount());
+  for (size_t i = 0; i < v.voxelCount(); ++i) v.values[i] = float((i * 7919) % 4093);
+  for (const char* name : {"large.mhd", "large.nrrd"}) {
+    const std::string path = (volumeDir() / name).string();
+    writeImageVolume(path, v, false);
+    expectSame(v, loadVolume(path), true, name);
+    std::filesystem::remove(path);
+    std::filesystem::remove((volumeDir() / "large.raw").string());
+  }
+}
+
 TEST(VolumeFormats, DicomSeriesRoundTrips) {
   const ScalarVolume v = testVolume(false);
   const auto dir = volumeDir() / "dicom";

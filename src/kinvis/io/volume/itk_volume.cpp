@@ -114,7 +114,8 @@ std::string shortMessage(const itk::ExceptionObject& e) {
   return d.empty() ? std::string("read failed") : d;
 }
 
-ScalarVolume fromImage(const FloatImage* image, const std::string& source) {
+/// The grid and placement of an image (its largest region), without samples.
+ScalarVolume geometryOf(const FloatImage* image, const std::string& source) {
   ScalarVolume v;
   const auto size = image->GetLargestPossibleRegion().GetSize();
   v.dims = Vec3i(int(size[0]), int(size[1]), int(size[2]));
@@ -124,8 +125,49 @@ ScalarVolume fromImage(const FloatImage* image, const std::string& source) {
     for (int b = 0; b < 3; ++b) v.direction(a, b) = image->GetDirection()(a, b);
   }
   v.source = source;
+  return v;
+}
+
+ScalarVolume fromImage(const FloatImage* image, const std::string& source) {
+  ScalarVolume v = geometryOf(image, source);
   const float* p = image->GetBufferPointer();
   v.values.assign(p, p + v.voxelCount());
+  v.validate();
+  return v;
+}
+
+constexpr size_t kSlabVoxels = size_t(1) << 24;  // samples ITK holds at once in a streamed read
+
+/// Reads a large scan slab by slab of slices where its format can stream (MetaImage, NRRD, ...):
+/// the samples are then held once, as floats, never beside ITK's copy of the whole scan.
+ScalarVolume readInSlabs(itk::ImageFileReader<FloatImage>& reader, const std::string& path) {
+  reader.SetUseStreaming(true);
+  reader.UpdateOutputInformation();
+  FloatImage* out = reader.GetOutput();
+  ScalarVolume v = geometryOf(out, path);
+  const auto full = out->GetLargestPossibleRegion();
+  const size_t slice = size_t(v.dims.x()) * size_t(v.dims.y());
+  const int slabSlices = int(std::max<size_t>(1, kSlabVoxels / slice));
+  v.values.resize(v.voxelCount());
+  for (int z0 = 0; z0 < v.dims.z(); z0 += slabSlices) {
+    FloatImage::RegionType slab = full;
+    slab.SetIndex(2, full.GetIndex(2) + z0);
+    slab.SetSize(2, size_t(std::min(slabSlices, v.dims.z() - z0)));
+    out->SetRequestedRegion(slab);
+    out->Update();
+    // The reader may have read more than asked (a format that cannot stream after all).
+    const auto buffered = out->GetBufferedRegion();
+    if (!buffered.IsInside(slab)) throw InputError(path, "", "cannot read the volume: the reader returned fewer slices than asked");
+    const size_t rowLength = buffered.GetSize(0), rows = buffered.GetSize(1);
+    for (size_t z = 0; z < slab.GetSize(2); ++z)
+      for (size_t y = 0; y < size_t(v.dims.y()); ++y) {
+        const size_t bz = size_t(slab.GetIndex(2) - buffered.GetIndex(2)) + z;
+        const size_t by = size_t(full.GetIndex(1) - buffered.GetIndex(1)) + y;
+        const size_t bx = size_t(full.GetIndex(0) - buffered.GetIndex(0));
+        const float* src = out->GetBufferPointer() + (bz * rows + by) * rowLength + bx;
+        std::copy(src, src + v.dims.x(), v.values.begin() + std::ptrdiff_t(((size_t(z0) + z) * v.dims.y() + y) * v.dims.x()));
+      }
+  }
   v.validate();
   return v;
 }
@@ -235,8 +277,14 @@ ScalarVolume readImageVolume(const std::string& path) {
     auto reader = itk::ImageFileReader<FloatImage>::New();
     reader->SetFileName(path);
     reader->SetImageIO(io);
-    reader->Update();
-    ScalarVolume v = fromImage(reader->GetOutput(), path);
+    const size_t voxels = size_t(io->GetImageSizeInPixels());
+    ScalarVolume v;
+    if (io->CanStreamRead() && voxels > kSlabVoxels) {
+      v = readInSlabs(*reader, path);
+    } else {
+      reader->Update();
+      v = fromImage(reader->GetOutput(), path);
+    }
     v.oriented = hasAnatomicalOrientation(io->GetMetaDataDictionary());
     v.storedType = storedTypeName(*io);
     return v;
