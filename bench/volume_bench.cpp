@@ -16,19 +16,39 @@
 namespace kinvis {
 namespace {
 
+/// Every brick of the fields computed (value, gradient, Hessian): what the whole grid costs.
 void BM_VolumeFieldsPrecompute(benchmark::State& state) {
   const int n = int(state.range(0));
-  const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=" + std::to_string(n)));
+  const auto v = std::make_shared<const ScalarVolume>(makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=" + std::to_string(n))));
   size_t bytes = 0;
   for (auto _ : state) {
     const VolumeFields fields(v, {});
+    std::vector<uint32_t> all(size_t(fields.brickDims().prod()));
+    for (size_t b = 0; b < all.size(); ++b) all[b] = uint32_t(b);
+    fields.prepare(all);
     bytes = fields.bytes();
     benchmark::DoNotOptimize(bytes);
   }
   state.counters["field_MiB"] = double(bytes) / (1 << 20);
-  state.counters["voxels"] = double(v.voxelCount());
+  state.counters["voxels"] = double(v->voxelCount());
 }
 BENCHMARK(BM_VolumeFieldsPrecompute)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// The fields a domain on one level set computes: the value bounds and the bricks near it.
+void BM_VolumeFieldsNearOneLevelSet(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const auto v = std::make_shared<const ScalarVolume>(makeBuiltinVolume(parseBuiltinSpec("builtin:blobs?n=" + std::to_string(n))));
+  size_t bytes = 0, bricks = 0;
+  for (auto _ : state) {
+    const VolumeDomain domain(v, ParticleTransferFunction::narrow({0.5}, 1e-4));
+    bytes = domain.fields().bytes();
+    bricks = domain.fields().bricksComputed();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["field_MiB"] = double(bytes) / (1 << 20);
+  state.counters["bricks"] = double(bricks);
+}
+BENCHMARK(BM_VolumeFieldsNearOneLevelSet)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_VolumeSimulationStep(benchmark::State& state) {
   const ScalarVolume v = makeBuiltinVolume(parseBuiltinSpec("builtin:orbital?n=128"));
