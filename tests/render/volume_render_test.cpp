@@ -3,6 +3,7 @@
 // volume show through it, tinted.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -145,6 +146,27 @@ TEST_F(VolumeRenderTest, RaysClippedToTheOccupiedBricksLeaveThePictureUnchanged)
   EXPECT_GT(tightWork.rays, uint64_t(compared / 2));
   EXPECT_LT(double(tightWork.rays), 0.6 * double(wholeWork.rays));
   EXPECT_LT(double(tightWork.samples), 0.6 * double(wholeWork.samples));
+}
+
+// Issue 19: textures over their budget hold every 2nd sample along each axis. A 1024^3 scan then
+// takes 512^3 textures under the default budget (a 512^3 one its own); drawn so, a semi-transparent
+// sphere is where it was and looks as it did: same opacity per world distance (the TF's opacities
+// stay per voxel of the volume), PSNR >= 30 dB against the full-resolution textures.
+TEST_F(VolumeRenderTest, TexturesOverTheirBudgetTakeEverySecondSample) {
+  EXPECT_EQ(VolumePass::textureStride(Vec3i(1024, 1024, 1024)), 2);
+  EXPECT_EQ(VolumePass::textureStride(Vec3i(512, 512, 512)), 1);
+  EXPECT_EQ(VolumePass::textureStride(Vec3i(2048, 2048, 2048)), 4);
+  const size_t full = size_t(volume_.voxelCount()) * VolumePass::kTextureBytesPerSample;
+  VolumePass fine(volume_, sphereTf(0.08f)), coarse(volume_, sphereTf(0.08f), nullptr, full / 2);
+  EXPECT_EQ(fine.textureStride(), 1);
+  EXPECT_EQ(coarse.textureStride(), 2);
+  const Image a = render({}, &fine), b = render({}, &coarse);
+  double se = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) se += (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
+  const double mse = se / double(a.rgb.size());
+  const double psnr = mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99.0;
+  EXPECT_GE(psnr, 30.0);
+  EXPECT_GT(pixelOf(b, Vec3f::Zero()).x(), pixelOf(b, Vec3f(0.8f, 0, 0)).x() + 0.1f) << "the sphere still shows";
 }
 
 }  // namespace

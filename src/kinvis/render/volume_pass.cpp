@@ -248,16 +248,37 @@ std::string fragmentSource(bool particles, bool shading, bool count, int macro, 
 
 }  // namespace
 
-VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields) {
+int VolumePass::textureStride(const Vec3i& dims, size_t textureBudgetBytes) {
+  int stride = 1;
+  const auto bytes = [&](int s) {
+    size_t n = 1;
+    for (int a = 0; a < 3; ++a) n *= size_t((dims[a] - 1) / s + 1);
+    return n * kTextureBytesPerSample;
+  };
+  while (bytes(stride) > textureBudgetBytes && (dims.minCoeff() - 1) / (2 * stride) >= 1) stride *= 2;
+  return stride;
+}
+
+VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields,
+                       size_t textureBudgetBytes) {
   if (fields && fields->dims() != volume.dims)
     throw std::invalid_argument("VolumePass: the fields are not on the volume's grid");
   program(false, true, false);  // the usual one: a shader error shows at once
   glCreateVertexArrays(1, &vao_);
   const auto [lo, hi] = volume.valueRange();
   lo_ = lo, hi_ = hi > lo ? hi : lo + 1;
-  const Vec3i d = volume.dims;
-  std::vector<uint16_t> texels(volume.voxelCount());
-  std::vector<uint8_t> normals(4 * volume.voxelCount());
+  // The textures' grid: every stride-th sample of the volume along each axis (1 unless the
+  // textures would exceed their budget), placed as the volume is.
+  stride_ = textureStride(volume.dims, textureBudgetBytes);
+  const int st = stride_;
+  ScalarVolume grid;
+  grid.dims = (volume.dims - Vec3i::Ones()) / st + Vec3i::Ones();
+  grid.spacing = volume.spacing * double(st);
+  grid.origin = volume.origin;
+  grid.direction = volume.direction;
+  const Vec3i d = grid.dims;
+  std::vector<uint16_t> texels(grid.voxelCount());
+  std::vector<uint8_t> normals(4 * grid.voxelCount());
   const float s = 65535.0f / (hi_ - lo_);
   const auto texel = [&](float v) { return uint16_t(std::clamp((v - lo_) * s + 0.5f, 0.0f, 65535.0f)); };
   // Unit world-frame gradient per voxel, so shading costs one fetch.
@@ -274,7 +295,8 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
       for (int k = from.z(); k < to.z(); ++k)
         for (int j = from.y(); j < to.y(); ++j)
           for (int i = from.x(); i < to.x(); ++i, fg += 4) {
-            const size_t at = volume.linear(i, j, k);
+            if (i % st || j % st || k % st || i / st >= d.x() || j / st >= d.y() || k / st >= d.z()) continue;
+            const size_t at = grid.linear(i / st, j / st, k / st);
             texels[at] = texel(fg[0]);
             normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
           }
@@ -284,16 +306,17 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
     const Vec3i d0 = volume.dims;
     const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
 #pragma omp parallel for schedule(static)
-    for (int k = 0; k < d0.z(); ++k)
-      for (int j = 0; j < d0.y(); ++j)
-        for (int i = 0; i < d0.x(); ++i) {
+    for (int k = 0; k < d.z(); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
           const auto at = [&](int x, int y, int z) {
             return volume.at(std::clamp(x, 0, d0.x() - 1), std::clamp(y, 0, d0.y() - 1), std::clamp(z, 0, d0.z() - 1));
           };
-          const size_t n = volume.linear(i, j, k);
-          texels[n] = texel(volume.values[n]);
-          normal(M * Vec3f(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
-                           at(i, j, k + 1) - at(i, j, k - 1)),
+          const int x = i * st, y = j * st, z = k * st;
+          const size_t n = grid.linear(i, j, k);
+          texels[n] = texel(volume.at(x, y, z));
+          normal(M * Vec3f(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
+                           at(x, y, z + 1) - at(x, y, z - 1)),
                  &normals[4 * n]);
         }
   }
@@ -318,7 +341,7 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
     for (int k = bk * kBrick; k <= std::min(d.z() - 1, (bk + 1) * kBrick); ++k)
       for (int j = 0; j < d.y(); ++j)
         for (int i = 0; i < d.x(); ++i) {
-          const uint16_t t = texels[volume.linear(i, j, k)];
+          const uint16_t t = texels[grid.linear(i, j, k)];
           const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
           const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
           for (int bj = j0; bj <= j1; ++bj)
@@ -338,11 +361,11 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   glTextureParameteri(macro_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(macro_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   // tex = (index + 0.5) / dims, index = S^-1 D^T (world - origin).
-  const Mat3d indexFromWorld = (volume.direction * volume.spacing.asDiagonal()).inverse();
+  const Mat3d indexFromWorld = (grid.direction * grid.spacing.asDiagonal()).inverse();
   const Vec3d invDims = d.cast<double>().cwiseInverse();
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m.topLeftCorner<3, 3>() = invDims.asDiagonal() * indexFromWorld;
-  m.topRightCorner<3, 1>() = -(invDims.asDiagonal() * indexFromWorld * volume.origin) + 0.5 * invDims;
+  m.topRightCorner<3, 1>() = -(invDims.asDiagonal() * indexFromWorld * grid.origin) + 0.5 * invDims;
   texFromWorld_ = m.cast<float>();
   {
     glCreateTextures(GL_TEXTURE_3D, 1, &normals_);
@@ -352,7 +375,8 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
     for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
       glTextureParameteri(normals_, w, GL_CLAMP_TO_EDGE);
   }
-  minSpacing_ = float(volume.minSpacing());
+  minSpacing_ = float(grid.minSpacing());
+  refSpacing_ = float(volume.minSpacing());  // opacities are per voxel of the volume, whatever the stride
   glCreateTextures(GL_TEXTURE_1D, 1, &tf_);
   glTextureStorage1D(tf_, 1, GL_RGBA32F, kPreint);
   glCreateTextures(GL_TEXTURE_1D, 1, &preintS_);
@@ -418,7 +442,7 @@ void VolumePass::uploadPreintegration(float opacityScale) {
       const double s = (i - 1 + (q + 0.5) / kSub) * ds;
       const Vec4f c = tfAbs_.at(lo_ + (hi_ - lo_) * s);
       const double alpha = std::clamp(double(c.w()) * opacityScale, 0.0, 0.9999);
-      const double kappa = -std::log1p(-alpha) / minSpacing_;
+      const double kappa = -std::log1p(-alpha) / refSpacing_;
       acc += (ds / kSub) * Eigen::Vector4d(c.x() * kappa, c.y() * kappa, c.z() * kappa, kappa);
       scalarAcc += (ds / kSub) * s * kappa;
     }
@@ -527,7 +551,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_viewport", Vec2f(float(view.width), float(view.height)));
   program.set("u_light", view.lightDirWorld);
   program.set("u_step", std::max(0.05f, style.stepVoxels) * minSpacing_);
-  program.set("u_refStep", minSpacing_);
+  program.set("u_refStep", refSpacing_);
   program.set("u_tolerance", std::max(0.0f, style.particleToleranceVoxels) * minSpacing_);
   program.set("u_jitter", style.jitter ? 1.0f : 0.0f);
   program.set("u_ambient", style.ambient);
@@ -550,7 +574,7 @@ void VolumePass::draw(const CameraView& view, const VolumeStyle& style) {
   program.set("u_particleTexFromVolumeTex", particleTexFromVolumeTex_);
   program.set("u_particleColor", style.particleColor);
   program.set("u_particleOpacity", style.particleOpacity);
-  program.set("u_particleRefStep", particleVoxel_ > 0 ? particleVoxel_ : minSpacing_);
+  program.set("u_particleRefStep", particleVoxel_ > 0 ? particleVoxel_ : refSpacing_);
   program.set("u_particleReach", particleReach_);
   glBindTextureUnit(0, volume_);
   glBindTextureUnit(1, tf_);

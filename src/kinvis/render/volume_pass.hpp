@@ -51,7 +51,19 @@ class VolumePass {
   /// volume's value range) as a pre-integrated table. With `fields` (on the volume's grid) the
   /// texture holds their reconstructed value and the shading their Gaussian-derivative gradient:
   /// the picture shows the level sets the particles follow. Without, the samples as stored.
-  VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields = nullptr);
+  /// When the two textures (kTextureBytesPerSample per sample) would exceed textureBudgetBytes,
+  /// they hold every 2nd (4th, ...) sample along each axis instead, placed as the volume is: a
+  /// 1024^3 scan is drawn from 512^3 textures (docs/volumes.md "Fields by brick"); the particles
+  /// still follow the full-resolution fields.
+  VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields = nullptr,
+             size_t textureBudgetBytes = kDefaultTextureBudget);
+  static constexpr size_t kTextureBytesPerSample = 6;  ///< 16-bit value + RGBA8 normal
+  static constexpr size_t kDefaultTextureBudget = size_t(2) << 30;
+  /// The texture stride VolumePass takes for a volume of `dims` samples: the smallest power of
+  /// two whose textures fit the budget (1 when they fit as they are).
+  static int textureStride(const Vec3i& dims, size_t textureBudgetBytes = kDefaultTextureBudget);
+  /// The stride this pass took.
+  int textureStride() const { return stride_; }
   ~VolumePass();
   VolumePass(const VolumePass&) = delete;
   VolumePass& operator=(const VolumePass&) = delete;
@@ -85,6 +97,7 @@ class VolumePass {
   Work lastWork() const { return lastWork_; }
 
  private:
+  int stride_ = 1;
   void uploadBrickOccupancy();
   void uploadPreintegration(float opacityScale);
 
@@ -117,6 +130,7 @@ class VolumePass {
   Vec3f occupiedLo_{0, 0, 0}, occupiedHi_{1, 1, 1};  // texture-space box of the occupied bricks
   Mat4f texFromWorld_;
   float minSpacing_ = 1, lo_ = 0, hi_ = 1;
+  float refSpacing_ = 1;  // the volume's smallest spacing: what TF opacities are per
 };
 
 }  // namespace kinvis
