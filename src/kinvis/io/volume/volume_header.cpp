@@ -115,7 +115,9 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     headerEnd += text.size() + 1;
     const size_t eq = text.find('=');
     if (eq == std::string::npos) continue;
-    const std::string key = trim(text.substr(0, eq));
+    // MetaIO compares keys as C strings, so a key ends at a NUL byte: `NDims<NUL>junk = 3571...`
+    // is its NDims (fuzz_volume_mhd: it read 3.6e14 sizes, a hang). The key is cut there too.
+    const std::string key = trim(text.substr(0, std::min(eq, text.find('\0'))));
     // MetaIO applies every line in turn, so a key given twice is checked here once and used by
     // MetaIO twice: `NDims = 2147483648` and later `NDims = 3` had it read two billion spacings
     // (fuzz_volume_mha, over a minute). No valid header repeats a key.
@@ -204,6 +206,12 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
       ended = true;
       break;
     }
+    // NrrdIO quotes a line it cannot parse in a 1,025-byte message buffer with sprintf
+    // (fuzz_volume_nrrd: a 1,233-byte `encoding&...` line; glibc aborts). Field lines are short;
+    // only key:=value pairs, which it does not quote, may be long.
+    if (text.size() > 900 && text.find(":=") == std::string::npos)
+      throw InputError(path, at(line), "a header line of " + std::to_string(text.size()) +
+                                           " bytes: expected at most 900 (or a key:=value pair)");
     const size_t colon = text.find(": ");
     if (colon == std::string::npos) continue;
     fields[lower(trim(text.substr(0, colon)))] = Field{text.substr(colon + 2), line};
