@@ -201,17 +201,23 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
   for (std::string text; std::getline(in, text);) {
     ++line;
     headerEnd += text.size() + 1;
+    // NrrdIO quotes a line it cannot parse in a 1,025-byte message buffer with sprintf
+    // (fuzz_volume_nrrd: a 1,233-byte `encoding&...` line; glibc aborts). It also ends lines at a
+    // lone CR. Field lines are short; only comments and key:=value pairs, which it does not
+    // quote, may be long.
+    for (size_t from = 0; from <= text.size();) {
+      const size_t to = std::min(text.find('\r', from), text.size());
+      const std::string piece = text.substr(from, to - from);
+      if (piece.size() > 900 && piece.rfind('#', 0) != 0 && piece.find(":=") == std::string::npos)
+        throw InputError(path, at(line), "a header line of " + std::to_string(piece.size()) +
+                                             " bytes: expected at most 900 (or a comment, or a key:=value pair)");
+      from = to + 1;
+    }
     if (line == 1 || text.rfind('#', 0) == 0) continue;
     if (trim(text).empty()) {
       ended = true;
       break;
     }
-    // NrrdIO quotes a line it cannot parse in a 1,025-byte message buffer with sprintf
-    // (fuzz_volume_nrrd: a 1,233-byte `encoding&...` line; glibc aborts). Field lines are short;
-    // only key:=value pairs, which it does not quote, may be long.
-    if (text.size() > 900 && text.find(":=") == std::string::npos)
-      throw InputError(path, at(line), "a header line of " + std::to_string(text.size()) +
-                                           " bytes: expected at most 900 (or a key:=value pair)");
     const size_t colon = text.find(": ");
     if (colon == std::string::npos) continue;
     fields[lower(trim(text.substr(0, colon)))] = Field{text.substr(colon + 2), line};
