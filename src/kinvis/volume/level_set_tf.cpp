@@ -62,16 +62,15 @@ class ValueCounts {
   void readBrick(uint32_t b) const {
     const Vec3i& bd = fields_.brickDims();
     const Vec3i d = fields_.dims();
-    const int bi = int(b % uint32_t(bd.x())), bj = int((b / uint32_t(bd.x())) % uint32_t(bd.y())),
-              bk = int(b / uint32_t(bd.x() * bd.y()));
+    const Vec3i brick = fields_.brickCoords(b);
     const auto range = [&](int brick, int a) {
       const int first = brick * VolumeFields::kBrickCells;
       const int last = brick == bd[a] - 1 ? d[a] : first + VolumeFields::kBrickCells;  // one past
       return std::make_pair((first + stride_ - 1) / stride_ * stride_, last);
     };
-    const auto [i0, i1] = range(bi, 0);
-    const auto [j0, j1] = range(bj, 1);
-    const auto [k0, k1] = range(bk, 2);
+    const auto [i0, i1] = range(brick.x(), 0);
+    const auto [j0, j1] = range(brick.y(), 1);
+    const auto [k0, k1] = range(brick.z(), 2);
     std::vector<float>& out = lattice_[b];
     for (int k = k0; k < k1; k += stride_)
       for (int j = j0; j < j1; j += stride_)

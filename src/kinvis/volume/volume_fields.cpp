@@ -334,10 +334,7 @@ const float* VolumeFields::computeBrick(uint32_t b) const {
   decideHessian(1);
   std::call_once(brickOnce_[b], [&] {
     const bool hessian = hasHessian();
-    const int bk = int(b / uint32_t(brickDims_.x() * brickDims_.y()));
-    const int bj = int((b / uint32_t(brickDims_.x())) % uint32_t(brickDims_.y()));
-    const int bi = int(b % uint32_t(brickDims_.x()));
-    const Vec3i lo(bi * kB, bj * kB, bk * kB);
+    const Vec3i lo = brickCoords(b) * kB;
     const Vec3i hi = (lo + Vec3i::Constant(kS)).cwiseMin(dims_);
     const size_t floats = brickFloats(hessian);
     std::unique_ptr<float[]> data(new float[floats]);  // every sample inside the grid is written
@@ -379,21 +376,16 @@ void VolumeFields::prepare(const std::vector<uint32_t>& bricks) const {
 }
 
 const float* VolumeFields::sampleData(int i, int j, int k) const {
-  const int c[3] = {i, j, k};
-  int bc[3], local[3];
-  for (int a = 0; a < 3; ++a) {
-    bc[a] = std::min(c[a] / kB, brickDims_[a] - 1);
-    local[a] = c[a] - bc[a] * kB;
-  }
-  const float* brick = brickData(brickIndex(bc[0], bc[1], bc[2]));
+  const Vec3i brick = brickOfSample(i, j, k);
+  const Vec3i local = Vec3i(i, j, k) - brick * kB;
+  const float* data = brickData(brickIndex(brick.x(), brick.y(), brick.z()));
   const size_t stride = hasHessian() ? 10 : 4;
-  return brick + stride * ((size_t(local[2]) * kS + size_t(local[1])) * kS + size_t(local[0]));
+  return data + stride * ((size_t(local.z()) * kS + size_t(local.y())) * kS + size_t(local.x()));
 }
 
 float VolumeFields::peekValue(int i, int j, int k) const {
-  const uint32_t b = brickIndex(std::min(i / kB, brickDims_.x() - 1), std::min(j / kB, brickDims_.y() - 1),
-                                std::min(k / kB, brickDims_.z() - 1));
-  if (brickComputed(b)) return valueAt(i, j, k);
+  const Vec3i brick = brickOfSample(i, j, k);
+  if (brickComputed(brickIndex(brick.x(), brick.y(), brick.z()))) return valueAt(i, j, k);
   thread_local Scratch scratch;
   float f = 0;
   computeBox(Vec3i(i, j, k), Vec3i(i + 1, j + 1, k + 1), Orders::kValue, &f, 1, Vec3i::Ones(), scratch);

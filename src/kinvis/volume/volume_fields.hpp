@@ -13,6 +13,7 @@
 // interest crosses are never computed. The ray caster reads every sample once through sweep(),
 // which stores nothing. Every path computes a sample with the same arithmetic, so a value is the
 // same bit for bit whichever path gave it.
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -148,6 +149,17 @@ class VolumeFields {
   /// sample (i, j, k) is read from.
   uint32_t brickOfCell(int i, int j, int k) const {
     return brickIndex(i / kBrickCells, j / kBrickCells, k / kBrickCells);
+  }
+  /// Brick (bi, bj, bk) of linear brick index b.
+  Vec3i brickCoords(uint32_t b) const {
+    const uint32_t nx = uint32_t(brickDims_.x()), ny = uint32_t(brickDims_.y());
+    return Vec3i(int(b % nx), int((b / nx) % ny), int(b / (nx * ny)));
+  }
+  /// The brick grid sample (i, j, k) is read from: the one whose cells start at or before it (the
+  /// last sample along an axis belongs to the last brick).
+  Vec3i brickOfSample(int i, int j, int k) const {
+    return Vec3i(std::min(i / kBrickCells, brickDims_.x() - 1), std::min(j / kBrickCells, brickDims_.y() - 1),
+                 std::min(k / kBrickCells, brickDims_.z() - 1));
   }
   /// Bound on the smoothed values in brick b (its 17^3 samples and every point between them).
   std::pair<float, float> brickBound(uint32_t b) const { return {boundLo_[b], boundHi_[b]}; }
