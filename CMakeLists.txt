@@ -17,6 +17,7 @@ option(KINVIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KINVIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(KINVIS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; `make fuzz`)" OFF)
 option(KINVIS_TSAN "Build with ThreadSanitizer (`make tsan`)" OFF)
+option(KINVIS_UNITY_BUILD "Compile each library's files in batches (unity build): the headers they share, and the inline code they use, are compiled once per batch" ON)
 option(KINVIS_BUILD_PYTHON "Build the Python package when pybind11 and the Python headers are found" ON)
 
 # The Python package (python/, docs/python.md) links the static libraries into one extension
@@ -71,6 +72,13 @@ find_package(OpenMP REQUIRED)
 
 include(cmake/kinvis_layer.cmake)
 
+# The libraries and the program are compiled in batches of files (KINVIS_UNITY_BUILD): CLI11,
+# nlohmann/json, ITK and Eigen are header libraries whose inline code every file that uses them
+# compiles and optimises again, most of the build's time (docs/PERFORMANCE.md, "make demo").
+# The tests, benchmarks and fuzz targets below are compiled file by file.
+set(CMAKE_UNITY_BUILD ${KINVIS_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+
 # The core layers: a compiler, Eigen and OpenMP only (STYLE.md point 1).
 kinvis_add_layer(core DEPS Eigen3::Eigen OpenMP::OpenMP_CXX)
 kinvis_add_layer(mesh DEPS kinvis_core)
@@ -89,6 +97,7 @@ if(KINVIS_BUILD_RENDER)
 endif()
 add_subdirectory(src/kinvis/api)
 add_subdirectory(apps/kinvis)
+set(CMAKE_UNITY_BUILD OFF)
 if(KINVIS_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

@@ -13,11 +13,11 @@ constexpr char kMeshMagic[9] = "kvatlasm";
 constexpr char kLayersMagic[9] = "kvsurftx";
 constexpr char kVolumeMagic[9] = "kvvolume";
 constexpr char kTextureMagic[9] = "kvorient";
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kBakeFileVersion = 1;
 }  // namespace
 
 std::string encodeAtlasMesh(const AtlasMesh& mesh) {
-  BinaryWriter out(kMeshMagic, kVersion);
+  BinaryWriter out(kMeshMagic, kBakeFileVersion);
   out.putArray(mesh.positions);
   out.putArray(mesh.normals);
   out.putArray(mesh.uv);
@@ -26,7 +26,7 @@ std::string encodeAtlasMesh(const AtlasMesh& mesh) {
 }
 
 AtlasMesh decodeAtlasMesh(std::string bytes, const std::string& source) {
-  BinaryReader in(std::move(bytes), source, kMeshMagic, kVersion);
+  BinaryReader in(std::move(bytes), source, kMeshMagic, kBakeFileVersion);
   AtlasMesh mesh;
   mesh.positions = in.getArray<Vec3f>();
   const size_t n = mesh.positions.size();
@@ -50,14 +50,14 @@ AtlasMesh decodeAtlasMesh(std::string bytes, const std::string& source) {
 }
 
 std::string encodeSurfaceTexture(const SurfaceTextureImage& image) {
-  BinaryWriter out(kTextureMagic, kVersion);
+  BinaryWriter out(kTextureMagic, kBakeFileVersion);
   out.put(int32_t(image.size));
   out.putArray(image.texels);
   return out.bytes();
 }
 
 SurfaceTextureImage decodeSurfaceTexture(std::string bytes, const std::string& source) {
-  BinaryReader in(std::move(bytes), source, kTextureMagic, kVersion);
+  BinaryReader in(std::move(bytes), source, kTextureMagic, kBakeFileVersion);
   SurfaceTextureImage image;
   image.size = in.get<int32_t>();
   if (image.size < 1 || image.size > 16384) in.fail(12, "atlas size " + std::to_string(image.size) + " out of range");
@@ -67,7 +67,7 @@ SurfaceTextureImage decodeSurfaceTexture(std::string bytes, const std::string& s
 }
 
 void writeTextureLayers(const TextureLayers& layers, const std::string& path) {
-  BinaryWriter header(kLayersMagic, kVersion);
+  BinaryWriter header(kLayersMagic, kBakeFileVersion);
   header.put(int32_t(layers.size));
   header.put(int32_t(layers.frames));
   header.put(int32_t(layers.levels));
@@ -86,7 +86,7 @@ TextureLayers readTextureLayers(const std::string& path) {
   std::string head(kHeader, '\0');
   file.read(head.data(), std::streamsize(head.size()));
   head.resize(size_t(file.gcount()));
-  BinaryReader in(std::move(head), path, kLayersMagic, kVersion);
+  BinaryReader in(std::move(head), path, kLayersMagic, kBakeFileVersion);
   TextureLayers layers;
   layers.size = in.get<int32_t>();
   layers.frames = in.get<int32_t>();
@@ -112,7 +112,7 @@ TextureLayers readTextureLayers(const std::string& path) {
 }
 
 std::string encodeScalarVolume(const ScalarVolume& volume) {
-  BinaryWriter out(kVolumeMagic, kVersion);
+  BinaryWriter out(kVolumeMagic, kBakeFileVersion);
   out.put(volume.dims);
   out.put(volume.spacing);
   out.put(volume.origin);
@@ -123,7 +123,7 @@ std::string encodeScalarVolume(const ScalarVolume& volume) {
 }
 
 ScalarVolume decodeScalarVolume(std::string bytes, const std::string& source) {
-  BinaryReader in(std::move(bytes), source, kVolumeMagic, kVersion);
+  BinaryReader in(std::move(bytes), source, kVolumeMagic, kBakeFileVersion);
   ScalarVolume volume;
   volume.source = source;
   volume.dims = in.get<Vec3i>();

@@ -17,7 +17,7 @@ namespace kinvis {
 namespace {
 
 constexpr char kMagic[4] = {'K', 'V', 'T', 'C'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kCodecVersion = 1;
 /// Largest frame the reader accepts, voxels (the encoder's limit).
 constexpr int64_t kMaxVoxels = int64_t(1) << 28;
 
@@ -62,7 +62,7 @@ class Reader {
 
 void writeEncodedSequence(const EncodedVolumeSequence& s, std::ostream& out) {
   out.write(kMagic, 4);
-  put32(out, kVersion);
+  put32(out, kCodecVersion);
   for (int a = 0; a < 3; ++a) put32(out, uint32_t(s.dims()[a]));
   put32(out, uint32_t(s.frameCount()));
   put32(out, uint32_t(s.ratio()));
@@ -93,9 +93,9 @@ EncodedVolumeSequence readEncodedSequence(std::istream& in, const std::string& s
   if (!std::equal(magic, magic + 4, kMagic))
     r.fail("not a kinvis encoded volume sequence (expected the magic \"KVTC\")", 0);
   const uint32_t version = r.u32("the format version");
-  if (version > kVersion)
+  if (version > kCodecVersion)
     r.fail("format version " + std::to_string(version) + " is newer than this kinvis reads (" +
-           std::to_string(kVersion) + "); update kinvis");
+           std::to_string(kCodecVersion) + "); update kinvis");
   if (version == 0) r.fail("format version 0 does not exist; expected 1");
   EncodedVolumeSequence s;
   for (int a = 0; a < 3; ++a) s.dims_[a] = r.i32("the dimensions");

@@ -10,7 +10,7 @@ namespace kinvis {
 namespace {
 
 constexpr char kMagic[9] = "kvtracks";
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kTrackFileVersion = 1;
 
 struct PackedSample {
   float x, y, z;
@@ -55,7 +55,7 @@ Vec3f decodeOctahedral(const int16_t in[2]) {
 }
 
 std::string encodeTracks(const LoopedSequence& loop) {
-  BinaryWriter out(kMagic, kVersion);
+  BinaryWriter out(kMagic, kTrackFileVersion);
   out.put(uint32_t(loop.frames));
   out.put(uint32_t(loop.stepsPerFrame));
   out.put(uint64_t(loop.particleCount));
@@ -74,7 +74,7 @@ std::string encodeTracks(const LoopedSequence& loop) {
 }
 
 LoopedSequence decodeTracks(std::string bytes, const std::string& source) {
-  BinaryReader in(std::move(bytes), source, kMagic, kVersion);
+  BinaryReader in(std::move(bytes), source, kMagic, kTrackFileVersion);
   LoopedSequence loop;
   loop.frames = int(in.get<uint32_t>());
   loop.stepsPerFrame = int(in.get<uint32_t>());

@@ -7,7 +7,7 @@ namespace kinvis {
 
 namespace {
 // Shapes: 0 point, 1 perspective, 2 density, 3 disc, 4 stroke (ParticleShape).
-const char* kVertex = R"(
+const char* kParticleVertex = R"(
 // Vertex pulling: one non-instanced draw (instanced draws of tiny quads are slow on llvmpipe),
 // vertex 3 i + c being corner c of particle i. Each particle is one triangle around its shape
 // (round shapes: the equilateral triangle around the unit circle; strokes: the triangle around
@@ -137,7 +137,7 @@ void main() {
 }
 )";
 
-const char* kFragment = R"(
+const char* kParticleFragment = R"(
 #if SHAPE <= 2
 flat in uvec4 v_circle;
 #elif SHAPE == 3
@@ -218,7 +218,7 @@ void ParticlePass::draw(const CameraView& view, ParticleShape shape,
                                            {"OCCLUSION", occlusion ? "1" : "0"},
                                            {"TILE", std::to_string(OcclusionTiles::kTile) + ".0"}});
     slot = std::make_unique<GlProgram>("particle pass (" + particleShapeName(shape) + ")",
-                                       (header + kVertex).c_str(), (header + kFragment).c_str());
+                                       (header + kParticleVertex).c_str(), (header + kParticleFragment).c_str());
   }
   const GlProgram& program = *slot;
   if (occlusion) glBindTextureUnit(0, occluders->texture());

@@ -9,7 +9,7 @@
 namespace kinvis {
 
 namespace {
-const char* kVertex = R"(
+const char* kSurfaceVertex = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
@@ -29,7 +29,7 @@ void main() {
 
 // PARTICLES, ORIENTED and GOOCH are compile-time constants (one program per combination):
 // llvmpipe executes both sides of a branch on a uniform, texture fetches included.
-const char* kFragment = R"(
+const char* kSurfaceFragment = R"(
 in vec3 v_normal;
 in vec3 v_position;
 in vec2 v_uv;
@@ -171,8 +171,8 @@ const GlProgram& SurfacePass::program(bool particles, bool oriented, bool gooch)
     const std::string header = glslHeader({{"PARTICLES", particles ? "true" : "false"},
                                            {"ORIENTED", oriented ? "true" : "false"},
                                            {"GOOCH", gooch ? "true" : "false"}});
-    program = std::make_unique<GlProgram>("surface pass", (header + kVertex).c_str(),
-                                          (header + kFragment).c_str());
+    program = std::make_unique<GlProgram>("surface pass", (header + kSurfaceVertex).c_str(),
+                                          (header + kSurfaceFragment).c_str());
   }
   return *program;
 }

@@ -9,7 +9,7 @@
 namespace kinvis {
 namespace {
 
-const char* kVertex = R"(#version 450 core
+const char* kVolumeVertex = R"(#version 450 core
 void main() {  // one triangle covering the screen
   vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
   gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
@@ -524,7 +524,7 @@ void VolumePass::uploadBrickOccupancy() {
 const GlProgram& VolumePass::program(bool particles, bool shading, bool count) {
   auto& program = programs_[(particles ? 1 : 0) + (shading ? 2 : 0) + (count ? 4 : 0)];
   if (!program)
-    program = std::make_unique<GlProgram>(particles ? "volume pass with particles" : "volume pass", kVertex,
+    program = std::make_unique<GlProgram>(particles ? "volume pass with particles" : "volume pass", kVolumeVertex,
                                           fragmentSource(particles, shading, count, kMacro, kPreint).c_str());
   return *program;
 }

@@ -28,6 +28,7 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_file_text.hpp"
 #include "kinvis/io/volume/volume_header.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
 
@@ -222,15 +223,6 @@ ScalarVolume readDicomDirectory(const std::string& dir) {
   return v;
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& e) {
-  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-}
-
 }  // namespace
 
 std::optional<Vec3i> readImageDims(const std::string& path) {
@@ -301,10 +293,10 @@ ScalarVolume readImageVolume(const std::string& path) {
 
 void writeImageVolume(const std::string& path, const ScalarVolume& volume, bool compress) {
   registerFactories();
-  const std::string l = lower(path);
+  const std::string l = volume_file::lower(path);
   std::string ext;
   for (const char* e : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".vtk"})
-    if (endsWith(l, e)) {
+    if (volume_file::endsWith(l, e)) {
       ext = e;
       break;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Small file and text helpers shared by the volume header readers that run before ITK
-// (volume_preflight.cpp, volume_header.cpp). Internal to the io layer.
+// (volume_preflight.cpp, volume_header.cpp) and the ITK reader. Internal to the io layer.
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
