@@ -78,6 +78,9 @@ include(cmake/kinvis_layer.cmake)
 # The tests, benchmarks and fuzz targets below are compiled file by file.
 set(CMAKE_UNITY_BUILD ${KINVIS_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+# A static library's files compile without waiting for the libraries it links, so both cores
+# are busy from the start of a fresh build.
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 
 # The core layers: a compiler, Eigen and OpenMP only (STYLE.md point 1).
 kinvis_add_layer(core DEPS Eigen3::Eigen OpenMP::OpenMP_CXX)
