@@ -15,6 +15,12 @@ add_library(kinvis_app STATIC ${app_lib_sources})
 target_link_libraries(kinvis_app PUBLIC kinvis_api kinvis_particles kinvis_look kinvis_io kinvis_data kinvis_study
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 target_include_directories(kinvis_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The program's own files parse options, call the library and write files; every loop that costs
+# time is in the libraries, which keep -O3. At -O1 these files, most of them CLI11 and json
+# templates, compile in a fraction of the time (docs/PERFORMANCE.md, "make demo").
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(kinvis_app PRIVATE -O1)
+endif()
 add_executable(kinvis ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_link_libraries(kinvis PRIVATE kinvis_app)
 if(KINVIS_BUILD_RENDER)
