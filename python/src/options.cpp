@@ -339,7 +339,10 @@ std::string pythonSpelling(const std::string& parameter) {
 void rejectUnknown(const py::dict& options, const char* function) {
   if (options.empty()) return;
   std::string names;
-  for (auto item : options) names += (names.empty() ? "" : ", ") + item.first.cast<std::string>();
+  for (auto item : options) {
+    if (!names.empty()) names += ", ";
+    names += item.first.cast<std::string>();
+  }
   throw py::type_error(std::string(function) + "() got unknown keyword argument(s): " + names +
                        "; see help(kinvis." + function + ") and kinvis.option_schema()");
 }

@@ -124,13 +124,19 @@ TEST(OptionSchema, EveryOptionIsWellFormedAndNamedOnce) {
     EXPECT_TRUE(seen.insert(s.name).second) << s.name;
     EXPECT_FALSE(s.doc.empty()) << s.name;
     for (char c : s.name) EXPECT_TRUE((c >= 'a' && c <= 'z') || c == '_') << s.name;
-    if (s.kind == OptionKind::Number || s.kind == OptionKind::Integer) EXPECT_LE(s.min, s.max) << s.name;
+    if (s.kind == OptionKind::Number || s.kind == OptionKind::Integer) {
+      EXPECT_LE(s.min, s.max) << s.name;
+    }
     if (s.kind == OptionKind::Choice) {
       EXPECT_FALSE(s.choices.empty()) << s.name;
-      if (!s.defaultText.empty()) EXPECT_NO_THROW(checkOptionChoice(s, s.defaultText)) << s.name;
+      if (!s.defaultText.empty()) {
+        EXPECT_NO_THROW(checkOptionChoice(s, s.defaultText)) << s.name;
+      }
     }
     const auto [lo, hi] = sliderRange(s);
-    if (s.kind == OptionKind::Number) EXPECT_TRUE(lo >= s.min && hi <= s.max) << s.name;
+    if (s.kind == OptionKind::Number) {
+      EXPECT_TRUE(lo >= s.min && hi <= s.max) << s.name;
+    }
   }
   EXPECT_THROW(checkOptionValue(optionSpec("pcd"), 1.5), ParameterError);
   EXPECT_NO_THROW(checkOptionValue(optionSpec("pcd"), 1.0));

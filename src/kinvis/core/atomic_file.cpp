@@ -21,9 +21,11 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     throw InputError(path_, "", "directory '" + dir.string() + "' does not exist");
   if (access(dir.c_str(), W_OK) != 0)
     throw InputError(path_, "", "directory '" + dir.string() + "' is not writable");
-  temp_ = (dir / ("." + p.stem().string() + ".partial-" + std::to_string(getpid()) +
-                  p.extension().string()))
-              .string();
+  std::string name = ".";
+  name += p.stem().string();
+  name += ".partial-" + std::to_string(getpid());
+  name += p.extension().string();
+  temp_ = (dir / name).string();
 }
 
 AtomicFile::~AtomicFile() {
