@@ -10,6 +10,7 @@
 #include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/volume_pass.hpp"
+#include "kinvis/volume/volume_fields.hpp"
 #include "render/render_test_util.hpp"
 
 namespace kinvis {
@@ -167,6 +168,24 @@ TEST_F(VolumeRenderTest, TexturesOverTheirBudgetTakeEverySecondSample) {
   const double psnr = mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99.0;
   EXPECT_GE(psnr, 30.0);
   EXPECT_GT(pixelOf(b, Vec3f::Zero()).x(), pixelOf(b, Vec3f(0.8f, 0, 0)).x() + 0.1f) << "the sphere still shows";
+}
+
+TEST_F(VolumeRenderTest, TexturesFilledSlabBySlabAreTheWholeTextures) {
+  // Three slices per slab: slabs that end inside bricks, brick boundaries (every 8th slice) in the
+  // middle of slabs and on their edges, and a last slab of one slice (40 = 13 x 3 + 1).
+  const size_t threeSlices = 3 * size_t(volume_.dims.x()) * volume_.dims.y() * VolumePass::kTextureBytesPerSample;
+  const VolumeFields fields(volume_, FieldOptions{});
+  for (const VolumeFields* f : {static_cast<const VolumeFields*>(nullptr), &fields}) {
+    VolumePass whole(volume_, sphereTf(0.08f), f);
+    VolumePass slabs(volume_, sphereTf(0.08f), f, VolumePass::kDefaultTextureBudget, threeSlices);
+    for (VolumePass* p : {&whole, &slabs}) p->setCountWork(true);
+    const Image a = render({}, &whole), b = render({}, &slabs);
+    EXPECT_EQ(a.rgb, b.rgb) << (f ? "fields" : "samples");
+    // The same bricks were found empty: the rays skipped the same space.
+    EXPECT_EQ(whole.lastWork().rays, slabs.lastWork().rays);
+    EXPECT_EQ(whole.lastWork().samples, slabs.lastWork().samples);
+    EXPECT_GT(slabs.lastWork().samples, 0u);
+  }
 }
 
 }  // namespace

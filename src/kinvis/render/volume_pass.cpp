@@ -260,7 +260,7 @@ int VolumePass::textureStride(const Vec3i& dims, size_t textureBudgetBytes) {
 }
 
 VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields,
-                       size_t textureBudgetBytes) {
+                       size_t textureBudgetBytes, size_t stagingBytes) {
   if (fields && fields->dims() != volume.dims)
     throw std::invalid_argument("VolumePass: the fields are not on the volume's grid");
   program(false, true, false);  // the usual one: a shader error shows at once
@@ -277,80 +277,96 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   grid.origin = volume.origin;
   grid.direction = volume.direction;
   const Vec3i d = grid.dims;
-  std::vector<uint16_t> texels(grid.voxelCount());
-  std::vector<uint8_t> normals(4 * grid.voxelCount());
   const float s = 65535.0f / (hi_ - lo_);
   const auto texel = [&](float v) { return uint16_t(std::clamp((v - lo_) * s + 0.5f, 0.0f, 65535.0f)); };
   // Unit world-frame gradient per voxel, so shading costs one fetch.
   const auto normal = [&](const Vec3f& gw, uint8_t* o) {
     const float len = gw.norm();
     const Vec3f n = len > 0 ? Vec3f(gw / len) : Vec3f::Zero();
-    for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255));
+    for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::clamp((n[c] * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f));
     o[3] = 255;
   };
-  if (fields) {
-    // The value the TF classifies and the shading normal: the reconstructed field the particles
-    // live on (docs/volumes.md "One field"), read once over the whole grid and not kept.
-    fields->sweep([&](const Vec3i& from, const Vec3i& to, const float* fg) {
-      for (int k = from.z(); k < to.z(); ++k)
-        for (int j = from.y(); j < to.y(); ++j)
-          for (int i = from.x(); i < to.x(); ++i, fg += 4) {
-            if (i % st || j % st || k % st || i / st >= d.x() || j / st >= d.y() || k / st >= d.z()) continue;
-            const size_t at = grid.linear(i / st, j / st, k / st);
-            texels[at] = texel(fg[0]);
-            normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
-          }
-    });
-  } else {
-    // The samples as stored, and central differences of them.
-    const Vec3i d0 = volume.dims;
-    const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < d.z(); ++k)
-      for (int j = 0; j < d.y(); ++j)
-        for (int i = 0; i < d.x(); ++i) {
-          const auto at = [&](int x, int y, int z) {
-            return volume.at(std::clamp(x, 0, d0.x() - 1), std::clamp(y, 0, d0.y() - 1), std::clamp(z, 0, d0.z() - 1));
-          };
-          const int x = i * st, y = j * st, z = k * st;
-          const size_t n = grid.linear(i, j, k);
-          texels[n] = texel(volume.at(x, y, z));
-          normal(M * Vec3f(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
-                           at(x, y, z + 1) - at(x, y, z - 1)),
-                 &normals[4 * n]);
-        }
-  }
-  glCreateTextures(GL_TEXTURE_3D, 1, &volume_);
-  glTextureStorage3D(volume_, 1, GL_R16, d.x(), d.y(), d.z());
+  const auto texture3d = [&](GLuint& name, GLenum format) {
+    glCreateTextures(GL_TEXTURE_3D, 1, &name);
+    glTextureStorage3D(name, 1, format, d.x(), d.y(), d.z());
+    for (GLenum p : {GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER}) glTextureParameteri(name, p, GL_LINEAR);
+    for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      glTextureParameteri(name, w, GL_CLAMP_TO_EDGE);
+  };
+  texture3d(volume_, GL_R16);
+  texture3d(normals_, GL_RGBA8);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage3D(volume_, 0, 0, 0, 0, d.x(), d.y(), d.z(), GL_RED, GL_UNSIGNED_SHORT, texels.data());
-  glTextureParameteri(volume_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(volume_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-    glTextureParameteri(volume_, w, GL_CLAMP_TO_EDGE);
-  // Value range of every brick, one voxel of overlap for trilinear filtering.
+  // Value range of every brick, one voxel of overlap for trilinear filtering: a voxel on a brick
+  // boundary belongs to the bricks on both sides, brick b holds voxels b kBrick .. (b + 1) kBrick.
   dims_ = d.cast<float>();
   for (int a = 0; a < 3; ++a) brickDims_[a] = std::max(1, (d[a] - 1 + kBrick - 1) / kBrick);
-  const size_t nb = size_t(brickDims_.prod());
-  brickMin_.assign(nb, 65535);
-  brickMax_.assign(nb, 0);
-  // A voxel on a brick boundary belongs to the bricks on both sides: brick b holds voxels
-  // b kBrick .. (b + 1) kBrick. In parallel over slabs of bricks, each thread its own bricks.
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int bk = 0; bk < brickDims_.z(); ++bk)
-    for (int k = bk * kBrick; k <= std::min(d.z() - 1, (bk + 1) * kBrick); ++k)
-      for (int j = 0; j < d.y(); ++j)
-        for (int i = 0; i < d.x(); ++i) {
-          const uint16_t t = texels[grid.linear(i, j, k)];
-          const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
-          const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
-          for (int bj = j0; bj <= j1; ++bj)
-            for (int bi = i0; bi <= i1; ++bi) {
-              const size_t b = (size_t(bk) * brickDims_.y() + bj) * brickDims_.x() + bi;
-              brickMin_[b] = std::min(brickMin_[b], t);
-              brickMax_[b] = std::max(brickMax_[b], t);
+  brickMin_.assign(size_t(brickDims_.prod()), 65535);
+  brickMax_.assign(brickMin_.size(), 0);
+
+  // The textures are filled a slab of slices at a time: only one slab is ever staged here (the
+  // driver holds the textures), and the slab's slices are a whole number of the sweep's boxes.
+  const size_t slice = size_t(d.x()) * size_t(d.y());
+  int slab = int(std::clamp<size_t>(stagingBytes / (kTextureBytesPerSample * slice), 1, size_t(d.z())));
+  if (slab > kBrick) slab -= slab % kBrick;
+  std::vector<uint16_t> texels(slice * size_t(slab));
+  std::vector<uint8_t> normals(4 * texels.size());
+  const auto local = [&](int i, int j, int k) { return (size_t(k) * size_t(d.y()) + size_t(j)) * size_t(d.x()) + size_t(i); };
+  for (int c0 = 0; c0 < d.z(); c0 += slab) {
+    const int c1 = std::min(d.z(), c0 + slab);
+    if (fields) {
+      // The value the TF classifies and the shading normal: the reconstructed field the particles
+      // live on (docs/volumes.md "One field"), read once over the whole grid and not kept.
+      fields->sweep(c0 * st, (c1 - 1) * st + 1, [&](const Vec3i& from, const Vec3i& to, const float* fg) {
+        for (int k = from.z(); k < to.z(); ++k)
+          for (int j = from.y(); j < to.y(); ++j)
+            for (int i = from.x(); i < to.x(); ++i, fg += 4) {
+              if (i % st || j % st || k % st || i / st >= d.x() || j / st >= d.y()) continue;
+              const size_t at = local(i / st, j / st, k / st - c0);
+              texels[at] = texel(fg[0]);
+              normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
             }
-        }
+      });
+    } else {
+      // The samples as stored, and central differences of them.
+      const Vec3i d0 = volume.dims;
+      const Mat3f M = (volume.direction * volume.spacing.cwiseInverse().asDiagonal()).cast<float>();
+#pragma omp parallel for schedule(static) collapse(2)
+      for (int k = c0; k < c1; ++k)
+        for (int j = 0; j < d.y(); ++j)
+          for (int i = 0; i < d.x(); ++i) {
+            const auto at = [&](int x, int y, int z) {
+              return volume.at(std::clamp(x, 0, d0.x() - 1), std::clamp(y, 0, d0.y() - 1), std::clamp(z, 0, d0.z() - 1));
+            };
+            const int x = i * st, y = j * st, z = k * st;
+            const size_t n = local(i, j, k - c0);
+            texels[n] = texel(volume.at(x, y, z));
+            normal(M * Vec3f(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
+                             at(x, y, z + 1) - at(x, y, z - 1)),
+                   &normals[4 * n]);
+          }
+    }
+    glTextureSubImage3D(volume_, 0, 0, 0, c0, d.x(), d.y(), c1 - c0, GL_RED, GL_UNSIGNED_SHORT, texels.data());
+    glTextureSubImage3D(normals_, 0, 0, 0, c0, d.x(), d.y(), c1 - c0, GL_RGBA, GL_UNSIGNED_BYTE, normals.data());
+    // The slab's slices into the bounds of the bricks they belong to; in parallel over slabs of
+    // bricks, each thread its own bricks (a brick's slices in two slabs are met one slab after
+    // the other).
+    const int bk0 = std::max(0, (c0 - 1) / kBrick), bk1 = std::min(brickDims_.z() - 1, (c1 - 1) / kBrick);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int bk = bk0; bk <= bk1; ++bk)
+      for (int k = std::max(c0, bk * kBrick); k <= std::min(c1 - 1, (bk + 1) * kBrick); ++k)
+        for (int j = 0; j < d.y(); ++j)
+          for (int i = 0; i < d.x(); ++i) {
+            const uint16_t t = texels[local(i, j, k - c0)];
+            const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
+            const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
+            for (int bj = j0; bj <= j1; ++bj)
+              for (int bi = i0; bi <= i1; ++bi) {
+                const size_t b = (size_t(bk) * brickDims_.y() + bj) * brickDims_.x() + bi;
+                brickMin_[b] = std::min(brickMin_[b], t);
+                brickMax_[b] = std::max(brickMax_[b], t);
+              }
+          }
+  }
   glCreateTextures(GL_TEXTURE_3D, 1, &bricks_);
   glTextureStorage3D(bricks_, 1, GL_R8, brickDims_.x(), brickDims_.y(), brickDims_.z());
   glTextureParameteri(bricks_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -367,14 +383,6 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   m.topLeftCorner<3, 3>() = invDims.asDiagonal() * indexFromWorld;
   m.topRightCorner<3, 1>() = -(invDims.asDiagonal() * indexFromWorld * grid.origin) + 0.5 * invDims;
   texFromWorld_ = m.cast<float>();
-  {
-    glCreateTextures(GL_TEXTURE_3D, 1, &normals_);
-    glTextureStorage3D(normals_, 1, GL_RGBA8, d.x(), d.y(), d.z());
-    glTextureSubImage3D(normals_, 0, 0, 0, 0, d.x(), d.y(), d.z(), GL_RGBA, GL_UNSIGNED_BYTE, normals.data());
-    for (GLenum p : {GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER}) glTextureParameteri(normals_, p, GL_LINEAR);
-    for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-      glTextureParameteri(normals_, w, GL_CLAMP_TO_EDGE);
-  }
   minSpacing_ = float(grid.minSpacing());
   refSpacing_ = float(volume.minSpacing());  // opacities are per voxel of the volume, whatever the stride
   glCreateTextures(GL_TEXTURE_1D, 1, &tf_);

@@ -54,11 +54,13 @@ class VolumePass {
   /// When the two textures (kTextureBytesPerSample per sample) would exceed textureBudgetBytes,
   /// they hold every 2nd (4th, ...) sample along each axis instead, placed as the volume is: a
   /// 1024^3 scan is drawn from 512^3 textures (docs/volumes.md "Fields by brick"); the particles
-  /// still follow the full-resolution fields.
+  /// still follow the full-resolution fields. The textures are filled slab by slab of slices,
+  /// stagingBytes at a time: nothing the size of the textures is held here besides the driver's.
   VolumePass(const ScalarVolume& volume, const TransferFunction& tf, const VolumeFields* fields = nullptr,
-             size_t textureBudgetBytes = kDefaultTextureBudget);
+             size_t textureBudgetBytes = kDefaultTextureBudget, size_t stagingBytes = kDefaultStagingBytes);
   static constexpr size_t kTextureBytesPerSample = 6;  ///< 16-bit value + RGBA8 normal
   static constexpr size_t kDefaultTextureBudget = size_t(2) << 30;
+  static constexpr size_t kDefaultStagingBytes = size_t(32) << 20;
   /// The texture stride VolumePass takes for a volume of `dims` samples: the smallest power of
   /// two whose textures fit the budget (1 when they fit as they are).
   static int textureStride(const Vec3i& dims, size_t textureBudgetBytes = kDefaultTextureBudget);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/volume/iso_choice.hpp"
 
 namespace kinvis {
@@ -20,7 +21,10 @@ Box3 ScalarVolume::bounds() const {
 
 std::pair<float, float> ScalarVolume::valueRange() const {
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  for (float v : values) lo = std::min(lo, v), hi = std::max(hi, v);
+  const std::ptrdiff_t n = std::ptrdiff_t(values.size());
+  const float* v = values.data();
+#pragma omp parallel for simd reduction(min : lo) reduction(max : hi) schedule(static) if (n >= std::ptrdiff_t(kParallelMin))
+  for (std::ptrdiff_t i = 0; i < n; ++i) lo = std::min(lo, v[i]), hi = std::max(hi, v[i]);
   return {lo, hi};
 }
 

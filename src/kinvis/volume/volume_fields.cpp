@@ -140,13 +140,12 @@ VolumeFields::VolumeFields(std::shared_ptr<const ScalarVolume> shared, const Fie
   bricks_.reset(new std::atomic<const float*>[bricks]);
   for (size_t b = 0; b < bricks; ++b) bricks_[b].store(nullptr, std::memory_order_relaxed);
   brickOnce_.reset(new std::once_flag[bricks]);
-  storage_.resize(bricks);
   boundBricks();
 }
 
 size_t VolumeFields::tableBytes() const {
   const size_t bricks = size_t(brickDims_.prod());
-  return bricks * (sizeof(std::atomic<const float*>) + sizeof(std::once_flag) + sizeof(std::unique_ptr<float[]>) +
+  return bricks * (sizeof(std::atomic<const float*>) + sizeof(std::once_flag) +
                    2 * sizeof(float));
 }
 
@@ -337,14 +336,13 @@ const float* VolumeFields::computeBrick(uint32_t b) const {
     const Vec3i lo = brickCoords(b) * kB;
     const Vec3i hi = (lo + Vec3i::Constant(kS)).cwiseMin(dims_);
     const size_t floats = brickFloats(hessian);
-    std::unique_ptr<float[]> data(new float[floats]);  // every sample inside the grid is written
+    auto* data = static_cast<float*>(storage_.allocate(floats * sizeof(float)));
     thread_local Scratch scratch;
-    computeBox(lo, hi, hessian ? Orders::kHessian : Orders::kGradient, data.get(), hessian ? 10 : 4,
+    computeBox(lo, hi, hessian ? Orders::kHessian : Orders::kGradient, data, hessian ? 10 : 4,
                Vec3i::Constant(kS), scratch);
-    storage_[b] = std::move(data);
     brickBytesHeld_ += floats * sizeof(float);
     ++bricksComputed_;
-    bricks_[b].store(storage_[b].get(), std::memory_order_release);
+    bricks_[b].store(data, std::memory_order_release);
   });
   return bricks_[b].load(std::memory_order_acquire);
 }
@@ -405,9 +403,11 @@ void VolumeFields::peekSample(const Vec3f& p, float& f, Vec3f& g, float h[6]) co
   fields_detail::interpolate(corners, 10, 2, 4, t, f, g, h);
 }
 
-void VolumeFields::sweep(const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const {
+void VolumeFields::sweep(int zFrom, int zTo,
+                         const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const {
   constexpr int kRows = 32, kSlices = 8;
-  const int ry = (dims_.y() + kRows - 1) / kRows, rz = (dims_.z() + kSlices - 1) / kSlices;
+  zFrom = std::max(zFrom, 0), zTo = std::min(zTo, dims_.z());
+  const int ry = (dims_.y() + kRows - 1) / kRows, rz = (std::max(zTo - zFrom, 0) + kSlices - 1) / kSlices;
 #pragma omp parallel
   {
     Scratch scratch;
@@ -415,8 +415,8 @@ void VolumeFields::sweep(const std::function<void(const Vec3i& lo, const Vec3i& 
 #pragma omp for schedule(dynamic, 1) collapse(2)
     for (int zb = 0; zb < rz; ++zb)
       for (int yb = 0; yb < ry; ++yb) {
-        const Vec3i lo(0, yb * kRows, zb * kSlices);
-        const Vec3i hi(dims_.x(), std::min(dims_.y(), lo.y() + kRows), std::min(dims_.z(), lo.z() + kSlices));
+        const Vec3i lo(0, yb * kRows, zFrom + zb * kSlices);
+        const Vec3i hi(dims_.x(), std::min(dims_.y(), lo.y() + kRows), std::min(zTo, lo.z() + kSlices));
         const Vec3i size = hi - lo;
         out.resize(4 * size_t(size.prod()));
         computeBox(lo, hi, Orders::kGradient, out.data(), 4, size, scratch);

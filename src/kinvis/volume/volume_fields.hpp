@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "kinvis/core/large_memory.hpp"
 #include "kinvis/core/types.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 
@@ -122,7 +123,11 @@ class VolumeFields {
   /// Value and gradient of every grid sample, handed over box by box (f, gx, gy, gz per sample,
   /// x fastest within the box [lo, hi)), from several threads at once and with nothing kept: how
   /// the ray caster reads the whole field.
-  void sweep(const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const;
+  void sweep(const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const {
+    sweep(0, dims_.z(), box);
+  }
+  /// sweep() over the slices [zFrom, zTo) alone: a caller can take the grid slab by slab.
+  void sweep(int zFrom, int zTo, const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const;
 
   /// Fractional index of a world position.
   Vec3f indexFromWorld(const Vec3f& p) const { return indexFromWorld_ * (p - origin_); }
@@ -217,7 +222,7 @@ class VolumeFields {
   std::vector<float> boundLo_, boundHi_;
   std::unique_ptr<std::atomic<const float*>[]> bricks_;
   std::unique_ptr<std::once_flag[]> brickOnce_;
-  mutable std::vector<std::unique_ptr<float[]>> storage_;  // owned by brick; written once under brickOnce_
+  mutable LargeArena storage_;  // the computed bricks' samples, each written once under its brickOnce_
   mutable std::atomic<int> hessianMode_{0};
   mutable std::once_flag hessianOnce_;
   mutable std::atomic<size_t> brickBytesHeld_{0};

@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/large_memory.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/io/load_volume.hpp"
 #include "kinvis/io/volume/volume_file_text.hpp"
@@ -149,7 +150,7 @@ ScalarVolume readInSlabs(itk::ImageFileReader<FloatImage>& reader, const std::st
   const auto full = out->GetLargestPossibleRegion();
   const size_t slice = size_t(v.dims.x()) * size_t(v.dims.y());
   const int slabSlices = int(std::max<size_t>(1, kSlabVoxels / slice));
-  v.values.resize(v.voxelCount());
+  resizeLarge(v.values, v.voxelCount());
   for (int z0 = 0; z0 < v.dims.z(); z0 += slabSlices) {
     FloatImage::RegionType slab = full;
     slab.SetIndex(2, full.GetIndex(2) + z0);

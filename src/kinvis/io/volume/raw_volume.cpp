@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/large_memory.hpp"
 #include "kinvis/io/load_volume.hpp"
 
 namespace kinvis {
@@ -55,7 +56,7 @@ const SampleTypeInfo& infoOf(RawSampleType type) {
 
 template <class T>
 void convert(const unsigned char* bytes, size_t n, bool swap, std::vector<float>& out) {
-  out.resize(n);
+  resizeLarge(out, n);
   for (size_t i = 0; i < n; ++i) {
     unsigned char b[sizeof(T)];
     std::memcpy(b, bytes + i * sizeof(T), sizeof(T));
