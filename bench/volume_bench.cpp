@@ -2,14 +2,18 @@
 // steps with all rules (target 100k particles at >= 30 steps/s on 2 cores).
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <memory>
 
 #include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/particles/simulation.hpp"
 #include "kinvis/particles/volume_domain.hpp"
 #ifdef KINVIS_BENCH_RENDER
+#include "kinvis/core/rng.hpp"
+#include "kinvis/io/load_volume.hpp"
 #include "kinvis/render/egl_context.hpp"
 #include "kinvis/render/framebuffer.hpp"
+#include "kinvis/render/scene_renderer.hpp"
 #include "kinvis/render/volume_pass.hpp"
 #endif
 
@@ -120,6 +124,59 @@ BENCHMARK(BM_VolumeRaycast)
     ->Args({256, 5, 1, 1})
     ->Args({256, 10, 1, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// A scan's frame at 1024 x 768: the ray caster, shaded, over the particles of the bone's level
+// set, drawn from the scan's fields as `kinvis render` draws it. This is the frame
+// docs/PERFORMANCE.md compares with VTK's CPU ray caster: bench/vtk_raycast.py renders the same
+// scan with the same TF points, size, sampling step and whole-scan view. The scan is the file
+// KINVIS_BENCH_SCAN (`write_scan 512 s512.mhd`: bone at 1600); without it, skipped.
+void BM_ScanFrame(benchmark::State& state) {
+  const char* path = std::getenv("KINVIS_BENCH_SCAN");
+  if (!path) {
+    state.SkipWithError("set KINVIS_BENCH_SCAN to a scan written by write_scan");
+    return;
+  }
+  constexpr int kW = 1024, kH = 768;
+  const auto v = std::make_shared<const ScalarVolume>(loadVolume(path));
+  const VolumeDomain domain(v, ParticleTransferFunction::narrow({1600.0}, 1.0));
+  constexpr size_t kParticles = 12000;  // what `kinvis render` gives a 1024 x 768 frame
+  ParticleSet ps;
+  ps.resize(kParticles);
+  const auto sites = domain.spawnSites(kParticles, 1);
+  std::vector<ParticleInstance> instances(kParticles);
+  for (size_t i = 0; i < kParticles; ++i) {
+    Rng rng(1, i);
+    domain.place(ps, i, sites[i], rng);
+    instances[i] = ParticleInstance{ps.px[i], ps.py[i], ps.pz[i], 4.2f, 0, 0, 1, packRgba(Vec3f(1.0f, 0.8f, 0.2f))};
+  }
+  // The TF of bench/vtk_raycast.py: transparent below 1400, bone from 1800.
+  const TransferFunction tf({{0, {0, 0, 0, 0}}, {1400, {0.9f, 0.85f, 0.75f, 0}}, {1800, {0.95f, 0.9f, 0.8f, 0.6f}},
+                             {4095, {1, 1, 1, 0.8f}}});
+  EglContext context;
+  Framebuffer target(kW, kH);
+  SceneContent content;
+  content.volume = v.get();
+  content.tf = tf;
+  content.fields = &domain.fields();
+  SceneRenderer scene(content);
+  SceneSettings settings;
+  settings.volume.stepVoxels = 0.5f;
+  settings.volume.shading = true;
+  Camera camera;
+  camera.fitToBox(v->bounds(), float(kW) / kH);
+  const CameraView view = camera.view(kW, kH);
+  Image image;
+  auto frame = [&] {
+    target.bind();
+    scene.draw(view, settings, instances, v->bounds().diagonal());
+    target.read(image);  // waits for the frame
+  };
+  frame();  // compiles the shaders
+  for (auto _ : state) frame();
+  state.counters["frames_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(context.renderer());
+}
+BENCHMARK(BM_ScanFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5)->Repetitions(3)->ReportAggregatesOnly(true);
 #endif
 
 }  // namespace
