@@ -3,10 +3,12 @@
 // InputError (exit 2), never a crash.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/load_volume.hpp"
@@ -75,6 +77,46 @@ TEST(VolumeFormats, LargeScansAreReadInSlabsWithEverySample) {
     expectSame(v, loadVolume(path), true, name);
     std::filesystem::remove(path);
     std::filesystem::remove((volumeDir() / "large.raw").string());
+  }
+}
+
+TEST(VolumeFormats, LargeScansInSlabsKeepTheirStoredTypeAndByteOrder) {
+  // Over 2^24 samples, so read slab by slab: each stored type as it is in the file, either byte
+  // order, converted to float.
+  const Vec3i dims(300, 240, 240);
+  const size_t n = size_t(dims.prod());
+  const auto expected = [](size_t i, bool isSigned) { return double(int64_t(i * 7919 % 60013) - (isSigned ? 30000 : 0)); };
+  struct Case {
+    const char* type;
+    int bytes;
+    bool isSigned, msb;
+  };
+  for (const Case c : {Case{"MET_USHORT", 2, false, false}, Case{"MET_SHORT", 2, true, true}, Case{"MET_UCHAR", 1, false, false},
+                       Case{"MET_INT", 4, true, true}}) {
+    const std::string header = (volumeDir() / "typed.mhd").string(), data = (volumeDir() / "typed.raw").string();
+    {
+      std::ofstream h(header);
+      h << "ObjectType = Image\nNDims = 3\nDimSize = 300 240 240\nElementSpacing = 1 1 1\nElementType = " << c.type
+        << "\nElementByteOrderMSB = " << (c.msb ? "True" : "False") << "\nElementDataFile = typed.raw\n";
+      std::vector<char> raw(n * size_t(c.bytes));
+      for (size_t i = 0; i < n; ++i) {
+        const int64_t x = int64_t(c.bytes == 1 ? double(i % 251) : expected(i, c.isSigned));
+        char b[8];
+        std::memcpy(b, &x, 8);  // little-endian host: the low bytes first
+        if (c.msb)
+          for (int k = 0; k < c.bytes / 2; ++k) std::swap(b[k], b[c.bytes - 1 - k]);
+        std::memcpy(&raw[i * size_t(c.bytes)], b, size_t(c.bytes));
+      }
+      std::ofstream(data, std::ios::binary).write(raw.data(), std::streamsize(raw.size()));
+    }
+    const ScalarVolume v = loadVolume(header);
+    ASSERT_EQ(v.dims, dims) << c.type;
+    size_t wrong = 0;
+    for (size_t i = 0; i < n; ++i)
+      wrong += v.values[i] != float(c.bytes == 1 ? double(i % 251) : expected(i, c.isSigned));
+    EXPECT_EQ(wrong, 0u) << c.type;
+    std::filesystem::remove(header);
+    std::filesystem::remove(data);
   }
 }
 

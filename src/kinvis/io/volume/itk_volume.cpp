@@ -138,37 +138,55 @@ ScalarVolume fromImage(const FloatImage* image, const std::string& source) {
   return v;
 }
 
-constexpr size_t kSlabVoxels = size_t(1) << 24;  // samples ITK holds at once in a streamed read
+constexpr size_t kSlabVoxels = size_t(1) << 24;  // samples read at once in a streamed read
 
-/// Reads a large scan slab by slab of slices where its format can stream (MetaImage, NRRD, ...):
-/// the samples are then held once, as floats, never beside ITK's copy of the whole scan.
+/// `n` samples of component type T at `raw` as floats at `out`, in parallel.
+template <class T>
+void toFloats(const char* raw, size_t n, float* out) {
+  const T* in = reinterpret_cast<const T*>(raw);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) out[i] = float(in[i]);
+}
+
+/// Reads a large scan slab by slab of slices where its format can stream (MetaImage, ...): the
+/// file's samples in their stored type straight from its ImageIO, converted to float in parallel
+/// into the volume, so the samples are held once, as floats, never beside a copy of the scan.
 ScalarVolume readInSlabs(itk::ImageFileReader<FloatImage>& reader, const std::string& path) {
-  reader.SetUseStreaming(true);
   reader.UpdateOutputInformation();
-  FloatImage* out = reader.GetOutput();
-  ScalarVolume v = geometryOf(out, path);
-  const auto full = out->GetLargestPossibleRegion();
+  ScalarVolume v = geometryOf(reader.GetOutput(), path);
+  itk::ImageIOBase& io = *reader.GetImageIO();
+  using C = itk::IOComponentEnum;
+  const C type = io.GetComponentType();
+  const size_t bytes = io.GetComponentSize();
   const size_t slice = size_t(v.dims.x()) * size_t(v.dims.y());
   const int slabSlices = int(std::max<size_t>(1, kSlabVoxels / slice));
   resizeLarge(v.values, v.voxelCount());
+  std::vector<char> raw(size_t(std::min(slabSlices, v.dims.z())) * slice * bytes);
   for (int z0 = 0; z0 < v.dims.z(); z0 += slabSlices) {
-    FloatImage::RegionType slab = full;
-    slab.SetIndex(2, full.GetIndex(2) + z0);
-    slab.SetSize(2, size_t(std::min(slabSlices, v.dims.z() - z0)));
-    out->SetRequestedRegion(slab);
-    out->Update();
-    // The reader may have read more than asked (a format that cannot stream after all).
-    const auto buffered = out->GetBufferedRegion();
-    if (!buffered.IsInside(slab)) throw InputError(path, "", "cannot read the volume: the reader returned fewer slices than asked");
-    const size_t rowLength = buffered.GetSize(0), rows = buffered.GetSize(1);
-    for (size_t z = 0; z < slab.GetSize(2); ++z)
-      for (size_t y = 0; y < size_t(v.dims.y()); ++y) {
-        const size_t bz = size_t(slab.GetIndex(2) - buffered.GetIndex(2)) + z;
-        const size_t by = size_t(full.GetIndex(1) - buffered.GetIndex(1)) + y;
-        const size_t bx = size_t(full.GetIndex(0) - buffered.GetIndex(0));
-        const float* src = out->GetBufferPointer() + (bz * rows + by) * rowLength + bx;
-        std::copy(src, src + v.dims.x(), v.values.begin() + std::ptrdiff_t(((size_t(z0) + z) * v.dims.y() + y) * v.dims.x()));
-      }
+    const int slices = std::min(slabSlices, v.dims.z() - z0);
+    itk::ImageIORegion region(3);
+    for (unsigned a = 0; a < 2; ++a) region.SetIndex(a, 0), region.SetSize(a, size_t(v.dims[int(a)]));
+    region.SetIndex(2, z0);
+    region.SetSize(2, size_t(slices));
+    io.SetIORegion(region);
+    io.Read(raw.data());
+    const size_t n = slice * size_t(slices);
+    float* out = v.values.data() + size_t(z0) * slice;
+    switch (type) {
+      case C::UCHAR: toFloats<uint8_t>(raw.data(), n, out); break;
+      case C::CHAR: toFloats<int8_t>(raw.data(), n, out); break;
+      case C::USHORT: toFloats<uint16_t>(raw.data(), n, out); break;
+      case C::SHORT: toFloats<int16_t>(raw.data(), n, out); break;
+      case C::UINT: toFloats<uint32_t>(raw.data(), n, out); break;
+      case C::INT: toFloats<int32_t>(raw.data(), n, out); break;
+      case C::ULONG:
+      case C::ULONGLONG: toFloats<uint64_t>(raw.data(), n, out); break;
+      case C::LONG:
+      case C::LONGLONG: toFloats<int64_t>(raw.data(), n, out); break;
+      case C::FLOAT: toFloats<float>(raw.data(), n, out); break;
+      case C::DOUBLE: toFloats<double>(raw.data(), n, out); break;
+      default: throw InputError(path, "", "cannot read the volume: samples of type " + io.GetComponentTypeAsString(type));
+    }
   }
   v.validate();
   return v;
