@@ -25,6 +25,14 @@ void adviseHugePages(void* p, size_t bytes) {
 #endif
 }
 
+void touchPages(void* p, size_t bytes) {
+  constexpr size_t kPage = 4096;
+  auto* c = static_cast<volatile char*>(p);
+  const std::ptrdiff_t pages = std::ptrdiff_t((bytes + kPage - 1) / kPage);
+#pragma omp parallel for schedule(static) if (pages >= 1024)
+  for (std::ptrdiff_t i = 0; i < pages; ++i) c[size_t(i) * kPage] = 0;
+}
+
 LargeArena::~LargeArena() {
   for (const Chunk& c : chunks_) munmap(c.base, c.size);
 }

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <memory>
 #include <mutex>
+#include <type_traits>
 #include <vector>
 
 namespace kinvis {
@@ -16,13 +17,20 @@ namespace kinvis {
 /// below 4 MiB or where the kernel says no.
 void adviseHugePages(void* p, size_t bytes);
 
-/// `v` resized to `n` elements, its buffer advised for huge pages before the elements are written.
+/// Writes one byte of every page of [p, p + bytes) from all threads, so that the kernel clears the
+/// fresh pages in parallel rather than on the one thread that first fills them.
+void touchPages(void* p, size_t bytes);
+
+/// `v` resized to `n` elements (of a trivial type), its new buffer advised for huge pages and its
+/// pages touched in parallel before the elements are written.
 template <class T>
 void resizeLarge(std::vector<T>& v, size_t n) {
+  static_assert(std::is_trivial_v<T>);
   if (n > v.capacity()) {
     std::vector<T> fresh;
     fresh.reserve(n);
     adviseHugePages(fresh.data(), n * sizeof(T));
+    touchPages(fresh.data(), n * sizeof(T));  // storage the vector holds, not yet its elements
     fresh.insert(fresh.end(), v.begin(), v.end());
     v.swap(fresh);
   }

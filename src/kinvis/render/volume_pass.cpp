@@ -282,7 +282,7 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   // Unit world-frame gradient per voxel, so shading costs one fetch.
   const auto normal = [&](const Vec3f& gw, uint8_t* o) {
     const float len = gw.norm();
-    const Vec3f n = len > 0 ? Vec3f(gw / len) : Vec3f::Zero();
+    const Vec3f n = len > 0 ? Vec3f(gw * (1.0f / len)) : Vec3f::Zero();
     for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::clamp((n[c] * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f));
     o[3] = 255;
   };
@@ -318,13 +318,22 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
       // live on (docs/volumes.md "One field"), read once over the whole grid and not kept.
       fields->sweep(c0 * st, (c1 - 1) * st + 1, [&](const Vec3i& from, const Vec3i& to, const float* fg) {
         for (int k = from.z(); k < to.z(); ++k)
-          for (int j = from.y(); j < to.y(); ++j)
+          for (int j = from.y(); j < to.y(); ++j) {
+            if (st == 1) {  // every sample, in order along the row
+              size_t at = local(from.x(), j, k - c0);
+              for (int i = from.x(); i < to.x(); ++i, fg += 4, ++at) {
+                texels[at] = texel(fg[0]);
+                normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
+              }
+              continue;
+            }
             for (int i = from.x(); i < to.x(); ++i, fg += 4) {
               if (i % st || j % st || k % st || i / st >= d.x() || j / st >= d.y()) continue;
               const size_t at = local(i / st, j / st, k / st - c0);
               texels[at] = texel(fg[0]);
               normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
             }
+          }
       });
     } else {
       // The samples as stored, and central differences of them.
@@ -354,18 +363,20 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
 #pragma omp parallel for schedule(dynamic, 1)
     for (int bk = bk0; bk <= bk1; ++bk)
       for (int k = std::max(c0, bk * kBrick); k <= std::min(c1 - 1, (bk + 1) * kBrick); ++k)
-        for (int j = 0; j < d.y(); ++j)
-          for (int i = 0; i < d.x(); ++i) {
-            const uint16_t t = texels[local(i, j, k - c0)];
-            const int i0 = std::max(0, (i - 1) / kBrick), i1 = std::min(brickDims_.x() - 1, i / kBrick);
-            const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
-            for (int bj = j0; bj <= j1; ++bj)
-              for (int bi = i0; bi <= i1; ++bi) {
-                const size_t b = (size_t(bk) * brickDims_.y() + bj) * brickDims_.x() + bi;
-                brickMin_[b] = std::min(brickMin_[b], t);
-                brickMax_[b] = std::max(brickMax_[b], t);
-              }
+        for (int j = 0; j < d.y(); ++j) {
+          const uint16_t* row = &texels[local(0, j, k - c0)];
+          const int j0 = std::max(0, (j - 1) / kBrick), j1 = std::min(brickDims_.y() - 1, j / kBrick);
+          for (int bi = 0; bi < brickDims_.x(); ++bi) {  // brick bi: voxels bi kBrick .. (bi + 1) kBrick
+            uint16_t lo = 65535, hi = 0;
+            for (int i = bi * kBrick; i <= std::min(d.x() - 1, (bi + 1) * kBrick); ++i)
+              lo = std::min(lo, row[i]), hi = std::max(hi, row[i]);
+            for (int bj = j0; bj <= j1; ++bj) {
+              const size_t b = (size_t(bk) * brickDims_.y() + bj) * brickDims_.x() + bi;
+              brickMin_[b] = std::min(brickMin_[b], lo);
+              brickMax_[b] = std::max(brickMax_[b], hi);
+            }
           }
+        }
   }
   glCreateTextures(GL_TEXTURE_3D, 1, &bricks_);
   glTextureStorage3D(bricks_, 1, GL_R8, brickDims_.x(), brickDims_.y(), brickDims_.z());
