@@ -10,6 +10,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_header.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
 
 namespace kinvis {
@@ -220,6 +221,59 @@ TEST(VolumeFormats, TruncatedAndMalformedFilesAreInputErrors) {
   const std::string fpath = (volumeDir() / "flat.nrrd").string();
   writeImageVolume(fpath, flat);
   EXPECT_NE(errorOf([&] { loadVolume(fpath); }), "no error");
+}
+
+// A volume file is read by the reader its extension names, and only that one is asked whether it
+// can read the file (never ITK's probe of every reader: GDCM's asserts on a truncated DICOM
+// stream whatever the file is named, tests/io/regressions/mhd_named_file_is_dicom_gdcm_assert.mhd).
+TEST(VolumeFormats, EachExtensionNamesItsReader) {
+  for (const auto& [name, reader] : std::vector<std::pair<std::string, std::string>>{
+           {"a.mha", "MetaImageIO"}, {"A.MHD", "MetaImageIO"}, {"b.nrrd", "NrrdImageIO"},
+           {"b.NHDR", "NrrdImageIO"}, {"c.nii", "NiftiImageIO"}, {"c.nii.gz", "NiftiImageIO"},
+           {"C.Nii.Gz", "NiftiImageIO"}, {"d.vtk", "VTKImageIO"}, {"e.dcm", "GDCMImageIO"},
+           {"f.raw", ""}, {"f.gz", ""}, {"g.png", ""}, {"mha", ""}})
+    EXPECT_EQ(imageReaderName(name), reader) << name;
+}
+
+// A valid file of one format named as another is refused in one line by the reader its name
+// chooses (a NRRD named .nii is not a NIfTI-1 file), not read by whichever reader claims it.
+TEST(VolumeFormats, AFileNamedAsAnotherFormatIsRefused) {
+  const ScalarVolume v = testVolume(false);
+  const std::vector<std::string> written = {"w.nrrd", "w.mha", "w.nii", "w.vtk"};
+  for (const std::string& source : written) {
+    const std::string from = (volumeDir() / source).string();
+    writeImageVolume(from, v);
+    expectSame(v, loadVolume(from), false, source);
+    const std::string sourceReader = imageReaderName(from);
+    for (const std::string ext : {".mha", ".mhd", ".nrrd", ".nhdr", ".nii", ".vtk"}) {
+      const std::string to = (volumeDir() / ("misnamed-" + source.substr(2) + ext)).string();
+      if (imageReaderName(to) == sourceReader) continue;
+      std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
+      const std::string err = errorOf([&] { loadVolume(to); });
+      EXPECT_EQ(err.rfind(to + ":", 0), 0u) << err;
+      EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+      EXPECT_EQ(err.find("(0x"), std::string::npos) << "an ITK object's address: " << err;
+      // What refuses it: the reader the name chose (NRRD, NIfTI), or the MetaImage header check
+      // that runs before MetaIO (a binary header is not KEY = VALUE lines); VTK's reader takes
+      // any .vtk and then finds it cannot read it.
+      const std::string why = ext == ".nrrd" || ext == ".nhdr" ? "not a NRRD file as its extension says"
+                              : ext == ".nii"                  ? "not a NIfTI-1 file as its extension says"
+                              : ext == ".vtk"                  ? ""
+                                                               : "expected KEY = VALUE";
+      EXPECT_NE(err.find(why), std::string::npos) << err;
+    }
+    // The extension in any case names the format; MetaIO alone reads only lower-case names, and
+    // kinvis says so rather than that the file is not a MetaImage header.
+    std::string upperExt = source.substr(1);
+    for (char& c : upperExt) c = char(std::toupper(static_cast<unsigned char>(c)));
+    const std::string upper = (volumeDir() / ("W-UPPER" + upperExt)).string();
+    std::filesystem::copy_file(from, upper, std::filesystem::copy_options::overwrite_existing);
+    if (upperExt == ".MHA")
+      EXPECT_NE(errorOf([&] { loadVolume(upper); }).find("only when its name ends in .mha in lower case"),
+                std::string::npos);
+    else
+      expectSame(v, loadVolume(upper), false, upper);
+  }
 }
 
 TEST(VolumeFormats, BuiltinsAndDispatch) {

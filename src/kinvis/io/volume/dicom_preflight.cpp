@@ -3,10 +3,12 @@
 // refused (fuzz_volume_dicom; tests/io/regressions/dicom_element_length_huge/). The walk covers
 // the file meta group (explicit VR) and the data set in explicit or implicit VR little endian,
 // and stops, accepting, at anything it does not follow (an undefined length, big endian,
-// deflate): it only refuses a defined length that runs past the end of the file. Files without
+// deflate): it only refuses a defined length that runs past the end of the file, and a file that
+// ends where GDCM asserts (inside an element's header, or in the file meta group). Files without
 // the Part 10 preamble, which GDCM also reads, are walked from byte 0 when their first element
 // is in group 0000, 0002 or 0008, as a DICOM stream's first element is; any other file (a README
 // beside the slices) starts with a group no DICOM stream starts with and is left to GDCM.
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -55,14 +57,24 @@ void checkDicomLengths(const std::string& path) {
   if (b.size() >= 132 && b.compare(128, 4, "DICM") == 0) {
     pos = 132;
   } else {
-    if (b.size() < 8) return;
+    if (b.size() < 4) return;
     const uint16_t first = u16(b, 0);
     if (first != 0x0000 && first != 0x0002 && first != 0x0008) return;
     // Without a meta group the stream's own first element tells explicit from implicit VR.
     if (first == 0x0008) metaDone = true, explicitVr = isVr(b.substr(4, 2));
   }
   std::string syntax;
-  while (pos + 8 <= b.size()) {
+  while (true) {
+    // GDCM asserts (abort, in the release program too) where the stream ends inside an element's
+    // header, and where it ends in the file meta group, right after its last element included: it
+    // reads one tag past the group (fuzz_volume_mhd: DICM at byte 128 and 2 bytes). A data set
+    // may end with up to 3 stray bytes: GDCM stops at a tag it cannot read.
+    const size_t left = b.size() - pos;
+    if (left < 4) {
+      if (metaDone) return;
+      throw InputError(path, "byte " + std::to_string(b.size()),
+                       "the file ends in its DICOM file meta group: expected the data set after it");
+    }
     const uint16_t group = u16(b, pos);
     if (group == 0xFFFE) return;  // items and delimiters: nested data, not followed
     if (!metaDone && group > 0x0002) {  // group 0000 (a command group) may come first
@@ -72,9 +84,14 @@ void checkDicomLengths(const std::string& path) {
       if (syntax == "1.2.840.10008.1.2") explicitVr = false;
       else if (syntax != "1.2.840.10008.1.2.1" && !syntax.empty()) return;
     }
+    const std::string vr = b.substr(pos + 4, std::min<size_t>(2, left - 4));
+    const size_t headerBytes = explicitVr && isVr(vr) && longVr(vr) ? 12 : 8;
+    if (left < headerBytes)
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "the file ends inside the header of a DICOM element (" + std::to_string(left) +
+                           " of its " + std::to_string(headerBytes) + " bytes)");
     uint64_t length = 0;
     size_t header = 0;
-    const std::string vr = b.substr(pos + 4, 2);
     if (explicitVr) {
       if (!isVr(vr)) {
         // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
@@ -86,7 +103,6 @@ void checkDicomLengths(const std::string& path) {
         return;
       }
       if (longVr(vr)) {
-        if (pos + 12 > b.size()) return;
         length = u32(b, pos + 8), header = 12;
       } else {
         length = u16(b, pos + 6), header = 8;

@@ -5,15 +5,18 @@
 #include <itkGDCMSeriesFileNames.h>
 #include <itkImageFileReader.h>
 #include <itkImageFileWriter.h>
-#include <itkImageIOFactory.h>
 #include <itkImageSeriesReader.h>
 #include <itkImageSeriesWriter.h>
 #include <itkMetaDataObject.h>
+#include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
+#include <itkNiftiImageIO.h>
 #include <itkNiftiImageIOFactory.h>
+#include <itkNrrdImageIO.h>
 #include <itkNrrdImageIOFactory.h>
 #include <itkNumericSeriesFileNames.h>
 #include <itkOutputWindow.h>
+#include <itkVTKImageIO.h>
 #include <itkVTKImageIOFactory.h>
 
 #include <algorithm>
@@ -36,6 +39,8 @@ namespace {
 
 using FloatImage = itk::Image<float, 3>;
 
+/// The writers are found through ITK's factories (by the output's extension); the readers are
+/// chosen by imageFormatOf and created directly.
 void registerFactories() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -61,6 +66,70 @@ class MuteStdCerr {
  private:
   std::streambuf* saved_;
 };
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+bool endsWith(const std::string& s, const std::string& e) {
+  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+/// A file format kinvis reads through ITK: the extensions that name it (lower case), how the
+/// user reads it, what its reader looks for, that reader, and whether the reader also refuses a
+/// name whose extension is not in lower case (MetaIO: `V.MHA`).
+struct ImageFormat {
+  std::vector<const char*> extensions;
+  const char* name;
+  const char* expected;
+  itk::ImageIOBase::Pointer (*make)();
+  bool lowerCaseOnly = false;
+};
+
+template <class IO>
+itk::ImageIOBase::Pointer makeIo() {
+  return IO::New().GetPointer();
+}
+
+const std::vector<ImageFormat>& imageFormats() {
+  static const std::vector<ImageFormat> formats = {
+      {{".mha", ".mhd"}, "MetaImage header", "KEY = VALUE lines from NDims on", makeIo<itk::MetaImageIO>, true},
+      {{".nrrd", ".nhdr"}, "NRRD file", "NRRD000N on its first line", makeIo<itk::NrrdImageIO>},
+      {{".nii", ".nii.gz"}, "NIfTI-1 file", "a 348-byte header with magic n+1 or ni1", makeIo<itk::NiftiImageIO>},
+      {{".vtk"}, "VTK legacy file", "'# vtk DataFile Version' on its first line", makeIo<itk::VTKImageIO>},
+      {{".dcm"}, "DICOM file", "DICM at byte 128 or a DICOM data set", makeIo<itk::GDCMImageIO>},
+  };
+  return formats;
+}
+
+/// The format a file's extension (any case) names; null for one kinvis does not read with ITK.
+const ImageFormat* imageFormatOf(const std::string& path) {
+  const std::string l = lower(path);
+  for (const ImageFormat& f : imageFormats())
+    for (const char* e : f.extensions)
+      if (endsWith(l, e)) return &f;
+  return nullptr;
+}
+
+/// The reader of a volume file, chosen by its extension as kinvis dispatches volumes, and
+/// asked alone whether it can read the file; null for an extension kinvis does not read with ITK.
+/// Never ITK's factory probe (CreateImageIO): that asks every registered reader, GDCM's too, and
+/// GDCM asserts (abort) on a truncated DICOM stream whatever the file is named (fuzz_volume_mhd:
+/// a .mhd holding DICM at byte 128). Throws InputError for a file not of its extension's format.
+itk::ImageIOBase::Pointer readerFor(const std::string& path) {
+  const ImageFormat* format = imageFormatOf(path);
+  if (!format) return nullptr;
+  itk::ImageIOBase::Pointer io = format->make();
+  if (io->CanReadFile(path.c_str())) return io;
+  const std::string l = lower(path);
+  for (const char* e : format->extensions)
+    if (format->lowerCaseOnly && endsWith(l, e) && !endsWith(path, e))
+      throw InputError(path, "", std::string("ITK reads a ") + format->name + " only when its name ends in " + e +
+                                     " in lower case: rename the file");
+  throw InputError(path, "", std::string("not a ") + format->name + " as its extension says (expected " +
+                                 format->expected + ")");
+}
 
 /// The sample type as kinvis info spells it (the raw reader's names): uint8 int16 float32 ...
 std::string storedTypeName(const itk::ImageIOBase& io) {
@@ -106,9 +175,12 @@ void checkImageInformation(const std::string& path, const itk::ImageIOBase& io) 
   checkVolumeGeometry(path, "header", g);
 }
 
-/// ITK's messages span lines and name ITK source files; keep the description's first line.
+/// ITK's messages span lines and name ITK source files and objects; keep the description, on one
+/// line, without the "ITK ERROR: VTKImageIO(0x55...): " in front of some.
 std::string shortMessage(const itk::ExceptionObject& e) {
   std::string d = e.GetDescription();
+  if (d.rfind("ITK ERROR: ", 0) == 0)
+    if (const size_t end = d.find("): "); end != std::string::npos) d.erase(0, end + 3);
   std::replace(d.begin(), d.end(), '\n', ' ');
   while (!d.empty() && (d.back() == ' ' || d.back() == '\r')) d.pop_back();
   return d.empty() ? std::string("read failed") : d;
@@ -222,23 +294,19 @@ ScalarVolume readDicomDirectory(const std::string& dir) {
   return v;
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& e) {
-  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-}
-
 }  // namespace
+
+std::string imageReaderName(const std::string& path) {
+  const ImageFormat* format = imageFormatOf(path);
+  return format ? format->make()->GetNameOfClass() : "";
+}
 
 std::optional<Vec3i> readImageDims(const std::string& path) {
   registerFactories();
   try {
     const MuteStdCerr mute;
     preflightVolumeHeader(path);
-    auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+    const itk::ImageIOBase::Pointer io = readerFor(path);
     if (!io) return std::nullopt;
     io->SetFileName(path);
     io->ReadImageInformation();
@@ -262,7 +330,7 @@ ScalarVolume readImageVolume(const std::string& path) {
     const MuteStdCerr mute;
     if (std::filesystem::is_directory(path, ec)) return readDicomDirectory(path);
     preflightVolumeHeader(path);
-    auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+    const itk::ImageIOBase::Pointer io = readerFor(path);
     if (!io)
       throw InputError(path, "", "not a volume format kinvis reads (NRRD, NIfTI, MetaImage, DICOM, VTK legacy; "
                                  "raw files need " + log::spelled("dims") + " and " +

@@ -15,6 +15,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/volume/volume_file_text.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
 
 namespace kinvis {
 namespace {
@@ -420,6 +421,8 @@ void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits) 
     checkNifti(path, true, limits);
   else if (endsWith(l, ".vtk"))
     checkVtk(path, limits);
+  else if (endsWith(l, ".dcm"))
+    checkDicomLengths(path);
 }
 
 }  // namespace kinvis

@@ -45,12 +45,22 @@ void checkVoxelsFitFile(const std::string& path, const std::string& where, doubl
 
 /// Parses the header of a MetaImage (.mha .mhd), NRRD (.nrrd .nhdr), NIfTI-1 (.nii .nii.gz) or
 /// VTK legacy (.vtk) file and checks its geometry and sizes against the file's length before ITK
-/// opens it; other files pass unchecked. Throws InputError for a bad header.
+/// opens it; walks a DICOM file's (.dcm) element lengths (checkDicomLengths); other files pass
+/// unchecked. Throws InputError for a bad header.
 void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits = {});
 
+/// The ITK reader (ImageIO class name) that reads a volume file, chosen by its extension (any
+/// case): MetaImageIO for .mha .mhd, NrrdImageIO for .nrrd .nhdr, NiftiImageIO for .nii .nii.gz,
+/// VTKImageIO for .vtk, GDCMImageIO for .dcm; empty for any other name. Only that reader is asked
+/// whether it can read the file (a file it refuses is an InputError: "not a MetaImage header as
+/// its extension says ..."): ITK's factory probe would ask every reader, and GDCM's asserts on
+/// truncated DICOM streams.
+std::string imageReaderName(const std::string& path);
+
 /// The sample counts ITK reads from the header of a volume file (preflightVolumeHeader first; no
-/// sample is read). Throws InputError for a bad header; empty when ITK cannot read the header
-/// or the file is not a 3-D scalar volume (readImageVolume then says why).
+/// sample is read). Throws InputError for a bad header or a file not of its extension's format;
+/// empty for an extension kinvis does not read with ITK, when ITK cannot read the header or the
+/// file is not a 3-D scalar volume (readImageVolume then says why).
 std::optional<Vec3i> readImageDims(const std::string& path);
 
 }  // namespace kinvis

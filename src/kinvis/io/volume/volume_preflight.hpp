@@ -11,7 +11,8 @@ namespace kinvis {
 void preflightVolumeFile(const std::string& path, size_t imageBytes);
 
 /// Throws InputError(path, "byte N", ...) when a DICOM Part 10 file declares an element longer
-/// than the rest of the file (GDCM would allocate it first). Files it cannot follow pass.
+/// than the rest of the file (GDCM would allocate it first), or ends inside an element's header
+/// or in its file meta group (GDCM asserts there). Files it cannot follow pass.
 void checkDicomLengths(const std::string& path);
 /// checkDicomLengths on every regular file of a series directory.
 void checkDicomDirectory(const std::string& dir);
