@@ -31,6 +31,7 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_file_text.hpp"
 #include "kinvis/io/volume/volume_header.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
 
@@ -67,14 +68,8 @@ class MuteStdCerr {
   std::streambuf* saved_;
 };
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& e) {
-  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-}
+using volume_file::endsWith;
+using volume_file::lower;
 
 /// A file format kinvis reads through ITK: the extensions that name it (lower case), how the
 /// user reads it, what its reader looks for, that reader, and whether the reader also refuses a
@@ -96,7 +91,7 @@ const std::vector<ImageFormat>& imageFormats() {
   static const std::vector<ImageFormat> formats = {
       {{".mha", ".mhd"}, "MetaImage header", "KEY = VALUE lines from NDims on", makeIo<itk::MetaImageIO>, true},
       {{".nrrd", ".nhdr"}, "NRRD file", "NRRD000N on its first line", makeIo<itk::NrrdImageIO>},
-      {{".nii", ".nii.gz"}, "NIfTI-1 file", "a 348-byte header with magic n+1 or ni1", makeIo<itk::NiftiImageIO>},
+      {{".nii", ".nii.gz"}, "NIfTI-1 file", "a 348-byte NIfTI-1 header", makeIo<itk::NiftiImageIO>},
       {{".vtk"}, "VTK legacy file", "'# vtk DataFile Version' on its first line", makeIo<itk::VTKImageIO>},
       {{".dcm"}, "DICOM file", "DICM at byte 128 or a DICOM data set", makeIo<itk::GDCMImageIO>},
   };

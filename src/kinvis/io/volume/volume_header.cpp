@@ -29,6 +29,9 @@ struct Field {
   int line = 0;
 };
 
+/// White space as MetaIO skips it (isspace in the C locale).
+constexpr const char* kSpace = " \t\r\n\v\f";
+
 std::string trim(std::string s) {
   const char* ws = " \t\r";
   s.erase(0, s.find_first_not_of(ws));
@@ -114,11 +117,27 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   for (std::string text; std::getline(in, text);) {
     ++line;
     headerEnd += text.size() + 1;
-    const size_t eq = text.find('=');
-    if (eq == std::string::npos) continue;
+    // MetaIO reads a key after any white space up to '=' or ':' (both separate) or the line's
+    // end, CR included, and its value after the separators and white space that follow, on later
+    // lines if need be. So a key alone on its line takes the value of a later one (fuzz_volume_mhd:
+    // `NDims` alone, then `BinaryData =57142857142857`, read as NDims: a hang), as does a key with
+    // nothing after its separator: both are refused here, as is a separator with no key.
+    const size_t sep = text.find_first_of("=:");
+    if (sep == std::string::npos) {
+      if (text.find_first_not_of(kSpace) == std::string::npos) continue;
+      throw InputError(path, at(line), "expected KEY = VALUE, found a line without '='");
+    }
+    std::string key = text.substr(0, sep);
+    key.erase(0, std::min(key.size(), key.find_first_not_of(kSpace)));
     // MetaIO compares keys as C strings, so a key ends at a NUL byte: `NDims<NUL>junk = 3571...`
     // is its NDims (fuzz_volume_mhd: it read 3.6e14 sizes, a hang). The key is cut there too.
-    const std::string key = trim(text.substr(0, std::min(eq, text.find('\0'))));
+    key = trim(key.substr(0, key.find_first_of(std::string("\r\0", 2))));
+    if (key.empty())
+      throw InputError(path, at(line), std::string("expected KEY = VALUE, found no key before '") + text[sep] + "'");
+    const size_t valueStart = text.find_first_not_of(std::string("=:") + kSpace, sep);
+    const std::string valueText = valueStart == std::string::npos ? "" : text.substr(valueStart);
+    if (trim(valueText).empty())
+      throw InputError(path, at(line), "'" + key + "' has no value on its line");
     // MetaIO applies every line in turn, so a key given twice is checked here once and used by
     // MetaIO twice: `NDims = 2147483648` and later `NDims = 3` had it read two billion spacings
     // (fuzz_volume_mha, over a minute). No valid header repeats a key.
@@ -129,11 +148,11 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     // buffer with strcpy as well (fuzz_volume_mha: `ObjectType = Image` and 500 binary bytes;
     // glibc aborts). Numbers are parsed, not copied, so only a long value that is not a list of
     // numbers is refused.
-    const std::string value = trim(text.substr(eq + 1));
+    const std::string value = trim(valueText);
     if (value.size() > 250 && value.find_first_not_of("0123456789+-.eE \t\r") != std::string::npos)
       throw InputError(path, at(line), "'" + key + "' has a value of " + std::to_string(value.size()) +
                                            " bytes: expected at most 250");
-    fields[key] = Field{text.substr(eq + 1), line};
+    fields[key] = Field{valueText, line};
     if (key == "ElementDataFile") break;
   }
   const auto get = [&](std::initializer_list<const char*> keys) -> const Field* {
