@@ -134,8 +134,12 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     key = trim(key.substr(0, key.find_first_of(std::string("\r\0", 2))));
     if (key.empty())
       throw InputError(path, at(line), std::string("expected KEY = VALUE, found no key before '") + text[sep] + "'");
+    // A value ends at a NUL byte too: MetaIO keeps text values as C strings (fuzz_volume_mhd:
+    // `ElementDataFile =<NUL><NUL><NUL>\xfb data.raw` was an empty name to it, and it tried to
+    // allocate 2^63 bytes), and its numbers stop there.
     const size_t valueStart = text.find_first_not_of(std::string("=:") + kSpace, sep);
-    const std::string valueText = valueStart == std::string::npos ? "" : text.substr(valueStart);
+    const std::string valueText =
+        valueStart == std::string::npos ? "" : text.substr(valueStart, text.find('\0', valueStart) - valueStart);
     if (trim(valueText).empty())
       throw InputError(path, at(line), "'" + key + "' has no value on its line");
     // MetaIO applies every line in turn, so a key given twice is checked here once and used by
@@ -184,12 +188,27 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   }
   const Field* data = get({"ElementDataFile"});
   if (sizes.empty() || !data) return;
+  // MetaIO takes any value starting with T, t or 1 for true (fuzz_volume_mhd: `CompressedData =
+  // taFile = 576` was compressed data to it, not to this check): only True and False are read.
   const Field* comp = get({"CompressedData"});
-  const bool compressed = comp && lower(trim(comp->value)) == "true";
+  const std::string compText = comp ? lower(trim(comp->value)) : "false";
+  if (compText != "true" && compText != "false")
+    throw InputError(path, at(comp->line), "CompressedData = '" + trim(comp->value) + "': expected True or False");
+  const bool compressed = compText == "true";
+  // MetaIO allocates the CompressedDataSize it is given before reading a byte: at most what the
+  // file holds.
+  const auto checkStored = [&](uint64_t storedBytes) {
+    checkVoxelsFitFile(path, at(data->line), product(sizes), storedBytes, compressed, limits);
+    const Field* size = get({"CompressedDataSize"});
+    if (!compressed || !size) return;
+    const std::vector<double> n = numbers(path, "CompressedDataSize", *size);
+    if (n.size() != 1 || !(n[0] >= 0) || n[0] > double(storedBytes))
+      throw InputError(path, at(size->line), "CompressedDataSize = '" + trim(size->value) + "': expected at most the " +
+                                                 std::to_string(storedBytes) + " bytes of the file");
+  };
   const std::string name = trim(data->value);
   if (name == "LOCAL") {
-    checkVoxelsFitFile(path, at(data->line), product(sizes),
-                       sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed, limits);
+    checkStored(sizeOf(path) - std::min(sizeOf(path), headerEnd));
   } else if (name.find('%') != std::string::npos) {
     // A numbered file list, `slice%03d.raw FIRST LAST [STEP]`. MetaIO hands the pattern to
     // printf as it is: anything but one integer conversion is undefined behaviour there (a
@@ -204,8 +223,7 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     // volume before finding out), and big enough.
     if (!std::filesystem::is_regular_file(sibling(path, name)))
       throw InputError(path, at(data->line), "ElementDataFile '" + name + "' is not a file beside the header");
-    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)),
-                       compressed, limits);
+    checkStored(sizeOf(sibling(path, name)));
   }
 }
 
