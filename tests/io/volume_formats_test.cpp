@@ -276,6 +276,30 @@ TEST(VolumeFormats, AFileNamedAsAnotherFormatIsRefused) {
   }
 }
 
+// The MetaImage header check reads keys as MetaIO does: ':' separates as '=' does, so a header
+// written with colons is read, and its NDims checked (`NDims: 2147483648` hung MetaIO while the
+// check saw no key at all); a key whose value is not on its line is refused at that line.
+TEST(VolumeFormats, MetaImageKeysAreReadAsMetaIOReadsThem) {
+  const std::string header = "ObjectType: Image\nNDims: 3\nDimSize: 2 2 2\nElementType: MET_UCHAR\n";
+  const std::string colons = (volumeDir() / "colons.mha").string();
+  std::ofstream(colons, std::ios::binary) << header << "ElementDataFile: LOCAL\n" << "ABCDEFGH";
+  const ScalarVolume v = loadVolume(colons);
+  EXPECT_EQ(v.dims, Vec3i(2, 2, 2));
+  ASSERT_EQ(v.values.size(), 8u);
+  EXPECT_EQ(v.values[0], float('A'));
+  EXPECT_EQ(v.values[7], float('H'));
+
+  const std::string huge = (volumeDir() / "colons-huge.mha").string();
+  std::ofstream(huge, std::ios::binary) << "ObjectType: Image\nNDims: 2147483648\nElementDataFile: LOCAL\nABCDEFGH";
+  EXPECT_NE(errorOf([&] { loadVolume(huge); }).find(":line 2: NDims = '2147483648': expected 3"), std::string::npos);
+
+  const std::string alone = (volumeDir() / "key-alone.mha").string();
+  std::ofstream(alone, std::ios::binary) << "ObjectType = Image\nNDims\n= 3\nDimSize = 2 2 2\n"
+                                         << "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nABCDEFGH";
+  EXPECT_NE(errorOf([&] { loadVolume(alone); }).find(":line 2: expected KEY = VALUE, found a line without '='"),
+            std::string::npos);
+}
+
 TEST(VolumeFormats, BuiltinsAndDispatch) {
   EXPECT_TRUE(isVolumeInput("builtin:orbital"));
   EXPECT_FALSE(isVolumeInput("builtin:torus"));  // the mesh
