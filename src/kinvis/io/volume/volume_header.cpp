@@ -187,6 +187,13 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     checkAt(path, f->line, g, limits);
   }
   const Field* data = get({"ElementDataFile"});
+  // MetaIO takes a name starting with LIST for a list of data files, one a line after the header
+  // (fuzz_volume_mhd: `LIST` and binary bytes, a segmentation fault in MetaIO; listed files that
+  // are missing were read as whatever memory held). kinvis does not read such lists.
+  if (data && trim(data->value).rfind("LIST", 0) == 0)
+    throw InputError(path, at(data->line),
+                     "ElementDataFile starts with LIST, a list of data files, which kinvis does not read; "
+                     "expected LOCAL or one data file");
   if (sizes.empty() || !data) return;
   // MetaIO takes any value starting with T, t or 1 for true (fuzz_volume_mhd: `CompressedData =
   // taFile = 576` was compressed data to it, not to this check): only True and False are read.
@@ -218,7 +225,7 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
       throw InputError(path, at(data->line),
                        "ElementDataFile '" + name +
                            "': a file pattern is NAME%0Nd.EXT FIRST LAST [STEP], one %d");
-  } else if (name != "LIST" && name.find(' ') == std::string::npos) {
+  } else if (name.find(' ') == std::string::npos) {
     // One data file beside the header: it must be there (else ITK allocates the whole declared
     // volume before finding out), and big enough.
     if (!std::filesystem::is_regular_file(sibling(path, name)))
