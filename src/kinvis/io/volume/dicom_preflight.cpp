@@ -44,6 +44,13 @@ bool isVr(const std::string& vr) {
   return vr.size() == 2 && vr[0] >= 'A' && vr[0] <= 'Z' && vr[1] >= 'A' && vr[1] <= 'Z';
 }
 
+/// One of the value representations DICOM defines (isVr: two capitals, which GDCM reads as one).
+bool isKnownVr(const std::string& vr) {
+  static const std::string known =
+      "AE AS AT CS DA DS DT FL FD IS LO LT OB OD OF OL OV OW PN SH SL SQ SS ST SV TM UC UI UL UN UR US UT UV";
+  return isVr(vr) && known.find(vr) != std::string::npos;
+}
+
 }  // namespace
 
 void checkDicomLengths(const std::string& path) {
@@ -64,6 +71,7 @@ void checkDicomLengths(const std::string& path) {
     if (first == 0x0008) metaDone = true, explicitVr = isVr(b.substr(4, 2));
   }
   std::string syntax;
+  bool seenMeta = false;
   while (true) {
     // GDCM asserts (abort, in the release program too) where the stream ends inside an element's
     // header, and where it ends in the file meta group, right after its last element included: it
@@ -77,7 +85,11 @@ void checkDicomLengths(const std::string& path) {
     }
     const uint16_t group = u16(b, pos);
     if (group == 0xFFFE) return;  // items and delimiters: nested data, not followed
-    if (!metaDone && group > 0x0002) {  // group 0000 (a command group) may come first
+    // The meta group is group 0002; a command group (0000) may come before it, not after
+    // (fuzz_volume_dicom: group 0000 elements after the meta group stopped the walk, and a 1.2 GB
+    // length after them, in the implicit VR data set, went unseen: GDCM allocated it).
+    if (group == 0x0002) seenMeta = true;
+    if (!metaDone && (group > 0x0002 || (group < 0x0002 && seenMeta))) {
       metaDone = true;
       // Implicit VR little endian is 1.2.840.10008.1.2 exactly; explicit LE ...1.2.1; others stop.
       while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
@@ -90,6 +102,10 @@ void checkDicomLengths(const std::string& path) {
       throw InputError(path, "byte " + std::to_string(pos),
                        "the file ends inside the header of a DICOM element (" + std::to_string(left) +
                            " of its " + std::to_string(headerBytes) + " bytes)");
+    // Two capitals that are no VR in the meta group make GDCM assert (fuzz_volume_dicom: `OH`).
+    if (!metaDone && explicitVr && isVr(vr) && !isKnownVr(vr))
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM file meta element with VR '" + vr + "', which DICOM does not define");
     uint64_t length = 0;
     size_t header = 0;
     if (explicitVr) {
