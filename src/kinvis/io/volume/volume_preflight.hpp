@@ -11,8 +11,9 @@ namespace kinvis {
 void preflightVolumeFile(const std::string& path, size_t imageBytes);
 
 /// Throws InputError(path, "byte N", ...) when a DICOM Part 10 file declares an element longer
-/// than the rest of the file (GDCM would allocate it first), or ends inside an element's header
-/// or in its file meta group (GDCM asserts there). Files it cannot follow pass.
+/// than the rest of the file (GDCM would allocate it first), ends inside an element's header or
+/// in its file meta group, or has a meta element whose VR DICOM does not define (GDCM asserts on
+/// these). Files it cannot follow pass.
 void checkDicomLengths(const std::string& path);
 /// checkDicomLengths on every regular file of a series directory.
 void checkDicomDirectory(const std::string& dir);
