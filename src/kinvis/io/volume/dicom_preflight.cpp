@@ -111,12 +111,18 @@ void checkDicomLengths(const std::string& path) {
     if (explicitVr) {
       if (!isVr(vr)) {
         // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
-        // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too; then stop.
+        // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so
+        // must those of the implicit elements after it (fuzz_volume_dicom: a meta group with no
+        // transfer syntax, group 0000 elements without a VR, then a 1.1 GB length GDCM
+        // allocated).
         if (pos + 8 + uint64_t(u32(b, pos + 4)) > b.size())
           throw InputError(path, "byte " + std::to_string(pos),
                            "DICOM element without a VR declares " + std::to_string(u32(b, pos + 4)) +
                                " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
-        return;
+        explicitVr = false;
+        metaDone = true;
+        pos += 8 + size_t(u32(b, pos + 4));
+        continue;
       }
       if (longVr(vr)) {
         length = u32(b, pos + 8), header = 12;
