@@ -15,6 +15,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/volume/volume_file_text.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
 
 namespace kinvis {
 namespace {
@@ -27,6 +28,9 @@ struct Field {
   std::string value;
   int line = 0;
 };
+
+/// White space as MetaIO skips it (isspace in the C locale).
+constexpr const char* kSpace = " \t\r\n\v\f";
 
 std::string trim(std::string s) {
   const char* ws = " \t\r";
@@ -113,11 +117,31 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   for (std::string text; std::getline(in, text);) {
     ++line;
     headerEnd += text.size() + 1;
-    const size_t eq = text.find('=');
-    if (eq == std::string::npos) continue;
+    // MetaIO reads a key after any white space up to '=' or ':' (both separate) or the line's
+    // end, CR included, and its value after the separators and white space that follow, on later
+    // lines if need be. So a key alone on its line takes the value of a later one (fuzz_volume_mhd:
+    // `NDims` alone, then `BinaryData =57142857142857`, read as NDims: a hang), as does a key with
+    // nothing after its separator: both are refused here, as is a separator with no key.
+    const size_t sep = text.find_first_of("=:");
+    if (sep == std::string::npos) {
+      if (text.find_first_not_of(kSpace) == std::string::npos) continue;
+      throw InputError(path, at(line), "expected KEY = VALUE, found a line without '='");
+    }
+    std::string key = text.substr(0, sep);
+    key.erase(0, std::min(key.size(), key.find_first_not_of(kSpace)));
     // MetaIO compares keys as C strings, so a key ends at a NUL byte: `NDims<NUL>junk = 3571...`
     // is its NDims (fuzz_volume_mhd: it read 3.6e14 sizes, a hang). The key is cut there too.
-    const std::string key = trim(text.substr(0, std::min(eq, text.find('\0'))));
+    key = trim(key.substr(0, key.find_first_of(std::string("\r\0", 2))));
+    if (key.empty())
+      throw InputError(path, at(line), std::string("expected KEY = VALUE, found no key before '") + text[sep] + "'");
+    // A value ends at a NUL byte too: MetaIO keeps text values as C strings (fuzz_volume_mhd:
+    // `ElementDataFile =<NUL><NUL><NUL>\xfb data.raw` was an empty name to it, and it tried to
+    // allocate 2^63 bytes), and its numbers stop there.
+    const size_t valueStart = text.find_first_not_of(std::string("=:") + kSpace, sep);
+    const std::string valueText =
+        valueStart == std::string::npos ? "" : text.substr(valueStart, text.find('\0', valueStart) - valueStart);
+    if (trim(valueText).empty())
+      throw InputError(path, at(line), "'" + key + "' has no value on its line");
     // MetaIO applies every line in turn, so a key given twice is checked here once and used by
     // MetaIO twice: `NDims = 2147483648` and later `NDims = 3` had it read two billion spacings
     // (fuzz_volume_mha, over a minute). No valid header repeats a key.
@@ -128,11 +152,11 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     // buffer with strcpy as well (fuzz_volume_mha: `ObjectType = Image` and 500 binary bytes;
     // glibc aborts). Numbers are parsed, not copied, so only a long value that is not a list of
     // numbers is refused.
-    const std::string value = trim(text.substr(eq + 1));
+    const std::string value = trim(valueText);
     if (value.size() > 250 && value.find_first_not_of("0123456789+-.eE \t\r") != std::string::npos)
       throw InputError(path, at(line), "'" + key + "' has a value of " + std::to_string(value.size()) +
                                            " bytes: expected at most 250");
-    fields[key] = Field{text.substr(eq + 1), line};
+    fields[key] = Field{valueText, line};
     if (key == "ElementDataFile") break;
   }
   const auto get = [&](std::initializer_list<const char*> keys) -> const Field* {
@@ -163,13 +187,35 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     checkAt(path, f->line, g, limits);
   }
   const Field* data = get({"ElementDataFile"});
+  // MetaIO takes a name starting with LIST for a list of data files, one a line after the header
+  // (fuzz_volume_mhd: `LIST` and binary bytes, a segmentation fault in MetaIO; listed files that
+  // are missing were read as whatever memory held). kinvis does not read such lists.
+  if (data && trim(data->value).rfind("LIST", 0) == 0)
+    throw InputError(path, at(data->line),
+                     "ElementDataFile starts with LIST, a list of data files, which kinvis does not read; "
+                     "expected LOCAL or one data file");
   if (sizes.empty() || !data) return;
+  // MetaIO takes any value starting with T, t or 1 for true (fuzz_volume_mhd: `CompressedData =
+  // taFile = 576` was compressed data to it, not to this check): only True and False are read.
   const Field* comp = get({"CompressedData"});
-  const bool compressed = comp && lower(trim(comp->value)) == "true";
+  const std::string compText = comp ? lower(trim(comp->value)) : "false";
+  if (compText != "true" && compText != "false")
+    throw InputError(path, at(comp->line), "CompressedData = '" + trim(comp->value) + "': expected True or False");
+  const bool compressed = compText == "true";
+  // MetaIO allocates the CompressedDataSize it is given before reading a byte: at most what the
+  // file holds.
+  const auto checkStored = [&](uint64_t storedBytes) {
+    checkVoxelsFitFile(path, at(data->line), product(sizes), storedBytes, compressed, limits);
+    const Field* size = get({"CompressedDataSize"});
+    if (!compressed || !size) return;
+    const std::vector<double> n = numbers(path, "CompressedDataSize", *size);
+    if (n.size() != 1 || !(n[0] >= 0) || n[0] > double(storedBytes))
+      throw InputError(path, at(size->line), "CompressedDataSize = '" + trim(size->value) + "': expected at most the " +
+                                                 std::to_string(storedBytes) + " bytes of the file");
+  };
   const std::string name = trim(data->value);
   if (name == "LOCAL") {
-    checkVoxelsFitFile(path, at(data->line), product(sizes),
-                       sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed, limits);
+    checkStored(sizeOf(path) - std::min(sizeOf(path), headerEnd));
   } else if (name.find('%') != std::string::npos) {
     // A numbered file list, `slice%03d.raw FIRST LAST [STEP]`. MetaIO hands the pattern to
     // printf as it is: anything but one integer conversion is undefined behaviour there (a
@@ -179,13 +225,12 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
       throw InputError(path, at(data->line),
                        "ElementDataFile '" + name +
                            "': a file pattern is NAME%0Nd.EXT FIRST LAST [STEP], one %d");
-  } else if (name != "LIST" && name.find(' ') == std::string::npos) {
+  } else if (name.find(' ') == std::string::npos) {
     // One data file beside the header: it must be there (else ITK allocates the whole declared
     // volume before finding out), and big enough.
     if (!std::filesystem::is_regular_file(sibling(path, name)))
       throw InputError(path, at(data->line), "ElementDataFile '" + name + "' is not a file beside the header");
-    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)),
-                       compressed, limits);
+    checkStored(sizeOf(sibling(path, name)));
   }
 }
 
@@ -420,6 +465,8 @@ void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits) 
     checkNifti(path, true, limits);
   else if (endsWith(l, ".vtk"))
     checkVtk(path, limits);
+  else if (endsWith(l, ".dcm"))
+    checkDicomLengths(path);
 }
 
 }  // namespace kinvis
