@@ -85,8 +85,8 @@ set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 # The core layers: a compiler, Eigen and OpenMP only (STYLE.md point 1).
 kinvis_add_layer(core DEPS Eigen3::Eigen OpenMP::OpenMP_CXX)
 kinvis_add_layer(mesh DEPS kinvis_core)
-# Compiled with others, Eigen's conjugate gradient is inlined so deep that GCC 12 warns of an
-# uninitialised AVX-512 register inside Eigen; on its own it compiles cleanly.
+# The line field silences a GCC 12 false positive inside Eigen for its whole file; compiled on
+# its own, so that the pragma reaches no other file.
 set_source_files_properties(src/kinvis/mesh/line_field.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 kinvis_add_layer(volume DEPS kinvis_core)
 kinvis_add_layer(particles DEPS kinvis_mesh kinvis_volume)

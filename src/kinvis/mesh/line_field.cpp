@@ -1,3 +1,9 @@
+// GCC 12 warns that an AVX-512 register may be used uninitialised inside Eigen's conjugate
+// gradient (Eigen/src/Core/Redux.h through avx512fintrin.h): a false positive of its inliner.
+// Silenced for this file alone, which is why it is compiled on its own (CMakeLists.txt).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "kinvis/mesh/line_field.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
