@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinvis/core/timer.hpp"
@@ -120,6 +121,7 @@ class Viewer {
   Mat4f depthView_ = Mat4f::Zero();
 
   std::vector<float> histogram_;                   // of the volume's values, log counts in [0, 1]
+  std::pair<float, float> valueRange_{0.f, 1.f};   // of the volume's values, with histogram_
   std::vector<TransferFunction::Point> tfPoints_;  // the TF being edited, absolute scalars
   bool tfEditValid_ = false, tfEdited_ = false;
   ControlPointEditor tfEditor_, ptfEditor_;

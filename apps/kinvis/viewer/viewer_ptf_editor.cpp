@@ -37,7 +37,7 @@ void Viewer::resetPtfEditor() {
 
 void Viewer::drawPtfEditor() {
   prepareHistogram();
-  const auto [lo, hi] = input_.volume->valueRange();
+  const auto [lo, hi] = valueRange_;
   static const ControlPointLook look{"PTF: which level sets hold particles",
                                      IM_COL32(255, 150, 40, 255), IM_COL32(70, 90, 140, 255),
                                      IM_COL32(255, 150, 40, 70), 2};

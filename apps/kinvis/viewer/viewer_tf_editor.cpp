@@ -18,12 +18,15 @@ void Viewer::resetTfEditor() {
 }
 
 void Viewer::prepareHistogram() {
-  if (histogram_.empty()) histogram_ = valueHistogram(*input_.volume, 96);
+  if (!histogram_.empty()) return;
+  // Once per volume: the editors draw every frame, and a scan's range is a pass over its samples.
+  valueRange_ = input_.volume->valueRange();
+  histogram_ = valueHistogram(*input_.volume, 96);
 }
 
 void Viewer::prepareTfEditor() {
   prepareHistogram();
-  const auto [lo, hi] = input_.volume->valueRange();
+  const auto [lo, hi] = valueRange_;
   if (!tfEditValid_) {
     TransferFunction tf = renderingTf(live_.tf, input_);
     if (tf.relative()) tf = tf.resolve(lo, hi);
@@ -46,7 +49,7 @@ int Viewer::addTfPoint(double scalar, float opacity) {
 
 void Viewer::drawTfEditor() {
   prepareTfEditor();
-  const auto [lo, hi] = input_.volume->valueRange();
+  const auto [lo, hi] = valueRange_;
   std::vector<ControlPoint> points;
   for (const TransferFunction::Point& p : tfPoints_) {
     const Vec4f& c = p.rgba;
