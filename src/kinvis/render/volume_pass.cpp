@@ -307,7 +307,7 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   // driver holds the textures), and the slab's slices are a whole number of the sweep's boxes.
   const size_t slice = size_t(d.x()) * size_t(d.y());
   int slab = int(std::clamp<size_t>(stagingBytes / (kTextureBytesPerSample * slice), 1, size_t(d.z())));
-  if (slab > kBrick) slab -= slab % kBrick;
+  if (slab > VolumeFields::kSweepSlices) slab -= slab % VolumeFields::kSweepSlices;
   std::vector<uint16_t> texels(slice * size_t(slab));
   std::vector<uint8_t> normals(4 * texels.size());
   const auto local = [&](int i, int j, int k) { return (size_t(k) * size_t(d.y()) + size_t(j)) * size_t(d.x()) + size_t(i); };

@@ -405,7 +405,7 @@ void VolumeFields::peekSample(const Vec3f& p, float& f, Vec3f& g, float h[6]) co
 
 void VolumeFields::sweep(int zFrom, int zTo,
                          const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const {
-  constexpr int kRows = 32, kSlices = 8;
+  constexpr int kRows = 32, kSlices = kSweepSlices;
   zFrom = std::max(zFrom, 0), zTo = std::min(zTo, dims_.z());
   const int ry = (dims_.y() + kRows - 1) / kRows, rz = (std::max(zTo - zFrom, 0) + kSlices - 1) / kSlices;
 #pragma omp parallel

@@ -127,6 +127,8 @@ class VolumeFields {
     sweep(0, dims_.z(), box);
   }
   /// sweep() over the slices [zFrom, zTo) alone: a caller can take the grid slab by slab.
+  /// Boxes are kSweepSlices thick from zFrom, so slabs of a multiple of it waste no thin box.
+  static constexpr int kSweepSlices = 8;
   void sweep(int zFrom, int zTo, const std::function<void(const Vec3i& lo, const Vec3i& hi, const float* fg)>& box) const;
 
   /// Fractional index of a world position.
