@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "kinvis/core/parallel.hpp"
 #include "kinvis/particles/simulation.hpp"
@@ -37,18 +38,26 @@ Floats load(const float* p) {
 
 Floats broadcast(float x) { return Floats{} + x; }
 
-float sumOf(Floats v) {
-  v += __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7);
-  v += __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11);
-  v += __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13);
-  v += __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14);
+// Where the padding of a block lies: its squared distance to any particle (~3e24) and the inverse
+// powers of that (~1e-37) stay normal floats.
+constexpr float kFar = 1e12f;
+
+// Folds the 16 lanes into one by a fixed tree of halvings (the same order on every instruction set).
+template <class Op>
+float fold(Floats v, Op op) {
+  v = op(v, __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7));
+  v = op(v, __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11));
+  v = op(v, __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13));
+  v = op(v, __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14));
   return v[0];
 }
 
+float sumOf(Floats v) {
+  return fold(v, [](Floats a, Floats b) { return a + b; });
+}
+
 float minOf(Floats v) {
-  float m = v[0];
-  for (size_t l = 1; l < kLanes; ++l) m = std::min(m, v[l]);
-  return m;
+  return fold(v, [](Floats a, Floats b) { return a < b ? a : b; });
 }
 
 // 1 / sqrt(x) for x > 0: the classic bit-level estimate refined by three Newton steps, to within
@@ -77,31 +86,17 @@ void Simulation::computeNeighbors() {
   const size_t cells = grid_.cellCount();
   const bool charged = charge_.size() == n;
 
-  // The distinct labels of each cell, once per step (particles of a cell mostly share one or two
-  // patches), so the per-block label work below is over a few labels, not every particle.
-  cellLabelStart_.resize(cells + 1);
-  cellLabels_.clear();
-  for (size_t c = 0; c < cells; ++c) {
-    cellLabelStart_[c] = uint32_t(cellLabels_.size());
-    uint32_t last = ~0u;
-    for (uint32_t j = grid_.cellBegin(c); j < grid_.cellEnd(c); ++j) {
-      const uint32_t l = labels_[j];
-      if (l == last) continue;
-      last = l;
-      if (std::find(cellLabels_.begin() + cellLabelStart_[c], cellLabels_.end(), l) == cellLabels_.end())
-        cellLabels_.push_back(l);
-    }
-  }
-  cellLabelStart_[cells] = uint32_t(cellLabels_.size());
-
 #pragma omp parallel if (particles_.size() >= kParallelMin)
   {
     Block block;
-    std::vector<uint32_t> distinct;
-    std::vector<uint8_t> touch;
-    std::vector<uint16_t> labelIndex;
+    // The block's distinct labels, numbered in order of first appearance: local[label] is valid
+    // where seen[label] holds this cell's stamp (no clearing between cells).
+    std::vector<uint32_t> distinct, seen;
+    std::vector<uint16_t> local, labelIndex;
+    std::vector<uint8_t> touch, own;
+    uint32_t stamp = 0;
     // Direct-mapped cache of Sheets::touch answers: neighbouring cells ask about the same pairs.
-    constexpr size_t kCache = 4096;
+    constexpr size_t kCache = 16384;
     std::vector<uint64_t> cacheKey(kCache, ~0ull);
     std::vector<uint8_t> cacheValue(kCache);
     auto touches = [&](uint32_t a, uint32_t b) {
@@ -113,26 +108,40 @@ void Simulation::computeNeighbors() {
     };
 #pragma omp for schedule(dynamic, 16)
     for (size_t c = 0; c < cells; ++c) {
-      // Labels of the block, and whether every label of this cell touches all of them: then no
-      // per-pair surface test is needed (the common case away from thin sheets and folds).
+      // Labels of the block, each particle's local label number, and whether every label of this
+      // cell touches all of them: then no per-pair surface test is needed (the common case away
+      // from thin sheets and folds).
       distinct.clear();
+      ++stamp;
       size_t m = 0;
       for (const NeighborGrid::Row& row : grid_.neighborRows(c)) {
-        m += grid_.cellBegin(row.last) - grid_.cellBegin(row.first);
-        for (uint32_t k = cellLabelStart_[row.first]; k < cellLabelStart_[row.last]; ++k)
-          if (std::find(distinct.begin(), distinct.end(), cellLabels_[k]) == distinct.end())
-            distinct.push_back(cellLabels_[k]);
+        const uint32_t b0 = grid_.cellBegin(row.first), b1 = grid_.cellBegin(row.last);
+        if (labelIndex.size() < m + (b1 - b0)) labelIndex.resize(2 * (m + (b1 - b0)));
+        for (uint32_t j = b0; j < b1; ++j, ++m) {
+          const uint32_t l = labels_[j];
+          if (l >= seen.size()) seen.resize(size_t(l) + 1, 0), local.resize(size_t(l) + 1);
+          if (seen[l] != stamp) {
+            seen[l] = stamp;
+            local[l] = uint16_t(std::min<size_t>(distinct.size(), 0xffff));
+            distinct.push_back(l);
+          }
+          labelIndex[m] = local[l];
+        }
       }
       const size_t nd = distinct.size();
-      touch.assign(nd * nd, 2);  // 2 = not asked
-      bool allTouch = true;
-      for (uint32_t k = cellLabelStart_[c]; k < cellLabelStart_[c + 1]; ++k) {
-        const size_t a = std::find(distinct.begin(), distinct.end(), cellLabels_[k]) - distinct.begin();
-        for (size_t b = 0; b < nd; ++b) {
-          const bool t = touches(distinct[a], distinct[b]);
-          touch[a * nd + b] = t;
-          allTouch = allTouch && t;
-        }
+      bool allTouch = nd == 1;
+      if (!allTouch) {
+        own.assign(nd, 0);
+        for (uint32_t i = grid_.cellBegin(c); i < grid_.cellEnd(c); ++i) own[local[labels_[i]]] = 1;
+        touch.assign(nd * nd, 1);  // rows of labels not in this cell are never read
+        allTouch = true;
+        for (size_t a = 0; a < nd; ++a)
+          if (own[a])
+            for (size_t b = 0; b < nd; ++b) {
+              const bool t = touches(distinct[a], distinct[b]);
+              touch[a * nd + b] = t;
+              allTouch = allTouch && t;
+            }
       }
 
       // Gather the block's particles into contiguous, padded arrays: each row of the block is one
@@ -154,22 +163,16 @@ void Simulation::computeNeighbors() {
           for (; j < len && b0 + j + kLanes <= n; j += kLanes) std::memcpy(dst[a] + at + j, src[a] + b0 + j, sizeof(float) * kLanes);
           for (; j < len; ++j) dst[a][at + j] = src[a][b0 + j];  // the end of the arrays
         }
-        if (!allTouch) {
-          labelIndex.resize(at + len);
-          for (uint32_t j = 0; j < len; ++j)
-            labelIndex[at + j] = uint16_t(std::find(distinct.begin(), distinct.end(), labels_[b0 + j]) -
-                                          distinct.begin());
-        }
         at += len;
       }
-      for (auto* a : {&block.x, &block.y, &block.z, &block.dx, &block.dy, &block.dz})
+      // Padding lies far outside every radius (and not at distance 0, which marks the particle
+      // itself), so the pair loop needs no mask where all labels touch.
+      for (auto* a : {&block.x, &block.y, &block.z})
+        std::fill(a->begin() + m, a->begin() + padded, kFar);
+      for (auto* a : {&block.dx, &block.dy, &block.dz})
         std::fill(a->begin() + m, a->begin() + padded, 0.f);
-      // Repulsion charges: 1 unless the density rule weights curvature (x 1 is exact, so the
-      // uncharged sums are the same bits as without charges). A charge q also widens the
-      // particle's repulsion radius by sqrt(q) (Simulation caps q so that stays inside a cell).
-      std::fill(block.charge.begin() + (charged ? m : 0), block.charge.begin() + padded, 1.f);
-      std::fill(block.mask.begin(), block.mask.begin() + m, 1.f);
-      std::fill(block.mask.begin() + m, block.mask.begin() + padded, 0.f);
+      if (charged) std::fill(block.charge.begin() + m, block.charge.begin() + padded, 1.f);
+      if (!allTouch) std::fill(block.mask.begin() + m, block.mask.begin() + padded, 0.f);
 
       const float* bx = block.x.data();
       const float* by = block.y.data();
@@ -179,38 +182,53 @@ void Simulation::computeNeighbors() {
       const float* bdz = block.dz.data();
       const float* bq = block.charge.data();
       float* mask = block.mask.data();
-      for (uint32_t i = grid_.cellBegin(c); i < grid_.cellEnd(c); ++i) {
-        if (!allTouch) {
-          const size_t li = std::find(distinct.begin(), distinct.end(), labels_[i]) - distinct.begin();
-          for (size_t j = 0; j < m; ++j) mask[j] = touch[li * nd + labelIndex[j]];  // padding stays 0
+      // The pair loop, compiled for each case: with or without charges (Simulation's curvature
+      // weights), with or without the per-pair surface mask (labels that do not all touch).
+      auto pairs = [&](auto isCharged, auto isMasked) {
+        constexpr bool kCharged = decltype(isCharged)::value, kMasked = decltype(isMasked)::value;
+        for (uint32_t i = grid_.cellBegin(c); i < grid_.cellEnd(c); ++i) {
+          if constexpr (kMasked) {
+            const size_t li = local[labels_[i]];
+            for (size_t j = 0; j < m; ++j) mask[j] = touch[li * nd + labelIndex[j]];  // padding stays 0
+          }
+          const Floats xi = broadcast(p.px[i]), yi = broadcast(p.py[i]), zi = broadcast(p.pz[i]);
+          const Floats zero{};
+          Floats fx{}, fy{}, fz{}, ws{}, rx{}, ry{}, rz{}, dens{}, nearest2 = broadcast(kFar);
+          for (size_t j = 0; j < padded; j += kLanes) {  // blocks are padded to whole vectors
+            const Floats ex = load(bx + j) - xi, ey = load(by + j) - yi, ez = load(bz + j) - zi;
+            const Floats d2 = ex * ex + ey * ey + ez * ez;
+            Ints live = d2 > zero;  // excludes the particle itself
+            if constexpr (kMasked) live &= load(mask + j) > zero;
+            const Ints inFlock = live & (d2 < flockR2);
+            // A charged particle repels out to its own target spacing (radius x sqrt(charge)).
+            Ints inRepel;
+            if constexpr (kCharged) inRepel = live & (d2 < repelR2 * load(bq + j));
+            else inRepel = live & (d2 < repelR2);
+            // One root serves both kernels: with soft = d2 + soft2, d2 / sqrt(soft) is the
+            // distance to within soft2 / (2 d2) relative (5e-5 at one spacing), and
+            // 1 / soft^1.5 is the softened inverse-square force (times s2, after the sum).
+            const Floats invRoot = inverseSqrt(d2 + soft2);
+            const Floats w = inFlock ? 1.f - d2 * invRoot * invFlockR : zero;
+            fx += w * load(bdx + j), fy += w * load(bdy + j), fz += w * load(bdz + j), ws += w;
+            const Floats q = 1.f - d2 * invFlockR2;
+            dens += inFlock ? q * q : zero;
+            Floats inv = invRoot * invRoot * invRoot;
+            if constexpr (kCharged) inv *= load(bq + j);
+            inv = inRepel ? inv : zero;
+            rx -= inv * ex, ry -= inv * ey, rz -= inv * ez;
+            nearest2 = live & (d2 < nearest2) ? d2 : nearest2;
+          }
+          sums_.fx[i] = sumOf(fx), sums_.fy[i] = sumOf(fy), sums_.fz[i] = sumOf(fz), sums_.wsum[i] = sumOf(ws);
+          sums_.rx[i] = s2 * sumOf(rx), sums_.ry[i] = s2 * sumOf(ry), sums_.rz[i] = s2 * sumOf(rz);
+          sums_.density[i] = sumOf(dens);
+          const float nearest = minOf(nearest2);
+          sums_.nearest[i] = nearest < kFar ? std::sqrt(nearest) : std::numeric_limits<float>::infinity();
         }
-        const Floats xi = broadcast(p.px[i]), yi = broadcast(p.py[i]), zi = broadcast(p.pz[i]);
-        const Floats zero{}, infinity = broadcast(std::numeric_limits<float>::infinity());
-        Floats fx{}, fy{}, fz{}, ws{}, rx{}, ry{}, rz{}, dens{}, nearest2 = infinity;
-        for (size_t j = 0; j < padded; j += kLanes) {  // blocks are padded to whole vectors
-          const Floats ex = load(bx + j) - xi, ey = load(by + j) - yi, ez = load(bz + j) - zi;
-          const Floats d2 = ex * ex + ey * ey + ez * ez;
-          const Floats live = d2 > zero ? load(mask + j) : zero;  // excludes the particle itself
-          const Floats inFlock = d2 < flockR2 ? live : zero;
-          // A charged particle repels out to its own target spacing (radius x sqrt(charge)).
-          const Floats inRepel = d2 < repelR2 * load(bq + j) ? live : zero;
-          // One root serves both kernels: with soft = d2 + soft2, d2 / sqrt(soft) is the distance
-          // to within soft2 / (2 d2) relative (5e-5 at one spacing), and s2 / soft^1.5 is the
-          // softened inverse-square force.
-          const Floats invRoot = inverseSqrt(d2 + soft2);
-          const Floats w = inFlock * (1.f - d2 * invRoot * invFlockR);
-          fx += w * load(bdx + j), fy += w * load(bdy + j), fz += w * load(bdz + j), ws += w;
-          const Floats q = 1.f - d2 * invFlockR2;
-          dens += inFlock * q * q;
-          const Floats inv = inRepel * load(bq + j) * s2 * invRoot * invRoot * invRoot;
-          rx -= inv * ex, ry -= inv * ey, rz -= inv * ez;
-          nearest2 = live > zero && d2 < nearest2 ? d2 : nearest2;
-        }
-        sums_.fx[i] = sumOf(fx), sums_.fy[i] = sumOf(fy), sums_.fz[i] = sumOf(fz), sums_.wsum[i] = sumOf(ws);
-        sums_.rx[i] = sumOf(rx), sums_.ry[i] = sumOf(ry), sums_.rz[i] = sumOf(rz);
-        sums_.density[i] = sumOf(dens);
-        sums_.nearest[i] = std::sqrt(minOf(nearest2));
-      }
+      };
+      using Yes = std::true_type;
+      using No = std::false_type;
+      if (charged) allTouch ? pairs(Yes{}, No{}) : pairs(Yes{}, Yes{});
+      else allTouch ? pairs(No{}, No{}) : pairs(No{}, Yes{});
     }
   }
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rules/rules.hpp"
@@ -303,22 +304,32 @@ void Simulation::respawnMarked() {
     }
   }
   }
-  std::vector<std::pair<uint32_t, Vec3f>> born;  // (site cell, position), this step
+  // The newborns of this step, chained per site cell (newest first), so each looks only at those
+  // of its own cell.
+  std::vector<Vec3f> bornAt;
+  std::vector<uint32_t> bornNext;
+  std::unordered_map<uint32_t, uint32_t> bornHead;  // site cell -> newest newborn there
+  constexpr uint32_t kNone = ~0u;
   for (size_t k = 0; k < m; ++k) {
     const uint32_t i = marked[k];
+    const auto head = cellOf[k] != kNone ? bornHead.find(cellOf[k]) : bornHead.end();
+    const uint32_t first = head != bornHead.end() ? head->second : kNone;
     size_t site = candidate[k * kCandidates];
     float best = -1;
     for (int t = 0; t < kCandidates; ++t) {
       const uint32_t s = candidate[k * kCandidates + t];
       float d2 = clearance[k * kCandidates + t];
-      if (cellOf[k] != ~0u)
-        for (const auto& [c, b] : born)
-          if (c == cellOf[k]) d2 = std::min(d2, (b - sites_[s].position).squaredNorm());
+      for (uint32_t b = first; b != kNone; b = bornNext[b])
+        d2 = std::min(d2, (bornAt[b] - sites_[s].position).squaredNorm());
       if (d2 > best) best = d2, site = s;
     }
     Rng rng(options_.seed, k, salt ^ 0x91ace);
     domain_->place(particles_, i, sites_[site], rng);
-    if (cellOf[k] != ~0u) born.emplace_back(cellOf[k], particles_.position(i));
+    if (cellOf[k] != kNone) {
+      bornHead[cellOf[k]] = uint32_t(bornAt.size());
+      bornAt.push_back(particles_.position(i));
+      bornNext.push_back(first);
+    }
     particles_.id[i] = nextId_++;
     particles_.age[i] = 0;
     particles_.lifetime[i] = drawLifetime(rng);

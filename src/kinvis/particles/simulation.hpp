@@ -124,7 +124,6 @@ class Simulation {
   std::shared_ptr<const Sheets> sheets_;  // the domain's, at the grid's cell size
   float sheetsRadius_ = -1;
   std::vector<uint32_t> labels_;
-  std::vector<uint32_t> cellLabels_, cellLabelStart_;  // distinct labels of each grid cell
   std::vector<uint8_t> respawn_;
   std::vector<SpawnSite> sites_;          // sorted by grid cell
   std::vector<uint64_t> siteCellKey_;     // grid key of each cell that has sites

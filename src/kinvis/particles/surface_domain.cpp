@@ -10,6 +10,11 @@
 
 namespace kinvis {
 
+namespace {
+// How many particles ahead the particle loops fetch the face and vertex records they will read.
+constexpr size_t kAhead = 8;
+}  // namespace
+
 SurfaceDomain::SurfaceDomain(TriMesh mesh) : mesh_(std::move(mesh)) {
   curvature_ = computeCurvature(mesh_);
   init();
@@ -121,6 +126,10 @@ void SurfaceDomain::sampleFrames(const ParticleSet& p, LocalFrames& frames) cons
     float nrm[3][kBatch], ten[6][kBatch], fn[3][kBatch];
     for (size_t k = 0; k < count; ++k) {
       const size_t i = i0 + k;
+      // Records a few particles ahead are fetched early: on a large mesh they are rarely in cache.
+      if (i + 2 * kAhead < n) __builtin_prefetch(&faces_[p.face[i + 2 * kAhead]]);
+      if (i + kAhead < n)
+        for (int32_t v : faces_[p.face[i + kAhead]].vertex) __builtin_prefetch(&vertices_[v]);
       const FaceRecord& face = faces_[p.face[i]];
       const float w[3] = {1 - p.u[i] - p.v[i], p.u[i], p.v[i]};
       Vec3f normal = Vec3f::Zero();
@@ -174,6 +183,8 @@ SurfaceWalk SurfaceDomain::walk(int32_t f, float u, float v, Vec3f d, float dist
   constexpr int kMaxCrossings = 256;
   for (int iter = 0; iter < kMaxCrossings && remaining > 0; ++iter) {
     const FaceRecord& F = faces_[f];
+    for (int32_t g : F.across)  // the next face is one of these: its record is on the way meanwhile
+      if (g >= 0) __builtin_prefetch(&faces_[g]);
     const Vec3f g1 = F.grad1, g2 = F.grad2;
     const Vec3f g0 = -g1 - g2;
     const float db[3] = {g0.dot(d), g1.dot(d), g2.dot(d)};
@@ -238,18 +249,29 @@ SurfaceWalk SurfaceDomain::walk(int32_t f, float u, float v, Vec3f d, float dist
 }
 
 void SurfaceDomain::advance(ParticleSet& p, float distance) const {
+  // On a large mesh the face and vertex records a particle reads are rarely in cache. In batches:
+  // every walk of the batch first (the start faces of particles a few places ahead are fetched
+  // early, and each final face's corners as soon as it is known), then the positions, whose corner
+  // reads no longer wait behind the next walk.
   const size_t n = p.size();
+  constexpr size_t kBatch = 64;
+  const size_t batches = (n + kBatch - 1) / kBatch;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    Vec3f d = p.direction(i);
-    const Vec3f fn = faces_[p.face[i]].normal;
-    d -= d.dot(fn) * fn;  // the rules' directions are tangent to the smooth normal: use the face's
-    const SurfaceWalk w = walk(p.face[i], p.u[i], p.v[i], d.normalized(), distance);
-    p.face[i] = w.face;
-    p.u[i] = w.u;
-    p.v[i] = w.v;
-    p.setDirection(i, w.direction);
-    p.setPosition(i, pointOn(w.face, w.u, w.v));
+  for (size_t b = 0; b < batches; ++b) {
+    const size_t i0 = b * kBatch, i1 = std::min(n, i0 + kBatch);
+    for (size_t i = i0; i < i1; ++i) {
+      if (i + kAhead < n) __builtin_prefetch(&faces_[p.face[i + kAhead]]);
+      Vec3f d = p.direction(i);
+      const Vec3f fn = faces_[p.face[i]].normal;
+      d -= d.dot(fn) * fn;  // the rules' directions are tangent to the smooth normal: use the face's
+      const SurfaceWalk w = walk(p.face[i], p.u[i], p.v[i], d.normalized(), distance);
+      for (int32_t v : faces_[w.face].vertex) __builtin_prefetch(&vertices_[v].position);
+      p.face[i] = w.face;
+      p.u[i] = w.u;
+      p.v[i] = w.v;
+      p.setDirection(i, w.direction);
+    }
+    for (size_t i = i0; i < i1; ++i) p.setPosition(i, pointOn(p.face[i], p.u[i], p.v[i]));
   }
 }
 
