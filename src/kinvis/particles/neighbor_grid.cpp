@@ -43,6 +43,9 @@ void NeighborGrid::countsAt(const std::vector<uint64_t>& sortedKeys, std::vector
 std::array<NeighborGrid::Row, 9> NeighborGrid::rowsAround(float x, float y, float z) const {
   std::array<Row, 9> rows{};
   const uint64_t key = keyOf(x, y, z);
+  // An occupied cell has its rows already; only an empty one needs the 18 searches.
+  const auto cell = std::lower_bound(cellKey_.begin(), cellKey_.end(), key);
+  if (cell != cellKey_.end() && *cell == key) return rows_[size_t(cell - cellKey_.begin())];
   const int64_t ix = axisOf(key, 0), iy = axisOf(key, 1), iz = axisOf(key, 2);
   int r = 0;
   for (int dz = -1; dz <= 1; ++dz)
