@@ -158,6 +158,61 @@ TEST(CliBake, DamagedOrNewerBakesAreOneLineAndExitTwo) {
   EXPECT_NE(r.output.find("--lifetime"), std::string::npos) << r.output;
 }
 
+TEST(CliBake, FuzzFindingsInBakeFilesPlayAsOneLineAndExitTwo) {
+  // The bake-file inputs the fuzz targets found (tests/regressions/fuzz/bake_*), each put in
+  // place of its file in a bake that plays, with the manifest's size of it updated so the file
+  // reaches its decoder: one line naming the file, exit 2, no image.
+  struct Kind {
+    std::string prefix, file, options;
+    bool volume;
+  };
+  const std::vector<Kind> kinds = {{"bake_tracks_", "tracks.bin", "--tracks", false},
+                                   {"bake_atlas_mesh_", "atlas-mesh.bin", "", false},
+                                   {"bake_surface_texture_", "surface-texture.bin", "", false},
+                                   {"bake_texture_layers_", "surface-frames.bin", "", false},
+                                   {"bake_volume_bin_", "volume.bin", "", true},
+                                   {"bake_temporal_codec_", "particles-volume.bin", "", true}};
+  const fs::path dir = ::kinvis::test::freshDir("cli_bake_fuzz_" + std::to_string(getpid()));
+  fs::path volumeBake;
+  auto bakeOf = [&](const Kind& kind) -> const fs::path& {
+    if (!kind.volume) return surfaceBake();
+    if (volumeBake.empty()) {
+      volumeBake = dir / "volume";
+      const Result r = kinvis("bake 'builtin:orbital?n=24' --particles 1000 --loop 4 --volume-size 24 --warmup 5 -o '" +
+                              volumeBake.string() + "'");
+      EXPECT_EQ(r.code, 0) << r.output;
+    }
+    return volumeBake;
+  };
+  int replayed = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/regressions/fuzz")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("bake_", 0) != 0) continue;
+    const auto kind = std::find_if(kinds.begin(), kinds.end(), [&](const Kind& k) { return name.rfind(k.prefix, 0) == 0; });
+    ASSERT_NE(kind, kinds.end()) << name << ": a bake finding of a kind this test does not place";
+    SCOPED_TRACE(name);
+    const fs::path& bake = bakeOf(*kind);
+    const fs::path copy = dir / name, png = dir / (name + ".png");
+    fs::copy(bake, copy);
+    // The bake as made plays: what fails below is the finding's file.
+    Result r = kinvis("play '" + copy.string() + "' " + kind->options + " --size 64x48 -o '" + png.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.output;
+    fs::remove(png);
+    fs::copy_file(entry.path(), copy / kind->file, fs::copy_options::overwrite_existing);
+    auto manifest = readJson(copy / "manifest.json");
+    ASSERT_TRUE(manifest["files"].contains(kind->file));
+    manifest["files"][kind->file] = fs::file_size(entry.path());
+    std::ofstream(copy / "manifest.json") << manifest.dump();
+    r = kinvis("play '" + copy.string() + "' " + kind->options + " --size 64x48 -o '" + png.string() + "'");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(kind->file), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(png));
+    ++replayed;
+  }
+  EXPECT_GE(replayed, 3);  // tracks, atlas mesh and temporal codec findings are in the tree
+}
+
 TEST(CliBake, VolumeParticleTfChosenAtPlaybackSelectsParticles) {
   // --iso all: particles on every level set, for play to choose among (Sec. V-B).
   const fs::path dir = ::kinvis::test::freshDir("cli_bake_volume") / "bake";
