@@ -137,14 +137,21 @@ TEST(LineField, FillGuidesParticlesWherePcdCannotAndKeepsAlignmentElsewhere) {
     EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.05);
     EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
   }
-  // With every default rule the flock already carries one direction over the caps (consistency
-  // about 0.96 off, 0.84 on: the flock now turns round the poles); the fill makes that direction
-  // the shape's (alignment with the field 0.64 -> 0.92) and the alignment elsewhere stays.
+  // With every default rule the flock already carries one direction over the caps; the fill
+  // makes that direction the shape's and the alignment elsewhere stays. Where the flock settles
+  // over the caps varies from seed to seed (alignment with the field off: 0.67-0.84 over seeds
+  // 1-6; on: 0.90-0.95), so the mean of three seeds is compared.
   const std::vector<std::string> all{"pcd", "flock", "repel", "density"};
-  const UmbilicRun off = run(builtinDomain("builtin:capsule"), 0, 1, all),
-                   on = run(builtinDomain("builtin:capsule"), 1, 1, all);
-  EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.15);
-  EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
+  double offAlignment = 0, onAlignment = 0, offPcd = 0, onPcd = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    const UmbilicRun off = run(builtinDomain("builtin:capsule"), 0, seed, all),
+                     on = run(builtinDomain("builtin:capsule"), 1, seed, all);
+    offAlignment += off.umbilicAlignment / 3, onAlignment += on.umbilicAlignment / 3;
+    offPcd += off.pcdAlignment / 3, onPcd += on.pcdAlignment / 3;
+  }
+  EXPECT_GT(onAlignment, 0.88);
+  EXPECT_GT(onAlignment, offAlignment + 0.1);
+  EXPECT_GE(onPcd, 0.95 * offPcd);
 }
 
 /// The level set of a builtin volume at its suggested isovalue, as `--iso` gives it.
