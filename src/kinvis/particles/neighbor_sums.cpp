@@ -60,8 +60,8 @@ float minOf(Floats v) {
   return fold(v, [](Floats a, Floats b) { return a < b ? a : b; });
 }
 
-// 1 / sqrt(x) for x > 0: the classic bit-level estimate refined by three Newton steps, to within
-// a few float roundings (the extensions have no vector square root).
+// 1 / sqrt(x) for x > 0: the classic bit-level estimate (within 0.2 %) refined by two Newton
+// steps (within 5e-6, then 4e-11: float rounding; the extensions have no vector square root).
 Floats inverseSqrt(Floats x) {
   Ints bits;
   std::memcpy(&bits, &x, sizeof bits);
@@ -69,7 +69,7 @@ Floats inverseSqrt(Floats x) {
   Floats y;
   std::memcpy(&y, &bits, sizeof y);
   const Floats half = 0.5f * x;
-  for (int step = 0; step < 3; ++step) y = y * (1.5f - half * y * y);
+  for (int step = 0; step < 2; ++step) y = y * (1.5f - half * y * y);
   return y;
 }
 
