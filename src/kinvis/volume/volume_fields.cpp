@@ -18,7 +18,13 @@ namespace {
 constexpr int kB = VolumeFields::kBrickCells;
 constexpr int kS = VolumeFields::kBrickSamples;
 
+/// out[n] += w * in[n]: the kernels' one step, on distinct arrays (so it is vectorised).
+inline void addScaled(float* __restrict out, float w, const float* __restrict in, size_t n) {
+  for (size_t q = 0; q < n; ++q) out[q] += w * in[q];
+}
+
 /// Taps each side of the kernels at sigma (voxels).
+
 int kernelRadius(double sigma) { return std::max(1, int(std::ceil(3.0 * std::max(sigma, 0.5)))); }
 
 std::string mib(size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; }
@@ -240,19 +246,27 @@ void VolumeFields::computeBox(const Vec3i& lo, const Vec3i& hi, Orders orders, f
     // x pass of every row the y taps read.
     for (int ys = 0; ys < ey; ++ys) {
       const float* src = &v.values[v.linear(0, std::clamp(lo.y() - ky.r + ys, 0, ny - 1), zz)];
-      for (int x = 0; x < bx + 2 * kx.r; ++x) s.row[x] = src[std::clamp(lo.x() - kx.r + x, 0, nx - 1)];
+      // Row entry x is grid sample x0 + x, clamped to the grid: [a, e) lies inside it.
+      const int x0 = lo.x() - kx.r, xn = bx + 2 * kx.r;
+      const int a = std::clamp(-x0, 0, xn), e = std::clamp(nx - x0, a, xn);
+      float* row = s.row.data();
+      std::fill(row, row + a, src[0]);
+      std::copy(src + x0 + a, src + x0 + e, row + a);
+      std::fill(row + e, row + xn, src[nx - 1]);
+      // Tap by tap over the whole row (vectorised across x): each output still sums its taps
+      // from the first to the last, from zero, so every path gets the same value bit for bit.
       float* a0 = a0s + size_t(ys) * bx;
       float* a1 = a1s + size_t(ys) * bx;
       float* a2 = a2s + size_t(ys) * bx;
-      for (int x = 0; x < bx; ++x) {
-        float v0 = 0, v1 = 0, v2 = 0;
-        for (int i = 0; i <= 2 * kx.r; ++i) {
-          const float val = s.row[x + i];
-          v0 += kx.k0[i] * val;
-          if (gradient) v1 += kx.k1[i] * val;
-          if (hessian) v2 += kx.k2[i] * val;
-        }
-        a0[x] = v0, a1[x] = v1, a2[x] = v2;
+      std::fill(a0, a0 + bx, 0.f);
+      if (gradient) std::fill(a1, a1 + bx, 0.f);
+      if (hessian) std::fill(a2, a2 + bx, 0.f);
+      for (int i = 0; i <= 2 * kx.r; ++i) {
+        const float* in = s.row.data() + i;
+        const float w0 = kx.k0[i], w1 = kx.k1[i], w2 = kx.k2[i];
+        addScaled(a0, w0, in, size_t(bx));
+        if (gradient) addScaled(a1, w1, in, size_t(bx));
+        if (hessian) addScaled(a2, w2, in, size_t(bx));
       }
     }
     // y pass.
@@ -266,15 +280,14 @@ void VolumeFields::computeBox(const Vec3i& lo, const Vec3i& hi, Orders orders, f
         const size_t off = size_t(y + j) * bx;
         const float w0 = ky.k0[j], w1 = ky.k1[j], w2 = ky.k2[j];
         const float *a0 = a0s + off, *a1 = a1s + off, *a2 = a2s + off;
-        float* o00 = o[i00] + size_t(y) * bx;
-        for (int x = 0; x < bx; ++x) o00[x] += w0 * a0[x];
-        if (gradient) {
-          float *o01 = o[i01] + size_t(y) * bx, *o10 = o[i10] + size_t(y) * bx;
-          for (int x = 0; x < bx; ++x) o01[x] += w1 * a0[x], o10[x] += w0 * a1[x];
-        }
+        const size_t row = size_t(y) * bx;
+        // One output per loop, so that each loop is vectorised (the same sums in the same order).
+        addScaled(o[i00] + row, w0, a0, size_t(bx));
+        if (gradient) addScaled(o[i01] + row, w1, a0, size_t(bx)), addScaled(o[i10] + row, w0, a1, size_t(bx));
         if (hessian) {
-          float *o02 = o[i02] + size_t(y) * bx, *o11 = o[i11] + size_t(y) * bx, *o20 = o[i20] + size_t(y) * bx;
-          for (int x = 0; x < bx; ++x) o02[x] += w2 * a0[x], o11[x] += w1 * a1[x], o20[x] += w0 * a2[x];
+          addScaled(o[i02] + row, w2, a0, size_t(bx));
+          addScaled(o[i11] + row, w1, a1, size_t(bx));
+          addScaled(o[i20] + row, w0, a2, size_t(bx));
         }
       }
     }
@@ -282,26 +295,28 @@ void VolumeFields::computeBox(const Vec3i& lo, const Vec3i& hi, Orders orders, f
   // z pass and conversion to the world frame.
   const Mat3f& M = worldFromIndexGradient_;
   float* A[10];
+  const size_t nacc = hessian ? 10 : gradient ? 4 : 1;  // the accumulators in use
   for (int c = 0; c < 10; ++c) A[c] = &s.acc[size_t(c) * plane];
   for (int z = 0; z < bz; ++z) {
-    std::fill(s.acc.begin(), s.acc.end(), 0.f);
+    std::fill(s.acc.begin(), s.acc.begin() + ptrdiff_t(nacc * plane), 0.f);
     for (int t = 0; t <= 2 * kz.r; ++t) {
       const int zl = z + t;
       const float w0 = kz.k0[t], w1 = kz.k1[t], w2 = kz.k2[t];
       // A: f, fx, fy, fz, fxx, fxy, fxz, fyy, fyz, fzz (index units)
       const float* b00 = buf(i00, zl);
-      for (size_t n = 0; n < plane; ++n) A[0][n] += w0 * b00[n];
+      addScaled(A[0], w0, b00, plane);
       if (gradient) {
-        const float *b01 = buf(i01, zl), *b10 = buf(i10, zl);
-        for (size_t n = 0; n < plane; ++n) A[3][n] += w1 * b00[n], A[2][n] += w0 * b01[n], A[1][n] += w0 * b10[n];
+        addScaled(A[3], w1, b00, plane);
+        addScaled(A[2], w0, buf(i01, zl), plane);
+        addScaled(A[1], w0, buf(i10, zl), plane);
       }
       if (hessian) {
-        const float *b01 = buf(i01, zl), *b02 = buf(i02, zl), *b10 = buf(i10, zl), *b11 = buf(i11, zl),
-                    *b20 = buf(i20, zl);
-        for (size_t n = 0; n < plane; ++n) {
-          A[9][n] += w2 * b00[n], A[8][n] += w1 * b01[n], A[7][n] += w0 * b02[n];
-          A[6][n] += w1 * b10[n], A[5][n] += w0 * b11[n], A[4][n] += w0 * b20[n];
-        }
+        addScaled(A[9], w2, b00, plane);
+        addScaled(A[8], w1, buf(i01, zl), plane);
+        addScaled(A[7], w0, buf(i02, zl), plane);
+        addScaled(A[6], w1, buf(i10, zl), plane);
+        addScaled(A[5], w0, buf(i11, zl), plane);
+        addScaled(A[4], w0, buf(i20, zl), plane);
       }
     }
     for (int y = 0; y < by; ++y)
