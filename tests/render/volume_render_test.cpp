@@ -9,6 +9,7 @@
 
 #include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/render/scene_renderer.hpp"
+#include "kinvis/render/view_budget.hpp"
 #include "kinvis/render/volume_pass.hpp"
 #include "kinvis/volume/volume_fields.hpp"
 #include "render/render_test_util.hpp"
@@ -186,6 +187,45 @@ TEST_F(VolumeRenderTest, TexturesFilledSlabBySlabAreTheWholeTextures) {
     EXPECT_EQ(whole.lastWork().samples, slabs.lastWork().samples);
     EXPECT_GT(slabs.lastWork().samples, 0u);
   }
+}
+
+}  // namespace
+}  // namespace kinvis
+
+namespace kinvis {
+namespace {
+
+// A view budget reads the depth of a frame; drawDepth gives it without ray casting the volume.
+TEST_F(VolumeRenderTest, DepthAloneIsTheDepthOfTheFrameWithoutTheVolumesColour) {
+  const Vec3f toEye = (view_.eye - Vec3f::Zero()).normalized();
+  const Vec3f right = view_.viewFromWorld.block<1, 3>(0, 0).transpose();
+  const Vec3f front = 0.8f * toEye + 0.25f * right;
+  const std::vector<ParticleInstance> instances = {particle(front), particle(-0.3f * right)};
+  SceneContent content;
+  content.volume = &volume_;
+  content.tf = sphereTf(1.0f);
+  SceneRenderer scene(content);
+  const float diagonal = volume_.bounds().diagonal();
+  target_->bind();
+  scene.draw(view_, SceneSettings{}, instances, diagonal);
+  const auto frameDepth = readDepth(kW, kH);
+  Image frame, colour;
+  target_->read(frame);
+  scene.drawDepth(view_, SceneSettings{}, instances, diagonal);
+  const auto depthAlone = readDepth(kW, kH);
+  target_->read(colour);
+  // The particles wrote depth (so the comparison can fail), and renderDepth wrote the same.
+  size_t drawn = 0;
+  for (size_t n = 0; n < frameDepth->depth.size(); ++n) {
+    drawn += frameDepth->depth[n] < 1.0f;
+    ASSERT_EQ(frameDepth->depth[n], depthAlone->depth[n]) << "pixel " << n;
+  }
+  EXPECT_GT(drawn, 20u);
+  // The frame shows the red sphere; the depth pass left the background there.
+  const Vec3f bg = SceneSettings{}.background;
+  const Vec2f inside = test::project(view_, Vec3f(0.5f * -right));
+  EXPECT_GT(frame.at(int(inside.x()), int(inside.y())).x(), 0.2f);
+  EXPECT_NEAR(colour.at(int(inside.x()), int(inside.y())).x(), bg.x(), 0.02f);
 }
 
 }  // namespace

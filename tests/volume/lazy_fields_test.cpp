@@ -102,6 +102,58 @@ TEST(FieldsByBrick, EveryReadGivesTheSameBits) {
   EXPECT_GT(lazy.bricksComputed(), 0u);
 }
 
+// Reads past the grid take the edge sample: a volume padded with copies of its edge samples has
+// the same fields, bit for bit, at the same samples, up to the grid's faces and corners.
+TEST(FieldsByBrick, ReadsPastTheGridTakeItsEdgeSamples) {
+  const auto volume = noisyVolume();
+  constexpr int kPad = 5;  // more than the kernels' radius at scale 1
+  auto padded = std::make_shared<ScalarVolume>(*volume);
+  const Vec3i d = volume->dims;
+  padded->dims = d + Vec3i::Constant(2 * kPad);
+  padded->values.resize(padded->voxelCount());
+  for (int k = 0; k < padded->dims.z(); ++k)
+    for (int j = 0; j < padded->dims.y(); ++j)
+      for (int i = 0; i < padded->dims.x(); ++i)
+        padded->values[padded->linear(i, j, k)] =
+            volume->at(std::clamp(i - kPad, 0, d.x() - 1), std::clamp(j - kPad, 0, d.y() - 1),
+                       std::clamp(k - kPad, 0, d.z() - 1));
+  const VolumeFields fields(volume, {}), reference(padded, {});
+  size_t mismatched = 0;
+  fields.sweep([&](const Vec3i& lo, const Vec3i& hi, const float* fg) {
+    size_t bad = 0;
+    for (int k = lo.z(); k < hi.z(); ++k)
+      for (int j = lo.y(); j < hi.y(); ++j)
+        for (int i = lo.x(); i < hi.x(); ++i, fg += 4) {
+          const Vec3f g = reference.gradientAt(i + kPad, j + kPad, k + kPad);
+          bad += !sameBits(fg[0], reference.valueAt(i + kPad, j + kPad, k + kPad)) || !sameBits(fg[1], g.x()) ||
+                 !sameBits(fg[2], g.y()) || !sameBits(fg[3], g.z());
+        }
+#pragma omp critical
+    mismatched += bad;
+  });
+  EXPECT_EQ(mismatched, 0u);
+  for (int k = 0; k < d.z(); ++k)
+    for (int j = 0; j < d.y(); ++j)
+      for (int i = 0; i < d.x(); ++i)
+        mismatched += !sameBits(fields.peekValue(i, j, k), reference.valueAt(i + kPad, j + kPad, k + kPad));
+  EXPECT_EQ(mismatched, 0u);
+  // Not every sample is the same: the comparison can fail.
+  EXPECT_NE(reference.valueAt(kPad, kPad, kPad), reference.valueAt(kPad + 1, kPad, kPad));
+}
+
+TEST(FieldsByBrick, TheValueRangeIsTakenOnceAndOnlyForTheirOwnVolume) {
+  const auto volume = noisyVolume();
+  const VolumeFields fields(volume, {});
+  EXPECT_EQ(fields.valueRange(), volume->valueRange());
+  EXPECT_EQ(valueRangeOf(*volume, &fields), volume->valueRange());
+  // Another volume on the same grid, or no fields: its own samples' range.
+  ScalarVolume other = *volume;
+  for (float& v : other.values) v = 2 * v + 5;
+  EXPECT_EQ(valueRangeOf(other, &fields), other.valueRange());
+  EXPECT_NE(valueRangeOf(other, &fields), fields.valueRange());
+  EXPECT_EQ(valueRangeOf(other, nullptr), other.valueRange());
+}
+
 TEST(FieldsByBrick, EachBrickBoundHoldsItsSmoothedValues) {
   const auto volume = noisyVolume();
   const VolumeFields fields(volume, {});

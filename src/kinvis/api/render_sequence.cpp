@@ -46,7 +46,8 @@ TransferFunction defaultRenderingTf(const LoadedInput& input, bool announce) {
     if (announce)
       log::info("volume rendering: translucent shells at the particles' level sets (" + log::spelled("tf") +
                 " to change)");
-    return levelSetTf(volume->fields(), volume->ptf(), input.volume->valueRange(), borderMedian(*input.volume));
+    return levelSetTf(volume->fields(), volume->ptf(), valueRangeOf(*input.volume, &volume->fields()),
+                      borderMedian(*input.volume));
   }
   return presetTfFor(input.name);
 }
@@ -114,7 +115,8 @@ SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input
     const ViewRegion region = budgetRegion(view, box.diagonal(), readDepth(width, height));
     setViewBudget(*sim, &region);
   };
-  if (viewBudget) renderer.render(firstView, settings, {}, box.diagonal(), image), budget(firstView);
+  // The budget reads the depth alone: the volume is not ray cast for it.
+  if (viewBudget) renderer.renderDepth(firstView, settings, {}, box.diagonal()), budget(firstView);
   auto step = [&] {
     if (!drawParticles) return;
     Stopwatch watch;

@@ -21,6 +21,12 @@ void SceneRenderer::setTransferFunction(const TransferFunction& tf) {
 
 void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
                          const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
+  drawDepth(view, settings, instances, sceneDiagonal);
+  if (volume_) volume_->draw(view, settings.volume);
+}
+
+void SceneRenderer::drawDepth(const CameraView& view, const SceneSettings& settings,
+                              const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
   glClearColor(settings.background.x(), settings.background.y(), settings.background.z(), 1.0f);
   glClearDepth(1.0);
   glDepthMask(GL_TRUE);
@@ -33,7 +39,6 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   // Over a volume every shape writes its depth (strokes too), so the rays stop in front of it.
   particles_->draw(view, settings.shape, instances, bias, occlusion ? occlusion_.get() : nullptr,
                    volume_ != nullptr);
-  if (volume_) volume_->draw(view, settings.volume);
 }
 
 OffscreenRenderer::OffscreenRenderer(int width, int height, const TriMesh* mesh)
@@ -51,6 +56,12 @@ void OffscreenRenderer::render(const CameraView& view, const SceneSettings& sett
   target_->bind();
   scene_->draw(view, settings, instances, sceneDiagonal);
   target_->read(image);
+}
+
+void OffscreenRenderer::renderDepth(const CameraView& view, const SceneSettings& settings,
+                                    const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
+  target_->bind();
+  scene_->drawDepth(view, settings, instances, sceneDiagonal);
 }
 
 }  // namespace kinvis

@@ -61,6 +61,11 @@ class SceneRenderer {
   /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.
   void draw(const CameraView& view, const SceneSettings& settings,
             const std::vector<ParticleInstance>& instances, float sceneDiagonal);
+  /// The same less the volume: clears and draws what writes depth (the surface and the
+  /// particles). The volume's rays leave depth as it is, so the depth is that of draw(), without
+  /// the cost of ray casting (what a view budget reads).
+  void drawDepth(const CameraView& view, const SceneSettings& settings,
+                 const std::vector<ParticleInstance>& instances, float sceneDiagonal);
 
  private:
   std::unique_ptr<SurfacePass> surface_;
@@ -79,6 +84,10 @@ class OffscreenRenderer {
   /// Renders one frame and reads it back into `image`.
   void render(const CameraView& view, const SceneSettings& settings,
               const std::vector<ParticleInstance>& instances, float sceneDiagonal, Image& image);
+  /// Renders the frame's depth alone (SceneRenderer::drawDepth) into the framebuffer, which stays
+  /// bound (readDepth reads it); reads nothing back.
+  void renderDepth(const CameraView& view, const SceneSettings& settings,
+                   const std::vector<ParticleInstance>& instances, float sceneDiagonal);
   /// The scene's passes (e.g. to give the volume pass a particle volume).
   SceneRenderer& scene() { return *scene_; }
   /// GL_RENDERER of the context.

@@ -265,7 +265,7 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
     throw std::invalid_argument("VolumePass: the fields are not on the volume's grid");
   program(false, true, false);  // the usual one: a shader error shows at once
   glCreateVertexArrays(1, &vao_);
-  const auto [lo, hi] = volume.valueRange();
+  const auto [lo, hi] = valueRangeOf(volume, fields);
   lo_ = lo, hi_ = hi > lo ? hi : lo + 1;
   // The textures' grid: every stride-th sample of the volume along each axis (1 unless the
   // textures would exceed their budget), placed as the volume is.

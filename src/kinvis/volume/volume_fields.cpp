@@ -43,6 +43,10 @@ struct VolumeFields::Scratch {
   std::vector<float> row, ax, bufs, acc;
 };
 
+std::pair<float, float> valueRangeOf(const ScalarVolume& volume, const VolumeFields* fields) {
+  return fields && &fields->volume() == &volume ? fields->valueRange() : volume.valueRange();
+}
+
 int fieldMarginSamples(double scale) {
   // sigma along the finest axis is `scale` voxels, coarser axes have fewer; label maps >= 1.
   return kernelRadius(std::max(scale, 1.0)) + 1;
@@ -198,7 +202,8 @@ void VolumeFields::boundBricks() {
       }
     }
   // z, and a margin for rounding in the sums.
-  const auto [vlo, vhi] = v.valueRange();
+  valueRange_ = v.valueRange();
+  const auto [vlo, vhi] = valueRange_;
   const float slack = 1e-5f * std::max({std::fabs(vlo), std::fabs(vhi), vhi - vlo, 1e-30f});
   boundLo_.assign(size_t(bx) * by * bz, 0.f);
   boundHi_.assign(boundLo_.size(), 0.f);

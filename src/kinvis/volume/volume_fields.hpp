@@ -56,6 +56,12 @@ void checkVolumeFitsMemory(const std::string& source, const Vec3i& dims);
 /// gradient. A piece of a volume with this many ghost layers has the whole volume's fields inside.
 int fieldMarginSamples(double scale);
 
+class VolumeFields;
+
+/// The value range of `volume`: the one its fields took (VolumeFields::valueRange) when `fields`
+/// are those of this very volume, else ScalarVolume::valueRange, a pass over its samples.
+std::pair<float, float> valueRangeOf(const ScalarVolume& volume, const VolumeFields* fields);
+
 /// Value + gradient (+ Hessian) of a volume, computed by brick on first read, sampled at world
 /// positions. Safe to read from many threads at once (a brick is computed once, under
 /// std::call_once, and published with release/acquire).
@@ -176,6 +182,11 @@ class VolumeFields {
   size_t bricksComputed() const { return bricksComputed_.load(); }
   /// Gaussian sigma per index axis, voxels.
   const Vec3d& sigmaVoxels() const { return sigma_; }
+  /// The volume the fields are of.
+  const ScalarVolume& volume() const { return *volume_; }
+  /// Its smallest and largest sample (ScalarVolume::valueRange), taken once when the fields were
+  /// built: a pass over every sample is 0.1 s of a 512^3 scan.
+  std::pair<float, float> valueRange() const { return valueRange_; }
 
  private:
   struct Kernel {
@@ -222,6 +233,7 @@ class VolumeFields {
   double cellVolume_ = 1;
   Vec3i brickDims_{0, 0, 0};
   std::vector<float> boundLo_, boundHi_;
+  std::pair<float, float> valueRange_{0.f, 0.f};
   std::unique_ptr<std::atomic<const float*>[]> bricks_;
   std::unique_ptr<std::once_flag[]> brickOnce_;
   mutable LargeArena storage_;  // the computed bricks' samples, each written once under its brickOnce_
