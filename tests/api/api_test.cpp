@@ -367,3 +367,53 @@ TEST(JobOptionsSetter, EveryOptionSetsAFieldAndTheCommandLineWordsReadBack) {
 
 }  // namespace
 }  // namespace kinvis
+
+namespace kinvis {
+namespace {
+
+// renderSequence makes a volume's ray caster beside the warm-up steps (two threads): the particles
+// are those of the steps taken alone, bit for bit, and the first frame shows the volume.
+TEST(PublicApi, WarmUpBesideTheVolumesTexturesGivesTheParticlesOfTheStepsAlone) {
+  ScalarVolume v;
+  v.dims = Vec3i(40, 36, 32);
+  v.values.resize(v.voxelCount());
+  for (int k = 0; k < v.dims.z(); ++k)
+    for (int j = 0; j < v.dims.y(); ++j)
+      for (int i = 0; i < v.dims.x(); ++i)
+        v.values[v.linear(i, j, k)] = float((Vec3d(i, j, k) - Vec3d(19.5, 17.5, 15.5)).norm());
+  LevelSetOptions levels;
+  levels.isovalues = {10.0};
+  const LoadedInput in = volumeInput(v, levels, "ball");
+  SimulationSetup setup;
+  setup.options.particles = 600;
+  setup.options.seed = 7;
+  RenderSettings rs;
+  rs.width = 96, rs.height = 80;
+  rs.warmup = 15;
+  for (bool viewBudget : {false, true}) {
+    rs.viewBudget = viewBudget;
+    std::vector<Image> frames;
+    const SequenceResult result =
+        renderSequence(rs, in, setup, 1, [&](const Image& image) { frames.push_back(image); });
+    ASSERT_EQ(frames.size(), 1u);
+    // The volume was drawn: the frame is not the background alone.
+    const Vec3f bg = rs.scene.background;
+    size_t drawn = 0;
+    for (int y = 0; y < rs.height; ++y)
+      for (int x = 0; x < rs.width; ++x) drawn += (frames[0].at(x, y) - bg).norm() > 0.05f;
+    EXPECT_GT(drawn, size_t(rs.width * rs.height / 20)) << viewBudget;
+    if (viewBudget) continue;  // the budget's region comes from a render: compared without it
+    SimulationSetup alone = setup;
+    alone.down = -startCamera(in, rs.camera, float(rs.width) / float(rs.height)).up;  // as renderSequence sets it
+    auto sim = makeSimulation(alone, in.domain);
+    for (int s = 0; s < rs.warmup; ++s) sim->step();
+    const ParticleSet &a = result.simulation->particles(), &b = sim->particles();
+    ASSERT_EQ(a.size(), b.size());
+    size_t different = 0;
+    for (size_t i = 0; i < a.size(); ++i) different += a.position(i) != b.position(i);
+    EXPECT_EQ(different, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace kinvis

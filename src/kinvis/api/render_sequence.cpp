@@ -1,10 +1,12 @@
 #include "kinvis/api/render_sequence.hpp"
 
 #include <cstdio>
+#include <future>
 
 #include "kinvis/api/start_view.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
+#include "kinvis/core/parallel.hpp"
 #include "kinvis/core/timer.hpp"
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/particles/metrics.hpp"
@@ -85,7 +87,11 @@ SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input
     content.atlasMesh = &textures->atlasMesh();
   }
 
-  OffscreenRenderer renderer(width, height, content);
+  // The volume's pass is made below, beside the warm-up steps: its textures take seconds on a
+  // large scan (the driver clears its copies on one core), and the steps need no renderer.
+  SceneContent withoutVolume = content;
+  withoutVolume.volume = nullptr, withoutVolume.fields = nullptr;
+  OffscreenRenderer renderer(width, height, withoutVolume);
   log::debug("rendering with " + renderer.rendererName());
   std::unique_ptr<SurfaceTextureGl> textureGl;
   SurfaceOrientedTexture oriented;
@@ -123,10 +129,27 @@ SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input
     sim->step();
     result.stepSeconds += watch.seconds();
   };
-  for (int s = 0; s < rs.warmup && drawParticles; ++s) {
-    control.check();
-    step();
-    if (s >= rs.warmup - tailSteps) lookAt(firstView);
+  const auto warmUp = [&] {
+    for (int s = 0; s < rs.warmup && drawParticles; ++s) {
+      control.check();
+      step();
+      if (s >= rs.warmup - tailSteps) lookAt(firstView);
+    }
+  };
+  if (content.volume) {
+    // The steps on a thread of their own (with this thread's thread count), the volume's pass
+    // here, where the OpenGL context is current. The particles do not depend on the order: the
+    // view budget above read the depth alone, which the volume does not write. An exception in
+    // either waits for the other (the future's destructor), then goes on.
+    const int threads = threadCount();
+    auto warming = std::async(std::launch::async, [&, threads] {
+      setThreadCount(threads);
+      warmUp();
+    });
+    renderer.scene().setVolume(content);
+    warming.get();
+  } else {
+    warmUp();
   }
 
   Stopwatch clock;

@@ -12,6 +12,11 @@ SceneRenderer::SceneRenderer(const SceneContent& content) {
   }
   particles_ = std::make_unique<ParticlePass>();
   occlusion_ = std::make_unique<OcclusionTiles>();
+  setVolume(content);
+}
+
+void SceneRenderer::setVolume(const SceneContent& content) {
+  volume_.reset();  // the old textures go before the new ones are made
   if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf, content.fields);
 }
 

@@ -48,6 +48,9 @@ class SceneRenderer {
   explicit SceneRenderer(const TriMesh* mesh);
   /// A mesh and/or a volume (each may be null); uploads them once.
   explicit SceneRenderer(const SceneContent& content);
+  /// Builds the pass of content.volume (with content.tf and content.fields) in place of the
+  /// scene's volume pass; none when content.volume is null. The rest of `content` is not read.
+  void setVolume(const SceneContent& content);
   /// Replaces the volume's rendering TF (no-op without a volume).
   void setTransferFunction(const TransferFunction& tf);
   /// ViewInfo::hiddenSide for particles on the scene's mesh in this view (0 without a mesh).
