@@ -246,6 +246,26 @@ std::string fragmentSource(bool particles, bool shading, bool count, int macro, 
          kFragmentBody;
 }
 
+/// Texels and unit normals of `n` samples (f, gx, gy, gz each, the gradient in the world frame):
+/// the value as 16 bits, (f - lo) * scale rounded; the normal's components from [-1, 1] to bytes,
+/// alpha 255; a zero gradient gives the zero normal. Plain loops over distinct arrays, so that the
+/// compiler vectorises them (a 512^3 scan has 134 M samples).
+void encodeSamples(const float* __restrict fg, size_t n, float lo, float scale, uint16_t* __restrict texels,
+                   uint8_t* __restrict normals) {
+  for (size_t q = 0; q < n; ++q) {
+    const float* p = fg + 4 * q;
+    texels[q] = uint16_t(std::clamp((p[0] - lo) * scale + 0.5f, 0.0f, 65535.0f));
+    const float x = p[1], y = p[2], z = p[3];
+    const float len = std::sqrt(x * x + y * y + z * z);
+    const float inv = len > 0 ? 1.0f / len : 0.0f;
+    uint8_t* o = normals + 4 * q;
+    o[0] = uint8_t(std::clamp((x * inv * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f));
+    o[1] = uint8_t(std::clamp((y * inv * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f));
+    o[2] = uint8_t(std::clamp((z * inv * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f));
+    o[3] = 255;
+  }
+}
+
 }  // namespace
 
 int VolumePass::textureStride(const Vec3i& dims, size_t textureBudgetBytes) {
@@ -277,15 +297,6 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   grid.origin = volume.origin;
   grid.direction = volume.direction;
   const Vec3i d = grid.dims;
-  const float s = 65535.0f / (hi_ - lo_);
-  const auto texel = [&](float v) { return uint16_t(std::clamp((v - lo_) * s + 0.5f, 0.0f, 65535.0f)); };
-  // Unit world-frame gradient per voxel, so shading costs one fetch.
-  const auto normal = [&](const Vec3f& gw, uint8_t* o) {
-    const float len = gw.norm();
-    const Vec3f n = len > 0 ? Vec3f(gw * (1.0f / len)) : Vec3f::Zero();
-    for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::clamp((n[c] * 0.5f + 0.5f) * 255.0f + 0.5f, 0.0f, 255.0f));
-    o[3] = 255;
-  };
   const auto texture3d = [&](GLuint& name, GLenum format) {
     glCreateTextures(GL_TEXTURE_3D, 1, &name);
     glTextureStorage3D(name, 1, format, d.x(), d.y(), d.z());
@@ -310,6 +321,12 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
   if (slab > VolumeFields::kSweepSlices) slab -= slab % VolumeFields::kSweepSlices;
   std::vector<uint16_t> texels(slice * size_t(slab));
   std::vector<uint8_t> normals(4 * texels.size());
+  // The value over the range in 16 bits, and the unit world-frame gradient per voxel, so shading
+  // costs one fetch.
+  const float s = 65535.0f / (hi_ - lo_);
+  const auto encode = [&](const float* fg, size_t n, size_t at) {
+    encodeSamples(fg, n, lo_, s, &texels[at], &normals[4 * at]);
+  };
   const auto local = [&](int i, int j, int k) { return (size_t(k) * size_t(d.y()) + size_t(j)) * size_t(d.x()) + size_t(i); };
   for (int c0 = 0; c0 < d.z(); c0 += slab) {
     const int c1 = std::min(d.z(), c0 + slab);
@@ -320,18 +337,14 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
         for (int k = from.z(); k < to.z(); ++k)
           for (int j = from.y(); j < to.y(); ++j) {
             if (st == 1) {  // every sample, in order along the row
-              size_t at = local(from.x(), j, k - c0);
-              for (int i = from.x(); i < to.x(); ++i, fg += 4, ++at) {
-                texels[at] = texel(fg[0]);
-                normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
-              }
+              const size_t n = size_t(to.x() - from.x());
+              encode(fg, n, local(from.x(), j, k - c0));
+              fg += 4 * n;
               continue;
             }
             for (int i = from.x(); i < to.x(); ++i, fg += 4) {
               if (i % st || j % st || k % st || i / st >= d.x() || j / st >= d.y()) continue;
-              const size_t at = local(i / st, j / st, k / st - c0);
-              texels[at] = texel(fg[0]);
-              normal(Vec3f(fg[1], fg[2], fg[3]), &normals[4 * at]);
+              encode(fg, 1, local(i / st, j / st, k / st - c0));
             }
           }
       });
@@ -347,11 +360,10 @@ VolumePass::VolumePass(const ScalarVolume& volume, const TransferFunction& tf, c
               return volume.at(std::clamp(x, 0, d0.x() - 1), std::clamp(y, 0, d0.y() - 1), std::clamp(z, 0, d0.z() - 1));
             };
             const int x = i * st, y = j * st, z = k * st;
-            const size_t n = local(i, j, k - c0);
-            texels[n] = texel(volume.at(x, y, z));
-            normal(M * Vec3f(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
-                             at(x, y, z + 1) - at(x, y, z - 1)),
-                   &normals[4 * n]);
+            const Vec3f g = M * Vec3f(at(x + 1, y, z) - at(x - 1, y, z), at(x, y + 1, z) - at(x, y - 1, z),
+                                      at(x, y, z + 1) - at(x, y, z - 1));
+            const float fg[4] = {volume.at(x, y, z), g.x(), g.y(), g.z()};
+            encode(fg, 1, local(i, j, k - c0));
           }
     }
     glTextureSubImage3D(volume_, 0, 0, 0, c0, d.x(), d.y(), c1 - c0, GL_RED, GL_UNSIGNED_SHORT, texels.data());
