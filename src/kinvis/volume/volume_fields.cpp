@@ -24,7 +24,6 @@ inline void addScaled(float* __restrict out, float w, const float* __restrict in
 }
 
 /// Taps each side of the kernels at sigma (voxels).
-
 int kernelRadius(double sigma) { return std::max(1, int(std::ceil(3.0 * std::max(sigma, 0.5)))); }
 
 std::string mib(size_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; }
