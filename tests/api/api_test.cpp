@@ -371,8 +371,8 @@ TEST(JobOptionsSetter, EveryOptionSetsAFieldAndTheCommandLineWordsReadBack) {
 namespace kinvis {
 namespace {
 
-// renderSequence makes a volume's ray caster beside the warm-up steps (two threads): the particles
-// are those of the steps taken alone, bit for bit, and the first frame shows the volume.
+// renderSequence makes a volume's ray caster on a second thread beside the warm-up steps: the
+// particles are those of the steps taken alone, bit for bit, and the first frame shows the volume.
 TEST(PublicApi, WarmUpBesideTheVolumesTexturesGivesTheParticlesOfTheStepsAlone) {
   ScalarVolume v;
   v.dims = Vec3i(40, 36, 32);

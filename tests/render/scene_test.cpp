@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
 
 #include "kinvis/render/scene_renderer.hpp"
 #include "render/render_test_util.hpp"
@@ -200,6 +203,38 @@ TEST_F(SceneTest, DiscLiesInTheTangentPlane) {
   const Vec2f extent = test::differenceExtent(render(look(p, style), ParticleShape::Disc), empty);
   EXPECT_GT(extent.y(), 1.4f * extent.x());  // foreshortened across, full along the rim
   EXPECT_GT(extent.y(), 8.0f);
+}
+
+}  // namespace
+}  // namespace kinvis
+
+namespace kinvis {
+namespace {
+
+// runBeside: OpenGL work on a second thread with the renderer's context, CPU work here; the
+// context is current here again afterwards, and the exceptions of either come back.
+TEST_F(SceneTest, WorkBesideRunsOnASecondThreadWithTheContextAndGivesItBack) {
+  const Image before = render({});
+  std::thread::id glThread, cpuThread;
+  std::string rendererThere;
+  renderer_->runBeside(
+      [&](SceneRenderer&) {
+        glThread = std::this_thread::get_id();
+        const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+        rendererThere = name ? name : "";
+      },
+      [&] { cpuThread = std::this_thread::get_id(); });
+  EXPECT_NE(glThread, std::this_thread::get_id());
+  EXPECT_EQ(cpuThread, std::this_thread::get_id());
+  EXPECT_EQ(rendererThere, renderer_->rendererName()) << "the context was current on the second thread";
+  EXPECT_EQ(render({}).rgb, before.rgb);
+  // The second thread's exception first, then this thread's; the context comes back either way.
+  EXPECT_THROW(renderer_->runBeside([](SceneRenderer&) { throw std::runtime_error("gl"); },
+                                    [] { throw std::logic_error("cpu"); }),
+               std::runtime_error);
+  EXPECT_THROW(renderer_->runBeside([](SceneRenderer&) {}, [] { throw std::logic_error("cpu"); }),
+               std::logic_error);
+  EXPECT_EQ(render({}).rgb, before.rgb);
 }
 
 }  // namespace

@@ -1,12 +1,10 @@
 #include "kinvis/api/render_sequence.hpp"
 
 #include <cstdio>
-#include <future>
 
 #include "kinvis/api/start_view.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
-#include "kinvis/core/parallel.hpp"
 #include "kinvis/core/timer.hpp"
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/particles/metrics.hpp"
@@ -137,17 +135,10 @@ SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input
     }
   };
   if (content.volume) {
-    // The steps on a thread of their own (with this thread's thread count), the volume's pass
-    // here, where the OpenGL context is current. The particles do not depend on the order: the
-    // view budget above read the depth alone, which the volume does not write. An exception in
-    // either waits for the other (the future's destructor), then goes on.
-    const int threads = threadCount();
-    auto warming = std::async(std::launch::async, [&, threads] {
-      setThreadCount(threads);
-      warmUp();
-    });
-    renderer.scene().setVolume(content);
-    warming.get();
+    // The volume's pass on a second thread with the OpenGL context, the steps here (the run
+    // control's callbacks stay on the caller's thread). The particles do not depend on the
+    // order: the view budget above read the depth alone, which the volume does not write.
+    renderer.runBeside([&](SceneRenderer& scene) { scene.setVolume(content); }, warmUp);
   } else {
     warmUp();
   }

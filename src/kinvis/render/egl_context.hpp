@@ -18,6 +18,9 @@ class EglContext {
 
   /// Makes the context current on the calling thread.
   void makeCurrent();
+  /// Makes no context current on the calling thread, so that another thread may make this one
+  /// current.
+  void release();
   /// GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   std::string renderer() const;
 

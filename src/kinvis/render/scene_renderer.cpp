@@ -1,5 +1,10 @@
 #include "kinvis/render/scene_renderer.hpp"
 
+#include <exception>
+#include <future>
+
+#include "kinvis/core/parallel.hpp"
+
 namespace kinvis {
 
 SceneRenderer::SceneRenderer(const TriMesh* mesh) : SceneRenderer(SceneContent{mesh, nullptr, {}, nullptr}) {}
@@ -61,6 +66,31 @@ void OffscreenRenderer::render(const CameraView& view, const SceneSettings& sett
   target_->bind();
   scene_->draw(view, settings, instances, sceneDiagonal);
   target_->read(image);
+}
+
+void OffscreenRenderer::runBeside(const std::function<void(SceneRenderer&)>& onContext,
+                                  const std::function<void()>& here) {
+  const int threads = threadCount();
+  context_->release();
+  auto done = std::async(std::launch::async, [&, threads] {
+    setThreadCount(threads);
+    context_->makeCurrent();
+    struct Release {
+      EglContext& context;
+      ~Release() { context.release(); }
+    } release{*context_};
+    onContext(*scene_);
+  });
+  std::exception_ptr failed;
+  try {
+    here();
+  } catch (...) {
+    failed = std::current_exception();
+  }
+  done.wait();
+  context_->makeCurrent();
+  done.get();
+  if (failed) std::rethrow_exception(failed);
 }
 
 void OffscreenRenderer::renderDepth(const CameraView& view, const SceneSettings& settings,

@@ -9,6 +9,8 @@
 
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/mesh/tri_mesh.hpp"
+#include <functional>
+
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/egl_context.hpp"
 #include "kinvis/render/framebuffer.hpp"
@@ -91,6 +93,12 @@ class OffscreenRenderer {
   /// bound (readDepth reads it); reads nothing back.
   void renderDepth(const CameraView& view, const SceneSettings& settings,
                    const std::vector<ParticleInstance>& instances, float sceneDiagonal);
+  /// Runs `onContext` on a second thread with this renderer's context current there (and this
+  /// thread's thread count), while `here` runs on this thread, which must not use OpenGL
+  /// meanwhile. Returns when both are done, with the context current on this thread again; then
+  /// rethrows what `onContext` threw, else what `here` threw. For OpenGL work that takes long
+  /// beside CPU work that needs no renderer: a scan's textures beside the warm-up steps.
+  void runBeside(const std::function<void(SceneRenderer&)>& onContext, const std::function<void()>& here);
   /// The scene's passes (e.g. to give the volume pass a particle volume).
   SceneRenderer& scene() { return *scene_; }
   /// GL_RENDERER of the context.
