@@ -46,7 +46,8 @@ TransferFunction defaultRenderingTf(const LoadedInput& input, bool announce) {
     if (announce)
       log::info("volume rendering: translucent shells at the particles' level sets (" + log::spelled("tf") +
                 " to change)");
-    return levelSetTf(volume->fields(), volume->ptf(), input.volume->valueRange(), borderMedian(*input.volume));
+    return levelSetTf(volume->fields(), volume->ptf(), valueRangeOf(*input.volume, &volume->fields()),
+                      borderMedian(*input.volume));
   }
   return presetTfFor(input.name);
 }
@@ -84,7 +85,11 @@ SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input
     content.atlasMesh = &textures->atlasMesh();
   }
 
-  OffscreenRenderer renderer(width, height, content);
+  // The volume's pass is made below, beside the warm-up steps: its textures take seconds on a
+  // large scan (the driver clears its copies on one core), and the steps need no renderer.
+  SceneContent withoutVolume = content;
+  withoutVolume.volume = nullptr, withoutVolume.fields = nullptr;
+  OffscreenRenderer renderer(width, height, withoutVolume);
   log::debug("rendering with " + renderer.rendererName());
   std::unique_ptr<SurfaceTextureGl> textureGl;
   SurfaceOrientedTexture oriented;
@@ -114,17 +119,28 @@ SequenceResult renderSequence(const RenderSettings& rs, const LoadedInput& input
     const ViewRegion region = budgetRegion(view, box.diagonal(), readDepth(width, height));
     setViewBudget(*sim, &region);
   };
-  if (viewBudget) renderer.render(firstView, settings, {}, box.diagonal(), image), budget(firstView);
+  // The budget reads the depth alone: the volume is not ray cast for it.
+  if (viewBudget) renderer.renderDepth(firstView, settings, {}, box.diagonal()), budget(firstView);
   auto step = [&] {
     if (!drawParticles) return;
     Stopwatch watch;
     sim->step();
     result.stepSeconds += watch.seconds();
   };
-  for (int s = 0; s < rs.warmup && drawParticles; ++s) {
-    control.check();
-    step();
-    if (s >= rs.warmup - tailSteps) lookAt(firstView);
+  const auto warmUp = [&] {
+    for (int s = 0; s < rs.warmup && drawParticles; ++s) {
+      control.check();
+      step();
+      if (s >= rs.warmup - tailSteps) lookAt(firstView);
+    }
+  };
+  if (content.volume) {
+    // The volume's pass on a second thread with the OpenGL context, the steps here (the run
+    // control's callbacks stay on the caller's thread). The particles do not depend on the
+    // order: the view budget above read the depth alone, which the volume does not write.
+    renderer.runBeside([&](SceneRenderer& scene) { scene.setVolume(content); }, warmUp);
+  } else {
+    warmUp();
   }
 
   Stopwatch clock;

@@ -1,5 +1,10 @@
 #include "kinvis/render/scene_renderer.hpp"
 
+#include <exception>
+#include <future>
+
+#include "kinvis/core/parallel.hpp"
+
 namespace kinvis {
 
 SceneRenderer::SceneRenderer(const TriMesh* mesh) : SceneRenderer(SceneContent{mesh, nullptr, {}, nullptr}) {}
@@ -12,6 +17,11 @@ SceneRenderer::SceneRenderer(const SceneContent& content) {
   }
   particles_ = std::make_unique<ParticlePass>();
   occlusion_ = std::make_unique<OcclusionTiles>();
+  setVolume(content);
+}
+
+void SceneRenderer::setVolume(const SceneContent& content) {
+  volume_.reset();  // the old textures go before the new ones are made
   if (content.volume) volume_ = std::make_unique<VolumePass>(*content.volume, content.tf, content.fields);
 }
 
@@ -21,6 +31,12 @@ void SceneRenderer::setTransferFunction(const TransferFunction& tf) {
 
 void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
                          const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
+  drawDepth(view, settings, instances, sceneDiagonal);
+  if (volume_) volume_->draw(view, settings.volume);
+}
+
+void SceneRenderer::drawDepth(const CameraView& view, const SceneSettings& settings,
+                              const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
   glClearColor(settings.background.x(), settings.background.y(), settings.background.z(), 1.0f);
   glClearDepth(1.0);
   glDepthMask(GL_TRUE);
@@ -33,7 +49,6 @@ void SceneRenderer::draw(const CameraView& view, const SceneSettings& settings,
   // Over a volume every shape writes its depth (strokes too), so the rays stop in front of it.
   particles_->draw(view, settings.shape, instances, bias, occlusion ? occlusion_.get() : nullptr,
                    volume_ != nullptr);
-  if (volume_) volume_->draw(view, settings.volume);
 }
 
 OffscreenRenderer::OffscreenRenderer(int width, int height, const TriMesh* mesh)
@@ -51,6 +66,37 @@ void OffscreenRenderer::render(const CameraView& view, const SceneSettings& sett
   target_->bind();
   scene_->draw(view, settings, instances, sceneDiagonal);
   target_->read(image);
+}
+
+void OffscreenRenderer::runBeside(const std::function<void(SceneRenderer&)>& onContext,
+                                  const std::function<void()>& here) {
+  const int threads = threadCount();
+  context_->release();
+  auto done = std::async(std::launch::async, [&, threads] {
+    setThreadCount(threads);
+    context_->makeCurrent();
+    struct Release {
+      EglContext& context;
+      ~Release() { context.release(); }
+    } release{*context_};
+    onContext(*scene_);
+  });
+  std::exception_ptr failed;
+  try {
+    here();
+  } catch (...) {
+    failed = std::current_exception();
+  }
+  done.wait();
+  context_->makeCurrent();
+  done.get();
+  if (failed) std::rethrow_exception(failed);
+}
+
+void OffscreenRenderer::renderDepth(const CameraView& view, const SceneSettings& settings,
+                                    const std::vector<ParticleInstance>& instances, float sceneDiagonal) {
+  target_->bind();
+  scene_->drawDepth(view, settings, instances, sceneDiagonal);
 }
 
 }  // namespace kinvis

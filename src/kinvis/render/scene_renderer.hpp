@@ -9,6 +9,8 @@
 
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/mesh/tri_mesh.hpp"
+#include <functional>
+
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/egl_context.hpp"
 #include "kinvis/render/framebuffer.hpp"
@@ -48,6 +50,9 @@ class SceneRenderer {
   explicit SceneRenderer(const TriMesh* mesh);
   /// A mesh and/or a volume (each may be null); uploads them once.
   explicit SceneRenderer(const SceneContent& content);
+  /// Builds the pass of content.volume (with content.tf and content.fields) in place of the
+  /// scene's volume pass; none when content.volume is null. The rest of `content` is not read.
+  void setVolume(const SceneContent& content);
   /// Replaces the volume's rendering TF (no-op without a volume).
   void setTransferFunction(const TransferFunction& tf);
   /// ViewInfo::hiddenSide for particles on the scene's mesh in this view (0 without a mesh).
@@ -61,6 +66,11 @@ class SceneRenderer {
   /// Clears and draws the scene into the bound framebuffer. `sceneDiagonal` sets the default bias.
   void draw(const CameraView& view, const SceneSettings& settings,
             const std::vector<ParticleInstance>& instances, float sceneDiagonal);
+  /// The same less the volume: clears and draws what writes depth (the surface and the
+  /// particles). The volume's rays leave depth as it is, so the depth is that of draw(), without
+  /// the cost of ray casting (what a view budget reads).
+  void drawDepth(const CameraView& view, const SceneSettings& settings,
+                 const std::vector<ParticleInstance>& instances, float sceneDiagonal);
 
  private:
   std::unique_ptr<SurfacePass> surface_;
@@ -79,6 +89,16 @@ class OffscreenRenderer {
   /// Renders one frame and reads it back into `image`.
   void render(const CameraView& view, const SceneSettings& settings,
               const std::vector<ParticleInstance>& instances, float sceneDiagonal, Image& image);
+  /// Renders the frame's depth alone (SceneRenderer::drawDepth) into the framebuffer, which stays
+  /// bound (readDepth reads it); reads nothing back.
+  void renderDepth(const CameraView& view, const SceneSettings& settings,
+                   const std::vector<ParticleInstance>& instances, float sceneDiagonal);
+  /// Runs `onContext` on a second thread with this renderer's context current there (and this
+  /// thread's thread count), while `here` runs on this thread, which must not use OpenGL
+  /// meanwhile. Returns when both are done, with the context current on this thread again; then
+  /// rethrows what `onContext` threw, else what `here` threw. For OpenGL work that takes long
+  /// beside CPU work that needs no renderer: a scan's textures beside the warm-up steps.
+  void runBeside(const std::function<void(SceneRenderer&)>& onContext, const std::function<void()>& here);
   /// The scene's passes (e.g. to give the volume pass a particle volume).
   SceneRenderer& scene() { return *scene_; }
   /// GL_RENDERER of the context.
