@@ -126,32 +126,43 @@ UmbilicRun run(std::shared_ptr<const Domain> domain, float fill, uint64_t seed, 
   return r;
 }
 
+// The mean of three seeds' runs: where the particles settle over umbilic regions varies from seed
+// to seed, enough for one seed's margins to fail with the feature working (below).
+UmbilicRun meanOfSeeds(const char* spec, float fill, const std::vector<std::string>& rules) {
+  UmbilicRun mean;
+  for (uint64_t seed : {1, 2, 3}) {
+    const UmbilicRun r = run(builtinDomain(spec), fill, seed, rules);
+    mean.umbilicConsistency += r.umbilicConsistency / 3;
+    mean.umbilicAlignment += r.umbilicAlignment / 3;
+    mean.pcdAlignment += r.pcdAlignment / 3;
+  }
+  return mean;
+}
+
 TEST(LineField, FillGuidesParticlesWherePcdCannotAndKeepsAlignmentElsewhere) {
   // Without flocking, particles in umbilic regions lost guidance: they wander (low consistency).
   // With pcd.fill they follow the field there; the principal-direction alignment elsewhere stays.
+  // Over seeds 1-6, consistency off/on: ellipsoid 0.19-0.40 / 0.37-0.52 (seed 4 alone would fail
+  // the margin), capsule 0.15-0.18 / 0.41-0.67.
   const std::vector<std::string> noFlock{"pcd", "repel", "density"};
   for (const char* spec : {"builtin:ellipsoid", "builtin:capsule"}) {
     SCOPED_TRACE(spec);
-    const UmbilicRun off = run(builtinDomain(spec), 0, 1, noFlock), on = run(builtinDomain(spec), 1, 1, noFlock);
+    const UmbilicRun off = meanOfSeeds(spec, 0, noFlock), on = meanOfSeeds(spec, 1, noFlock);
     EXPECT_GT(on.umbilicConsistency, off.umbilicConsistency + 0.1);
     EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.05);
     EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
   }
+}
+
+TEST(LineField, FillTurnsTheFlocksDirectionOverTheCapsToTheShapes) {
   // With every default rule the flock already carries one direction over the caps; the fill
-  // makes that direction the shape's and the alignment elsewhere stays. Where the flock settles
-  // over the caps varies from seed to seed (alignment with the field off: 0.67-0.84 over seeds
-  // 1-6; on: 0.90-0.95), so the mean of three seeds is compared.
+  // makes that direction the shape's and the alignment elsewhere stays. Alignment with the field
+  // over seeds 1-6: off 0.67-0.84, on 0.90-0.95 (one seed's margin of 0.15 failed on two of six).
   const std::vector<std::string> all{"pcd", "flock", "repel", "density"};
-  double offAlignment = 0, onAlignment = 0, offPcd = 0, onPcd = 0;
-  for (uint64_t seed : {1, 2, 3}) {
-    const UmbilicRun off = run(builtinDomain("builtin:capsule"), 0, seed, all),
-                     on = run(builtinDomain("builtin:capsule"), 1, seed, all);
-    offAlignment += off.umbilicAlignment / 3, onAlignment += on.umbilicAlignment / 3;
-    offPcd += off.pcdAlignment / 3, onPcd += on.pcdAlignment / 3;
-  }
-  EXPECT_GT(onAlignment, 0.88);
-  EXPECT_GT(onAlignment, offAlignment + 0.1);
-  EXPECT_GE(onPcd, 0.95 * offPcd);
+  const UmbilicRun off = meanOfSeeds("builtin:capsule", 0, all), on = meanOfSeeds("builtin:capsule", 1, all);
+  EXPECT_GT(on.umbilicAlignment, 0.88);
+  EXPECT_GT(on.umbilicAlignment, off.umbilicAlignment + 0.1);
+  EXPECT_GE(on.pcdAlignment, 0.95 * off.pcdAlignment);
 }
 
 /// The level set of a builtin volume at its suggested isovalue, as `--iso` gives it.
