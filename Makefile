@@ -33,10 +33,12 @@ soak: configure
 	cmake --build $(BUILD) -j $(JOBS) --target kinvis
 	scripts/soak --kinvis $(BUILD)/apps/kinvis/kinvis --out $(BUILD)/soak
 
-# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer. Without the Python package
+# (and so the ParaView plugin): python3 can load an ASan module only with libasan preloaded, and
+# both front ends call the library the C++ suite covers.
 sanitize:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp:print_suppressions=0 \
-	$(MAKE) test BUILD=build-asan CMAKE_FLAGS="-DKINVIS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINVIS_BUILD_BENCH=OFF"
+	$(MAKE) test BUILD=build-asan CMAKE_FLAGS="-DKINVIS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINVIS_BUILD_BENCH=OFF -DKINVIS_BUILD_PYTHON=OFF"
 
 # libFuzzer targets (fuzz/, clang + ASan + UBSan, docs/hardening.md): builds them in build-fuzz,
 # writes the seeds and runs each target FUZZ_SECONDS (default 180) in turn. Not part of `test`.
