@@ -2,14 +2,17 @@
 // length an element declares, so a 1 KB file declaring a 3 GB element took half a minute to be
 // refused (fuzz_volume_dicom; tests/io/regressions/dicom_element_length_huge/). The walk covers
 // the file meta group (explicit VR) and the data set in explicit or implicit VR little endian,
-// and stops, accepting, at anything it does not follow (an undefined length, big endian,
-// deflate): it only refuses a defined length that runs past the end of the file, and a file that
-// ends where GDCM asserts (inside an element's header, or in the file meta group). Files without
-// the Part 10 preamble, which GDCM also reads, are walked from byte 0 when their first element
-// is in group 0000, 0002 or 0008, as a DICOM stream's first element is; any other file (a README
-// beside the slices) starts with a group no DICOM stream starts with and is left to GDCM.
+// sequences and their items included, and stops, accepting, at a transfer syntax it does not
+// follow (big endian, deflate). It refuses a defined length that runs past the end of the file
+// (or of the item or sequence holding it), an undefined length where DICOM allows none, and a
+// file that ends where GDCM asserts (inside an element's header, in the file meta group, inside
+// a sequence). Files without the Part 10 preamble, which GDCM also reads, are walked from byte 0
+// when their first element is in group 0000, 0002 or 0008, as a DICOM stream's first element is;
+// any other file (a README beside the slices) starts with a group no DICOM stream starts with
+// and is left to GDCM.
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +25,11 @@
 namespace kinvis {
 
 namespace {
+
+constexpr uint32_t kUndefinedLength = 0xFFFFFFFFu;
+/// Sequences inside items inside sequences, at most this deep (DICOM sets no limit; structured
+/// reports nest a few levels; the walk and GDCM both recurse once per level).
+constexpr int kMaxSequenceDepth = 32;
 
 uint16_t u16(const std::string& b, size_t at) {
   uint16_t v;
@@ -51,6 +59,150 @@ bool isKnownVr(const std::string& vr) {
   return isVr(vr) && known.find(vr) != std::string::npos;
 }
 
+/// A tag as DICOM writes it: (0000,009C).
+std::string tagName(uint16_t group, uint16_t element) {
+  char s[16];
+  std::snprintf(s, sizeof s, "(%04X,%04X)", unsigned(group), unsigned(element));
+  return s;
+}
+
+constexpr uint16_t kItemGroup = 0xFFFE;
+constexpr uint16_t kItem = 0xE000, kItemEnd = 0xE00D, kSequenceEnd = 0xE0DD;
+
+/// Sequences and their items, the parts of a data set a flat walk cannot step over: an
+/// undefined length is legal only on a sequence (SQ, or UN holding one, PS3.5 6.2.2) and on
+/// encapsulated pixel data (7FE0,0010), which end at a delimiter, not at a length (fuzz_volume_
+/// dicom: GDCM asserted on an OL element of undefined length).
+class NestedWalk {
+ public:
+  NestedWalk(const std::string& path, const std::string& b) : path_(path), b_(b) {}
+
+  /// The value of the element (group,element) with VR `vr` ("" in implicit VR) and `length`,
+  /// starting at `at` and bounded by `end`; returns the position after it.
+  size_t value(uint16_t group, uint16_t element, const std::string& vr, uint64_t length, size_t at, size_t end,
+               bool explicitVr, int depth) const {
+    const std::string tag = tagName(group, element);
+    const bool pixels = group == 0x7FE0 && element == 0x0010;
+    if (length == kUndefinedLength) {
+      if (pixels && (vr.empty() || vr == "OB" || vr == "OW")) return fragments(tag, at, end);
+      // In implicit VR an undefined length is a sequence; explicit UN of undefined length is a
+      // sequence encoded in implicit VR (PS3.5 6.2.2).
+      if (vr.empty() || vr == "SQ") return sequence(tag, at, end, true, explicitVr, depth + 1);
+      if (vr == "UN") return sequence(tag, at, end, true, false, depth + 1);
+      throw InputError(path_, "byte " + std::to_string(at - 12),
+                       "DICOM element " + tag + " with VR " + vr +
+                           " has an undefined length: only a sequence or encapsulated pixel data may");
+    }
+    if (at + length > end)
+      throw InputError(path_, "byte " + std::to_string(at),
+                       "DICOM element " + tag + " declares " + std::to_string(length) + " bytes, past the end of " +
+                           (end == b_.size() ? "the file (" + std::to_string(b_.size()) + " bytes)"
+                                             : "the item or sequence holding it (byte " + std::to_string(end) + ")"));
+    if (vr == "SQ") sequence(tag, at, at + size_t(length), false, explicitVr, depth + 1);
+    return at + size_t(length);
+  }
+
+ private:
+  /// Items up to `end` (a defined length) or up to the sequence delimiter.
+  size_t sequence(const std::string& tag, size_t pos, size_t end, bool undefined, bool explicitVr, int depth) const {
+    if (depth > kMaxSequenceDepth)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       "DICOM sequences nested more than " + std::to_string(kMaxSequenceDepth) + " deep");
+    while (undefined || pos < end) {
+      const auto [group, element] = itemHeader(tag, pos, end, "sequence");
+      if (undefined && element == kSequenceEnd) return pos + 8;
+      if (element != kItem)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "expected an item (FFFE,E000) in the sequence " + tag + ", found " + tagName(group, element));
+      const uint32_t length = u32(b_, pos + 4);
+      if (length == kUndefinedLength) {
+        pos = dataSet(pos + 8, end, true, explicitVr, depth);
+      } else {
+        if (pos + 8 + uint64_t(length) > end)
+          throw InputError(path_, "byte " + std::to_string(pos),
+                           "an item of the DICOM sequence " + tag + " declares " + std::to_string(length) +
+                               " bytes, past the end of the sequence or file (byte " + std::to_string(end) + ")");
+        dataSet(pos + 8, pos + 8 + size_t(length), false, explicitVr, depth);
+        pos += 8 + size_t(length);
+      }
+    }
+    return pos;
+  }
+
+  /// The fragments of encapsulated pixel data: items of defined length, then the delimiter.
+  size_t fragments(const std::string& tag, size_t pos, size_t end) const {
+    while (true) {
+      const auto [group, element] = itemHeader(tag, pos, end, "encapsulated pixel data");
+      if (element == kSequenceEnd) return pos + 8;
+      const uint32_t length = u32(b_, pos + 4);
+      if (element != kItem || length == kUndefinedLength)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "expected a pixel data fragment (an item of defined length) in " + tag + ", found " +
+                             tagName(group, element) + (element == kItem ? " of undefined length" : ""));
+      if (pos + 8 + uint64_t(length) > end)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "a pixel data fragment declares " + std::to_string(length) +
+                             " bytes, past the end of the file (" + std::to_string(b_.size()) + " bytes)");
+      pos += 8 + size_t(length);
+    }
+  }
+
+  /// The elements of one item, up to `end` (a defined length) or its item delimiter.
+  size_t dataSet(size_t pos, size_t end, bool undefined, bool explicitVr, int depth) const {
+    while (undefined || pos < end) {
+      if (end - pos < 8)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         undefined ? "the file ends inside a DICOM sequence item: expected its delimiter (FFFE,E00D)"
+                                   : "a DICOM element header runs past the end of its item (byte " +
+                                         std::to_string(end) + ")");
+      const uint16_t group = u16(b_, pos), element = u16(b_, pos + 2);
+      if (group == kItemGroup) {
+        if (undefined && element == kItemEnd) return pos + 8;
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "DICOM " + tagName(group, element) + " inside a sequence item, where an element belongs");
+      }
+      std::string vr;
+      uint64_t length = 0;
+      size_t header = 8;
+      if (explicitVr) {
+        vr = b_.substr(pos + 4, 2);
+        if (!isVr(vr))
+          throw InputError(path_, "byte " + std::to_string(pos),
+                           "DICOM element " + tagName(group, element) + " in a sequence item has no VR");
+        if (longVr(vr)) {
+          if (end - pos < 12)
+            throw InputError(path_, "byte " + std::to_string(pos),
+                             "a DICOM element header runs past the end of its item or the file");
+          length = u32(b_, pos + 8), header = 12;
+        } else {
+          length = u16(b_, pos + 6);
+        }
+      } else {
+        length = u32(b_, pos + 4);
+      }
+      pos = value(group, element, vr, length, pos + header, end, explicitVr, depth);
+    }
+    return pos;
+  }
+
+  /// The 8 bytes of an item or delimiter tag and length at `pos`, which must be in group FFFE.
+  std::pair<uint16_t, uint16_t> itemHeader(const std::string& tag, size_t pos, size_t end, const char* in) const {
+    if (end - pos < 8)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       std::string("the DICOM ") + in + " " + tag + " ends before its " +
+                           (end == b_.size() ? "delimiter (FFFE,E0DD): the file ends" : "declared length"));
+    const uint16_t group = u16(b_, pos), element = u16(b_, pos + 2);
+    if (group != kItemGroup)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       std::string("expected an item or delimiter (FFFE,...) in the ") + in + " " + tag + ", found " +
+                           tagName(group, element));
+    return {group, element};
+  }
+
+  const std::string& path_;
+  const std::string& b_;
+};
+
 }  // namespace
 
 void checkDicomLengths(const std::string& path) {
@@ -58,6 +210,7 @@ void checkDicomLengths(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string b = ss.str();
+  const NestedWalk nested(path, b);
   size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
   bool metaDone = false;
@@ -83,8 +236,16 @@ void checkDicomLengths(const std::string& path) {
       throw InputError(path, "byte " + std::to_string(b.size()),
                        "the file ends in its DICOM file meta group: expected the data set after it");
     }
-    const uint16_t group = u16(b, pos);
-    if (group == 0xFFFE) return;  // items and delimiters: nested data, not followed
+    const uint16_t group = u16(b, pos), element = u16(b, pos + 2);
+    if (group == kItemGroup) {
+      // A delimiter left over after the data set is skipped (as GDCM skips it); an item belongs
+      // in a sequence.
+      if (element == kItem || left < 8)
+        throw InputError(path, "byte " + std::to_string(pos),
+                         "DICOM " + tagName(group, element) + " outside a sequence, where an element belongs");
+      pos += 8;
+      continue;
+    }
     // The meta group is group 0002; a command group (0000) may come before it, not after
     // (fuzz_volume_dicom: group 0000 elements after the meta group stopped the walk, and a 1.2 GB
     // length after them, in the implicit VR data set, went unseen: GDCM allocated it).
@@ -106,40 +267,27 @@ void checkDicomLengths(const std::string& path) {
     if (!metaDone && explicitVr && isVr(vr) && !isKnownVr(vr))
       throw InputError(path, "byte " + std::to_string(pos),
                        "DICOM file meta element with VR '" + vr + "', which DICOM does not define");
-    uint64_t length = 0;
-    size_t header = 0;
-    if (explicitVr) {
-      if (!isVr(vr)) {
-        // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
-        // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so
-        // must those of the implicit elements after it (fuzz_volume_dicom: a meta group with no
-        // transfer syntax, group 0000 elements without a VR, then a 1.1 GB length GDCM
-        // allocated).
-        if (pos + 8 + uint64_t(u32(b, pos + 4)) > b.size())
-          throw InputError(path, "byte " + std::to_string(pos),
-                           "DICOM element without a VR declares " + std::to_string(u32(b, pos + 4)) +
-                               " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
-        explicitVr = false;
-        metaDone = true;
-        pos += 8 + size_t(u32(b, pos + 4));
-        continue;
-      }
-      if (longVr(vr)) {
-        length = u32(b, pos + 8), header = 12;
-      } else {
-        length = u16(b, pos + 6), header = 8;
-      }
-    } else {
-      length = u32(b, pos + 4), header = 8;
+    if (explicitVr && !isVr(vr)) {
+      // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
+      // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so must
+      // those of the implicit elements after it (fuzz_volume_dicom: a meta group with no transfer
+      // syntax, group 0000 elements without a VR, then a 1.1 GB length GDCM allocated).
+      const uint32_t length = u32(b, pos + 4);
+      if (length == kUndefinedLength || pos + 8 + uint64_t(length) > b.size())
+        throw InputError(path, "byte " + std::to_string(pos),
+                         "DICOM element without a VR declares " + std::to_string(length) +
+                             " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
+      explicitVr = false;
+      metaDone = true;
+      pos += 8 + size_t(length);
+      continue;
     }
-    if (length == 0xFFFFFFFFu) return;  // undefined length (sequences, encapsulated pixels)
-    if (pos + header + length > b.size())
-      throw InputError(path, "byte " + std::to_string(pos),
-                       "DICOM element (" + std::to_string(group) + "," + std::to_string(u16(b, pos + 2)) +
-                           ") declares " + std::to_string(length) + " bytes, past the end of the file (" +
-                           std::to_string(b.size()) + " bytes)");
-    if (group == 0x0002 && u16(b, pos + 2) == 0x0010) syntax = b.substr(pos + header, size_t(length));
-    pos += header + size_t(length);
+    const uint64_t length = !explicitVr ? u32(b, pos + 4) : headerBytes == 12 ? u32(b, pos + 8) : u16(b, pos + 6);
+    const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos + headerBytes, b.size(),
+                                     explicitVr, 0);
+    if (group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
+      syntax = b.substr(pos + headerBytes, size_t(length));
+    pos = next;
   }
 }
 

@@ -11,9 +11,11 @@ namespace kinvis {
 void preflightVolumeFile(const std::string& path, size_t imageBytes);
 
 /// Throws InputError(path, "byte N", ...) when a DICOM Part 10 file declares an element longer
-/// than the rest of the file (GDCM would allocate it first), ends inside an element's header or
-/// in its file meta group, or has a meta element whose VR DICOM does not define (GDCM asserts on
-/// these). Files it cannot follow pass.
+/// than the rest of the file or of the item holding it (GDCM would allocate it first), ends
+/// inside an element's header, in its file meta group or inside a sequence, has a meta element
+/// whose VR DICOM does not define, or an undefined length on anything but a sequence or
+/// encapsulated pixel data (GDCM asserts on these). Sequences and items are walked, nested up to
+/// 32 deep. Files it cannot follow (big endian, deflate) pass.
 void checkDicomLengths(const std::string& path);
 /// checkDicomLengths on every regular file of a series directory.
 void checkDicomDirectory(const std::string& dir);

@@ -1,0 +1,234 @@
+// DICOM sequences in a series written by writeDicomSeries: a sequence of undefined length whose
+// items have undefined and defined lengths, one holding another sequence, is inserted into every
+// slice. The length walk follows it and the series loads with the same samples; cut anywhere in
+// the sequence, or damaged, a slice is refused with an InputError (exit 2, one line), never an
+// abort in GDCM (fuzz_volume_dicom: GDCM asserted on an undefined length the walk stopped at).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_run.hpp"
+#include "kinvis/core/error.hpp"
+#include "kinvis/io/load_volume.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
+
+namespace kinvis {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void writeSeriesOfOne(const fs::path& dir, const std::string& bytes) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "slice0000.dcm", std::ios::binary) << bytes;
+}
+
+std::string le16(uint32_t v) { return {char(v & 0xFF), char((v >> 8) & 0xFF)}; }
+std::string le32(uint32_t v) { return le16(v & 0xFFFF) + le16(v >> 16); }
+
+constexpr uint32_t kUndefined = 0xFFFFFFFFu;
+const std::string kItemEnd = le16(0xFFFE) + le16(0xE00D) + le32(0);
+const std::string kSequenceEnd = le16(0xFFFE) + le16(0xE0DD) + le32(0);
+
+bool longVr(const std::string& vr) {
+  for (const char* l : {"OB", "OW", "OF", "OD", "OL", "OV", "SQ", "UT", "UN", "UC", "UR", "SV", "UV"})
+    if (vr == l) return true;
+  return false;
+}
+
+/// Elements as a slice's transfer syntax writes them (explicit or implicit VR little endian).
+struct Encoder {
+  bool explicitVr = true;
+
+  /// `length` defaults to the value's; kUndefined for a sequence's or item's delimited form.
+  std::string element(uint16_t group, uint16_t elem, const std::string& vr, std::string value,
+                      int64_t length = -1) const {
+    if (value.size() % 2) value += vr == "UI" ? '\0' : ' ';
+    const uint32_t l = length < 0 ? uint32_t(value.size()) : uint32_t(length);
+    std::string e = le16(group) + le16(elem);
+    if (!explicitVr) return e + le32(l) + value;
+    return e + vr + (longVr(vr) ? le16(0) + le32(l) : le16(l)) + value;
+  }
+  static std::string item(const std::string& content, bool undefined) {
+    return le16(0xFFFE) + le16(0xE000) + le32(undefined ? kUndefined : uint32_t(content.size())) + content +
+           (undefined ? kItemEnd : "");
+  }
+  /// (0040,A170) Purpose of Reference Code Sequence, one item of defined length.
+  std::string purpose(int64_t codeLength = -1) const {
+    return element(0x0040, 0xA170, "SQ", item(element(0x0008, 0x0100, "SH", "121311", codeLength), false) + kSequenceEnd,
+                   kUndefined);
+  }
+  /// The first item of the sequence below (undefined length, without its delimiter).
+  std::string firstItemOpen() const {
+    return le16(0xFFFE) + le16(0xE000) + le32(kUndefined) + element(0x0008, 0x1150, "UI", "1.2.840.10008.5.1.4.1.1.2") +
+           element(0x0008, 0x1155, "UI", "1.2.826.0.1.3680043.2.1125.7.1");
+  }
+  /// (0008,1140) Referenced Image Sequence, undefined length: an item of undefined length, then
+  /// one of defined length holding a sequence.
+  std::string referencedImages(const std::string& vr = "SQ") const {
+    return element(0x0008, 0x1140, vr, firstItemOpen() + kItemEnd + item(purpose(), false) + kSequenceEnd, kUndefined);
+  }
+  /// Sequences nested `depth` deep, each in the one item of the one above.
+  std::string nested(int depth) const {
+    std::string inner = element(0x0008, 0x0100, "SH", "121311");
+    for (int i = 0; i < depth; ++i) inner = element(0x0040, 0xA170, "SQ", item(inner, true) + kSequenceEnd, kUndefined);
+    return element(0x0008, 0x1140, "SQ", item(inner, true) + kSequenceEnd, kUndefined);
+  }
+};
+
+/// A slice written by writeDicomSeries, and where a (0008,1140) element goes in its data set: before
+/// the first element with a larger tag (the data set's elements are in tag order).
+struct Slice {
+  std::string bytes;
+  Encoder encoder;
+  size_t insertAt = 0;
+
+  std::string with(const std::string& element) const {
+    return bytes.substr(0, insertAt) + element + bytes.substr(insertAt);
+  }
+};
+
+Slice readSlice(const fs::path& file) {
+  Slice s;
+  s.bytes = slurp(file);
+  const std::string& b = s.bytes;
+  const auto u16 = [&](size_t at) { return uint32_t(uint8_t(b[at])) | uint32_t(uint8_t(b[at + 1])) << 8; };
+  const auto u32 = [&](size_t at) { return u16(at) | u16(at + 2) << 16; };
+  EXPECT_EQ(b.compare(128, 4, "DICM"), 0);
+  // The file meta group (explicit VR) ends where its group length (0002,0000) says.
+  EXPECT_EQ(u16(132), 0x0002u);
+  EXPECT_EQ(u16(134), 0x0000u);
+  const size_t metaEnd = 132 + 12 + u32(140);
+  size_t pos = 132;
+  std::string syntax;
+  while (pos < metaEnd) {
+    const std::string vr = b.substr(pos + 4, 2);
+    const size_t header = longVr(vr) ? 12 : 8;
+    const size_t length = longVr(vr) ? u32(pos + 8) : u16(pos + 6);
+    if (u16(pos + 2) == 0x0010) syntax = b.substr(pos + header, length);
+    pos += header + length;
+  }
+  syntax.erase(syntax.find_last_not_of(std::string("\0 ", 2)) + 1);
+  EXPECT_TRUE(syntax == "1.2.840.10008.1.2" || syntax == "1.2.840.10008.1.2.1") << syntax;
+  s.encoder.explicitVr = syntax != "1.2.840.10008.1.2";
+  while (pos + 8 <= b.size() && (u16(pos) << 16 | u16(pos + 2)) < 0x00081140u) {
+    const std::string vr = b.substr(pos + 4, 2);
+    const bool isLong = s.encoder.explicitVr && longVr(vr);
+    const size_t length = !s.encoder.explicitVr ? u32(pos + 4) : isLong ? u32(pos + 8) : u16(pos + 6);
+    EXPECT_NE(length, kUndefined) << "an element of undefined length before (0008,1140) at byte " << pos;
+    pos += (isLong ? 12 : 8) + length;
+  }
+  s.insertAt = pos;
+  return s;
+}
+
+ScalarVolume smallVolume() {
+  ScalarVolume v;
+  v.dims = Vec3i(6, 4, 3);
+  v.spacing = Vec3d(0.5, 0.5, 1.5);
+  v.origin = Vec3d(1.0, -2.0, 3.0);
+  for (size_t i = 0; i < v.voxelCount(); ++i) v.values.push_back(float((i * 53) % 199));
+  return v;
+}
+
+fs::path writtenSeries(const std::string& name) {
+  const fs::path dir = test::freshDir(name) / "plain";
+  writeDicomSeries(dir.string(), smallVolume());
+  return dir;
+}
+
+TEST(VolumeFormats, DicomSeriesWithSequencesLoads) {
+  const fs::path plain = writtenSeries("dicom_sequences");
+  const fs::path withSequences = plain.parent_path() / "sequences";
+  fs::create_directories(withSequences);
+  for (const auto& e : fs::directory_iterator(plain)) {
+    const Slice s = readSlice(e.path());
+    const std::string bytes = s.with(s.encoder.referencedImages());
+    std::ofstream(withSequences / e.path().filename(), std::ios::binary) << bytes;
+    EXPECT_NO_THROW(checkDicomLengths((withSequences / e.path().filename()).string()));
+  }
+  const ScalarVolume v = smallVolume();
+  const ScalarVolume r = loadVolume(withSequences.string());
+  EXPECT_EQ(r.dims, v.dims);
+  EXPECT_LT((r.origin - v.origin).norm(), 1e-3);
+  EXPECT_EQ(r.values, v.values);
+
+  // Nested 30 deep (within the walk's 32) the series loads as well.
+  const fs::path deep = plain.parent_path() / "deep";
+  fs::create_directories(deep);
+  for (const auto& e : fs::directory_iterator(plain)) {
+    const Slice s = readSlice(e.path());
+    std::ofstream(deep / e.path().filename(), std::ios::binary) << s.with(s.encoder.nested(30));
+  }
+  EXPECT_EQ(loadVolume(deep.string()).values, v.values);
+}
+
+TEST(VolumeFormats, DicomSequenceCutAnywhereIsRefused) {
+  const fs::path plain = writtenSeries("dicom_sequence_cut");
+  const Slice s = readSlice(plain / "slice0000.dcm");
+  const std::string sequence = s.encoder.referencedImages();
+  const std::string bytes = s.with(sequence);
+  const fs::path dir = plain.parent_path() / "cut";
+  // A cut inside the sequence's first 4 bytes leaves a data set ending in 1 to 3 stray bytes,
+  // which GDCM stops at (and then finds no pixel data); from byte 4 the walk itself refuses.
+  for (size_t cut = s.insertAt + 1; cut < s.insertAt + sequence.size(); ++cut) {
+    SCOPED_TRACE("cut at byte " + std::to_string(cut) + " of " + std::to_string(bytes.size()));
+    writeSeriesOfOne(dir, bytes.substr(0, cut));
+    if (cut >= s.insertAt + 4) {
+      EXPECT_THROW(checkDicomLengths((dir / "slice0000.dcm").string()), InputError);
+    }
+    EXPECT_THROW(loadVolume(dir.string()), InputError);
+  }
+}
+
+TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
+  const fs::path plain = writtenSeries("dicom_sequence_damaged");
+  const Slice s = readSlice(plain / "slice0000.dcm");
+  const Encoder& enc = s.encoder;
+  struct Case {
+    std::string name, element, reason;
+  };
+  std::vector<Case> cases = {
+      {"sequence_delimiter_missing",
+       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + kItemEnd + Encoder::item(enc.purpose(), false),
+                   kUndefined),
+       "expected an item or delimiter (FFFE,...) in the sequence (0008,1140)"},  // the next element
+      {"item_delimiter_missing",
+       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + Encoder::item(enc.purpose(), false) + kSequenceEnd,
+                   kUndefined),
+       "(FFFE,E000) inside a sequence item"},
+      {"element_past_its_item",
+       enc.element(0x0008, 0x1140, "SQ", Encoder::item(enc.purpose(40), false) + kSequenceEnd, kUndefined),
+       "past the end of the item"},
+      {"nested_40_deep", enc.nested(40), "nested more than 32 deep"},
+  };
+  if (enc.explicitVr)  // the fuzz finding's case: only a sequence or pixel data may be delimited
+    cases.push_back({"ol_undefined_length", enc.referencedImages("OL"),
+                     "(0008,1140) with VR OL has an undefined length: only a sequence or encapsulated pixel data may"});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = plain.parent_path() / c.name;
+    writeSeriesOfOne(dir, s.with(c.element));
+    const test::RunResult r = test::kinvis("info '" + dir.string() + "'");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find("slice0000.dcm"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.reason), std::string::npos) << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace kinvis
