@@ -7,9 +7,8 @@
 // (or of the item or sequence holding it), an undefined length where DICOM allows none, and a
 // file that ends where GDCM asserts (inside an element's header, in the file meta group, inside
 // a sequence). Files without the Part 10 preamble, which GDCM also reads, are walked from byte 0
-// when their first element is in group 0000, 0002 or 0008, as a DICOM stream's first element is;
-// any other file (a README beside the slices) starts with a group no DICOM stream starts with
-// and is left to GDCM.
+// in the syntax GDCM takes from their first element (startWithoutPreamble); a file GDCM takes
+// for no DICOM at all (a README beside the slices, which holds no NUL bytes) is left to it.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -77,10 +76,10 @@ class NestedWalk {
  public:
   NestedWalk(const std::string& path, const std::string& b) : path_(path), b_(b) {}
 
-  /// The value of the element (group,element) with VR `vr` ("" in implicit VR) and `length`,
-  /// starting at `at` and bounded by `end`; returns the position after it.
-  size_t value(uint16_t group, uint16_t element, const std::string& vr, uint64_t length, size_t at, size_t end,
-               bool explicitVr, int depth) const {
+  /// The value of the element (group,element) at `start` with VR `vr` ("" in implicit VR) and
+  /// `length`, starting at `at` and bounded by `end`; returns the position after it.
+  size_t value(uint16_t group, uint16_t element, const std::string& vr, uint64_t length, size_t start, size_t at,
+               size_t end, bool explicitVr, int depth) const {
     const std::string tag = tagName(group, element);
     const bool pixels = group == 0x7FE0 && element == 0x0010;
     if (length == kUndefinedLength) {
@@ -89,12 +88,12 @@ class NestedWalk {
       // sequence encoded in implicit VR (PS3.5 6.2.2).
       if (vr.empty() || vr == "SQ") return sequence(tag, at, end, true, explicitVr, depth + 1);
       if (vr == "UN") return sequence(tag, at, end, true, false, depth + 1);
-      throw InputError(path_, "byte " + std::to_string(at - 12),
+      throw InputError(path_, "byte " + std::to_string(start),
                        "DICOM element " + tag + " with VR " + vr +
                            " has an undefined length: only a sequence or encapsulated pixel data may");
     }
     if (at + length > end)
-      throw InputError(path_, "byte " + std::to_string(at),
+      throw InputError(path_, "byte " + std::to_string(start),
                        "DICOM element " + tag + " declares " + std::to_string(length) + " bytes, past the end of " +
                            (end == b_.size() ? "the file (" + std::to_string(b_.size()) + " bytes)"
                                              : "the item or sequence holding it (byte " + std::to_string(end) + ")"));
@@ -180,7 +179,7 @@ class NestedWalk {
       } else {
         length = u32(b_, pos + 4);
       }
-      pos = value(group, element, vr, length, pos + header, end, explicitVr, depth);
+      pos = value(group, element, vr, length, pos, pos + header, end, explicitVr, depth);
     }
     return pos;
   }
@@ -203,6 +202,33 @@ class NestedWalk {
   const std::string& b_;
 };
 
+/// How GDCM reads a file without the Part 10 preamble, from its first element (fuzz_volume_dicom:
+/// a file starting with (0010,0000) and VR OD, which GDCM reads as explicit VR, was not walked and
+/// GDCM asserted on it).
+enum class Start { MetaGroup, ExplicitDataSet, ImplicitDataSet, NotFollowed };
+
+Start startWithoutPreamble(const std::string& path, const std::string& b, size_t at = 0) {
+  if (b.size() < at + 4) return Start::NotFollowed;  // GDCM cannot read a tag: not DICOM to it
+  const uint16_t group = u16(b, at), element = u16(b, at + 2);
+  const std::string vr = b.substr(at + 4, std::min<size_t>(2, b.size() - at - 4));
+  if (group == 0x0002) return Start::MetaGroup;
+  if (group == 0x0008) return isKnownVr(vr) ? Start::ExplicitDataSet : Start::ImplicitDataSet;
+  if (group == 0x0800) return Start::NotFollowed;  // big endian ACR-NEMA: not walked
+  if (element == 0x0010) return Start::ImplicitDataSet;  // a private creator, to GDCM
+  // Any other first element with a VR: explicit, little endian where group and element are
+  // below 0x100 (big endian above: not walked).
+  if (isKnownVr(vr)) return group > 0xFF || element > 0xFF ? Start::NotFollowed : Start::ExplicitDataSet;
+  // A group length (0000,0000) of 4 bytes in implicit VR: GDCM decides again from the next
+  // element and asserts unless that one is implicit too.
+  if (group == 0 && element == 0 && b.size() >= at + 12 && u32(b, at + 4) == 4) {
+    if (startWithoutPreamble(path, b, at + 12) == Start::ImplicitDataSet) return Start::ImplicitDataSet;
+    throw InputError(path, "byte " + std::to_string(at + 12),
+                     "a DICOM file without a preamble starts with an implicit VR group length, and its next element "
+                     "is not implicit VR");
+  }
+  return Start::NotFollowed;  // GDCM finds no DICOM encoding in it and refuses it
+}
+
 }  // namespace
 
 void checkDicomLengths(const std::string& path) {
@@ -217,11 +243,12 @@ void checkDicomLengths(const std::string& path) {
   if (b.size() >= 132 && b.compare(128, 4, "DICM") == 0) {
     pos = 132;
   } else {
-    if (b.size() < 4) return;
-    const uint16_t first = u16(b, 0);
-    if (first != 0x0000 && first != 0x0002 && first != 0x0008) return;
-    // Without a meta group the stream's own first element tells explicit from implicit VR.
-    if (first == 0x0008) metaDone = true, explicitVr = isVr(b.substr(4, 2));
+    switch (startWithoutPreamble(path, b)) {
+      case Start::MetaGroup: break;
+      case Start::ExplicitDataSet: metaDone = true; break;
+      case Start::ImplicitDataSet: metaDone = true, explicitVr = false; break;
+      case Start::NotFollowed: return;
+    }
   }
   std::string syntax;
   bool seenMeta = false;
@@ -283,8 +310,8 @@ void checkDicomLengths(const std::string& path) {
       continue;
     }
     const uint64_t length = !explicitVr ? u32(b, pos + 4) : headerBytes == 12 ? u32(b, pos + 8) : u16(b, pos + 6);
-    const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos + headerBytes, b.size(),
-                                     explicitVr, 0);
+    const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos, pos + headerBytes,
+                                     b.size(), explicitVr, 0);
     if (group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
       syntax = b.substr(pos + headerBytes, size_t(length));
     pos = next;
