@@ -40,8 +40,6 @@ std::string le16(uint32_t v) { return {char(v & 0xFF), char((v >> 8) & 0xFF)}; }
 std::string le32(uint32_t v) { return le16(v & 0xFFFF) + le16(v >> 16); }
 
 constexpr uint32_t kUndefined = 0xFFFFFFFFu;
-const std::string kItemEnd = le16(0xFFFE) + le16(0xE00D) + le32(0);
-const std::string kSequenceEnd = le16(0xFFFE) + le16(0xE0DD) + le32(0);
 
 bool longVr(const std::string& vr) {
   for (const char* l : {"OB", "OW", "OF", "OD", "OL", "OV", "SQ", "UT", "UN", "UC", "UR", "SV", "UV"})
@@ -49,43 +47,50 @@ bool longVr(const std::string& vr) {
   return false;
 }
 
-/// Elements as a slice's transfer syntax writes them (explicit or implicit VR little endian).
+/// Elements as a slice's transfer syntax writes them (explicit or implicit VR little endian, or
+/// explicit VR big endian).
 struct Encoder {
   bool explicitVr = true;
+  bool big = false;
+
+  std::string n16(uint32_t v) const { return big ? std::string{char((v >> 8) & 0xFF), char(v & 0xFF)} : le16(v); }
+  std::string n32(uint32_t v) const { return big ? n16(v >> 16) + n16(v & 0xFFFF) : le32(v); }
+  std::string itemEnd() const { return n16(0xFFFE) + n16(0xE00D) + n32(0); }
+  std::string sequenceEnd() const { return n16(0xFFFE) + n16(0xE0DD) + n32(0); }
 
   /// `length` defaults to the value's; kUndefined for a sequence's or item's delimited form.
   std::string element(uint16_t group, uint16_t elem, const std::string& vr, std::string value,
                       int64_t length = -1) const {
     if (value.size() % 2) value += vr == "UI" ? '\0' : ' ';
     const uint32_t l = length < 0 ? uint32_t(value.size()) : uint32_t(length);
-    std::string e = le16(group) + le16(elem);
-    if (!explicitVr) return e + le32(l) + value;
-    return e + vr + (longVr(vr) ? le16(0) + le32(l) : le16(l)) + value;
+    std::string e = n16(group) + n16(elem);
+    if (!explicitVr) return e + n32(l) + value;
+    return e + vr + (longVr(vr) ? n16(0) + n32(l) : n16(l)) + value;
   }
-  static std::string item(const std::string& content, bool undefined) {
-    return le16(0xFFFE) + le16(0xE000) + le32(undefined ? kUndefined : uint32_t(content.size())) + content +
-           (undefined ? kItemEnd : "");
+  std::string item(const std::string& content, bool undefined) const {
+    return n16(0xFFFE) + n16(0xE000) + n32(undefined ? kUndefined : uint32_t(content.size())) + content +
+           (undefined ? itemEnd() : "");
   }
   /// (0040,A170) Purpose of Reference Code Sequence, one item of defined length.
   std::string purpose(int64_t codeLength = -1) const {
-    return element(0x0040, 0xA170, "SQ", item(element(0x0008, 0x0100, "SH", "121311", codeLength), false) + kSequenceEnd,
+    return element(0x0040, 0xA170, "SQ", item(element(0x0008, 0x0100, "SH", "121311", codeLength), false) + sequenceEnd(),
                    kUndefined);
   }
   /// The first item of the sequence below (undefined length, without its delimiter).
   std::string firstItemOpen() const {
-    return le16(0xFFFE) + le16(0xE000) + le32(kUndefined) + element(0x0008, 0x1150, "UI", "1.2.840.10008.5.1.4.1.1.2") +
+    return n16(0xFFFE) + n16(0xE000) + n32(kUndefined) + element(0x0008, 0x1150, "UI", "1.2.840.10008.5.1.4.1.1.2") +
            element(0x0008, 0x1155, "UI", "1.2.826.0.1.3680043.2.1125.7.1");
   }
   /// (0008,1140) Referenced Image Sequence, undefined length: an item of undefined length, then
   /// one of defined length holding a sequence.
   std::string referencedImages(const std::string& vr = "SQ") const {
-    return element(0x0008, 0x1140, vr, firstItemOpen() + kItemEnd + item(purpose(), false) + kSequenceEnd, kUndefined);
+    return element(0x0008, 0x1140, vr, firstItemOpen() + itemEnd() + item(purpose(), false) + sequenceEnd(), kUndefined);
   }
   /// Sequences nested `depth` deep, each in the one item of the one above.
   std::string nested(int depth) const {
     std::string inner = element(0x0008, 0x0100, "SH", "121311");
-    for (int i = 0; i < depth; ++i) inner = element(0x0040, 0xA170, "SQ", item(inner, true) + kSequenceEnd, kUndefined);
-    return element(0x0008, 0x1140, "SQ", item(inner, true) + kSequenceEnd, kUndefined);
+    for (int i = 0; i < depth; ++i) inner = element(0x0040, 0xA170, "SQ", item(inner, true) + sequenceEnd(), kUndefined);
+    return element(0x0008, 0x1140, "SQ", item(inner, true) + sequenceEnd(), kUndefined);
   }
 };
 
@@ -203,15 +208,15 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
   };
   std::vector<Case> cases = {
       {"sequence_delimiter_missing",
-       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + kItemEnd + Encoder::item(enc.purpose(), false),
+       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + enc.itemEnd() + enc.item(enc.purpose(), false),
                    kUndefined),
        "expected an item or delimiter (FFFE,...) in the sequence (0008,1140)"},  // the next element
       {"item_delimiter_missing",
-       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + Encoder::item(enc.purpose(), false) + kSequenceEnd,
+       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + enc.item(enc.purpose(), false) + enc.sequenceEnd(),
                    kUndefined),
        "(FFFE,E000) inside a sequence item"},
       {"element_past_its_item",
-       enc.element(0x0008, 0x1140, "SQ", Encoder::item(enc.purpose(40), false) + kSequenceEnd, kUndefined),
+       enc.element(0x0008, 0x1140, "SQ", enc.item(enc.purpose(40), false) + enc.sequenceEnd(), kUndefined),
        "past the end of the item"},
       {"nested_40_deep", enc.nested(40), "nested more than 32 deep"},
   };
@@ -227,6 +232,27 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_NE(r.output.find("slice0000.dcm"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(c.reason), std::string::npos) << r.output;
+  }
+}
+
+// Explicit VR big endian, as GDCM reads a file without the preamble whose first element has a
+// VR and a group or element number of 0x100 or more (fuzz_volume_dicom: (D200,0000) with VR OD is
+// (00D2,0000) and 990 MB to it, which it allocated): the walk reads the lengths, items and
+// delimiters in that byte order, so a sound stream passes and a length past the end is refused.
+TEST(VolumeFormats, DicomLengthWalkReadsBigEndianDataSets) {
+  Encoder enc;
+  enc.big = true;
+  const fs::path dir = test::freshDir("dicom_big_endian");
+  const std::string start = enc.element(0x0008, 0x0060, "CS", "OT") + enc.referencedImages();
+  const std::string name = enc.element(0x0010, 0x0010, "PN", "Doe^J");
+  std::ofstream(dir / "sound.dcm", std::ios::binary) << start + name;
+  EXPECT_NO_THROW(checkDicomLengths((dir / "sound.dcm").string()));
+  std::ofstream(dir / "long.dcm", std::ios::binary) << start + enc.element(0x0010, 0x0010, "PN", "Doe^J", 300);
+  try {
+    checkDicomLengths((dir / "long.dcm").string());
+    ADD_FAILURE() << "a 300-byte big endian element in a shorter file passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(0010,0010) declares 300 bytes"), std::string::npos) << e.what();
   }
 }
 

@@ -30,15 +30,13 @@ constexpr uint32_t kUndefinedLength = 0xFFFFFFFFu;
 /// reports nest a few levels; the walk and GDCM both recurse once per level).
 constexpr int kMaxSequenceDepth = 32;
 
-uint16_t u16(const std::string& b, size_t at) {
-  uint16_t v;
-  std::memcpy(&v, b.data() + at, 2);
-  return v;
+/// Little endian unless `big` (explicit VR big endian data sets).
+uint16_t u16(const std::string& b, size_t at, bool big = false) {
+  const auto byte = [&](size_t i) { return uint16_t(uint8_t(b[at + i])); };
+  return big ? uint16_t(byte(0) << 8 | byte(1)) : uint16_t(byte(1) << 8 | byte(0));
 }
-uint32_t u32(const std::string& b, size_t at) {
-  uint32_t v;
-  std::memcpy(&v, b.data() + at, 4);
-  return v;
+uint32_t u32(const std::string& b, size_t at, bool big = false) {
+  return big ? uint32_t(u16(b, at, true)) << 16 | u16(b, at + 2, true) : uint32_t(u16(b, at + 2)) << 16 | u16(b, at);
 }
 
 bool longVr(const std::string& vr) {
@@ -75,6 +73,9 @@ constexpr uint16_t kItem = 0xE000, kItemEnd = 0xE00D, kSequenceEnd = 0xE0DD;
 class NestedWalk {
  public:
   NestedWalk(const std::string& path, const std::string& b) : path_(path), b_(b) {}
+
+  /// Whether the data set is explicit VR big endian (its byte order, items and delimiters too).
+  bool big = false;
 
   /// The value of the element (group,element) at `start` with VR `vr` ("" in implicit VR) and
   /// `length`, starting at `at` and bounded by `end`; returns the position after it.
@@ -113,7 +114,7 @@ class NestedWalk {
       if (element != kItem)
         throw InputError(path_, "byte " + std::to_string(pos),
                          "expected an item (FFFE,E000) in the sequence " + tag + ", found " + tagName(group, element));
-      const uint32_t length = u32(b_, pos + 4);
+      const uint32_t length = u32(b_, pos + 4, big);
       if (length == kUndefinedLength) {
         pos = dataSet(pos + 8, end, true, explicitVr, depth);
       } else {
@@ -133,7 +134,7 @@ class NestedWalk {
     while (true) {
       const auto [group, element] = itemHeader(tag, pos, end, "encapsulated pixel data");
       if (element == kSequenceEnd) return pos + 8;
-      const uint32_t length = u32(b_, pos + 4);
+      const uint32_t length = u32(b_, pos + 4, big);
       if (element != kItem || length == kUndefinedLength)
         throw InputError(path_, "byte " + std::to_string(pos),
                          "expected a pixel data fragment (an item of defined length) in " + tag + ", found " +
@@ -154,7 +155,7 @@ class NestedWalk {
                          undefined ? "the file ends inside a DICOM sequence item: expected its delimiter (FFFE,E00D)"
                                    : "a DICOM element header runs past the end of its item (byte " +
                                          std::to_string(end) + ")");
-      const uint16_t group = u16(b_, pos), element = u16(b_, pos + 2);
+      const uint16_t group = u16(b_, pos, big), element = u16(b_, pos + 2, big);
       if (group == kItemGroup) {
         if (undefined && element == kItemEnd) return pos + 8;
         throw InputError(path_, "byte " + std::to_string(pos),
@@ -172,12 +173,12 @@ class NestedWalk {
           if (end - pos < 12)
             throw InputError(path_, "byte " + std::to_string(pos),
                              "a DICOM element header runs past the end of its item or the file");
-          length = u32(b_, pos + 8), header = 12;
+          length = u32(b_, pos + 8, big), header = 12;
         } else {
-          length = u16(b_, pos + 6);
+          length = u16(b_, pos + 6, big);
         }
       } else {
-        length = u32(b_, pos + 4);
+        length = u32(b_, pos + 4, big);
       }
       pos = value(group, element, vr, length, pos, pos + header, end, explicitVr, depth);
     }
@@ -190,7 +191,7 @@ class NestedWalk {
       throw InputError(path_, "byte " + std::to_string(pos),
                        std::string("the DICOM ") + in + " " + tag + " ends before its " +
                            (end == b_.size() ? "delimiter (FFFE,E0DD): the file ends" : "declared length"));
-    const uint16_t group = u16(b_, pos), element = u16(b_, pos + 2);
+    const uint16_t group = u16(b_, pos, big), element = u16(b_, pos + 2, big);
     if (group != kItemGroup)
       throw InputError(path_, "byte " + std::to_string(pos),
                        std::string("expected an item or delimiter (FFFE,...) in the ") + in + " " + tag + ", found " +
@@ -205,7 +206,7 @@ class NestedWalk {
 /// How GDCM reads a file without the Part 10 preamble, from its first element (fuzz_volume_dicom:
 /// a file starting with (0010,0000) and VR OD, which GDCM reads as explicit VR, was not walked and
 /// GDCM asserted on it).
-enum class Start { MetaGroup, ExplicitDataSet, ImplicitDataSet, NotFollowed };
+enum class Start { MetaGroup, ExplicitDataSet, ExplicitBigEndianDataSet, ImplicitDataSet, NotFollowed };
 
 Start startWithoutPreamble(const std::string& path, const std::string& b, size_t at = 0) {
   if (b.size() < at + 4) return Start::NotFollowed;  // GDCM cannot read a tag: not DICOM to it
@@ -213,11 +214,14 @@ Start startWithoutPreamble(const std::string& path, const std::string& b, size_t
   const std::string vr = b.substr(at + 4, std::min<size_t>(2, b.size() - at - 4));
   if (group == 0x0002) return Start::MetaGroup;
   if (group == 0x0008) return isKnownVr(vr) ? Start::ExplicitDataSet : Start::ImplicitDataSet;
-  if (group == 0x0800) return Start::NotFollowed;  // big endian ACR-NEMA: not walked
+  // (0008,...) in big endian: explicit VR (GDCM refuses implicit VR big endian).
+  if (group == 0x0800) return isKnownVr(vr) ? Start::ExplicitBigEndianDataSet : Start::NotFollowed;
   if (element == 0x0010) return Start::ImplicitDataSet;  // a private creator, to GDCM
   // Any other first element with a VR: explicit, little endian where group and element are
-  // below 0x100 (big endian above: not walked).
-  if (isKnownVr(vr)) return group > 0xFF || element > 0xFF ? Start::NotFollowed : Start::ExplicitDataSet;
+  // below 0x100, big endian otherwise (fuzz_volume_dicom: (D200,0000) read as (00D2,0000) with
+  // a 990 MB length, which GDCM allocated).
+  if (isKnownVr(vr))
+    return group > 0xFF || element > 0xFF ? Start::ExplicitBigEndianDataSet : Start::ExplicitDataSet;
   // A group length (0000,0000) of 4 bytes in implicit VR: GDCM decides again from the next
   // element and asserts unless that one is implicit too.
   if (group == 0 && element == 0 && b.size() >= at + 12 && u32(b, at + 4) == 4) {
@@ -236,7 +240,7 @@ void checkDicomLengths(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string b = ss.str();
-  const NestedWalk nested(path, b);
+  NestedWalk nested(path, b);
   size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
   bool metaDone = false;
@@ -246,6 +250,7 @@ void checkDicomLengths(const std::string& path) {
     switch (startWithoutPreamble(path, b)) {
       case Start::MetaGroup: break;
       case Start::ExplicitDataSet: metaDone = true; break;
+      case Start::ExplicitBigEndianDataSet: metaDone = true, nested.big = true; break;
       case Start::ImplicitDataSet: metaDone = true, explicitVr = false; break;
       case Start::NotFollowed: return;
     }
@@ -263,7 +268,25 @@ void checkDicomLengths(const std::string& path) {
       throw InputError(path, "byte " + std::to_string(b.size()),
                        "the file ends in its DICOM file meta group: expected the data set after it");
     }
-    const uint16_t group = u16(b, pos), element = u16(b, pos + 2);
+    // The meta group is group 0002, little endian; a command group (0000) may come before it,
+    // not after (fuzz_volume_dicom: group 0000 elements after the meta group stopped the walk,
+    // and a 1.2 GB length after them, in the implicit VR data set, went unseen: GDCM allocated
+    // it).
+    if (!metaDone) {
+      const uint16_t metaGroup = u16(b, pos);
+      if (metaGroup == 0x0002) seenMeta = true;
+      if (metaGroup > 0x0002 || (metaGroup < 0x0002 && seenMeta)) {
+        metaDone = true;
+        // Implicit VR little endian is 1.2.840.10008.1.2 exactly, explicit ...1.2.1, explicit big
+        // endian ...1.2.2; the others (deflate, compressed pixels) stop the walk.
+        while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+        if (syntax == "1.2.840.10008.1.2") explicitVr = false;
+        else if (syntax == "1.2.840.10008.1.2.2") nested.big = true;
+        else if (syntax != "1.2.840.10008.1.2.1" && !syntax.empty()) return;
+      }
+    }
+    const bool big = nested.big;
+    const uint16_t group = u16(b, pos, big), element = u16(b, pos + 2, big);
     if (group == kItemGroup) {
       // A delimiter left over after the data set is skipped (as GDCM skips it); an item belongs
       // in a sequence.
@@ -272,17 +295,6 @@ void checkDicomLengths(const std::string& path) {
                          "DICOM " + tagName(group, element) + " outside a sequence, where an element belongs");
       pos += 8;
       continue;
-    }
-    // The meta group is group 0002; a command group (0000) may come before it, not after
-    // (fuzz_volume_dicom: group 0000 elements after the meta group stopped the walk, and a 1.2 GB
-    // length after them, in the implicit VR data set, went unseen: GDCM allocated it).
-    if (group == 0x0002) seenMeta = true;
-    if (!metaDone && (group > 0x0002 || (group < 0x0002 && seenMeta))) {
-      metaDone = true;
-      // Implicit VR little endian is 1.2.840.10008.1.2 exactly; explicit LE ...1.2.1; others stop.
-      while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
-      if (syntax == "1.2.840.10008.1.2") explicitVr = false;
-      else if (syntax != "1.2.840.10008.1.2.1" && !syntax.empty()) return;
     }
     const std::string vr = b.substr(pos + 4, std::min<size_t>(2, left - 4));
     const size_t headerBytes = explicitVr && isVr(vr) && longVr(vr) ? 12 : 8;
@@ -294,12 +306,15 @@ void checkDicomLengths(const std::string& path) {
     if (!metaDone && explicitVr && isVr(vr) && !isKnownVr(vr))
       throw InputError(path, "byte " + std::to_string(pos),
                        "DICOM file meta element with VR '" + vr + "', which DICOM does not define");
+    if (big && !isVr(vr))
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM element " + tagName(group, element) + " of an explicit VR big endian data set has no VR");
     if (explicitVr && !isVr(vr)) {
       // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
       // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so must
       // those of the implicit elements after it (fuzz_volume_dicom: a meta group with no transfer
       // syntax, group 0000 elements without a VR, then a 1.1 GB length GDCM allocated).
-      const uint32_t length = u32(b, pos + 4);
+      const uint32_t length = u32(b, pos + 4, big);
       if (length == kUndefinedLength || pos + 8 + uint64_t(length) > b.size())
         throw InputError(path, "byte " + std::to_string(pos),
                          "DICOM element without a VR declares " + std::to_string(length) +
@@ -309,7 +324,9 @@ void checkDicomLengths(const std::string& path) {
       pos += 8 + size_t(length);
       continue;
     }
-    const uint64_t length = !explicitVr ? u32(b, pos + 4) : headerBytes == 12 ? u32(b, pos + 8) : u16(b, pos + 6);
+    const uint64_t length = !explicitVr       ? u32(b, pos + 4, big)
+                            : headerBytes == 12 ? u32(b, pos + 8, big)
+                                                : u16(b, pos + 6, big);
     const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos, pos + headerBytes,
                                      b.size(), explicitVr, 0);
     if (group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
