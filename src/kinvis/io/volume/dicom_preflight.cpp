@@ -281,8 +281,9 @@ void checkDicomLengths(const std::string& path) {
         // endian ...1.2.2; the others (deflate, compressed pixels) stop the walk.
         while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
         if (syntax == "1.2.840.10008.1.2") explicitVr = false;
-        else if (syntax == "1.2.840.10008.1.2.2") nested.big = true;
-        else if (syntax != "1.2.840.10008.1.2.1" && !syntax.empty()) return;
+        else if (syntax == "1.2.840.10008.1.2.1") explicitVr = true;  // after an implicit meta group too
+        else if (syntax == "1.2.840.10008.1.2.2") explicitVr = true, nested.big = true;
+        else if (!syntax.empty()) return;
       }
     }
     const bool big = nested.big;
@@ -319,14 +320,26 @@ void checkDicomLengths(const std::string& path) {
         throw InputError(path, "byte " + std::to_string(pos),
                          "DICOM element without a VR declares " + std::to_string(length) +
                              " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
+      // A meta group whose first element has no VR is implicit VR throughout, to GDCM: it goes
+      // on to the group's end (fuzz_volume_dicom: an 8-byte implicit meta element and nothing
+      // after it made GDCM assert).
       explicitVr = false;
-      metaDone = true;
+      if (group == 0x0002 && !metaDone) {
+        if (element == 0x0010) syntax = b.substr(pos + 8, size_t(length));
+      } else {
+        metaDone = true;
+      }
       pos += 8 + size_t(length);
       continue;
     }
     const uint64_t length = !explicitVr       ? u32(b, pos + 4, big)
                             : headerBytes == 12 ? u32(b, pos + 8, big)
                                                 : u16(b, pos + 6, big);
+    // GDCM reads the meta group flat and asserts on a sequence or an undefined length in it.
+    if (!metaDone && group == 0x0002 && ((explicitVr && vr == "SQ") || length == kUndefinedLength))
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM file meta element " + tagName(group, element) +
+                           (length != kUndefinedLength ? " is a sequence" : " has an undefined length"));
     const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos, pos + headerBytes,
                                      b.size(), explicitVr, 0);
     if (group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
