@@ -213,6 +213,11 @@ Start startWithoutPreamble(const std::string& path, const std::string& b, size_t
   const uint16_t group = u16(b, at), element = u16(b, at + 2);
   const std::string vr = b.substr(at + 4, std::min<size_t>(2, b.size() - at - 4));
   if (group == 0x0002) return Start::MetaGroup;
+  // GDCM takes "??" (its name for an invalid VR) for a VR too, and reads the file as explicit VR
+  // with an element it cannot decode (fuzz_volume_dicom: a 1 GB allocation).
+  if (vr == "??" && (group == 0x0008 || group == 0x0800 || element != 0x0010))
+    throw InputError(path, "byte " + std::to_string(at),
+                     "DICOM element " + tagName(group, element) + " with VR '?\?', which DICOM does not define");
   if (group == 0x0008) return isKnownVr(vr) ? Start::ExplicitDataSet : Start::ImplicitDataSet;
   // (0008,...) in big endian: explicit VR (GDCM refuses implicit VR big endian).
   if (group == 0x0800) return isKnownVr(vr) ? Start::ExplicitBigEndianDataSet : Start::NotFollowed;
@@ -244,10 +249,12 @@ void checkDicomLengths(const std::string& path) {
   size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
   bool metaDone = false;
-  if (b.size() >= 132 && b.compare(128, 4, "DICM") == 0) {
-    pos = 132;
-  } else {
-    switch (startWithoutPreamble(path, b)) {
+  const bool preamble = b.size() >= 132 && b.compare(128, 4, "DICM") == 0;
+  if (preamble) pos = 132;
+  // After the preamble GDCM expects the meta group; without it, it decides as for a file
+  // without the preamble, from the element after "DICM".
+  if (!preamble || (b.size() >= 136 && u16(b, 132) != 0x0002)) {
+    switch (startWithoutPreamble(path, b, pos)) {
       case Start::MetaGroup: break;
       case Start::ExplicitDataSet: metaDone = true; break;
       case Start::ExplicitBigEndianDataSet: metaDone = true, nested.big = true; break;
