@@ -1,9 +1,9 @@
 // DICOM element lengths, checked before GDCM reads a file: GDCM allocates (and clears) whatever
 // length an element declares, so a 1 KB file declaring a 3 GB element took half a minute to be
 // refused (fuzz_volume_dicom; tests/io/regressions/dicom_element_length_huge/). The walk covers
-// the file meta group (explicit VR) and the data set in explicit or implicit VR little endian,
-// sequences and their items included, and stops, accepting, at a transfer syntax it does not
-// follow (big endian, deflate). It refuses a defined length that runs past the end of the file
+// the file meta group (explicit or implicit VR) and the data set in explicit or implicit VR
+// little endian or explicit VR big endian, sequences and their items included, and stops,
+// accepting, at a deflated data set. It refuses a defined length that runs past the end of the file
 // (or of the item or sequence holding it), an undefined length where DICOM allows none, and a
 // file that ends where GDCM asserts (inside an element's header, in the file meta group, inside
 // a sequence). Files without the Part 10 preamble, which GDCM also reads, are walked from byte 0
@@ -284,13 +284,18 @@ void checkDicomLengths(const std::string& path) {
       if (metaGroup == 0x0002) seenMeta = true;
       if (metaGroup > 0x0002 || (metaGroup < 0x0002 && seenMeta)) {
         metaDone = true;
-        // Implicit VR little endian is 1.2.840.10008.1.2 exactly, explicit ...1.2.1, explicit big
-        // endian ...1.2.2; the others (deflate, compressed pixels) stop the walk.
-        while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+        // The transfer syntax as GDCM reads it, a C string (fuzz_volume_dicom: "1.2.840.10008.1.2",
+        // a NUL and 1,000 bytes more was implicit VR to GDCM, which allocated a 3.7 GB length,
+        // and unknown to the walk, which stopped). Implicit VR little endian is 1.2.840.10008.1.2
+        // exactly, explicit VR big endian ...1.2.2, deflate ...1.2.1.99 (not walked); every other
+        // syntax (explicit VR little endian, compressed pixels) has an explicit VR little endian
+        // data set.
+        syntax = syntax.substr(0, syntax.find('\0'));
+        while (!syntax.empty() && syntax.back() == ' ') syntax.pop_back();
         if (syntax == "1.2.840.10008.1.2") explicitVr = false;
-        else if (syntax == "1.2.840.10008.1.2.1") explicitVr = true;  // after an implicit meta group too
         else if (syntax == "1.2.840.10008.1.2.2") explicitVr = true, nested.big = true;
-        else if (!syntax.empty()) return;
+        else if (syntax == "1.2.840.10008.1.2.1.99") return;
+        else if (!syntax.empty()) explicitVr = true;  // after an implicit meta group too
       }
     }
     const bool big = nested.big;
