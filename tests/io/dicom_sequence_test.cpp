@@ -235,6 +235,34 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
   }
 }
 
+// Compressed slices (RLE, JPEG-LS lossless: encapsulated pixel data, an undefined-length OB of
+// fragments) pass the walk and load with the same samples; an RLE slice cut inside its fragments
+// is refused by the walk. gdcmconv is Debian's libgdcm-tools (docs: DEPENDENCIES).
+TEST(VolumeFormats, DicomCompressedSeriesLoads) {
+  if (test::run("command -v gdcmconv").code != 0) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
+  const fs::path plain = writtenSeries("dicom_compressed");
+  const ScalarVolume v = smallVolume();
+  for (const std::string mode : {"rle", "jpegls"}) {
+    SCOPED_TRACE(mode);
+    const fs::path dir = plain.parent_path() / mode;
+    fs::create_directories(dir);
+    for (const auto& e : fs::directory_iterator(plain)) {
+      const fs::path out = dir / e.path().filename();
+      ASSERT_EQ(test::run("gdcmconv --" + mode + " '" + e.path().string() + "' '" + out.string() + "'").code, 0);
+      EXPECT_NO_THROW(checkDicomLengths(out.string()));
+    }
+    EXPECT_EQ(loadVolume(dir.string()).values, v.values);
+  }
+  // The pixel data element is the data set's last: every cut in its last 40 bytes ends inside a
+  // fragment or before the sequence delimiter.
+  const std::string rle = slurp(plain.parent_path() / "rle" / "slice0000.dcm");
+  const fs::path cut = plain.parent_path() / "rle-cut";
+  for (size_t n = rle.size() - 40; n < rle.size(); ++n) {
+    writeSeriesOfOne(cut, rle.substr(0, n));
+    EXPECT_THROW(checkDicomLengths((cut / "slice0000.dcm").string()), InputError) << "cut at " << n;
+  }
+}
+
 // Explicit VR big endian, as GDCM reads a file without the preamble whose first element has a
 // VR and a group or element number of 0x100 or more (fuzz_volume_dicom: (D200,0000) with VR OD is
 // (00D2,0000) and 990 MB to it, which it allocated): the walk reads the lengths, items and
