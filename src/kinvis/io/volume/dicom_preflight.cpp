@@ -99,6 +99,15 @@ class NestedWalk {
                            (end == b_.size() ? "the file (" + std::to_string(b_.size()) + " bytes)"
                                              : "the item or sequence holding it (byte " + std::to_string(end) + ")"));
     if (vr == "SQ") sequence(tag, at, at + size_t(length), false, explicitVr, depth + 1);
+    // GDCM asserts on a Samples per Pixel other than 1, 3 or 4 (fuzz_volume_dicom: 260), in the
+    // image and in an icon image inside a sequence alike.
+    if (group == 0x0028 && element == 0x0002 && length > 0) {
+      const unsigned samples = length >= 2 ? u16(b_, at, big) : 0;
+      if (samples != 1 && samples != 3 && samples != 4)
+        throw InputError(path_, "byte " + std::to_string(start),
+                         "DICOM Samples per Pixel (0028,0002) is " +
+                             (length >= 2 ? std::to_string(samples) : "cut to 1 byte") + ": expected 1, 3 or 4");
+    }
     return at + size_t(length);
   }
 

@@ -15,7 +15,8 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes);
 /// inside an element's header, in its file meta group or inside a sequence, has a meta element
 /// whose VR DICOM does not define, or an undefined length on anything but a sequence or
 /// encapsulated pixel data (GDCM asserts on these). Sequences and items are walked, nested up to
-/// 32 deep. A deflated data set is not followed.
+/// 32 deep. A Samples per Pixel other than 1, 3 or 4 is refused (GDCM asserts on it too). A
+/// deflated data set is not followed.
 void checkDicomLengths(const std::string& path);
 /// checkDicomLengths on every regular file of a series directory.
 void checkDicomDirectory(const std::string& dir);
