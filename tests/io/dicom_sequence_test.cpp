@@ -36,13 +36,18 @@ void writeSeriesOfOne(const fs::path& dir, const std::string& bytes) {
   std::ofstream(dir / "slice0000.dcm", std::ios::binary) << bytes;
 }
 
-std::string le16(uint32_t v) { return {char(v & 0xFF), char((v >> 8) & 0xFF)}; }
-std::string le32(uint32_t v) { return le16(v & 0xFFFF) + le16(v >> 16); }
+std::string le16(uint32_t v) {
+  return {char(v & 0xFF), char((v >> 8) & 0xFF)};
+}
+std::string le32(uint32_t v) {
+  return le16(v & 0xFFFF) + le16(v >> 16);
+}
 
 constexpr uint32_t kUndefined = 0xFFFFFFFFu;
 
 bool longVr(const std::string& vr) {
-  for (const char* l : {"OB", "OW", "OF", "OD", "OL", "OV", "SQ", "UT", "UN", "UC", "UR", "SV", "UV"})
+  for (const char* l :
+       {"OB", "OW", "OF", "OD", "OL", "OV", "SQ", "UT", "UN", "UC", "UR", "SV", "UV"})
     if (vr == l) return true;
   return false;
 }
@@ -53,7 +58,9 @@ struct Encoder {
   bool explicitVr = true;
   bool big = false;
 
-  std::string n16(uint32_t v) const { return big ? std::string{char((v >> 8) & 0xFF), char(v & 0xFF)} : le16(v); }
+  std::string n16(uint32_t v) const {
+    return big ? std::string{char((v >> 8) & 0xFF), char(v & 0xFF)} : le16(v);
+  }
   std::string n32(uint32_t v) const { return big ? n16(v >> 16) + n16(v & 0xFFFF) : le32(v); }
   std::string itemEnd() const { return n16(0xFFFE) + n16(0xE00D) + n32(0); }
   std::string sequenceEnd() const { return n16(0xFFFE) + n16(0xE0DD) + n32(0); }
@@ -68,34 +75,39 @@ struct Encoder {
     return e + vr + (longVr(vr) ? n16(0) + n32(l) : n16(l)) + value;
   }
   std::string item(const std::string& content, bool undefined) const {
-    return n16(0xFFFE) + n16(0xE000) + n32(undefined ? kUndefined : uint32_t(content.size())) + content +
-           (undefined ? itemEnd() : "");
+    return n16(0xFFFE) + n16(0xE000) + n32(undefined ? kUndefined : uint32_t(content.size())) +
+           content + (undefined ? itemEnd() : "");
   }
   /// (0040,A170) Purpose of Reference Code Sequence, one item of defined length.
   std::string purpose(int64_t codeLength = -1) const {
-    return element(0x0040, 0xA170, "SQ", item(element(0x0008, 0x0100, "SH", "121311", codeLength), false) + sequenceEnd(),
+    return element(0x0040, 0xA170, "SQ",
+                   item(element(0x0008, 0x0100, "SH", "121311", codeLength), false) + sequenceEnd(),
                    kUndefined);
   }
   /// The first item of the sequence below (undefined length, without its delimiter).
   std::string firstItemOpen() const {
-    return n16(0xFFFE) + n16(0xE000) + n32(kUndefined) + element(0x0008, 0x1150, "UI", "1.2.840.10008.5.1.4.1.1.2") +
+    return n16(0xFFFE) + n16(0xE000) + n32(kUndefined) +
+           element(0x0008, 0x1150, "UI", "1.2.840.10008.5.1.4.1.1.2") +
            element(0x0008, 0x1155, "UI", "1.2.826.0.1.3680043.2.1125.7.1");
   }
   /// (0008,1140) Referenced Image Sequence, undefined length: an item of undefined length, then
   /// one of defined length holding a sequence.
   std::string referencedImages(const std::string& vr = "SQ") const {
-    return element(0x0008, 0x1140, vr, firstItemOpen() + itemEnd() + item(purpose(), false) + sequenceEnd(), kUndefined);
+    return element(0x0008, 0x1140, vr,
+                   firstItemOpen() + itemEnd() + item(purpose(), false) + sequenceEnd(),
+                   kUndefined);
   }
   /// Sequences nested `depth` deep, each in the one item of the one above.
   std::string nested(int depth) const {
     std::string inner = element(0x0008, 0x0100, "SH", "121311");
-    for (int i = 0; i < depth; ++i) inner = element(0x0040, 0xA170, "SQ", item(inner, true) + sequenceEnd(), kUndefined);
+    for (int i = 0; i < depth; ++i)
+      inner = element(0x0040, 0xA170, "SQ", item(inner, true) + sequenceEnd(), kUndefined);
     return element(0x0008, 0x1140, "SQ", item(inner, true) + sequenceEnd(), kUndefined);
   }
 };
 
-/// A slice written by writeDicomSeries, and where a (0008,1140) element goes in its data set: before
-/// the first element with a larger tag (the data set's elements are in tag order).
+/// A slice written by writeDicomSeries, and where a (0008,1140) element goes in its data set:
+/// before the first element with a larger tag (the data set's elements are in tag order).
 struct Slice {
   std::string bytes;
   Encoder encoder;
@@ -110,7 +122,9 @@ Slice readSlice(const fs::path& file) {
   Slice s;
   s.bytes = slurp(file);
   const std::string& b = s.bytes;
-  const auto u16 = [&](size_t at) { return uint32_t(uint8_t(b[at])) | uint32_t(uint8_t(b[at + 1])) << 8; };
+  const auto u16 = [&](size_t at) {
+    return uint32_t(uint8_t(b[at])) | uint32_t(uint8_t(b[at + 1])) << 8;
+  };
   const auto u32 = [&](size_t at) { return u16(at) | u16(at + 2) << 16; };
   EXPECT_EQ(b.compare(128, 4, "DICM"), 0);
   // The file meta group (explicit VR) ends where its group length (0002,0000) says.
@@ -132,8 +146,11 @@ Slice readSlice(const fs::path& file) {
   while (pos + 8 <= b.size() && (u16(pos) << 16 | u16(pos + 2)) < 0x00081140u) {
     const std::string vr = b.substr(pos + 4, 2);
     const bool isLong = s.encoder.explicitVr && longVr(vr);
-    const size_t length = !s.encoder.explicitVr ? u32(pos + 4) : isLong ? u32(pos + 8) : u16(pos + 6);
-    EXPECT_NE(length, kUndefined) << "an element of undefined length before (0008,1140) at byte " << pos;
+    const size_t length = !s.encoder.explicitVr ? u32(pos + 4)
+                          : isLong              ? u32(pos + 8)
+                                                : u16(pos + 6);
+    EXPECT_NE(length, kUndefined) << "an element of undefined length before (0008,1140) at byte "
+                                  << pos;
     pos += (isLong ? 12 : 8) + length;
   }
   s.insertAt = pos;
@@ -155,83 +172,114 @@ fs::path writtenSeries(const std::string& name) {
   return dir;
 }
 
-TEST(VolumeFormats, DicomSeriesWithSequencesLoads) {
-  const fs::path plain = writtenSeries("dicom_sequences");
-  const fs::path withSequences = plain.parent_path() / "sequences";
-  fs::create_directories(withSequences);
-  for (const auto& e : fs::directory_iterator(plain)) {
-    const Slice s = readSlice(e.path());
-    const std::string bytes = s.with(s.encoder.referencedImages());
-    std::ofstream(withSequences / e.path().filename(), std::ios::binary) << bytes;
-    EXPECT_NO_THROW(checkDicomLengths((withSequences / e.path().filename()).string()));
-  }
-  const ScalarVolume v = smallVolume();
-  const ScalarVolume r = loadVolume(withSequences.string());
-  EXPECT_EQ(r.dims, v.dims);
-  EXPECT_LT((r.origin - v.origin).norm(), 1e-3);
-  EXPECT_EQ(r.values, v.values);
+bool haveGdcmconv() {
+  return test::run("command -v gdcmconv").code == 0;
+}
 
-  // Nested 30 deep (within the walk's 32) the series loads as well.
-  const fs::path deep = plain.parent_path() / "deep";
-  fs::create_directories(deep);
-  for (const auto& e : fs::directory_iterator(plain)) {
-    const Slice s = readSlice(e.path());
-    std::ofstream(deep / e.path().filename(), std::ios::binary) << s.with(s.encoder.nested(30));
+/// The series as writeDicomSeries writes it (implicit VR), and converted to explicit VR little
+/// endian by gdcmconv (Debian's libgdcm-tools, DEPENDENCIES.md) where it is installed.
+std::vector<fs::path> writtenSeriesBothSyntaxes(const std::string& name) {
+  const fs::path plain = writtenSeries(name);
+  if (!haveGdcmconv()) return {plain};
+  const fs::path exp = plain.parent_path() / "explicit";
+  fs::create_directories(exp);
+  for (const auto& e : fs::directory_iterator(plain))
+    EXPECT_EQ(test::run("gdcmconv --explicit '" + e.path().string() + "' '" +
+                        (exp / e.path().filename()).string() + "'")
+                  .code,
+              0);
+  EXPECT_TRUE(readSlice(exp / "slice0000.dcm").encoder.explicitVr);
+  return {plain, exp};
+}
+
+TEST(VolumeFormats, DicomSeriesWithSequencesLoads) {
+  for (const fs::path& plain : writtenSeriesBothSyntaxes("dicom_sequences")) {
+    SCOPED_TRACE(plain.filename().string());
+    const fs::path withSequences = plain.string() + "-sequences";
+    fs::create_directories(withSequences);
+    for (const auto& e : fs::directory_iterator(plain)) {
+      const Slice s = readSlice(e.path());
+      const std::string bytes = s.with(s.encoder.referencedImages());
+      std::ofstream(withSequences / e.path().filename(), std::ios::binary) << bytes;
+      EXPECT_NO_THROW(checkDicomLengths((withSequences / e.path().filename()).string()));
+    }
+    const ScalarVolume v = smallVolume();
+    const ScalarVolume r = loadVolume(withSequences.string());
+    EXPECT_EQ(r.dims, v.dims);
+    EXPECT_LT((r.origin - v.origin).norm(), 1e-3);
+    EXPECT_EQ(r.values, v.values);
+
+    // Nested 30 deep (within the walk's 32) the series loads as well.
+    const fs::path deep = plain.string() + "-deep";
+    fs::create_directories(deep);
+    for (const auto& e : fs::directory_iterator(plain)) {
+      const Slice s = readSlice(e.path());
+      std::ofstream(deep / e.path().filename(), std::ios::binary) << s.with(s.encoder.nested(30));
+    }
+    EXPECT_EQ(loadVolume(deep.string()).values, v.values);
   }
-  EXPECT_EQ(loadVolume(deep.string()).values, v.values);
 }
 
 TEST(VolumeFormats, DicomSequenceCutAnywhereIsRefused) {
-  const fs::path plain = writtenSeries("dicom_sequence_cut");
-  const Slice s = readSlice(plain / "slice0000.dcm");
-  const std::string sequence = s.encoder.referencedImages();
-  const std::string bytes = s.with(sequence);
-  const fs::path dir = plain.parent_path() / "cut";
-  // A cut inside the sequence's first 4 bytes leaves a data set ending in 1 to 3 stray bytes,
-  // which GDCM stops at (and then finds no pixel data); from byte 4 the walk itself refuses.
-  for (size_t cut = s.insertAt + 1; cut < s.insertAt + sequence.size(); ++cut) {
-    SCOPED_TRACE("cut at byte " + std::to_string(cut) + " of " + std::to_string(bytes.size()));
-    writeSeriesOfOne(dir, bytes.substr(0, cut));
-    if (cut >= s.insertAt + 4) {
-      EXPECT_THROW(checkDicomLengths((dir / "slice0000.dcm").string()), InputError);
+  for (const fs::path& plain : writtenSeriesBothSyntaxes("dicom_sequence_cut")) {
+    SCOPED_TRACE(plain.filename().string());
+    const Slice s = readSlice(plain / "slice0000.dcm");
+    const std::string sequence = s.encoder.referencedImages();
+    const std::string bytes = s.with(sequence);
+    const fs::path dir = plain.string() + "-cut";
+    // A cut inside the sequence's first 4 bytes leaves a data set ending in 1 to 3 stray bytes,
+    // which GDCM stops at (and then finds no pixel data); from byte 4 the walk itself refuses.
+    for (size_t cut = s.insertAt + 1; cut < s.insertAt + sequence.size(); ++cut) {
+      SCOPED_TRACE("cut at byte " + std::to_string(cut) + " of " + std::to_string(bytes.size()));
+      writeSeriesOfOne(dir, bytes.substr(0, cut));
+      if (cut >= s.insertAt + 4) {
+        EXPECT_THROW(checkDicomLengths((dir / "slice0000.dcm").string()), InputError);
+      }
+      EXPECT_THROW(loadVolume(dir.string()), InputError);
     }
-    EXPECT_THROW(loadVolume(dir.string()), InputError);
   }
 }
 
 TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
-  const fs::path plain = writtenSeries("dicom_sequence_damaged");
-  const Slice s = readSlice(plain / "slice0000.dcm");
-  const Encoder& enc = s.encoder;
-  struct Case {
-    std::string name, element, reason;
-  };
-  std::vector<Case> cases = {
-      {"sequence_delimiter_missing",
-       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + enc.itemEnd() + enc.item(enc.purpose(), false),
-                   kUndefined),
-       "expected an item or delimiter (FFFE,...) in the sequence (0008,1140)"},  // the next element
-      {"item_delimiter_missing",
-       enc.element(0x0008, 0x1140, "SQ", enc.firstItemOpen() + enc.item(enc.purpose(), false) + enc.sequenceEnd(),
-                   kUndefined),
-       "(FFFE,E000) inside a sequence item"},
-      {"element_past_its_item",
-       enc.element(0x0008, 0x1140, "SQ", enc.item(enc.purpose(40), false) + enc.sequenceEnd(), kUndefined),
-       "past the end of the item"},
-      {"nested_40_deep", enc.nested(40), "nested more than 32 deep"},
-  };
-  if (enc.explicitVr)  // the fuzz finding's case: only a sequence or pixel data may be delimited
-    cases.push_back({"ol_undefined_length", enc.referencedImages("OL"),
-                     "(0008,1140) with VR OL has an undefined length: only a sequence or encapsulated pixel data may"});
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.name);
-    const fs::path dir = plain.parent_path() / c.name;
-    writeSeriesOfOne(dir, s.with(c.element));
-    const test::RunResult r = test::kinvis("info '" + dir.string() + "'");
-    EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-    EXPECT_NE(r.output.find("slice0000.dcm"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find(c.reason), std::string::npos) << r.output;
+  for (const fs::path& plain : writtenSeriesBothSyntaxes("dicom_sequence_damaged")) {
+    SCOPED_TRACE(plain.filename().string());
+    const Slice s = readSlice(plain / "slice0000.dcm");
+    const Encoder& enc = s.encoder;
+    struct Case {
+      std::string name, element, reason;
+    };
+    std::vector<Case> cases = {
+        {"sequence_delimiter_missing",
+         enc.element(0x0008, 0x1140, "SQ",
+                     enc.firstItemOpen() + enc.itemEnd() + enc.item(enc.purpose(), false),
+                     kUndefined),
+         "expected an item or delimiter (FFFE,...) in the sequence (0008,1140)"},  // the next
+                                                                                   // element
+        {"item_delimiter_missing",
+         enc.element(0x0008, 0x1140, "SQ",
+                     enc.firstItemOpen() + enc.item(enc.purpose(), false) + enc.sequenceEnd(),
+                     kUndefined),
+         "(FFFE,E000) inside a sequence item"},
+        {"element_past_its_item",
+         enc.element(0x0008, 0x1140, "SQ", enc.item(enc.purpose(40), false) + enc.sequenceEnd(),
+                     kUndefined),
+         "past the end of the item"},
+        {"nested_40_deep", enc.nested(40), "nested more than 32 deep"},
+    };
+    if (enc.explicitVr)  // the fuzz finding's case: only a sequence or pixel data may be delimited
+      cases.push_back({"ol_undefined_length", enc.referencedImages("OL"),
+                       "(0008,1140) with VR OL has an undefined length: only a sequence or "
+                       "encapsulated pixel data may"});
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.name);
+      const fs::path dir = plain.string() + "-" + c.name;
+      writeSeriesOfOne(dir, s.with(c.element));
+      const test::RunResult r = test::kinvis("info '" + dir.string() + "'");
+      EXPECT_EQ(r.code, 2) << r.output;
+      EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+      EXPECT_NE(r.output.find("slice0000.dcm"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find(c.reason), std::string::npos) << r.output;
+    }
   }
 }
 
@@ -239,7 +287,7 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
 // fragments) pass the walk and load with the same samples; an RLE slice cut inside its fragments
 // is refused by the walk. gdcmconv is Debian's libgdcm-tools (docs: DEPENDENCIES).
 TEST(VolumeFormats, DicomCompressedSeriesLoads) {
-  if (test::run("command -v gdcmconv").code != 0) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
+  if (!haveGdcmconv()) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
   const fs::path plain = writtenSeries("dicom_compressed");
   const ScalarVolume v = smallVolume();
   for (const std::string mode : {"rle", "jpegls"}) {
@@ -248,7 +296,10 @@ TEST(VolumeFormats, DicomCompressedSeriesLoads) {
     fs::create_directories(dir);
     for (const auto& e : fs::directory_iterator(plain)) {
       const fs::path out = dir / e.path().filename();
-      ASSERT_EQ(test::run("gdcmconv --" + mode + " '" + e.path().string() + "' '" + out.string() + "'").code, 0);
+      ASSERT_EQ(
+          test::run("gdcmconv --" + mode + " '" + e.path().string() + "' '" + out.string() + "'")
+              .code,
+          0);
       EXPECT_NO_THROW(checkDicomLengths(out.string()));
     }
     EXPECT_EQ(loadVolume(dir.string()).values, v.values);
@@ -275,12 +326,14 @@ TEST(VolumeFormats, DicomLengthWalkReadsBigEndianDataSets) {
   const std::string name = enc.element(0x0010, 0x0010, "PN", "Doe^J");
   std::ofstream(dir / "sound.dcm", std::ios::binary) << start + name;
   EXPECT_NO_THROW(checkDicomLengths((dir / "sound.dcm").string()));
-  std::ofstream(dir / "long.dcm", std::ios::binary) << start + enc.element(0x0010, 0x0010, "PN", "Doe^J", 300);
+  std::ofstream(dir / "long.dcm", std::ios::binary)
+      << start + enc.element(0x0010, 0x0010, "PN", "Doe^J", 300);
   try {
     checkDicomLengths((dir / "long.dcm").string());
     ADD_FAILURE() << "a 300-byte big endian element in a shorter file passed";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("(0010,0010) declares 300 bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(0010,0010) declares 300 bytes"), std::string::npos)
+        << e.what();
   }
 }
 

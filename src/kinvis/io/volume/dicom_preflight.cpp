@@ -108,6 +108,14 @@ class NestedWalk {
                          "DICOM Samples per Pixel (0028,0002) is " +
                              (length >= 2 ? std::to_string(samples) : "cut to 1 byte") + ": expected 1, 3 or 4");
     }
+    // GDCM asserts unless a Recognition Code (of an ACR-NEMA file) names ACR-NEMA or MIPS 2.0
+    // (found by hand after the Samples per Pixel finding).
+    if (group == 0x0008 && element == 0x0010 && length > 0 && depth == 0) {
+      const std::string code = b_.substr(at, size_t(length));
+      if (code.rfind("ACR-NEMA", 0) != 0 && code.rfind("ACRNEMA", 0) != 0 && code.rfind("MIPS 2.0", 0) != 0)
+        throw InputError(path_, "byte " + std::to_string(start),
+                         "DICOM Recognition Code (0008,0010) is neither ACR-NEMA nor MIPS 2.0");
+    }
     return at + size_t(length);
   }
 
