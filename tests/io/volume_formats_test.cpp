@@ -154,14 +154,18 @@ TEST(VolumeFormats, DicomSeriesRoundTrips) {
 
 // The fuzz finding without a preamble (825 MB declared in a 1 KB file, which GDCM allocated for
 // 8 s) is refused by the length walk itself, before GDCM opens it; a text file is not walked.
+// GDCM reads that file as explicit VR from byte 0 (its first element, (0000,0000), has a VR):
+// the walk refuses it at the first element without one, where GDCM would start guessing and
+// reach the 825 MB length.
 TEST(VolumeFormats, DicomLengthWalkFollowsFilesWithoutThePreamble) {
   const std::string finding = std::string(KINVIS_SOURCE_DIR) +
                               "/tests/io/regressions/dicom_no_preamble_element_length_huge/slice0000.dcm";
   try {
     checkDicomLengths(finding);
-    ADD_FAILURE() << "the walk let a 825568823-byte element in a 1006-byte file through";
+    ADD_FAILURE() << "the walk let a file through on which GDCM allocates 825568823 bytes";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("declares 825568823 bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(0008,0016) of an explicit VR data set has no VR"), std::string::npos)
+        << e.what();
   }
   const std::string notes = (volumeDir() / "notes.txt").string();
   std::ofstream(notes) << "Series of 40 slices, 0.5 mm, scanned 2026-12-01.\n";

@@ -183,9 +183,9 @@ class NestedWalk {
       size_t header = 8;
       if (explicitVr) {
         vr = b_.substr(pos + 4, 2);
-        if (!isVr(vr))
+        if (!isKnownVr(vr))
           throw InputError(path_, "byte " + std::to_string(pos),
-                           "DICOM element " + tagName(group, element) + " in a sequence item has no VR");
+                           "DICOM element " + tagName(group, element) + " in a sequence item has no VR DICOM defines");
         if (longVr(vr)) {
           if (end - pos < 12)
             throw InputError(path_, "byte " + std::to_string(pos),
@@ -266,6 +266,9 @@ void checkDicomLengths(const std::string& path) {
   size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
   bool metaDone = false;
+  // Whether the data set is explicit VR by its transfer syntax (or, without a meta group, by
+  // its first element), not by default.
+  bool explicitSyntax = false;
   const bool preamble = b.size() >= 132 && b.compare(128, 4, "DICM") == 0;
   if (preamble) pos = 132;
   // After the preamble GDCM expects the meta group; without it, it decides as for a file
@@ -273,8 +276,8 @@ void checkDicomLengths(const std::string& path) {
   if (!preamble || (b.size() >= 136 && u16(b, 132) != 0x0002)) {
     switch (startWithoutPreamble(path, b, pos)) {
       case Start::MetaGroup: break;
-      case Start::ExplicitDataSet: metaDone = true; break;
-      case Start::ExplicitBigEndianDataSet: metaDone = true, nested.big = true; break;
+      case Start::ExplicitDataSet: metaDone = true, explicitSyntax = true; break;
+      case Start::ExplicitBigEndianDataSet: metaDone = true, explicitSyntax = true, nested.big = true; break;
       case Start::ImplicitDataSet: metaDone = true, explicitVr = false; break;
       case Start::NotFollowed: return;
     }
@@ -310,9 +313,9 @@ void checkDicomLengths(const std::string& path) {
         syntax = syntax.substr(0, syntax.find('\0'));
         while (!syntax.empty() && syntax.back() == ' ') syntax.pop_back();
         if (syntax == "1.2.840.10008.1.2") explicitVr = false;
-        else if (syntax == "1.2.840.10008.1.2.2") explicitVr = true, nested.big = true;
+        else if (syntax == "1.2.840.10008.1.2.2") explicitVr = explicitSyntax = true, nested.big = true;
         else if (syntax == "1.2.840.10008.1.2.1.99") return;
-        else if (!syntax.empty()) explicitVr = true;  // after an implicit meta group too
+        else if (!syntax.empty()) explicitVr = explicitSyntax = true;  // after an implicit meta group too
       }
     }
     const bool big = nested.big;
@@ -336,9 +339,13 @@ void checkDicomLengths(const std::string& path) {
     if (!metaDone && explicitVr && isVr(vr) && !isKnownVr(vr))
       throw InputError(path, "byte " + std::to_string(pos),
                        "DICOM file meta element with VR '" + vr + "', which DICOM does not define");
-    if (big && !isVr(vr))
+    // An element without a VR in an explicit VR data set makes GDCM read the file again in other
+    // encodings, guessing (fuzz_volume_dicom: 16-bit lengths for every VR, and an 808 MB
+    // allocation).
+    if (metaDone && explicitSyntax && !isKnownVr(vr))
       throw InputError(path, "byte " + std::to_string(pos),
-                       "DICOM element " + tagName(group, element) + " of an explicit VR big endian data set has no VR");
+                       "DICOM element " + tagName(group, element) +
+                           " of an explicit VR data set has no VR DICOM defines");
     if (explicitVr && !isVr(vr)) {
       // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
       // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so must
