@@ -320,15 +320,11 @@ void checkDicomLengths(const std::string& path) {
     }
     const bool big = nested.big;
     const uint16_t group = u16(b, pos, big), element = u16(b, pos + 2, big);
-    if (group == kItemGroup) {
-      // A delimiter left over after the data set is skipped (as GDCM skips it); an item belongs
-      // in a sequence.
-      if (element == kItem || left < 8)
-        throw InputError(path, "byte " + std::to_string(pos),
-                         "DICOM " + tagName(group, element) + " outside a sequence, where an element belongs");
-      pos += 8;
-      continue;
-    }
+    // Items and delimiters belong in sequences (fuzz_volume_dicom: GDCM asserted on (FFFE,9C00)
+    // as a data set's first element).
+    if (group == kItemGroup)
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM " + tagName(group, element) + " outside a sequence, where an element belongs");
     const std::string vr = b.substr(pos + 4, std::min<size_t>(2, left - 4));
     const size_t headerBytes = explicitVr && isVr(vr) && longVr(vr) ? 12 : 8;
     if (left < headerBytes)
