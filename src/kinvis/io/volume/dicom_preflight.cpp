@@ -1,15 +1,17 @@
 // DICOM element lengths, checked before GDCM reads a file: GDCM allocates (and clears) whatever
 // length an element declares, so a 1 KB file declaring a 3 GB element took half a minute to be
 // refused (fuzz_volume_dicom; tests/io/regressions/dicom_element_length_huge/). The walk covers
-// the file meta group (explicit VR) and the data set in explicit or implicit VR little endian,
-// and stops, accepting, at anything it does not follow (an undefined length, big endian,
-// deflate): it only refuses a defined length that runs past the end of the file, and a file that
-// ends where GDCM asserts (inside an element's header, or in the file meta group). Files without
-// the Part 10 preamble, which GDCM also reads, are walked from byte 0 when their first element
-// is in group 0000, 0002 or 0008, as a DICOM stream's first element is; any other file (a README
-// beside the slices) starts with a group no DICOM stream starts with and is left to GDCM.
+// the file meta group (explicit or implicit VR) and the data set in explicit or implicit VR
+// little endian or explicit VR big endian, sequences and their items included, and stops,
+// accepting, at a deflated data set. It refuses a defined length that runs past the end of the file
+// (or of the item or sequence holding it), an undefined length where DICOM allows none, and a
+// file that ends where GDCM asserts (inside an element's header, in the file meta group, inside
+// a sequence). Files without the Part 10 preamble, which GDCM also reads, are walked from byte 0
+// in the syntax GDCM takes from their first element (startWithoutPreamble); a file GDCM takes
+// for no DICOM at all (a README beside the slices, which holds no NUL bytes) is left to it.
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -23,15 +25,18 @@ namespace kinvis {
 
 namespace {
 
-uint16_t u16(const std::string& b, size_t at) {
-  uint16_t v;
-  std::memcpy(&v, b.data() + at, 2);
-  return v;
+constexpr uint32_t kUndefinedLength = 0xFFFFFFFFu;
+/// Sequences inside items inside sequences, at most this deep (DICOM sets no limit; structured
+/// reports nest a few levels; the walk and GDCM both recurse once per level).
+constexpr int kMaxSequenceDepth = 32;
+
+/// Little endian unless `big` (explicit VR big endian data sets).
+uint16_t u16(const std::string& b, size_t at, bool big = false) {
+  const auto byte = [&](size_t i) { return uint16_t(uint8_t(b[at + i])); };
+  return big ? uint16_t(byte(0) << 8 | byte(1)) : uint16_t(byte(1) << 8 | byte(0));
 }
-uint32_t u32(const std::string& b, size_t at) {
-  uint32_t v;
-  std::memcpy(&v, b.data() + at, 4);
-  return v;
+uint32_t u32(const std::string& b, size_t at, bool big = false) {
+  return big ? uint32_t(u16(b, at, true)) << 16 | u16(b, at + 2, true) : uint32_t(u16(b, at + 2)) << 16 | u16(b, at);
 }
 
 bool longVr(const std::string& vr) {
@@ -51,6 +56,205 @@ bool isKnownVr(const std::string& vr) {
   return isVr(vr) && known.find(vr) != std::string::npos;
 }
 
+/// A tag as DICOM writes it: (0000,009C).
+std::string tagName(uint16_t group, uint16_t element) {
+  char s[16];
+  std::snprintf(s, sizeof s, "(%04X,%04X)", unsigned(group), unsigned(element));
+  return s;
+}
+
+constexpr uint16_t kItemGroup = 0xFFFE;
+constexpr uint16_t kItem = 0xE000, kItemEnd = 0xE00D, kSequenceEnd = 0xE0DD;
+
+/// Sequences and their items, the parts of a data set a flat walk cannot step over: an
+/// undefined length is legal only on a sequence (SQ, or UN holding one, PS3.5 6.2.2) and on
+/// encapsulated pixel data (7FE0,0010), which end at a delimiter, not at a length (fuzz_volume_
+/// dicom: GDCM asserted on an OL element of undefined length).
+class NestedWalk {
+ public:
+  NestedWalk(const std::string& path, const std::string& b) : path_(path), b_(b) {}
+
+  /// Whether the data set is explicit VR big endian (its byte order, items and delimiters too).
+  bool big = false;
+
+  /// The value of the element (group,element) at `start` with VR `vr` ("" in implicit VR) and
+  /// `length`, starting at `at` and bounded by `end`; returns the position after it.
+  size_t value(uint16_t group, uint16_t element, const std::string& vr, uint64_t length, size_t start, size_t at,
+               size_t end, bool explicitVr, int depth) const {
+    const std::string tag = tagName(group, element);
+    const bool pixels = group == 0x7FE0 && element == 0x0010;
+    if (length == kUndefinedLength) {
+      if (pixels && (vr.empty() || vr == "OB" || vr == "OW")) return fragments(tag, at, end);
+      // In implicit VR an undefined length is a sequence; explicit UN of undefined length is a
+      // sequence encoded in implicit VR (PS3.5 6.2.2).
+      if (vr.empty() || vr == "SQ") return sequence(tag, at, end, true, explicitVr, depth + 1);
+      if (vr == "UN") return sequence(tag, at, end, true, false, depth + 1);
+      throw InputError(path_, "byte " + std::to_string(start),
+                       "DICOM element " + tag + " with VR " + vr +
+                           " has an undefined length: only a sequence or encapsulated pixel data may");
+    }
+    if (at + length > end)
+      throw InputError(path_, "byte " + std::to_string(start),
+                       "DICOM element " + tag + " declares " + std::to_string(length) + " bytes, past the end of " +
+                           (end == b_.size() ? "the file (" + std::to_string(b_.size()) + " bytes)"
+                                             : "the item or sequence holding it (byte " + std::to_string(end) + ")"));
+    if (vr == "SQ") sequence(tag, at, at + size_t(length), false, explicitVr, depth + 1);
+    // GDCM asserts on a Samples per Pixel other than 1, 3 or 4 (fuzz_volume_dicom: 260), in the
+    // image and in an icon image inside a sequence alike.
+    if (group == 0x0028 && element == 0x0002 && length > 0) {
+      const unsigned samples = length >= 2 ? u16(b_, at, big) : 0;
+      if (samples != 1 && samples != 3 && samples != 4)
+        throw InputError(path_, "byte " + std::to_string(start),
+                         "DICOM Samples per Pixel (0028,0002) is " +
+                             (length >= 2 ? std::to_string(samples) : "cut to 1 byte") + ": expected 1, 3 or 4");
+    }
+    // GDCM asserts unless a Recognition Code (of an ACR-NEMA file) names ACR-NEMA or MIPS 2.0
+    // (found by hand after the Samples per Pixel finding).
+    if (group == 0x0008 && element == 0x0010 && length > 0 && depth == 0) {
+      const std::string code = b_.substr(at, size_t(length));
+      if (code.rfind("ACR-NEMA", 0) != 0 && code.rfind("ACRNEMA", 0) != 0 && code.rfind("MIPS 2.0", 0) != 0)
+        throw InputError(path_, "byte " + std::to_string(start),
+                         "DICOM Recognition Code (0008,0010) is neither ACR-NEMA nor MIPS 2.0");
+    }
+    return at + size_t(length);
+  }
+
+ private:
+  /// Items up to `end` (a defined length) or up to the sequence delimiter.
+  size_t sequence(const std::string& tag, size_t pos, size_t end, bool undefined, bool explicitVr, int depth) const {
+    if (depth > kMaxSequenceDepth)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       "DICOM sequences nested more than " + std::to_string(kMaxSequenceDepth) + " deep");
+    while (undefined || pos < end) {
+      const auto [group, element] = itemHeader(tag, pos, end, "sequence");
+      if (undefined && element == kSequenceEnd) return pos + 8;
+      if (element != kItem)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "expected an item (FFFE,E000) in the sequence " + tag + ", found " + tagName(group, element));
+      const uint32_t length = u32(b_, pos + 4, big);
+      if (length == kUndefinedLength) {
+        pos = dataSet(pos + 8, end, true, explicitVr, depth);
+      } else {
+        if (pos + 8 + uint64_t(length) > end)
+          throw InputError(path_, "byte " + std::to_string(pos),
+                           "an item of the DICOM sequence " + tag + " declares " + std::to_string(length) +
+                               " bytes, past the end of the sequence or file (byte " + std::to_string(end) + ")");
+        dataSet(pos + 8, pos + 8 + size_t(length), false, explicitVr, depth);
+        pos += 8 + size_t(length);
+      }
+    }
+    return pos;
+  }
+
+  /// The fragments of encapsulated pixel data: items of defined length, then the delimiter.
+  size_t fragments(const std::string& tag, size_t pos, size_t end) const {
+    while (true) {
+      const auto [group, element] = itemHeader(tag, pos, end, "encapsulated pixel data");
+      if (element == kSequenceEnd) return pos + 8;
+      const uint32_t length = u32(b_, pos + 4, big);
+      if (element != kItem || length == kUndefinedLength)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "expected a pixel data fragment (an item of defined length) in " + tag + ", found " +
+                             tagName(group, element) + (element == kItem ? " of undefined length" : ""));
+      if (pos + 8 + uint64_t(length) > end)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "a pixel data fragment declares " + std::to_string(length) +
+                             " bytes, past the end of the file (" + std::to_string(b_.size()) + " bytes)");
+      pos += 8 + size_t(length);
+    }
+  }
+
+  /// The elements of one item, up to `end` (a defined length) or its item delimiter.
+  size_t dataSet(size_t pos, size_t end, bool undefined, bool explicitVr, int depth) const {
+    while (undefined || pos < end) {
+      if (end - pos < 8)
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         undefined ? "the file ends inside a DICOM sequence item: expected its delimiter (FFFE,E00D)"
+                                   : "a DICOM element header runs past the end of its item (byte " +
+                                         std::to_string(end) + ")");
+      const uint16_t group = u16(b_, pos, big), element = u16(b_, pos + 2, big);
+      if (group == kItemGroup) {
+        if (undefined && element == kItemEnd) return pos + 8;
+        throw InputError(path_, "byte " + std::to_string(pos),
+                         "DICOM " + tagName(group, element) + " inside a sequence item, where an element belongs");
+      }
+      std::string vr;
+      uint64_t length = 0;
+      size_t header = 8;
+      if (explicitVr) {
+        vr = b_.substr(pos + 4, 2);
+        if (!isKnownVr(vr))
+          throw InputError(path_, "byte " + std::to_string(pos),
+                           "DICOM element " + tagName(group, element) + " in a sequence item has no VR DICOM defines");
+        if (longVr(vr)) {
+          if (end - pos < 12)
+            throw InputError(path_, "byte " + std::to_string(pos),
+                             "a DICOM element header runs past the end of its item or the file");
+          length = u32(b_, pos + 8, big), header = 12;
+        } else {
+          length = u16(b_, pos + 6, big);
+        }
+      } else {
+        length = u32(b_, pos + 4, big);
+      }
+      pos = value(group, element, vr, length, pos, pos + header, end, explicitVr, depth);
+    }
+    return pos;
+  }
+
+  /// The 8 bytes of an item or delimiter tag and length at `pos`, which must be in group FFFE.
+  std::pair<uint16_t, uint16_t> itemHeader(const std::string& tag, size_t pos, size_t end, const char* in) const {
+    if (end - pos < 8)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       std::string("the DICOM ") + in + " " + tag + " ends before its " +
+                           (end == b_.size() ? "delimiter (FFFE,E0DD): the file ends" : "declared length"));
+    const uint16_t group = u16(b_, pos, big), element = u16(b_, pos + 2, big);
+    if (group != kItemGroup)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       std::string("expected an item or delimiter (FFFE,...) in the ") + in + " " + tag + ", found " +
+                           tagName(group, element));
+    return {group, element};
+  }
+
+  const std::string& path_;
+  const std::string& b_;
+};
+
+/// How GDCM reads a file without the Part 10 preamble, from its first element (fuzz_volume_dicom:
+/// a file starting with (0010,0000) and VR OD, which GDCM reads as explicit VR, was not walked and
+/// GDCM asserted on it).
+enum class Start { MetaGroup, ExplicitDataSet, ExplicitBigEndianDataSet, ImplicitDataSet, NotFollowed };
+
+Start startWithoutPreamble(const std::string& path, const std::string& b, size_t at = 0) {
+  if (b.size() < at + 4) return Start::NotFollowed;  // GDCM cannot read a tag: not DICOM to it
+  const uint16_t group = u16(b, at), element = u16(b, at + 2);
+  const std::string vr = b.substr(at + 4, std::min<size_t>(2, b.size() - at - 4));
+  if (group == 0x0002) return Start::MetaGroup;
+  // GDCM takes "??" (its name for an invalid VR) for a VR too, and reads the file as explicit VR
+  // with an element it cannot decode (fuzz_volume_dicom: a 1 GB allocation).
+  if (vr == "??" && (group == 0x0008 || group == 0x0800 || element != 0x0010))
+    throw InputError(path, "byte " + std::to_string(at),
+                     "DICOM element " + tagName(group, element) + " with VR '?\?', which DICOM does not define");
+  if (group == 0x0008) return isKnownVr(vr) ? Start::ExplicitDataSet : Start::ImplicitDataSet;
+  // (0008,...) in big endian: explicit VR (GDCM refuses implicit VR big endian).
+  if (group == 0x0800) return isKnownVr(vr) ? Start::ExplicitBigEndianDataSet : Start::NotFollowed;
+  if (element == 0x0010) return Start::ImplicitDataSet;  // a private creator, to GDCM
+  // Any other first element with a VR: explicit, little endian where group and element are
+  // below 0x100, big endian otherwise (fuzz_volume_dicom: (D200,0000) read as (00D2,0000) with
+  // a 990 MB length, which GDCM allocated).
+  if (isKnownVr(vr))
+    return group > 0xFF || element > 0xFF ? Start::ExplicitBigEndianDataSet : Start::ExplicitDataSet;
+  // A group length (0000,0000) of 4 bytes in implicit VR: GDCM decides again from the next
+  // element and asserts unless that one is implicit too.
+  if (group == 0 && element == 0 && b.size() >= at + 12 && u32(b, at + 4) == 4) {
+    if (startWithoutPreamble(path, b, at + 12) == Start::ImplicitDataSet) return Start::ImplicitDataSet;
+    throw InputError(path, "byte " + std::to_string(at + 12),
+                     "a DICOM file without a preamble starts with an implicit VR group length, and its next element "
+                     "is not implicit VR");
+  }
+  return Start::NotFollowed;  // GDCM finds no DICOM encoding in it and refuses it
+}
+
 }  // namespace
 
 void checkDicomLengths(const std::string& path) {
@@ -58,17 +262,25 @@ void checkDicomLengths(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string b = ss.str();
+  NestedWalk nested(path, b);
   size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
   bool metaDone = false;
-  if (b.size() >= 132 && b.compare(128, 4, "DICM") == 0) {
-    pos = 132;
-  } else {
-    if (b.size() < 4) return;
-    const uint16_t first = u16(b, 0);
-    if (first != 0x0000 && first != 0x0002 && first != 0x0008) return;
-    // Without a meta group the stream's own first element tells explicit from implicit VR.
-    if (first == 0x0008) metaDone = true, explicitVr = isVr(b.substr(4, 2));
+  // Whether the data set is explicit VR by its transfer syntax (or, without a meta group, by
+  // its first element), not by default.
+  bool explicitSyntax = false;
+  const bool preamble = b.size() >= 132 && b.compare(128, 4, "DICM") == 0;
+  if (preamble) pos = 132;
+  // After the preamble GDCM expects the meta group; without it, it decides as for a file
+  // without the preamble, from the element after "DICM".
+  if (!preamble || (b.size() >= 136 && u16(b, 132) != 0x0002)) {
+    switch (startWithoutPreamble(path, b, pos)) {
+      case Start::MetaGroup: break;
+      case Start::ExplicitDataSet: metaDone = true, explicitSyntax = true; break;
+      case Start::ExplicitBigEndianDataSet: metaDone = true, explicitSyntax = true, nested.big = true; break;
+      case Start::ImplicitDataSet: metaDone = true, explicitVr = false; break;
+      case Start::NotFollowed: return;
+    }
   }
   std::string syntax;
   bool seenMeta = false;
@@ -83,19 +295,36 @@ void checkDicomLengths(const std::string& path) {
       throw InputError(path, "byte " + std::to_string(b.size()),
                        "the file ends in its DICOM file meta group: expected the data set after it");
     }
-    const uint16_t group = u16(b, pos);
-    if (group == 0xFFFE) return;  // items and delimiters: nested data, not followed
-    // The meta group is group 0002; a command group (0000) may come before it, not after
-    // (fuzz_volume_dicom: group 0000 elements after the meta group stopped the walk, and a 1.2 GB
-    // length after them, in the implicit VR data set, went unseen: GDCM allocated it).
-    if (group == 0x0002) seenMeta = true;
-    if (!metaDone && (group > 0x0002 || (group < 0x0002 && seenMeta))) {
-      metaDone = true;
-      // Implicit VR little endian is 1.2.840.10008.1.2 exactly; explicit LE ...1.2.1; others stop.
-      while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
-      if (syntax == "1.2.840.10008.1.2") explicitVr = false;
-      else if (syntax != "1.2.840.10008.1.2.1" && !syntax.empty()) return;
+    // The meta group is group 0002, little endian; a command group (0000) may come before it,
+    // not after (fuzz_volume_dicom: group 0000 elements after the meta group stopped the walk,
+    // and a 1.2 GB length after them, in the implicit VR data set, went unseen: GDCM allocated
+    // it).
+    if (!metaDone) {
+      const uint16_t metaGroup = u16(b, pos);
+      if (metaGroup == 0x0002) seenMeta = true;
+      if (metaGroup > 0x0002 || (metaGroup < 0x0002 && seenMeta)) {
+        metaDone = true;
+        // The transfer syntax as GDCM reads it, a C string (fuzz_volume_dicom: "1.2.840.10008.1.2",
+        // a NUL and 1,000 bytes more was implicit VR to GDCM, which allocated a 3.7 GB length,
+        // and unknown to the walk, which stopped). Implicit VR little endian is 1.2.840.10008.1.2
+        // exactly, explicit VR big endian ...1.2.2, deflate ...1.2.1.99 (not walked); every other
+        // syntax (explicit VR little endian, compressed pixels) has an explicit VR little endian
+        // data set.
+        syntax = syntax.substr(0, syntax.find('\0'));
+        while (!syntax.empty() && syntax.back() == ' ') syntax.pop_back();
+        if (syntax == "1.2.840.10008.1.2") explicitVr = false;
+        else if (syntax == "1.2.840.10008.1.2.2") explicitVr = explicitSyntax = true, nested.big = true;
+        else if (syntax == "1.2.840.10008.1.2.1.99") return;
+        else if (!syntax.empty()) explicitVr = explicitSyntax = true;  // after an implicit meta group too
+      }
     }
+    const bool big = nested.big;
+    const uint16_t group = u16(b, pos, big), element = u16(b, pos + 2, big);
+    // Items and delimiters belong in sequences (fuzz_volume_dicom: GDCM asserted on (FFFE,9C00)
+    // as a data set's first element).
+    if (group == kItemGroup)
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM " + tagName(group, element) + " outside a sequence, where an element belongs");
     const std::string vr = b.substr(pos + 4, std::min<size_t>(2, left - 4));
     const size_t headerBytes = explicitVr && isVr(vr) && longVr(vr) ? 12 : 8;
     if (left < headerBytes)
@@ -106,40 +335,48 @@ void checkDicomLengths(const std::string& path) {
     if (!metaDone && explicitVr && isVr(vr) && !isKnownVr(vr))
       throw InputError(path, "byte " + std::to_string(pos),
                        "DICOM file meta element with VR '" + vr + "', which DICOM does not define");
-    uint64_t length = 0;
-    size_t header = 0;
-    if (explicitVr) {
-      if (!isVr(vr)) {
-        // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
-        // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so
-        // must those of the implicit elements after it (fuzz_volume_dicom: a meta group with no
-        // transfer syntax, group 0000 elements without a VR, then a 1.1 GB length GDCM
-        // allocated).
-        if (pos + 8 + uint64_t(u32(b, pos + 4)) > b.size())
-          throw InputError(path, "byte " + std::to_string(pos),
-                           "DICOM element without a VR declares " + std::to_string(u32(b, pos + 4)) +
-                               " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
-        explicitVr = false;
-        metaDone = true;
-        pos += 8 + size_t(u32(b, pos + 4));
-        continue;
-      }
-      if (longVr(vr)) {
-        length = u32(b, pos + 8), header = 12;
-      } else {
-        length = u16(b, pos + 6), header = 8;
-      }
-    } else {
-      length = u32(b, pos + 4), header = 8;
-    }
-    if (length == 0xFFFFFFFFu) return;  // undefined length (sequences, encapsulated pixels)
-    if (pos + header + length > b.size())
+    // An element without a VR in an explicit VR data set makes GDCM read the file again in other
+    // encodings, guessing (fuzz_volume_dicom: 16-bit lengths for every VR, and an 808 MB
+    // allocation).
+    if (metaDone && explicitSyntax && !isKnownVr(vr))
       throw InputError(path, "byte " + std::to_string(pos),
-                       "DICOM element (" + std::to_string(group) + "," + std::to_string(u16(b, pos + 2)) +
-                           ") declares " + std::to_string(length) + " bytes, past the end of the file (" +
-                           std::to_string(b.size()) + " bytes)");
-    if (group == 0x0002 && u16(b, pos + 2) == 0x0010) syntax = b.substr(pos + header, size_t(length));
-    pos += header + size_t(length);
+                       "DICOM element " + tagName(group, element) +
+                           " of an explicit VR data set has no VR DICOM defines");
+    if (explicitVr && !isVr(vr)) {
+      // Not explicit after all: GDCM then reads the element as implicit VR (its "compat" mode,
+      // fuzz_volume_dicom: a 4 GB meta-group length), so that length must fit too, and so must
+      // those of the implicit elements after it (fuzz_volume_dicom: a meta group with no transfer
+      // syntax, group 0000 elements without a VR, then a 1.1 GB length GDCM allocated).
+      const uint32_t length = u32(b, pos + 4, big);
+      if (length == kUndefinedLength || pos + 8 + uint64_t(length) > b.size())
+        throw InputError(path, "byte " + std::to_string(pos),
+                         "DICOM element without a VR declares " + std::to_string(length) +
+                             " bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
+      // A meta group whose first element has no VR is implicit VR throughout, to GDCM: it goes
+      // on to the group's end (fuzz_volume_dicom: an 8-byte implicit meta element and nothing
+      // after it made GDCM assert).
+      explicitVr = false;
+      if (group == 0x0002 && !metaDone) {
+        if (element == 0x0010) syntax = b.substr(pos + 8, size_t(length));
+      } else {
+        metaDone = true;
+      }
+      pos += 8 + size_t(length);
+      continue;
+    }
+    const uint64_t length = !explicitVr       ? u32(b, pos + 4, big)
+                            : headerBytes == 12 ? u32(b, pos + 8, big)
+                                                : u16(b, pos + 6, big);
+    // GDCM reads the meta group flat and asserts on a sequence or an undefined length in it.
+    if (!metaDone && group == 0x0002 && ((explicitVr && vr == "SQ") || length == kUndefinedLength))
+      throw InputError(path, "byte " + std::to_string(pos),
+                       "DICOM file meta element " + tagName(group, element) +
+                           (length != kUndefinedLength ? " is a sequence" : " has an undefined length"));
+    const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos, pos + headerBytes,
+                                     b.size(), explicitVr, 0);
+    if (group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
+      syntax = b.substr(pos + headerBytes, size_t(length));
+    pos = next;
   }
 }
 
