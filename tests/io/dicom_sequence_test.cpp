@@ -23,13 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void writeSeriesOfOne(const fs::path& dir, const std::string& bytes) {
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -120,7 +113,7 @@ struct Slice {
 
 Slice readSlice(const fs::path& file) {
   Slice s;
-  s.bytes = slurp(file);
+  s.bytes = ::kinvis::test::readBytes(file);
   const std::string& b = s.bytes;
   const auto u16 = [&](size_t at) {
     return uint32_t(uint8_t(b[at])) | uint32_t(uint8_t(b[at + 1])) << 8;
@@ -306,7 +299,7 @@ TEST(VolumeFormats, DicomCompressedSeriesLoads) {
   }
   // The pixel data element is the data set's last: every cut in its last 40 bytes ends inside a
   // fragment or before the sequence delimiter.
-  const std::string rle = slurp(plain.parent_path() / "rle" / "slice0000.dcm");
+  const std::string rle = ::kinvis::test::readBytes(plain.parent_path() / "rle" / "slice0000.dcm");
   const fs::path cut = plain.parent_path() / "rle-cut";
   for (size_t n = rle.size() - 40; n < rle.size(); ++n) {
     writeSeriesOfOne(cut, rle.substr(0, n));

@@ -25,13 +25,6 @@ struct Outcome {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 Outcome runKinvis(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string cmd = "timeout -s KILL 60 '" KINVIS_EXE "' " + args + " > '" + out.string() +
@@ -39,8 +32,8 @@ Outcome runKinvis(const std::string& args, const fs::path& dir) {
   const int status = std::system(cmd.c_str());
   Outcome o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = slurp(out);
-  o.err = slurp(err);
+  o.out = ::kinvis::test::readBytes(out);
+  o.err = ::kinvis::test::readBytes(err);
   return o;
 }
 
@@ -117,7 +110,7 @@ TEST(RegressionReplay, RawVolumeOptionsFromTheFuzzerAreOneLine) {
   for (const auto& e : fs::directory_iterator(fs::path(KINVIS_SOURCE_DIR) / "tests/regressions/fuzz")) {
     if (e.path().filename().string().rfind("volume_raw_", 0) != 0) continue;
     ++count;
-    const std::string all = slurp(e.path());
+    const std::string all = ::kinvis::test::readBytes(e.path());
     const size_t newline = all.find('\n');
     ASSERT_NE(newline, std::string::npos);
     std::vector<std::string> f;
