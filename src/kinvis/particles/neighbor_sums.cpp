@@ -96,7 +96,7 @@ void Simulation::computeNeighbors() {
     std::vector<uint8_t> touch, own;
     uint32_t stamp = 0;
     // Direct-mapped cache of Sheets::touch answers: neighbouring cells ask about the same pairs.
-    constexpr size_t kCache = 16384;
+    constexpr size_t kCache = 4096;
     std::vector<uint64_t> cacheKey(kCache, ~0ull);
     std::vector<uint8_t> cacheValue(kCache);
     auto touches = [&](uint32_t a, uint32_t b) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <unordered_map>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rules/rules.hpp"
@@ -306,14 +305,12 @@ void Simulation::respawnMarked() {
   }
   // The newborns of this step, chained per site cell (newest first), so each looks only at those
   // of its own cell.
-  std::vector<Vec3f> bornAt;
-  std::vector<uint32_t> bornNext;
-  std::unordered_map<uint32_t, uint32_t> bornHead;  // site cell -> newest newborn there
   constexpr uint32_t kNone = ~0u;
+  std::vector<Vec3f> bornAt;
+  std::vector<uint32_t> bornNext, bornHead(cells, kNone);  // bornHead: site cell -> newest newborn
   for (size_t k = 0; k < m; ++k) {
     const uint32_t i = marked[k];
-    const auto head = cellOf[k] != kNone ? bornHead.find(cellOf[k]) : bornHead.end();
-    const uint32_t first = head != bornHead.end() ? head->second : kNone;
+    const uint32_t first = cellOf[k] != kNone ? bornHead[cellOf[k]] : kNone;
     size_t site = candidate[k * kCandidates];
     float best = -1;
     for (int t = 0; t < kCandidates; ++t) {

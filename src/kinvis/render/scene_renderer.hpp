@@ -4,13 +4,12 @@
 // material look inside it). Passes draw
 // into whatever framebuffer is bound, so the same code serves the headless batch renderer here
 // and a window in the viewer; OffscreenRenderer adds an EGL context and an FBO read back to memory.
+#include <functional>
 #include <memory>
 #include <vector>
 
 #include "kinvis/look/appearance.hpp"
 #include "kinvis/mesh/tri_mesh.hpp"
-#include <functional>
-
 #include "kinvis/render/camera.hpp"
 #include "kinvis/render/egl_context.hpp"
 #include "kinvis/render/framebuffer.hpp"
