@@ -43,7 +43,7 @@ sanitize:
 # libFuzzer targets (fuzz/, clang + ASan + UBSan, docs/hardening.md): builds them in build-fuzz,
 # writes the seeds and runs each target FUZZ_SECONDS (default 180) in turn. Not part of `test`.
 FUZZ_CMAKE = CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Fuzz \
-	-DKINVIS_FUZZ=ON -DKINVIS_BUILD_TESTS=OFF -DKINVIS_BUILD_BENCH=OFF -DKINVIS_BUILD_RENDER=OFF $(CMAKE_FLAGS)
+	-DKINVIS_FUZZ=ON -DKINVIS_BUILD_TESTS=OFF -DKINVIS_BUILD_BENCH=OFF -DKINVIS_BUILD_RENDER=OFF -DKINVIS_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 CLANG_DEPS = clang-14 libclang-rt-14-dev libomp-14-dev
 fuzz-build:
 	scripts/install-deps $(CLANG_DEPS)

@@ -40,6 +40,9 @@ kinvis_fuzz_target(answers_csv answers_csv_fuzz.cpp LIBS kinvis_study)
 kinvis_fuzz_target(preset preset_fuzz.cpp LIBS kinvis_app)
 kinvis_fuzz_target(bake_manifest bake_manifest_fuzz.cpp LIBS kinvis_app)
 kinvis_fuzz_target(study_http study_http_fuzz.cpp LIBS kinvis_app)
+# The target includes cmd_study_serve.cpp whole (for its request handler): kinvis_app is then
+# built file by file, so that the archive member holding that file is not linked in beside it.
+set_target_properties(kinvis_app PROPERTIES UNITY_BUILD OFF)
 
 # The bake's binary files.
 foreach(kind tracks atlas_mesh surface_texture texture_layers volume_bin temporal_codec)

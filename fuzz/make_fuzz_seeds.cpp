@@ -3,6 +3,7 @@
 // requests). Usage: make_fuzz_seeds DIR; DIR/<target>/ gets the seeds of fuzz_<target>.
 // Deterministic: the same files on every run (scripts/make-fuzz-seeds).
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -143,6 +144,16 @@ void volumes() {
       std::regex_replace(slurp(tmp / "v.nhdr"), std::regex("data file: .*"), "data file: data.raw"));
   writeDicomSeries((tmp / "dicom").string(), v);
   put("volume_dicom", "slice0000.dcm", slurp(tmp / "dicom" / "slice0000.dcm"));
+  // Compressed copies (encapsulated pixel data), so that the walk's RLE check and GDCM's decoders
+  // are fuzzed too; gdcmconv is Debian's libgdcm-tools, installed with the other packages.
+  if (std::system("command -v gdcmconv >/dev/null 2>&1") == 0) {
+    for (const char* mode : {"rle", "jpegls", "jpeg", "j2k"}) {
+      const fs::path out = tmp / (std::string("slice-") + mode + ".dcm");
+      const std::string cmd = "gdcmconv --" + std::string(mode) + " '" + (tmp / "dicom" / "slice0000.dcm").string() +
+                              "' '" + out.string() + "'";
+      if (std::system(cmd.c_str()) == 0) put("volume_dicom", out.filename().string(), slurp(out));
+    }
+  }
   fs::remove_all(tmp);
 
   // Raw: the first line is the options (raw_volume_fuzz.cpp).

@@ -1,4 +1,4 @@
-// DICOM sequences in a series written by writeDicomSeries: a sequence of undefined length whose
+// DICOM sequences and pixel data in a series written by writeDicomSeries: a sequence of undefined length whose
 // items have undefined and defined lengths, one holding another sequence, is inserted into every
 // slice. The length walk follows it and the series loads with the same samples; cut anywhere in
 // the sequence, or damaged, a slice is refused with an InputError (exit 2, one line), never an
@@ -276,14 +276,14 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
   }
 }
 
-// Compressed slices (RLE, JPEG-LS lossless: encapsulated pixel data, an undefined-length OB of
+// Compressed slices (RLE, JPEG-LS lossless, JPEG lossless: encapsulated pixel data, an undefined-length OB of
 // fragments) pass the walk and load with the same samples; an RLE slice cut inside its fragments
 // is refused by the walk. gdcmconv is Debian's libgdcm-tools (docs: DEPENDENCIES).
 TEST(VolumeFormats, DicomCompressedSeriesLoads) {
   if (!haveGdcmconv()) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
   const fs::path plain = writtenSeries("dicom_compressed");
   const ScalarVolume v = smallVolume();
-  for (const std::string mode : {"rle", "jpegls"}) {
+  for (const std::string mode : {"rle", "jpegls", "jpeg"}) {
     SCOPED_TRACE(mode);
     const fs::path dir = plain.parent_path() / mode;
     fs::create_directories(dir);
@@ -304,6 +304,168 @@ TEST(VolumeFormats, DicomCompressedSeriesLoads) {
   for (size_t n = rle.size() - 40; n < rle.size(); ++n) {
     writeSeriesOfOne(cut, rle.substr(0, n));
     EXPECT_THROW(checkDicomLengths((cut / "slice0000.dcm").string()), InputError) << "cut at " << n;
+  }
+}
+
+// RLE Lossless pixel data is decoded by the walk, without output, against Rows, Columns, Bits
+// Allocated, Samples per Pixel and Number of Frames (fuzz_volume_dicom: GDCM's RLE decoder
+// asserted on a damaged slice, tests/io/regressions/dicom_rle_bits_allocated_48_gdcm_assert/).
+// Each damage below is refused with its reason; the sound slice passes.
+TEST(VolumeFormats, DicomRleSegmentsAreCheckedAgainstTheImage) {
+  if (!haveGdcmconv()) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
+  const fs::path plain = writtenSeries("dicom_rle_damage");
+  const fs::path rleFile = plain.parent_path() / "slice0000-rle.dcm";
+  ASSERT_EQ(test::run("gdcmconv --rle '" + (plain / "slice0000.dcm").string() + "' '" + rleFile.string() + "'").code, 0);
+  const std::string rle = test::readBytes(rleFile);
+  // The slice is 6 columns by 4 rows of 16-bit samples: two segments of 24 bytes each.
+  const size_t pixels = rle.find(std::string("\xE0\x7F\x10\x00OB", 6));
+  ASSERT_NE(pixels, std::string::npos);
+  const size_t bot = pixels + 12;  // the Basic Offset Table's item header
+  const uint32_t botLength = uint32_t(uint8_t(rle[bot + 4])) | uint32_t(uint8_t(rle[bot + 5])) << 8;
+  const size_t frame = bot + 8 + botLength + 8;  // the frame's RLE header
+  ASSERT_EQ(rle.substr(frame, 12), le32(2) + le32(64) + rle.substr(frame + 8, 4));
+  const auto element = [&](uint16_t group, uint16_t elem, const std::string& vr) {
+    const size_t at = rle.find(le16(group) + le16(elem) + vr);
+    EXPECT_NE(at, std::string::npos) << group << "," << elem;
+    return at + 8;  // the value of a short-VR element
+  };
+  const size_t rows = element(0x0028, 0x0010, "US"), columns = element(0x0028, 0x0011, "US");
+  const size_t bitsAllocated = element(0x0028, 0x0100, "US");
+  const uint32_t second = uint32_t(uint8_t(rle[frame + 8]));
+
+  struct Damage {
+    const char* what;
+    size_t at;
+    std::string bytes;
+    const char* reason;
+  };
+  const Damage damages[] = {
+      {"no segments", frame, le32(0), "has 0 segments: expected 2"},
+      {"three segments", frame, le32(3), "has 3 segments: expected 2"},
+      {"first segment at 60", frame + 4, le32(60), "segment 1 starts at byte 60: expected 64"},
+      {"second segment before the first", frame + 8, le32(40), "segment 2 starts at byte 40"},
+      {"second segment past the fragment", frame + 8, le32(4000), "segment 2 starts at byte 4000"},
+      {"second segment 2 bytes late", frame + 8, le32(second + 2), "segment 2: "},
+      {"5 rows", rows, le16(5), "segment 2: ends after"},
+      {"4 columns", columns, le16(4), "segment 1: decodes to 18 bytes: expected 16"},
+      {"no columns", columns, le16(0), "expected Rows (0028,0010) and Columns (0028,0011) above 0"},
+      {"Bits Allocated 12", bitsAllocated, le16(12), "Bits Allocated (0028,0100) is 12: expected 8, 16 or 32"},
+      {"Bits Allocated 8", bitsAllocated, le16(8), "has 2 segments: expected 1"},
+  };
+  const fs::path dir = plain.parent_path() / "damaged";
+  EXPECT_NO_THROW(checkDicomLengths(rleFile.string()));
+  for (const Damage& d : damages) {
+    SCOPED_TRACE(d.what);
+    std::string bytes = rle;
+    bytes.replace(d.at, d.bytes.size(), d.bytes);
+    writeSeriesOfOne(dir, bytes);
+    try {
+      checkDicomLengths((dir / "slice0000.dcm").string());
+      ADD_FAILURE() << "passed the walk";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("RLE pixel data: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(d.reason), std::string::npos) << e.what();
+    }
+  }
+  // A replicate run made one byte longer (its count byte one lower) overruns the first segment.
+  std::string longer = rle;
+  const size_t firstRun = frame + 64;
+  ASSERT_LT(int8_t(longer[firstRun]), -1) << "the first run of the sound slice is a replicate run";
+  longer[firstRun] = char(int8_t(longer[firstRun]) - 1);
+  writeSeriesOfOne(dir, longer);
+  const test::RunResult r = test::kinvis("info '" + dir.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find("segment 1: decodes to 25 bytes: expected 24"), std::string::npos) << r.output;
+}
+
+/// `bytes` with the value of the first (group,element) US element set to `value`, implicit or
+/// explicit VR little endian.
+std::string withUs(std::string bytes, uint16_t group, uint16_t element, uint16_t value) {
+  size_t at = bytes.find(le16(group) + le16(element) + "US");
+  if (at == std::string::npos) at = bytes.find(le16(group) + le16(element) + le32(2));
+  EXPECT_NE(at, std::string::npos) << group << "," << element;
+  return bytes.replace(at + 8, 2, le16(value));
+}
+
+/// `bytes` with the Photometric Interpretation's value overwritten by `text`, padded or cut to
+/// the value's length.
+std::string withPhotometric(std::string bytes, std::string text) {
+  const bool explicitVr = bytes.find(le16(0x0028) + le16(0x0004) + "CS") != std::string::npos;
+  const size_t at = bytes.find(le16(0x0028) + le16(0x0004) + (explicitVr ? "CS" : ""));
+  EXPECT_NE(at, std::string::npos);
+  const size_t length = explicitVr ? uint8_t(bytes[at + 6]) | uint8_t(bytes[at + 7]) << 8 : uint8_t(bytes[at + 4]);
+  text.resize(length, ' ');
+  return bytes.replace(at + 8, length, text);
+}
+
+/// The reason checkDicomLengths gives for `bytes` as a file, or "" when it passes.
+std::string walkRefusal(const fs::path& dir, const std::string& bytes) {
+  writeSeriesOfOne(dir, bytes);
+  try {
+    checkDicomLengths((dir / "slice0000.dcm").string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Pixel attributes on which GDCM's image reader or decoders assert (abort, the release program
+// too; found by hand after the RLE finding, each checked against `gdcmconv --raw`, which aborted
+// likewise): the walk refuses them in uncompressed slices, and passes the values GDCM reads.
+TEST(VolumeFormats, DicomPixelAttributesGdcmAssertsOnAreRefused) {
+  const fs::path plain = writtenSeries("dicom_pixel_attributes");
+  const std::string slice = test::readBytes(plain / "slice0000.dcm");
+  const fs::path dir = plain.parent_path() / "damaged";
+  EXPECT_EQ(walkRefusal(dir, slice), "");
+  struct Case {
+    const char* what;
+    std::string bytes;
+    const char* reason;  // "" where the walk passes the file (GDCM reads it)
+  };
+  const Case cases[] = {
+      {"PALETTE COLOR", withPhotometric(slice, "PALETTE COLOR"), "is PALETTE COLOR: an image of colour-table indices"},
+      {"P, GDCM's PALETTE COLOR", withPhotometric(slice, "P"), "is PALETTE COLOR"},
+      {"blank", withPhotometric(slice, ""), "Photometric Interpretation (0028,0004) is blank"},
+      {"YBR_PARTIAL_422", withPhotometric(slice, "YBR_PARTIAL_422"), "is YBR_PARTIAL_422, which only compressed"},
+      {"YBR_ICT", withPhotometric(slice, "YBR_ICT"), "is YBR_ICT, which only compressed"},
+      {"MONOCHROMEX, GDCM's MONOCHROME2", withPhotometric(slice, "MONOCHROMEX"), ""},
+      {"MONOCHROME1", withPhotometric(slice, "MONOCHROME1"), ""},
+      {"7 of 8 bits", withUs(withUs(slice, 0x0028, 0x0100, 8), 0x0028, 0x0101, 7), "is 7 of 8 allocated"},
+      {"24 of 32 bits", withUs(withUs(slice, 0x0028, 0x0100, 32), 0x0028, 0x0101, 24), "is 24 of 32 allocated"},
+      {"12 of 16 bits", withUs(slice, 0x0028, 0x0101, 12), ""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const std::string refusal = walkRefusal(dir, c.bytes);
+    if (*c.reason == '\0') EXPECT_EQ(refusal, "");
+    else EXPECT_NE(refusal.find(c.reason), std::string::npos) << refusal;
+  }
+}
+
+// The frame header of a JPEG or JPEG-LS codestream against the image (GDCM asserted where the
+// decoded picture was smaller than the image: tests/io/regressions/dicom_jpegls_grey_*): the
+// sound slice passes; columns, rows, components and sample size that disagree are refused.
+TEST(VolumeFormats, DicomCodestreamHeadersAreCheckedAgainstTheImage) {
+  if (!haveGdcmconv()) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
+  const fs::path plain = writtenSeries("dicom_codestreams");
+  for (const std::string mode : {"jpegls", "jpeg"}) {
+    SCOPED_TRACE(mode);
+    const fs::path file = plain.parent_path() / ("slice0000-" + mode + ".dcm");
+    ASSERT_EQ(test::run("gdcmconv --" + mode + " '" + (plain / "slice0000.dcm").string() + "' '" + file.string() + "'").code, 0);
+    const std::string slice = test::readBytes(file);
+    const fs::path dir = plain.parent_path() / ("damaged-" + mode);
+    EXPECT_EQ(walkRefusal(dir, slice), "");
+    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0010, 5)).find("the codestream is 6 by 4 pixels, the image (0028,0011) by (0028,0010) 6 by 5"), std::string::npos);
+    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0011, 7)).find("the codestream is 6 by 4 pixels"), std::string::npos);
+    EXPECT_NE(walkRefusal(dir, withPhotometric(slice, "RGB")).find("the codestream has 1 components, the image 3 samples per pixel"), std::string::npos);
+    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0100, 8)).find("the codestream's samples are 16 bits, in 8 allocated"), std::string::npos);
+    // A frame header cut off by the fragment's end.
+    const size_t sof = slice.find(mode == "jpegls" ? "\xFF\xF7" : "\xFF\xC3");
+    ASSERT_NE(sof, std::string::npos);
+    std::string cut = slice;
+    cut[sof + 3] = char(200);  // the segment's length runs past the fragment
+    EXPECT_NE(walkRefusal(dir, cut).find("runs past its fragment"), std::string::npos) << walkRefusal(dir, cut);
   }
 }
 

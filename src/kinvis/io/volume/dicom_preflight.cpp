@@ -15,8 +15,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
@@ -26,6 +28,7 @@ namespace kinvis {
 namespace {
 
 constexpr uint32_t kUndefinedLength = 0xFFFFFFFFu;
+constexpr const char* kRleLossless = "1.2.840.10008.1.2.5";
 /// Sequences inside items inside sequences, at most this deep (DICOM sets no limit; structured
 /// reports nest a few levels; the walk and GDCM both recurse once per level).
 constexpr int kMaxSequenceDepth = 32;
@@ -77,14 +80,26 @@ class NestedWalk {
   /// Whether the data set is explicit VR big endian (its byte order, items and delimiters too).
   bool big = false;
 
+  /// The pixel attributes of the data set's top level that GDCM's RLE decoder trusts, each as
+  /// first given (PS3.3 C.7.6.3).
+  struct PixelModule {
+    std::optional<unsigned> samples, planar, rows, columns, bitsAllocated, bitsStored;
+    std::optional<std::string> photometric, frames;  // as GDCM compares them: to a NUL, spaces trimmed
+    size_t photometricAt = 0, bitsStoredAt = 0;       // where those elements start
+  };
+  PixelModule image;
+  /// The fragments (start and length) of the top level's encapsulated pixel data, the Basic
+  /// Offset Table first; empty when there is none.
+  std::vector<std::pair<size_t, size_t>> pixelFragments;
+
   /// The value of the element (group,element) at `start` with VR `vr` ("" in implicit VR) and
   /// `length`, starting at `at` and bounded by `end`; returns the position after it.
   size_t value(uint16_t group, uint16_t element, const std::string& vr, uint64_t length, size_t start, size_t at,
-               size_t end, bool explicitVr, int depth) const {
+               size_t end, bool explicitVr, int depth) {
     const std::string tag = tagName(group, element);
     const bool pixels = group == 0x7FE0 && element == 0x0010;
     if (length == kUndefinedLength) {
-      if (pixels && (vr.empty() || vr == "OB" || vr == "OW")) return fragments(tag, at, end);
+      if (pixels && (vr.empty() || vr == "OB" || vr == "OW")) return fragments(tag, at, end, depth == 0);
       // In implicit VR an undefined length is a sequence; explicit UN of undefined length is a
       // sequence encoded in implicit VR (PS3.5 6.2.2).
       if (vr.empty() || vr == "SQ") return sequence(tag, at, end, true, explicitVr, depth + 1);
@@ -108,6 +123,7 @@ class NestedWalk {
                          "DICOM Samples per Pixel (0028,0002) is " +
                              (length >= 2 ? std::to_string(samples) : "cut to 1 byte") + ": expected 1, 3 or 4");
     }
+    if (group == 0x0028 && depth == 0 && length > 0) noteImageAttribute(element, start, at, size_t(length));
     // GDCM asserts unless a Recognition Code (of an ACR-NEMA file) names ACR-NEMA or MIPS 2.0
     // (found by hand after the Samples per Pixel finding).
     if (group == 0x0008 && element == 0x0010 && length > 0 && depth == 0) {
@@ -121,7 +137,7 @@ class NestedWalk {
 
  private:
   /// Items up to `end` (a defined length) or up to the sequence delimiter.
-  size_t sequence(const std::string& tag, size_t pos, size_t end, bool undefined, bool explicitVr, int depth) const {
+  size_t sequence(const std::string& tag, size_t pos, size_t end, bool undefined, bool explicitVr, int depth) {
     if (depth > kMaxSequenceDepth)
       throw InputError(path_, "byte " + std::to_string(pos),
                        "DICOM sequences nested more than " + std::to_string(kMaxSequenceDepth) + " deep");
@@ -146,11 +162,17 @@ class NestedWalk {
     return pos;
   }
 
-  /// The fragments of encapsulated pixel data: items of defined length, then the delimiter.
-  size_t fragments(const std::string& tag, size_t pos, size_t end) const {
+  /// The fragments of encapsulated pixel data: items of defined length, then the delimiter. The
+  /// image's own (`image`: the top level's first) are kept in pixelFragments.
+  size_t fragments(const std::string& tag, size_t pos, size_t end, bool image) {
+    if (image && !pixelFragments.empty()) image = false;
     while (true) {
       const auto [group, element] = itemHeader(tag, pos, end, "encapsulated pixel data");
-      if (element == kSequenceEnd) return pos + 8;
+      if (element == kSequenceEnd) {
+        if (image && pixelFragments.empty())  // an empty sequence: no Basic Offset Table even
+          pixelFragments.emplace_back(pos, 0);
+        return pos + 8;
+      }
       const uint32_t length = u32(b_, pos + 4, big);
       if (element != kItem || length == kUndefinedLength)
         throw InputError(path_, "byte " + std::to_string(pos),
@@ -160,12 +182,44 @@ class NestedWalk {
         throw InputError(path_, "byte " + std::to_string(pos),
                          "a pixel data fragment declares " + std::to_string(length) +
                              " bytes, past the end of the file (" + std::to_string(b_.size()) + " bytes)");
+      if (image) pixelFragments.emplace_back(pos + 8, size_t(length));
       pos += 8 + size_t(length);
     }
   }
 
+  /// Keeps the first value of a pixel attribute (0028,xxxx) of the top level.
+  void noteImageAttribute(uint16_t element, size_t start, size_t at, size_t length) {
+    const auto us = [&](std::optional<unsigned>& v) {
+      if (!v) v = length >= 2 ? u16(b_, at, big) : 0u;
+    };
+    const auto text = [&](std::optional<std::string>& v) {
+      if (v) return;
+      std::string t = b_.substr(at, length);
+      t = t.substr(0, t.find('\0'));
+      const size_t first = t.find_first_not_of(' '), last = t.find_last_not_of(' ');
+      v = first == std::string::npos ? std::string() : t.substr(first, last - first + 1);
+    };
+    switch (element) {
+      case 0x0002: us(image.samples); break;
+      case 0x0004:
+        if (!image.photometric) image.photometricAt = start;
+        text(image.photometric);
+        break;
+      case 0x0006: us(image.planar); break;
+      case 0x0008: text(image.frames); break;
+      case 0x0010: us(image.rows); break;
+      case 0x0011: us(image.columns); break;
+      case 0x0100: us(image.bitsAllocated); break;
+      case 0x0101:
+        if (!image.bitsStored) image.bitsStoredAt = start;
+        us(image.bitsStored);
+        break;
+      default: break;
+    }
+  }
+
   /// The elements of one item, up to `end` (a defined length) or its item delimiter.
-  size_t dataSet(size_t pos, size_t end, bool undefined, bool explicitVr, int depth) const {
+  size_t dataSet(size_t pos, size_t end, bool undefined, bool explicitVr, int depth) {
     while (undefined || pos < end) {
       if (end - pos < 8)
         throw InputError(path_, "byte " + std::to_string(pos),
@@ -219,6 +273,233 @@ class NestedWalk {
   const std::string& path_;
   const std::string& b_;
 };
+
+/// Photometric Interpretation (0028,0004) as GDCM reads it (PhotometricInterpretation::GetPIType):
+/// cut at a NUL, spaces trimmed, then the first of its names that the text begins, so "MONO" is
+/// MONOCHROME1 and "P" PALETTE COLOR. Empty when it names none, which GDCM replaces by the
+/// default for the samples per pixel (unless the value is blank: then it reads before the string).
+std::string photometricAsGdcmReadsIt(const std::string& text) {
+  static const char* const kNames[] = {"MONOCHROME1",     "MONOCHROME2",     "PALETTE COLOR", "RGB",     "HSV",
+                                       "ARGB",            "CMYK",            "YBR_FULL",      "YBR_FULL_422",
+                                       "YBR_PARTIAL_422", "YBR_PARTIAL_420", "YBR_ICT",       "YBR_RCT"};
+  for (const char* name : kNames)
+    if (std::string(name).compare(0, text.size(), text) == 0) return name;
+  return "";
+}
+
+/// The samples per pixel GDCM takes for an image: those its Photometric Interpretation implies
+/// when it names one (GDCM overrides Samples per Pixel with them), else the given, default 1.
+unsigned samplesAsGdcmReadsThem(const std::string& photometric, std::optional<unsigned> given) {
+  if (photometric.rfind("MONOCHROME", 0) == 0) return 1;
+  if (photometric == "ARGB" || photometric == "CMYK") return 4;
+  if (!photometric.empty()) return 3;
+  return given.value_or(1);
+}
+
+using Fragments = std::vector<std::pair<size_t, size_t>>;
+
+/// RLE Lossless pixel data (PS3.5 annex G) against the image it must decode to: GDCM's decoder
+/// trusts both and asserts (abort, the release program too) on a segment that decodes to more or
+/// fewer bytes than Rows times Columns, a segment count it divides by, a first segment not at byte
+/// 64, Bits Allocated other than 8, 16 or 32 (fuzz_volume_dicom: a damaged RLE slice with Bits
+/// Allocated 48, tests/io/regressions/dicom_rle_*). Each frame is one fragment after the Basic
+/// Offset Table (PS3.5 A.4.2) and is decoded here, without output: the segments are read as GDCM
+/// reads them, from their offset, within their fragment.
+void checkRleFrames(const std::string& path, const std::string& b, const NestedWalk::PixelModule& image,
+                    const Fragments& fragments, const std::string& photometric) {
+  const auto refuseRle = [&](size_t where, const std::string& what) {
+    throw InputError(path, "byte " + std::to_string(where), "RLE pixel data: " + what);
+  };
+  const size_t at = fragments.front().first;
+  if (image.rows.value_or(0) == 0 || image.columns.value_or(0) == 0)
+    refuseRle(at, "expected Rows (0028,0010) and Columns (0028,0011) above 0");
+  const unsigned bits = image.bitsAllocated.value_or(0);
+  if (bits != 8 && bits != 16 && bits != 32)
+    refuseRle(at, "Bits Allocated (0028,0100) is " + (image.bitsAllocated ? std::to_string(bits) : "missing") +
+                      ": expected 8, 16 or 32");
+  const unsigned samples = samplesAsGdcmReadsThem(photometric, image.samples);
+  if (samples != 1 && samples != 3)
+    refuseRle(at, std::to_string(samples) + " samples per pixel: expected 1 or 3");
+  if (image.planar.value_or(0) > 1)
+    refuseRle(at, "Planar Configuration (0028,0006) is " + std::to_string(*image.planar) + ": expected 0 or 1");
+  // GDCM's decoder stops (and asserts) on the interpretations it has no conversion for.
+  for (const char* unhandled : {"HSV", "CMYK", "YBR_PARTIAL_422", "YBR_PARTIAL_420"})
+    if (photometric == unhandled) refuseRle(at, "Photometric Interpretation " + photometric + " is not decoded");
+  uint64_t frames = 1;
+  if (image.frames && !image.frames->empty()) {
+    const std::string& f = *image.frames;
+    if (f.size() > 9 || f.find_first_not_of("0123456789") != std::string::npos || std::stoul(f) == 0)
+      refuseRle(at, "Number of Frames (0028,0008) is '" + f + "': expected a whole number above 0");
+    frames = std::stoul(f);
+  }
+  if (fragments.size() - 1 != frames)
+    refuseRle(at, std::to_string(fragments.size() - 1) + " fragments after the Basic Offset Table for " +
+                   std::to_string(frames) + (frames == 1 ? " frame" : " frames") + ": expected one per frame");
+  const uint64_t segmentBytes = uint64_t(*image.rows) * *image.columns;
+  const unsigned segments = bits / 8 * samples;
+  for (size_t k = 1; k < fragments.size(); ++k) {
+    const auto [start, length] = fragments[k];
+    const std::string frame = "frame " + std::to_string(k);
+    if (length < 64) refuseRle(start, frame + " is " + std::to_string(length) + " bytes, shorter than its 64-byte header");
+    const uint32_t count = u32(b, start);
+    if (count != segments)
+      refuseRle(start, frame + " has " + std::to_string(count) + " segments: expected " + std::to_string(segments) +
+                        " for " + std::to_string(bits) + " bits and " + std::to_string(samples) +
+                        (samples == 1 ? " sample" : " samples") + " per pixel");
+    uint32_t previous = 0;
+    for (unsigned i = 0; i < count; ++i) {
+      const uint32_t offset = u32(b, start + 4 + 4 * i);
+      if ((i == 0 && offset != 64) || (i > 0 && offset <= previous) || offset >= length)
+        refuseRle(start + 4 + 4 * i, frame + ": segment " + std::to_string(i + 1) + " starts at byte " +
+                                      std::to_string(offset) + (i == 0 ? ": expected 64" : ", out of order or past the fragment's " + std::to_string(length) + " bytes"));
+      previous = offset;
+    }
+    for (unsigned i = 0; i < count; ++i) {
+      size_t p = start + u32(b, start + 4 + 4 * i);
+      const size_t end = start + length;
+      uint64_t out = 0;
+      const auto where = [&] { return frame + ", segment " + std::to_string(i + 1) + ": "; };
+      while (out < segmentBytes) {
+        if (p >= end)
+          refuseRle(p, where() + "ends after " + std::to_string(out) + " of its " + std::to_string(segmentBytes) + " bytes");
+        const int run = int8_t(b[p++]);
+        if (run == -128) continue;  // a no-op
+        const size_t in = run >= 0 ? size_t(run) + 1 : 1;
+        if (end - p < in) refuseRle(p, where() + "a run goes past the end of the fragment");
+        p += in;
+        out += run >= 0 ? uint64_t(run) + 1 : uint64_t(1 - run);
+      }
+      if (out != segmentBytes)
+        refuseRle(p, where() + "decodes to " + std::to_string(out) + " bytes: expected " + std::to_string(segmentBytes) +
+                      " (Rows times Columns)");
+    }
+  }
+}
+
+/// The lossless and lossy JPEG, JPEG-LS and JPEG 2000 transfer syntaxes (PS3.5 A.4.1, A.4.3, A.4.4).
+bool isJpegFamily(const std::string& syntax) {
+  static const char* const kSyntaxes[] = {"1.2.840.10008.1.2.4.50", "1.2.840.10008.1.2.4.51", "1.2.840.10008.1.2.4.57",
+                                         "1.2.840.10008.1.2.4.70", "1.2.840.10008.1.2.4.80", "1.2.840.10008.1.2.4.81",
+                                         "1.2.840.10008.1.2.4.90", "1.2.840.10008.1.2.4.91", "1.2.840.10008.1.2.4.92",
+                                         "1.2.840.10008.1.2.4.93"};
+  return std::find(std::begin(kSyntaxes), std::end(kSyntaxes), syntax) != std::end(kSyntaxes);
+}
+
+/// The frame header of each JPEG, JPEG-LS or JPEG 2000 codestream that starts a fragment, against
+/// the image: GDCM's decoders make the picture the codestream describes and GDCM then asserts
+/// that it holds the image the data set describes (Bitmap::TryJPEGLSCodec, `len <=
+/// outbv->GetLength()`; found by hand: a grey JPEG-LS slice whose Photometric Interpretation was
+/// made RGB). Columns, rows, components and sample size must agree; what is inside the
+/// entropy-coded data is left to the decoders, which report damage as an error.
+void checkCodestreams(const std::string& path, const std::string& b, const NestedWalk::PixelModule& image,
+                      const Fragments& fragments, unsigned samples) {
+  const auto be16 = [&](size_t at) { return unsigned(uint8_t(b[at])) << 8 | uint8_t(b[at + 1]); };
+  const auto be32 = [&](size_t at) { return uint32_t(be16(at)) << 16 | be16(at + 2); };
+  const unsigned bits = image.bitsAllocated.value_or(0);
+  for (size_t k = 1; k < fragments.size(); ++k) {
+    const auto [start, length] = fragments[k];
+    const size_t end = start + length;
+    const auto refuse = [&](size_t at, const std::string& what) {
+      throw InputError(path, "byte " + std::to_string(at), "compressed pixel data, fragment " + std::to_string(k) + ": " + what);
+    };
+    uint64_t columns = 0, rows = 0;
+    unsigned components = 0, precision = 0;
+    if (length >= 4 && be16(start) == 0xFF4F && be16(start + 2) == 0xFF51) {
+      // JPEG 2000 codestream: SOC, then SIZ (ISO 15444-1 A.5.1).
+      const size_t siz = start + 4;
+      if (end - siz < 40) refuse(siz, "the JPEG 2000 image size (SIZ) is cut");
+      const size_t sizLength = be16(siz);
+      components = be16(siz + 36);
+      if (sizLength != 38 + 3 * size_t(components) || end - siz < sizLength)
+        refuse(siz, "the JPEG 2000 image size (SIZ) does not hold its " + std::to_string(components) + " components");
+      const uint32_t x = be32(siz + 4), y = be32(siz + 8), x0 = be32(siz + 12), y0 = be32(siz + 16);
+      if (x0 >= x || y0 >= y) refuse(siz, "the JPEG 2000 image has no area");
+      columns = x - x0, rows = y - y0;
+      precision = (uint8_t(b[siz + 38]) & 0x7F) + 1u;
+      for (unsigned c = 1; c < components; ++c)
+        if ((uint8_t(b[siz + 38 + 3 * c]) & 0x7F) + 1u != precision)
+          refuse(siz, "the JPEG 2000 components differ in precision");
+    } else if (length >= 2 && be16(start) == 0xFFD8) {
+      // JPEG or JPEG-LS: the markers after SOI up to the frame header (SOFn, or SOF55 for JPEG-LS).
+      size_t at = start + 2;
+      while (true) {
+        if (end - at < 4 || uint8_t(b[at]) != 0xFF) refuse(at, "expected a JPEG marker before the frame header");
+        const unsigned marker = uint8_t(b[at + 1]);
+        if (marker == 0xFF) { ++at; continue; }  // fill bytes
+        if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) { at += 2; continue; }
+        if (marker == 0xD9 || marker == 0xDA) refuse(at, "the JPEG codestream has no frame header before its scan");
+        const size_t segment = be16(at + 2);
+        if (segment < 2 || end - at - 2 < segment) refuse(at, "a JPEG marker segment runs past its fragment");
+        const bool frameHeader = (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) ||
+                                 marker == 0xF7;
+        if (frameHeader) {
+          if (segment < 8) refuse(at, "the JPEG frame header is cut");
+          precision = uint8_t(b[at + 4]);
+          rows = be16(at + 5), columns = be16(at + 7);
+          components = uint8_t(b[at + 9]);
+          if (segment < 8 + 3 * size_t(components)) refuse(at, "the JPEG frame header does not hold its components");
+          break;
+        }
+        at += 2 + segment;
+      }
+    } else {
+      continue;  // a fragment continuing a frame, or no codestream GDCM recognises: left to it
+    }
+    if (columns != image.columns.value_or(0) || rows != image.rows.value_or(0))
+      refuse(start, "the codestream is " + std::to_string(columns) + " by " + std::to_string(rows) +
+                        " pixels, the image (0028,0011) by (0028,0010) " + std::to_string(image.columns.value_or(0)) +
+                        " by " + std::to_string(image.rows.value_or(0)));
+    if (components != samples)
+      refuse(start, "the codestream has " + std::to_string(components) + " components, the image " +
+                        std::to_string(samples) + " samples per pixel");
+    if (precision == 0 || precision > 16 || (precision <= 8) != (bits == 8) || (bits != 8 && bits != 16))
+      refuse(start, "the codestream's samples are " + std::to_string(precision) + " bits, in " + std::to_string(bits) +
+                        " allocated (0028,0100): expected up to 8 in 8 or 9 to 16 in 16");
+  }
+}
+
+/// The image's pixel attributes, checked where GDCM's image reader and decoders trust them and
+/// assert (abort, the release program too). For every transfer syntax: a Photometric
+/// Interpretation that is blank (GDCM reads before its string) or PALETTE COLOR (found by hand
+/// after the RLE finding: without its three lookup tables GDCM asserts; with them the samples are
+/// indices into a colour table, not a scalar field kinvis can show); YBR_PARTIAL_422,
+/// YBR_PARTIAL_420 and YBR_ICT on pixel data that is not compressed; fewer Bits Stored than Bits
+/// Allocated, unless 16 are allocated. Then RLE frames
+/// (checkRleFrames) and JPEG-family codestream headers (checkCodestreams).
+void checkImagePixels(const std::string& path, const std::string& b, const NestedWalk& walk,
+                      const std::string& syntax) {
+  const auto& image = walk.image;
+  const auto& fragments = walk.pixelFragments;
+  const auto refuse = [&](size_t at, const std::string& what) {
+    throw InputError(path, "byte " + std::to_string(at), what);
+  };
+  // A value of no bytes is no value to GDCM, which then takes the default.
+  std::string photometric;
+  if (image.photometric) {
+    if (image.photometric->empty()) refuse(image.photometricAt, "DICOM Photometric Interpretation (0028,0004) is blank");
+    photometric = photometricAsGdcmReadsIt(*image.photometric);
+    if (photometric == "PALETTE COLOR")
+      refuse(image.photometricAt,
+             "DICOM Photometric Interpretation (0028,0004) is PALETTE COLOR: an image of colour-table indices, not "
+             "the scalar samples kinvis shows");
+  }
+  // GDCM keeps fewer stored bits than allocated only in 16: with 8, 12, 24 or 32 allocated it
+  // asserts (ImageCodec::DecodeByStreams, DoOverlayCleanup; found by hand after the RLE finding).
+  const unsigned allocated = image.bitsAllocated.value_or(0), stored = image.bitsStored.value_or(0);
+  if (stored > 0 && stored < allocated && allocated != 16)
+    refuse(image.bitsStoredAt, "DICOM Bits Stored (0028,0101) is " + std::to_string(stored) + " of " + std::to_string(allocated) +
+                  " allocated (0028,0100): fewer stored than allocated bits are read only in 16");
+  // GDCM's decoder of native pixel data asserts on the interpretations only lossy compression
+  // produces (found by hand with PALETTE COLOR).
+  if (fragments.empty())
+    for (const char* compressedOnly : {"YBR_PARTIAL_422", "YBR_PARTIAL_420", "YBR_ICT"})
+      if (photometric == compressedOnly)
+        refuse(image.photometricAt, "DICOM Photometric Interpretation (0028,0004) is " + photometric +
+                                        ", which only compressed pixel data may have; these pixels are not compressed");
+  if (fragments.empty()) return;
+  if (syntax == kRleLossless) checkRleFrames(path, b, image, fragments, photometric);
+  if (isJpegFamily(syntax)) checkCodestreams(path, b, image, fragments, samplesAsGdcmReadsThem(photometric, image.samples));
+}
 
 /// How GDCM reads a file without the Part 10 preamble, from its first element (fuzz_volume_dicom:
 /// a file starting with (0010,0000) and VR OD, which GDCM reads as explicit VR, was not walked and
@@ -291,7 +572,10 @@ void checkDicomLengths(const std::string& path) {
     // may end with up to 3 stray bytes: GDCM stops at a tag it cannot read.
     const size_t left = b.size() - pos;
     if (left < 4) {
-      if (metaDone) return;
+      if (metaDone) {
+        checkImagePixels(path, b, nested, syntax);
+        return;
+      }
       throw InputError(path, "byte " + std::to_string(b.size()),
                        "the file ends in its DICOM file meta group: expected the data set after it");
     }
@@ -374,7 +658,7 @@ void checkDicomLengths(const std::string& path) {
                            (length != kUndefinedLength ? " is a sequence" : " has an undefined length"));
     const size_t next = nested.value(group, element, explicitVr ? vr : "", length, pos, pos + headerBytes,
                                      b.size(), explicitVr, 0);
-    if (group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
+    if (!metaDone && group == 0x0002 && element == 0x0010 && length != kUndefinedLength)
       syntax = b.substr(pos + headerBytes, size_t(length));
     pos = next;
   }
