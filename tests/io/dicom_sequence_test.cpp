@@ -443,29 +443,46 @@ TEST(VolumeFormats, DicomPixelAttributesGdcmAssertsOnAreRefused) {
   }
 }
 
-// The frame header of a JPEG or JPEG-LS codestream against the image (GDCM asserted where the
+// The frame header of a JPEG, JPEG-LS or JPEG 2000 codestream against the image (GDCM asserted where the
 // decoded picture was smaller than the image: tests/io/regressions/dicom_jpegls_grey_*): the
 // sound slice passes; columns, rows, components and sample size that disagree are refused.
 TEST(VolumeFormats, DicomCodestreamHeadersAreCheckedAgainstTheImage) {
   if (!haveGdcmconv()) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
-  const fs::path plain = writtenSeries("dicom_codestreams");
-  for (const std::string mode : {"jpegls", "jpeg"}) {
-    SCOPED_TRACE(mode);
-    const fs::path file = plain.parent_path() / ("slice0000-" + mode + ".dcm");
-    ASSERT_EQ(test::run("gdcmconv --" + mode + " '" + (plain / "slice0000.dcm").string() + "' '" + file.string() + "'").code, 0);
+  const fs::path small = writtenSeries("dicom_codestreams");
+  // gdcmconv's JPEG 2000 coder fails on 6 by 4 slices: 64 by 64 for that one.
+  ScalarVolume wide;
+  wide.dims = Vec3i(64, 64, 2);
+  for (size_t i = 0; i < wide.voxelCount(); ++i) wide.values.push_back(float((i * 7) % 1000));
+  const fs::path large = small.parent_path() / "large";
+  writeDicomSeries(large.string(), wide);
+  struct Mode {
+    std::string name, frameHeader, size;
+  };
+  for (const Mode& mode : {Mode{"jpegls", "\xFF\xF7", "6 by 4"}, Mode{"jpeg", "\xFF\xC3", "6 by 4"},
+                           Mode{"j2k", "\xFF\x4F\xFF\x51", "64 by 64"}}) {
+    SCOPED_TRACE(mode.name);
+    const fs::path plain = mode.name == "j2k" ? large : small;
+    const fs::path file = small.parent_path() / ("slice0000-" + mode.name + ".dcm");
+    ASSERT_EQ(test::run("gdcmconv --" + mode.name + " '" + (plain / "slice0000.dcm").string() + "' '" + file.string() + "'").code, 0);
     const std::string slice = test::readBytes(file);
-    const fs::path dir = plain.parent_path() / ("damaged-" + mode);
+    const fs::path dir = small.parent_path() / ("damaged-" + mode.name);
     EXPECT_EQ(walkRefusal(dir, slice), "");
-    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0010, 5)).find("the codestream is 6 by 4 pixels, the image (0028,0011) by (0028,0010) 6 by 5"), std::string::npos);
-    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0011, 7)).find("the codestream is 6 by 4 pixels"), std::string::npos);
+    const unsigned rows = mode.name == "j2k" ? 64 : 4;
+    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0010, uint16_t(rows + 1)))
+                  .find("the codestream is " + mode.size + " pixels, the image (0028,0011) by (0028,0010)"),
+              std::string::npos);
+    EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0011, 7)).find("the codestream is " + mode.size + " pixels"),
+              std::string::npos);
     EXPECT_NE(walkRefusal(dir, withPhotometric(slice, "RGB")).find("the codestream has 1 components, the image 3 samples per pixel"), std::string::npos);
     EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0100, 8)).find("the codestream's samples are 16 bits, in 8 allocated"), std::string::npos);
-    // A frame header cut off by the fragment's end.
-    const size_t sof = slice.find(mode == "jpegls" ? "\xFF\xF7" : "\xFF\xC3");
-    ASSERT_NE(sof, std::string::npos);
+    // A frame header that claims more than its fragment holds.
+    const size_t header = slice.find(mode.frameHeader);
+    ASSERT_NE(header, std::string::npos);
     std::string cut = slice;
-    cut[sof + 3] = char(200);  // the segment's length runs past the fragment
-    EXPECT_NE(walkRefusal(dir, cut).find("runs past its fragment"), std::string::npos) << walkRefusal(dir, cut);
+    cut[header + (mode.name == "j2k" ? 4 : 2)] = char(0x7F);  // its length's high byte
+    EXPECT_NE(walkRefusal(dir, cut).find(mode.name == "j2k" ? "image size (SIZ)" : "runs past its fragment"),
+              std::string::npos)
+        << walkRefusal(dir, cut);
   }
 }
 
