@@ -1,5 +1,19 @@
 // Every ITK call of kinvis lives in this file (ITK headers cost ~17 s per translation unit).
 // The IO factories are registered here in code (DEPENDENCIES.md trap 1).
+#include <fcntl.h>
+#include <unistd.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define KINVIS_SANITIZER_REPORTS 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define KINVIS_SANITIZER_REPORTS 1
+#endif
+#endif
+#if KINVIS_SANITIZER_REPORTS
+#include <sanitizer/common_interface_defs.h>
+#endif
+
 #include <itkGDCMImageIO.h>
 #include <itkGDCMImageIOFactory.h>
 #include <itkGDCMSeriesFileNames.h>
@@ -21,6 +35,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -56,17 +72,44 @@ void registerFactories() {
   });
 }
 
-/// MetaIO (in ITK) prints its parse errors to std::cerr; kinvis itself never writes there, so it is
-/// muted while ITK reads (the ITK exception that follows becomes our one line).
-class MuteStdCerr {
+/// MetaIO (in ITK) prints its parse errors to std::cerr, and GDCM hands OpenJPEG's messages about
+/// a damaged JPEG 2000 codestream to fprintf(stderr) (fuzz_volume_dicom:
+/// tests/io/regressions/dicom_j2k_damaged_openjpeg_leak/). kinvis itself never writes there while
+/// ITK reads, so both are muted meanwhile: the ITK exception that follows becomes our one line.
+/// A sanitizer build's reports still reach the terminal (make sanitize, make fuzz).
+class MuteLibraryOutput {
  public:
-  MuteStdCerr() : saved_(std::cerr.rdbuf(nullptr)) {}
-  ~MuteStdCerr() { std::cerr.rdbuf(saved_); }
-  MuteStdCerr(const MuteStdCerr&) = delete;
-  MuteStdCerr& operator=(const MuteStdCerr&) = delete;
+  MuteLibraryOutput() : saved_(std::cerr.rdbuf(nullptr)) {
+    std::fflush(stderr);
+    savedFd_ = ::dup(STDERR_FILENO);
+    const int devNull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (savedFd_ >= 0 && devNull >= 0) {
+      ::dup2(devNull, STDERR_FILENO);
+      reportTo(savedFd_);
+    }
+    if (devNull >= 0) ::close(devNull);
+  }
+  ~MuteLibraryOutput() {
+    std::fflush(stderr);
+    if (savedFd_ >= 0) {
+      ::dup2(savedFd_, STDERR_FILENO);
+      reportTo(STDERR_FILENO);
+      ::close(savedFd_);
+    }
+    std::cerr.rdbuf(saved_);
+  }
+  MuteLibraryOutput(const MuteLibraryOutput&) = delete;
+  MuteLibraryOutput& operator=(const MuteLibraryOutput&) = delete;
 
  private:
+  static void reportTo([[maybe_unused]] int fd) {
+#if KINVIS_SANITIZER_REPORTS
+    __sanitizer_set_report_fd(reinterpret_cast<void*>(intptr_t(fd)));
+#endif
+  }
+
   std::streambuf* saved_;
+  int savedFd_ = -1;
 };
 
 using volume_file::endsWith;
@@ -318,7 +361,7 @@ std::string imageReaderName(const std::string& path) {
 std::optional<Vec3i> readImageDims(const std::string& path) {
   registerFactories();
   try {
-    const MuteStdCerr mute;
+    const MuteLibraryOutput mute;
     preflightVolumeHeader(path);
     const itk::ImageIOBase::Pointer io = readerFor(path);
     if (!io) return std::nullopt;
@@ -341,7 +384,7 @@ ScalarVolume readImageVolume(const std::string& path) {
   registerFactories();
   std::error_code ec;
   try {
-    const MuteStdCerr mute;
+    const MuteLibraryOutput mute;
     if (std::filesystem::is_directory(path, ec)) return readDicomDirectory(path);
     preflightVolumeHeader(path);
     const itk::ImageIOBase::Pointer io = readerFor(path);
