@@ -475,6 +475,36 @@ TEST(VolumeFormats, DicomCodestreamHeadersAreCheckedAgainstTheImage) {
               std::string::npos);
     EXPECT_NE(walkRefusal(dir, withPhotometric(slice, "RGB")).find("the codestream has 1 components, the image 3 samples per pixel"), std::string::npos);
     EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0100, 8)).find("the codestream's samples are 16 bits, in 8 allocated"), std::string::npos);
+    if (mode.name == "jpeg") {
+      // What libjpeg warns about before the scan, on which GDCM asserts (each checked with
+      // `gdcmconv --raw`): bytes where a marker belongs, a JFIF version 2; and a codestream of
+      // fewer bits than Bits Stored.
+      const size_t soi = slice.find("\xFF\xD8");
+      const size_t afterFrame = slice.find(mode.frameHeader) + 2 + 11;  // SOF3 of one component
+      ASSERT_EQ(uint8_t(slice[afterFrame]), 0xFF);
+      std::string stray = slice;
+      stray[afterFrame] = char(0xF8);
+      EXPECT_NE(walkRefusal(dir, stray).find("expected a JPEG marker where the segment before it ends"),
+                std::string::npos);
+      const auto withSegment = [&](const std::string& segment) {
+        std::string bytes = slice;
+        bytes.insert(soi + 2, segment);
+        const uint32_t fragment = uint32_t(uint8_t(bytes[soi - 4])) | uint32_t(uint8_t(bytes[soi - 3])) << 8;
+        return bytes.replace(soi - 4, 4, le32(fragment + uint32_t(segment.size())));
+      };
+      const std::string jfif = std::string("\xFF\xE0\x00\x10JFIF\x00", 9);
+      EXPECT_EQ(walkRefusal(dir, withSegment(jfif + std::string("\x01\x01\x00\x00\x01\x00\x01\x00\x00", 9))), "");
+      EXPECT_NE(walkRefusal(dir, withSegment(jfif + std::string("\x02\x01\x00\x00\x01\x00\x01\x00\x00", 9)))
+                    .find("JFIF version 2: expected 1"),
+                std::string::npos);
+      const std::string adobe = "\xFF\xEE" + std::string("\x00\x0E", 2) + "Adobe" + std::string("\x00\x64\x00\x00\x00\x00", 6);
+      EXPECT_EQ(walkRefusal(dir, withSegment(adobe + std::string("\x00", 1))), "");
+      // Adobe transforms name the colours of 3 or 4 components only: one grey component passes.
+      EXPECT_EQ(walkRefusal(dir, withSegment(adobe + "\x03")), "");
+      std::string fewer = slice;
+      fewer[slice.find(mode.frameHeader) + 4] = char(12);
+      EXPECT_NE(walkRefusal(dir, fewer).find("12 bits, fewer than the 16 stored"), std::string::npos);
+    }
     // A frame header that claims more than its fragment holds.
     const size_t header = slice.find(mode.frameHeader);
     ASSERT_NE(header, std::string::npos);

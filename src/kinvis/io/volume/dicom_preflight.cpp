@@ -404,6 +404,7 @@ void checkCodestreams(const std::string& path, const std::string& b, const Neste
     };
     uint64_t columns = 0, rows = 0;
     unsigned components = 0, precision = 0;
+    bool jpeg = false;  // a JPEG codestream for libjpeg (not JPEG-LS, not JPEG 2000)
     if (length >= 4 && be16(start) == 0xFF4F && be16(start + 2) == 0xFF51) {
       // JPEG 2000 codestream: SOC, then SIZ (ISO 15444-1 A.5.1).
       const size_t siz = start + 4;
@@ -420,26 +421,51 @@ void checkCodestreams(const std::string& path, const std::string& b, const Neste
         if ((uint8_t(b[siz + 38 + 3 * c]) & 0x7F) + 1u != precision)
           refuse(siz, "the JPEG 2000 components differ in precision");
     } else if (length >= 2 && be16(start) == 0xFFD8) {
-      // JPEG or JPEG-LS: the markers after SOI up to the frame header (SOFn, or SOF55 for JPEG-LS).
-      size_t at = start + 2;
+      // JPEG or JPEG-LS: the markers after SOI up to the first scan (SOS), as jpeg_read_header
+      // reads them. GDCM asserts on any warning libjpeg gives there (fuzz_volume_dicom: two stray
+      // bytes before a marker, tests/io/regressions/dicom_jpeg_extraneous_bytes_gdcm_assert/):
+      // bytes between segments, a JFIF version other than 1, an Adobe transform it does not know
+      // for the components, a stream that ends before its scan.
+      size_t at = start + 2, adobeAt = 0;
+      bool frame = false;
+      int adobeTransform = -1;
       while (true) {
-        if (end - at < 4 || uint8_t(b[at]) != 0xFF) refuse(at, "expected a JPEG marker before the frame header");
+        if (end - at < 4 || uint8_t(b[at]) != 0xFF)
+          refuse(at, "expected a JPEG marker where the segment before it ends");
         const unsigned marker = uint8_t(b[at + 1]);
         if (marker == 0xFF) { ++at; continue; }  // fill bytes
+        if (marker == 0x00) refuse(at, "expected a JPEG marker where the segment before it ends");
         if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) { at += 2; continue; }
-        if (marker == 0xD9 || marker == 0xDA) refuse(at, "the JPEG codestream has no frame header before its scan");
+        if (marker == 0xD8 || marker == 0xD9) refuse(at, "the JPEG codestream ends before its scan");
         const size_t segment = be16(at + 2);
         if (segment < 2 || end - at - 2 < segment) refuse(at, "a JPEG marker segment runs past its fragment");
+        const size_t data = at + 4, dataLength = segment - 2;
+        if (marker == 0xDA) {
+          if (!frame) refuse(at, "the JPEG codestream has no frame header before its scan");
+          // libjpeg names the colours of 3 and 4 components by the Adobe transform, and warns
+          // about one it does not know.
+          if ((components == 3 && adobeTransform > 1) || (components == 4 && adobeTransform >= 0 &&
+                                                          adobeTransform != 0 && adobeTransform != 2))
+            refuse(adobeAt, "Adobe colour transform " + std::to_string(adobeTransform) + " for " +
+                                std::to_string(components) + " components");
+          break;
+        }
         const bool frameHeader = (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) ||
                                  marker == 0xF7;
-        if (frameHeader) {
+        if (frameHeader && !frame) {
           if (segment < 8) refuse(at, "the JPEG frame header is cut");
           precision = uint8_t(b[at + 4]);
           rows = be16(at + 5), columns = be16(at + 7);
           components = uint8_t(b[at + 9]);
           if (segment < 8 + 3 * size_t(components)) refuse(at, "the JPEG frame header does not hold its components");
-          break;
+          frame = true;
+          jpeg = marker != 0xF7;
         }
+        if (marker == 0xE0 && dataLength >= 14 && b.compare(data, 5, std::string("JFIF\0", 5)) == 0 &&
+            uint8_t(b[data + 5]) != 1)
+          refuse(at, "JFIF version " + std::to_string(uint8_t(b[data + 5])) + ": expected 1");
+        if (marker == 0xEE && dataLength >= 12 && b.compare(data, 5, "Adobe") == 0 && adobeTransform < 0)
+          adobeTransform = uint8_t(b[data + 11]), adobeAt = at;
         at += 2 + segment;
       }
     } else {
@@ -455,6 +481,12 @@ void checkCodestreams(const std::string& path, const std::string& b, const Neste
     if (precision == 0 || precision > 16 || (precision <= 8) != (bits == 8) || (bits != 8 && bits != 16))
       refuse(start, "the codestream's samples are " + std::to_string(precision) + " bits, in " + std::to_string(bits) +
                         " allocated (0028,0100): expected up to 8 in 8 or 9 to 16 in 16");
+    // GDCM's JPEG decoders assert on a lossless codestream of fewer bits than Bits Stored (found
+    // by hand: 9 to 12 bits with 16 stored; GDCM takes Bits Stored above Bits Allocated as these).
+    const unsigned stored = std::min(image.bitsStored.value_or(0), bits);
+    if (jpeg && precision < stored)
+      refuse(start, "the codestream's samples are " + std::to_string(precision) + " bits, fewer than the " +
+                        std::to_string(stored) + " stored (0028,0101)");
   }
 }
 
