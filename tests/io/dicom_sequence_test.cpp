@@ -258,6 +258,17 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
                      kUndefined),
          "past the end of the item"},
         {"nested_40_deep", enc.nested(40), "nested more than 32 deep"},
+        // Delimiters have a length of 0 (fuzz_volume_dicom: GDCM allocated a delimiter's 2.4 GB).
+        {"sequence_delimiter_with_a_length",
+         enc.element(0x0008, 0x1140, "SQ",
+                     enc.item(enc.purpose(), false) + enc.n16(0xFFFE) + enc.n16(0xE0DD) + enc.n32(0x90000000u),
+                     kUndefined),
+         "a DICOM sequence delimiter of (0008,1140) declares 2415919104 bytes: expected 0"},
+        {"item_delimiter_with_a_length",
+         enc.element(0x0008, 0x1140, "SQ",
+                     enc.firstItemOpen() + enc.n16(0xFFFE) + enc.n16(0xE00D) + enc.n32(16) + enc.sequenceEnd(),
+                     kUndefined),
+         "a DICOM item delimiter declares 16 bytes: expected 0"},
     };
     if (enc.explicitVr)  // the fuzz finding's case: only a sequence or pixel data may be delimited
       cases.push_back({"ol_undefined_length", enc.referencedImages("OL"),

@@ -143,7 +143,7 @@ class NestedWalk {
                        "DICOM sequences nested more than " + std::to_string(kMaxSequenceDepth) + " deep");
     while (undefined || pos < end) {
       const auto [group, element] = itemHeader(tag, pos, end, "sequence");
-      if (undefined && element == kSequenceEnd) return pos + 8;
+      if (undefined && element == kSequenceEnd) return delimiterEnd(tag, pos);
       if (element != kItem)
         throw InputError(path_, "byte " + std::to_string(pos),
                          "expected an item (FFFE,E000) in the sequence " + tag + ", found " + tagName(group, element));
@@ -171,7 +171,7 @@ class NestedWalk {
       if (element == kSequenceEnd) {
         if (image && pixelFragments.empty())  // an empty sequence: no Basic Offset Table even
           pixelFragments.emplace_back(pos, 0);
-        return pos + 8;
+        return delimiterEnd(tag, pos);
       }
       const uint32_t length = u32(b_, pos + 4, big);
       if (element != kItem || length == kUndefinedLength)
@@ -228,7 +228,7 @@ class NestedWalk {
                                          std::to_string(end) + ")");
       const uint16_t group = u16(b_, pos, big), element = u16(b_, pos + 2, big);
       if (group == kItemGroup) {
-        if (undefined && element == kItemEnd) return pos + 8;
+        if (undefined && element == kItemEnd) return delimiterEnd("", pos);
         throw InputError(path_, "byte " + std::to_string(pos),
                          "DICOM " + tagName(group, element) + " inside a sequence item, where an element belongs");
       }
@@ -254,6 +254,18 @@ class NestedWalk {
       pos = value(group, element, vr, length, pos, pos + header, end, explicitVr, depth);
     }
     return pos;
+  }
+
+  /// The end of the delimiter at `pos`, whose length must be 0 (PS3.5 7.5; fuzz_volume_dicom:
+  /// GDCM allocated the 2.4 GB a sequence delimiter of encapsulated pixel data declared).
+  size_t delimiterEnd(const std::string& tag, size_t pos) const {
+    const uint32_t length = u32(b_, pos + 4, big);
+    if (length != 0)
+      throw InputError(path_, "byte " + std::to_string(pos),
+                       std::string("a DICOM ") + (tag.empty() ? "item" : "sequence") + " delimiter" +
+                           (tag.empty() ? "" : " of " + tag) + " declares " + std::to_string(length) +
+                           " bytes: expected 0");
+    return pos + 8;
   }
 
   /// The 8 bytes of an item or delimiter tag and length at `pos`, which must be in group FFFE.
