@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -344,6 +345,33 @@ TEST(VolumeFormats, MetaImageKeysAreReadAsMetaIOReadsThem) {
                                          << "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nABCDEFGH";
   EXPECT_NE(errorOf([&] { loadVolume(alone); }).find(":line 2: expected KEY = VALUE, found a line without '='"),
             std::string::npos);
+}
+
+// A MetaImage whose slices are files named by a pattern loads slice by slice; a pattern naming a
+// file that is not there is refused before MetaIO reads (fuzz_volume_mha: a pattern naming no
+// file made MetaIO divide by zero, tests/io/regressions/mha_file_pattern_names_no_file_metaio_fpe.mha).
+TEST(VolumeFormats, MetaImageFilePatternsNameFilesThatAreThere) {
+  const std::filesystem::path dir = volumeDir() / "pattern";
+  std::filesystem::create_directories(dir);
+  const std::string header = "ObjectType = Image\nNDims = 3\nDimSize = 2 2 3\nElementType = MET_UCHAR\n";
+  for (int z = 1; z <= 3; ++z) {
+    char name[32];
+    std::snprintf(name, sizeof name, "slice%03d.raw", z);
+    std::ofstream(dir / name, std::ios::binary) << std::string(4, char('a' + z));
+  }
+  std::ofstream(dir / "slices.mhd", std::ios::binary) << header << "ElementDataFile = slice%03d.raw 1 3 1\n";
+  const ScalarVolume v = loadVolume((dir / "slices.mhd").string());
+  EXPECT_EQ(v.dims, Vec3i(2, 2, 3));
+  ASSERT_EQ(v.values.size(), 12u);
+  EXPECT_EQ(v.values[0], float('b'));
+  EXPECT_EQ(v.values[11], float('d'));
+
+  std::ofstream(dir / "four.mhd", std::ios::binary) << header << "ElementDataFile = slice%03d.raw 1 4\n";
+  EXPECT_NE(errorOf([&] { loadVolume((dir / "four.mhd").string()); })
+                .find("line 5: ElementDataFile's pattern names 'slice004.raw', not a file beside the header"),
+            std::string::npos);
+  std::ofstream(dir / "no-step.mhd", std::ios::binary) << header << "ElementDataFile = slice%03d.raw 1 3 0\n";
+  EXPECT_NE(errorOf([&] { loadVolume((dir / "no-step.mhd").string()); }).find("in steps of STEP"), std::string::npos);
 }
 
 TEST(VolumeFormats, BuiltinsAndDispatch) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -225,6 +226,23 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
       throw InputError(path, at(data->line),
                        "ElementDataFile '" + name +
                            "': a file pattern is NAME%0Nd.EXT FIRST LAST [STEP], one %d");
+    // Every file it names must be there, as a single data file must (fuzz_volume_mha: a pattern
+    // naming no file made MetaIO divide by zero, a crash).
+    std::istringstream words(name);
+    std::string format;
+    long long first = 0, last = 0, step = 1;
+    words >> format >> first >> last;
+    if (!(words >> step)) step = 1;
+    if (step == 0 || (last - first) / step < 0 || (last - first) / step >= 1000000)
+      throw InputError(path, at(data->line),
+                       "ElementDataFile '" + name + "': expected FIRST to LAST in steps of STEP, at most 10^6 files");
+    for (long long i = first; step > 0 ? i <= last : i >= last; i += step) {
+      char file[4096];
+      std::snprintf(file, sizeof file, format.c_str(), int(i));
+      if (!std::filesystem::is_regular_file(sibling(path, file)))
+        throw InputError(path, at(data->line),
+                         "ElementDataFile's pattern names '" + std::string(file) + "', not a file beside the header");
+    }
   } else if (name.find(' ') == std::string::npos) {
     // One data file beside the header: it must be there (else ITK allocates the whole declared
     // volume before finding out), and big enough.
