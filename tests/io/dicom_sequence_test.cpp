@@ -287,14 +287,15 @@ TEST(VolumeFormats, DicomSequenceDamagedIsOneLineAndExitCodeTwo) {
   }
 }
 
-// Compressed slices (RLE, JPEG-LS lossless, JPEG lossless: encapsulated pixel data, an undefined-length OB of
+// Compressed slices (RLE, JPEG-LS lossless, JPEG lossless: encapsulated pixel data; and a
+// deflated data set, an undefined-length OB of
 // fragments) pass the walk and load with the same samples; an RLE slice cut inside its fragments
 // is refused by the walk. gdcmconv is Debian's libgdcm-tools (docs: DEPENDENCIES).
 TEST(VolumeFormats, DicomCompressedSeriesLoads) {
   if (!haveGdcmconv()) GTEST_SKIP() << "gdcmconv (libgdcm-tools) not installed";
   const fs::path plain = writtenSeries("dicom_compressed");
   const ScalarVolume v = smallVolume();
-  for (const std::string mode : {"rle", "jpegls", "jpeg"}) {
+  for (const std::string mode : {"rle", "jpegls", "jpeg", "deflated"}) {
     SCOPED_TRACE(mode);
     const fs::path dir = plain.parent_path() / mode;
     fs::create_directories(dir);
@@ -307,6 +308,17 @@ TEST(VolumeFormats, DicomCompressedSeriesLoads) {
       EXPECT_NO_THROW(checkDicomLengths(out.string()));
     }
     EXPECT_EQ(loadVolume(dir.string()).values, v.values);
+  }
+  // A deflated data set is inflated and walked like any other (fuzz_volume_dicom: GDCM allocated
+  // 1.9 GB for a damaged one the walk had stepped over); cut, it does not inflate.
+  const std::string deflated = test::readBytes(plain.parent_path() / "deflated" / "slice0000.dcm");
+  const fs::path damaged = plain.parent_path() / "deflated-damaged";
+  writeSeriesOfOne(damaged, deflated.substr(0, deflated.size() - 20));
+  try {
+    checkDicomLengths((damaged / "slice0000.dcm").string());
+    ADD_FAILURE() << "a cut deflated data set passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the deflated DICOM data set does not inflate"), std::string::npos) << e.what();
   }
   // The pixel data element is the data set's last: every cut in its last 40 bytes ends inside a
   // fragment or before the sequence delimiter.

@@ -9,6 +9,8 @@
 // a sequence). Files without the Part 10 preamble, which GDCM also reads, are walked from byte 0
 // in the syntax GDCM takes from their first element (startWithoutPreamble); a file GDCM takes
 // for no DICOM at all (a README beside the slices, which holds no NUL bytes) is left to it.
+#include <zlib.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -580,13 +582,46 @@ Start startWithoutPreamble(const std::string& path, const std::string& b, size_t
   return Start::NotFollowed;  // GDCM finds no DICOM encoding in it and refuses it
 }
 
+constexpr const char* kDeflated = "1.2.840.10008.1.2.1.99";
+
+/// The raw deflate stream `compressed` inflated, at most `limit` bytes; nullopt where zlib finds
+/// it damaged or cut, or it inflates to more.
+std::optional<std::string> inflateRaw(const std::string& compressed, size_t limit) {
+  z_stream z{};
+  if (inflateInit2(&z, -MAX_WBITS) != Z_OK) return std::nullopt;
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(compressed.data()));
+  z.avail_in = uInt(compressed.size());
+  std::string out;
+  char chunk[16384];
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(chunk);
+    z.avail_out = sizeof chunk;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(chunk, sizeof chunk - z.avail_out);
+    if (out.size() > limit || (rc == Z_BUF_ERROR && z.avail_in == 0)) break;
+  }
+  inflateEnd(&z);
+  if (rc != Z_STREAM_END || out.size() > limit) return std::nullopt;
+  return out;
+}
+
+/// The walk of the file's bytes `b`; `inflated` when the data set after the meta group is a
+/// deflated one already inflated (its syntax is then read as explicit VR little endian).
+void checkDicomBytes(const std::string& path, const std::string& b, bool inflated);
+
 }  // namespace
 
 void checkDicomLengths(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string b = ss.str();
+  checkDicomBytes(path, ss.str(), false);
+}
+
+namespace {
+
+void checkDicomBytes(const std::string& path, const std::string& b, bool inflated) {
   NestedWalk nested(path, b);
   size_t pos = 0;
   bool explicitVr = true;  // the meta group is explicit; the data set's syntax decides after
@@ -642,8 +677,17 @@ void checkDicomLengths(const std::string& path) {
         while (!syntax.empty() && syntax.back() == ' ') syntax.pop_back();
         if (syntax == "1.2.840.10008.1.2") explicitVr = false;
         else if (syntax == "1.2.840.10008.1.2.2") explicitVr = explicitSyntax = true, nested.big = true;
-        else if (syntax == "1.2.840.10008.1.2.1.99") return;
-        else if (!syntax.empty()) explicitVr = explicitSyntax = true;  // after an implicit meta group too
+        else if (syntax == kDeflated && !inflated) {
+          // GDCM inflates the data set and reads it as explicit VR little endian (fuzz_volume_dicom:
+          // a damaged deflated data set made it allocate 1.9 GB): so does the walk, then walks it.
+          const auto data = inflateRaw(b.substr(pos), size_t(1) << 30);
+          if (!data)
+            throw InputError(path, "byte " + std::to_string(pos),
+                             "the deflated DICOM data set does not inflate (damaged, cut, or over 1 GiB)");
+          return checkDicomBytes(path, b.substr(0, pos) + *data, true);
+        } else if (!syntax.empty()) {
+          explicitVr = explicitSyntax = true;  // after an implicit meta group too
+        }
       }
     }
     const bool big = nested.big;
@@ -707,6 +751,8 @@ void checkDicomLengths(const std::string& path) {
     pos = next;
   }
 }
+
+}  // namespace
 
 void checkDicomDirectory(const std::string& dir) {
   std::error_code ec;
