@@ -498,6 +498,13 @@ TEST(VolumeFormats, DicomCodestreamHeadersAreCheckedAgainstTheImage) {
               std::string::npos);
     EXPECT_NE(walkRefusal(dir, withPhotometric(slice, "RGB")).find("the codestream has 1 components, the image 3 samples per pixel"), std::string::npos);
     EXPECT_NE(walkRefusal(dir, withUs(slice, 0x0028, 0x0100, 8)).find("the codestream's samples are 16 bits, in 8 allocated"), std::string::npos);
+    // GDCM reads the image's attributes with their dictionary VR and asserts on another
+    // (fuzz_volume_dicom: Rescale Intercept as UR); here Rows as SS.
+    std::string signedRows = slice;
+    const size_t at = signedRows.find(le16(0x0028) + le16(0x0010) + "US");
+    ASSERT_NE(at, std::string::npos);
+    signedRows.replace(at + 4, 2, "SS");
+    EXPECT_NE(walkRefusal(dir, signedRows).find("(0028,0010) has VR SS: expected US (or UN)"), std::string::npos);
     if (mode.name == "jpeg") {
       // What libjpeg warns about before the scan, on which GDCM asserts (each checked with
       // `gdcmconv --raw`): bytes where a marker belongs, a JFIF version 2; and a codestream of

@@ -99,6 +99,7 @@ class NestedWalk {
   size_t value(uint16_t group, uint16_t element, const std::string& vr, uint64_t length, size_t start, size_t at,
                size_t end, bool explicitVr, int depth) {
     const std::string tag = tagName(group, element);
+    if (!vr.empty()) checkImageAttributeVr(group, element, vr, start);
     const bool pixels = group == 0x7FE0 && element == 0x0010;
     if (length == kUndefinedLength) {
       if (pixels && (vr.empty() || vr == "OB" || vr == "OW")) return fragments(tag, at, end, depth == 0);
@@ -186,6 +187,39 @@ class NestedWalk {
                              " bytes, past the end of the file (" + std::to_string(b_.size()) + " bytes)");
       if (image) pixelFragments.emplace_back(pos + 8, size_t(length));
       pos += 8 + size_t(length);
+    }
+  }
+
+  /// GDCM reads the attributes of the image it makes with a type fixed by their dictionary VR,
+  /// and asserts (abort, the release program too) where an explicit VR data set gives another
+  /// VR than that or UN (fuzz_volume_dicom: Rescale Intercept (0028,1052) with VR UR).
+  void checkImageAttributeVr(uint16_t group, uint16_t element, const std::string& vr, size_t start) const {
+    struct Attribute {
+      uint16_t group, element;
+      const char* vrs;  // the VRs GDCM takes, with UN
+    };
+    static const Attribute kAttributes[] = {
+        {0x0008, 0x0008, "CS"},    {0x0008, 0x0016, "UI"},    {0x0008, 0x0060, "CS"},    {0x0018, 0x0050, "DS"},
+        {0x0018, 0x0088, "DS"},    {0x0018, 0x1164, "DS"},    {0x0018, 0x602C, "FD"},    {0x0018, 0x602E, "FD"},
+        {0x0020, 0x000D, "UI"},    {0x0020, 0x000E, "UI"},    {0x0020, 0x0011, "IS"},    {0x0020, 0x0013, "IS"},
+        {0x0020, 0x0032, "DS"},    {0x0020, 0x0037, "DS"},    {0x0020, 0x0052, "UI"},    {0x0028, 0x0002, "US"},
+        {0x0028, 0x0004, "CS"},    {0x0028, 0x0006, "US"},    {0x0028, 0x0008, "IS"},    {0x0028, 0x0009, "AT"},
+        {0x0028, 0x0010, "US"},    {0x0028, 0x0011, "US"},    {0x0028, 0x0030, "DS"},    {0x0028, 0x0034, "IS"},
+        {0x0028, 0x0100, "US"},    {0x0028, 0x0101, "US"},    {0x0028, 0x0102, "US"},    {0x0028, 0x0103, "US"},
+        {0x0028, 0x0106, "US SS"}, {0x0028, 0x0107, "US SS"}, {0x0028, 0x0120, "US SS"}, {0x0028, 0x1050, "DS"},
+        {0x0028, 0x1051, "DS"},    {0x0028, 0x1052, "DS"},    {0x0028, 0x1053, "DS"},    {0x0028, 0x1054, "LO"},
+        {0x0028, 0x1101, "US SS"}, {0x0028, 0x1102, "US SS"}, {0x0028, 0x1103, "US SS"}, {0x0028, 0x1201, "OW"},
+        {0x0028, 0x1202, "OW"},    {0x0028, 0x1203, "OW"},    {0x0028, 0x1221, "OW"},    {0x0028, 0x1222, "OW"},
+        {0x0028, 0x1223, "OW"},    {0x0028, 0x2110, "CS"},    {0x7FE0, 0x0010, "OB OW"},
+    };
+    if (vr == "UN") return;
+    for (const Attribute& a : kAttributes) {
+      if (a.group != group || a.element != element) continue;
+      if (std::string(a.vrs).find(vr) == std::string::npos)
+        throw InputError(path_, "byte " + std::to_string(start),
+                         "DICOM element " + tagName(group, element) + " has VR " + vr + ": expected " +
+                             std::string(a.vrs) + " (or UN)");
+      return;
     }
   }
 
