@@ -458,7 +458,9 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
     } else if (key == "origin") {
       g.origin = numbers(path, "ORIGIN", f);
       checkAt(path, line, g, limits);
-    } else if (key == "point_data" || key == "cell_data") {
+    } else if (key == "point_data" || key == "cell_data" || key == "scalars") {
+      // ITK reads SCALARS without POINT_DATA before them too (fuzz_volume_vtk: DIMENSIONS 9 8
+      // 8010000, no POINT_DATA, and 2.3 GB allocated for a file of 281 bytes).
       ended = true;
       break;
     }
