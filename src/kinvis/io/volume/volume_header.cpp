@@ -363,10 +363,22 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
   if (got < sizeof hdr)
     throw InputError(path, "byte " + std::to_string(got),
                      "file is truncated: expected a 348-byte NIfTI header");
+  // The byte order from sizeof_hdr (348), or else as niftilib takes it, from dim[0] (1 to 7):
+  // niftilib does not insist on sizeof_hdr (fuzz_volume_nii: sizeof_hdr 33554780 was left to ITK
+  // by this check, and a NaN in its sform made ITK's matrix code abort). With neither, niftilib
+  // finds no NIfTI-1 header either and ITK says so.
   int32_t sizeofHdr;
   std::memcpy(&sizeofHdr, hdr, 4);
-  const bool swap = sizeofHdr != 348;
-  if (swap && __builtin_bswap32(uint32_t(sizeofHdr)) != 348) return;  // not NIfTI-1: ITK decides
+  int16_t dim0Raw;
+  std::memcpy(&dim0Raw, hdr + 40, 2);
+  const auto axes = [](int16_t d) { return d >= 1 && d <= 7; };
+  const int16_t dim0Swapped = int16_t(__builtin_bswap16(uint16_t(dim0Raw)));
+  bool swap = false;
+  if (sizeofHdr == 348) swap = false;
+  else if (__builtin_bswap32(uint32_t(sizeofHdr)) == 348) swap = true;
+  else if (axes(dim0Raw)) swap = false;
+  else if (axes(dim0Swapped)) swap = true;
+  else return;
   const auto i16 = [&](size_t off) {
     uint16_t v;
     std::memcpy(&v, hdr + off, 2);
