@@ -466,6 +466,48 @@ TEST(VolumeFormats, DicomPixelAttributesGdcmAssertsOnAreRefused) {
   }
 }
 
+// A PALETTE COLOR icon image (0088,0200) whose colour tables GDCM's reader asserts on is refused
+// (segmented, or not the length their descriptors give; each checked with `gdcmconv --raw`);
+// grey and well-formed palette icons pass.
+TEST(VolumeFormats, DicomIconImagesGdcmAssertsOnAreRefused) {
+  const fs::path plain = writtenSeries("dicom_icons");
+  const std::string slice = test::readBytes(plain / "slice0000.dcm");
+  const size_t pixels = slice.find(le16(0x7FE0) + le16(0x0010));
+  ASSERT_NE(pixels, std::string::npos);
+  const auto element = [](uint16_t group, uint16_t elem, const std::string& value) {
+    return le16(group) + le16(elem) + le32(uint32_t(value.size())) + value;
+  };
+  const auto icon = [&](const std::string& photometric, const std::string& tables) {
+    const std::string body = element(0x0028, 0x0002, le16(1)) + element(0x0028, 0x0004, photometric) +
+                             element(0x0028, 0x0010, le16(4)) + element(0x0028, 0x0011, le16(4)) +
+                             element(0x0028, 0x0100, le16(8)) + element(0x0028, 0x0101, le16(8)) +
+                             element(0x0028, 0x0102, le16(7)) + element(0x0028, 0x0103, le16(0)) + tables +
+                             element(0x7FE0, 0x0010, std::string(16, '\0'));
+    const std::string item = le16(0xFFFE) + le16(0xE000) + le32(kUndefined) + body + le16(0xFFFE) + le16(0xE00D) + le32(0);
+    std::string bytes = slice;
+    return bytes.insert(pixels, le16(0x0088) + le16(0x0200) + le32(kUndefined) + item + le16(0xFFFE) + le16(0xE0DD) + le32(0));
+  };
+  const auto tables = [&](unsigned bits, size_t bytes) {
+    std::string t;
+    for (uint16_t i = 0; i < 3; ++i) t += element(0x0028, uint16_t(0x1101 + i), le16(256) + le16(0) + le16(bits));
+    for (uint16_t i = 0; i < 3; ++i) t += element(0x0028, uint16_t(0x1201 + i), std::string(bytes, '\0'));
+    return t;
+  };
+  const fs::path dir = plain.parent_path() / "icon";
+  EXPECT_EQ(walkRefusal(dir, icon("MONOCHROME2 ", "")), "");
+  EXPECT_EQ(walkRefusal(dir, icon("PALETTE COLOR ", tables(8, 256))), "");
+  EXPECT_EQ(walkRefusal(dir, icon("PALETTE COLOR ", tables(8, 512))), "");
+  EXPECT_EQ(walkRefusal(dir, icon("PALETTE COLOR ", tables(16, 512))), "");
+  EXPECT_NE(walkRefusal(dir, icon("PALETTE COLOR ", tables(16, 256)))
+                .find("icon image (0088,0200) has a colour table (0028,1201) of 256 bytes, not the size its "
+                      "descriptor (0028,1101) gives"),
+            std::string::npos);
+  EXPECT_NE(walkRefusal(dir, icon("PALETTE COLOR ", tables(8, 258))).find("of 258 bytes"), std::string::npos);
+  EXPECT_NE(walkRefusal(dir, icon("PALETTE COLOR ", element(0x0028, 0x1221, std::string(4, '\0'))))
+                .find("has segmented colour tables"),
+            std::string::npos);
+}
+
 // The frame header of a JPEG, JPEG-LS or JPEG 2000 codestream against the image (GDCM asserted where the
 // decoded picture was smaller than the image: tests/io/regressions/dicom_jpegls_grey_*): the
 // sound slice passes; columns, rows, components and sample size that disagree are refused.

@@ -75,6 +75,8 @@ constexpr uint16_t kItem = 0xE000, kItemEnd = 0xE00D, kSequenceEnd = 0xE0DD;
 /// undefined length is legal only on a sequence (SQ, or UN holding one, PS3.5 6.2.2) and on
 /// encapsulated pixel data (7FE0,0010), which end at a delimiter, not at a length (fuzz_volume_
 /// dicom: GDCM asserted on an OL element of undefined length).
+std::string photometricAsGdcmReadsIt(const std::string& text);
+
 class NestedWalk {
  public:
   NestedWalk(const std::string& path, const std::string& b) : path_(path), b_(b) {}
@@ -90,6 +92,15 @@ class NestedWalk {
     size_t photometricAt = 0, bitsStoredAt = 0;       // where those elements start
   };
   PixelModule image;
+
+  /// What an item of a sequence holds that GDCM's reader of an icon image (0088,0200) asserts on.
+  struct ItemSeen {
+    std::optional<std::string> photometric;
+    bool segmentedLut = false;
+    uint32_t entries[3] = {0, 0, 0}, bits[3] = {0, 0, 0};  // of the descriptors (0028,1101-1103)
+    bool hasDescriptor[3] = {false, false, false};
+    std::optional<uint64_t> lutBytes[3];  // of (0028,1201-1203)
+  };
   /// The fragments (start and length) of the top level's encapsulated pixel data, the Basic
   /// Offset Table first; empty when there is none.
   std::vector<std::pair<size_t, size_t>> pixelFragments;
@@ -127,6 +138,7 @@ class NestedWalk {
                              (length >= 2 ? std::to_string(samples) : "cut to 1 byte") + ": expected 1, 3 or 4");
     }
     if (group == 0x0028 && depth == 0 && length > 0) noteImageAttribute(element, start, at, size_t(length));
+    if (group == 0x0028 && !items_.empty()) noteItemAttribute(items_.back(), element, at, size_t(length));
     // GDCM asserts unless a Recognition Code (of an ACR-NEMA file) names ACR-NEMA or MIPS 2.0
     // (found by hand after the Samples per Pixel finding).
     if (group == 0x0008 && element == 0x0010 && length > 0 && depth == 0) {
@@ -151,6 +163,8 @@ class NestedWalk {
         throw InputError(path_, "byte " + std::to_string(pos),
                          "expected an item (FFFE,E000) in the sequence " + tag + ", found " + tagName(group, element));
       const uint32_t length = u32(b_, pos + 4, big);
+      const size_t itemAt = pos;
+      items_.emplace_back();
       if (length == kUndefinedLength) {
         pos = dataSet(pos + 8, end, true, explicitVr, depth);
       } else {
@@ -161,6 +175,9 @@ class NestedWalk {
         dataSet(pos + 8, pos + 8 + size_t(length), false, explicitVr, depth);
         pos += 8 + size_t(length);
       }
+      const ItemSeen seen = items_.back();
+      items_.pop_back();
+      if (tag == "(0088,0200)") checkIconImage(seen, itemAt);
     }
     return pos;
   }
@@ -220,6 +237,46 @@ class NestedWalk {
                          "DICOM element " + tagName(group, element) + " has VR " + vr + ": expected " +
                              std::string(a.vrs) + " (or UN)");
       return;
+    }
+  }
+
+  /// Notes what checkIconImage needs of an element (0028,xxxx) directly in a sequence item.
+  void noteItemAttribute(ItemSeen& item, uint16_t element, size_t at, size_t length) const {
+    if (element == 0x0004 && !item.photometric) {
+      std::string t = b_.substr(at, length);
+      t = t.substr(0, t.find('\0'));
+      const size_t first = t.find_first_not_of(' '), last = t.find_last_not_of(' ');
+      item.photometric = first == std::string::npos ? std::string() : t.substr(first, last - first + 1);
+    }
+    if (element >= 0x1221 && element <= 0x1223) item.segmentedLut = true;
+    if (element >= 0x1101 && element <= 0x1103 && length >= 6) {
+      const int i = element - 0x1101;
+      const unsigned entries = u16(b_, at, big);
+      item.hasDescriptor[i] = true;
+      item.entries[i] = entries == 0 ? 65536u : entries;
+      item.bits[i] = u16(b_, at + 4, big);
+    }
+    if (element >= 0x1201 && element <= 0x1203) item.lutBytes[element - 0x1201] = length;
+  }
+
+  /// GDCM's reader of an icon image asserts on a PALETTE COLOR icon whose colour tables are
+  /// segmented, or not as long as their descriptors say: entries × 2 bytes for 16 bits, entries
+  /// or entries × 2 for 8 (found by reading GDCM's reader after the RLE finding, each case
+  /// checked with `gdcmconv --raw`).
+  void checkIconImage(const ItemSeen& icon, size_t at) const {
+    const auto refuse = [&](const std::string& what) {
+      throw InputError(path_, "byte " + std::to_string(at), "the DICOM icon image (0088,0200) " + what);
+    };
+    if (!icon.photometric || photometricAsGdcmReadsIt(*icon.photometric) != "PALETTE COLOR") return;
+    if (icon.segmentedLut) refuse("has segmented colour tables, which are not read");
+    for (int i = 0; i < 3; ++i) {
+      if (!icon.lutBytes[i]) continue;
+      const uint64_t bytes = *icon.lutBytes[i], entries = icon.entries[i];
+      const bool fits = icon.hasDescriptor[i] && ((icon.bits[i] == 16 && bytes == 2 * entries) ||
+                                                  (icon.bits[i] == 8 && (bytes == entries || bytes == 2 * entries)));
+      if (!fits)
+        refuse("has a colour table (0028,120" + std::to_string(i + 1) + ") of " + std::to_string(bytes) +
+               " bytes, not the size its descriptor (0028,110" + std::to_string(i + 1) + ") gives");
     }
   }
 
@@ -320,6 +377,7 @@ class NestedWalk {
 
   const std::string& path_;
   const std::string& b_;
+  std::vector<ItemSeen> items_;  // the items being walked, innermost last
 };
 
 /// Photometric Interpretation (0028,0004) as GDCM reads it (PhotometricInterpretation::GetPIType):
