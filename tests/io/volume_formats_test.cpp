@@ -345,6 +345,18 @@ TEST(VolumeFormats, MetaImageKeysAreReadAsMetaIOReadsThem) {
                                          << "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nABCDEFGH";
   EXPECT_NE(errorOf([&] { loadVolume(alone); }).find(":line 2: expected KEY = VALUE, found a line without '='"),
             std::string::npos);
+
+  // MetaIO divides by the size of an element of a type it does not know (fuzz_volume_mha).
+  const std::string untyped = (volumeDir() / "untyped.mha").string();
+  std::ofstream(untyped, std::ios::binary) << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+                                           << "ElementDataFile = LOCAL\nABCDEFGH";
+  EXPECT_NE(errorOf([&] { loadVolume(untyped); }).find(":line 4: no ElementType before ElementDataFile"),
+            std::string::npos);
+  const std::string vector = (volumeDir() / "vector.mha").string();
+  std::ofstream(vector, std::ios::binary) << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+                                          << "ElementType = MET_UCHAR_ARRAY\nElementDataFile = LOCAL\nABCDEFGH";
+  EXPECT_NE(errorOf([&] { loadVolume(vector); }).find(":line 4: ElementType = 'MET_UCHAR_ARRAY': expected a scalar"),
+            std::string::npos);
 }
 
 // A MetaImage whose slices are files named by a pattern loads slice by slice; a pattern naming a

@@ -196,6 +196,17 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
                      "ElementDataFile starts with LIST, a list of data files, which kinvis does not read; "
                      "expected LOCAL or one data file");
   if (sizes.empty() || !data) return;
+  // MetaIO divides by the size of an element of a type it does not know (fuzz_volume_mha: no
+  // ElementType line, a crash): the type must be one of its scalar types.
+  static const char* const kTypes[] = {"MET_CHAR",  "MET_UCHAR", "MET_SHORT", "MET_USHORT", "MET_INT",
+                                       "MET_UINT",  "MET_LONG",  "MET_ULONG", "MET_LONG_LONG",
+                                       "MET_ULONG_LONG", "MET_FLOAT", "MET_DOUBLE"};
+  const Field* type = get({"ElementType"});
+  const std::string typeName = type ? trim(type->value) : "";
+  if (std::find(std::begin(kTypes), std::end(kTypes), typeName) == std::end(kTypes))
+    throw InputError(path, type ? at(type->line) : at(data->line),
+                     type ? "ElementType = '" + typeName + "': expected a scalar MET_ type (MET_UCHAR, MET_SHORT, MET_FLOAT...)"
+                          : "no ElementType before ElementDataFile: expected the samples' MET_ type");
   // MetaIO takes any value starting with T, t or 1 for true (fuzz_volume_mhd: `CompressedData =
   // taFile = 576` was compressed data to it, not to this check): only True and False are read.
   const Field* comp = get({"CompressedData"});
