@@ -209,7 +209,8 @@ class NestedWalk {
 
   /// GDCM reads the attributes of the image it makes with a type fixed by their dictionary VR,
   /// and asserts (abort, the release program too) where an explicit VR data set gives another
-  /// VR than that or UN (fuzz_volume_dicom: Rescale Intercept (0028,1052) with VR UR).
+  /// VR than that or UN (fuzz_volume_dicom: Rescale Intercept (0028,1052) with VR UR; the ACR-NEMA
+  /// Image Dimensions (0028,0005) with another).
   void checkImageAttributeVr(uint16_t group, uint16_t element, const std::string& vr, size_t start) const {
     struct Attribute {
       uint16_t group, element;
@@ -220,7 +221,7 @@ class NestedWalk {
         {0x0018, 0x0088, "DS"},    {0x0018, 0x1164, "DS"},    {0x0018, 0x602C, "FD"},    {0x0018, 0x602E, "FD"},
         {0x0020, 0x000D, "UI"},    {0x0020, 0x000E, "UI"},    {0x0020, 0x0011, "IS"},    {0x0020, 0x0013, "IS"},
         {0x0020, 0x0032, "DS"},    {0x0020, 0x0037, "DS"},    {0x0020, 0x0052, "UI"},    {0x0028, 0x0002, "US"},
-        {0x0028, 0x0004, "CS"},    {0x0028, 0x0006, "US"},    {0x0028, 0x0008, "IS"},    {0x0028, 0x0009, "AT"},
+        {0x0028, 0x0004, "CS"},    {0x0028, 0x0005, "SS US"}, {0x0028, 0x0006, "US"},    {0x0028, 0x0012, "US"},    {0x0028, 0x0008, "IS"},    {0x0028, 0x0009, "AT"},
         {0x0028, 0x0010, "US"},    {0x0028, 0x0011, "US"},    {0x0028, 0x0030, "DS"},    {0x0028, 0x0034, "IS"},
         {0x0028, 0x0100, "US"},    {0x0028, 0x0101, "US"},    {0x0028, 0x0102, "US"},    {0x0028, 0x0103, "US"},
         {0x0028, 0x0106, "US SS"}, {0x0028, 0x0107, "US SS"}, {0x0028, 0x0120, "US SS"}, {0x0028, 0x1050, "DS"},
