@@ -241,14 +241,17 @@ class NestedWalk {
     }
   }
 
+  /// A text value as GDCM compares it: up to a NUL, spaces trimmed.
+  std::string codeString(size_t at, size_t length) const {
+    std::string t = b_.substr(at, length);
+    t = t.substr(0, t.find('\0'));
+    const size_t first = t.find_first_not_of(' '), last = t.find_last_not_of(' ');
+    return first == std::string::npos ? std::string() : t.substr(first, last - first + 1);
+  }
+
   /// Notes what checkIconImage needs of an element (0028,xxxx) directly in a sequence item.
   void noteItemAttribute(ItemSeen& item, uint16_t element, size_t at, size_t length) const {
-    if (element == 0x0004 && !item.photometric) {
-      std::string t = b_.substr(at, length);
-      t = t.substr(0, t.find('\0'));
-      const size_t first = t.find_first_not_of(' '), last = t.find_last_not_of(' ');
-      item.photometric = first == std::string::npos ? std::string() : t.substr(first, last - first + 1);
-    }
+    if (element == 0x0004 && !item.photometric) item.photometric = codeString(at, length);
     if (element >= 0x1221 && element <= 0x1223) item.segmentedLut = true;
     if (element >= 0x1101 && element <= 0x1103 && length >= 6) {
       const int i = element - 0x1101;
@@ -287,11 +290,7 @@ class NestedWalk {
       if (!v) v = length >= 2 ? u16(b_, at, big) : 0u;
     };
     const auto text = [&](std::optional<std::string>& v) {
-      if (v) return;
-      std::string t = b_.substr(at, length);
-      t = t.substr(0, t.find('\0'));
-      const size_t first = t.find_first_not_of(' '), last = t.find_last_not_of(' ');
-      v = first == std::string::npos ? std::string() : t.substr(first, last - first + 1);
+      if (!v) v = codeString(at, length);
     };
     switch (element) {
       case 0x0002: us(image.samples); break;
