@@ -77,7 +77,7 @@ volumes (default: the level set render chooses; iso="all": every value, so play 
 directory appears only when complete. Returns a summary dict. The job options
 (kinvis.option_schema(), checked as the command line checks them):
 )doc" + keywordHelp(bakeRows());
-  m.def("bake", &bake, py::arg("source"), py::arg("directory"), bakeDoc.c_str());
+  m.def("bake", &bake, py::arg("source"), py::arg("directory"), WithClassicNumbers(), bakeDoc.c_str());
   static const std::string playDoc =
       R"doc(Plays a bake into `path` (.mp4, .webm, .gif, .png) with no simulation.
 
@@ -87,7 +87,7 @@ psnr_db_mean, psnr_db_worst and ssim_mean of the frames against that bake. Retur
 dict. The job options (kinvis.option_schema(), checked as the command line checks them):
 )doc" + keywordHelp(playOptionRows());
   m.def("play", &play, py::arg("directory"), py::arg("path"), py::arg("frames") = py::none(),
-        py::arg("fps") = py::none(), py::arg("progress") = py::none(), playDoc.c_str());
+        py::arg("fps") = py::none(), py::arg("progress") = py::none(), WithClassicNumbers(), playDoc.c_str());
 }
 
 }  // namespace kinvis::python

@@ -219,7 +219,7 @@ Mesh(vertices, faces): vertices an (N, 3) float array of world positions, faces 
 integer array of vertex indices (counter-clockwise). Rows are kept in their order: per-vertex
 results (curvature) come back in the same order. Mesh.load(path) reads OBJ, PLY, OFF, STL and
 glTF files; kinvis.builtin("torus?R=1&r=0.4") makes a builtin shape.)doc")
-      .def(py::init(&meshFromArrays), py::arg("vertices"), py::arg("faces"))
+      .def(py::init(&meshFromArrays), py::arg("vertices"), py::arg("faces"), WithClassicNumbers())
       .def_static(
           "load",
           [](const std::string& path) {
@@ -230,7 +230,7 @@ glTF files; kinvis.builtin("torus?R=1&r=0.4") makes a builtin shape.)doc")
             }
             return Mesh(std::move(mesh), path);
           },
-          py::arg("path"),
+          py::arg("path"), WithClassicNumbers(),
           "Reads a mesh file (OBJ, PLY, OFF, STL, glTF); per-vertex results follow the file's vertex order.")
       .def_property_readonly(
           "vertices",
@@ -269,8 +269,8 @@ origin are (x, y, z) in world units; direction an optional 3x3 matrix whose colu
 directions of the x, y, z axes. Volume.load(path) reads NRRD, NIfTI, MetaImage, VTK, a DICOM
 directory, or a headerless raw file given dims=(X, Y, Z) and dtype='u8'|'i16'|...)doc")
       .def(py::init(&volumeFromArray), py::arg("array"), py::arg("spacing") = py::none(),
-           py::arg("origin") = py::none(), py::arg("direction") = py::none())
-      .def_static("load", &loadVolumeFile, py::arg("path"),
+           py::arg("origin") = py::none(), py::arg("direction") = py::none(), WithClassicNumbers())
+      .def_static("load", &loadVolumeFile, py::arg("path"), WithClassicNumbers(),
                   ("Volume.load(path, **keywords): reads a volume file or DICOM directory. A headerless raw file\n"
                    "needs dims=(x, y, z) (dtype= is then u8 unless given). Keywords, the raw-volume job options of\n"
                    "kinvis.option_schema():\n" + keywordHelp({optionSpec("dims").group}))
@@ -307,12 +307,12 @@ directory, or a headerless raw file given dims=(X, Y, Z) and dtype='u8'|'i16'|..
         }
         return py::cast(Mesh(std::move(mesh), full));
       },
-      py::arg("spec"),
+      py::arg("spec"), WithClassicNumbers(),
       R"doc(A builtin shape: a Mesh ("sphere", "torus?R=1&r=0.4", ...) or a Volume ("orbital?n=64", ...).
 The spec is the command line's builtin:NAME?key=value (the "builtin:" prefix is optional).)doc");
 
   m.def("curvature", &curvatureOf, py::arg("mesh"), py::arg("method") = "height", py::arg("rings") = CurvatureOptions{}.rings,
-        py::arg("degree") = CurvatureOptions{}.degree,
+        py::arg("degree") = CurvatureOptions{}.degree, WithClassicNumbers(),
         R"doc(Principal curvatures of a mesh at its vertices: (k1, k2, d1).
 
 k1, k2: (N,) float64, 1/world units, |k1| >= |k2|, positive where convex for outward normals;

@@ -10,11 +10,17 @@
 #include <mutex>
 #include <string>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/kinvis.hpp"
 
 namespace kinvis::python {
 
 namespace py = pybind11;
+
+/// Held by every binding that reaches the library's readers, writers, option parsing or renderer:
+/// kinvis reads "0.5" as a half and writes it so in a Python that has set a locale whose decimal
+/// separator is a comma (core/classic_numbers.hpp).
+using WithClassicNumbers = py::call_guard<ClassicNumbers>;
 
 /// A triangle mesh (kinvis.Mesh). The surface domain (with its curvature) is built once, on
 /// first use, and shared by every simulation and render of the mesh.

@@ -381,12 +381,12 @@ LoadedInput inputOf(py::handle source, const JobOptions& job,
 }
 
 void bindOptions(py::module_& m) {
-  m.def("option_schema", &schemaRows,
+  m.def("option_schema", &schemaRows, WithClassicNumbers(),
         "The job options (the library's one option schema, docs/api.md \"Options\") as dicts: name, the\n"
         "Python keywords that set it (size: width and height) or where Python sets it instead\n"
         "(elsewhere), the parameter errors name (parameter), group, kind, python_type, min, max, min_exclusive,\n"
         "choices, default, doc, repeatable, and the functions that take its keywords.");
-  m.def("simulation_keywords", [] { return describe(optionRows(simulationGroups())); },
+  m.def("simulation_keywords", [] { return describe(optionRows(simulationGroups())); }, WithClassicNumbers(),
         "The job-option keywords of Simulation (and of render, render_video, bake) as (keyword, doc) pairs,\n"
         "from kinvis.option_schema(); Simulation also takes down= and owned_box=.");
   m.def("render_keywords", [] {
@@ -396,10 +396,10 @@ void bindOptions(py::module_& m) {
             if (!simulation.contains(row)) out.append(row);
           return out;
         },
-        "The job-option keywords render and render_video add to simulation_keywords(), as (keyword, doc) pairs.");
-  m.def("bake_keywords", [] { return describe(bakeOptionRows()); },
+        WithClassicNumbers(), "The job-option keywords render and render_video add to simulation_keywords(), as (keyword, doc) pairs.");
+  m.def("bake_keywords", [] { return describe(bakeOptionRows()); }, WithClassicNumbers(),
         "The job-option keywords bake adds to simulation_keywords(), as (keyword, doc) pairs.");
-  m.def("play_keywords", [] { return describe(playOptionRows()); },
+  m.def("play_keywords", [] { return describe(playOptionRows()); }, WithClassicNumbers(),
         "The job-option keywords of play (its own and render's rows it shares), as (keyword, doc) pairs.");
   m.attr("DEFAULT_SPEED_PER_DIAGONAL") = kDefaultSpeedPerDiagonal;
   m.def("field_margin", &fieldMarginSamples, py::arg("scale") = 1.0,

@@ -77,7 +77,7 @@ chosen from the view when particles= is not given. draw_particles=False draws th
 down=(x, y, z) and owned_box=(lo, hi) as for Simulation. Needs OpenGL (headless EGL); runs with
 the GIL released. The job options (kinvis.option_schema(), checked as the command line checks them):
 )doc" + keywordHelp(renderGroups(), renderSkips());
-  m.def("render", &renderFrames, py::arg("source"), py::arg("frames") = 1, renderDoc.c_str());
+  m.def("render", &renderFrames, py::arg("source"), py::arg("frames") = 1, WithClassicNumbers(), renderDoc.c_str());
   static const std::string videoDoc =
       R"doc(Simulates and renders `frames` frames into `path` (.mp4, .webm, .gif, .png, or a %04d.png pattern).
 
@@ -85,7 +85,7 @@ progress: called as progress(done, total) after each frame. The file appears onl
 an error or Ctrl-C (KeyboardInterrupt) leaves nothing at `path`. Keywords as for render(), with fps=:
 )doc" + keywordHelp(renderGroups());
   m.def("render_video", &renderVideo, py::arg("source"), py::arg("path"), py::arg("frames") = 150,
-        py::arg("fps") = 30.0, py::arg("progress") = py::none(), videoDoc.c_str());
+        py::arg("fps") = 30.0, py::arg("progress") = py::none(), WithClassicNumbers(), videoDoc.c_str());
 }
 
 }  // namespace kinvis::python

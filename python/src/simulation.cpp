@@ -178,12 +178,13 @@ void bindSimulation(py::module_& m) {
                return;
              }
              setRuleParameter(r.owner->simulation(), r.name, name, value.cast<float>());
-           })
+           },
+           WithClassicNumbers())
       .def("__repr__", [](const RuleRef& r) {
         std::string s = "<kinvis.Rule " + r.name + (r.rule().enabled ? " on" : " off");
         for (const RuleParam& p : r.rule().params()) s += " " + p.name + "=" + std::to_string(*p.value);
         return s + ">";
-      });
+      }, WithClassicNumbers());
 
   py::class_<RuleMap>(m, "Rules", "The rules of a Simulation by name: sim.rules['pcd'].k = 0.2.")
       .def("__getitem__",
@@ -228,7 +229,7 @@ line checks them); None leaves an option at its default:
              py::gil_scoped_release release;
              return std::make_shared<PySimulation>(std::move(input), setup);
            }),
-           py::arg("source"))
+           py::arg("source"), WithClassicNumbers())
       .def(
           "with_particles",
           [](const PySimulation& s, size_t particles) {
@@ -236,11 +237,11 @@ line checks them); None leaves an option at its default:
             py::gil_scoped_release release;
             return s.withParticles(particles);
           },
-          py::arg("particles"),
+          py::arg("particles"), WithClassicNumbers(),
           "A new Simulation, from step 0, on the same input and with the same keywords but another\n"
           "particle budget. The mesh or volume's derived data (curvature, fields) is shared, not\n"
           "computed again.")
-      .def("step", &PySimulation::step, py::arg("steps") = 1,
+      .def("step", &PySimulation::step, py::arg("steps") = 1, WithClassicNumbers(),
            "Runs `steps` steps with the GIL released; Ctrl-C raises KeyboardInterrupt within 0.1 s.")
       .def_property_readonly(
           "positions", [](py::object self) { return PySimulation::view(self, &PySimulation::positions_, 3); },
@@ -289,7 +290,7 @@ line checks them); None leaves an option at its default:
           "World units moved per step.")
       .def(
           "metrics", [](PySimulation& s, double seconds) { return metricsOf(s, seconds); },
-          py::arg("seconds") = 0.0,
+          py::arg("seconds") = 0.0, WithClassicNumbers(),
           "The metrics of the current state, under the names of `kinvis simulate --metrics` (a dict).")
       .def("__len__", [](PySimulation& s) { return s.simulation().particles().size(); });
 }

@@ -3,6 +3,7 @@
 #include <exception>
 #include <future>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/parallel.hpp"
 
 namespace kinvis {
@@ -73,6 +74,8 @@ void OffscreenRenderer::runBeside(const std::function<void(SceneRenderer&)>& onC
   const int threads = threadCount();
   context_->release();
   auto done = std::async(std::launch::async, [&, threads] {
+    // The caller may hold ClassicNumbers (a Python host with a comma locale): so does this thread.
+    const ClassicNumbers classic;
     setThreadCount(threads);
     context_->makeCurrent();
     struct Release {
