@@ -87,6 +87,34 @@ TEST(MeshErrors, PlyRowSplitOverTwoLines) {
   expectInputError(writeFile("extra.ply", extra), "unexpected value '7'");
 }
 
+TEST(MeshErrors, PlyRowsAreTheLinesAssimpReads) {
+  // assimp ends a line at '\n', '\r' or '\f', and skips what follows a line end up to the next
+  // '\n': one empty line vanishes, a second one is a row. Each variant loads as the cube, or is
+  // refused, as the release program's assimp read it (a blank row aborted it, fuzz_mesh_ply).
+  const std::string cube = cubePlyAscii();
+  const std::string second = "1.000000 0.000000 0.000000\n";
+  auto variant = [&](const std::string& end) {
+    std::string s = cube;
+    return s.replace(s.find(second), second.size(), second.substr(0, second.size() - 1) + end);
+  };
+  for (const char* end : {"\r\n", "\r", "\f", "\r\r\n", " \t\n", "\n\n", "\n\r\n"}) {
+    const TriMesh mesh = loadMeshFile(writeFile("ends.ply", variant(end)));
+    EXPECT_EQ(mesh.vertexCount(), 8) << ::testing::PrintToString(end);
+    EXPECT_EQ(mesh.faceCount(), 12) << ::testing::PrintToString(end);
+  }
+  for (const char* end : {"\n\n\n", "\r\n\r\n", "\n\t\n", "\n \n"})
+    expectInputError(writeFile("blank.ply", variant(end)),
+                     "ASCII PLY element 'vertex' row 3 of 8: a blank line where the row should be");
+  // A carriage return inside a row ends it there, for assimp as for the check.
+  std::string split = cube;
+  split.replace(split.find(second), 12, "1.000000 0.0\r");
+  expectInputError(writeFile("cr.ply", split), "ASCII PLY element 'vertex' row 2 of 8: too few values");
+  // In the header only "\r\n" is a line end both read alike.
+  std::string header = cube;
+  header.replace(header.find("\nproperty float y"), 1, "\r");
+  expectInputError(writeFile("cr_header.ply", header), "a carriage return or form feed inside a PLY header line");
+}
+
 TEST(MeshErrors, PlyFaceWithNoVertices) {
   const std::string ascii = replaceLast(cubePlyAscii(), "3 1 6 5", "0");
   expectInputError(writeFile("noverts.ply", ascii), "face with no vertices");
@@ -170,6 +198,25 @@ TEST(MeshErrors, NanCoordinates) {
   std::string stl = cubeStlBinary();
   std::memcpy(&stl[84 + 12], &nan, 4);  // first corner of the first facet
   expectInputError(writeFile("nan.stl", stl), "NaN");
+}
+
+TEST(MeshErrors, ShapesTooLargeOrSmallForSinglePrecision) {
+  // A cube 1e25 across simulated to NaN positions; one 1e-39 across made the spatial order's
+  // scale infinite (fuzz_mesh_stl). Both are refused with the size, from any reader.
+  for (const double scale : {1e25, 1e-39, 1e-20}) {
+    std::string stl(80, ' ');
+    put<uint32_t>(stl, uint32_t(std::size(kCubeTriangles)));
+    for (auto& t : kCubeTriangles) {
+      for (int k = 0; k < 3; ++k) put(stl, 0.f);
+      for (int i : t)
+        for (int k = 0; k < 3; ++k) put(stl, float(kCubeVertices[i][k] * scale));
+      put<uint16_t>(stl, 0);
+    }
+    expectInputError(writeFile("scaled.stl", stl), "world units across; expected between 1e-18 and 1e+18");
+  }
+  // A shape 1.4e17 across (inside the range) loads.
+  const std::string obj = "v 0 0 0\nv 1e17 0 0\nv 0 1e17 0\nf 1 2 3\n";
+  EXPECT_NO_THROW(loadMeshFile(writeFile("large.obj", obj)));
 }
 
 TEST(MeshErrors, IndexOutOfRange) {

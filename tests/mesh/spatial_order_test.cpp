@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <numeric>
 #include <random>
@@ -62,6 +63,23 @@ double meanNeighbourDistance(const TriMesh& mesh) {
     for (int32_t g : topo.across[f])
       if (g >= 0) sum += std::abs(g - f), ++count;
   return sum / double(count);
+}
+
+TEST(SpatialOrder, MortonKeysOfExtremeBoxesStayInOrder) {
+  // A box of finite floats may be 1e-39 or 6e38 across: the key still orders points along each
+  // axis (no infinite scale, no overflow), and a point outside the box or NaN keys as the corner.
+  for (const float side : {1e-39f, 1e-30f, 1.f, 1e30f, 3e38f}) {
+    const Box3 box{Vec3f(-side, -side, -side) / 2.f, Vec3f(side, side, side) / 2.f};
+    uint64_t previous = 0;
+    for (int i = 0; i <= 8; ++i) {
+      const float x = box.lo.x() + (box.hi.x() - box.lo.x()) / 8.f * float(i);
+      const uint64_t key = mortonKey(Vec3f(std::min(x, box.hi.x()), box.lo.y(), box.lo.z()), box);
+      if (i > 0) EXPECT_GT(key, previous) << side << " " << i;
+      previous = key;
+    }
+    EXPECT_EQ(mortonKey(box.hi, box), (uint64_t(1) << 63) - 1) << side;
+    EXPECT_EQ(mortonKey(Vec3f(std::nanf(""), 0, 0), box) & 1, 0u) << side;
+  }
 }
 
 TEST(SpatialOrder, KeepsTheSurfaceTopologyAndArea) {

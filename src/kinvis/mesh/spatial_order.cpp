@@ -27,12 +27,16 @@ bool lexLess(const Vec3f& a, const Vec3f& b) {
 }  // namespace
 
 uint64_t mortonKey(const Vec3f& p, const Box3& box) {
-  const float side = std::max({box.hi.x() - box.lo.x(), box.hi.y() - box.lo.y(), box.hi.z() - box.lo.z()});
-  const float scale = side > 0 ? float((1 << 21) - 1) / side : 0.f;
+  // In double, so no box of finite floats overflows (a side of 6e38) or sinks to a scale of
+  // infinity (a side of 1e-39, fuzz_mesh_stl); a position outside the box, or NaN, keys as 0.
+  double side = 0;
+  for (int a = 0; a < 3; ++a) side = std::max(side, double(box.hi[a]) - double(box.lo[a]));
   uint64_t key = 0;
+  if (!(side > 0)) return key;
+  constexpr double top = (1 << 21) - 1;
   for (int a = 0; a < 3; ++a) {
-    const float q = std::clamp((p[a] - box.lo[a]) * scale, 0.f, float((1 << 21) - 1));
-    key |= spread3(uint64_t(q)) << a;
+    const double t = (double(p[a]) - double(box.lo[a])) / side * top;
+    key |= spread3(t > 0 ? uint64_t(std::min(t, top)) : 0) << a;
   }
   return key;
 }
@@ -54,7 +58,8 @@ MeshPermutation reorderSpatially(TriMesh& mesh) {
   std::vector<uint64_t> key(nf);
   for (size_t f = 0; f < nf; ++f) {
     const auto& t = mesh.triangles[f];
-    key[f] = mortonKey((mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.f, box);
+    // Each corner divided first: a sum of three coordinates near the float limit overflows.
+    key[f] = mortonKey(mesh.positions[t[0]] / 3.f + mesh.positions[t[1]] / 3.f + mesh.positions[t[2]] / 3.f, box);
   }
   MeshPermutation perm;
   perm.oldFace.resize(nf);

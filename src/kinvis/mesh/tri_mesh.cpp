@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "kinvis/core/error.hpp"
@@ -122,6 +123,19 @@ void validateMesh(const TriMesh& mesh, const std::string& source) {
     if (!mesh.positions[v].allFinite())
       throw InputError(source, "vertex " + std::to_string(v),
                        "coordinate is NaN or infinite; expected finite numbers");
+  Vec3d lo = mesh.positions[0].cast<double>(), hi = lo;
+  for (const Vec3f& p : mesh.positions) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  if (const double diagonal = (hi - lo).norm();
+      diagonal > 0 && !(diagonal >= kMinMeshDiagonal && diagonal <= kMaxMeshDiagonal)) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "the shape is %.3g world units across; expected between %.0e and %.0e (scale its coordinates)",
+                  diagonal, kMinMeshDiagonal, kMaxMeshDiagonal);
+    throw InputError(source, "bounding box", text);
+  }
   const auto n = mesh.vertexCount();
   for (size_t f = 0; f < mesh.triangles.size(); ++f)
     for (int32_t i : mesh.triangles[f])

@@ -55,7 +55,14 @@ struct CleanOptions {
 /// vertexOfFileVertex); keeps vertex order otherwise.
 CleanReport cleanMesh(TriMesh& mesh, const CleanOptions& options = {});
 
-/// Throws InputError(source, ...) unless every index is in range and every coordinate finite.
+/// The largest and smallest bounding-box diagonal (world units) validateMesh accepts. kinvis
+/// computes in single precision: beyond 1e18 the squares of distances across the shape overflow
+/// (the simulation's positions became NaN from about 1e25), below 1e-18 they are denormal.
+inline constexpr double kMaxMeshDiagonal = 1e18, kMinMeshDiagonal = 1e-18;
+
+/// Throws InputError(source, ...) unless every index is in range, every coordinate finite, and
+/// the bounding box's diagonal 0 (left to the degenerate-triangle check) or within
+/// [kMinMeshDiagonal, kMaxMeshDiagonal].
 void validateMesh(const TriMesh& mesh, const std::string& source);
 
 }  // namespace kinvis

@@ -47,45 +47,107 @@ int64_t readCount(const unsigned char* p, int size, bool isSigned, bool bigEndia
   return int64_t(v);
 }
 
-// Walks the ASCII body: one row per line (assimp reads lines, and aborts on a row split across
-// two), each with exactly its properties and list items.
-void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bodyStart,
-                    int firstLine, const std::vector<PlyElement>& elements) {
+// The lines of an ASCII PLY body as assimp reads them (IOStreamBuffer::getNextLine): a line ends
+// at '\n', '\r', '\f' or NUL, and when a line would begin on one of those, everything up to and
+// including the next '\n' is skipped first. So "\r\n" ends one line and a lone "\r" does too,
+// one empty line vanishes, but a second one (or a line of blanks) is a row with no values: the
+// faces after it no longer match their count and an ai_assert in assimp's TriangulateProcess
+// aborted the program (fuzz_mesh_ply). Values on a line are separated by spaces and tabs.
+class AssimpLines {
+ public:
+  /// start: the byte after the end_header line's first line-end character, on line `line`.
+  AssimpLines(const std::string& bytes, size_t start, int line) : s_(bytes), pos_(start), line_(line) {}
+
+  /// The next line (without its end), or false at the end of the file.
+  bool next(std::string_view& text) {
+    if (pos_ < s_.size() && isLineEnd(s_[pos_])) {
+      const size_t lf = s_.find('\n', pos_);
+      advanceTo(lf == std::string::npos ? s_.size() : lf + 1);
+    }
+    if (pos_ >= s_.size()) return false;
+    size_t end = pos_;
+    while (end < s_.size() && !isLineEnd(s_[end])) ++end;
+    text = std::string_view(s_).substr(pos_, end - pos_);
+    start_ = line_;
+    unended_ = end == s_.size();
+    advanceTo(std::min(end + 1, s_.size()));
+    return true;
+  }
+  /// The line (counted by '\n', 1-based) the last line began on.
+  int line() const { return start_; }
+  /// Whether the last line ran to the end of the file, with no line end.
+  bool unended() const { return unended_; }
+
+ private:
+  static bool isLineEnd(char c) { return c == '\n' || c == '\r' || c == '\f' || c == '\0'; }
+  void advanceTo(size_t pos) {
+    line_ += int(std::count(s_.begin() + long(pos_), s_.begin() + long(pos), '\n'));
+    pos_ = pos;
+  }
+  const std::string& s_;
+  size_t pos_;
+  int line_, start_ = 0;
+  bool unended_ = false;
+};
+
+// The values of one line, split at spaces and tabs.
+std::vector<std::string_view> valuesOf(std::string_view line) {
+  std::vector<std::string_view> values;
+  size_t pos = 0;
+  while (pos < line.size()) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    const size_t begin = pos;
+    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
+    if (pos > begin) values.push_back(line.substr(begin, pos - begin));
+  }
+  return values;
+}
+
+// Walks the ASCII body: each row one line as assimp splits them, with exactly its properties and
+// list items.
+void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bodyStart, int firstLine, const std::vector<PlyElement>& elements) {
   // assimp reads each line as a C string: a NUL ends it there, the rest of the line becomes the
   // next row, and the faces that follow no longer match what was counted (fuzz_mesh_ply: an
   // ai_assert in TriangulateProcess aborted, the release program too).
   if (const size_t nul = bytes.find('\0', bodyStart); nul != std::string::npos)
     throw InputError(path, "line " + std::to_string(firstLine + std::count(bytes.begin() + long(bodyStart), bytes.begin() + long(nul), '\n')),
                      "ASCII PLY holds a NUL byte: expected text");
-  TextScanner scan(bytes, bodyStart, firstLine);
-  std::string_view token;
+  AssimpLines lines(bytes, bodyStart, firstLine);
+  std::string_view line;
   for (const PlyElement& e : elements)
     for (uint64_t row = 0; row < e.count; ++row) {
+      if (!lines.next(line))
+        throw InputError(path, "line " + std::to_string(lines.line() + 1),
+                         "ASCII PLY element '" + e.name + "' row " + std::to_string(row + 1) + " of " +
+                             std::to_string(e.count) + ": truncated: the file ends early");
       auto fail = [&](const std::string& what) {
-        return InputError(path, "line " + std::to_string(scan.line()),
+        return InputError(path, "line " + std::to_string(lines.line()),
                           "ASCII PLY element '" + e.name + "' row " + std::to_string(row + 1) +
                               " of " + std::to_string(e.count) + ": " + what);
       };
-      bool first = true;
-      auto nextOnRow = [&]() {
-        const bool got = scan.next(token, !first);
-        if (!got && first) throw fail("truncated: the file ends early");
-        if (!got)
-          throw fail(scan.atEnd() ? "truncated: the file ends inside the row"
-                                  : "too few values on the line");
-        first = false;
+      auto tooFew = [&] {
+        return lines.unended() ? "truncated: the file ends inside the row" : "too few values on the line";
+      };
+      const std::vector<std::string_view> values = valuesOf(line);
+      if (values.empty() && !e.properties.empty())
+        throw fail("a blank line where the row should be (each row is one line)");
+      size_t next = 0;
+      auto take = [&]() {
+        if (next == values.size()) throw fail(tooFew());
+        return values[next++];
       };
       for (const PlyProperty& p : e.properties) {
-        nextOnRow();
+        const std::string_view value = take();
         if (!p.countSize) continue;
         int64_t n = 0;
-        if (!TextScanner::toInt(token, n) || n < 0)
-          throw fail("list length '" + std::string(token) + "' is not a non-negative integer");
+        if (!TextScanner::toInt(value, n) || n < 0)
+          throw fail("list length '" + std::string(value) + "' is not a non-negative integer");
         if (n == 0 && e.name == "face") throw fail("face with no vertices");
-        for (int64_t k = 0; k < n; ++k) nextOnRow();
+        if (uint64_t(n) > values.size() - next) throw fail(tooFew());
+        next += size_t(n);
       }
-      if (!e.properties.empty() && scan.next(token, true))
-        throw fail("unexpected value '" + std::string(token) + "' after the row's properties");
+      if (next < values.size())
+        throw fail("unexpected value '" + std::string(values[next]) + "' after the row's properties");
     }
 }
 
@@ -99,15 +161,24 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
   std::string line, format;
   std::vector<PlyElement> elements;
   int lineNo = 0;
-  size_t bodyStart = std::string::npos;
+  size_t bodyStart = std::string::npos, textStart = 0;  // binary rows, and ASCII lines as assimp reads them
+  int textLine = 0;
   for (size_t pos = 0; pos < bytes.size() && bodyStart == std::string::npos;) {
     size_t eol = bytes.find('\n', pos);
     if (eol == std::string::npos)
       throw InputError(path, "header line " + std::to_string(lineNo + 1),
                        "PLY header has no end_header line");
     line = bytes.substr(pos, eol - pos);
-    pos = eol + 1;
     ++lineNo;
+    // assimp ends a line at '\r', '\f' or NUL as well as '\n': only "\r\n" is read alike by both.
+    for (size_t i = 0; i < line.size(); ++i)
+      if (line[i] == '\f' || line[i] == '\0' || (line[i] == '\r' && i + 1 != line.size()))
+        throw InputError(path, "header line " + std::to_string(lineNo),
+                         line[i] == '\0' ? "NUL byte in the PLY header; expected text"
+                                         : "a carriage return or form feed inside a PLY header line; expected one line per keyword");
+    // The body starts just past the line's first end character, where assimp goes on reading.
+    const size_t next = !line.empty() && line.back() == '\r' ? eol : eol + 1;
+    pos = eol + 1;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
       line.pop_back();
     std::istringstream words(line);
@@ -117,6 +188,8 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
     if (word == "end_header") {
       if (line != "end_header") throw InputError(path, where, "expected 'end_header' alone on its line");
       bodyStart = pos;
+      textStart = next;
+      textLine = next == eol ? lineNo : lineNo + 1;
     } else if (word == "format") {
       words >> format;
     } else if (word == "element") {
@@ -149,7 +222,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
   }
   if (bodyStart == std::string::npos)
     throw InputError(path, "header", "PLY header has no end_header line");
-  if (format == "ascii") return checkAsciiBody(path, bytes, bodyStart, lineNo + 1, elements);
+  if (format == "ascii") return checkAsciiBody(path, bytes, textStart, textLine, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
     throw InputError(path, "header", "unknown PLY format '" + format +
