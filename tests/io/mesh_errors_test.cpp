@@ -144,6 +144,39 @@ TEST(MeshErrors, TruncatedOff) {
   expectInputError(writeFile("trunc3.off", "OFF\n8 6\n"), "expected vertex, face and edge counts");
 }
 
+TEST(MeshErrors, OffFacesAreTheLinesAssimpReads) {
+  // assimp's OFF reader takes the body line by line (a line ends at '\n', '\r' or '\f'; empty
+  // lines vanish) and drops, without a word, a face line that is blank or a comment, and a face
+  // of more than 9 corners: the surface had a hole, and the last face was never read.
+  const std::string cube = cubeOff();
+  const std::string second = "4 4 5 6 7\n";
+  ASSERT_NE(cube.find(second), std::string::npos);
+  auto variant = [&](const std::string& between) {
+    std::string s = cube;
+    return s.replace(s.find(second), second.size(), second + between);
+  };
+  for (const char* between : {"", "\n", "\r\n\r\n", "\f"}) {
+    const TriMesh mesh = loadMeshFile(writeFile("lines.off", variant(between)));
+    EXPECT_EQ(mesh.faceCount(), 12) << ::testing::PrintToString(between);
+  }
+  for (const char* between : {" \n", "\t\n", "# a comment\n", "  # indented\r\n"})
+    expectInputError(writeFile("blank.off", variant(between)), "a blank line or comment where face");
+  // Comments before the first vertex are skipped by both.
+  std::string header = cube;
+  header.replace(header.find("8 6 0\n"), 6, "8 6 0\n# made by hand\n\n");
+  EXPECT_EQ(loadMeshFile(writeFile("comment.off", header)).faceCount(), 12);
+  // Ten corners: refused, where assimp left the face out.
+  std::string decagon = "OFF\n10 1 0\n";
+  for (int i = 0; i < 10; ++i)
+    decagon += std::to_string(std::cos(0.628 * i)) + " " + std::to_string(std::sin(0.628 * i)) + " 0\n";
+  decagon += "10 0 1 2 3 4 5 6 7 8 9\n";
+  expectInputError(writeFile("decagon.off", decagon), "face 0 has 10 corners; the OFF reader takes at most 9");
+  // A line longer than assimp's buffer would be read as two.
+  std::string longLine = cube;
+  longLine.insert(longLine.find(second) + second.size() - 1, std::string(4100, ' '));
+  expectInputError(writeFile("long.off", longLine), "a line of 4109 characters; expected at most 4095");
+}
+
 TEST(MeshErrors, TruncatedAsciiStl) {
   const std::string full = cubeStlAscii();
   expectInputError(writeFile("trunc_ascii.stl", full.substr(0, full.find("endloop", full.size() / 2))),

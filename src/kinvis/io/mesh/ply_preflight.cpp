@@ -90,19 +90,6 @@ class AssimpLines {
   bool unended_ = false;
 };
 
-// The values of one line, split at spaces and tabs.
-std::vector<std::string_view> valuesOf(std::string_view line) {
-  std::vector<std::string_view> values;
-  size_t pos = 0;
-  while (pos < line.size()) {
-    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
-    const size_t begin = pos;
-    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
-    if (pos > begin) values.push_back(line.substr(begin, pos - begin));
-  }
-  return values;
-}
-
 // Walks the ASCII body: each row one line as assimp splits them, with exactly its properties and
 // list items.
 void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bodyStart, int firstLine, const std::vector<PlyElement>& elements) {
@@ -128,7 +115,7 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
       auto tooFew = [&] {
         return lines.unended() ? "truncated: the file ends inside the row" : "too few values on the line";
       };
-      const std::vector<std::string_view> values = valuesOf(line);
+      const std::vector<std::string_view> values = blankSeparated(line);
       if (values.empty() && !e.properties.empty())
         throw fail("a blank line where the row should be (each row is one line)");
       size_t next = 0;

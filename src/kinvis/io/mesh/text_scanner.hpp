@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace kinvis::meshio {
 
@@ -45,6 +46,8 @@ class TextScanner {
   }
   /// Line of the last token (1-based).
   int line() const { return line_; }
+  /// Byte offset just past the last token.
+  size_t position() const { return pos_; }
 
   /// Parses token as a whole integer; false when it is not one.
   static bool toInt(std::string_view token, int64_t& value) {
@@ -58,5 +61,18 @@ class TextScanner {
   size_t pos_;
   int line_;
 };
+
+/// The values of one line as assimp's text readers split them: at spaces and tabs only.
+inline std::vector<std::string_view> blankSeparated(std::string_view line) {
+  std::vector<std::string_view> values;
+  size_t pos = 0;
+  while (pos < line.size()) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    const size_t begin = pos;
+    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
+    if (pos > begin) values.push_back(line.substr(begin, pos - begin));
+  }
+  return values;
+}
 
 }  // namespace kinvis::meshio
