@@ -2,6 +2,7 @@
 // crash (assimp itself crashes on a truncated binary PLY, so the reader checks lengths first).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -186,6 +187,21 @@ TEST(MeshErrors, TruncatedAsciiStl) {
   std::string twoVertices = full;
   twoVertices.erase(twoVertices.find("   vertex"), twoVertices.find("\n", twoVertices.find("   vertex")) + 1 - twoVertices.find("   vertex"));
   expectInputError(writeFile("two_vertices.stl", twoVertices), "facet 1 has 2 vertices; expected 3");
+}
+
+TEST(MeshErrors, AsciiStlVerticesHaveThreeNumbers) {
+  // assimp's message for a missing coordinate quoted the rest of the file as one line.
+  std::string s = cubeStlAscii();
+  const size_t second = s.find("vertex", s.find("vertex") + 1);
+  s.replace(s.find('\n', second) - 9, 9, "");  // "   vertex 1.000000 0.000000" and no z
+  expectInputError(writeFile("short.stl", s), "ASCII STL: vertex 2 of facet 1 has 2 coordinates; expected 3 numbers");
+  std::string letters = cubeStlAscii();
+  letters.replace(letters.find("vertex") + 7, 8, "one");
+  expectInputError(writeFile("letters.stl", letters), "vertex 1 of facet 1 has 0 coordinates");
+  // Lines ended by a carriage return alone are lines to both.
+  std::string cr = cubeStlAscii();
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  EXPECT_EQ(loadMeshFile(writeFile("cr.stl", cr)).faceCount(), 12);
 }
 
 TEST(MeshErrors, TruncatedBinaryStl) {

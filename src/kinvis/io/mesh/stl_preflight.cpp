@@ -38,6 +38,11 @@ void checkAsciiStl(const std::string& path, const std::string& bytes) {
     } else if (token == "vertex") {
       if (!inFacet) throw fail("vertex outside a facet");
       ++vertices;
+      // assimp's own message for a missing coordinate quotes the rest of the file.
+      for (int k = 0; k < 3; ++k)
+        if (!scan.next(token, true) || !TextScanner::isNumber(token))
+          throw fail("vertex " + std::to_string(vertices) + " of facet " + std::to_string(facets) + " has " +
+                     std::to_string(k) + " coordinates; expected 3 numbers");
     } else if (token == "endfacet") {
       if (!inFacet || vertices != 3)
         throw fail("facet " + std::to_string(facets) + " has " + std::to_string(vertices) +

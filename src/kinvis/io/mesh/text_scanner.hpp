@@ -34,9 +34,9 @@ class TextScanner {
     token = std::string_view(s_).substr(begin, pos_ - begin);
     return true;
   }
-  /// Skips the rest of the current line.
+  /// Skips the rest of the current line (to a '\n' or '\r').
   void skipLine() {
-    while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
+    while (pos_ < s_.size() && s_[pos_] != '\n' && s_[pos_] != '\r') ++pos_;
   }
   /// True when only whitespace is left.
   bool atEnd() const {
@@ -49,6 +49,13 @@ class TextScanner {
   /// Byte offset just past the last token.
   size_t position() const { return pos_; }
 
+  /// Whether token is a whole decimal number (a sign, digits, a point, an exponent).
+  static bool isNumber(std::string_view token) {
+    if (!token.empty() && token[0] == '+') token.remove_prefix(1);
+    double value = 0;
+    auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return ec == std::errc() && p == token.data() + token.size();
+  }
   /// Parses token as a whole integer; false when it is not one.
   static bool toInt(std::string_view token, int64_t& value) {
     auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
