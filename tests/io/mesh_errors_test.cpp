@@ -223,6 +223,33 @@ TEST(MeshErrors, GlbChunkLengthsMustFit) {
   expectInputError(writeFile("v1.glb", v1), "expected 2 (glTF 2.0)");
 }
 
+TEST(MeshErrors, GltfTrianglesAssimpWouldDropAreRefused) {
+  // The cube drawn twice loads as 24 triangles. assimp drops, without a word, a triangle with an
+  // index beyond its POSITION accessor (here the last vertex, when the accessor holds 7), and the
+  // indices past a multiple of 3: the surface had holes.
+  EXPECT_EQ(loadMeshFile(writeFile("cube.gltf", cubeGltf())).faceCount(), 24);
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string s = cubeGltf();
+    return s.replace(s.find(from), from.size(), to);
+  };
+  const auto touching = std::count_if(kCubeTriangles.begin(), kCubeTriangles.end(), [](const auto& t) {
+    return std::find(t.begin(), t.end(), 7) != t.end();
+  });
+  ASSERT_GT(touching, 0);
+  expectInputError(writeFile("short_positions.gltf", edited(R"("count": 8)", R"("count": 7)")),
+                   "the primitives declare 12 triangles but " + std::to_string(touching) +
+                       " have an index beyond their primitive's POSITION accessor");
+  expectInputError(writeFile("indices_35.gltf", edited(R"("count": 36)", R"("count": 35)")),
+                   "mesh 0 primitive 0: 35 indices for triangles; expected a multiple of 3");
+  std::string glb = glbContainer(replaceLast(cubeGltfJson(""), R"("count": 8)", R"("count": 7)"), cubeGltfBuffer());
+  expectInputError(writeFile("short_positions.glb", glb), "have an index beyond their primitive's POSITION accessor");
+  // An unused mesh and a strip are no business of the check.
+  const std::string used = R"("indices": 1, "mode": 4}]})";
+  EXPECT_EQ(loadMeshFile(writeFile("unused.gltf", edited(used, used + R"(, {"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "mode": 5}]})")))
+                .faceCount(),
+            24);
+}
+
 TEST(MeshErrors, NotAMesh) {
   const std::string text = "hello, this is a shopping list\nmilk\neggs\n";
   expectInputError(writeFile("text.ply", text), "not a PLY file");

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
@@ -99,8 +100,9 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (ext == ".ply") meshio::checkPlyLength(path, bytes);
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
   if (ext == ".off") meshio::checkOff(path, bytes);
-  if (ext == ".glb") meshio::checkGlb(path, bytes), meshio::checkGlbJson(path, bytes);
-  if (ext == ".gltf") meshio::checkGltf(path, bytes);
+  std::optional<uint64_t> gltfTriangles;
+  if (ext == ".glb") meshio::checkGlb(path, bytes), gltfTriangles = meshio::checkGlbJson(path, bytes);
+  if (ext == ".gltf") gltfTriangles = meshio::checkGltf(path, bytes);
 
   Assimp::Importer importer;
   // Positions and UVs only: normals would keep STL facets from welding (trap 6). UV seams split
@@ -124,6 +126,12 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   }
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
     throw InputError(path, "", "incomplete scene; expected a triangle mesh");
+  if (gltfTriangles) {
+    uint64_t read = 0;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+      for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f) read += scene->mMeshes[m]->mFaces[f].mNumIndices == 3;
+    meshio::checkGltfTriangles(path, *gltfTriangles, read);
+  }
 
   TriMesh mesh;
   size_t skipped = 0;

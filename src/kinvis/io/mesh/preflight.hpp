@@ -2,6 +2,8 @@
 // Checks done on a mesh file's bytes before assimp sees it: assimp crashes on a truncated binary
 // PLY (DEPENDENCIES.md trap 5) and silently accepts short or out-of-range OFF/PLY/STL data, so
 // lengths, counts and OFF indices are checked against the headers here.
+#include <cstdint>
+#include <optional>
 #include <string>
 
 namespace kinvis::meshio {
@@ -24,12 +26,18 @@ void checkOff(const std::string& path, const std::string& bytes);
 void checkGlb(const std::string& path, const std::string& bytes);
 
 /// Throws InputError when a .gltf is not well-formed JSON with an asset.version (assimp reads
-/// past its buffer on some broken JSON). bytes: the whole file.
-void checkGltf(const std::string& path, const std::string& bytes);
+/// past its buffer on some broken JSON), or a triangle primitive's index (or, without indices,
+/// position) count is not a multiple of 3. Returns the triangles the primitives of the scene
+/// assimp reads declare, for checkGltfTriangles; none when the file is shaped in a way this does
+/// not follow (assimp then judges it alone). bytes: the whole file.
+std::optional<uint64_t> checkGltf(const std::string& path, const std::string& bytes);
 /// The same for a GLB's JSON chunk; call after checkGlb.
-void checkGlbJson(const std::string& path, const std::string& bytes);
+std::optional<uint64_t> checkGlbJson(const std::string& path, const std::string& bytes);
 /// The JSON check itself; `where` goes into the error ("byte 20").
-void checkGltfJson(const std::string& path, const std::string& json, const std::string& where);
+std::optional<uint64_t> checkGltfJson(const std::string& path, const std::string& json, const std::string& where);
+/// Throws InputError when assimp read fewer triangles than `declared`: it drops, without a word,
+/// a triangle with an index beyond its primitive's POSITION accessor.
+void checkGltfTriangles(const std::string& path, uint64_t declared, uint64_t read);
 /// True when bytes look like an ASCII STL ("solid" followed by text facets).
 bool isAsciiStl(const std::string& bytes);
 
