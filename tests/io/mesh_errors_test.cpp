@@ -116,6 +116,25 @@ TEST(MeshErrors, PlyRowsAreTheLinesAssimpReads) {
   expectInputError(writeFile("cr_header.ply", header), "a carriage return or form feed inside a PLY header line");
 }
 
+TEST(MeshErrors, PlyHeadersAreReadOneWay) {
+  // A count with letters after it, a second format line, an element twice or with no property:
+  // the check and assimp could read such a header differently (fuzz_mesh_ply: a SEGV in assimp).
+  const std::string cube = cubePlyAscii();
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string s = cube;
+    return s.replace(s.find(from), from.size(), to);
+  };
+  expectInputError(writeFile("count.ply", edited("element vertex 8\n", "element vertex 8ply\n")),
+                   "header line 4: expected 'element NAME COUNT'");
+  expectInputError(writeFile("format2.ply", edited("comment kinvis test\n", "format binary_little_endian 1.0\n")),
+                   "header line 3: a second format line");
+  expectInputError(writeFile("version.ply", edited("ascii 1.0", "ascii 0.0")), "expected 'format ascii|");
+  expectInputError(writeFile("twice.ply", edited("element face", "element vertex 2\nproperty float x\nelement face")),
+                   "element 'vertex' declared twice");
+  expectInputError(writeFile("empty_element.ply", edited("comment kinvis test\n", "element nothing 3\n")),
+                   "element 'nothing' has no properties");
+}
+
 TEST(MeshErrors, PlyFaceWithNoVertices) {
   const std::string ascii = replaceLast(cubePlyAscii(), "3 1 6 5", "0");
   expectInputError(writeFile("noverts.ply", ascii), "face with no vertices");

@@ -178,11 +178,25 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
       textStart = next;
       textLine = next == eol ? lineNo : lineNo + 1;
     } else if (word == "format") {
-      words >> format;
+      // Once, before the elements: a second format line made the check read the body as binary
+      // where assimp read it as ASCII, and assimp crashed (fuzz_mesh_ply).
+      if (!format.empty()) throw InputError(path, where, "a second format line; expected one");
+      if (!elements.empty()) throw InputError(path, where, "format after an element; expected it first");
+      std::string version, rest;
+      if (!(words >> format >> version) || version != "1.0" || (words >> rest))
+        throw InputError(path, where, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
     } else if (word == "element") {
       PlyElement e;
-      if (!(words >> e.name >> e.count))
+      std::string count, rest;
+      int64_t n = 0;
+      // The count a whole number and the last word: "99999999ply" is not 99999999.
+      if (!(words >> e.name >> count) || (words >> rest) || !TextScanner::toInt(count, n) || n < 0)
         throw InputError(path, where, "expected 'element NAME COUNT'");
+      e.count = uint64_t(n);
+      for (const PlyElement& other : elements)
+        if (other.name == e.name) throw InputError(path, where, "element '" + e.name + "' declared twice");
+      if (!elements.empty() && elements.back().properties.empty())
+        throw InputError(path, where, "element '" + elements.back().name + "' has no properties");
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty())
@@ -209,6 +223,8 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
   }
   if (bodyStart == std::string::npos)
     throw InputError(path, "header", "PLY header has no end_header line");
+  if (!elements.empty() && elements.back().properties.empty())
+    throw InputError(path, "header", "element '" + elements.back().name + "' has no properties");
   if (format == "ascii") return checkAsciiBody(path, bytes, textStart, textLine, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
