@@ -11,6 +11,8 @@
 #include <fstream>
 #include <vector>
 
+#include <zlib.h>
+
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/load_volume.hpp"
 #include "kinvis/io/volume/volume_header.hpp"
@@ -406,6 +408,58 @@ TEST(VolumeFormats, MetaImageFilePatternsNameFilesThatAreThere) {
             std::string::npos);
   EXPECT_NE(refusal("past-long.mhd", "slice%03d.raw 1 99999999999999999999").find("within a 32-bit int"),
             std::string::npos);
+}
+
+// MetaIO ignores zlib's errors and reads the samples after HeaderSize bytes, or as text, without
+// checking that they are there: a damaged or cut compressed stream, a data file shorter than its
+// HeaderSize plus the samples, or text that runs out, gave whatever memory held or zeros (a
+// 1..200 volume read as 0..241). Each is refused; the sound files load the same samples.
+TEST(VolumeFormats, MetaImageSamplesAreThereAsMetaIoReadsThem) {
+  const std::filesystem::path dir = volumeDir() / "metaio_samples";
+  std::filesystem::create_directories(dir);
+  std::string samples;
+  for (int i = 0; i < 512; ++i) samples.push_back(char(1 + i % 200));
+  const auto header = [](const std::string& extra, const std::string& file) {
+    return "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\n" + extra + "ElementDataFile = " + file + "\n";
+  };
+  const auto load = [&](const std::string& name, const std::string& extra, const std::string& file, const std::string& data) {
+    std::ofstream(dir / file, std::ios::binary) << data;
+    std::ofstream(dir / name, std::ios::binary) << header(extra, file);
+    return (dir / name).string();
+  };
+  const auto expectSamples = [&](const std::string& path) {
+    const ScalarVolume v = loadVolume(path);
+    ASSERT_EQ(v.values.size(), 512u) << path;
+    for (int i = 0; i < 512; ++i) ASSERT_EQ(v.values[size_t(i)], float(1 + i % 200)) << path << " sample " << i;
+  };
+  const auto expectRefused = [&](const std::string& path, const std::string& what) {
+    const std::string e = errorOf([&] { loadVolume(path); });
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  };
+  // Compressed: zlib's stream of the samples, then damaged, cut, or not compressed at all.
+  std::vector<unsigned char> packed(compressBound(512));
+  uLongf packedSize = uLongf(packed.size());
+  ASSERT_EQ(compress(packed.data(), &packedSize, reinterpret_cast<const Bytef*>(samples.data()), 512), Z_OK);
+  const std::string stream(reinterpret_cast<const char*>(packed.data()), packedSize);
+  expectSamples(load("z.mhd", "CompressedData = True\n", "z.raw", stream));
+  std::string damaged = stream;
+  damaged[damaged.size() / 2] ^= char(0xff);
+  expectRefused(load("zbad.mhd", "CompressedData = True\n", "zbad.raw", damaged), "compressed samples are damaged");
+  expectRefused(load("zcut.mhd", "CompressedData = True\n", "zcut.raw", stream.substr(0, stream.size() / 2)),
+                "compressed samples are cut short after");
+  expectRefused(load("zraw.mhd", "CompressedData = True\n", "zraw.raw", samples), "compressed samples are damaged (incorrect header check)");
+  // HeaderSize bytes before the samples in the data file.
+  expectSamples(load("skip.mhd", "HeaderSize = 100\n", "skip.raw", std::string(100, 'x') + samples));
+  expectRefused(load("skipshort.mhd", "HeaderSize = 100\n", "skipshort.raw", samples),
+                "expected 512 bytes of samples after byte 100, the file ends after 412");
+  expectSamples(load("end.mhd", "HeaderSize = -1\n", "end.raw", std::string(37, 'x') + samples));
+  // BinaryData = False: the samples as text.
+  std::string text;
+  for (int i = 0; i < 512; ++i) text += std::to_string(1 + i % 200) + (i % 8 == 7 ? "\n" : " ");
+  expectSamples(load("text.mhd", "BinaryData = False\n", "text.txt", text));
+  expectRefused(load("textshort.mhd", "BinaryData = False\n", "textshort.txt", text.substr(0, text.size() / 2)),
+                "of the 512 samples BinaryData = False reads as text");
+  expectRefused(load("textbinary.mhd", "BinaryData = False\n", "textbinary.raw", samples), "is not a number");
 }
 
 // A VTK header is read as ITK reads it: keywords anywhere in a lower-cased line, empty lines

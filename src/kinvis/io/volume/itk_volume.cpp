@@ -422,7 +422,7 @@ ScalarVolume readImageVolume(const std::string& path) {
       throw InputError(path, "", "expected scalar samples, the file has " +
                                      std::to_string(io->GetNumberOfComponents()) + " components per voxel");
     checkImageInformation(path, *io);
-    preflightVolumeFile(path, size_t(io->GetImageSizeInBytes()));
+    preflightVolumeFile(path, size_t(io->GetImageSizeInBytes()), size_t(io->GetImageSizeInPixels()));
     auto reader = itk::ImageFileReader<FloatImage>::New();
     reader->SetFileName(path);
     reader->SetImageIO(io);

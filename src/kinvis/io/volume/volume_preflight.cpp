@@ -4,7 +4,11 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <charconv>
 #include <fstream>
+#include <vector>
+
+#include <zlib.h>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/volume/volume_file_text.hpp"
@@ -35,9 +39,78 @@ void check(const std::string& path, size_t fileBytes, size_t dataStart, size_t i
                        std::to_string(fileBytes > dataStart ? fileBytes - dataStart : 0));
 }
 
+/// MetaIO inflates compressed samples (zlib or gzip) and ignores zlib's errors: a damaged or cut
+/// stream left the rest of the volume whatever memory held (values 0..241 for samples of
+/// 1..200). So the stream, `length` bytes of `path` from `start` (to the end when 0), must
+/// inflate without an error, its checksum included where the file holds it, to at least
+/// imageBytes.
+void checkInflates(const std::string& path, uint64_t start, uint64_t length, uint64_t imageBytes) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(std::streamoff(start));
+  uint64_t left = length > 0 ? length : sizeOf(path) - std::min(sizeOf(path), start);
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw InputError(path, "", "cannot inflate: out of memory");
+  std::vector<unsigned char> input(1 << 20), output(1 << 20);
+  uint64_t produced = 0;
+  int rc = Z_OK;
+  // Past the image's bytes too, to the stream's end, whose checksum catches damage that still
+  // inflates (MetaIO stops at the image's bytes and would use them); the rest is not kept.
+  while (rc != Z_STREAM_END) {
+    if (z.avail_in == 0) {
+      if (left == 0) break;
+      in.read(reinterpret_cast<char*>(input.data()), std::streamsize(std::min<uint64_t>(input.size(), left)));
+      const auto got = uint64_t(in.gcount());
+      if (got == 0) break;
+      left -= got;
+      z.next_in = input.data();
+      z.avail_in = unsigned(got);
+    }
+    z.next_out = output.data();
+    z.avail_out = unsigned(output.size());
+    rc = inflate(&z, Z_NO_FLUSH);
+    produced += uint64_t(z.next_out - output.data());
+    if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) {
+      const std::string why = z.msg ? z.msg : "error " + std::to_string(rc);
+      inflateEnd(&z);
+      throw InputError(path, "byte " + std::to_string(start + z.total_in),
+                       "compressed samples are damaged (" + why + ") after " +
+                           std::to_string(std::min(produced, uint64_t(imageBytes))) + " of the " +
+                           std::to_string(imageBytes) + " bytes");
+    }
+  }
+  inflateEnd(&z);
+  if (produced < imageBytes)
+    throw InputError(path, "byte " + std::to_string(start + z.total_in),
+                     "compressed samples " + std::string(rc == Z_STREAM_END ? "end" : "are cut short") + " after " +
+                         std::to_string(produced) + " of the " + std::to_string(imageBytes) + " bytes");
+}
+
+/// MetaIO reads BinaryData = False samples as text, one number after another, and leaves the rest
+/// 0 when the text runs out or holds something else (a binary file so read was all zeros). So
+/// the text from `start` must begin with `samples` numbers.
+void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(std::streamoff(start));
+  std::string word;
+  for (uint64_t n = 0; n < samples; ++n) {
+    if (!(in >> word))
+      throw InputError(path, "", "holds " + std::to_string(n) + " of the " + std::to_string(samples) +
+                                     " samples BinaryData = False reads as text");
+    double v = 0;
+    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
+    if (error != std::errc() || end != word.data() + word.size()) {
+      std::string shown = word.substr(0, 20);
+      for (char& c : shown)
+        if (c < 32 || c > 126) c = '?';
+      throw InputError(path, "sample " + std::to_string(n + 1),
+                       "'" + shown + "' is not a number (BinaryData = False reads the samples as text)");
+    }
+  }
+}
+
 }  // namespace
 
-void preflightVolumeFile(const std::string& path, size_t imageBytes) {
+void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samples) {
   const std::string l = lower(path);
   const size_t bytes = sizeOf(path);
   const std::string h = head(path, 65536);
@@ -58,17 +131,34 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes) {
     if (end == std::string::npos) return;
     check(path, bytes, end + 2, imageBytes);
   } else if (endsWith(l, ".mha") || endsWith(l, ".mhd")) {
-    if (lower(field(h, "CompressedData")) == "true") return;
-    const std::string data = field(h, "ElementDataFile");
+    const std::string data = field(h, "\nElementDataFile");
     if (data.empty()) return;
+    // Where the samples are: after the header (LOCAL), or in one file beside it; patterns and
+    // lists of slice files are checked with the header (volume_header.cpp).
+    std::string file;
+    uint64_t start = 0;
     if (data == "LOCAL") {
-      const size_t k = h.find("ElementDataFile");
-      const size_t e = h.find('\n', k);
-      if (e != std::string::npos) check(path, bytes, e + 1, imageBytes);
-    } else if (data != "LIST" && data.find('%') == std::string::npos && data.find(' ') == std::string::npos) {
-      const std::string dpath = sibling(path, data);
-      check(dpath, sizeOf(dpath), 0, imageBytes);
+      const size_t e = h.find('\n', h.find("\nElementDataFile") + 1);
+      if (e == std::string::npos) return;
+      file = path, start = e + 1;
+    } else if (data.rfind("LIST", 0) != 0 && data.find('%') == std::string::npos && data.find(' ') == std::string::npos) {
+      file = sibling(path, data);
+      // HeaderSize = N skips N bytes of the data file (-1: the samples end the file).
+      const std::string skip = field(h, "\nHeaderSize");
+      if (skip == "-1") start = sizeOf(file) >= imageBytes ? sizeOf(file) - imageBytes : 0;
+      else if (!skip.empty() && std::all_of(skip.begin(), skip.end(), ::isdigit)) start = std::stoull(skip);
+    } else {
+      return;
     }
+    const std::string compressed = lower(field(h, "\nCompressedData "));
+    if (compressed == "true" || lower(field(h, "\nCompressedData=")) == "true") {
+      const std::string size = field(h, "\nCompressedDataSize");
+      const uint64_t length = !size.empty() && std::all_of(size.begin(), size.end(), ::isdigit) ? std::stoull(size) : 0;
+      return checkInflates(file, start, length, imageBytes);
+    }
+    if (lower(field(h, "\nBinaryData ")) == "false" || lower(field(h, "\nBinaryData=")) == "false")
+      return checkAsciiSamples(file, start, samples);
+    check(file, sizeOf(file), start, imageBytes);
   } else if (endsWith(l, ".nii")) {
     if (h.size() < 348) throw InputError(path, "byte " + std::to_string(h.size()), "file is truncated: expected a 348-byte NIfTI header");
     int32_t sizeofHdr;
