@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <vector>
 
 #include <zlib.h>
@@ -460,6 +461,36 @@ TEST(VolumeFormats, MetaImageSamplesAreThereAsMetaIoReadsThem) {
   expectRefused(load("textshort.mhd", "BinaryData = False\n", "textshort.txt", text.substr(0, text.size() / 2)),
                 "of the 512 samples BinaryData = False reads as text");
   expectRefused(load("textbinary.mhd", "BinaryData = False\n", "textbinary.raw", samples), "is not a number");
+}
+
+// ITK's NIfTI reader took a cut .nii.gz (the rest of the volume 0), one with damaged deflate data
+// or a wrong CRC without a word: the gzip stream must be whole.
+TEST(VolumeFormats, GzippedNiftiStreamsAreWhole) {
+  const std::string path = (volumeDir() / "whole.nii.gz").string();
+  const ScalarVolume v = testVolume(false);
+  writeImageVolume(path, v, false);
+  expectSame(v, loadVolume(path), false, "whole.nii.gz");
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 100u);
+  const auto refusal = [&](const std::string& name, const std::string& content) {
+    const std::string damaged = (volumeDir() / name).string();
+    std::ofstream(damaged, std::ios::binary) << content;
+    return errorOf([&] { loadVolume(damaged); });
+  };
+  EXPECT_NE(refusal("cut.nii.gz", bytes.substr(0, bytes.size() - 20)).find("compressed samples are cut short after"),
+            std::string::npos);
+  std::string crc = bytes;
+  crc[crc.size() - 6] ^= char(0xff);  // the CRC-32 of the trailer
+  const std::string crcError = refusal("crc.nii.gz", crc);
+  // (zlib reads a small file's trailer with its header: either check may say it.)
+  EXPECT_NE(crcError.find("incorrect data check"), std::string::npos) << crcError;
+  std::string early = bytes;
+  early[12] ^= char(0x5a);  // inside the deflate data of the header
+  EXPECT_NE(refusal("early.nii.gz", early).find("damaged"), std::string::npos);
 }
 
 // A VTK header is read as ITK reads it: keywords anywhere in a lower-cased line, empty lines

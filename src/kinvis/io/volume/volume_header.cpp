@@ -399,8 +399,12 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
     gzFile f = gzopen(path.c_str(), "rb");
     if (!f) return;
     const int n = gzread(f, hdr, sizeof hdr);
+    int code = Z_OK;
+    std::string why = n < 0 ? gzerror(f, &code) : "";
+    if (const size_t colon = why.rfind(": "); colon != std::string::npos) why = why.substr(colon + 2);  // less the path
     gzclose(f);
-    got = n > 0 ? size_t(n) : 0;
+    if (n < 0) throw InputError(path, "", "the gzip stream is damaged (" + why + ")");
+    got = size_t(n);
   } else {
     const std::string h = head(path, sizeof hdr);
     got = h.size();

@@ -43,8 +43,11 @@ void check(const std::string& path, size_t fileBytes, size_t dataStart, size_t i
 /// stream left the rest of the volume whatever memory held (values 0..241 for samples of
 /// 1..200). So the stream, `length` bytes of `path` from `start` (to the end when 0), must
 /// inflate without an error, its checksum included where the file holds it, to at least
-/// imageBytes.
-void checkInflates(const std::string& path, uint64_t start, uint64_t length, uint64_t imageBytes) {
+/// imageBytes. With `members`, gzip members that follow one another are one stream, as gzread
+/// (and so ITK's NIfTI reader, which likewise read a cut or damaged .nii.gz without a word) reads
+/// them.
+void checkInflates(const std::string& path, uint64_t start, uint64_t length, uint64_t imageBytes,
+                   bool members = false) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(std::streamoff(start));
   uint64_t left = length > 0 ? length : sizeOf(path) - std::min(sizeOf(path), start);
@@ -69,13 +72,18 @@ void checkInflates(const std::string& path, uint64_t start, uint64_t length, uin
     z.avail_out = unsigned(output.size());
     rc = inflate(&z, Z_NO_FLUSH);
     produced += uint64_t(z.next_out - output.data());
+    if (rc == Z_STREAM_END && members && (z.avail_in > 0 || left > 0) && produced < imageBytes) {
+      inflateReset(&z);
+      rc = Z_OK;
+    }
     if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) {
       const std::string why = z.msg ? z.msg : "error " + std::to_string(rc);
       inflateEnd(&z);
       throw InputError(path, "byte " + std::to_string(start + z.total_in),
-                       "compressed samples are damaged (" + why + ") after " +
-                           std::to_string(std::min(produced, uint64_t(imageBytes))) + " of the " +
-                           std::to_string(imageBytes) + " bytes");
+                       produced >= imageBytes
+                           ? "compressed samples are damaged: the stream's checksum does not match (" + why + ")"
+                           : "compressed samples are damaged (" + why + ") after " + std::to_string(produced) +
+                                 " of the " + std::to_string(imageBytes) + " bytes");
     }
   }
   inflateEnd(&z);
@@ -159,6 +167,22 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     if (lower(field(h, "\nBinaryData ")) == "false" || lower(field(h, "\nBinaryData=")) == "false")
       return checkAsciiSamples(file, start, samples);
     check(file, sizeOf(file), start, imageBytes);
+  } else if (endsWith(l, ".nii.gz")) {
+    // The samples after vox_offset, in the gzip stream of the whole file.
+    unsigned char hdr[348];
+    gzFile f = gzopen(path.c_str(), "rb");
+    if (!f) return;
+    const int got = gzread(f, hdr, sizeof hdr);
+    gzclose(f);
+    if (got != int(sizeof hdr)) return checkInflates(path, 0, 0, sizeof hdr, true);
+    int32_t sizeofHdr;
+    std::memcpy(&sizeofHdr, hdr, 4);
+    unsigned char b[4];
+    std::memcpy(b, hdr + 108, 4);
+    if (sizeofHdr != 348) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+    float offset;
+    std::memcpy(&offset, b, 4);
+    if (offset >= 348 && offset < 1e9f) checkInflates(path, 0, 0, uint64_t(offset) + imageBytes, true);
   } else if (endsWith(l, ".nii")) {
     if (h.size() < 348) throw InputError(path, "byte " + std::to_string(h.size()), "file is truncated: expected a 348-byte NIfTI header");
     int32_t sizeofHdr;
