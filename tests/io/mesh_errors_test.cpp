@@ -133,6 +133,13 @@ TEST(MeshErrors, PlyHeadersAreReadOneWay) {
                    "element 'vertex' declared twice");
   expectInputError(writeFile("empty_element.ply", edited("comment kinvis test\n", "element nothing 3\n")),
                    "element 'nothing' has no properties");
+  // assimp read a count from the digits that began a name, and allocated 43 GB.
+  expectInputError(writeFile("digits.ply", edited("element face", "element 22222222222222222222face")),
+                   "element name '22222222222222222222face' does not start with a letter");
+  expectInputError(writeFile("property.ply", edited("property float y", "property float 7y")),
+                   "property name '7y' does not start with a letter");
+  expectInputError(writeFile("property2.ply", edited("property float y", "property float y z")),
+                   "expected 'property TYPE NAME'");
 }
 
 TEST(MeshErrors, PlyFaceWithNoVertices) {

@@ -1,6 +1,7 @@
 #include "kinvis/io/mesh/preflight.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -12,6 +13,14 @@
 namespace kinvis::meshio {
 
 namespace {
+
+// The text with every byte that is not printable ASCII shown as '?', for an error line.
+std::string printable(std::string text) {
+  if (text.size() > 40) text = text.substr(0, 40) + "...";
+  for (char& c : text)
+    if (c < 32 || c > 126) c = '?';
+  return text;
+}
 
 // Size in bytes of a PLY scalar type name, or 0 when unknown.
 int plyTypeSize(const std::string& t) {
@@ -192,6 +201,10 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
       // The count a whole number and the last word: "99999999ply" is not 99999999.
       if (!(words >> e.name >> count) || (words >> rest) || !TextScanner::toInt(count, n) || n < 0)
         throw InputError(path, where, "expected 'element NAME COUNT'");
+      // A name is a word: assimp read the count of `22222222222222222222face 4` from the digits
+      // of the name and allocated 43 GB (fuzz_mesh_ply).
+      if (!std::isalpha(static_cast<unsigned char>(e.name[0])) && e.name[0] != '_')
+        throw InputError(path, where, "element name '" + printable(e.name) + "' does not start with a letter");
       e.count = uint64_t(n);
       for (const PlyElement& other : elements)
         if (other.name == e.name) throw InputError(path, where, "element '" + e.name + "' declared twice");
@@ -214,8 +227,13 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
           throw InputError(path, where, "unknown PLY list type '" + countType + " " + itemType + "'");
       } else {
         p.itemSize = plyTypeSize(type);
-        if (p.itemSize == 0) throw InputError(path, where, "unknown PLY type '" + type + "'");
+        if (p.itemSize == 0) throw InputError(path, where, "unknown PLY type '" + printable(type) + "'");
       }
+      std::string name, rest;
+      if (!(words >> name) || (words >> rest))
+        throw InputError(path, where, "expected 'property TYPE NAME' or 'property list COUNT ITEM NAME'");
+      if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_')
+        throw InputError(path, where, "property name '" + printable(name) + "' does not start with a letter");
       elements.back().properties.push_back(p);
     } else if (word != "ply" && word != "comment" && word != "obj_info" && !word.empty()) {
       throw InputError(path, where, "unknown PLY header keyword '" + word + "'");
