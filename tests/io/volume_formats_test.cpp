@@ -524,6 +524,24 @@ TEST(VolumeFormats, VtkHeadersAreReadAsItkReadsThem) {
               loadVolume(write("spacing.vtk", "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nSPACING 1 1\nSCALARS s float\n", eight));
             }).find(":line 6: SPACING: expected three numbers after the keyword"),
             std::string::npos);
+  // ASCII samples that run out or are no numbers were read as zeros from there on, and cell
+  // values as point values, the rest unread: each is refused.
+  const std::string header = "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n";
+  EXPECT_NE(errorOf([&] { loadVolume(write("few.vtk", header, "1 2 3 4 5\n")); })
+                .find("holds 5 of the 8 samples ASCII VTK reads as text"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(write("comma.vtk", header, "1 2 3 4,5 6 7 8 9\n")); })
+                .find("sample 4: '4,5' is not a number"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              loadVolume(write("cells.vtk", "DATASET STRUCTURED_POINTS\nDIMENSIONS 3 3 3\nCELL_DATA 8\nSCALARS s float\n", eight));
+            }).find(":line 6: CELL_DATA: kinvis reads samples at the grid's points"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              loadVolume(write("count.vtk", "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 7\nSCALARS s float\n", eight));
+            }).find(":line 6: POINT_DATA: expected 8 samples"),
+            std::string::npos);
+  EXPECT_EQ(loadVolume(write("exact.vtk", header, "1 2 3 4 5 6 7 8")).values[7], 8.f);
 }
 
 // NrrdIO explains a failed read as a chain of calls from the outermost in, behind ITK's object

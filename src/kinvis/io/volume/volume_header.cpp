@@ -541,6 +541,15 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
     } else if (contains("origin")) {
       g.origin = three("ORIGIN");
       checkAt(path, line, g, limits);
+    } else if (contains("cell_data")) {
+      // ITK reads the samples as one per point whatever the file says: 7x7x7 cell values on an
+      // 8x8x8 grid left the last third of the volume unread.
+      throw InputError(path, at(line), "CELL_DATA: kinvis reads samples at the grid's points; expected POINT_DATA");
+    } else if (contains("point_data")) {
+      unsigned long long n = 0;
+      if (std::sscanf(text.c_str(), "%*s %llu", &n) != 1 || double(n) != product(sizes.sizes))
+        throw InputError(path, at(line), "POINT_DATA: expected " + std::to_string(uint64_t(product(sizes.sizes))) +
+                                             " samples, the product of DIMENSIONS");
     } else if (contains("vector") || contains("scalars") || contains("tensors")) {
       const size_t afterAttribute = pos;
       const int attributeLine = line;

@@ -94,16 +94,18 @@ void checkInflates(const std::string& path, uint64_t start, uint64_t length, uin
 }
 
 /// MetaIO reads BinaryData = False samples as text, one number after another, and leaves the rest
-/// 0 when the text runs out or holds something else (a binary file so read was all zeros). So
-/// the text from `start` must begin with `samples` numbers.
-void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples) {
+/// 0 when the text runs out or holds something else (a binary file so read was all zeros); so
+/// does ITK's VTK reader with ASCII ones. So the text from `start` must begin with `samples`
+/// numbers. `reader` names the setting in the message.
+void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples,
+                       const std::string& reader = "BinaryData = False") {
   std::ifstream in(path, std::ios::binary);
   in.seekg(std::streamoff(start));
   std::string word;
   for (uint64_t n = 0; n < samples; ++n) {
     if (!(in >> word))
       throw InputError(path, "", "holds " + std::to_string(n) + " of the " + std::to_string(samples) +
-                                     " samples BinaryData = False reads as text");
+                                     " samples " + reader + " reads as text");
     double v = 0;
     const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
     if (error != std::errc() || end != word.data() + word.size()) {
@@ -111,7 +113,7 @@ void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples
       for (char& c : shown)
         if (c < 32 || c > 126) c = '?';
       throw InputError(path, "sample " + std::to_string(n + 1),
-                       "'" + shown + "' is not a number (BinaryData = False reads the samples as text)");
+                       "'" + shown + "' is not a number (" + reader + " reads the samples as text)");
     }
   }
 }
@@ -195,11 +197,18 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     std::memcpy(&offset, b, 4);
     if (offset >= 348 && offset < 1e9f) check(path, bytes, size_t(offset), imageBytes);
   } else if (endsWith(l, ".vtk")) {
-    if (h.find("\nBINARY") == std::string::npos) return;
-    const size_t k = h.find("LOOKUP_TABLE");
+    // The samples follow the LOOKUP_TABLE line, or the SCALARS line where there is none (ITK
+    // reads keywords in lower case, anywhere in a line).
+    const std::string lh = lower(h);
+    size_t k = lh.find("lookup_table");
+    if (k == std::string::npos) k = lh.find("scalars");
     if (k == std::string::npos) return;
     const size_t e = h.find('\n', k);
-    if (e != std::string::npos) check(path, bytes, e + 1, imageBytes);
+    if (e == std::string::npos) return;
+    if (lh.find("\nbinary") != std::string::npos) return check(path, bytes, e + 1, imageBytes);
+    // ASCII: ITK left the samples after a missing or unreadable number 0 (a third of a volume
+    // whose text ran out, or held `abc` or `1,5`, read as zeros).
+    if (lh.find("\nascii") != std::string::npos) checkAsciiSamples(path, e + 1, samples, "ASCII VTK");
   }
 }
 
