@@ -463,6 +463,55 @@ TEST(VolumeFormats, MetaImageSamplesAreThereAsMetaIoReadsThem) {
   expectRefused(load("textbinary.mhd", "BinaryData = False\n", "textbinary.raw", samples), "is not a number");
 }
 
+// A NIfTI-1 file of int16 samples 1..200 with scl_slope 2 and scl_inter -1024, as a CT is stored:
+// ITK reads it into floats, so its image size is twice the stored one, and the length check took
+// that for the file's and refused every such scan as truncated.
+TEST(VolumeFormats, RescaledNiftiLoadsItsValues) {
+  std::string nii(352, '\0');
+  const auto put = [&](size_t at, auto v) { std::memcpy(&nii[at], &v, sizeof v); };
+  put(0, int32_t(348));
+  const int16_t dim[8] = {3, 8, 8, 8, 1, 1, 1, 1};
+  std::memcpy(&nii[40], dim, sizeof dim);
+  put(70, int16_t(4));   // datatype: int16
+  put(72, int16_t(16));  // bitpix
+  const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+  std::memcpy(&nii[76], pixdim, sizeof pixdim);
+  put(108, 352.f);      // vox_offset
+  put(112, 2.f);        // scl_slope
+  put(116, -1024.f);    // scl_inter
+  std::memcpy(&nii[344], "n+1", 4);
+  for (int i = 0; i < 512; ++i) {
+    const int16_t v = int16_t(1 + i % 200);
+    nii.append(reinterpret_cast<const char*>(&v), 2);
+  }
+  for (const bool gz : {false, true}) {
+    const std::string path = (volumeDir() / (gz ? "rescaled.nii.gz" : "rescaled.nii")).string();
+    if (gz) {
+      gzFile f = gzopen(path.c_str(), "wb");
+      ASSERT_EQ(gzwrite(f, nii.data(), unsigned(nii.size())), int(nii.size()));
+      gzclose(f);
+    } else {
+      std::ofstream(path, std::ios::binary) << nii;
+    }
+    const ScalarVolume v = loadVolume(path);
+    ASSERT_EQ(v.values.size(), 512u) << path;
+    for (int i = 0; i < 512; ++i) ASSERT_EQ(v.values[size_t(i)], 2.f * float(1 + i % 200) - 1024.f) << path << " " << i;
+    // One sample short is still refused.
+    const std::string cut = (volumeDir() / (gz ? "rescaled_cut.nii.gz" : "rescaled_cut.nii")).string();
+    if (gz) {
+      gzFile f = gzopen(cut.c_str(), "wb");
+      gzwrite(f, nii.data(), unsigned(nii.size() - 2));
+      gzclose(f);
+    } else {
+      std::ofstream(cut, std::ios::binary) << nii.substr(0, nii.size() - 2);
+    }
+    EXPECT_NE(errorOf([&] { loadVolume(cut); }).find(gz ? "compressed samples end after 1374 of the 1376 bytes"
+                                                         : "expected 1024 bytes of samples after byte 352"),
+              std::string::npos)
+        << errorOf([&] { loadVolume(cut); });
+  }
+}
+
 // ITK's NIfTI reader took a cut .nii.gz (the rest of the volume 0), one with damaged deflate data
 // or a wrong CRC without a word: the gzip stream must be whole.
 TEST(VolumeFormats, GzippedNiftiStreamsAreWhole) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <charconv>
 #include <fstream>
+#include <optional>
 #include <vector>
 
 #include <zlib.h>
@@ -118,6 +119,30 @@ void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples
   }
 }
 
+/// Where a NIfTI-1 file's samples are and how many bytes they take as stored: vox_offset, and
+/// the samples at bitpix each. Not ITK's image size: with a scl_slope or scl_inter ITK reads
+/// them into floats, and a CT with scl_inter -1024 was refused as truncated at twice its length.
+struct NiftiLayout {
+  uint64_t offset = 0, bytes = 0;
+};
+std::optional<NiftiLayout> niftiLayout(const std::string& hdr, uint64_t samples) {
+  int32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, hdr.data(), 4);
+  const bool swap = sizeofHdr != 348;
+  unsigned char b[4];
+  std::memcpy(b, hdr.data() + 108, 4);
+  if (swap) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+  float offset;
+  std::memcpy(&offset, b, 4);
+  unsigned char p[2];
+  std::memcpy(p, hdr.data() + 72, 2);
+  if (swap) std::swap(p[0], p[1]);
+  int16_t bitpix;
+  std::memcpy(&bitpix, p, 2);
+  if (!(offset >= 348 && offset < 1e9f) || bitpix <= 0 || bitpix % 8 != 0) return std::nullopt;  // ITK judges
+  return NiftiLayout{uint64_t(offset), samples * uint64_t(bitpix / 8)};
+}
+
 }  // namespace
 
 void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samples) {
@@ -169,33 +194,23 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     if (lower(field(h, "\nBinaryData ")) == "false" || lower(field(h, "\nBinaryData=")) == "false")
       return checkAsciiSamples(file, start, samples);
     check(file, sizeOf(file), start, imageBytes);
-  } else if (endsWith(l, ".nii.gz")) {
-    // The samples after vox_offset, in the gzip stream of the whole file.
-    unsigned char hdr[348];
-    gzFile f = gzopen(path.c_str(), "rb");
-    if (!f) return;
-    const int got = gzread(f, hdr, sizeof hdr);
-    gzclose(f);
-    if (got != int(sizeof hdr)) return checkInflates(path, 0, 0, sizeof hdr, true);
-    int32_t sizeofHdr;
-    std::memcpy(&sizeofHdr, hdr, 4);
-    unsigned char b[4];
-    std::memcpy(b, hdr + 108, 4);
-    if (sizeofHdr != 348) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
-    float offset;
-    std::memcpy(&offset, b, 4);
-    if (offset >= 348 && offset < 1e9f) checkInflates(path, 0, 0, uint64_t(offset) + imageBytes, true);
-  } else if (endsWith(l, ".nii")) {
-    if (h.size() < 348) throw InputError(path, "byte " + std::to_string(h.size()), "file is truncated: expected a 348-byte NIfTI header");
-    int32_t sizeofHdr;
-    std::memcpy(&sizeofHdr, h.data(), 4);
-    const bool swap = sizeofHdr != 348;
-    float offset;
-    unsigned char b[4];
-    std::memcpy(b, h.data() + 108, 4);
-    if (swap) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
-    std::memcpy(&offset, b, 4);
-    if (offset >= 348 && offset < 1e9f) check(path, bytes, size_t(offset), imageBytes);
+  } else if (endsWith(l, ".nii.gz") || endsWith(l, ".nii")) {
+    // The samples after vox_offset (in the gzip stream of the whole file for .nii.gz).
+    const bool gz = endsWith(l, ".nii.gz");
+    std::string hdr = gz ? std::string(348, '\0') : h.substr(0, 348);
+    if (gz) {
+      gzFile f = gzopen(path.c_str(), "rb");
+      if (!f) return;
+      const int got = gzread(f, hdr.data(), 348);
+      gzclose(f);
+      if (got != 348) return checkInflates(path, 0, 0, 348, true);
+    } else if (hdr.size() < 348) {
+      throw InputError(path, "byte " + std::to_string(h.size()), "file is truncated: expected a 348-byte NIfTI header");
+    }
+    const std::optional<NiftiLayout> layout = niftiLayout(hdr, samples);
+    if (!layout) return;
+    if (gz) return checkInflates(path, 0, 0, layout->offset + layout->bytes, true);
+    check(path, bytes, size_t(layout->offset), size_t(layout->bytes));
   } else if (endsWith(l, ".vtk")) {
     // The samples follow the LOOKUP_TABLE line, or the SCALARS line where there is none (ITK
     // reads keywords in lower case, anywhere in a line).
