@@ -125,6 +125,30 @@ TEST(VolumeFormats, LargeScansInSlabsKeepTheirStoredTypeAndByteOrder) {
   }
 }
 
+// A study's directory with a 3-slice scout beside the scan: the scan is read, whichever series
+// GDCM lists first (the first was read before, without a word). Scouts whose UIDs sort before and
+// after the scan's, in files named before and after its.
+TEST(VolumeFormats, DicomDirectoryOfSeveralSeriesReadsTheLargest) {
+  const ScalarVolume scan = testVolume(false);  // 7 x 5 x 4: UID ...7.140.2
+  for (const int width : {7, 11})  // 7 x 5 x 3 and 11 x 5 x 3: UIDs ...7.105.2 and ...7.165.2
+    for (const char* prefix : {"0_", "z_"}) {
+      const auto dir = volumeDir() / ("dicom-study-" + std::to_string(width) + prefix);
+      const auto scoutDir = volumeDir() / "dicom-scout";
+      std::filesystem::remove_all(dir);
+      std::filesystem::remove_all(scoutDir);
+      ScalarVolume scout = scan;
+      scout.dims = Vec3i(width, 5, 3);
+      scout.values.assign(scout.voxelCount(), 9.f);
+      writeDicomSeries(dir.string(), scan);
+      writeDicomSeries(scoutDir.string(), scout);
+      for (const auto& e : std::filesystem::directory_iterator(scoutDir))
+        std::filesystem::copy_file(e.path(), dir / (prefix + e.path().filename().string()));
+      const ScalarVolume r = loadVolume(dir.string());
+      EXPECT_EQ(r.dims, scan.dims) << dir;
+      EXPECT_EQ(r.values, scan.values) << dir;
+    }
+}
+
 TEST(VolumeFormats, DicomSeriesRoundTrips) {
   const ScalarVolume v = testVolume(false);
   const auto dir = volumeDir() / "dicom";

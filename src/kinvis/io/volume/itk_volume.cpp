@@ -342,14 +342,32 @@ bool hasAnatomicalOrientation(const itk::MetaDataDictionary& dict) {
   return itk::ExposeMetaData<std::string>(dict, "NRRD_space", text) && !text.empty();
 }
 
-ScalarVolume readDicomDirectory(const std::string& dir) {
+/// `choice` says which series was read when the directory holds several (empty otherwise).
+ScalarVolume readDicomDirectory(const std::string& dir, std::string& choice) {
   checkDicomDirectory(dir);
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
   names->SetDirectory(dir);
   const auto& uids = names->GetSeriesUIDs();
   if (uids.empty()) throw InputError(dir, "", "no DICOM series found in the directory");
-  const std::vector<std::string> files = names->GetFileNames(uids.front());
+  // A study's directory often holds several series (a scout of 3 slices beside the scan): the
+  // one of most slices is read, and the choice said; GDCM's first (by UID) was read before,
+  // without a word, and could be the scout.
+  std::vector<std::string> files;
+  std::string chosen, others;
+  for (const std::string& uid : uids) {
+    std::vector<std::string> series = names->GetFileNames(uid);
+    if (series.size() > files.size()) {
+      if (!chosen.empty()) others += (others.empty() ? "" : ", ") + chosen + " (" + std::to_string(files.size()) + " slices)";
+      files = std::move(series), chosen = uid;
+    } else {
+      others += (others.empty() ? "" : ", ") + uid + " (" + std::to_string(series.size()) + " slices)";
+    }
+  }
+  if (uids.size() > 1)
+    choice = (dir + ": " + std::to_string(uids.size()) + " DICOM series; reading " + chosen + " (" +
+                 std::to_string(files.size()) + " slices), the one of most slices; the others: " + others +
+                 " (a directory of one series reads only that one)");
   if (files.size() < 2) throw InputError(dir, "", "expected a DICOM series of at least 2 slices");
   auto reader = itk::ImageSeriesReader<FloatImage>::New();
   reader->SetImageIO(itk::GDCMImageIO::New());
@@ -408,8 +426,17 @@ ScalarVolume readImageVolume(const std::string& path) {
   registerFactories();
   std::error_code ec;
   try {
+    if (std::filesystem::is_directory(path, ec)) {
+      std::string choice;
+      ScalarVolume v;
+      {
+        const MuteLibraryOutput mute;
+        v = readDicomDirectory(path, choice);
+      }
+      if (!choice.empty()) log::warning(choice);  // once the terminal is ours again
+      return v;
+    }
     const MuteLibraryOutput mute;
-    if (std::filesystem::is_directory(path, ec)) return readDicomDirectory(path);
     preflightVolumeHeader(path);
     const itk::ImageIOBase::Pointer io = readerFor(path);
     if (!io)
