@@ -32,6 +32,24 @@ std::string field(const std::string& header, const std::string& key) {
   return v;
 }
 
+/// The value of a MetaImage header's `KEY = VALUE` (or `KEY: VALUE`) line, trimmed; "" when the
+/// key is absent. The key must be a line's whole first word: CompressedData is not
+/// CompressedDataSize.
+std::string metaValue(const std::string& header, const std::string& key) {
+  const std::string h = "\n" + header;
+  for (size_t k = h.find("\n" + key); k != std::string::npos; k = h.find("\n" + key, k + 1)) {
+    size_t a = k + 1 + key.size();
+    while (a < h.size() && (h[a] == ' ' || h[a] == '\t')) ++a;
+    if (a >= h.size() || (h[a] != '=' && h[a] != ':')) continue;
+    const size_t end = std::min(h.find('\n', a), h.size());
+    std::string v = h.substr(a + 1, end - a - 1);
+    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.erase(v.begin());
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r')) v.pop_back();
+    return v;
+  }
+  return "";
+}
+
 void check(const std::string& path, size_t fileBytes, size_t dataStart, size_t imageBytes) {
   if (fileBytes >= dataStart + imageBytes) return;
   throw InputError(path, "byte " + std::to_string(fileBytes),
@@ -166,33 +184,32 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     if (end == std::string::npos) return;
     check(path, bytes, end + 2, imageBytes);
   } else if (endsWith(l, ".mha") || endsWith(l, ".mhd")) {
-    const std::string data = field(h, "\nElementDataFile");
+    const std::string data = metaValue(h, "ElementDataFile");
     if (data.empty()) return;
     // Where the samples are: after the header (LOCAL), or in one file beside it; patterns and
     // lists of slice files are checked with the header (volume_header.cpp).
     std::string file;
     uint64_t start = 0;
     if (data == "LOCAL") {
-      const size_t e = h.find('\n', h.find("\nElementDataFile") + 1);
+      const size_t at = ("\n" + h).find("\nElementDataFile");
+      const size_t e = at == std::string::npos ? at : h.find('\n', at);
       if (e == std::string::npos) return;
       file = path, start = e + 1;
     } else if (data.rfind("LIST", 0) != 0 && data.find('%') == std::string::npos && data.find(' ') == std::string::npos) {
       file = sibling(path, data);
       // HeaderSize = N skips N bytes of the data file (-1: the samples end the file).
-      const std::string skip = field(h, "\nHeaderSize");
+      const std::string skip = metaValue(h, "HeaderSize");
       if (skip == "-1") start = sizeOf(file) >= imageBytes ? sizeOf(file) - imageBytes : 0;
       else if (!skip.empty() && std::all_of(skip.begin(), skip.end(), ::isdigit)) start = std::stoull(skip);
     } else {
       return;
     }
-    const std::string compressed = lower(field(h, "\nCompressedData "));
-    if (compressed == "true" || lower(field(h, "\nCompressedData=")) == "true") {
-      const std::string size = field(h, "\nCompressedDataSize");
+    if (lower(metaValue(h, "CompressedData")) == "true") {
+      const std::string size = metaValue(h, "CompressedDataSize");
       const uint64_t length = !size.empty() && std::all_of(size.begin(), size.end(), ::isdigit) ? std::stoull(size) : 0;
       return checkInflates(file, start, length, imageBytes);
     }
-    if (lower(field(h, "\nBinaryData ")) == "false" || lower(field(h, "\nBinaryData=")) == "false")
-      return checkAsciiSamples(file, start, samples);
+    if (lower(metaValue(h, "BinaryData")) == "false") return checkAsciiSamples(file, start, samples);
     check(file, sizeOf(file), start, imageBytes);
   } else if (endsWith(l, ".nii.gz") || endsWith(l, ".nii")) {
     // The samples after vox_offset (in the gzip stream of the whole file for .nii.gz).
@@ -215,15 +232,18 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     // The samples follow the LOOKUP_TABLE line, or the SCALARS line where there is none (ITK
     // reads keywords in lower case, anywhere in a line).
     const std::string lh = lower(h);
+    // The third line says ASCII or BINARY, as ITK reads it.
+    const size_t second = lh.find('\n'), third = second == std::string::npos ? second : lh.find('\n', second + 1);
+    const std::string kind = third == std::string::npos ? "" : lh.substr(third + 1, lh.find('\n', third + 1) - third - 1);
     size_t k = lh.find("lookup_table");
     if (k == std::string::npos) k = lh.find("scalars");
     if (k == std::string::npos) return;
     const size_t e = h.find('\n', k);
     if (e == std::string::npos) return;
-    if (lh.find("\nbinary") != std::string::npos) return check(path, bytes, e + 1, imageBytes);
+    if (kind.find("binary") != std::string::npos) return check(path, bytes, e + 1, imageBytes);
     // ASCII: ITK left the samples after a missing or unreadable number 0 (a third of a volume
     // whose text ran out, or held `abc` or `1,5`, read as zeros).
-    if (lh.find("\nascii") != std::string::npos) checkAsciiSamples(path, e + 1, samples, "ASCII VTK");
+    if (kind.find("ascii") != std::string::npos) checkAsciiSamples(path, e + 1, samples, "ASCII VTK");
   }
 }
 
