@@ -467,6 +467,8 @@ TEST(VolumeFormats, MetaImageSamplesAreThereAsMetaIoReadsThem) {
   ASSERT_EQ(compress(packed.data(), &packedSize, reinterpret_cast<const Bytef*>(samples.data()), 512), Z_OK);
   const std::string stream(reinterpret_cast<const char*>(packed.data()), packedSize);
   expectSamples(load("z.mhd", "CompressedData = True\n", "z.raw", stream));
+  expectSamples(load("zcolon.mhd", "CompressedData: True\nCompressedDataSize = " + std::to_string(stream.size()) + "\n",
+                     "zcolon.raw", stream));
   std::string damaged = stream;
   damaged[damaged.size() / 2] ^= char(0xff);
   expectRefused(load("zbad.mhd", "CompressedData = True\n", "zbad.raw", damaged), "compressed samples are damaged");
