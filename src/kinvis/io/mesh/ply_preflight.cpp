@@ -207,9 +207,9 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
         throw InputError(path, where, "element name '" + printable(e.name) + "' does not start with a letter");
       e.count = uint64_t(n);
       for (const PlyElement& other : elements)
-        if (other.name == e.name) throw InputError(path, where, "element '" + e.name + "' declared twice");
+        if (other.name == e.name) throw InputError(path, where, "element '" + printable(e.name) + "' declared twice");
       if (!elements.empty() && elements.back().properties.empty())
-        throw InputError(path, where, "element '" + elements.back().name + "' has no properties");
+        throw InputError(path, where, "element '" + printable(elements.back().name) + "' has no properties");
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty())
@@ -242,7 +242,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
   if (bodyStart == std::string::npos)
     throw InputError(path, "header", "PLY header has no end_header line");
   if (!elements.empty() && elements.back().properties.empty())
-    throw InputError(path, "header", "element '" + elements.back().name + "' has no properties");
+    throw InputError(path, "header", "element '" + printable(elements.back().name) + "' has no properties");
   if (format == "ascii") return checkAsciiBody(path, bytes, textStart, textLine, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
