@@ -85,6 +85,12 @@ def test_bad_arrays_raise_a_clear_value_error():
         kinvis.Volume(sphere_field(8), spacing=(1, 0, 1))
     with pytest.raises(kinvis.InputError, match="file not found"):
         kinvis.Volume.load("/nonexistent/v.nrrd")
+    # A volume of one value has no level set: said so, not that a transfer function is empty.
+    with pytest.raises(kinvis.InputError, match="every sample is 3: the volume has no level set to show"):
+        kinvis.Simulation(kinvis.Volume(np.full((8, 8, 8), 3, dtype=np.uint8)), particles=10)
+    # A mesh 1e25 across cannot be simulated in single precision (its positions became NaN).
+    with pytest.raises(kinvis.InputError, match="world units across; expected between 1e-18 and 1e\\+18"):
+        kinvis.Simulation(kinvis.Mesh(vertices * 1e25, faces), particles=10)
 
 
 def test_mesh_arrays_keep_their_rows_and_any_dtype():

@@ -1,6 +1,7 @@
 #include "kinvis/particles/volume_domain.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 
 #include "kinvis/core/error.hpp"
@@ -100,8 +101,16 @@ bool VolumeDomain::admits(const ParticleSet& particles, size_t i) const {
 void VolumeDomain::buildSpawnDistribution() {
   const VolumeFields& fields = *fields_;
   eps_ = 1e-3f / fields.voxel();
-  if (ptf_.empty())
+  if (ptf_.empty()) {
+    // A volume of one value has no level set at all: say so, not that the PTF is empty.
+    const auto [lo, hi] = fields.valueRange();
+    if (lo == hi) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", double(lo));
+      throw InputError(source_, "", std::string("every sample is ") + value + ": the volume has no level set to show");
+    }
     throw InputError(source_, "", "expected a particle transfer function with a non-zero weight");
+  }
   const Vec3i d = fields.dims();
   const int nx = d.x(), ny = d.y(), nz = d.z();
   const size_t nb = ptf_.bands().size();
