@@ -428,6 +428,13 @@ TEST(VolumeFormats, MetaImageFilePatternsNameFilesThatAreThere) {
   for (int z = 1; z <= 3; ++z) std::ofstream(dir / ("tiny" + std::to_string(z) + ".raw"), std::ios::binary) << (z < 3 ? "abcd" : "c");
   EXPECT_NE(refusal("short-slice.mhd", "tiny%d.raw 1 3 1").find("tiny3.raw:byte 1: file is truncated: expected the 4 bytes of one slice (2 x 2 MET_UCHAR)"),
             std::string::npos);
+  // A name with a space is one file to MetaIO: missing, it was not looked for, and ITK allocated
+  // the declared volume first (fuzz_volume_mha: 2 GB); present, it loads.
+  EXPECT_NE(refusal("spaced.mhd", "no such slices.raw").find("ElementDataFile 'no such slices.raw' is not a file beside the header"),
+            std::string::npos);
+  std::ofstream(dir / "all slices.raw", std::ios::binary) << "bbbbccccdddd";
+  std::ofstream(dir / "spaced-ok.mhd", std::ios::binary) << header << "ElementDataFile = all slices.raw\n";
+  EXPECT_EQ(loadVolume((dir / "spaced-ok.mhd").string()).values, v.values);
   // Numbers beyond MetaIO's int are refused before any arithmetic on them could overflow.
   EXPECT_NE(refusal("huge.mhd", "slice%03d.raw -9000000000000000000 9000000000000000000").find("within a 32-bit int"),
             std::string::npos);

@@ -289,11 +289,16 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
                              std::to_string(uint64_t(sizes[0])) + " x " + std::to_string(uint64_t(sizes[1])) + " " +
                              typeName + ")");
     }
-  } else if (name.find(' ') == std::string::npos) {
-    // One data file beside the header: it must be there (else ITK allocates the whole declared
-    // volume before finding out), and big enough.
-    if (!std::filesystem::is_regular_file(sibling(path, name)))
-      throw InputError(path, at(data->line), "ElementDataFile '" + name + "' is not a file beside the header");
+  } else {
+    // One data file beside the header, whatever its name holds (MetaIO takes the whole value, a
+    // space or a control byte too: fuzz_volume_mha, where the check skipped such a name and ITK
+    // allocated 2 GB before finding no file): it must be there, and big enough.
+    if (!std::filesystem::is_regular_file(sibling(path, name))) {
+      std::string shown = name.substr(0, 60);
+      for (char& c : shown)
+        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+      throw InputError(path, at(data->line), "ElementDataFile '" + shown + "' is not a file beside the header");
+    }
     checkStored(sizeOf(sibling(path, name)));
   }
 }
