@@ -195,7 +195,7 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
       const size_t e = at == std::string::npos ? at : h.find('\n', at);
       if (e == std::string::npos) return;
       file = path, start = e + 1;
-    } else if (data.rfind("LIST", 0) != 0 && data.find('%') == std::string::npos && data.find(' ') == std::string::npos) {
+    } else if (data.rfind("LIST", 0) != 0 && data.find('%') == std::string::npos) {
       file = sibling(path, data);
       // HeaderSize = N skips N bytes of the data file (-1: the samples end the file).
       const std::string skip = metaValue(h, "HeaderSize");
