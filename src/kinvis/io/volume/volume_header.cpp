@@ -294,10 +294,7 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     // space or a control byte too: fuzz_volume_mha, where the check skipped such a name and ITK
     // allocated 2 GB before finding no file): it must be there, and big enough.
     if (!std::filesystem::is_regular_file(sibling(path, name))) {
-      std::string shown = name.substr(0, 60);
-      for (char& c : shown)
-        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-      throw InputError(path, at(data->line), "ElementDataFile '" + shown + "' is not a file beside the header");
+      throw InputError(path, at(data->line), "ElementDataFile '" + printable(name, 60) + "' is not a file beside the header");
     }
     checkStored(sizeOf(sibling(path, name)));
   }

@@ -127,13 +127,9 @@ void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples
                                      " samples " + reader + " reads as text");
     double v = 0;
     const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
-    if (error != std::errc() || end != word.data() + word.size()) {
-      std::string shown = word.substr(0, 20);
-      for (char& c : shown)
-        if (c < 32 || c > 126) c = '?';
+    if (error != std::errc() || end != word.data() + word.size())
       throw InputError(path, "sample " + std::to_string(n + 1),
-                       "'" + shown + "' is not a number (" + reader + " reads the samples as text)");
-    }
+                       "'" + printable(word, 20) + "' is not a number (" + reader + " reads the samples as text)");
   }
 }
 
