@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <locale>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -92,6 +93,23 @@ TEST_F(GermanProcess, TheProcessLocaleALibrarySetsIsPutBack) {
   }
   EXPECT_STREQ(std::setlocale(LC_ALL, nullptr), "de_DE.UTF-8");
   EXPECT_EQ(printed(0.5), "0,5");
+}
+
+TEST(ClassicStreams, KeepCNumbersUnderAGermanCxxGlobalLocale) {
+  const std::locale before = std::locale::global(std::locale("de_DE.UTF-8"));
+  std::ostringstream plain;
+  plain << 0.5 << ' ' << 12000;
+  ClassicOStream classic;
+  classic << 0.5 << ' ' << 12000;
+  ClassicIStream in("0.25 12000");
+  double fraction = 0;
+  int count = 0;
+  in >> fraction >> count;
+  std::locale::global(before);
+  EXPECT_EQ(plain.str(), "0,5 12.000");  // the global locale reaches every plain stream ...
+  EXPECT_EQ(classic.str(), "0.5 12000");  // ... but not these
+  EXPECT_EQ(fraction, 0.25);
+  EXPECT_EQ(count, 12000);
 }
 
 TEST(ClassicNumbers, ChangesNothingInTheCLocale) {

@@ -1,6 +1,10 @@
 // Transfer-function text format and the particle transfer function (Sec. IV-D).
 #include <gtest/gtest.h>
 
+#include <locale>
+#include <sstream>
+
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/rng.hpp"
 #include "kinvis/volume/particle_tf.hpp"
@@ -20,6 +24,26 @@ TEST(TransferFunction, ParsesRgbaAndInterpolates) {
   EXPECT_NEAR(tf.at(30)[3], 1.f, 1e-6);
   const auto again = TransferFunction::parse(tf.toText(), "again");
   EXPECT_NEAR(again.at(7.5)[0], tf.at(7.5)[0], 1e-6);
+}
+
+// A host program (Python, ParaView) may set a C++ global locale with a decimal comma and digit
+// groups, which every new stream takes; the front ends hold ClassicNumbers for the C library's
+// numbers, as here. The text of a transfer function still has C numbers.
+TEST(TransferFunction, TextKeepsCNumbersUnderAGermanCxxGlobalLocale) {
+  const std::locale before = std::locale::global(std::locale("de_DE.UTF-8"));
+  std::ostringstream plain;
+  plain << 0.5 << ' ' << 12000;
+  std::string text, ptf;
+  {
+    ClassicNumbers held;
+    text = TransferFunction::parse("kinvis-tf 1\n0 0 0 0 0\n12000.5 1 0.5 0 1\n", "t.tf").toText();
+    ptf = ParticleTransferFunction({0.25, 12000.5}, {0, 1}).toText();
+  }
+  std::locale::global(before);
+  EXPECT_EQ(plain.str(), "0,5 12.000");  // the locale was in force for a plain stream
+  EXPECT_NE(text.find("12000.5 1 0.5 0 1"), std::string::npos) << text;
+  EXPECT_NE(ptf.find("0.25 0\n12000.5 1"), std::string::npos) << ptf;
+  EXPECT_NEAR(TransferFunction::parse(text, "again").at(6000.25)[1], 0.25f, 1e-6);
 }
 
 TEST(TransferFunction, RelativeScalarsResolveOnTheRange) {

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/data/builtin_spec.hpp"
@@ -26,7 +27,7 @@ void rejectVolumeOptions(const InputOptions& options) {
 }  // namespace
 
 std::string formatIsovalue(double value) {
-  std::ostringstream s;
+  ClassicOStream s;
   s.precision(6);
   s << value;
   return s.str();

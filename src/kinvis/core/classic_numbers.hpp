@@ -5,6 +5,8 @@
 // reads the "0.5" of a header or an option as 0, and snprintf writes "0,5" into a manifest or a
 // shader, in kinvis and in the libraries it reads files with (ITK, NrrdIO, GDCM).
 #include <clocale>
+#include <locale>
+#include <sstream>
 #include <string>
 
 namespace kinvis {
@@ -28,6 +30,21 @@ class ClassicNumbers {
   locale_t previous_ = nullptr;  // the thread's locale before (LC_GLOBAL_LOCALE when it had none)
   locale_t own_ = nullptr;       // a copy of it with LC_NUMERIC "C"; null when it already was
   std::string process_;          // the process's locale before, as setlocale names it
+};
+
+/// A string stream that writes numbers as the "C" locale does ("0.5", "10000"), whatever C++
+/// global locale the host process has set: every new stream takes std::locale::global's, which
+/// ClassicNumbers does not change (it is the process's, not the thread's). For numbers that go
+/// into files and messages.
+class ClassicOStream : public std::ostringstream {
+ public:
+  ClassicOStream() { imbue(std::locale::classic()); }
+};
+
+/// A string stream that reads text as the "C" locale does, whatever C++ global locale is set.
+class ClassicIStream : public std::istringstream {
+ public:
+  explicit ClassicIStream(const std::string& text) : std::istringstream(text) { imbue(std::locale::classic()); }
 };
 
 }  // namespace kinvis

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
 
@@ -43,7 +44,7 @@ ParticleTransferFunction ParticleTransferFunction::everywhere(const ScalarVolume
 }
 
 std::string ParticleTransferFunction::toText() const {
-  std::ostringstream out;
+  ClassicOStream out;
   out.precision(17);
   out << "kinvis-tf 1\nabsolute\n# scalar weight: the particle transfer function (Sec. IV-D)\n";
   for (size_t i = 0; i < x_.size(); ++i) out << x_[i] << ' ' << w_[i] << '\n';

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/error.hpp"
 
 namespace kinvis {
@@ -87,7 +88,7 @@ TransferFunction TransferFunction::load(const std::string& path) {
 }
 
 std::string TransferFunction::toText() const {
-  std::ostringstream out;
+  ClassicOStream out;
   out.precision(9);
   out << "kinvis-tf 1\n" << (relative_ ? "relative\n" : "absolute\n");
   for (const Point& p : points_) {

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/log.hpp"
 
 namespace kinvis::meshio {
@@ -79,7 +80,7 @@ std::vector<Vec3f> objVertexPositions(const std::string& bytes) {
 
 /// The vertex count a PLY or OFF header declares, or -1 when it cannot be read.
 int64_t declaredVertexCount(const std::string& ext, const std::string& bytes) {
-  std::istringstream in(bytes.substr(0, std::min<size_t>(bytes.size(), 1 << 16)));
+  ClassicIStream in(bytes.substr(0, std::min<size_t>(bytes.size(), 1 << 16)));
   std::string word;
   int64_t n = -1;
   if (ext == ".off") {
@@ -93,7 +94,7 @@ int64_t declaredVertexCount(const std::string& ext, const std::string& bytes) {
     return n;
   }
   for (std::string line; std::getline(in, line) && line.rfind("end_header", 0) != 0;) {
-    std::istringstream row(line);
+    ClassicIStream row(line);
     std::string element, name;
     if (row >> element >> name >> n && element == "element" && name == "vertex") return n;
   }

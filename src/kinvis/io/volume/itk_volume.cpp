@@ -45,6 +45,7 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/large_memory.hpp"
 #include "kinvis/core/log.hpp"
 #include "kinvis/io/load_volume.hpp"
@@ -382,7 +383,7 @@ ScalarVolume readDicomDirectory(const std::string& dir, std::string& choice) {
   if (itk::ExposeMetaData<double>(reader->GetOutput()->GetMetaDataDictionary(), "ITK_non_uniform_sampling_deviation",
                                   deviation) &&
       deviation > 0.01 * sliceSpacing) {
-    std::ostringstream what;
+    ClassicOStream what;
     what << "the " << files.size() << " slices are not evenly spaced: a gap between neighbouring slices differs by "
          << deviation << " from the " << sliceSpacing << " the first and last slices give (a missing slice, or slices "
          << "of another acquisition?); expected evenly spaced slices";
@@ -530,7 +531,7 @@ void writeDicomSeries(const std::string& dir, const ScalarVolume& volume) {
   const std::string study = "1.2.826.0.1.3680043.2.1125.7." + std::to_string(volume.voxelCount());
   const std::string series = study + ".2";
   const auto triple = [](const Vec3d& a) {
-    std::ostringstream s;
+    ClassicOStream s;
     s.precision(10);
     s << a.x() << '\\' << a.y() << '\\' << a.z();
     return s.str();
@@ -548,7 +549,7 @@ void writeDicomSeries(const std::string& dir, const ScalarVolume& volume) {
     itk::EncapsulateMetaData<std::string>(d, "0020|0032", triple(volume.worldFromIndex(Vec3d(0, 0, z))));
     itk::EncapsulateMetaData<std::string>(d, "0020|0037",
                                           triple(volume.direction.col(0)) + "\\" + triple(volume.direction.col(1)));
-    std::ostringstream spacing;
+    ClassicOStream spacing;
     spacing.precision(10);
     spacing << volume.spacing.y() << '\\' << volume.spacing.x();
     itk::EncapsulateMetaData<std::string>(d, "0028|0030", spacing.str());

@@ -3,13 +3,14 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/io/volume/volume_header.hpp"
 
 namespace kinvis {
 namespace {
 
 std::string num(double v) {
-  std::ostringstream s;
+  ClassicOStream s;
   s.precision(6);
   s << v;
   return s.str();
