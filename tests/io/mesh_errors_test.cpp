@@ -204,6 +204,82 @@ TEST(MeshErrors, OffFacesAreTheLinesAssimpReads) {
   expectInputError(writeFile("long.off", longLine), "a line of 4109 characters; expected at most 4095");
 }
 
+TEST(MeshErrors, ObjLinesAreReadAsTheyAreWritten) {
+  // assimp's OBJ reader decides what a line is by its first character and counts a vertex's
+  // numbers by theirs. It skipped a vertex line indented by a blank and dropped a vertex of 5
+  // numbers or with ".5" among them, so that every later index named the next vertex: with one
+  // spare vertex at the end the cube loaded with an area of 16.5 instead of 6, without a word. A
+  // face corner "01" or "+1" was read as two corners.
+  const std::string cube = cubeObj() + "v 5 5 5\n";  // one vertex no face uses
+  const std::string second = "v 1.000000 0.000000 0.000000\n";
+  ASSERT_NE(cube.find(second), std::string::npos);
+  const std::string face = "f 1 2 6 5\n";
+  ASSERT_NE(cube.find(face), std::string::npos);
+  auto with = [](std::string s, const std::string& from, const std::string& to) {
+    return s.replace(s.find(from), from.size(), to);
+  };
+  auto area = [](const TriMesh& m) {
+    double a = 0;
+    for (int32_t f = 0; f < m.faceCount(); ++f) {
+      const auto& t = m.triangles[f];
+      a += 0.5 * double((m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]).norm());
+    }
+    return a;
+  };
+  // Written in any of these ways, the cube loads whole, with its file order.
+  const std::vector<std::string> sound = {
+      cube,
+      with(cube, second, "v 1 0 0 # a comment\n"),
+      with(cube, second, "v 1 0 0 0.5 0.2 0.1\n"),    // a vertex colour
+      with(cube, second, "v 2 0 0 2\n"),              // homogeneous
+      with(cube, second, "v\t1\t0\t0\n"),
+      with(cube, second, "v 1 \\\n0 0\n"),            // continued
+      with(cube, second, "v +1 -0 0e0\n"),
+      with(cube, face, "f 1/1 2/2 6/3 5/4\n") + "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n",
+      with(cube, face, "f -8 -7 -3 -4\n"),            // counted back from the last vertex so far
+      with(cube, face, "f 1 2 6 5   \n"),
+      "cstype bspline\nv 9 9 9\nend\n" + cube,       // curves are skipped, their vertices too
+  };
+  for (size_t k = 0; k < sound.size(); ++k) {
+    const TriMesh mesh = loadMeshFile(writeFile("sound.obj", sound[k]));
+    EXPECT_EQ(mesh.faceCount(), 12u) << k;
+    EXPECT_NEAR(area(mesh), 6.0, 1e-5) << k;
+    EXPECT_EQ(mesh.vertexOfFileVertex.size(), 9u) << k;
+  }
+  struct Bad {
+    std::string text, message;
+  };
+  const std::vector<Bad> bad = {
+      {with(cube, second, "  v 1 0 0\n"), "line 4: a 'v' line that begins with a blank, which kinvis's OBJ reader skips"},
+      {with(cube, face, "\tf 1 2 6 5\n"), "line 13: a 'f' line that begins with a blank"},
+      {with(cube, second, "v 1 0 0 1 1\n"), "line 4: a vertex of 5 numbers; expected x y z, x y z w or x y z r g b"},
+      {with(cube, second, "v 1 0\n"), "line 4: a vertex of 2 numbers"},
+      {with(cube, second, "v .5 0 0\n"), "line 4: '.5': kinvis's OBJ reader does not count a number that begins with '.'; expected a digit first (0.5)"},
+      {with(cube, second, "v 1,5 0 0\n"), "line 4: '1,5' is not a number; expected a vertex's x y z"},
+      {with(cube, second, "v 1x 0 0\n"), "line 4: '1x' is not a number"},
+      {with(cube, second, "v 1e400 0 0\n"), "line 4: '1e400' is beyond any float; expected finite numbers"},
+      {with(cube, second, "v 1 0 0 0\n"), "line 4: w is 0"},
+      {with(cube, second, "v 1 0 0 # from 5 scans\n"), "line 4: numbers in the comment after a vertex's x y z"},
+      {with(cube, second, "v 1." + std::string(4093, '0') + " 0 0\n"), "line 4: a number of 4095 characters; expected at most 4094"},
+      {with(cube, face, "f 01 02 06 05\n"), "line 13: '01' is not a face corner (an index is 0 or begins with 0)"},
+      {with(cube, face, "f +1 2 6 5\n"), "line 13: '+1' is not a face corner (an index is not a whole number)"},
+      {with(cube, face, "f 0 2 6 5\n"), "line 13: '0' is not a face corner (an index is 0 or begins with 0)"},
+      {with(cube, face, "f 1.0 2 6 5\n"), "line 13: '1.0' is not a face corner"},
+      {with(cube, face, "f 1/1/1/1 2 6 5\n"), "line 13: '1/1/1/1' is not a face corner (more than three indices)"},
+      {with(cube, face, "f 1/ 2 6 5\n"), "line 13: '1/' is not a face corner (an index is missing)"},
+      {with(cube, face, "f 1 2 6 5 # side\n"), "line 13: a comment after a face's corners"},
+      {with(cube, face, "f 1 2 6 5#side\n"), "line 13: '5#side' is not a face corner"},
+      {with(cube, second, "vt 0.5\n"), "line 4: a texture coordinate of 1 numbers; expected u v or u v w"},
+  };
+  for (const Bad& b : bad) expectInputError(writeFile("bad.obj", b.text), b.message);
+  // Line numbers count the file's lines, continued or ended by "\r\n".
+  std::string crlf = with(cube, face, "f 1 2 6 5 # side\n");
+  for (size_t p = 0; (p = crlf.find('\n', p)) != std::string::npos; p += 2) crlf.insert(p, "\r");
+  expectInputError(writeFile("crlf.obj", crlf), "line 13: a comment after");
+  expectInputError(writeFile("continued.obj", with(with(cube, second, "v 1 \\\n0 0\n"), face, "f 1 2 6 5 # side\n")),
+                   "line 14: a comment after");
+}
+
 TEST(MeshErrors, TruncatedAsciiStl) {
   const std::string full = cubeStlAscii();
   expectInputError(writeFile("trunc_ascii.stl", full.substr(0, full.find("endloop", full.size() / 2))),
@@ -322,7 +398,10 @@ TEST(MeshErrors, ShapesTooLargeOrSmallForSinglePrecision) {
 }
 
 TEST(MeshErrors, IndexOutOfRange) {
-  expectInputError(writeFile("range.obj", cubeObj() + "f 1 2 99\n"), "cannot read mesh");
+  expectInputError(writeFile("range.obj", cubeObj() + "f 1 2 99\n"),
+                   "line 17: vertex index 99 out of range; the file has 8 vertices");
+  expectInputError(writeFile("back.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n"),
+                   "line 3: vertex index -3 reaches before the first vertex: 2 vertices precede this line");
   std::string off = cubeOff();
   off.replace(off.rfind("4 1 2 6 5"), 9, "4 1 2 6 50");
   expectInputError(writeFile("range.off", off), "face 5: vertex index '50' out of range; expected 0..7");

@@ -13,8 +13,9 @@ namespace kinvis::meshio {
 /// vertices in world space, before welding) at that vertex, or -1 when none is (an OBJ vertex
 /// no face uses). What "the file's order" is per format is in docs/input-formats.md.
 /// ext: lower-case extension with the dot; bytes: the whole file. Empty when the OBJ's vertex
-/// list cannot be matched to what assimp read (a log::warning says so).
+/// list cannot be matched to what assimp read (a log::warning says so). objVertices: an OBJ's
+/// vertices in the file's order (readObjVertices); unused for other formats.
 std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& ext, const std::string& bytes,
-                                   const std::vector<Vec3f>& imported);
+                                   const std::vector<Vec3f>& imported, const std::vector<Vec3f>& objVertices);
 
 }  // namespace kinvis::meshio

@@ -100,6 +100,8 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (ext == ".ply") meshio::checkPlyLength(path, bytes);
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
   if (ext == ".off") meshio::checkOff(path, bytes);
+  std::vector<Vec3f> objVertices;
+  if (ext == ".obj") objVertices = meshio::readObjVertices(path, bytes);
   std::optional<uint64_t> gltfTriangles;
   if (ext == ".glb") meshio::checkGlb(path, bytes), gltfTriangles = meshio::checkGlbJson(path, bytes);
   if (ext == ".gltf") gltfTriangles = meshio::checkGltf(path, bytes);
@@ -143,7 +145,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (!uvsComplete) mesh.cornerUvs.clear();
   if (skipped > 0) log::debug(path + ": ignored " + std::to_string(skipped) + " points/lines");
   validateMesh(mesh, path);
-  mesh.vertexOfFileVertex = meshio::fileVertexMap(path, ext, bytes, mesh.positions);
+  mesh.vertexOfFileVertex = meshio::fileVertexMap(path, ext, bytes, mesh.positions, objVertices);
 
   CleanOptions options;
   options.dropUnused = true;

@@ -9,18 +9,11 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/mesh/text_scanner.hpp"
+#include "kinvis/io/quoted_text.hpp"
 
 namespace kinvis::meshio {
 
 namespace {
-
-// The text with every byte that is not printable ASCII shown as '?', for an error line.
-std::string printable(std::string text) {
-  if (text.size() > 40) text = text.substr(0, 40) + "...";
-  for (char& c : text)
-    if (c < 32 || c > 126) c = '?';
-  return text;
-}
 
 // Size in bytes of a PLY scalar type name, or 0 when unknown.
 int plyTypeSize(const std::string& t) {
@@ -204,12 +197,12 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
       // A name is a word: assimp read the count of `22222222222222222222face 4` from the digits
       // of the name and allocated 43 GB (fuzz_mesh_ply).
       if (!std::isalpha(static_cast<unsigned char>(e.name[0])) && e.name[0] != '_')
-        throw InputError(path, where, "element name '" + printable(e.name) + "' does not start with a letter");
+        throw InputError(path, where, "element name '" + io::printable(e.name) + "' does not start with a letter");
       e.count = uint64_t(n);
       for (const PlyElement& other : elements)
-        if (other.name == e.name) throw InputError(path, where, "element '" + printable(e.name) + "' declared twice");
+        if (other.name == e.name) throw InputError(path, where, "element '" + io::printable(e.name) + "' declared twice");
       if (!elements.empty() && elements.back().properties.empty())
-        throw InputError(path, where, "element '" + printable(elements.back().name) + "' has no properties");
+        throw InputError(path, where, "element '" + io::printable(elements.back().name) + "' has no properties");
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty())
@@ -227,13 +220,13 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
           throw InputError(path, where, "unknown PLY list type '" + countType + " " + itemType + "'");
       } else {
         p.itemSize = plyTypeSize(type);
-        if (p.itemSize == 0) throw InputError(path, where, "unknown PLY type '" + printable(type) + "'");
+        if (p.itemSize == 0) throw InputError(path, where, "unknown PLY type '" + io::printable(type) + "'");
       }
       std::string name, rest;
       if (!(words >> name) || (words >> rest))
         throw InputError(path, where, "expected 'property TYPE NAME' or 'property list COUNT ITEM NAME'");
       if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_')
-        throw InputError(path, where, "property name '" + printable(name) + "' does not start with a letter");
+        throw InputError(path, where, "property name '" + io::printable(name) + "' does not start with a letter");
       elements.back().properties.push_back(p);
     } else if (word != "ply" && word != "comment" && word != "obj_info" && !word.empty()) {
       throw InputError(path, where, "unknown PLY header keyword '" + word + "'");
@@ -242,7 +235,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
   if (bodyStart == std::string::npos)
     throw InputError(path, "header", "PLY header has no end_header line");
   if (!elements.empty() && elements.back().properties.empty())
-    throw InputError(path, "header", "element '" + printable(elements.back().name) + "' has no properties");
+    throw InputError(path, "header", "element '" + io::printable(elements.back().name) + "' has no properties");
   if (format == "ascii") return checkAsciiBody(path, bytes, textStart, textLine, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")

@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "kinvis/core/types.hpp"
 
 namespace kinvis::meshio {
 
@@ -12,6 +15,14 @@ namespace kinvis::meshio {
 /// declares (binary: by byte length; ASCII: by tokens), or its header is malformed.
 /// bytes: the whole file.
 void checkPlyLength(const std::string& path, const std::string& bytes);
+
+/// The positions of an OBJ's vertices in the file's order, as assimp's OBJ reader computes them.
+/// Throws InputError(path, "line N", ...) where that reader would read a line otherwise than it
+/// is written, which it does without a word: a vertex or face line indented by a blank (skipped),
+/// a vertex of other than 3, 4 or 6 numbers or with a number such as ".5" (dropped), a face corner
+/// with a sign, a leading zero or a trailing comment, a number split by its 4 KiB buffer; and
+/// where a face's vertex index is out of range. bytes: the whole file.
+std::vector<Vec3f> readObjVertices(const std::string& path, const std::string& bytes);
 
 /// Throws InputError when a binary STL is shorter than 84 + 50 * triangle count bytes, or an
 /// ASCII STL has an incomplete facet or no endsolid. bytes: the whole file.

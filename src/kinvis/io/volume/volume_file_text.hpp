@@ -17,15 +17,6 @@ inline std::string lower(std::string s) {
 }
 
 /// Whether `s` ends with `e`.
-/// At most `limit` characters of text, every byte that is not printable ASCII shown as '?':
-/// a file's bytes quoted in a one-line message.
-inline std::string printable(const std::string& text, size_t limit) {
-  std::string shown = text.substr(0, limit);
-  for (char& c : shown)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return shown;
-}
-
 inline bool endsWith(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/io/quoted_text.hpp"
 #include "kinvis/io/volume/volume_file_text.hpp"
 #include "kinvis/io/volume/volume_preflight.hpp"
 
@@ -294,7 +295,7 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     // space or a control byte too: fuzz_volume_mha, where the check skipped such a name and ITK
     // allocated 2 GB before finding no file): it must be there, and big enough.
     if (!std::filesystem::is_regular_file(sibling(path, name))) {
-      throw InputError(path, at(data->line), "ElementDataFile '" + printable(name, 60) + "' is not a file beside the header");
+      throw InputError(path, at(data->line), "ElementDataFile '" + io::printable(name, 60) + "' is not a file beside the header");
     }
     checkStored(sizeOf(sibling(path, name)));
   }

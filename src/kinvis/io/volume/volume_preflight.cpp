@@ -12,6 +12,7 @@
 #include <zlib.h>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/io/quoted_text.hpp"
 #include "kinvis/io/volume/volume_file_text.hpp"
 
 namespace kinvis {
@@ -129,7 +130,7 @@ void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples
     const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
     if (error != std::errc() || end != word.data() + word.size())
       throw InputError(path, "sample " + std::to_string(n + 1),
-                       "'" + printable(word, 20) + "' is not a number (" + reader + " reads the samples as text)");
+                       "'" + io::printable(word, 20) + "' is not a number (" + reader + " reads the samples as text)");
   }
 }
 
