@@ -626,6 +626,42 @@ TEST(VolumeFormats, VtkHeadersAreReadAsItkReadsThem) {
   EXPECT_EQ(loadVolume(write("exact.vtk", header, "1 2 3 4 5 6 7 8")).values[7], 8.f);
 }
 
+// NrrdIO reads ASCII samples with fscanf("%s") into a 1,024-byte stack buffer: a file of values
+// joined by commas aborted the program ("stack smashing detected"). And it reads what it can of
+// each word: "7,25" or "7x" was 7, "7.5" in an integer type 7, values past the sizes were ignored.
+TEST(VolumeFormats, NrrdAsciiSamplesAreWholeNumbersOfTheType) {
+  const std::string dir = volumeDir().string();
+  const auto write = [&](const std::string& name, const std::string& type, const std::string& samples,
+                         const std::string& encoding = "ascii") {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path, std::ios::binary) << "NRRD0004\ntype: " << type << "\ndimension: 3\nsizes: 2 2 2\nspacings: 1 1 2\n"
+                                          << "encoding: " << encoding << "\n\n" << samples;
+    return path;
+  };
+  // Blanks of any kind, a lone comma and commas before a value, '+' and exponents: read as written.
+  const ScalarVolume ints = loadVolume(write("ints.nrrd", "short", "1 2\t3\n4\r\n, 5 ,6 +7 -8\n"));
+  EXPECT_EQ(ints.values, (std::vector<float>{1, 2, 3, 4, 5, 6, 7, -8}));
+  const ScalarVolume floats = loadVolume(write("floats.nrrd", "float", "0.5 1e1 -2.25 3 4 5 6 7.75", "text"));
+  EXPECT_EQ(floats.values, (std::vector<float>{0.5f, 10, -2.25f, 3, 4, 5, 6, 7.75f}));
+  struct Bad {
+    std::string name, type, samples, message;
+  };
+  std::string joined = "0";
+  while (joined.size() <= 1024) joined += ",1";
+  const std::vector<Bad> bad = {
+      {"joined.nrrd", "float", joined, "sample 1: a word of more than 1024 characters ('0,1,1,1,1,1,1,1,1,1,...')"},
+      {"comma.nrrd", "float", "1 2 3 4,5 6 7 8 9", "sample 4: '4,5' is not a number (NrrdIO would read what it can of it)"},
+      {"junk.nrrd", "float", "1 2 3 4x 5 6 7 8", "sample 4: '4x' is not a number"},
+      {"fraction.nrrd", "uint8", "1 2 3 4.5 5 6 7 8", "sample 4: '4.5' is not a whole number"},
+      {"many.nrrd", "uint8", "1 2 3 4 5 6 7 8 9", "sample 9: more values than the 8 samples the header declares"},
+      {"few.nrrd", "uint8", "1 2 3 4 5", "holds 5 of the 8 samples its header declares as text"},
+  };
+  for (const Bad& b : bad) {
+    const std::string message = errorOf([&] { loadVolume(write(b.name, b.type, b.samples)); });
+    EXPECT_NE(message.find(b.message), std::string::npos) << message;
+  }
+}
+
 // NrrdIO explains a failed read as a chain of calls from the outermost in, behind ITK's object
 // name and address: the line says the innermost reason alone (a detached header whose data-file
 // pattern names 2 files for 3 slices; a slice file that is short).

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <fstream>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include <zlib.h>
@@ -134,6 +135,72 @@ void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples
   }
 }
 
+/// NrrdIO reads ASCII samples (encoding ascii, text or txt) a word at a time with fscanf("%s")
+/// into a 1,024-byte buffer on the stack: a longer word (values joined by commas, "1,2,3,...")
+/// overflowed it and the program aborted ("stack smashing detected"). It then reads each word
+/// with sscanf, which takes what it can: "7,25" or "7x" was 7, and "7.5" in an integer type 7.
+/// It passes over a lone "," and commas before a value, and ignores what follows the values. So
+/// from `start` the text must hold exactly `samples` values, each a whole number (an integer for
+/// the integer types), in words of at most 1,024 characters.
+void checkNrrdAsciiSamples(const std::string& path, uint64_t start, uint64_t samples, bool integer) {
+  constexpr size_t kMaxWord = 1024;
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(std::streamoff(start));
+  std::vector<char> buffer(1 << 20);
+  std::string word;
+  uint64_t values = 0;
+  auto judge = [&] {
+    if (word.empty()) return;
+    const std::string taken = std::move(word);
+    word.clear();
+    std::string_view v(taken);
+    if (taken.size() > kMaxWord)
+      throw InputError(path, "sample " + std::to_string(values + 1),
+                       "a word of more than 1024 characters ('" + io::printable(taken, 20) +
+                           "'); expected values of at most 1024 characters, separated by blanks");
+    if (v.find_first_not_of(',') == std::string_view::npos) return;  // a lone comma
+    v.remove_prefix(v.find_first_not_of(','));
+    if (values == samples)
+      throw InputError(path, "sample " + std::to_string(values + 1),
+                       "more values than the " + std::to_string(samples) + " samples the header declares");
+    if (!v.empty() && v[0] == '+') v.remove_prefix(1);
+    bool whole = false;
+    if (integer) {
+      int64_t i = 0;
+      const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), i);
+      whole = error == std::errc() && end == v.data() + v.size();
+    } else {
+      double d = 0;
+      const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), d);
+      whole = error == std::errc() && end == v.data() + v.size();
+    }
+    if (!whole)
+      throw InputError(path, "sample " + std::to_string(values + 1),
+                       "'" + io::printable(v, 20) + "' is not " + (integer ? "a whole number" : "a number") +
+                           " (NrrdIO would read what it can of it); expected " +
+                           (integer ? "integers for the header's type" : "numbers with a decimal point"));
+    ++values;
+  };
+  while (in) {
+    in.read(buffer.data(), std::streamsize(buffer.size()));
+    const std::streamsize got = in.gcount();
+    for (std::streamsize k = 0; k < got; ++k) {
+      const char c = buffer[size_t(k)];
+      if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
+        judge();
+      } else if (word.size() <= kMaxWord) {
+        word += c;
+      } else {
+        judge();  // throws: the word is too long already
+      }
+    }
+  }
+  judge();
+  if (values < samples)
+    throw InputError(path, "", "holds " + std::to_string(values) + " of the " + std::to_string(samples) +
+                                   " samples its header declares as text");
+}
+
 /// Where a NIfTI-1 file's samples are and how many bytes they take as stored: vox_offset, and
 /// the samples at bitpix each. Not ITK's image size: with a scl_slope or scl_inter ITK reads
 /// them into floats, and a CT with scl_inter -1024 was refused as truncated at twice its length.
@@ -166,12 +233,19 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
   const std::string h = head(path, 65536);
   if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr")) {
     if (h.rfind("NRRD", 0) != 0) return;  // ITK reports the bad magic itself
-    const std::string enc = field(h, "\nencoding");
-    if (enc != "raw") return;
+    const std::string enc = lower(field(h, "\nencoding"));
+    const bool ascii = enc == "ascii" || enc == "text" || enc == "txt";
+    if (enc != "raw" && !ascii) return;
+    // ASCII samples after `line skip` lines; NrrdIO judges a byte skip with them.
+    const std::string lineSkip = field(h, "\nline skip"), byteSkip = field(h, "\nbyte skip");
+    if (ascii && (!byteSkip.empty() || (!lineSkip.empty() && lineSkip != "0"))) return;
+    const std::string type = lower(field(h, "\ntype"));
+    const bool integer = type != "float" && type != "double";
     const std::string data = field(h, "\ndata file");
     if (!data.empty()) {
       if (data.find("LIST") == 0 || data.find('%') != std::string::npos) return;
       const std::string dpath = sibling(path, data);
+      if (ascii) return checkNrrdAsciiSamples(dpath, 0, samples, integer);
       check(dpath, sizeOf(dpath), 0, imageBytes);
       return;
     }
@@ -179,6 +253,7 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     const size_t crlf = h.find("\r\n\r\n");
     if (crlf != std::string::npos && (end == std::string::npos || crlf < end)) end = crlf + 2;
     if (end == std::string::npos) return;
+    if (ascii) return checkNrrdAsciiSamples(path, end + 2, samples, integer);
     check(path, bytes, end + 2, imageBytes);
   } else if (endsWith(l, ".mha") || endsWith(l, ".mhd")) {
     const std::string data = metaValue(h, "ElementDataFile");
