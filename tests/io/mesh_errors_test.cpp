@@ -116,6 +116,26 @@ TEST(MeshErrors, PlyRowsAreTheLinesAssimpReads) {
   expectInputError(writeFile("cr_header.ply", header), "a carriage return or form feed inside a PLY header line");
 }
 
+TEST(MeshErrors, PlyValuesAreReadAsWritten) {
+  // assimp reads what it can of an integer value (a face index "1.7" was 1) and a missing
+  // coordinate as 0 (a vertex element without z loaded a flat shape, its faces then dropped as
+  // degenerate).
+  const std::string cube = cubePlyAscii();
+  const std::string face = "3 1 6 5";
+  ASSERT_NE(cube.rfind(face), std::string::npos);
+  std::string fraction = cube;
+  fraction.replace(fraction.rfind(face), face.size(), "3 1 6 5.0");
+  expectInputError(writeFile("fraction.ply", fraction),
+                   "row 12 of 12: property 'vertex_indices': '5.0' is not a whole number; expected integers for its integer type");
+  std::string flat = cube;
+  flat.replace(flat.find("property float z"), 16, "property float w");
+  expectInputError(writeFile("flat.ply", flat), "header: element 'vertex' has no property 'z'; expected x, y and z");
+  // An index with a sign: read as written.
+  std::string plus = cube;
+  plus.replace(plus.rfind(face), face.size(), "3 +1 6 5");
+  EXPECT_EQ(loadMeshFile(writeFile("plus.ply", plus)).faceCount(), 12);
+}
+
 TEST(MeshErrors, PlyHeadersAreReadOneWay) {
   // A count with letters after it, a second format line, an element twice or with no property:
   // the check and assimp could read such a header differently (fuzz_mesh_ply: a SEGV in assimp).
@@ -407,7 +427,7 @@ TEST(MeshErrors, IndexOutOfRange) {
   expectInputError(writeFile("range.off", off), "face 5: vertex index '50' out of range; expected 0..7");
   std::string ply = cubePlyAscii();
   ply.replace(ply.rfind("3 1 6 5"), 7, "3 1 6 55");
-  expectInputError(writeFile("range.ply", ply), "cannot read mesh");
+  expectInputError(writeFile("range.ply", ply), "row 12 of 12: vertex index 55 out of range; expected 0..7");
 }
 
 TEST(MeshErrors, OnlyDegenerateTriangles) {

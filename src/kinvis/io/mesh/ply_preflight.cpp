@@ -26,10 +26,16 @@ int plyTypeSize(const std::string& t) {
   return 0;
 }
 
+bool isIntegerType(const std::string& t) {
+  return plyTypeSize(t) > 0 && t != "float" && t != "float32" && t != "double" && t != "float64";
+}
+
 struct PlyProperty {
+  std::string name;
   int countSize = 0;  // > 0 for a list: size of the count
   bool countSigned = false;
   int itemSize = 0;   // scalar size, or list item size
+  bool itemInteger = false;  // the scalar or the list items are of an integer type
 };
 
 struct PlyElement {
@@ -103,6 +109,9 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
                      "ASCII PLY holds a NUL byte: expected text");
   AssimpLines lines(bytes, bodyStart, firstLine);
   std::string_view line;
+  int64_t vertices = 0;
+  for (const PlyElement& e : elements)
+    if (e.name == "vertex") vertices = int64_t(e.count);
   for (const PlyElement& e : elements)
     for (uint64_t row = 0; row < e.count; ++row) {
       if (!lines.next(line))
@@ -125,14 +134,33 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
         if (next == values.size()) throw fail(tooFew());
         return values[next++];
       };
+      // assimp reads what it can of an integer value: a face index "3.7" was 3.
+      auto integer = [&](std::string_view value, const PlyProperty& p) {
+        int64_t v = 0;
+        if (!value.empty() && value[0] == '+') value.remove_prefix(1);
+        if (!TextScanner::toInt(value, v))
+          throw fail("property '" + io::printable(p.name) + "': '" + io::printable(value) +
+                     "' is not a whole number; expected integers for its integer type");
+        return v;
+      };
+      const bool faceCorners = e.name == "face";
       for (const PlyProperty& p : e.properties) {
         const std::string_view value = take();
-        if (!p.countSize) continue;
+        if (!p.countSize) {
+          if (p.itemInteger) integer(value, p);
+          continue;
+        }
         int64_t n = 0;
         if (!TextScanner::toInt(value, n) || n < 0)
           throw fail("list length '" + std::string(value) + "' is not a non-negative integer");
         if (n == 0 && e.name == "face") throw fail("face with no vertices");
         if (uint64_t(n) > values.size() - next) throw fail(tooFew());
+        if (p.itemInteger)
+          for (size_t k = next; k < next + size_t(n); ++k) {
+            const int64_t v = integer(values[k], p);
+            if (faceCorners && (p.name == "vertex_indices" || p.name == "vertex_index") && (v < 0 || v >= vertices))
+              throw fail("vertex index " + std::to_string(v) + " out of range; expected 0.." + std::to_string(vertices - 1));
+          }
         next += size_t(n);
       }
       if (next < values.size())
@@ -216,10 +244,12 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
         p.countSize = plyTypeSize(countType);
         p.countSigned = countType[0] != 'u';
         p.itemSize = plyTypeSize(itemType);
+        p.itemInteger = isIntegerType(itemType);
         if (p.countSize == 0 || p.itemSize == 0)
           throw InputError(path, where, "unknown PLY list type '" + countType + " " + itemType + "'");
       } else {
         p.itemSize = plyTypeSize(type);
+        p.itemInteger = isIntegerType(type);
         if (p.itemSize == 0) throw InputError(path, where, "unknown PLY type '" + io::printable(type) + "'");
       }
       std::string name, rest;
@@ -227,6 +257,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
         throw InputError(path, where, "expected 'property TYPE NAME' or 'property list COUNT ITEM NAME'");
       if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_')
         throw InputError(path, where, "property name '" + io::printable(name) + "' does not start with a letter");
+      p.name = name;
       elements.back().properties.push_back(p);
     } else if (word != "ply" && word != "comment" && word != "obj_info" && !word.empty()) {
       throw InputError(path, where, "unknown PLY header keyword '" + word + "'");
@@ -236,6 +267,16 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
     throw InputError(path, "header", "PLY header has no end_header line");
   if (!elements.empty() && elements.back().properties.empty())
     throw InputError(path, "header", "element '" + io::printable(elements.back().name) + "' has no properties");
+  // assimp reads a missing coordinate as 0: a vertex element without z loaded a flattened shape.
+  for (const PlyElement& e : elements) {
+    if (e.name != "vertex" || e.count == 0) continue;
+    for (const char* axis : {"x", "y", "z"}) {
+      const bool has = std::any_of(e.properties.begin(), e.properties.end(),
+                                   [&](const PlyProperty& p) { return p.name == axis && !p.countSize; });
+      if (!has)
+        throw InputError(path, "header", std::string("element 'vertex' has no property '") + axis + "'; expected x, y and z");
+    }
+  }
   if (format == "ascii") return checkAsciiBody(path, bytes, textStart, textLine, elements);
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
