@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -319,7 +320,15 @@ TEST(MeshErrors, AsciiStlVerticesHaveThreeNumbers) {
   expectInputError(writeFile("short.stl", s), "ASCII STL: vertex 2 of facet 1 has 2 coordinates; expected 3 numbers");
   std::string letters = cubeStlAscii();
   letters.replace(letters.find("vertex") + 7, 8, "one");
-  expectInputError(writeFile("letters.stl", letters), "vertex 1 of facet 1 has 0 coordinates");
+  expectInputError(writeFile("letters.stl", letters), "vertex 1 of facet 1: 'one' is not a number; expected 3 numbers");
+  // A decimal comma is a point to assimp's number parser: read as written (the cube half as wide).
+  std::string comma = cubeStlAscii();
+  for (size_t p = 0; (p = comma.find("vertex 1.000000 ", p)) != std::string::npos;) comma.replace(p, 16, "vertex 0,500000 ");
+  EXPECT_NEAR(loadMeshFile(writeFile("comma.stl", comma)).bounds().hi.x(), 0.5f, 1e-6);
+  // Keywords in upper case: assimp took the file for a binary STL of 1,163,153,989 triangles.
+  std::string upper = cubeStlAscii();
+  std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+  expectInputError(writeFile("upper.stl", upper), "line 1: ASCII STL with keywords not in lower case ('SOLID')");
   // Lines ended by a carriage return alone are lines to both.
   std::string cr = cubeStlAscii();
   std::replace(cr.begin(), cr.end(), '\n', '\r');
@@ -332,6 +341,10 @@ TEST(MeshErrors, TruncatedBinaryStl) {
                    "header declares 12 triangles, expected 684 bytes");
   expectInputError(writeFile("trunc2.stl", full.substr(0, 90)), "truncated binary STL");
   expectInputError(writeFile("short.stl", full.substr(0, 40)), "84-byte header");
+  // assimp takes a file for binary only at exactly its declared length: bytes after the
+  // triangles were "Failed to determine STL storage representation".
+  expectInputError(writeFile("long.stl", full + std::string(7, '\0')),
+                   "byte 684: binary STL of 691 bytes: its header declares 12 triangles, which end at byte 684; expected no bytes after them");
 }
 
 TEST(MeshErrors, GlbChunkLengthsMustFit) {

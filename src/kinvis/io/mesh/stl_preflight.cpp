@@ -1,10 +1,14 @@
 #include "kinvis/io/mesh/preflight.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/mesh/text_scanner.hpp"
+#include "kinvis/io/quoted_text.hpp"
 
 namespace kinvis::meshio {
 
@@ -21,6 +25,13 @@ bool isAsciiStl(const std::string& bytes) {
 }
 
 namespace {
+// A coordinate as assimp's number parser reads it: a decimal number, whose point may be a comma.
+bool isStlNumber(std::string_view token) {
+  std::string text(token);
+  if (const size_t comma = text.find(','); comma != std::string::npos) text[comma] = '.';
+  return TextScanner::isNumber(text);
+}
+
 // ASCII STL: every facet has three vertices and an endfacet, and the solid ends with endsolid
 // (assimp silently keeps the complete facets of a cut file).
 void checkAsciiStl(const std::string& path, const std::string& bytes) {
@@ -39,10 +50,14 @@ void checkAsciiStl(const std::string& path, const std::string& bytes) {
       if (!inFacet) throw fail("vertex outside a facet");
       ++vertices;
       // assimp's own message for a missing coordinate quotes the rest of the file.
-      for (int k = 0; k < 3; ++k)
-        if (!scan.next(token, true) || !TextScanner::isNumber(token))
+      for (int k = 0; k < 3; ++k) {
+        if (!scan.next(token, true))
           throw fail("vertex " + std::to_string(vertices) + " of facet " + std::to_string(facets) + " has " +
                      std::to_string(k) + " coordinates; expected 3 numbers");
+        if (!isStlNumber(token))
+          throw fail("vertex " + std::to_string(vertices) + " of facet " + std::to_string(facets) + ": '" +
+                     io::printable(token) + "' is not a number; expected 3 numbers");
+      }
     } else if (token == "endfacet") {
       if (!inFacet || vertices != 3)
         throw fail("facet " + std::to_string(facets) + " has " + std::to_string(vertices) +
@@ -70,10 +85,23 @@ void checkStlLength(const std::string& path, const std::string& bytes) {
   uint32_t n = 0;
   for (int i = 3; i >= 0; --i) n = (n << 8) | uint8_t(bytes[80 + i]);
   const uint64_t need = 84 + 50 * uint64_t(n);
-  if (bytes.size() < need)
+  if (bytes.size() < need) {
+    // assimp reads keywords in lower case only: an upper-case ASCII file is taken for binary.
+    if (bytes.size() >= 5 && std::equal(bytes.begin(), bytes.begin() + 5, "SOLID", [](char a, char b) {
+          return std::toupper(static_cast<unsigned char>(a)) == b;
+        }))
+      throw InputError(path, "line 1", "ASCII STL with keywords not in lower case ('" + io::printable(bytes.substr(0, 5)) +
+                                           "'); kinvis's STL reader takes solid, facet, vertex... in lower case only");
     throw InputError(path, "byte " + std::to_string(bytes.size()),
                      "truncated binary STL: header declares " + std::to_string(n) +
                          " triangles, expected " + std::to_string(need) + " bytes");
+  }
+  // assimp takes a file for binary STL only at exactly that length, and refused a longer one as
+  // neither binary nor ASCII.
+  if (bytes.size() > need)
+    throw InputError(path, "byte " + std::to_string(need),
+                     "binary STL of " + std::to_string(bytes.size()) + " bytes: its header declares " + std::to_string(n) +
+                         " triangles, which end at byte " + std::to_string(need) + "; expected no bytes after them");
 }
 
 }  // namespace kinvis::meshio
