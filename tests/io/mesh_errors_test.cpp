@@ -301,6 +301,17 @@ TEST(MeshErrors, ObjLinesAreReadAsTheyAreWritten) {
                    "line 14: a comment after");
 }
 
+TEST(MeshErrors, ObjMaterialLibrariesAreNotRead) {
+  // kinvis uses no materials; a .mtl with a slip in it made assimp refuse the whole mesh
+  // ("Cannot parse string "" as a real number"), and `mtllib .` gave "File read error".
+  for (const char* mtl : {"newmtl red\nKd 1 0\n", "newmtl red\nTf\n", "\x01\x02 binary \xff\n"}) {
+    writeFile("slip.mtl", mtl);
+    const TriMesh mesh = loadMeshFile(writeFile("slip.obj", "mtllib slip.mtl\nusemtl red\n" + cubeObj()));
+    EXPECT_EQ(mesh.faceCount(), 12) << mtl;
+  }
+  EXPECT_EQ(loadMeshFile(writeFile("dot.obj", "mtllib .\n" + cubeObj())).faceCount(), 12);
+}
+
 TEST(MeshErrors, TruncatedAsciiStl) {
   const std::string full = cubeStlAscii();
   expectInputError(writeFile("trunc_ascii.stl", full.substr(0, full.find("endloop", full.size() / 2))),

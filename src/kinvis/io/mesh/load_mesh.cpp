@@ -1,5 +1,6 @@
 #include "kinvis/io/load_mesh.hpp"
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -30,6 +31,22 @@ std::string lowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
+
+// What assimp may open of an OBJ: the file itself, never its material library. kinvis uses no
+// materials, and a .mtl with a slip in it ("Kd 1 0", "Tf" without values) made assimp refuse the
+// whole mesh ("Cannot parse string "" as a real number"), and `mtllib .` with "File read error".
+class OnlyTheObjFile : public Assimp::DefaultIOSystem {
+ public:
+  explicit OnlyTheObjFile(std::string path) : path_(std::move(path)) {}
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    std::error_code ec;
+    if (!std::filesystem::equivalent(file, path_, ec)) return nullptr;  // assimp then goes on without it
+    return DefaultIOSystem::Open(file, mode);
+  }
+
+ private:
+  std::string path_;
+};
 
 std::string readAll(const std::string& path) {
   std::error_code ec;
@@ -107,6 +124,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (ext == ".gltf") gltfTriangles = meshio::checkGltf(path, bytes);
 
   Assimp::Importer importer;
+  if (ext == ".obj") importer.SetIOHandler(new OnlyTheObjFile(path));  // the importer owns it
   // Positions and UVs only: normals would keep STL facets from welding (trap 6). UV seams split
   // vertices here, but cleanMesh welds positions afterwards and UVs stay per corner.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
