@@ -1,10 +1,12 @@
 // Bad mesh files: each must give one InputError that names the file and the problem, never a
 // crash (assimp itself crashes on a truncated binary PLY, so the reader checks lengths first).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "io/mesh_files.hpp"
@@ -310,6 +312,16 @@ TEST(MeshErrors, ObjMaterialLibrariesAreNotRead) {
     EXPECT_EQ(mesh.faceCount(), 12) << mtl;
   }
   EXPECT_EQ(loadMeshFile(writeFile("dot.obj", "mtllib .\n" + cubeObj())).faceCount(), 12);
+}
+
+TEST(MeshErrors, GltfBuffersAreRegularFiles) {
+  // assimp opened a buffer named after a FIFO to see whether it exists, and waited forever.
+  const std::string fifo = (tmpDir() / "buffer.fifo").string();
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expectInputError(writeFile("fifo.gltf", cubeGltfJson("buffer.fifo")), "could not open referenced file \"buffer.fifo\"");
+  writeFile("buffer.bin", cubeGltfBuffer());
+  EXPECT_EQ(loadMeshFile(writeFile("file.gltf", cubeGltfJson("buffer.bin"))).faceCount(), 24);  // two cubes
 }
 
 TEST(MeshErrors, TruncatedAsciiStl) {

@@ -32,20 +32,26 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-// What assimp may open of an OBJ: the file itself, never its material library. kinvis uses no
-// materials, and a .mtl with a slip in it ("Kd 1 0", "Tf" without values) made assimp refuse the
-// whole mesh ("Cannot parse string "" as a real number"), and `mtllib .` with "File read error".
-class OnlyTheObjFile : public Assimp::DefaultIOSystem {
+// What assimp may open for a mesh file: regular files only (a glTF buffer named "fifo", a FIFO,
+// blocked the program forever: assimp's check that a file exists opens it), and for an OBJ the file itself, never its material library.
+// kinvis uses no materials, and a .mtl with a slip in it ("Kd 1 0", "Tf" without values) made
+// assimp refuse the whole mesh ("Cannot parse string "" as a real number"), `mtllib .` with
+// "File read error". assimp goes on without a file it cannot open, or says which it missed.
+class MeshFileSystem : public Assimp::DefaultIOSystem {
  public:
-  explicit OnlyTheObjFile(std::string path) : path_(std::move(path)) {}
+  MeshFileSystem(std::string path, bool onlyItself) : path_(std::move(path)), onlyItself_(onlyItself) {}
+  bool Exists(const char* file) const override { return mayOpen(file); }  // assimp's own opens the file
   Assimp::IOStream* Open(const char* file, const char* mode) override {
-    std::error_code ec;
-    if (!std::filesystem::equivalent(file, path_, ec)) return nullptr;  // assimp then goes on without it
-    return DefaultIOSystem::Open(file, mode);
+    return mayOpen(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
   }
 
  private:
+  bool mayOpen(const char* file) const {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(file, ec) && (!onlyItself_ || std::filesystem::equivalent(file, path_, ec));
+  }
   std::string path_;
+  bool onlyItself_;
 };
 
 std::string readAll(const std::string& path) {
@@ -124,7 +130,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (ext == ".gltf") gltfTriangles = meshio::checkGltf(path, bytes);
 
   Assimp::Importer importer;
-  if (ext == ".obj") importer.SetIOHandler(new OnlyTheObjFile(path));  // the importer owns it
+  importer.SetIOHandler(new MeshFileSystem(path, ext == ".obj"));  // the importer owns it
   // Positions and UVs only: normals would keep STL facets from welding (trap 6). UV seams split
   // vertices here, but cleanMesh welds positions afterwards and UVs stay per corner.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
