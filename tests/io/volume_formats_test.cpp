@@ -662,6 +662,18 @@ TEST(VolumeFormats, NrrdAsciiSamplesAreWholeNumbersOfTheType) {
   }
 }
 
+// ITK takes a NRRD's voxel size from spacings or space directions only: a file giving its extent
+// by axis mins and maxs alone loaded with voxels of 1, the shape out of proportion.
+TEST(VolumeFormats, NrrdExtentByAxisMinsAndMaxsAloneIsRefused) {
+  const std::string path = (volumeDir() / "extent.nrrd").string();
+  const std::string header = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n";
+  std::ofstream(path, std::ios::binary) << header << "axis mins: 0 0 0\naxis maxs: 4 4 8\nencoding: raw\n\n12345678";
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("line 5: axis mins and maxs without spacings or space directions"),
+            std::string::npos);
+  std::ofstream(path, std::ios::binary) << header << "spacings: 2 2 4\naxis mins: 0 0 0\naxis maxs: 4 4 8\nencoding: raw\n\n12345678";
+  EXPECT_EQ(loadVolume(path).spacing, Vec3d(2, 2, 4));
+}
+
 // NrrdIO explains a failed read as a chain of calls from the outermost in, behind ITK's object
 // name and address: the line says the innermost reason alone (a detached header whose data-file
 // pattern names 2 files for 3 slices; a slice file that is short).

@@ -350,6 +350,12 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     g.spacing = numbers(path, "spacings", *f);
     checkAt(path, f->line, g, limits);
   }
+  // ITK's reader takes the voxel size from spacings or space directions only: a file that gives
+  // its extent by axis mins and maxs alone loaded with voxels of 1 (the shape out of proportion).
+  if (const Field* f = get("axis mins") ? get("axis mins") : get("axis maxs");
+      f && !get("spacings") && !get("space directions"))
+    throw InputError(path, at(f->line), "axis mins and maxs without spacings or space directions: kinvis's NRRD "
+                                        "reader (ITK) does not take the voxel size from them; expected spacings");
   if (const Field* f = get("space origin")) {
     VolumeGeometry g;
     g.origin = numbers(path, "space origin", *f);
