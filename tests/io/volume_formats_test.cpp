@@ -624,6 +624,14 @@ TEST(VolumeFormats, VtkHeadersAreReadAsItkReadsThem) {
             }).find(":line 6: POINT_DATA: expected 8 samples"),
             std::string::npos);
   EXPECT_EQ(loadVolume(write("exact.vtk", header, "1 2 3 4 5 6 7 8")).values[7], 8.f);
+  // Another dataset was "not a VTK legacy file" under a first line that said it was one, and
+  // FIELD arrays without SCALARS "Premature EOF in reading a line".
+  EXPECT_NE(errorOf([&] { loadVolume(write("rectilinear.vtk", "DATASET RECTILINEAR_GRID\nDIMENSIONS 2 2 2\n", "")); })
+                .find(":line 4: 'dataset rectilinear_grid': kinvis reads VTK volumes of DATASET STRUCTURED_POINTS"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(write("field.vtk", "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nFIELD f 1\na 1 8 float\n", eight)); })
+                .find(":line 9: no SCALARS in the file"),
+            std::string::npos);
 }
 
 // NrrdIO reads ASCII samples with fscanf("%s") into a 1,024-byte stack buffer: a file of values

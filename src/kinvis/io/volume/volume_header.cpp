@@ -532,9 +532,17 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
       throw InputError(path, at(line), std::string(what) + ": expected three numbers after the keyword");
     return std::vector<double>{v[0], v[1], v[2]};
   };
-  for (int k = 0; k < 4; ++k)
+  if (!next()) return;
+  const bool signed_ = text.rfind("# vtk datafile version", 0) == 0;
+  for (int k = 1; k < 4; ++k)
     if (!next()) return;
-  if (!contains("structured_points")) return;  // ITK refuses it
+  // ITK refuses every other dataset; where the file is VTK, say why (its reader's refusal read
+  // "not a VTK legacy file", under a first line that was one).
+  if (!contains("structured_points")) {
+    if (!signed_) return;
+    throw InputError(path, at(line), "'" + io::printable(text, 40) + "': kinvis reads VTK volumes of DATASET "
+                                     "STRUCTURED_POINTS (a regular grid) only; expected STRUCTURED_POINTS");
+  }
   if (!next() || !contains("dimensions")) return;
   unsigned dims[3];
   if (std::sscanf(text.c_str(), "%*s %u %u %u", dims, dims + 1, dims + 2) != 3)
@@ -569,6 +577,9 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
       return;
     }
   }
+  // The whole file read and no attribute: ITK's message was "Premature EOF in reading a line".
+  if (h.size() == sizeOf(path))
+    throw InputError(path, at(line), "no SCALARS in the file (FIELD arrays are not read); expected POINT_DATA with SCALARS");
 }
 
 }  // namespace
