@@ -10,6 +10,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "kinvis/core/error.hpp"
 #include "kinvis/core/parallel.hpp"
 #include "sim_fixture.hpp"
 
@@ -127,6 +128,20 @@ TEST(Simulation, StepMovesEveryParticleBySpeed) {
     moved += std::abs(dist - sim->speed()) < 1e-5f;
   }
   EXPECT_GT(moved, 480);
+}
+
+TEST(Simulation, ASpeedBeyondTheShapeIsRefused) {
+  // The plane of size 2 is 2.83 across: a step of 1e30 walked it round and round, slowly.
+  SimulationOptions options;
+  options.speed = 1e30f;
+  EXPECT_THROW(makeSim("builtin:plane?n=32", 100, {"none"}, 1, options), ParameterError);
+  options.speed = 2.8f;
+  auto sim = makeSim("builtin:plane?n=32", 100, {"none"}, 1, options);
+  EXPECT_FLOAT_EQ(sim->speed(), 2.8f);
+  EXPECT_THROW(sim->setSpeed(3.f), ParameterError);
+  EXPECT_FLOAT_EQ(sim->speed(), 2.8f);  // unchanged
+  sim->setSpeed(0.01f);
+  EXPECT_FLOAT_EQ(sim->speed(), 0.01f);
 }
 
 TEST(Simulation, IdsAreUniqueAndNeverReused) {

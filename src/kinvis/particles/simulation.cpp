@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/particles/rules/rules.hpp"
 
@@ -21,7 +22,7 @@ Simulation::Simulation(std::shared_ptr<const Domain> domain, SimulationOptions o
   if (options_.particles == 0) throw ParameterError("particles", "", "expected at least 1 particle");
   const size_t n = options_.particles;
   configureGrid();
-  speed_ = options_.speed > 0 ? options_.speed : kDefaultSpeedPerDiagonal * domain_->bounds().diagonal();
+  setSpeed(options_.speed > 0 ? options_.speed : kDefaultSpeedPerDiagonal * domain_->bounds().diagonal());
   for (const std::string& name : ruleNames()) rules_.push_back(makeRule(name));
 
   sites_ = domain_->spawnSites(spawnSiteCount(n), options_.seed);
@@ -41,6 +42,20 @@ Simulation::Simulation(std::shared_ptr<const Domain> domain, SimulationOptions o
 }
 
 Simulation::~Simulation() = default;
+
+void Simulation::setSpeed(float speed) {
+  // A step longer than the shape is across walks it round and round: `--speed 1e30` took 200 ms
+  // a step of 10,000 particles, and means nothing.
+  const float diagonal = domain_->bounds().diagonal();
+  if (speed > diagonal) {
+    ClassicOStream what;
+    what.precision(6);
+    what << speed << " world units a step is more than the shape is across (" << diagonal
+         << "); expected at most that (the default is " << kDefaultSpeedPerDiagonal << " of it)";
+    throw ParameterError("speed", "", what.str());
+  }
+  speed_ = speed;
+}
 
 void Simulation::configureGrid() {
   spacing_ = float(std::sqrt(domain_->area() / double(options_.particles)));

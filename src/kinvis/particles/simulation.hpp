@@ -67,8 +67,9 @@ class Simulation {
   float spacing() const { return spacing_; }
   /// World units moved per step.
   float speed() const { return speed_; }
-  /// Sets the world units moved per step.
-  void setSpeed(float speed) { speed_ = speed; }
+  /// Sets the world units moved per step; throws ParameterError("speed") for more than the
+  /// domain's bounding-box diagonal.
+  void setSpeed(float speed);
   /// Sets the mean lifetime in steps (0 = forever) for the lifetime check and new particles.
   void setLifetime(float steps) { options_.lifetime = steps; }
   /// The options in force.
