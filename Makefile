@@ -36,8 +36,12 @@ soak: configure
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer. Without the Python package
 # (and so the ParaView plugin): python3 can load an ASan module only with libasan preloaded, and
 # both front ends call the library the C++ suite covers.
+# ASAN_OPTIONS: GCC 12's LeakSanitizer took a dynamic-TLS entry of `kinvis play`'s main thread
+# that was no block (at 0x3dc0, 100 GB long) and its tracer crashed at exit; without tracking
+# __tls_get_addr it scans the static TLS only (docs/hardening.md, "ASan + UBSan over the whole
+# suite").
 sanitize:
-	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp:print_suppressions=0 \
+	ASAN_OPTIONS=intercept_tls_get_addr=0 LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp:print_suppressions=0 \
 	$(MAKE) test BUILD=build-asan CMAKE_FLAGS="-DKINVIS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKINVIS_BUILD_BENCH=OFF -DKINVIS_BUILD_PYTHON=OFF"
 
 # libFuzzer targets (fuzz/, clang + ASan + UBSan, docs/hardening.md): builds them in build-fuzz,
