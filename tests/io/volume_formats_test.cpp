@@ -250,6 +250,28 @@ std::string errorOf(const std::function<void()>& fn) {
   return "no error";
 }
 
+// A series whose slices step off their orientation's normal (a CT's gantry tilt) was read as an
+// upright grid: at 20 degrees the last of 12 slices lay 7.5 mm from where its file put it.
+TEST(VolumeFormats, DicomSeriesWithAGantryTiltIsRefused) {
+  auto tilted = [](double degrees) {
+    ScalarVolume v = testVolume(false);
+    const double t = degrees * M_PI / 180;
+    v.direction.col(2) = Vec3d(0, std::sin(t), std::cos(t));  // written as each slice's position
+    return v;
+  };
+  const auto dir = volumeDir() / "dicom-tilt";
+  std::filesystem::remove_all(dir);
+  writeDicomSeries(dir.string(), tilted(20));
+  EXPECT_NE(errorOf([&] { loadVolume(dir.string()); })
+                .find("the slices step 20 degrees off their orientation's normal (a gantry tilt: the last is 2.05 mm across"),
+            std::string::npos)
+      << errorOf([&] { loadVolume(dir.string()); });
+  // Less than half a pixel across the whole stack: the positions' rounding, read as before.
+  std::filesystem::remove_all(dir);
+  writeDicomSeries(dir.string(), tilted(1));
+  EXPECT_EQ(loadVolume(dir.string()).dims, testVolume(false).dims);
+}
+
 TEST(VolumeFormats, RawRejectsSizeMismatchTypeAndNaN) {
   const std::string path = (volumeDir() / "m.raw").string();
   writeBytes(path, std::vector<unsigned char>(100, 1));

@@ -343,6 +343,45 @@ bool hasAnatomicalOrientation(const itk::MetaDataDictionary& dict) {
   return itk::ExposeMetaData<std::string>(dict, "NRRD_space", text) && !text.empty();
 }
 
+/// Three numbers of a DICOM tag written "a\b\c" (six for "0020|0037"); empty when it is not so.
+std::vector<double> tagNumbers(const itk::MetaDataDictionary& dict, const char* tag) {
+  std::string text;
+  std::vector<double> v;
+  if (!itk::ExposeMetaData<std::string>(dict, tag, text)) return v;
+  for (size_t begin = 0; begin <= text.size();) {
+    const size_t end = std::min(text.find('\\', begin), text.size());
+    const std::string part = text.substr(begin, end - begin);
+    char* stop = nullptr;
+    const double x = std::strtod(part.c_str(), &stop);
+    if (stop == part.c_str() || !std::isfinite(x)) return {};
+    v.push_back(x);
+    begin = end + 1;
+  }
+  return v;
+}
+
+/// A series whose slices step off their orientation's normal (a CT's gantry tilt) was read as an
+/// upright grid, the anatomy unsheared: a 20-degree tilt put the last of 12 slices 7.5 mm from
+/// where its file said (found by hand). kinvis reads upright grids only, so such a series is
+/// refused with its tilt, once the slices' offset across the normal exceeds half a pixel.
+void checkSlicesAlongTheNormal(const std::string& dir, const std::vector<itk::MetaDataDictionary*>& slices,
+                               const itk::Vector<double, 3>& spacing) {
+  if (slices.size() < 2) return;
+  const std::vector<double> first = tagNumbers(*slices.front(), "0020|0032"), last = tagNumbers(*slices.back(), "0020|0032");
+  const std::vector<double> axes = tagNumbers(*slices.front(), "0020|0037");
+  if (first.size() != 3 || last.size() != 3 || axes.size() != 6) return;  // GDCM placed them by other means
+  const Vec3d row(axes[0], axes[1], axes[2]), column(axes[3], axes[4], axes[5]);
+  const Vec3d normal = row.cross(column).normalized();
+  const Vec3d step = Vec3d(last[0], last[1], last[2]) - Vec3d(first[0], first[1], first[2]);
+  const double along = std::abs(step.dot(normal)), across = (step - step.dot(normal) * normal).norm();
+  if (!(across > 0.5 * std::min(spacing[0], spacing[1]))) return;
+  ClassicOStream what;
+  what.precision(3);
+  what << "the slices step " << std::atan2(across, along) * 180 / M_PI << " degrees off their orientation's normal (a gantry tilt: the last is "
+       << across << " mm across it from the first); kinvis reads upright grids only; expected slices along the normal (resample the series)";
+  throw InputError(dir, "", what.str());
+}
+
 /// `choice` says which series was read when the directory holds several (empty otherwise).
 ScalarVolume readDicomDirectory(const std::string& dir, std::string& choice) {
   checkDicomDirectory(dir);
@@ -389,6 +428,7 @@ ScalarVolume readDicomDirectory(const std::string& dir, std::string& choice) {
          << "of another acquisition?); expected evenly spaced slices";
     throw InputError(dir, "", what.str());
   }
+  checkSlicesAlongTheNormal(dir, *reader->GetMetaDataDictionaryArray(), reader->GetOutput()->GetSpacing());
   ScalarVolume v = fromImage(reader->GetOutput(), dir);
   v.oriented = true;  // a DICOM series places every slice in the patient frame
   return v;
