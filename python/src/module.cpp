@@ -101,6 +101,7 @@ Mesh meshFromArrays(const py::array& vertices, const py::array& faces) {
   const auto f = checkedArray<int64_t>(faces, "faces", 2, 3, "iu");
   TriMesh mesh;
   const py::ssize_t nv = v.shape(0), nf = f.shape(0);
+  if (nv < 3) throw py::value_error("vertices: expected at least 3 rows, got " + std::to_string(nv));
   mesh.positions.resize(size_t(nv));
   const float* pv = v.data();
   for (py::ssize_t i = 0; i < nv; ++i) {

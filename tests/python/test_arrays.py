@@ -73,6 +73,8 @@ def test_bad_arrays_raise_a_clear_value_error():
     wrong[3, 2] = 99
     with pytest.raises(ValueError, match=r"faces: row 3 has vertex index 99, expected 0\.\.41"):
         kinvis.Mesh(vertices, wrong)
+    with pytest.raises(ValueError, match="vertices: expected at least 3 rows, got 0"):
+        kinvis.Mesh(np.zeros((0, 3), dtype=np.float32), faces)
     with pytest.raises(ValueError, match="faces: expected a numeric array of kind"):
         kinvis.Mesh(vertices, faces.astype(np.float32))
     with pytest.raises(ValueError, match=r"array: expected a 3-D \(Z, Y, X\) array"):

@@ -94,6 +94,13 @@ def test_bad_keywords_raise_with_the_parameter_named(torus):
         kinvis.Simulation(kinvis.builtin("orbital?n=32"), max_memory="lots")
     with pytest.raises(kinvis.InputError, match="iso=: applies to volumes only"):
         kinvis.Simulation(torus, iso=0.5)
+    # A step longer than the shape is across walked it round and round, slowly.
+    with pytest.raises(kinvis.InputError, match="speed=: 1e\\+30 world units a step is more than the shape is across"):
+        kinvis.Simulation(torus, particles=10, speed=1e30)
+    sim = kinvis.Simulation(torus, particles=10, speed=0.01)
+    with pytest.raises(kinvis.InputError, match="speed=: 1e\\+30 world units"):
+        sim.speed = 1e30
+    assert sim.speed == pytest.approx(0.01)
     assert issubclass(kinvis.InputError, ValueError)
 
 
