@@ -704,6 +704,19 @@ TEST(VolumeFormats, NrrdExtentByAxisMinsAndMaxsAloneIsRefused) {
   EXPECT_EQ(loadVolume(path).spacing, Vec3d(2, 2, 4));
 }
 
+// NrrdIO quotes a header line it cannot parse in a 1,025-byte buffer: a long key:=value pair is
+// not quoted, but NrrdIO reads a line to its first NUL, and a ":=" after one is not there for it
+// (fuzz_volume_nrrd: a 1,284-byte line up to its NUL aborted the program).
+TEST(VolumeFormats, NrrdHeaderLinesAreReadToTheirFirstNul) {
+  const std::string path = (volumeDir() / "nul.nrrd").string();
+  const std::string head = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n";
+  std::string line = "space dire: " + std::string(1200, 'x');
+  std::ofstream(path, std::ios::binary) << head << line << std::string(1, '\0') << "y:=z\nencoding: raw\n\n12345678";
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("line 5: a header line of 1212 bytes: expected at most 900"), std::string::npos);
+  std::ofstream(path, std::ios::binary) << head << "note:=" << std::string(1200, 'x') << "\nencoding: raw\n\n12345678";
+  EXPECT_EQ(loadVolume(path).values.size(), 8u);  // a long key:=value pair, read whole
+}
+
 // NrrdIO explains a failed read as a chain of calls from the outermost in, behind ITK's object
 // name and address: the line says the innermost reason alone (a detached header whose data-file
 // pattern names 2 files for 3 slices; a slice file that is short).

@@ -316,10 +316,12 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     // NrrdIO quotes a line it cannot parse in a 1,025-byte message buffer with sprintf
     // (fuzz_volume_nrrd: a 1,233-byte `encoding&...` line; glibc aborts). It also ends lines at a
     // lone CR. Field lines are short; only comments and key:=value pairs, which it does not
-    // quote, may be long.
+    // quote, may be long. It reads a line as a C string, to its first NUL: a ":=" after a NUL
+    // is not there for it (fuzz_volume_nrrd again: a NUL at byte 1,284 of a line, ":=" at 1,801).
     for (size_t from = 0; from <= text.size();) {
       const size_t to = std::min(text.find('\r', from), text.size());
-      const std::string piece = text.substr(from, to - from);
+      std::string piece = text.substr(from, to - from);
+      piece.resize(std::min(piece.size(), piece.find('\0')));
       if (piece.size() > 900 && piece.rfind('#', 0) != 0 && piece.find(":=") == std::string::npos)
         throw InputError(path, at(line), "a header line of " + std::to_string(piece.size()) +
                                              " bytes: expected at most 900 (or a comment, or a key:=value pair)");
