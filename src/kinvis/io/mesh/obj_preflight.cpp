@@ -96,18 +96,6 @@ bool countedAsNumber(std::string_view word) {
 
 std::string lineName(int line) { return "line " + std::to_string(line); }
 
-// The words of a line as the reader splits them, at spaces and tabs, into `words` (reused).
-void splitWords(std::string_view line, std::vector<std::string_view>& words) {
-  words.clear();
-  size_t pos = 0;
-  while (pos < line.size()) {
-    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
-    const size_t begin = pos;
-    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
-    if (pos > begin) words.push_back(line.substr(begin, pos - begin));
-  }
-}
-
 // The numbers of a `v` or `vt` line (words[1...]): the words before a comment, each a whole
 // number, and as many as the reader counts. Returns how many.
 size_t checkNumbers(const std::string& path, int line, const std::vector<std::string_view>& words, const char* what) {
@@ -192,7 +180,7 @@ std::vector<Vec3f> walkObj(const std::string& path, const std::string& bytes) {
   while (lines.next(text)) {
     if (text.empty()) continue;
     const int line = lines.line();
-    splitWords(text, words);
+    blankSeparated(text, words);
     const std::string_view first = words.empty() ? std::string_view() : words[0];
     if (insideCurves) {
       insideCurves = !(text[0] == 'e' && first == "end");

@@ -69,9 +69,10 @@ class TextScanner {
   int line_;
 };
 
-/// The values of one line as assimp's text readers split them: at spaces and tabs only.
-inline std::vector<std::string_view> blankSeparated(std::string_view line) {
-  std::vector<std::string_view> values;
+/// The values of one line as assimp's text readers split them: at spaces and tabs only, into
+/// `values` (cleared first; reused across lines).
+inline void blankSeparated(std::string_view line, std::vector<std::string_view>& values) {
+  values.clear();
   size_t pos = 0;
   while (pos < line.size()) {
     while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
@@ -79,6 +80,12 @@ inline std::vector<std::string_view> blankSeparated(std::string_view line) {
     while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
     if (pos > begin) values.push_back(line.substr(begin, pos - begin));
   }
+}
+
+/// The same, as a new vector.
+inline std::vector<std::string_view> blankSeparated(std::string_view line) {
+  std::vector<std::string_view> values;
+  blankSeparated(line, values);
   return values;
 }
 
