@@ -705,14 +705,16 @@ TEST(VolumeFormats, NrrdExtentByAxisMinsAndMaxsAloneIsRefused) {
 }
 
 // NrrdIO quotes a header line it cannot parse in a 1,025-byte buffer: a long key:=value pair is
-// not quoted, but NrrdIO reads a line to its first NUL, and a ":=" after one is not there for it
-// (fuzz_volume_nrrd: a 1,284-byte line up to its NUL aborted the program).
-TEST(VolumeFormats, NrrdHeaderLinesAreReadToTheirFirstNul) {
+// not quoted, but NrrdIO reads a line in pieces as C strings, and a ":=" after a NUL was not there
+// for it (fuzz_volume_nrrd: a 1,966-byte line aborted the program; then a 1,635-byte one whose
+// part before the NUL was short). A NUL in a header line is refused.
+TEST(VolumeFormats, NrrdHeaderLinesHoldNoNul) {
   const std::string path = (volumeDir() / "nul.nrrd").string();
   const std::string head = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n";
   std::string line = "space dire: " + std::string(1200, 'x');
   std::ofstream(path, std::ios::binary) << head << line << std::string(1, '\0') << "y:=z\nencoding: raw\n\n12345678";
-  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("line 5: a header line of 1212 bytes: expected at most 900"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("line 5: a NUL byte at character 1213 of the header line; expected text"),
+            std::string::npos);
   std::ofstream(path, std::ios::binary) << head << "note:=" << std::string(1200, 'x') << "\nencoding: raw\n\n12345678";
   EXPECT_EQ(loadVolume(path).values.size(), 8u);  // a long key:=value pair, read whole
 }

@@ -316,12 +316,14 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     // NrrdIO quotes a line it cannot parse in a 1,025-byte message buffer with sprintf
     // (fuzz_volume_nrrd: a 1,233-byte `encoding&...` line; glibc aborts). It also ends lines at a
     // lone CR. Field lines are short; only comments and key:=value pairs, which it does not
-    // quote, may be long. It reads a line as a C string, to its first NUL: a ":=" after a NUL
-    // is not there for it (fuzz_volume_nrrd again: a NUL at byte 1,284 of a line, ":=" at 1,801).
+    // quote, may be long. A NUL is refused: NrrdIO reads the line in pieces as C strings, so
+    // what it sees of a line holding one is neither the line nor its part before the NUL
+    // (fuzz_volume_nrrd: a ":=" after a NUL was not there for it, and a line was quoted whole).
+    if (const size_t nul = text.find('\0'); nul != std::string::npos)
+      throw InputError(path, at(line), "a NUL byte at character " + std::to_string(nul + 1) + " of the header line; expected text");
     for (size_t from = 0; from <= text.size();) {
       const size_t to = std::min(text.find('\r', from), text.size());
-      std::string piece = text.substr(from, to - from);
-      piece.resize(std::min(piece.size(), piece.find('\0')));
+      const std::string piece = text.substr(from, to - from);
       if (piece.size() > 900 && piece.rfind('#', 0) != 0 && piece.find(":=") == std::string::npos)
         throw InputError(path, at(line), "a header line of " + std::to_string(piece.size()) +
                                              " bytes: expected at most 900 (or a comment, or a key:=value pair)");
