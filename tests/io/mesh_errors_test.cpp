@@ -363,6 +363,8 @@ TEST(MeshErrors, TruncatedBinaryStl) {
   expectInputError(writeFile("trunc.stl", full.substr(0, full.size() - 1)),
                    "header declares 12 triangles, expected 684 bytes");
   expectInputError(writeFile("trunc2.stl", full.substr(0, 90)), "truncated binary STL");
+  // A binary header may begin with "solid" (CAD programs write their name there): still binary.
+  expectInputError(writeFile("solid.stl", "solid part" + full.substr(10, 80)), "truncated binary STL");
   expectInputError(writeFile("short.stl", full.substr(0, 40)), "84-byte header");
   // assimp takes a file for binary only at exactly its declared length: bytes after the
   // triangles were "Failed to determine STL storage representation".

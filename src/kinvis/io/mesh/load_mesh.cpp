@@ -33,10 +33,11 @@ std::string lowerExtension(const std::string& path) {
 }
 
 // What assimp may open for a mesh file: regular files only (a glTF buffer named "fifo", a FIFO,
-// blocked the program forever: assimp's check that a file exists opens it), and for an OBJ the file itself, never its material library.
-// kinvis uses no materials, and a .mtl with a slip in it ("Kd 1 0", "Tf" without values) made
-// assimp refuse the whole mesh ("Cannot parse string "" as a real number"), `mtllib .` with
-// "File read error". assimp goes on without a file it cannot open, or says which it missed.
+// blocked the program forever: assimp's check that a file exists opens it), and for an OBJ the
+// file itself, never its material library. kinvis uses no materials, and a .mtl with a slip in
+// it ("Kd 1 0", "Tf" without values) made assimp refuse the whole mesh ("Cannot parse string ""
+// as a real number"), `mtllib .` with "File read error". assimp goes on without a file it cannot
+// open, or says which it missed.
 class MeshFileSystem : public Assimp::DefaultIOSystem {
  public:
   MeshFileSystem(std::string path, bool onlyItself) : path_(std::move(path)), onlyItself_(onlyItself) {}

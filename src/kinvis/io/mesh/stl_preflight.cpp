@@ -87,9 +87,9 @@ void checkStlLength(const std::string& path, const std::string& bytes) {
   const uint64_t need = 84 + 50 * uint64_t(n);
   if (bytes.size() < need) {
     // assimp reads keywords in lower case only: an upper-case ASCII file is taken for binary.
-    if (bytes.size() >= 5 && std::equal(bytes.begin(), bytes.begin() + 5, "SOLID", [](char a, char b) {
-          return std::toupper(static_cast<unsigned char>(a)) == b;
-        }))
+    if (bytes.size() >= 5 && bytes.compare(0, 5, "solid") != 0 &&
+        std::equal(bytes.begin(), bytes.begin() + 5, "SOLID",
+                   [](char a, char b) { return std::toupper(static_cast<unsigned char>(a)) == b; }))
       throw InputError(path, "line 1", "ASCII STL with keywords not in lower case ('" + io::printable(bytes.substr(0, 5)) +
                                            "'); kinvis's STL reader takes solid, facet, vertex... in lower case only");
     throw InputError(path, "byte " + std::to_string(bytes.size()),
