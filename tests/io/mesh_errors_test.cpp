@@ -314,7 +314,7 @@ TEST(MeshErrors, ObjMaterialLibrariesAreNotRead) {
   EXPECT_EQ(loadMeshFile(writeFile("dot.obj", "mtllib .\n" + cubeObj())).faceCount(), 12);
 }
 
-TEST(MeshErrors, GltfBuffersAreRegularFiles) {
+TEST(MeshErrors, GltfBuffersAreRegularFilesNamedByUri) {
   // assimp opened a buffer named after a FIFO to see whether it exists, and waited forever.
   const std::string fifo = (tmpDir() / "buffer.fifo").string();
   std::filesystem::remove(fifo);
@@ -322,6 +322,9 @@ TEST(MeshErrors, GltfBuffersAreRegularFiles) {
   expectInputError(writeFile("fifo.gltf", cubeGltfJson("buffer.fifo")), "could not open referenced file \"buffer.fifo\"");
   writeFile("buffer.bin", cubeGltfBuffer());
   EXPECT_EQ(loadMeshFile(writeFile("file.gltf", cubeGltfJson("buffer.bin"))).faceCount(), 24);  // two cubes
+  // A URI is percent-encoded: "my%20cube.bin" names "my cube.bin" (assimp looked for the former).
+  writeFile("my cube.bin", cubeGltfBuffer());
+  EXPECT_EQ(loadMeshFile(writeFile("encoded.gltf", cubeGltfJson("my%20cube.bin"))).faceCount(), 24);
 }
 
 TEST(MeshErrors, TruncatedAsciiStl) {

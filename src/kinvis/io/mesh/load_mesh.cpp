@@ -38,18 +38,39 @@ std::string lowerExtension(const std::string& path) {
 // it ("Kd 1 0", "Tf" without values) made assimp refuse the whole mesh ("Cannot parse string ""
 // as a real number"), `mtllib .` with "File read error". assimp goes on without a file it cannot
 // open, or says which it missed.
+// A glTF names its buffers by URI, percent-encoded ("my%20scan.bin" for "my scan.bin", as
+// exporters write a name with a blank); assimp looked for the encoded name and refused the file.
 class MeshFileSystem : public Assimp::DefaultIOSystem {
  public:
   MeshFileSystem(std::string path, bool onlyItself) : path_(std::move(path)), onlyItself_(onlyItself) {}
-  bool Exists(const char* file) const override { return mayOpen(file); }  // assimp's own opens the file
+  bool Exists(const char* file) const override { return !resolve(file).empty(); }  // assimp's own opens the file
   Assimp::IOStream* Open(const char* file, const char* mode) override {
-    return mayOpen(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
+    const std::string found = resolve(file);
+    return found.empty() ? nullptr : DefaultIOSystem::Open(found.c_str(), mode);
   }
 
  private:
-  bool mayOpen(const char* file) const {
-    std::error_code ec;
-    return std::filesystem::is_regular_file(file, ec) && (!onlyItself_ || std::filesystem::equivalent(file, path_, ec));
+  // The file assimp may open for `file` (as named, else percent-decoded), or "" for none.
+  std::string resolve(const std::string& file) const {
+    for (const std::string& name : {file, percentDecoded(file)}) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(name, ec) && (!onlyItself_ || std::filesystem::equivalent(name, path_, ec)))
+        return name;
+    }
+    return "";
+  }
+  static std::string percentDecoded(const std::string& s) {
+    std::string out;
+    for (size_t i = 0; i < s.size(); ++i) {
+      const auto hex = [&](size_t k) { return k < s.size() && std::isxdigit(static_cast<unsigned char>(s[k])); };
+      if (s[i] == '%' && hex(i + 1) && hex(i + 2)) {
+        out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      } else {
+        out += s[i];
+      }
+    }
+    return out;
   }
   std::string path_;
   bool onlyItself_;
