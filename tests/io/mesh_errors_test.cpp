@@ -314,6 +314,25 @@ TEST(MeshErrors, ObjMaterialLibrariesAreNotRead) {
   EXPECT_EQ(loadMeshFile(writeFile("dot.obj", "mtllib .\n" + cubeObj())).faceCount(), 12);
 }
 
+TEST(MeshErrors, GltfFeaturesAssimpWouldMisreadAreRefused) {
+  // assimp reads positions as floats whatever their type (quantized ones came out as the float of
+  // their bits) and ignores an extension it does not know even where the file requires it.
+  const std::string cube = cubeGltf();
+  const std::string floats = R"("componentType": 5126, "count": 8)";
+  ASSERT_NE(cube.find(floats), std::string::npos);
+  std::string quantized = cube;
+  quantized.replace(quantized.find(floats), floats.size(), R"("componentType": 5123, "count": 8)");
+  expectInputError(writeFile("quantized.gltf", quantized),
+                   "mesh 0 primitive 0: positions of componentType 5123 (quantized, KHR_mesh_quantization)");
+  std::string meshopt = cube;
+  meshopt.replace(meshopt.find("\"scene\": 0"), 10, R"("scene": 0, "extensionsRequired": ["EXT_meshopt_compression"])");
+  expectInputError(writeFile("meshopt.gltf", meshopt),
+                   "the file requires the glTF extension EXT_meshopt_compression, which kinvis's glTF reader does not support");
+  std::string transform = cube;  // an extension assimp knows, required: loads
+  transform.replace(transform.find("\"scene\": 0"), 10, R"("scene": 0, "extensionsRequired": ["KHR_texture_transform"])");
+  EXPECT_EQ(loadMeshFile(writeFile("transform.gltf", transform)).faceCount(), 24);
+}
+
 TEST(MeshErrors, GltfBuffersAreRegularFilesNamedByUri) {
   // assimp opened a buffer named after a FIFO to see whether it exists, and waited forever.
   const std::string fifo = (tmpDir() / "buffer.fifo").string();

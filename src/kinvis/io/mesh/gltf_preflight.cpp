@@ -12,6 +12,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/io/mesh/preflight.hpp"
+#include "kinvis/io/quoted_text.hpp"
 
 namespace kinvis::meshio {
 
@@ -70,6 +71,14 @@ std::optional<uint64_t> declaredTriangles(const std::string& path, const nlohman
       if (!primitive.is_object() || !primitive.contains("attributes") || !primitive["attributes"].is_object() ||
           !primitive["attributes"].contains("POSITION"))
         return std::nullopt;
+      // assimp reads positions as floats whatever their type: quantized ones (KHR_mesh_quantization,
+      // unsigned shorts) came out as the float of their bits, a shape 1e-38 across.
+      if (const json* positions = item(j, "accessors", primitive["attributes"]["POSITION"]);
+          positions && positions->contains("componentType") && (*positions)["componentType"] != json(5126))
+        throw InputError(path, where, "mesh " + std::to_string(m) + " primitive " + std::to_string(p) +
+                                          ": positions of componentType " + (*positions)["componentType"].dump() +
+                                          " (quantized, KHR_mesh_quantization), which kinvis's glTF reader does not "
+                                          "read; expected float positions (5126)");
       const json* accessor = item(j, "accessors", primitive.contains("indices") ? primitive["indices"]
                                                                                 : primitive["attributes"]["POSITION"]);
       if (!accessor || !accessor->contains("count") || !whole((*accessor)["count"])) return std::nullopt;
@@ -110,6 +119,18 @@ std::optional<uint64_t> checkGltfJson(const std::string& path, const std::string
   if (!j.is_object() || !j.contains("asset") || !j["asset"].is_object() ||
       !j["asset"].contains("version") || !j["asset"]["version"].is_string())
     throw InputError(path, where, "not glTF: no asset.version in the JSON");
+  // An extension the file requires and assimp does not know is ignored by assimp, so the file
+  // would be read as something else (EXT_meshopt_compression's buffers as plain ones).
+  if (j.contains("extensionsRequired") && j["extensionsRequired"].is_array())
+    for (const nlohmann::json& e : j["extensionsRequired"]) {
+      const std::string name = e.is_string() ? e.get<std::string>() : e.dump();
+      const bool known = name == "KHR_draco_mesh_compression" || name == "KHR_texture_transform" ||
+                         name == "KHR_texture_basisu" || name == "KHR_lights_punctual" || name.rfind("KHR_materials_", 0) == 0;
+      if (!known)
+        throw InputError(path, where, "the file requires the glTF extension " + io::printable(name) +
+                                          ", which kinvis's glTF reader does not support; expected a file without it "
+                                          "(export with it off)");
+    }
   return declaredTriangles(path, j, where);
 }
 
