@@ -236,7 +236,8 @@ void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samp
     const std::string enc = lower(field(h, "\nencoding"));
     const bool ascii = enc == "ascii" || enc == "text" || enc == "txt";
     if (enc != "raw" && !ascii) return;
-    // ASCII samples after `line skip` lines; NrrdIO judges a byte skip with them.
+    // ASCII samples start after the header, unless a byte or line skip moves them: NrrdIO
+    // judges those alone.
     const std::string lineSkip = field(h, "\nline skip"), byteSkip = field(h, "\nbyte skip");
     if (ascii && (!byteSkip.empty() || (!lineSkip.empty() && lineSkip != "0"))) return;
     const std::string type = lower(field(h, "\ntype"));
