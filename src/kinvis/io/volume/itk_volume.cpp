@@ -367,7 +367,8 @@ std::vector<double> tagNumbers(const itk::MetaDataDictionary& dict, const char* 
 void checkSlicesAlongTheNormal(const std::string& dir, const std::vector<itk::MetaDataDictionary*>& slices,
                                const itk::Vector<double, 3>& spacing) {
   if (slices.size() < 2) return;
-  const std::vector<double> first = tagNumbers(*slices.front(), "0020|0032"), last = tagNumbers(*slices.back(), "0020|0032");
+  const std::vector<double> first = tagNumbers(*slices.front(), "0020|0032");
+  const std::vector<double> last = tagNumbers(*slices.back(), "0020|0032");
   const std::vector<double> axes = tagNumbers(*slices.front(), "0020|0037");
   if (first.size() != 3 || last.size() != 3 || axes.size() != 6) return;  // GDCM placed them by other means
   const Vec3d row(axes[0], axes[1], axes[2]), column(axes[3], axes[4], axes[5]);
@@ -377,8 +378,10 @@ void checkSlicesAlongTheNormal(const std::string& dir, const std::vector<itk::Me
   if (!(across > 0.5 * std::min(spacing[0], spacing[1]))) return;
   ClassicOStream what;
   what.precision(3);
-  what << "the slices step " << std::atan2(across, along) * 180 / M_PI << " degrees off their orientation's normal (a gantry tilt: the last is "
-       << across << " mm across it from the first); kinvis reads upright grids only; expected slices along the normal (resample the series)";
+  what << "the slices step " << std::atan2(across, along) * 180 / M_PI
+       << " degrees off their orientation's normal (a gantry tilt: the last is " << across
+       << " mm across it from the first); kinvis reads upright grids only; expected slices along the normal "
+          "(resample the series)";
   throw InputError(dir, "", what.str());
 }
 

@@ -537,13 +537,13 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
     return std::vector<double>{v[0], v[1], v[2]};
   };
   if (!next()) return;
-  const bool signed_ = text.rfind("# vtk datafile version", 0) == 0;
+  const bool vtkFile = text.rfind("# vtk datafile version", 0) == 0;
   for (int k = 1; k < 4; ++k)
     if (!next()) return;
   // ITK refuses every other dataset; where the file is VTK, say why (its reader's refusal read
   // "not a VTK legacy file", under a first line that was one).
   if (!contains("structured_points")) {
-    if (!signed_) return;
+    if (!vtkFile) return;
     throw InputError(path, at(line), "'" + io::printable(text, 40) + "': kinvis reads VTK volumes of DATASET "
                                      "STRUCTURED_POINTS (a regular grid) only; expected STRUCTURED_POINTS");
   }
