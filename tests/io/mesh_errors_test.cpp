@@ -192,6 +192,14 @@ TEST(MeshErrors, TruncatedOff) {
                    "truncated: expected 6 faces, found 5");
   expectInputError(writeFile("trunc2.off", full.substr(0, full.size() - 3)), "fewer than 4 indices");
   expectInputError(writeFile("trunc3.off", "OFF\n8 6\n"), "expected vertex, face and edge counts");
+  // Without the edge count assimp took the first vertex's x for it, every vertex shifted by one.
+  std::string noEdges = full;
+  noEdges.replace(noEdges.find("8 6 0\n"), 6, "8 6\n");
+  expectInputError(writeFile("noedges.off", noEdges),
+                   "line 2: the counts line holds 2 numbers; expected vertex, face and edge counts on one line");
+  std::string oneLine = full;
+  oneLine.replace(0, 10, "OFF 8 6 0\n");
+  EXPECT_EQ(loadMeshFile(writeFile("oneline.off", oneLine)).faceCount(), 12);
 }
 
 TEST(MeshErrors, OffFacesAreTheLinesAssimpReads) {

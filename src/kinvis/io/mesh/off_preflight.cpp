@@ -67,7 +67,15 @@ void checkOff(const std::string& path, const std::string& bytes) {
   const int dims = token.find('4') != std::string_view::npos ? 4 : 3;
   int64_t counts[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
-    if (!scan.next(token)) throw fail(scan.line(), "truncated: expected vertex, face and edge counts");
+    // One line: assimp takes the edge count from the next word wherever it is, so "8 6" took the
+    // first vertex's x for it and read every vertex shifted by one number.
+    const int countsLine = scan.line();
+    if (!scan.next(token, k > 0)) {
+      if (k > 0 && !scan.atEnd())
+        throw fail(countsLine, "the counts line holds " + std::to_string(k) +
+                                   " numbers; expected vertex, face and edge counts on one line (the edges may be 0)");
+      throw fail(scan.line(), "truncated: expected vertex, face and edge counts");
+    }
     if (k == 0 && token == "BINARY") throw fail(scan.line(), "binary OFF is not supported; expected ASCII OFF");
     if (!TextScanner::toInt(token, counts[k]) || counts[k] < 0)
       throw fail(scan.line(), "count '" + std::string(token) + "' is not a non-negative integer");
