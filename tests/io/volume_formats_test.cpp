@@ -717,6 +717,10 @@ TEST(VolumeFormats, NrrdHeaderLinesHoldNoNul) {
             std::string::npos);
   std::ofstream(path, std::ios::binary) << head << "note:=" << std::string(1200, 'x') << "\nencoding: raw\n\n12345678";
   EXPECT_EQ(loadVolume(path).values.size(), 8u);  // a long key:=value pair, read whole
+  // A field's name before ": " makes the line that field's, whatever ":=" follows (NrrdIO quoted
+  // a 2,356-byte `space: …:=…` line).
+  std::ofstream(path, std::ios::binary) << head << "space: " << std::string(1200, 'x') << ":=z\nencoding: raw\n\n12345678";
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("line 5: a header line of 1210 bytes: expected at most 900"), std::string::npos);
 }
 
 // NrrdIO explains a failed read as a chain of calls from the outermost in, behind ITK's object

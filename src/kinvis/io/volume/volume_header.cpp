@@ -324,7 +324,11 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     for (size_t from = 0; from <= text.size();) {
       const size_t to = std::min(text.find('\r', from), text.size());
       const std::string piece = text.substr(from, to - from);
-      if (piece.size() > 900 && piece.rfind('#', 0) != 0 && piece.find(":=") == std::string::npos)
+      // NrrdIO takes a line for a field when the words before its first ": " name one, whatever
+      // ":=" follows (fuzz_volume_nrrd: `space: …:=…`, 2,356 bytes, was quoted as a bad space).
+      const size_t keySeparator = piece.find(":="), fieldSeparator = piece.find(": ");
+      const bool keyValue = keySeparator != std::string::npos && keySeparator < fieldSeparator;
+      if (piece.size() > 900 && piece.rfind('#', 0) != 0 && !keyValue)
         throw InputError(path, at(line), "a header line of " + std::to_string(piece.size()) +
                                              " bytes: expected at most 900 (or a comment, or a key:=value pair)");
       from = to + 1;
