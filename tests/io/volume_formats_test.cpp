@@ -516,6 +516,14 @@ TEST(VolumeFormats, MetaImageSamplesAreThereAsMetaIoReadsThem) {
   expectRefused(load("textshort.mhd", "BinaryData = False\n", "textshort.txt", text.substr(0, text.size() / 2)),
                 "of the 512 samples BinaryData = False reads as text");
   expectRefused(load("textbinary.mhd", "BinaryData = False\n", "textbinary.raw", samples), "is not a number");
+  // MetaIO takes a BinaryData not starting T, t or 1 for text, and a key after blanks for the
+  // key: the samples of each were left unchecked, and a word that was no number read as 0 with
+  // every sample after it.
+  expectSamples(load("textzero.mhd", "BinaryData = 0\n", "textzero.txt", text));
+  std::string junk = text;
+  junk.replace(junk.find(" 5 "), 3, " x ");
+  expectRefused(load("textno.mhd", "BinaryData = no\n", "textno.txt", junk), "sample 5: 'x' is not a number (BinaryData = no");
+  expectRefused(load("textindented.mhd", "  BinaryData = False\n", "textindented.txt", junk), "sample 5: 'x' is not a number");
 }
 
 // A NIfTI-1 file of int16 samples 1..200 with scl_slope 2 and scl_inter -1024, as a CT is stored:
@@ -646,6 +654,11 @@ TEST(VolumeFormats, VtkHeadersAreReadAsItkReadsThem) {
             }).find(":line 6: POINT_DATA: expected 8 samples"),
             std::string::npos);
   EXPECT_EQ(loadVolume(write("exact.vtk", header, "1 2 3 4 5 6 7 8")).values[7], 8.f);
+  // The samples follow the attribute's lines, not a keyword in the title (a valid file titled
+  // "no lookup_table here" was refused: its samples were looked for after the title).
+  const std::string titled = dir + "/titled.vtk";
+  std::ofstream(titled, std::ios::binary) << "# vtk DataFile Version 3.0\nno lookup_table, scalars here\nASCII\n" << header << eight;
+  EXPECT_EQ(loadVolume(titled).values, (std::vector<float>{1, 2, 3, 4, 5, 6, 7, 8}));
   // Another dataset was "not a VTK legacy file" under a first line that said it was one, and
   // FIELD arrays without SCALARS "Premature EOF in reading a line".
   EXPECT_NE(errorOf([&] { loadVolume(write("rectilinear.vtk", "DATASET RECTILINEAR_GRID\nDIMENSIONS 2 2 2\n", "")); })
@@ -702,6 +715,36 @@ TEST(VolumeFormats, NrrdExtentByAxisMinsAndMaxsAloneIsRefused) {
             std::string::npos);
   std::ofstream(path, std::ios::binary) << header << "spacings: 2 2 4\naxis mins: 0 0 0\naxis maxs: 4 4 8\nencoding: raw\n\n12345678";
   EXPECT_EQ(loadVolume(path).spacing, Vec3d(2, 2, 4));
+}
+
+// NrrdIO reads a field's name in any case and in either of its spellings ("datafile", "data
+// file"): the sample check looked for one spelling only and refused a detached header written
+// "datafile:" as truncated, and "lineskip:" in an ASCII data file had its skipped line read as
+// samples; the header check let "axismins:" and "spacedirections:" through unchecked.
+TEST(VolumeFormats, NrrdFieldsAreReadInEitherSpellingAndAnyCase) {
+  const std::filesystem::path dir = volumeDir() / "nrrd-spellings";
+  std::filesystem::create_directories(dir);
+  std::string bytes;
+  for (int i = 0; i < 8; ++i) bytes.push_back(char(10 * (i + 1)));
+  std::ofstream(dir / "d.raw", std::ios::binary) << bytes;
+  std::ofstream(dir / "d.txt", std::ios::binary) << "a line to skip\n10 20 30 40 50 60 70 80\n";
+  const auto write = [&](const std::string& name, const std::string& fields) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n" << fields << "\n";
+    return path;
+  };
+  const std::vector<float> expected = {10, 20, 30, 40, 50, 60, 70, 80};
+  EXPECT_EQ(loadVolume(write("datafile.nhdr", "encoding: raw\ndatafile: d.raw\n")).values, expected);
+  EXPECT_EQ(loadVolume(write("upper.nhdr", "Encoding: raw\nDATA FILE: d.raw\n")).values, expected);
+  EXPECT_EQ(loadVolume(write("lineskip.nhdr", "encoding: ascii\nlineskip: 1\ndatafile: d.txt\n")).values, expected);
+  EXPECT_NE(errorOf([&] { loadVolume(write("axismins.nhdr", "axismins: 0 0 0\naxismaxs: 4 4 8\nencoding: raw\ndatafile: d.raw\n")); })
+                .find("line 5: axis mins and maxs without spacings"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              loadVolume(write("huge.nhdr", "space: left-posterior-superior\nspacedirections: (1e300,0,0) (0,1,0) (0,0,1)\n"
+                                            "encoding: raw\ndatafile: d.raw\n"));
+            }).find("line 6: spacing inf 1 1: expected finite positive spacings"),
+            std::string::npos);
 }
 
 // NrrdIO quotes a header line it cannot parse in a 1,025-byte buffer: a long key:=value pair is

@@ -6,10 +6,8 @@
 
 #include <algorithm>
 #include <cstring>
-#include <sstream>
 #include <unordered_map>
 
-#include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/log.hpp"
 
 namespace kinvis::meshio {
@@ -38,33 +36,10 @@ FirstIndex firstIndexOfPosition(const std::vector<Vec3f>& positions) {
   return first;
 }
 
-/// The vertex count a PLY or OFF header declares, or -1 when it cannot be read.
-int64_t declaredVertexCount(const std::string& ext, const std::string& bytes) {
-  ClassicIStream in(bytes.substr(0, std::min<size_t>(bytes.size(), 1 << 16)));
-  std::string word;
-  int64_t n = -1;
-  if (ext == ".off") {
-    in >> word;  // OFF, COFF, NOFF...
-    while (in >> word && word[0] == '#') std::getline(in, word);
-    try {
-      n = std::stoll(word);
-    } catch (const std::exception&) {
-      n = -1;
-    }
-    return n;
-  }
-  for (std::string line; std::getline(in, line) && line.rfind("end_header", 0) != 0;) {
-    ClassicIStream row(line);
-    std::string element, name;
-    if (row >> element >> name >> n && element == "element" && name == "vertex") return n;
-  }
-  return -1;
-}
-
 }  // namespace
 
-std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& ext, const std::string& bytes,
-                                   const std::vector<Vec3f>& imported, const std::vector<Vec3f>& objVertices) {
+std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& ext, const std::vector<Vec3f>& imported,
+                                   const FileVertexList& file) {
   std::vector<int32_t> map;
   if (ext == ".stl") {  // no vertex list: each distinct corner position, in order of first use
     const FirstIndex first = firstIndexOfPosition(imported);
@@ -73,8 +48,7 @@ std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& e
     return map;
   }
   if (ext != ".obj") {  // PLY, OFF, glTF: assimp keeps the file's vertex list as it is
-    const int64_t declared = ext == ".ply" || ext == ".off" ? declaredVertexCount(ext, bytes) : -1;
-    if (declared >= 0 && declared != int64_t(imported.size())) {  // e.g. split at per-face UVs
+    if (file.declared >= 0 && file.declared != int64_t(imported.size())) {  // e.g. split at per-face UVs
       log::warning(path + ": the importer did not keep the vertex list; per-vertex output is in load order");
       return {};
     }
@@ -83,14 +57,14 @@ std::vector<int32_t> fileVertexMap(const std::string& path, const std::string& e
     return map;
   }
   const FirstIndex first = firstIndexOfPosition(imported);
-  const FirstIndex fileFirst = firstIndexOfPosition(objVertices);
+  const FirstIndex fileFirst = firstIndexOfPosition(file.positions);
   for (const Vec3f& p : imported)
     if (!fileFirst.count(p)) {
       log::warning(path + ": cannot match the vertex list to the faces; per-vertex output is in load order");
       return {};
     }
-  map.reserve(objVertices.size());
-  for (const Vec3f& p : objVertices) {
+  map.reserve(file.positions.size());
+  for (const Vec3f& p : file.positions) {
     const auto it = first.find(p);
     map.push_back(it == first.end() ? -1 : it->second);
   }

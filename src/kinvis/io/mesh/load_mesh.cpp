@@ -142,11 +142,11 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
                                    "'; expected .obj, .ply, .off, .stl, .gltf or .glb");
   const std::string bytes = readAll(path);
   const std::string ext = lowerExtension(path);
-  if (ext == ".ply") meshio::checkPlyLength(path, bytes);
+  meshio::FileVertexList fileVertices;
+  if (ext == ".ply") fileVertices.declared = meshio::checkPlyLength(path, bytes);
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
-  if (ext == ".off") meshio::checkOff(path, bytes);
-  std::vector<Vec3f> objVertices;
-  if (ext == ".obj") objVertices = meshio::readObjVertices(path, bytes);
+  if (ext == ".off") fileVertices.declared = meshio::checkOff(path, bytes);
+  if (ext == ".obj") fileVertices.positions = meshio::readObjVertices(path, bytes);
   std::optional<uint64_t> gltfTriangles;
   if (ext == ".glb") meshio::checkGlb(path, bytes), gltfTriangles = meshio::checkGlbJson(path, bytes);
   if (ext == ".gltf") gltfTriangles = meshio::checkGltf(path, bytes);
@@ -191,7 +191,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (!uvsComplete) mesh.cornerUvs.clear();
   if (skipped > 0) log::debug(path + ": ignored " + std::to_string(skipped) + " points/lines");
   validateMesh(mesh, path);
-  mesh.vertexOfFileVertex = meshio::fileVertexMap(path, ext, bytes, mesh.positions, objVertices);
+  mesh.vertexOfFileVertex = meshio::fileVertexMap(path, ext, mesh.positions, fileVertices);
 
   CleanOptions options;
   options.dropUnused = true;

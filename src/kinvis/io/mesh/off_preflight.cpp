@@ -56,7 +56,7 @@ class OffLines {
 
 }  // namespace
 
-void checkOff(const std::string& path, const std::string& bytes) {
+int64_t checkOff(const std::string& path, const std::string& bytes) {
   TextScanner scan(bytes, 0, 1);
   std::string_view token;
   auto fail = [&](int line, const std::string& what) {
@@ -119,6 +119,7 @@ void checkOff(const std::string& path, const std::string& bytes) {
                                      "' out of range; expected 0.." + std::to_string(nv - 1));
     }
   }
+  return nv;
 }
 
 }  // namespace kinvis::meshio

@@ -170,7 +170,7 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
 
 }  // namespace
 
-void checkPlyLength(const std::string& path, const std::string& bytes) {
+int64_t checkPlyLength(const std::string& path, const std::string& bytes) {
   if (bytes.compare(0, 3, "ply") != 0)
     throw InputError(path, "byte 0", "not a PLY file; expected it to start with 'ply'");
   // The header is the lines up to one that is exactly "end_header" (a substring is not enough:
@@ -277,7 +277,12 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
         throw InputError(path, "header", std::string("element 'vertex' has no property '") + axis + "'; expected x, y and z");
     }
   }
-  if (format == "ascii") return checkAsciiBody(path, bytes, textStart, textLine, elements);
+  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
+  const int64_t vertices = vertex == elements.end() ? 0 : int64_t(vertex->count);
+  if (format == "ascii") {
+    checkAsciiBody(path, bytes, textStart, textLine, elements);
+    return vertices;
+  }
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
     throw InputError(path, "header", "unknown PLY format '" + format +
@@ -327,6 +332,7 @@ void checkPlyLength(const std::string& path, const std::string& bytes) {
     }
   }
   if (pos > size) throw truncated(elements.back(), elements.back().count);
+  return vertices;
 }
 
 }  // namespace kinvis::meshio

@@ -13,8 +13,8 @@ namespace kinvis::meshio {
 
 /// Throws InputError(path, "byte N" or "line N", ...) when a PLY's body is shorter than its header
 /// declares (binary: by byte length; ASCII: by tokens), or its header is malformed.
-/// bytes: the whole file.
-void checkPlyLength(const std::string& path, const std::string& bytes);
+/// bytes: the whole file. Returns the vertex count the header declares.
+int64_t checkPlyLength(const std::string& path, const std::string& bytes);
 
 /// The positions of an OBJ's vertices in the file's order, as assimp's OBJ reader computes them.
 /// Throws InputError(path, "line N", ...) where that reader would read a line otherwise than it
@@ -29,8 +29,9 @@ std::vector<Vec3f> readObjVertices(const std::string& path, const std::string& b
 void checkStlLength(const std::string& path, const std::string& bytes);
 
 /// Throws InputError(path, "line N", ...) when an ASCII OFF file is short of its declared
-/// vertices or faces, or a face index is out of range. bytes: the whole file.
-void checkOff(const std::string& path, const std::string& bytes);
+/// vertices or faces, or a face index is out of range. bytes: the whole file. Returns the vertex
+/// count the file declares.
+int64_t checkOff(const std::string& path, const std::string& bytes);
 
 /// Throws InputError when a GLB's header or chunk lengths do not fit the file, or it is not
 /// glTF 2.0 with a JSON first chunk. bytes: the whole file.

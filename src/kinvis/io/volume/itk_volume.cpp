@@ -481,7 +481,7 @@ ScalarVolume readImageVolume(const std::string& path) {
       return v;
     }
     const MuteLibraryOutput mute;
-    preflightVolumeHeader(path);
+    const SampleLayout samples = preflightVolumeHeader(path);
     const itk::ImageIOBase::Pointer io = readerFor(path);
     if (!io)
       throw InputError(path, "", "not a volume format kinvis reads (NRRD, NIfTI, MetaImage, DICOM, VTK legacy; "
@@ -493,7 +493,7 @@ ScalarVolume readImageVolume(const std::string& path) {
       throw InputError(path, "", "expected scalar samples, the file has " +
                                      std::to_string(io->GetNumberOfComponents()) + " components per voxel");
     checkImageInformation(path, *io);
-    preflightVolumeFile(path, size_t(io->GetImageSizeInBytes()), size_t(io->GetImageSizeInPixels()));
+    checkSamples(path, samples, size_t(io->GetImageSizeInBytes()), size_t(io->GetImageSizeInPixels()));
     auto reader = itk::ImageFileReader<FloatImage>::New();
     reader->SetFileName(path);
     reader->SetImageIO(io);

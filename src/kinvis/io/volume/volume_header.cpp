@@ -42,6 +42,12 @@ std::string trim(std::string s) {
   return e == std::string::npos ? "" : s.substr(0, e + 1);
 }
 
+/// A parsed header's value for `key`, trimmed; "" when the key is absent.
+std::string trimmedValue(const std::map<std::string, Field>& fields, const std::string& key) {
+  const auto it = fields.find(key);
+  return it == fields.end() ? std::string() : trim(it->second.value);
+}
+
 std::string at(int line) {
   return "line " + std::to_string(line);
 }
@@ -95,7 +101,38 @@ double product(const std::vector<double>& v) {
 }
 
 /// MetaImage: `Key = value` lines up to ElementDataFile, which comes last.
-void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
+/// Where a MetaImage header's samples are: after the header (LOCAL), or in one data file beside
+/// it, after its HeaderSize bytes; deflated, or as text where BinaryData is not true (MetaIO takes
+/// a value starting T, t or 1 for true, so "0" and "no" are text too; without the key, binary).
+/// Lists and numbered patterns of slice files are checked with the header (checkMetaImage).
+SampleLayout metaImageSamples(const std::string& path, const std::map<std::string, Field>& fields, uint64_t headerEnd) {
+  const auto value = [&](const char* key) { return trimmedValue(fields, key); };
+  const auto digits = [](const std::string& v) { return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos; };
+  SampleLayout layout;
+  const std::string data = value("ElementDataFile");
+  if (data.empty() || data.rfind("LIST", 0) == 0 || data.find('%') != std::string::npos) return layout;
+  if (data == "LOCAL") {
+    layout.file = path, layout.start = headerEnd;
+  } else {
+    layout.file = sibling(path, data);
+    const std::string skip = value("HeaderSize");  // -1: the samples end the file
+    if (skip == "-1") layout.fromEnd = true;
+    else if (digits(skip)) layout.start = std::stoull(skip);
+  }
+  const std::string binary = value("BinaryData");
+  if (lower(value("CompressedData")) == "true") {
+    layout.encoding = SampleLayout::Encoding::Deflated;
+    if (const std::string size = value("CompressedDataSize"); digits(size)) layout.length = std::stoull(size);
+  } else if (!binary.empty() && binary[0] != 'T' && binary[0] != 't' && binary[0] != '1') {
+    layout.encoding = SampleLayout::Encoding::MetaText;
+    layout.textReader = "BinaryData = " + io::printable(binary, 20);
+  } else {
+    layout.encoding = SampleLayout::Encoding::Binary;
+  }
+  return layout;
+}
+
+SampleLayout checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   const std::string h = head(path, 65536);
   // MetaIO reads each key up to the next '=', across line ends, and copies it into a 255-byte
   // field name with strcpy: a longer one overflows it (fuzz_volume_mha; glibc aborts). Keys are
@@ -167,8 +204,9 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
       if (auto it = fields.find(k); it != fields.end()) return &it->second;
     return nullptr;
   };
+  const SampleLayout layout = metaImageSamples(path, fields, headerEnd);
   const Field* ndims = get({"NDims"});
-  if (!ndims) return;  // ITK reports a header without NDims
+  if (!ndims) return layout;  // ITK reports a header without NDims
   VolumeGeometry dims;
   dims.dimensions = dimensionCount(path, "NDims", *ndims);
   checkAt(path, ndims->line, dims, limits);
@@ -197,7 +235,7 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     throw InputError(path, at(data->line),
                      "ElementDataFile starts with LIST, a list of data files, which kinvis does not read; "
                      "expected LOCAL or one data file");
-  if (sizes.empty() || !data) return;
+  if (sizes.empty() || !data) return layout;
   // MetaIO divides by the size of an element of a type it does not know (fuzz_volume_mha: no
   // ElementType line, a crash): the type must be one of its scalar types.
   static const std::map<std::string, int> kTypeBytes = {
@@ -299,12 +337,56 @@ void checkMetaImage(const std::string& path, const VolumeLimits& limits) {
     }
     checkStored(sizeOf(sibling(path, name)));
   }
+  return layout;
+}
+
+/// A NRRD field's name as NrrdIO knows it: in any case, and in either of its spellings where it
+/// has two ("datafile" is "data file", "spacedirections" "space directions").
+std::string nrrdFieldName(const std::string& written) {
+  static const std::map<std::string, std::string> kOneWord = {
+      {"blocksize", "block size"},         {"spacedimension", "space dimension"},
+      {"axismins", "axis mins"},           {"axismaxs", "axis maxs"},
+      {"spacedirections", "space directions"}, {"centerings", "centers"},
+      {"oldmin", "old min"},               {"oldmax", "old max"},
+      {"lineskip", "line skip"},           {"byteskip", "byte skip"},
+      {"sampleunits", "sample units"},     {"spaceunits", "space units"},
+      {"spaceorigin", "space origin"},     {"measurementframe", "measurement frame"},
+      {"datafile", "data file"}};
+  const std::string name = lower(trim(written));
+  const auto it = kOneWord.find(name);
+  return it == kOneWord.end() ? name : it->second;
+}
+
+/// Where a NRRD's samples are: after the header, or in its one data file; raw, or as text
+/// (encoding ascii, text or txt) where no line or byte skip moves them (NrrdIO judges those).
+/// Lists and patterns of data files, and the compressed encodings, are left to NrrdIO.
+SampleLayout nrrdSamples(const std::string& path, const std::map<std::string, Field>& fields, bool ended,
+                         uint64_t headerEnd) {
+  const auto value = [&](const char* key) { return trimmedValue(fields, key); };
+  SampleLayout layout;
+  const std::string encoding = lower(value("encoding"));
+  const bool text = encoding == "ascii" || encoding == "text" || encoding == "txt";
+  if (encoding != "raw" && !text) return layout;
+  const std::string lineSkip = value("line skip");
+  if (text && (!value("byte skip").empty() || (!lineSkip.empty() && lineSkip != "0"))) return layout;
+  if (const std::string data = value("data file"); !data.empty()) {
+    if (data.rfind("LIST", 0) == 0 || data.find('%') != std::string::npos) return layout;
+    layout.file = sibling(path, data);
+  } else if (ended) {
+    layout.file = path, layout.start = headerEnd;
+  } else {
+    return layout;
+  }
+  const std::string type = lower(value("type"));
+  layout.encoding = text ? SampleLayout::Encoding::NrrdText : SampleLayout::Encoding::Binary;
+  layout.integer = type != "float" && type != "double";
+  return layout;
 }
 
 /// NRRD: a magic line, then `key: value` lines up to a blank line.
-void checkNrrd(const std::string& path, const VolumeLimits& limits) {
+SampleLayout checkNrrd(const std::string& path, const VolumeLimits& limits) {
   const std::string h = head(path, 65536);
-  if (h.rfind("NRRD", 0) != 0) return;  // ITK reports the bad magic itself
+  if (h.rfind("NRRD", 0) != 0) return {};  // ITK reports the bad magic itself
   std::map<std::string, Field> fields;
   std::istringstream in(h);
   int line = 0;
@@ -340,14 +422,15 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     }
     const size_t colon = text.find(": ");
     if (colon == std::string::npos) continue;
-    fields[lower(trim(text.substr(0, colon)))] = Field{text.substr(colon + 2), line};
+    fields[nrrdFieldName(text.substr(0, colon))] = Field{text.substr(colon + 2), line};
   }
   const auto get = [&](const char* k) -> const Field* {
     auto it = fields.find(k);
     return it == fields.end() ? nullptr : &it->second;
   };
+  const SampleLayout layout = nrrdSamples(path, fields, ended, headerEnd);
   const Field* dimension = get("dimension");
-  if (!dimension) return;
+  if (!dimension) return layout;
   VolumeGeometry dims;
   dims.dimensions = dimensionCount(path, "dimension", *dimension);
   checkAt(path, dimension->line, dims, limits);
@@ -389,32 +472,30 @@ void checkNrrd(const std::string& path, const VolumeLimits& limits) {
     else
       checkAt(path, f->line, VolumeGeometry{3, {}, g.spacing, {}, {}}, limits);
   }
-  if (sizes.empty()) return;
+  if (sizes.empty()) return layout;
   const Field* enc = get("encoding");
   const std::string encoding = enc ? lower(trim(enc->value)) : "raw";
   const bool compressed = !(encoding == "raw" || encoding == "ascii" || encoding == "text" ||
                             encoding == "txt" || encoding == "hex");
-  const Field* data = get("data file") ? get("data file") : get("datafile");
-  if (data) {
+  if (const Field* data = get("data file")) {
     const std::string name = trim(data->value);
-    if (name.find("LIST") == 0 || name.find('%') != std::string::npos ||
-        name.find(' ') != std::string::npos || !std::filesystem::exists(sibling(path, name)))
-      return;
-    checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)),
-                       compressed, limits);
+    if (name.find("LIST") != 0 && name.find('%') == std::string::npos && name.find(' ') == std::string::npos &&
+        std::filesystem::exists(sibling(path, name)))
+      checkVoxelsFitFile(path, at(data->line), product(sizes), sizeOf(sibling(path, name)), compressed, limits);
   } else if (ended) {
     checkVoxelsFitFile(path, at(line), product(sizes),
                        sizeOf(path) - std::min(sizeOf(path), headerEnd), compressed, limits);
   }
+  return layout;
 }
 
 /// NIfTI-1: the 348-byte header (from the gzip stream for .nii.gz).
-void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
+SampleLayout checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
   unsigned char hdr[348];
   size_t got = 0;
   if (gz) {
     gzFile f = gzopen(path.c_str(), "rb");
-    if (!f) return;
+    if (!f) return {};
     const int n = gzread(f, hdr, sizeof hdr);
     int code = Z_OK;
     std::string why = n < 0 ? gzerror(f, &code) : "";
@@ -445,7 +526,7 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
   else if (__builtin_bswap32(uint32_t(sizeofHdr)) == 348) swap = true;
   else if (axes(dim0Raw)) swap = false;
   else if (axes(dim0Swapped)) swap = true;
-  else return;
+  else return {};
   const auto i16 = [&](size_t off) {
     uint16_t v;
     std::memcpy(&v, hdr + off, 2);
@@ -505,6 +586,17 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
   const uint64_t bytes = sizeOf(path);
   const uint64_t start = !gz && offset >= 348 && offset < double(bytes) ? uint64_t(offset) : 0;
   checkVoxelsFitFile(path, byte(42), product(dims.sizes), bytes - start, gz, limits);
+  // The samples: bitpix each from vox_offset, in the gzip stream of the whole file for .nii.gz.
+  // Not ITK's image size: with a scl_slope or scl_inter ITK reads them into floats, and a CT
+  // with scl_inter -1024 was refused as truncated at twice its length.
+  const int bitpix = i16(72);
+  SampleLayout layout;
+  if (!(offset >= 348 && offset < 1e9) || bitpix <= 0 || bitpix % 8 != 0) return layout;  // ITK judges
+  layout.encoding = gz ? SampleLayout::Encoding::Deflated : SampleLayout::Encoding::Binary;
+  layout.sampleBytes = uint64_t(bitpix / 8);
+  if (gz) layout.before = uint64_t(offset), layout.members = true;
+  else layout.start = uint64_t(offset);
+  return layout;
 }
 
 /// VTK legacy STRUCTURED_POINTS, read as ITK's VTKImageIO reads it (fuzz_volume_vtk: the check
@@ -514,8 +606,9 @@ void checkNifti(const std::string& path, bool gz, const VolumeLimits& limits) {
 /// "dimensions" and three sizes after its first word (`%*s %u %u %u`); each later line is
 /// spacing (or aspect_ratio), else origin, each three numbers after the first word, else the
 /// attribute (vector, color_scalars, scalars or tensors) that ends the header, with a
-/// lookup_table line after it.
-void checkVtk(const std::string& path, const VolumeLimits& limits) {
+/// lookup_table line after it. The samples follow that line, binary or as text as the third line
+/// says.
+SampleLayout checkVtk(const std::string& path, const VolumeLimits& limits) {
   const std::string h = head(path, 65536);
   size_t pos = 0;
   int line = 0;
@@ -540,18 +633,21 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
       throw InputError(path, at(line), std::string(what) + ": expected three numbers after the keyword");
     return std::vector<double>{v[0], v[1], v[2]};
   };
-  if (!next()) return;
+  if (!next()) return {};
   const bool vtkFile = text.rfind("# vtk datafile version", 0) == 0;
-  for (int k = 1; k < 4; ++k)
-    if (!next()) return;
+  std::string storage;  // the third line: ascii or binary
+  for (int k = 1; k < 4; ++k) {
+    if (!next()) return {};
+    if (k == 2) storage = text;
+  }
   // ITK refuses every other dataset; where the file is VTK, say why (its reader's refusal read
   // "not a VTK legacy file", under a first line that was one).
   if (!contains("structured_points")) {
-    if (!vtkFile) return;
+    if (!vtkFile) return {};
     throw InputError(path, at(line), "'" + io::printable(text, 40) + "': kinvis reads VTK volumes of DATASET "
                                      "STRUCTURED_POINTS (a regular grid) only; expected STRUCTURED_POINTS");
   }
-  if (!next() || !contains("dimensions")) return;
+  if (!next() || !contains("dimensions")) return {};
   unsigned dims[3];
   if (std::sscanf(text.c_str(), "%*s %u %u %u", dims, dims + 1, dims + 2) != 3)
     throw InputError(path, at(line), "DIMENSIONS: expected three sizes after the keyword");
@@ -582,30 +678,36 @@ void checkVtk(const std::string& path, const VolumeLimits& limits) {
       // Binary samples take at least one byte each, ASCII ones two.
       checkVoxelsFitFile(path, at(attributeLine), product(sizes.sizes), sizeOf(path) - std::min<uint64_t>(sizeOf(path), pos),
                          false, limits);
-      return;
+      SampleLayout layout;
+      layout.file = path, layout.start = pos;
+      if (storage.find("binary") != std::string::npos) {
+        layout.encoding = SampleLayout::Encoding::Binary;
+      } else if (storage.find("ascii") != std::string::npos) {
+        // ITK left the samples after a missing or unreadable number 0 (a third of a volume whose
+        // text ran out, or held `abc` or `1,5`, read as zeros).
+        layout.encoding = SampleLayout::Encoding::MetaText;
+        layout.textReader = "ASCII VTK";
+      }
+      return layout;
     }
   }
   // The whole file read and no attribute: ITK's message was "Premature EOF in reading a line".
   if (h.size() == sizeOf(path))
     throw InputError(path, at(line), "no SCALARS in the file (FIELD arrays are not read); expected POINT_DATA with SCALARS");
+  return {};
 }
 
 }  // namespace
 
-void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits) {
+SampleLayout preflightVolumeHeader(const std::string& path, const VolumeLimits& limits) {
   const std::string l = lower(path);
-  if (endsWith(l, ".mha") || endsWith(l, ".mhd"))
-    checkMetaImage(path, limits);
-  else if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr"))
-    checkNrrd(path, limits);
-  else if (endsWith(l, ".nii"))
-    checkNifti(path, false, limits);
-  else if (endsWith(l, ".nii.gz"))
-    checkNifti(path, true, limits);
-  else if (endsWith(l, ".vtk"))
-    checkVtk(path, limits);
-  else if (endsWith(l, ".dcm"))
-    checkDicomLengths(path);
+  if (endsWith(l, ".mha") || endsWith(l, ".mhd")) return checkMetaImage(path, limits);
+  if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr")) return checkNrrd(path, limits);
+  if (endsWith(l, ".nii")) return checkNifti(path, false, limits);
+  if (endsWith(l, ".nii.gz")) return checkNifti(path, true, limits);
+  if (endsWith(l, ".vtk")) return checkVtk(path, limits);
+  if (endsWith(l, ".dcm")) checkDicomLengths(path);
+  return {};
 }
 
 }  // namespace kinvis

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kinvis/core/types.hpp"
+#include "kinvis/io/volume/volume_preflight.hpp"
 
 namespace kinvis {
 
@@ -46,8 +47,9 @@ void checkVoxelsFitFile(const std::string& path, const std::string& where, doubl
 /// Parses the header of a MetaImage (.mha .mhd), NRRD (.nrrd .nhdr), NIfTI-1 (.nii .nii.gz) or
 /// VTK legacy (.vtk) file and checks its geometry and sizes against the file's length before ITK
 /// opens it; walks a DICOM file's (.dcm) element lengths (checkDicomLengths); other files pass
-/// unchecked. Throws InputError for a bad header.
-void preflightVolumeHeader(const std::string& path, const VolumeLimits& limits = {});
+/// unchecked. Throws InputError for a bad header. Returns where the samples are, as the header
+/// says (for checkSamples once ITK has read the header; Unchecked where not known).
+SampleLayout preflightVolumeHeader(const std::string& path, const VolumeLimits& limits = {});
 
 /// The ITK reader (ImageIO class name) that reads a volume file, chosen by its extension (any
 /// case): MetaImageIO for .mha .mhd, NrrdImageIO for .nrrd .nhdr, NiftiImageIO for .nii .nii.gz,

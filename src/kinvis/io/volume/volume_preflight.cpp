@@ -1,12 +1,10 @@
 #include "kinvis/io/volume/volume_preflight.hpp"
 
 #include <algorithm>
-#include <cstdint>
-#include <cstring>
-#include <filesystem>
 #include <charconv>
+#include <cstdint>
 #include <fstream>
-#include <optional>
+#include <iomanip>
 #include <string_view>
 #include <vector>
 
@@ -21,38 +19,7 @@ namespace {
 
 using namespace volume_file;
 
-
-/// Value after "key" up to the end of its line (trimmed), or "" when absent.
-std::string field(const std::string& header, const std::string& key) {
-  const size_t k = header.find(key);
-  if (k == std::string::npos) return "";
-  size_t a = k + key.size();
-  size_t e = header.find('\n', a);
-  std::string v = header.substr(a, e == std::string::npos ? std::string::npos : e - a);
-  while (!v.empty() && (v.front() == ' ' || v.front() == '=' || v.front() == ':')) v.erase(v.begin());
-  while (!v.empty() && (v.back() == ' ' || v.back() == '\r')) v.pop_back();
-  return v;
-}
-
-/// The value of a MetaImage header's `KEY = VALUE` (or `KEY: VALUE`) line, trimmed; "" when the
-/// key is absent. The key must be a line's whole first word: CompressedData is not
-/// CompressedDataSize.
-std::string metaValue(const std::string& header, const std::string& key) {
-  const std::string h = "\n" + header;
-  for (size_t k = h.find("\n" + key); k != std::string::npos; k = h.find("\n" + key, k + 1)) {
-    size_t a = k + 1 + key.size();
-    while (a < h.size() && (h[a] == ' ' || h[a] == '\t')) ++a;
-    if (a >= h.size() || (h[a] != '=' && h[a] != ':')) continue;
-    const size_t end = std::min(h.find('\n', a), h.size());
-    std::string v = h.substr(a + 1, end - a - 1);
-    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.erase(v.begin());
-    while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r')) v.pop_back();
-    return v;
-  }
-  return "";
-}
-
-void check(const std::string& path, size_t fileBytes, size_t dataStart, size_t imageBytes) {
+void check(const std::string& path, uint64_t fileBytes, uint64_t dataStart, uint64_t imageBytes) {
   if (fileBytes >= dataStart + imageBytes) return;
   throw InputError(path, "byte " + std::to_string(fileBytes),
                    "file is truncated: expected " + std::to_string(imageBytes) + " bytes of samples after byte " +
@@ -114,12 +81,25 @@ void checkInflates(const std::string& path, uint64_t start, uint64_t length, uin
                          std::to_string(produced) + " of the " + std::to_string(imageBytes) + " bytes");
 }
 
+/// Whether `word` is one number and nothing else: an integer where `integer`, else a decimal
+/// number (from_chars: no locale, no leading '+', which callers strip where their reader takes it).
+bool isNumber(std::string_view word, bool integer) {
+  const char* end = word.data() + word.size();
+  if (integer) {
+    int64_t i = 0;
+    const auto [stop, error] = std::from_chars(word.data(), end, i);
+    return error == std::errc() && stop == end;
+  }
+  double d = 0;
+  const auto [stop, error] = std::from_chars(word.data(), end, d);
+  return error == std::errc() && stop == end;
+}
+
 /// MetaIO reads BinaryData = False samples as text, one number after another, and leaves the rest
 /// 0 when the text runs out or holds something else (a binary file so read was all zeros); so
 /// does ITK's VTK reader with ASCII ones. So the text from `start` must begin with `samples`
 /// numbers. `reader` names the setting in the message.
-void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples,
-                       const std::string& reader = "BinaryData = False") {
+void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples, const std::string& reader) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(std::streamoff(start));
   std::string word;
@@ -127,9 +107,7 @@ void checkAsciiSamples(const std::string& path, uint64_t start, uint64_t samples
     if (!(in >> word))
       throw InputError(path, "", "holds " + std::to_string(n) + " of the " + std::to_string(samples) +
                                      " samples " + reader + " reads as text");
-    double v = 0;
-    const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
-    if (error != std::errc() || end != word.data() + word.size())
+    if (!isNumber(word, false))
       throw InputError(path, "sample " + std::to_string(n + 1),
                        "'" + io::printable(word, 20) + "' is not a number (" + reader + " reads the samples as text)");
   }
@@ -146,177 +124,52 @@ void checkNrrdAsciiSamples(const std::string& path, uint64_t start, uint64_t sam
   constexpr size_t kMaxWord = 1024;
   std::ifstream in(path, std::ios::binary);
   in.seekg(std::streamoff(start));
-  std::vector<char> buffer(1 << 20);
-  std::string word;
   uint64_t values = 0;
-  auto judge = [&] {
-    if (word.empty()) return;
-    const std::string taken = std::move(word);
-    word.clear();
-    std::string_view v(taken);
-    if (taken.size() > kMaxWord)
-      throw InputError(path, "sample " + std::to_string(values + 1),
-                       "a word of more than 1024 characters ('" + io::printable(taken, 20) +
-                           "'); expected values of at most 1024 characters, separated by blanks");
-    if (v.find_first_not_of(',') == std::string_view::npos) return;  // a lone comma
+  // A word is read to one character past the longest NrrdIO takes, so a longer one is seen
+  // without holding it whole.
+  for (std::string word; in >> std::setw(kMaxWord + 1) >> word;) {
+    const auto where = [&] { return "sample " + std::to_string(values + 1); };
+    if (word.size() > kMaxWord)
+      throw InputError(path, where(), "a word of more than 1024 characters ('" + io::printable(word, 20) +
+                                          "'); expected values of at most 1024 characters, separated by blanks");
+    std::string_view v(word);
+    if (v.find_first_not_of(',') == std::string_view::npos) continue;  // a lone comma
     v.remove_prefix(v.find_first_not_of(','));
     if (values == samples)
-      throw InputError(path, "sample " + std::to_string(values + 1),
-                       "more values than the " + std::to_string(samples) + " samples the header declares");
-    if (!v.empty() && v[0] == '+') v.remove_prefix(1);
-    bool whole = false;
-    if (integer) {
-      int64_t i = 0;
-      const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), i);
-      whole = error == std::errc() && end == v.data() + v.size();
-    } else {
-      double d = 0;
-      const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), d);
-      whole = error == std::errc() && end == v.data() + v.size();
-    }
-    if (!whole)
-      throw InputError(path, "sample " + std::to_string(values + 1),
+      throw InputError(path, where(), "more values than the " + std::to_string(samples) + " samples the header declares");
+    if (v[0] == '+') v.remove_prefix(1);
+    if (!isNumber(v, integer))
+      throw InputError(path, where(),
                        "'" + io::printable(v, 20) + "' is not " + (integer ? "a whole number" : "a number") +
                            " (NrrdIO would read what it can of it); expected " +
                            (integer ? "integers for the header's type" : "numbers with a decimal point"));
     ++values;
-  };
-  while (in) {
-    in.read(buffer.data(), std::streamsize(buffer.size()));
-    const std::streamsize got = in.gcount();
-    for (std::streamsize k = 0; k < got; ++k) {
-      const char c = buffer[size_t(k)];
-      if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
-        judge();
-      } else if (word.size() <= kMaxWord) {
-        word += c;
-      } else {
-        judge();  // throws: the word is too long already
-      }
-    }
   }
-  judge();
   if (values < samples)
     throw InputError(path, "", "holds " + std::to_string(values) + " of the " + std::to_string(samples) +
                                    " samples its header declares as text");
 }
 
-/// Where a NIfTI-1 file's samples are and how many bytes they take as stored: vox_offset, and
-/// the samples at bitpix each. Not ITK's image size: with a scl_slope or scl_inter ITK reads
-/// them into floats, and a CT with scl_inter -1024 was refused as truncated at twice its length.
-struct NiftiLayout {
-  uint64_t offset = 0, bytes = 0;
-};
-std::optional<NiftiLayout> niftiLayout(const std::string& hdr, uint64_t samples) {
-  int32_t sizeofHdr;
-  std::memcpy(&sizeofHdr, hdr.data(), 4);
-  const bool swap = sizeofHdr != 348;
-  unsigned char b[4];
-  std::memcpy(b, hdr.data() + 108, 4);
-  if (swap) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
-  float offset;
-  std::memcpy(&offset, b, 4);
-  unsigned char p[2];
-  std::memcpy(p, hdr.data() + 72, 2);
-  if (swap) std::swap(p[0], p[1]);
-  int16_t bitpix;
-  std::memcpy(&bitpix, p, 2);
-  if (!(offset >= 348 && offset < 1e9f) || bitpix <= 0 || bitpix % 8 != 0) return std::nullopt;  // ITK judges
-  return NiftiLayout{uint64_t(offset), samples * uint64_t(bitpix / 8)};
-}
-
 }  // namespace
 
-void preflightVolumeFile(const std::string& path, size_t imageBytes, size_t samples) {
-  const std::string l = lower(path);
-  const size_t bytes = sizeOf(path);
-  const std::string h = head(path, 65536);
-  if (endsWith(l, ".nrrd") || endsWith(l, ".nhdr")) {
-    if (h.rfind("NRRD", 0) != 0) return;  // ITK reports the bad magic itself
-    const std::string enc = lower(field(h, "\nencoding"));
-    const bool ascii = enc == "ascii" || enc == "text" || enc == "txt";
-    if (enc != "raw" && !ascii) return;
-    // ASCII samples start after the header, unless a byte or line skip moves them: NrrdIO
-    // judges those alone.
-    const std::string lineSkip = field(h, "\nline skip"), byteSkip = field(h, "\nbyte skip");
-    if (ascii && (!byteSkip.empty() || (!lineSkip.empty() && lineSkip != "0"))) return;
-    const std::string type = lower(field(h, "\ntype"));
-    const bool integer = type != "float" && type != "double";
-    const std::string data = field(h, "\ndata file");
-    if (!data.empty()) {
-      if (data.find("LIST") == 0 || data.find('%') != std::string::npos) return;
-      const std::string dpath = sibling(path, data);
-      if (ascii) return checkNrrdAsciiSamples(dpath, 0, samples, integer);
-      check(dpath, sizeOf(dpath), 0, imageBytes);
+void checkSamples(const std::string& path, const SampleLayout& layout, size_t imageBytes, size_t samples) {
+  using Encoding = SampleLayout::Encoding;
+  const std::string& file = layout.file.empty() ? path : layout.file;
+  const uint64_t stored = layout.sampleBytes > 0 ? uint64_t(samples) * layout.sampleBytes : uint64_t(imageBytes);
+  switch (layout.encoding) {
+    case Encoding::Unchecked:
       return;
+    case Encoding::Binary: {
+      const uint64_t bytes = sizeOf(file);
+      const uint64_t start = layout.fromEnd ? (bytes >= stored ? bytes - stored : 0) : layout.start;
+      return check(file, bytes, start, stored);
     }
-    size_t end = h.find("\n\n");
-    const size_t crlf = h.find("\r\n\r\n");
-    if (crlf != std::string::npos && (end == std::string::npos || crlf < end)) end = crlf + 2;
-    if (end == std::string::npos) return;
-    if (ascii) return checkNrrdAsciiSamples(path, end + 2, samples, integer);
-    check(path, bytes, end + 2, imageBytes);
-  } else if (endsWith(l, ".mha") || endsWith(l, ".mhd")) {
-    const std::string data = metaValue(h, "ElementDataFile");
-    if (data.empty()) return;
-    // Where the samples are: after the header (LOCAL), or in one file beside it; patterns and
-    // lists of slice files are checked with the header (volume_header.cpp).
-    std::string file;
-    uint64_t start = 0;
-    if (data == "LOCAL") {
-      const size_t at = ("\n" + h).find("\nElementDataFile");
-      const size_t e = at == std::string::npos ? at : h.find('\n', at);
-      if (e == std::string::npos) return;
-      file = path, start = e + 1;
-    } else if (data.rfind("LIST", 0) != 0 && data.find('%') == std::string::npos) {
-      file = sibling(path, data);
-      // HeaderSize = N skips N bytes of the data file (-1: the samples end the file).
-      const std::string skip = metaValue(h, "HeaderSize");
-      if (skip == "-1") start = sizeOf(file) >= imageBytes ? sizeOf(file) - imageBytes : 0;
-      else if (!skip.empty() && std::all_of(skip.begin(), skip.end(), ::isdigit)) start = std::stoull(skip);
-    } else {
-      return;
-    }
-    if (lower(metaValue(h, "CompressedData")) == "true") {
-      const std::string size = metaValue(h, "CompressedDataSize");
-      const uint64_t length = !size.empty() && std::all_of(size.begin(), size.end(), ::isdigit) ? std::stoull(size) : 0;
-      return checkInflates(file, start, length, imageBytes);
-    }
-    if (lower(metaValue(h, "BinaryData")) == "false") return checkAsciiSamples(file, start, samples);
-    check(file, sizeOf(file), start, imageBytes);
-  } else if (endsWith(l, ".nii.gz") || endsWith(l, ".nii")) {
-    // The samples after vox_offset (in the gzip stream of the whole file for .nii.gz).
-    const bool gz = endsWith(l, ".nii.gz");
-    std::string hdr = gz ? std::string(348, '\0') : h.substr(0, 348);
-    if (gz) {
-      gzFile f = gzopen(path.c_str(), "rb");
-      if (!f) return;
-      const int got = gzread(f, hdr.data(), 348);
-      gzclose(f);
-      if (got != 348) return checkInflates(path, 0, 0, 348, true);
-    } else if (hdr.size() < 348) {
-      throw InputError(path, "byte " + std::to_string(h.size()), "file is truncated: expected a 348-byte NIfTI header");
-    }
-    const std::optional<NiftiLayout> layout = niftiLayout(hdr, samples);
-    if (!layout) return;
-    if (gz) return checkInflates(path, 0, 0, layout->offset + layout->bytes, true);
-    check(path, bytes, size_t(layout->offset), size_t(layout->bytes));
-  } else if (endsWith(l, ".vtk")) {
-    // The samples follow the LOOKUP_TABLE line, or the SCALARS line where there is none (ITK
-    // reads keywords in lower case, anywhere in a line).
-    const std::string lh = lower(h);
-    // The third line says ASCII or BINARY, as ITK reads it.
-    const size_t second = lh.find('\n'), third = second == std::string::npos ? second : lh.find('\n', second + 1);
-    const std::string kind = third == std::string::npos ? "" : lh.substr(third + 1, lh.find('\n', third + 1) - third - 1);
-    size_t k = lh.find("lookup_table");
-    if (k == std::string::npos) k = lh.find("scalars");
-    if (k == std::string::npos) return;
-    const size_t e = h.find('\n', k);
-    if (e == std::string::npos) return;
-    if (kind.find("binary") != std::string::npos) return check(path, bytes, e + 1, imageBytes);
-    // ASCII: ITK left the samples after a missing or unreadable number 0 (a third of a volume
-    // whose text ran out, or held `abc` or `1,5`, read as zeros).
-    if (kind.find("ascii") != std::string::npos) checkAsciiSamples(path, e + 1, samples, "ASCII VTK");
+    case Encoding::Deflated:
+      return checkInflates(file, layout.start, layout.length, layout.before + stored, layout.members);
+    case Encoding::MetaText:
+      return checkAsciiSamples(file, layout.start, samples, layout.textReader);
+    case Encoding::NrrdText:
+      return checkNrrdAsciiSamples(file, layout.start, samples, layout.integer);
   }
 }
 
