@@ -575,6 +575,27 @@ TEST(VolumeFormats, RescaledNiftiLoadsItsValues) {
   }
 }
 
+// niftilib does not insist on sizeof_hdr = 348: it takes the byte order from dim[0] then. The
+// sample check decided it from sizeof_hdr alone, read vox_offset byte-swapped, and left such a
+// file's samples unchecked; the header check's byte order now serves both.
+TEST(VolumeFormats, NiftiSamplesAreFoundInTheByteOrderNiftilibReads) {
+  std::string nii(352, '\0');
+  const auto put = [&](size_t at, auto v) { std::memcpy(&nii[at], &v, sizeof v); };
+  put(0, int32_t(33554780));  // not 348 either way round
+  const int16_t dim[8] = {3, 4, 4, 4, 1, 1, 1, 1};
+  std::memcpy(&nii[40], dim, sizeof dim);
+  put(70, int16_t(512));  // datatype: uint16
+  put(72, int16_t(16));   // bitpix
+  const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+  std::memcpy(&nii[76], pixdim, sizeof pixdim);
+  put(108, 352.f);  // vox_offset
+  std::memcpy(&nii[344], "n+1", 4);
+  const std::string path = (volumeDir() / "odd_sizeof_hdr.nii").string();
+  std::ofstream(path, std::ios::binary) << nii << std::string(100, 'x');  // 100 of the 128 bytes
+  EXPECT_NE(errorOf([&] { loadVolume(path); }).find("file is truncated: expected 128 bytes of samples after byte 352"),
+            std::string::npos);
+}
+
 // ITK's NIfTI reader took a cut .nii.gz (the rest of the volume 0), one with damaged deflate data
 // or a wrong CRC without a word: the gzip stream must be whole.
 TEST(VolumeFormats, GzippedNiftiStreamsAreWhole) {
