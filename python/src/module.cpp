@@ -77,9 +77,14 @@ void routeLogToPython() {
 }
 
 /// Checks an array argument before any copy: dimensions, C order, then converts the dtype.
+/// Anything numpy makes an array of is taken (nested lists, tuples), as numpy.asarray would.
 template <class T>
-py::array_t<T> checkedArray(const py::array& a, const char* name, int ndim, py::ssize_t lastDim,
+py::array_t<T> checkedArray(const py::object& given, const char* name, int ndim, py::ssize_t lastDim,
                             const char* kinds) {
+  const py::array a = py::array::ensure(given);
+  if (!a)
+    throw py::value_error(std::string(name) + ": expected an array of numbers (a numpy array or nested lists), got " +
+                          std::string(py::str(py::type::of(given).attr("__name__"))));
   if (a.ndim() != ndim || (lastDim > 0 && a.shape(ndim - 1) != lastDim)) {
     std::string shape = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
@@ -96,7 +101,7 @@ py::array_t<T> checkedArray(const py::array& a, const char* name, int ndim, py::
   return py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 
-Mesh meshFromArrays(const py::array& vertices, const py::array& faces) {
+Mesh meshFromArrays(const py::object& vertices, const py::object& faces) {
   const auto v = checkedArray<float>(vertices, "vertices", 2, 3, "fiu");
   const auto f = checkedArray<int64_t>(faces, "faces", 2, 3, "iu");
   TriMesh mesh;
@@ -132,7 +137,7 @@ Vec3d triple(const py::object& value, const char* name, Vec3d fallback) {
   return Vec3d(list[0], list[1], list[2]);
 }
 
-Volume volumeFromArray(const py::array& values, const py::object& spacing, const py::object& origin,
+Volume volumeFromArray(const py::object& values, const py::object& spacing, const py::object& origin,
                        const py::object& direction) {
   const auto a = checkedArray<float>(values, "array", 3, 0, "fiub");
   ScalarVolume v;

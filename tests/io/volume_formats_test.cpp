@@ -279,6 +279,9 @@ TEST(VolumeFormats, RawRejectsSizeMismatchTypeAndNaN) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "", 1)); }).find("expected"), std::string::npos);
   EXPECT_EQ(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8")); }), "no error");
+  // The stored type as `kinvis info` prints it ("uint8", "int16") is a --type too.
+  EXPECT_EQ(loadVolume(path, rawOpts("4,5,5", "uint8")).storedType, "uint8");
+  EXPECT_EQ(loadVolume(path, rawOpts("5,5,2", "int16")).storedType, "int16");
   EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u12")); }).find("type: "), std::string::npos);
   EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5", "u8")); }).find("dims: "), std::string::npos);
   EXPECT_NE(errorOf([&] { loadVolume(path, rawOpts("4,5,5", "u8", "1,0,1")); }).find("spacing: "), std::string::npos);

@@ -102,6 +102,16 @@ def test_mesh_arrays_keep_their_rows_and_any_dtype():
     np.testing.assert_array_equal(mesh.faces, faces)
     k1, k2, _ = kinvis.curvature(mesh)
     assert len(k1) == len(vertices) and np.allclose(k2, 1.0, rtol=0.05)
+    # Nested lists and tuples are arrays too, as numpy.asarray takes them (they were a TypeError).
+    from_lists = kinvis.Mesh(vertices.tolist(), tuple(map(tuple, faces.tolist())))
+    np.testing.assert_array_equal(from_lists.vertices, vertices)
+    np.testing.assert_array_equal(from_lists.faces, faces)
+    volume = kinvis.Volume(sphere_field(8).tolist())
+    np.testing.assert_array_equal(volume.values, sphere_field(8))
+    with pytest.raises(ValueError, match="faces: expected a numeric array of kind 'iu', got dtype float64"):
+        kinvis.Mesh(vertices.tolist(), [[0, 1, 2.5]])
+    with pytest.raises(ValueError, match="vertices: expected a numeric array of kind 'fiu', got dtype <U3"):
+        kinvis.Mesh([["abc"] * 3] * 3, [[0, 1, 2]])
 
 
 def test_vtk_round_trip():

@@ -40,13 +40,15 @@ std::vector<double> parseTriple(const std::string& text, const std::string& para
 
 struct SampleTypeInfo {
   RawSampleType type;
-  const char* name;
+  const char* name;      ///< as --type takes it
+  const char* longName;  ///< as `kinvis info` prints a stored type; --type takes it too
   size_t bytes;
 };
 constexpr SampleTypeInfo kSampleTypes[] = {
-    {RawSampleType::U8, "u8", 1},   {RawSampleType::I8, "i8", 1},   {RawSampleType::U16, "u16", 2},
-    {RawSampleType::I16, "i16", 2}, {RawSampleType::U32, "u32", 4}, {RawSampleType::I32, "i32", 4},
-    {RawSampleType::F32, "f32", 4}, {RawSampleType::F64, "f64", 8}};
+    {RawSampleType::U8, "u8", "uint8", 1},     {RawSampleType::I8, "i8", "int8", 1},
+    {RawSampleType::U16, "u16", "uint16", 2},  {RawSampleType::I16, "i16", "int16", 2},
+    {RawSampleType::U32, "u32", "uint32", 4},  {RawSampleType::I32, "i32", "int32", 4},
+    {RawSampleType::F32, "f32", "float32", 4}, {RawSampleType::F64, "f64", "float64", 8}};
 
 const SampleTypeInfo& infoOf(RawSampleType type) {
   for (const SampleTypeInfo& t : kSampleTypes)
@@ -76,8 +78,8 @@ size_t rawSampleBytes(RawSampleType type) { return infoOf(type).bytes; }
 
 RawSampleType parseRawSampleType(const std::string& name) {
   for (const SampleTypeInfo& t : kSampleTypes)
-    if (name == t.name) return t.type;
-  throw ParameterError("type", "", "expected one of u8 i8 u16 i16 u32 i32 f32 f64, got '" + name + "'");
+    if (name == t.name || name == t.longName) return t.type;
+  throw ParameterError("type", "", "expected one of u8 i8 u16 i16 u32 i32 f32 f64 (or uint8 ... float64), got '" + name + "'");
 }
 
 RawVolumeOptions parseRawVolumeOptions(const RawVolumeText& text) {
@@ -116,8 +118,7 @@ ScalarVolume readRawVolume(const std::string& path, const RawVolumeOptions& raw)
   v.dims = raw.dims;
   v.spacing = raw.spacing;
   v.source = path;
-  const bool isFloat = typeName[0] == 'f', isUnsigned = typeName[0] == 'u';
-  v.storedType = std::string(isFloat ? "float" : isUnsigned ? "uint" : "int") + std::to_string(8 * bytesPer);
+  v.storedType = infoOf(raw.type).longName;
   const size_t count = v.voxelCount();
   const size_t expected = raw.headerBytes + count * bytesPer;
   std::error_code ec;
