@@ -496,6 +496,15 @@ TEST(MeshErrors, IndexOutOfRange) {
   std::string ply = cubePlyAscii();
   ply.replace(ply.rfind("3 1 6 5"), 7, "3 1 6 55");
   expectInputError(writeFile("range.ply", ply), "row 12 of 12: vertex index 55 out of range; expected 0..7");
+  // Binary: the face and the byte (assimp said "aiMesh::mFaces[10]::mIndices[1] is out of range").
+  for (const bool big : {false, true}) {
+    std::string binary = cubePlyBinary(big);
+    const size_t face11 = binary.size() - 2 * 13;  // each face: a count byte and three int32
+    binary[face11 + 1 + 4 + (big ? 3 : 0)] = 9;
+    expectInputError(writeFile("range_binary.ply", binary), "face 11 of 12: vertex index 9 out of range; expected 0..7");
+    binary[face11 + 1 + 4 + (big ? 0 : 3)] = char(0xff);  // now negative
+    expectInputError(writeFile("range_binary.ply", binary), "face 11 of 12: vertex index below 0 out of range");
+  }
 }
 
 TEST(MeshErrors, OnlyDegenerateTriangles) {

@@ -36,6 +36,7 @@ struct PlyProperty {
   bool countSigned = false;
   int itemSize = 0;   // scalar size, or list item size
   bool itemInteger = false;  // the scalar or the list items are of an integer type
+  bool itemSigned = false;   // ... of a signed one
 };
 
 struct PlyElement {
@@ -44,7 +45,8 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
-// Reads an unsigned list count of `size` bytes at p (file byte order `bigEndian`).
+// Reads an unsigned integer of `size` bytes at p (file byte order `bigEndian`): a list count or
+// index; -1 for a negative one of a signed type.
 int64_t readCount(const unsigned char* p, int size, bool isSigned, bool bigEndian) {
   uint64_t v = 0;
   for (int i = 0; i < size; ++i) {
@@ -245,6 +247,7 @@ int64_t checkPlyLength(const std::string& path, const std::string& bytes) {
         p.countSigned = countType[0] != 'u';
         p.itemSize = plyTypeSize(itemType);
         p.itemInteger = isIntegerType(itemType);
+        p.itemSigned = itemType[0] != 'u';
         if (p.countSize == 0 || p.itemSize == 0)
           throw InputError(path, where, "unknown PLY list type '" + countType + " " + itemType + "'");
       } else {
@@ -325,8 +328,20 @@ int64_t checkPlyLength(const std::string& path, const std::string& bytes) {
         if (n == 0 && e.name == "face")  // assimp aborts on an empty face
           throw InputError(path, "byte " + std::to_string(pos), "face " + std::to_string(row + 1) +
                                                                     " has no vertices");
-        pos += p.countSize + uint64_t(n) * p.itemSize;
+        const uint64_t items = pos + p.countSize;
+        pos = items + uint64_t(n) * p.itemSize;
         if (pos > size) throw truncated(e, row);
+        // assimp's validation said only "aiMesh::mFaces[1]::mIndices[2] is out of range".
+        if (e.name == "face" && p.itemInteger && (p.name == "vertex_indices" || p.name == "vertex_index"))
+          for (int64_t k = 0; k < n; ++k) {
+            const uint64_t at = items + uint64_t(k) * p.itemSize;
+            const int64_t v = readCount(data + at, p.itemSize, p.itemSigned, bigEndian);
+            if (v < 0 || v >= vertices)
+              throw InputError(path, "byte " + std::to_string(at),
+                               "face " + std::to_string(row + 1) + " of " + std::to_string(e.count) + ": vertex index " +
+                                   (v < 0 ? std::string("below 0") : std::to_string(v)) + " out of range; expected 0.." +
+                                   std::to_string(vertices - 1));
+          }
       }
       if (pos > size) throw truncated(e, row);
     }
