@@ -76,6 +76,20 @@ TEST(TransferFunction, ErrorsNameTheLine) {
   EXPECT_THROW(TransferFunction::load("/nonexistent/file.tf"), InputError);
 }
 
+// A TF saved by an editor on Windows: a byte order mark and CRLF line ends. And a binary file
+// given for one: its bytes quoted in the message stay one line of text (a NUL had cut the line,
+// the closing quote lost, and control bytes went to the terminal).
+TEST(TransferFunction, ReadsAFileAsEditorsSaveItAndQuotesBinaryAsText) {
+  const TransferFunction tf = TransferFunction::parse("\xEF\xBB\xBFkinvis-tf 1\r\n0 0\r\n1 1\r\n", "bom.tf");
+  EXPECT_NEAR(tf.at(0.5)[3], 0.5f, 1e-6);
+  try {
+    TransferFunction::parse(std::string("\x7f" "ELF\x02\x01\x01\0\0 1\n", 13), "bin.tf");
+    FAIL() << "a binary file was read as a TF";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "bin.tf:line 1: expected a finite number, got '?ELF" + std::string(5, '?') + "'");
+  }
+}
+
 TEST(ParticleTf, IntegralAndBandsOfTwoPeaks) {
   // Two triangles (Fig. 9: two nested level sets), split by a zero-weight point.
   const ParticleTransferFunction ptf({0, 1, 2, 3, 4}, {0, 1, 0, 0.5, 0});

@@ -11,8 +11,8 @@ class InputError : public std::runtime_error {
  public:
   /// source: a file path or an option name; where: line, byte or field (may be empty).
   InputError(std::string source, std::string where, std::string what)
-      : std::runtime_error(format(source, where, what)), source_(std::move(source)),
-        where_(std::move(where)), detail_(std::move(what)) {}
+      : std::runtime_error(format(oneLine(source), oneLine(where), oneLine(what))), source_(oneLine(std::move(source))),
+        where_(oneLine(std::move(where))), detail_(oneLine(std::move(what))) {}
 
   /// The file or option the problem is in.
   const std::string& source() const { return source_; }
@@ -30,6 +30,14 @@ class InputError : public std::runtime_error {
     if (!where.empty()) s += ":" + where;
     if (!s.empty()) s += ": ";
     return s + what;
+  }
+  /// `text` with every control byte (a line end, a tab, a NUL) shown as '?': what a message
+  /// quotes from a file (a binary file's bytes, a word with a NUL in it) leaves it one line of
+  /// text, whole when printed as a C string. Other bytes stay (UTF-8 names of files).
+  static std::string oneLine(std::string text) {
+    for (char& c : text)
+      if (static_cast<unsigned char>(c) < 32 || c == 127) c = '?';
+    return text;
   }
   std::string source_, where_, detail_;
 };

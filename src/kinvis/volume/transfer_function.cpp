@@ -23,7 +23,9 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 TransferFunction TransferFunction::parse(const std::string& text, const std::string& source) {
-  std::istringstream in(text);
+  // A UTF-8 byte order mark, as editors on Windows save a text file, is not part of the first line.
+  const std::string bom = "\xEF\xBB\xBF";
+  std::istringstream in(text.rfind(bom, 0) == 0 ? text.substr(bom.size()) : text);
   std::string raw;
   std::vector<Point> points;
   bool relative = false;
