@@ -529,23 +529,31 @@ TEST(VolumeFormats, MetaImageSamplesAreThereAsMetaIoReadsThem) {
   expectRefused(load("textindented.mhd", "  BinaryData = False\n", "textindented.txt", junk), "sample 5: 'x' is not a number");
 }
 
+/// A NIfTI-1 header of `dims` samples of `datatype` (bitpix bits each), voxels of 1, the samples
+/// at byte 352: the 348 bytes, the 4-byte extension flag, no samples yet.
+std::string niftiHeader(int32_t sizeofHdr, const Vec3i& dims, int16_t datatype, int16_t bitpix) {
+  std::string nii(352, '\0');
+  const auto put = [&](size_t at, auto v) { std::memcpy(&nii[at], &v, sizeof v); };
+  put(0, sizeofHdr);
+  const int16_t dim[8] = {3, int16_t(dims.x()), int16_t(dims.y()), int16_t(dims.z()), 1, 1, 1, 1};
+  std::memcpy(&nii[40], dim, sizeof dim);
+  put(70, datatype);
+  put(72, bitpix);
+  const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+  std::memcpy(&nii[76], pixdim, sizeof pixdim);
+  put(108, 352.f);  // vox_offset
+  std::memcpy(&nii[344], "n+1", 4);
+  return nii;
+}
+
 // A NIfTI-1 file of int16 samples 1..200 with scl_slope 2 and scl_inter -1024, as a CT is stored:
 // ITK reads it into floats, so its image size is twice the stored one, and the length check took
 // that for the file's and refused every such scan as truncated.
 TEST(VolumeFormats, RescaledNiftiLoadsItsValues) {
-  std::string nii(352, '\0');
+  std::string nii = niftiHeader(348, Vec3i(8, 8, 8), 4, 16);  // int16
   const auto put = [&](size_t at, auto v) { std::memcpy(&nii[at], &v, sizeof v); };
-  put(0, int32_t(348));
-  const int16_t dim[8] = {3, 8, 8, 8, 1, 1, 1, 1};
-  std::memcpy(&nii[40], dim, sizeof dim);
-  put(70, int16_t(4));   // datatype: int16
-  put(72, int16_t(16));  // bitpix
-  const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
-  std::memcpy(&nii[76], pixdim, sizeof pixdim);
-  put(108, 352.f);      // vox_offset
   put(112, 2.f);        // scl_slope
   put(116, -1024.f);    // scl_inter
-  std::memcpy(&nii[344], "n+1", 4);
   for (int i = 0; i < 512; ++i) {
     const int16_t v = int16_t(1 + i % 200);
     nii.append(reinterpret_cast<const char*>(&v), 2);
@@ -582,17 +590,7 @@ TEST(VolumeFormats, RescaledNiftiLoadsItsValues) {
 // sample check decided it from sizeof_hdr alone, read vox_offset byte-swapped, and left such a
 // file's samples unchecked; the header check's byte order now serves both.
 TEST(VolumeFormats, NiftiSamplesAreFoundInTheByteOrderNiftilibReads) {
-  std::string nii(352, '\0');
-  const auto put = [&](size_t at, auto v) { std::memcpy(&nii[at], &v, sizeof v); };
-  put(0, int32_t(33554780));  // not 348 either way round
-  const int16_t dim[8] = {3, 4, 4, 4, 1, 1, 1, 1};
-  std::memcpy(&nii[40], dim, sizeof dim);
-  put(70, int16_t(512));  // datatype: uint16
-  put(72, int16_t(16));   // bitpix
-  const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
-  std::memcpy(&nii[76], pixdim, sizeof pixdim);
-  put(108, 352.f);  // vox_offset
-  std::memcpy(&nii[344], "n+1", 4);
+  const std::string nii = niftiHeader(33554780, Vec3i(4, 4, 4), 512, 16);  // sizeof_hdr not 348 either way round; uint16
   const std::string path = (volumeDir() / "odd_sizeof_hdr.nii").string();
   std::ofstream(path, std::ios::binary) << nii << std::string(100, 'x');  // 100 of the 128 bytes
   EXPECT_NE(errorOf([&] { loadVolume(path); }).find("file is truncated: expected 128 bytes of samples after byte 352"),
