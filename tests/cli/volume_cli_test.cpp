@@ -105,6 +105,9 @@ TEST(VolumeCli, RawFileLoadsWithDimsAndTypeAndRejectsASizeMismatch) {
   // The ball has radius 8 voxels = 4 world units: particles sit within the spaced grid's box.
   EXPECT_EQ(readJson(metrics)["nan_count"], 0);
   fs::remove(metrics);
+  // The type as `kinvis info` prints it (stored type: uint8) is taken too.
+  ok = kinvis("simulate '" + raw.string() + "' --dims 24,24,24 --type uint8 --iso 95 --particles 300 --steps 2");
+  EXPECT_EQ(ok.code, 0) << ok.output;
 
   const Result bad = kinvis("simulate '" + raw.string() + "' --dims 24,24,25 --type u8 --iso 95 "
                             "--steps 2 --metrics '" + metrics + "'");

@@ -167,6 +167,9 @@ def test_the_raw_volume_keywords_are_those_of_volume_load(tmp_path):
     (tmp_path / "v.raw").write_bytes(bytes(range(8)))
     v = kinvis.Volume.load(str(tmp_path / "v.raw"), dims=[2, 2, 2], spacing=(1.0, 2.0, 3.0), endian="big")
     assert v.shape == (2, 2, 2) and v.spacing == [1.0, 2.0, 3.0] and v.value_range == (0.0, 7.0)
+    # The stored type as kinvis info prints it is a dtype too.
+    (tmp_path / "v16.raw").write_bytes(bytes(range(16)))
+    assert kinvis.Volume.load(str(tmp_path / "v16.raw"), dims=(2, 2, 2), dtype="uint16").value_range == (256.0, 3854.0)
 
 
 def test_a_raw_volume_path_takes_the_raw_keywords_as_the_command_line_does(tmp_path, torus):

@@ -8,6 +8,7 @@
 
 #include "kinvis/api/job_options.hpp"
 #include "kinvis/core/error.hpp"
+#include "kinvis/io/load_volume.hpp"
 #include "kinvis/look/particle_style.hpp"
 #include "kinvis/volume/transfer_function.hpp"
 #include "kinvis/volume/volume_fields.hpp"
@@ -171,8 +172,9 @@ std::vector<OptionSpec> makeSchema() {
          [](J& j, const std::string& t, double) { j.levels.maxMemoryBytes = parseByteSize(t, "max_memory"); }),
       to(text("dims", raw, "", "raw volume: samples X,Y,Z"),
          [](J& j, const std::string& t, double) { j.raw.dims = t; }),
-      to(keyword(choice("type", raw, {"u8", "i8", "u16", "i16", "u32", "i32", "f32", "f64"}, "",
-                     "raw volume: u8 i8 u16 i16 u32 i32 f32 f64"), "dtype"),
+      to(keyword(choice("type", raw, rawSampleTypeNames(), "",
+                        "raw volume: u8 i8 u16 i16 u32 i32 f32 f64 (or uint8 ... float64, as kinvis info prints them)"),
+                 "dtype"),
          [](J& j, const std::string& t, double) { j.raw.type = t; }),
       to(text("spacing", raw, "", "raw volume: voxel size SX,SY,SZ (default 1,1,1)"),
          [](J& j, const std::string& t, double) { j.raw.spacing = t; }),

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kinvis/core/types.hpp"
 #include "kinvis/volume/scalar_volume.hpp"
@@ -33,8 +34,11 @@ struct RawVolumeOptions {
 const char* rawSampleTypeName(RawSampleType type);
 /// Bytes per sample.
 size_t rawSampleBytes(RawSampleType type);
-/// A sample type from its name; ParameterError("type", ...) for anything else.
+/// A sample type from its name (rawSampleTypeNames); ParameterError("type", ...) for anything else.
 RawSampleType parseRawSampleType(const std::string& name);
+/// Every name a sample type is given by: u8 i8 u16 i16 u32 i32 f32 f64, then as `kinvis info`
+/// prints a stored type, uint8 int8 uint16 int16 uint32 int32 float32 float64.
+std::vector<std::string> rawSampleTypeNames();
 
 /// Raw options as text, the way the command line and presets give them.
 struct RawVolumeText {

@@ -82,6 +82,13 @@ RawSampleType parseRawSampleType(const std::string& name) {
   throw ParameterError("type", "", "expected one of u8 i8 u16 i16 u32 i32 f32 f64 (or uint8 ... float64), got '" + name + "'");
 }
 
+std::vector<std::string> rawSampleTypeNames() {
+  std::vector<std::string> names;
+  for (const SampleTypeInfo& t : kSampleTypes) names.push_back(t.name);
+  for (const SampleTypeInfo& t : kSampleTypes) names.push_back(t.longName);
+  return names;
+}
+
 RawVolumeOptions parseRawVolumeOptions(const RawVolumeText& text) {
   RawVolumeOptions raw;
   if (text.dims.empty()) {
