@@ -100,7 +100,6 @@ double product(const std::vector<double>& v) {
   return p;
 }
 
-/// MetaImage: `Key = value` lines up to ElementDataFile, which comes last.
 /// Where a MetaImage header's samples are: after the header (LOCAL), or in one data file beside
 /// it, after its HeaderSize bytes; deflated, or as text where BinaryData is not true (MetaIO takes
 /// a value starting T, t or 1 for true, so "0" and "no" are text too; without the key, binary).
@@ -132,6 +131,7 @@ SampleLayout metaImageSamples(const std::string& path, const std::map<std::strin
   return layout;
 }
 
+/// MetaImage: `Key = value` lines up to ElementDataFile, which comes last.
 SampleLayout checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   const std::string h = head(path, 65536);
   // MetaIO reads each key up to the next '=', across line ends, and copies it into a 255-byte
