@@ -11,8 +11,7 @@ class InputError : public std::runtime_error {
  public:
   /// source: a file path or an option name; where: line, byte or field (may be empty).
   InputError(std::string source, std::string where, std::string what)
-      : std::runtime_error(format(oneLine(source), oneLine(where), oneLine(what))), source_(oneLine(std::move(source))),
-        where_(oneLine(std::move(where))), detail_(oneLine(std::move(what))) {}
+      : InputError(OneLine{}, oneLine(std::move(source)), oneLine(std::move(where)), oneLine(std::move(what))) {}
 
   /// The file or option the problem is in.
   const std::string& source() const { return source_; }
@@ -24,6 +23,10 @@ class InputError : public std::runtime_error {
   std::string message(const std::string& source) const { return format(source, where_, detail_); }
 
  private:
+  struct OneLine {};  // the parts are already one line each
+  InputError(OneLine, std::string source, std::string where, std::string what)
+      : std::runtime_error(format(source, where, what)), source_(std::move(source)), where_(std::move(where)),
+        detail_(std::move(what)) {}
   static std::string format(const std::string& source, const std::string& where,
                             const std::string& what) {
     std::string s = source;

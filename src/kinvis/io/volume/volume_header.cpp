@@ -406,8 +406,9 @@ SampleLayout checkNrrd(const std::string& path, const VolumeLimits& limits) {
     for (size_t from = 0; from <= text.size();) {
       const size_t to = std::min(text.find('\r', from), text.size());
       const std::string piece = text.substr(from, to - from);
-      // NrrdIO takes a line for a field when the words before its first ": " name one, whatever
-      // ":=" follows (fuzz_volume_nrrd: `space: …:=…`, 2,356 bytes, was quoted as a bad space).
+      // NrrdIO reads a line as key:=value only when its ":=" comes before its first ": " (it
+      // looks for ":=" in the words before that only); a ":=" after it is part of a field's value
+      // (fuzz_volume_nrrd: `space: …:=…`, 2,356 bytes, was quoted as a bad space).
       const size_t keySeparator = piece.find(":="), fieldSeparator = piece.find(": ");
       const bool keyValue = keySeparator != std::string::npos && keySeparator < fieldSeparator;
       if (piece.size() > 900 && piece.rfind('#', 0) != 0 && !keyValue)
