@@ -261,6 +261,8 @@ TEST(MeshErrors, ObjLinesAreReadAsTheyAreWritten) {
   const std::vector<std::string> sound = {
       cube,
       with(cube, second, "v 1 0 0 # a comment\n"),
+      with(cube, second, "v 1 0 0#a comment\n"),     // the reader's number ends at the '#'
+      with(cube, second, "v 1 0 0#5\n"),
       with(cube, second, "v 1 0 0 0.5 0.2 0.1\n"),    // a vertex colour
       with(cube, second, "v 2 0 0 2\n"),              // homogeneous
       with(cube, second, "v\t1\t0\t0\n"),
@@ -291,6 +293,8 @@ TEST(MeshErrors, ObjLinesAreReadAsTheyAreWritten) {
       {with(cube, second, "v 1e400 0 0\n"), "line 4: '1e400' is beyond any float; expected finite numbers"},
       {with(cube, second, "v 1 0 0 0\n"), "line 4: w is 0"},
       {with(cube, second, "v 1 0 0 # from 5 scans\n"), "line 4: numbers in the comment after a vertex's x y z"},
+      {with(cube, second, "v 1 0 0#from 5 scans\n"), "line 4: numbers in the comment after a vertex's x y z"},
+      {with(cube, second, "v 1 0 .#\n"), "line 4: '.#' is not a number"},
       {with(cube, second, "v 1." + std::string(4093, '0') + " 0 0\n"), "line 4: a number of 4095 characters; expected at most 4094"},
       {with(cube, face, "f 01 02 06 05\n"), "line 13: '01' is not a face corner (an index is 0 or begins with 0)"},
       {with(cube, face, "f +1 2 6 5\n"), "line 13: '+1' is not a face corner (an index is not a whole number)"},

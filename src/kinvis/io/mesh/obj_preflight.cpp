@@ -106,10 +106,14 @@ size_t checkNumbers(const std::string& path, int line, const std::vector<std::st
     if (w[0] == '#') comment = true;
     counted += countedAsNumber(w);
     if (comment) continue;
-    if (!TextScanner::isNumber(w)) {
+    // The reader's number ends at a '#' that follows it without a blank ("3#c" is 3); the rest of
+    // the line is a comment.
+    const std::string_view value = w.substr(0, w.find('#'));
+    comment = value.size() < w.size();
+    if (!TextScanner::isNumber(value)) {
       double v = 0;
-      const auto [end, ec] = std::from_chars(w.data() + (w[0] == '+'), w.data() + w.size(), v);
-      if (ec == std::errc::result_out_of_range && end == w.data() + w.size())
+      const auto [end, ec] = std::from_chars(value.data() + (value[0] == '+'), value.data() + value.size(), v);
+      if (ec == std::errc::result_out_of_range && end == value.data() + value.size())
         throw InputError(path, lineName(line), "'" + io::printable(w) + "' is beyond any float; expected finite numbers");
       throw InputError(path, lineName(line), "'" + io::printable(w) + "' is not a number; expected " + what);
     }
