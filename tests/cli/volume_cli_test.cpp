@@ -158,8 +158,8 @@ TEST(VolumeCli, TooLargeScanIsRefusedFromItsHeaderBeforeTheLoad) {
   fs::resize_file(raw, uintmax_t(2) << 30);
   const std::string limit = "ulimit -v 3000000;";  // KiB: under the 4 GiB of float samples
   const std::string metrics = (dir / "m.json").string();
-  for (const std::string& input :
-       {"'" + mhd.string() + "'", "'" + raw.string() + "' --dims 1024,1024,1024 --type u16"}) {
+  const std::string mhdPath = mhd.string(), rawPath = raw.string();  // named: GCC 12 warns (-Wrestrict) on "'" + a temporary
+  for (const std::string& input : {"'" + mhdPath + "'", "'" + rawPath + "' --dims 1024,1024,1024 --type u16"}) {
     const Result r = kinvis("simulate " + input + " --iso 100 --steps 2 --metrics '" + metrics + "'", limit);
     EXPECT_EQ(r.code, 2) << input << ": " << r.output;
     EXPECT_NE(r.output.find("its 1024x1024x1024 samples need 4104 MiB as floats, more than the 2930 MiB of memory"),

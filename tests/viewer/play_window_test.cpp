@@ -20,12 +20,12 @@ using Result = ::kinvis::test::RunResult;
 TEST(PlayWindow, LoopsTheBakeWithItsPanelAndNoDisplayIsOneLine) {
   REQUIRE_XVFB();
   const fs::path dir = ::kinvis::test::freshDir("play_window");
-  const fs::path bake = dir / "bake";
+  const std::string bake = (dir / "bake").string();  // named: GCC 12 warns (-Wrestrict) on "'" + a temporary
   Result r = kinvis("bake 'builtin:sphere?n=16' --particles 1500 --loop 8 --levels 2 --atlas-size 256 --warmup 20 "
-                    "--radius 0.6 -o '" + bake.string() + "'");
+                    "--radius 0.6 -o '" + bake + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path shot = dir / "shot.png";
-  r = windowed("play", "'" + bake.string() + "' --size 640x360 --particle-color 1,0,0 --frames 12 --screenshot '" +
+  r = windowed("play", "'" + bake + "' --size 640x360 --particle-color 1,0,0 --frames 12 --screenshot '" +
                            shot.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("played 12 frames"), std::string::npos) << r.output;
@@ -39,7 +39,7 @@ TEST(PlayWindow, LoopsTheBakeWithItsPanelAndNoDisplayIsOneLine) {
     for (int x = 12; x < 300; ++x) lightText += img.at(x, y)[1] > 180 ? 1 : 0;
   EXPECT_GT(lightText, 100);
 
-  r = kinvis("play '" + bake.string() + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  r = kinvis("play '" + bake + "'", "env -u DISPLAY -u WAYLAND_DISPLAY");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("display"), std::string::npos) << r.output;
 }

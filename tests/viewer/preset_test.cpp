@@ -27,8 +27,9 @@ class Preset : public ::testing::Test {
         "preset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   }
   std::string file(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return "'" + (dir_ / name).string() + "'";
+    const std::string path = (dir_ / name).string();  // named: GCC 12 warns (-Wrestrict) on "'" + a temporary
+    std::ofstream(path) << text;
+    return "'" + path + "'";
   }
   nlohmann::json simulate(const std::string& args) {
     const std::string out = (dir_ / "m.json").string();
