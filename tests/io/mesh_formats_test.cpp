@@ -1,6 +1,9 @@
 // Reading a unit cube from every supported mesh format: welded counts, closedness, orientation.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+
 #include "io/mesh_files.hpp"
 #include "kinvis/io/load_mesh.hpp"
 #include "kinvis/mesh/topology.hpp"
@@ -43,6 +46,26 @@ TEST(MeshFormats, PlyBinaryLittleEndian) {
 
 TEST(MeshFormats, PlyBinaryBigEndian) {
   expectCube(loadMeshFile(writeFile("cube_be.ply", cubePlyBinary(true))));
+}
+
+// assimp drops a '\n' that begins a binary body (as if the header had ended "\r\n"): a body
+// whose first byte is 0x0a was read one byte off, its faces garbage (fuzz_mesh_ply: assimp's
+// triangulation asserted). Here the first vertex's x is 1.4e-44 (little-endian: its low byte)
+// or 6.2e-33 (big-endian: its high byte), with the header ended "\n" and "\r\n".
+TEST(MeshFormats, PlyBinaryBodyStartingWithALineFeedByte) {
+  for (const bool big : {false, true})
+    for (const bool crlf : {false, true}) {
+      std::string bytes = cubePlyBinary(big);
+      const size_t body = bytes.find("end_header\n") + 11;
+      bytes[body] = '\n';
+      if (crlf) bytes.insert(body - 1, 1, '\r');
+      const TriMesh mesh = loadMeshFile(writeFile("cube_lf.ply", bytes));
+      SCOPED_TRACE(std::string(big ? "big" : "little") + (crlf ? ", CRLF" : ", LF"));
+      expectCube(mesh);
+      // The vertex is read as written: x a tiny positive number, not 0 or the next byte's.
+      const float x = mesh.positions[size_t(mesh.vertexOfFileVertex[0])].x();
+      EXPECT_EQ(x, std::bit_cast<float>(big ? uint32_t(0x0a000000) : uint32_t(0x0a)));
+    }
 }
 
 TEST(MeshFormats, StlAsciiIsWelded) {

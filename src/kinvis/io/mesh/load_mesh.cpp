@@ -2,6 +2,7 @@
 
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <assimp/MemoryIOWrapper.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -40,13 +41,20 @@ std::string lowerExtension(const std::string& path) {
 // open, or says which it missed.
 // A glTF names its buffers by URI, percent-encoded ("my%20scan.bin" for "my scan.bin", as
 // exporters write a name with a blank); assimp looked for the encoded name and refused the file.
+// `served`, where given, is what assimp reads for the mesh file itself in place of its bytes
+// (meshio::plyAsAssimpReadsIt); it must outlive the import.
 class MeshFileSystem : public Assimp::DefaultIOSystem {
  public:
-  MeshFileSystem(std::string path, bool onlyItself) : path_(std::move(path)), onlyItself_(onlyItself) {}
+  MeshFileSystem(std::string path, bool onlyItself, const std::string* served)
+      : path_(std::move(path)), onlyItself_(onlyItself), served_(served) {}
   bool Exists(const char* file) const override { return !resolve(file).empty(); }  // assimp's own opens the file
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     const std::string found = resolve(file);
-    return found.empty() ? nullptr : DefaultIOSystem::Open(found.c_str(), mode);
+    if (found.empty()) return nullptr;
+    std::error_code ec;
+    if (served_ && std::filesystem::equivalent(found, path_, ec))
+      return new Assimp::MemoryIOStream(reinterpret_cast<const uint8_t*>(served_->data()), served_->size());
+    return DefaultIOSystem::Open(found.c_str(), mode);
   }
 
  private:
@@ -74,6 +82,7 @@ class MeshFileSystem : public Assimp::DefaultIOSystem {
   }
   std::string path_;
   bool onlyItself_;
+  const std::string* served_;
 };
 
 std::string readAll(const std::string& path) {
@@ -143,7 +152,12 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   const std::string bytes = readAll(path);
   const std::string ext = lowerExtension(path);
   meshio::FileVertexList fileVertices;
-  if (ext == ".ply") fileVertices.declared = meshio::checkPlyLength(path, bytes);
+  std::optional<std::string> served;
+  if (ext == ".ply") {
+    const meshio::PlyHeader ply = meshio::checkPlyLength(path, bytes);
+    fileVertices.declared = ply.vertices;
+    served = meshio::plyAsAssimpReadsIt(bytes, ply);
+  }
   if (ext == ".stl") meshio::checkStlLength(path, bytes);
   if (ext == ".off") fileVertices.declared = meshio::checkOff(path, bytes);
   if (ext == ".obj") fileVertices.positions = meshio::readObjVertices(path, bytes);
@@ -152,7 +166,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (ext == ".gltf") gltfTriangles = meshio::checkGltf(path, bytes);
 
   Assimp::Importer importer;
-  importer.SetIOHandler(new MeshFileSystem(path, ext == ".obj"));  // the importer owns it
+  importer.SetIOHandler(new MeshFileSystem(path, ext == ".obj", served ? &*served : nullptr));  // the importer owns it
   // Positions and UVs only: normals would keep STL facets from welding (trap 6). UV seams split
   // vertices here, but cleanMesh welds positions afterwards and UVs stay per corner.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |

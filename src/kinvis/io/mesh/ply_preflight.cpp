@@ -172,7 +172,7 @@ void checkAsciiBody(const std::string& path, const std::string& bytes, size_t bo
 
 }  // namespace
 
-int64_t checkPlyLength(const std::string& path, const std::string& bytes) {
+PlyHeader checkPlyLength(const std::string& path, const std::string& bytes) {
   if (bytes.compare(0, 3, "ply") != 0)
     throw InputError(path, "byte 0", "not a PLY file; expected it to start with 'ply'");
   // The header is the lines up to one that is exactly "end_header" (a substring is not enough:
@@ -282,9 +282,10 @@ int64_t checkPlyLength(const std::string& path, const std::string& bytes) {
   }
   const auto vertex = std::find_if(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
   const int64_t vertices = vertex == elements.end() ? 0 : int64_t(vertex->count);
-  if (format == "ascii") {
+  PlyHeader header{vertices, format != "ascii", bodyStart};
+  if (!header.binary) {
     checkAsciiBody(path, bytes, textStart, textLine, elements);
-    return vertices;
+    return header;
   }
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
@@ -347,7 +348,17 @@ int64_t checkPlyLength(const std::string& path, const std::string& bytes) {
     }
   }
   if (pos > size) throw truncated(elements.back(), elements.back().count);
-  return vertices;
+  return header;
+}
+
+std::optional<std::string> plyAsAssimpReadsIt(const std::string& bytes, const PlyHeader& header) {
+  const size_t lineEnd = header.bodyStart - 1;  // the end_header line's '\n'
+  if (!header.binary || header.bodyStart >= bytes.size() || bytes[header.bodyStart] != '\n' ||
+      (lineEnd > 0 && bytes[lineEnd - 1] == '\r'))
+    return std::nullopt;
+  std::string patched = bytes;
+  patched.insert(lineEnd, 1, '\r');
+  return patched;
 }
 
 }  // namespace kinvis::meshio

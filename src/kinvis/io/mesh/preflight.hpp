@@ -11,10 +11,24 @@
 
 namespace kinvis::meshio {
 
+/// What checkPlyLength read of a PLY's header.
+struct PlyHeader {
+  int64_t vertices = 0;    ///< the vertex count it declares
+  bool binary = false;
+  uint64_t bodyStart = 0;  ///< the first byte after the end_header line
+};
+
 /// Throws InputError(path, "byte N" or "line N", ...) when a PLY's body is shorter than its header
 /// declares (binary: by byte length; ASCII: by tokens), or its header is malformed.
-/// bytes: the whole file. Returns the vertex count the header declares.
-int64_t checkPlyLength(const std::string& path, const std::string& bytes);
+/// bytes: the whole file.
+PlyHeader checkPlyLength(const std::string& path, const std::string& bytes);
+
+/// The bytes assimp must be given for a binary PLY to read its body as written, where they are
+/// not the file's own: assimp drops a '\n' that begins the body (meant for a header line ending
+/// "\r\n"), so a body whose first byte is 0x0a (a little-endian float's low byte: about one
+/// file in 256) was read one byte off, and its faces were garbage or crashed assimp
+/// (fuzz_mesh_ply). The same bytes with the end_header line ended "\r\n" are read whole.
+std::optional<std::string> plyAsAssimpReadsIt(const std::string& bytes, const PlyHeader& header);
 
 /// The positions of an OBJ's vertices in the file's order, as assimp's OBJ reader computes them.
 /// Throws InputError(path, "line N", ...) where that reader would read a line otherwise than it
