@@ -5,6 +5,7 @@
 
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/parallel.hpp"
+#include "kinvis/volume/byte_order.hpp"
 #include "kinvis/volume/iso_choice.hpp"
 
 namespace kinvis {
@@ -49,7 +50,8 @@ void ScalarVolume::validate() const {
       const size_t nx = size_t(dims.x()), ny = size_t(dims.y());
       throw InputError(source, "voxel " + std::to_string(n % nx) + "," +
                                    std::to_string((n / nx) % ny) + "," + std::to_string(n / (nx * ny)),
-                       "expected finite values, found " + std::string(std::isnan(values[n]) ? "NaN" : "Inf"));
+                       "expected finite values, found " + std::string(std::isnan(values[n]) ? "NaN" : "Inf") +
+                           byteSwapHint(*this));
     }
   }
 }

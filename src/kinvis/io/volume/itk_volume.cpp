@@ -249,8 +249,11 @@ ScalarVolume geometryOf(const FloatImage* image, const std::string& source) {
   return v;
 }
 
-ScalarVolume fromImage(const FloatImage* image, const std::string& source) {
+/// The image's samples as a volume; `storedType` as the file stores them (for validate()'s
+/// byte-order hint), "" where not known.
+ScalarVolume fromImage(const FloatImage* image, const std::string& source, const std::string& storedType) {
   ScalarVolume v = geometryOf(image, source);
+  v.storedType = storedType;
   const float* p = image->GetBufferPointer();
   v.values.assign(p, p + v.voxelCount());
   v.validate();
@@ -270,9 +273,11 @@ void toFloats(const char* raw, size_t n, float* out) {
 /// Reads a large scan slab by slab of slices where its format can stream (MetaImage, ...): the
 /// file's samples in their stored type straight from its ImageIO, converted to float in parallel
 /// into the volume, so the samples are held once, as floats, never beside a copy of the scan.
-ScalarVolume readInSlabs(itk::ImageFileReader<FloatImage>& reader, const std::string& path) {
+ScalarVolume readInSlabs(itk::ImageFileReader<FloatImage>& reader, const std::string& path,
+                         const std::string& storedType) {
   reader.UpdateOutputInformation();
   ScalarVolume v = geometryOf(reader.GetOutput(), path);
+  v.storedType = storedType;
   itk::ImageIOBase& io = *reader.GetImageIO();
   using C = itk::IOComponentEnum;
   const C type = io.GetComponentType();
@@ -432,7 +437,7 @@ ScalarVolume readDicomDirectory(const std::string& dir, std::string& choice) {
     throw InputError(dir, "", what.str());
   }
   checkSlicesAlongTheNormal(dir, *reader->GetMetaDataDictionaryArray(), reader->GetOutput()->GetSpacing());
-  ScalarVolume v = fromImage(reader->GetOutput(), dir);
+  ScalarVolume v = fromImage(reader->GetOutput(), dir, "");
   v.oriented = true;  // a DICOM series places every slice in the patient frame
   return v;
 }
@@ -500,13 +505,12 @@ ScalarVolume readImageVolume(const std::string& path) {
     const size_t voxels = size_t(io->GetImageSizeInPixels());
     ScalarVolume v;
     if (io->CanStreamRead() && voxels > kSlabVoxels) {
-      v = readInSlabs(*reader, path);
+      v = readInSlabs(*reader, path, storedTypeName(*io));
     } else {
       reader->Update();
-      v = fromImage(reader->GetOutput(), path);
+      v = fromImage(reader->GetOutput(), path, storedTypeName(*io));
     }
     v.oriented = hasAnatomicalOrientation(io->GetMetaDataDictionary());
-    v.storedType = storedTypeName(*io);
     return v;
   } catch (const itk::ExceptionObject& e) {
     throw InputError(path, "", "cannot read the volume: " + shortMessage(e));

@@ -7,9 +7,31 @@
 #include "kinvis/core/error.hpp"
 #include "kinvis/data/builtin_spec.hpp"
 #include "kinvis/data/builtin_volumes.hpp"
+#include "kinvis/volume/byte_order.hpp"
 #include "kinvis/io/volume/volume_header.hpp"
 
 namespace kinvis {
+
+namespace {
+
+// Whether `path` ends with `extension` (lower case), in any case.
+bool hasExtension(const std::string& path, const std::string& extension) {
+  if (path.size() < extension.size()) return false;
+  std::string tail = path.substr(path.size() - extension.size());
+  std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return tail == extension;
+}
+
+// What a user can change where a file's samples look byte-swapped, by how its byte order is given.
+std::string byteOrderRemedy(const std::string& input) {
+  const auto endsWith = [&](const char* extension) { return hasExtension(input, extension); };
+  if (endsWith(".vtk")) return "VTK legacy binary files are big-endian; this one may have been written little-endian";
+  if (endsWith(".mha") || endsWith(".mhd")) return "check the header's BinaryDataByteOrderMSB (True: big-endian)";
+  if (endsWith(".nrrd") || endsWith(".nhdr")) return "check the header's endian field";
+  return "check how the file was written";
+}
+
+}  // namespace
 
 bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw) {
   if (raw.isRaw()) return true;
@@ -20,12 +42,8 @@ bool isVolumeInput(const std::string& input, const RawVolumeOptions& raw) {
       return false;
     }
   }
-  std::string lower = input;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  for (const char* ext : {".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd", ".vtk", ".raw", ".dcm"}) {
-    const std::string e(ext);
-    if (lower.size() >= e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0) return true;
-  }
+  for (const char* ext : {".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd", ".vtk", ".raw", ".dcm"})
+    if (hasExtension(input, ext)) return true;
   std::error_code ec;
   return std::filesystem::is_directory(input, ec);
 }
@@ -40,12 +58,19 @@ std::optional<Vec3i> volumeDimsFromHeader(const std::string& input, const RawVol
 
 ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw) {
   if (isBuiltinSpec(input)) return makeBuiltinVolume(parseBuiltinSpec(input));
-  if (raw.isRaw()) return readRawVolume(input, raw);
+  if (raw.isRaw()) {
+    ScalarVolume v = readRawVolume(input, raw);
+    warnIfByteSwapped(v, std::string("was it written ") + (raw.bigEndian ? "little" : "big") + "-endian (--endian " +
+                             (raw.bigEndian ? "little" : "big") + ")?");
+    return v;
+  }
   std::error_code ec;
   if (!std::filesystem::exists(input, ec)) throw InputError(input, "", "file not found; expected a volume");
-  if (input.size() > 4 && input.compare(input.size() - 4, 4, ".raw") == 0)
+  if (hasExtension(input, ".raw"))
     throw InputError(input, "", "a headerless raw volume needs its dims X,Y,Z and sample type (e.g. u8) given");
-  return readImageVolume(input);
+  ScalarVolume v = readImageVolume(input);
+  warnIfByteSwapped(v, byteOrderRemedy(input));
+  return v;
 }
 
 }  // namespace kinvis
