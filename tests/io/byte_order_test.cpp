@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "io/mesh_files.hpp"
 #include "kinvis/core/error.hpp"
 #include "kinvis/core/log.hpp"
@@ -69,7 +70,7 @@ TEST(VolumeByteOrder, A16BitScanReadInTheWrongOrderIsNamedAndInTheRightOneIsNot)
   std::vector<std::string> w = warningsOf([&] { loadVolume(big, raw(ct, RawSampleType::I16, false)); });
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("ct_be.raw: the int16 samples look byte-swapped"), std::string::npos) << w[0];
-  EXPECT_NE(w[0].find("(--endian big)"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("was it written big-endian (endian big)?"), std::string::npos) << w[0];
   // Read as written: no warning, and the samples are the scan's.
   ScalarVolume read;
   EXPECT_TRUE(warningsOf([&] { read = loadVolume(big, raw(ct, RawSampleType::I16, true)); }).empty());
@@ -83,8 +84,13 @@ TEST(VolumeByteOrder, A16BitScanReadInTheWrongOrderIsNamedAndInTheRightOneIsNot)
   w = warningsOf([&] { loadVolume(little, raw(ct, RawSampleType::I32, true)); });
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("the int32 samples look byte-swapped"), std::string::npos) << w[0];
-  EXPECT_NE(w[0].find("(--endian little)"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("(endian little)?"), std::string::npos) << w[0];
   EXPECT_TRUE(warningsOf([&] { loadVolume(little, raw(ct, RawSampleType::I32, false)); }).empty());
+  // The command line says it in its own spelling, on one line, and goes on.
+  const test::RunResult r = test::kinvis("info '" + big + "' --dims 48,48,48 --type i16");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("kinvis: warning: " + big + ": the int16 samples look byte-swapped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(--endian big)?\n"), std::string::npos) << r.output;
 }
 
 TEST(VolumeByteOrder, FloatSamplesInTheWrongOrderAreNamedWhereTheyAreRefused) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "kinvis/core/error.hpp"
+#include "kinvis/core/log.hpp"
 #include "kinvis/data/builtin_spec.hpp"
 #include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/volume/byte_order.hpp"
@@ -60,8 +61,8 @@ ScalarVolume loadVolume(const std::string& input, const RawVolumeOptions& raw) {
   if (isBuiltinSpec(input)) return makeBuiltinVolume(parseBuiltinSpec(input));
   if (raw.isRaw()) {
     ScalarVolume v = readRawVolume(input, raw);
-    warnIfByteSwapped(v, std::string("was it written ") + (raw.bigEndian ? "little" : "big") + "-endian (--endian " +
-                             (raw.bigEndian ? "little" : "big") + ")?");
+    const std::string other = raw.bigEndian ? "little" : "big";
+    warnIfByteSwapped(v, "was it written " + other + "-endian (" + log::spelled("endian") + " " + other + ")?");
     return v;
   }
   std::error_code ec;
