@@ -11,6 +11,7 @@
 #include "kinvis/data/builtin_volumes.hpp"
 #include "kinvis/io/load_mesh.hpp"
 #include "kinvis/io/load_volume.hpp"
+#include "kinvis/mesh/mesh_info.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "module.hpp"
 
@@ -126,6 +127,7 @@ Mesh meshFromArrays(const py::object& vertices, const py::object& faces) {
       mesh.triangles[size_t(i)][size_t(k)] = int32_t(index);
     }
   if (nf == 0) throw py::value_error("faces: expected at least one triangle");
+  warnIfCoordinatesCoarse(mesh, "vertices");
   // Arrays keep every vertex where it is: no welding, so per-vertex output matches the rows.
   return Mesh(std::move(mesh), "mesh");
 }

@@ -2,10 +2,16 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "io/mesh_files.hpp"
+#include "kinvis/core/log.hpp"
 #include "kinvis/io/load_mesh.hpp"
+#include "kinvis/mesh/mesh_info.hpp"
 #include "kinvis/mesh/topology.hpp"
 
 namespace kinvis {
@@ -119,6 +125,57 @@ TEST(MeshFormats, LoadMeshDispatchesBuiltinAndFiles) {
   const TriMesh torus = loadMesh("builtin:torus?n=12");
   EXPECT_GT(torus.faceCount(), 0);
   expectCube(loadMesh(writeFile("cube3.obj", cubeObj())));
+}
+
+// A UV sphere of radius 1 (80 x 40 quads, edges about 0.08) centred on `centre`, as OBJ text.
+std::string sphereObj(const Vec3d& centre) {
+  std::string s;
+  char line[128];
+  constexpr int n = 40;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double th = M_PI * i / n, ph = M_PI * j / n;
+      std::snprintf(line, sizeof line, "v %.9f %.9f %.9f\n", centre.x() + std::sin(th) * std::cos(ph),
+                    centre.y() + std::sin(th) * std::sin(ph), centre.z() + std::cos(th));
+      s += line;
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const int a = i * 2 * n + j + 1, b = i * 2 * n + (j + 1) % (2 * n) + 1, c = a + 2 * n, d = b + 2 * n;
+      if (i > 0) s += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + "\n";
+      if (i < n - 1) s += "f " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + "\n";
+    }
+  return s;
+}
+
+// A mesh far from the origin for its size (a georeferenced scan) loses its shape in 32-bit
+// floats before kinvis sees it: at 4.2e6 from the origin the 2-unit sphere's corners come in
+// steps of 0.5, and hundreds of its triangles collapsed with no more than the dropped-triangle
+// warning. Now one warning says why and what to do; at 1e4 it says the curvature is noisy; near
+// the origin nothing.
+TEST(MeshFormats, AMeshFarFromTheOriginForItsSizeIsNamed) {
+  const auto warningsFor = [](const std::string& path) {
+    std::vector<std::string> warnings;
+    const log::Sink previous = log::setSink([&](log::Level level, const std::string& m) {
+      if (level == log::Level::Warning) warnings.push_back(m);
+    });
+    loadMeshFile(path);
+    log::setSink(previous);
+    return warnings;
+  };
+  const std::vector<std::string> far = warningsFor(writeFile("far.obj", sphereObj(Vec3d(4.2e6, 5.1e5, 300))));
+  ASSERT_EQ(far.size(), 2u);  // the collapsed triangles, then why
+  EXPECT_NE(far[1].find("far.obj: coordinates reach 4.2e+06"), std::string::npos) << far[1];
+  EXPECT_NE(far[1].find("steps of 0.5,"), std::string::npos) << far[1];
+  EXPECT_NE(far[1].find("its triangles collapse"), std::string::npos) << far[1];
+  EXPECT_NE(far[1].find("move the mesh near the origin (subtract about 4.2e+06 5.1e+05 300)"), std::string::npos) << far[1];
+  const std::vector<std::string> middle = warningsFor(writeFile("middle.obj", sphereObj(Vec3d(1e4, 0, 0))));
+  ASSERT_EQ(middle.size(), 1u);
+  EXPECT_NE(middle[0].find("its curvature, and the directions particles follow, are noisy"), std::string::npos) << middle[0];
+  EXPECT_TRUE(warningsFor(writeFile("near.obj", sphereObj(Vec3d(1000, 0, 0)))).empty());
+  const CoordinateResolution r = coordinateResolution(loadMeshFile(writeFile("origin.obj", sphereObj(Vec3d::Zero()))));
+  EXPECT_NEAR(r.medianEdge, 0.078, 0.004);
+  EXPECT_EQ(r.step, 1.0 / (1 << 23));  // the float spacing at 1
 }
 
 TEST(MeshFormats, IsMeshPathByExtension) {

@@ -150,3 +150,18 @@ def test_messages_go_to_the_kinvis_logger_with_keyword_spelling(caplog):
     assert chosen[0].levelno == logging.INFO
     assert "iso= to change" in chosen[0].getMessage()
     assert "--" not in chosen[0].getMessage()
+
+
+def test_a_mesh_far_from_the_origin_for_its_size_is_named(caplog):
+    # float64 vertices of a georeferenced scan: kinvis holds float32, whose steps at 4.2e6 are 0.5,
+    # far more than the unit icosphere's edges. One warning says so; near the origin none.
+    caplog.set_level(logging.WARNING, logger="kinvis")
+    vertices, faces = icosphere(3)
+    kinvis.Mesh(vertices.astype(np.float64) + (4.2e6, 5.1e5, 300.0), faces)
+    far = [r.getMessage() for r in caplog.records if r.name == "kinvis"]
+    assert len(far) == 1, far
+    assert far[0].startswith("vertices: coordinates reach 4.2e+06"), far[0]
+    assert "move the mesh near the origin" in far[0]
+    caplog.clear()
+    kinvis.Mesh(vertices, faces)
+    assert [r.getMessage() for r in caplog.records if r.name == "kinvis"] == []

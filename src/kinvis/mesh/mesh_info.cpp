@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "kinvis/core/classic_numbers.hpp"
+#include "kinvis/core/log.hpp"
 #include "kinvis/mesh/topology.hpp"
 
 namespace kinvis {
@@ -38,6 +41,43 @@ MeshInfo describeMesh(const TriMesh& mesh, int32_t degenerateDropped, const Curv
   info.k1 = spreadOf(c.k1);
   info.k2 = spreadOf(c.k2);
   return info;
+}
+
+CoordinateResolution coordinateResolution(const TriMesh& mesh) {
+  CoordinateResolution r;
+  for (const Vec3f& p : mesh.positions) r.largest = std::max(r.largest, double(p.cwiseAbs().maxCoeff()));
+  const float largest = float(r.largest);
+  r.step = double(std::nextafter(largest, std::numeric_limits<float>::infinity()) - largest);
+  const size_t faces = mesh.triangles.size();
+  if (faces == 0) return r;
+  constexpr size_t kFaces = 200000;
+  std::vector<double> edges;
+  const size_t used = std::min(faces, kFaces);
+  edges.reserve(3 * used);
+  for (size_t k = 0; k < used; ++k) {
+    const auto& t = mesh.triangles[k * faces / used];
+    for (int e = 0; e < 3; ++e)
+      edges.push_back(double((mesh.positions[size_t(t[size_t(e)])] - mesh.positions[size_t(t[size_t((e + 1) % 3)])]).norm()));
+  }
+  r.medianEdge = spreadOf(std::move(edges)).median;
+  return r;
+}
+
+void warnIfCoordinatesCoarse(const TriMesh& mesh, const std::string& source) {
+  const CoordinateResolution r = coordinateResolution(mesh);
+  if (!(r.medianEdge > 0) || r.step < 0.01 * r.medianEdge) return;
+  const Box3 box = mesh.bounds();
+  const Vec3f centre = box.center();
+  ClassicOStream what;
+  what.precision(3);
+  what << source << ": coordinates reach " << r.largest << " for a shape " << box.diagonal()
+       << " across: as 32-bit floats, as kinvis holds them, they come in steps of " << r.step << ", "
+       << 100 * r.step / r.medianEdge << " % of its median edge (" << r.medianEdge << "), so "
+       << (r.step >= 0.25 * r.medianEdge ? "its triangles collapse and its shape is lost"
+                                         : "its curvature, and the directions particles follow, are noisy")
+       << "; move the mesh near the origin (subtract about " << centre.x() << " " << centre.y() << " "
+       << centre.z() << ") before loading it";
+  log::warning(what.str());
 }
 
 }  // namespace kinvis

@@ -2,6 +2,8 @@
 // What kinvis sees in a mesh before it runs (`kinvis info`, issue 14): counts, topology,
 // bounding box and the range of the curvature the principal-direction rule follows.
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "kinvis/core/types.hpp"
 #include "kinvis/mesh/curvature.hpp"
@@ -35,5 +37,21 @@ MeshInfo describeMesh(const TriMesh& mesh, int32_t degenerateDropped = 0, const 
 
 /// Spread of values (copied, partially sorted); all zero when empty.
 ValueSpread spreadOf(std::vector<double> values);
+
+/// How finely 32-bit float positions, as kinvis holds a mesh, resolve its shape: the step
+/// between neighbouring floats at its largest coordinate against its median edge. A mesh far
+/// from the origin for its size (a georeferenced scan: 4e6 m away, 2 m across) has steps of
+/// 0.5 m, and loses its shape before kinvis sees it.
+struct CoordinateResolution {
+  double largest = 0;     ///< the largest |coordinate|
+  double step = 0;        ///< float spacing there
+  double medianEdge = 0;  ///< over the triangles' edges (up to 600,000 of them, spread over the mesh)
+};
+CoordinateResolution coordinateResolution(const TriMesh& mesh);
+
+/// Logs one warning naming `source` where the step is 1 % of the median edge or more: the
+/// curvature, and the directions particles follow, are then visibly noisy (at 25 % and more
+/// triangles collapse), and the remedy is the user's: move the mesh near the origin.
+void warnIfCoordinatesCoarse(const TriMesh& mesh, const std::string& source);
 
 }  // namespace kinvis

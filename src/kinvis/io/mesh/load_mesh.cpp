@@ -19,6 +19,7 @@
 #include "kinvis/data/builtin_meshes.hpp"
 #include "kinvis/io/mesh/file_order.hpp"
 #include "kinvis/io/mesh/preflight.hpp"
+#include "kinvis/mesh/mesh_info.hpp"
 #include "kinvis/mesh/spatial_order.hpp"
 
 namespace kinvis {
@@ -217,6 +218,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
                  " degenerate triangle(s)");
   if (mesh.triangles.empty())
     throw InputError(path, "", "no non-degenerate triangles; expected a triangle mesh");
+  warnIfCoordinatesCoarse(mesh, path);
   // Memory order from the surface, not the file (issue 19): a file in random order simulates as
   // fast as a well-ordered one, and any order of the same surface gives the same results.
   // vertexOfFileVertex keeps per-vertex output in the file's order.
