@@ -398,6 +398,21 @@ TEST(VolumeFormats, MetaImageKeysAreReadAsMetaIOReadsThem) {
   EXPECT_NE(errorOf([&] { loadVolume(alone); }).find(":line 2: expected KEY = VALUE, found a line without '='"),
             std::string::npos);
 
+  // A key is cut at a NUL after its ending blanks are trimmed, not before: `NDims<NUL>x` is
+  // NDims, `ElementDataFile <NUL>]` is no ElementDataFile, so MetaIO reads on past it
+  // (fuzz_volume_mha: it read into a data file pattern and overflowed a buffer; the check had
+  // stopped there, tests/io/regressions/mha_data_file_key_blank_before_nul_metaio_overflow.mha).
+  const std::string nul = (volumeDir() / "key-nul.mha").string();
+  std::ofstream(nul, std::ios::binary) << "ObjectType = Image\nNDims" << std::string(1, '\0') << "x = 3\nDimSize = 2 2 2\n"
+                                       << "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nABCDEFGH";
+  EXPECT_EQ(loadVolume(nul).dims, Vec3i(2, 2, 2));
+  const std::string blankNul = (volumeDir() / "key-blank-nul.mha").string();
+  std::ofstream(blankNul, std::ios::binary) << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+                                            << "ElementDataFile " << std::string(1, '\0') << "] = LOCAL\n"
+                                            << "ElementDataFile = slice%d.raw 1 2\nABCDEFGH";
+  EXPECT_NE(errorOf([&] { loadVolume(blankNul); }).find(":line 6: ElementDataFile 'slice%d.raw 1 2'"), std::string::npos)
+      << errorOf([&] { loadVolume(blankNul); });
+
   // MetaIO divides by the size of an element of a type it does not know (fuzz_volume_mha).
   const std::string untyped = (volumeDir() / "untyped.mha").string();
   std::ofstream(untyped, std::ios::binary) << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"

@@ -131,6 +131,18 @@ SampleLayout metaImageSamples(const std::string& path, const std::map<std::strin
   return layout;
 }
 
+/// A MetaImage key as MetaIO compares it: read after the white space that leads it, up to its
+/// separator or a CR, its ending blanks trimmed, and then taken as a C string, up to its first
+/// NUL. So `NDims<NUL>junk` is NDims to it (fuzz_volume_mhd), but blanks just before a NUL stay:
+/// `ElementDataFile <NUL>]` is no ElementDataFile (fuzz_volume_mha: the check took it for the
+/// header's end, MetaIO read on into a data file pattern and overflowed a buffer).
+std::string metaIoKey(const std::string& raw) {
+  std::string key = raw.substr(std::min(raw.size(), raw.find_first_not_of(kSpace)));
+  key = key.substr(0, key.find('\r'));
+  while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
+  return key.substr(0, key.find('\0'));
+}
+
 /// MetaImage: `Key = value` lines up to ElementDataFile, which comes last.
 SampleLayout checkMetaImage(const std::string& path, const VolumeLimits& limits) {
   const std::string h = head(path, 65536);
@@ -145,7 +157,7 @@ SampleLayout checkMetaImage(const std::string& path, const VolumeLimits& limits)
       throw InputError(path, at(int(std::count(h.begin(), h.begin() + long(pos), '\n')) + 1),
                        "expected KEY = VALUE, found " + std::to_string(eq - pos) +
                            (eq == h.size() ? " bytes without '='" : " bytes before the next '='"));
-    if (trim(h.substr(pos, eq - pos)) == "ElementDataFile") break;
+    if (metaIoKey(h.substr(pos, eq - pos)) == "ElementDataFile") break;
     const size_t end = h.find('\n', eq);
     if (end == std::string::npos) break;
     pos = end + 1;
@@ -167,11 +179,9 @@ SampleLayout checkMetaImage(const std::string& path, const VolumeLimits& limits)
       if (text.find_first_not_of(kSpace) == std::string::npos) continue;
       throw InputError(path, at(line), "expected KEY = VALUE, found a line without '='");
     }
-    std::string key = text.substr(0, sep);
-    key.erase(0, std::min(key.size(), key.find_first_not_of(kSpace)));
-    // MetaIO compares keys as C strings, so a key ends at a NUL byte: `NDims<NUL>junk = 3571...`
-    // is its NDims (fuzz_volume_mhd: it read 3.6e14 sizes, a hang). The key is cut there too.
-    key = trim(key.substr(0, key.find_first_of(std::string("\r\0", 2))));
+    // A key cut at a NUL as MetaIO cuts it: `NDims<NUL>junk = 3571...` is its NDims
+    // (fuzz_volume_mhd: it read 3.6e14 sizes, a hang).
+    const std::string key = metaIoKey(text.substr(0, sep));
     if (key.empty())
       throw InputError(path, at(line), std::string("expected KEY = VALUE, found no key before '") + text[sep] + "'");
     // A value ends at a NUL byte too: MetaIO keeps text values as C strings (fuzz_volume_mhd:
