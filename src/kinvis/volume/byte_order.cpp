@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "kinvis/core/classic_numbers.hpp"
 #include "kinvis/core/log.hpp"
@@ -29,16 +30,26 @@ uint32_t swap32(uint32_t x) {
   return (x >> 24) | ((x >> 8) & 0xff00u) | ((x << 8) & 0xff0000u) | (x << 24);
 }
 
-// The sample `v` (read as `type`) with its stored bytes in the other order.
+// The sample `v` (read as `type`) with its stored bytes in the other order; NaN where `v` is not
+// a value of that type (a reader that rescaled its samples), so that the pair is left out.
 double swapped(float v, Stored type) {
+  const double d = v;
+  const auto inRange = [&](double lo, double hi) { return d >= lo && d <= hi && d == std::nearbyint(d); };
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   switch (type) {
-    case Stored::Int16: return double(int16_t(swap16(uint16_t(int16_t(v)))));
-    case Stored::Uint16: return double(swap16(uint16_t(v)));
-    case Stored::Int32: return double(int32_t(swap32(uint32_t(int32_t(std::llround(double(v)))))));
-    case Stored::Uint32: return double(swap32(uint32_t(std::llround(double(v)))));
-    case Stored::Float32: return double(std::bit_cast<float>(swap32(std::bit_cast<uint32_t>(v))));
+    case Stored::Int16:
+      return inRange(-32768, 32767) ? double(int16_t(swap16(uint16_t(int16_t(d))))) : kNaN;
+    case Stored::Uint16:
+      return inRange(0, 65535) ? double(swap16(uint16_t(d))) : kNaN;
+    case Stored::Int32:  // 2^31 - 1 is 2^31 in float: taken as the type's top
+      return inRange(-2147483648.0, 2147483648.0)
+                 ? double(int32_t(swap32(uint32_t(int64_t(std::min(d, 2147483647.0)))))) : kNaN;
+    case Stored::Uint32:
+      return inRange(0, 4294967296.0) ? double(swap32(uint32_t(std::min(d, 4294967295.0)))) : kNaN;
+    case Stored::Float32:
+      return double(std::bit_cast<float>(swap32(std::bit_cast<uint32_t>(v))));
   }
-  return 0;
+  return kNaN;
 }
 
 // Sums for the correlation of pairs (x, y).
@@ -65,6 +76,7 @@ std::optional<ByteOrderEvidence> byteOrderEvidence(const ScalarVolume& volume) {
   const size_t nx = size_t(std::max(volume.dims.x(), 0));
   if (!type || nx < 2 || volume.values.size() != volume.voxelCount()) return std::nullopt;
   const size_t rows = volume.voxelCount() / nx;
+  if (rows == 0) return std::nullopt;
   constexpr size_t kPairs = size_t(1) << 20;
   const size_t used = std::clamp<size_t>(kPairs / (nx - 1), 1, rows);
   Correlation asRead, other;
