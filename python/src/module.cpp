@@ -12,6 +12,7 @@
 #include "kinvis/io/load_mesh.hpp"
 #include "kinvis/io/load_volume.hpp"
 #include "kinvis/mesh/mesh_info.hpp"
+#include "kinvis/mesh/topology.hpp"
 #include "kinvis/render/batch_control.hpp"
 #include "module.hpp"
 
@@ -128,6 +129,7 @@ Mesh meshFromArrays(const py::object& vertices, const py::object& faces) {
     }
   if (nf == 0) throw py::value_error("faces: expected at least one triangle");
   warnIfCoordinatesCoarse(mesh, "vertices");
+  orientAsNeighbours(mesh, "faces");
   // Arrays keep every vertex where it is: no welding, so per-vertex output matches the rows.
   return Mesh(std::move(mesh), "mesh");
 }

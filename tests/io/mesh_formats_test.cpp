@@ -178,6 +178,32 @@ TEST(MeshFormats, AMeshFarFromTheOriginForItsSizeIsNamed) {
   EXPECT_EQ(r.step, 1.0 / (1 << 23));  // the float spacing at 1
 }
 
+// An STL soup whose facets face either way (as exports often do) loads as the cube, oriented
+// outward as most of its facets were, with one warning saying how many were turned.
+TEST(MeshFormats, StlFacetsFacingTheOtherWayAreTurned) {
+  std::string stl = "solid soup\n";
+  for (size_t f = 0; f < kCubeTriangles.size(); ++f) {
+    auto t = kCubeTriangles[f];
+    if (f % 4 == 1) std::swap(t[1], t[2]);  // three of the twelve face inwards
+    stl += " facet normal 0 0 0\n  outer loop\n";
+    for (int i : t)
+      stl += "   vertex " + std::to_string(kCubeVertices[size_t(i)][0]) + " " + std::to_string(kCubeVertices[size_t(i)][1]) +
+             " " + std::to_string(kCubeVertices[size_t(i)][2]) + "\n";
+    stl += "  endloop\n endfacet\n";
+  }
+  stl += "endsolid soup\n";
+  std::vector<std::string> warnings;
+  const log::Sink previous = log::setSink([&](log::Level level, const std::string& m) {
+    if (level == log::Level::Warning) warnings.push_back(m);
+  });
+  const TriMesh mesh = loadMeshFile(writeFile("soup.stl", stl));
+  log::setSink(previous);
+  expectCube(mesh);  // signed volume +1: outward
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("soup.stl: turned 3 of 12 triangles to face as their neighbours do"), std::string::npos)
+      << warnings[0];
+}
+
 TEST(MeshFormats, IsMeshPathByExtension) {
   for (const char* p : {"a.obj", "b.PLY", "dir/c.off", "d.stl", "e.gltf", "f.GLB"}) EXPECT_TRUE(isMeshPath(p)) << p;
   for (const char* p : {"a.nrrd", "b.nii.gz", "c", "d.obj.bak", "builtin:torus"}) EXPECT_FALSE(isMeshPath(p)) << p;

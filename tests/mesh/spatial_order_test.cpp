@@ -74,7 +74,9 @@ TEST(SpatialOrder, MortonKeysOfExtremeBoxesStayInOrder) {
     for (int i = 0; i <= 8; ++i) {
       const float x = box.lo.x() + (box.hi.x() - box.lo.x()) / 8.f * float(i);
       const uint64_t key = mortonKey(Vec3f(std::min(x, box.hi.x()), box.lo.y(), box.lo.z()), box);
-      if (i > 0) EXPECT_GT(key, previous) << side << " " << i;
+      if (i > 0) {
+        EXPECT_GT(key, previous) << side << " " << i;
+      }
       previous = key;
     }
     EXPECT_EQ(mortonKey(box.hi, box), (uint64_t(1) << 63) - 1) << side;

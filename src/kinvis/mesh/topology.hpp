@@ -2,6 +2,7 @@
 // Per-edge adjacency: the triangle across each edge, for walking particles over the surface.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "kinvis/mesh/tri_mesh.hpp"
@@ -23,5 +24,24 @@ struct MeshTopology {
   /// Builds adjacency for mesh.
   static MeshTopology build(const TriMesh& mesh);
 };
+
+/// What orientCoherently did.
+struct OrientReport {
+  int32_t flipped = 0;          ///< triangles turned to face as their neighbours do
+  int32_t nonOrientable = 0;    ///< components left as they were: no orientation agrees all round (a Moebius strip)
+};
+
+/// Turns triangles (swapping two corners, and their cornerUvs) so that every two sharing an edge
+/// run it in opposite directions, as a consistently oriented surface's do: an STL soup often has
+/// facets facing the other way, whose normals then cancel their neighbours' in the vertex
+/// normals and curvature. In each component the orientation most of its triangles already have
+/// is kept, so a consistent mesh is left as it is. `topology` is mesh's (MeshTopology::build);
+/// it stays valid (a turned face keeps its neighbours; only the edge numbering within it moves,
+/// so build it again before walking).
+OrientReport orientCoherently(TriMesh& mesh, const MeshTopology& topology);
+
+/// orientCoherently for a mesh as it is loaded, with one warning naming `source` and the count
+/// where triangles were turned (and a debug line for a component no orientation fits).
+void orientAsNeighbours(TriMesh& mesh, const std::string& source);
 
 }  // namespace kinvis

@@ -21,6 +21,7 @@
 #include "kinvis/io/mesh/preflight.hpp"
 #include "kinvis/mesh/mesh_info.hpp"
 #include "kinvis/mesh/spatial_order.hpp"
+#include "kinvis/mesh/topology.hpp"
 
 namespace kinvis {
 
@@ -219,6 +220,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (mesh.triangles.empty())
     throw InputError(path, "", "no non-degenerate triangles; expected a triangle mesh");
   warnIfCoordinatesCoarse(mesh, path);
+  orientAsNeighbours(mesh, path);
   // Memory order from the surface, not the file (issue 19): a file in random order simulates as
   // fast as a well-ordered one, and any order of the same surface gives the same results.
   // vertexOfFileVertex keeps per-vertex output in the file's order.
