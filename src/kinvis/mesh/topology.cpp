@@ -1,6 +1,7 @@
 #include "kinvis/mesh/topology.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <numeric>
 #include <string>
 
@@ -14,31 +15,40 @@ MeshTopology MeshTopology::build(const TriMesh& mesh) {
   topo.across.assign(nf, {-1, -1, -1});
   topo.acrossEdge.assign(nf, {-1, -1, -1});
 
-  // Sort half-edges by their undirected key; equal keys are the faces sharing an edge.
+  // Sort half-edges by their undirected edge (a < b), faces in order within an edge: a stable
+  // radix sort of half-edges made in face order, several times faster than a comparison sort on
+  // a million triangles. Equal edges are the faces sharing one. A half-edge is 12 bytes: its
+  // edge and its index 3 f + e.
   struct HalfEdge {
-    uint64_t key;
-    int32_t face;
-    int8_t edge;
+    uint32_t a, b, index;
   };
-  std::vector<HalfEdge> half(size_t(nf) * 3);
+  const uint32_t vertexBits = uint32_t(std::bit_width(uint32_t(std::max(mesh.vertexCount(), 1))));
+  const auto key = [&](const HalfEdge& h) { return (uint64_t(h.a) << vertexBits) | h.b; };
+  std::vector<HalfEdge> half(size_t(nf) * 3), scratch(half.size());
   for (int32_t f = 0; f < nf; ++f)
-    for (int8_t e = 0; e < 3; ++e) {
-      uint32_t a = uint32_t(mesh.triangles[f][e]), b = uint32_t(mesh.triangles[f][(e + 1) % 3]);
-      if (a > b) std::swap(a, b);
-      half[size_t(f) * 3 + e] = {(uint64_t(a) << 32) | b, f, e};
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = uint32_t(mesh.triangles[f][e]), b = uint32_t(mesh.triangles[f][(e + 1) % 3]);
+      half[size_t(f) * 3 + size_t(e)] = {std::min(a, b), std::max(a, b), uint32_t(f) * 3 + uint32_t(e)};
     }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.key != y.key ? x.key < y.key : x.face < y.face;
-  });
+  constexpr uint32_t kDigitBits = 11, kDigits = 1u << kDigitBits;
+  std::vector<size_t> start(kDigits + 1);
+  for (uint32_t shift = 0; shift < 2 * vertexBits; shift += kDigitBits) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const HalfEdge& h : half) ++start[((key(h) >> shift) & (kDigits - 1)) + 1];
+    for (size_t d = 1; d <= kDigits; ++d) start[d] += start[d - 1];
+    for (const HalfEdge& h : half) scratch[start[(key(h) >> shift) & (kDigits - 1)]++] = h;
+    half.swap(scratch);
+  }
+  scratch = {};
   for (size_t i = 0; i < half.size();) {
     size_t j = i + 1;
-    while (j < half.size() && half[j].key == half[i].key) ++j;
+    while (j < half.size() && half[j].a == half[i].a && half[j].b == half[i].b) ++j;
     if (j - i == 2) {
-      const HalfEdge &p = half[i], &q = half[i + 1];
-      topo.across[p.face][p.edge] = q.face;
-      topo.acrossEdge[p.face][p.edge] = q.edge;
-      topo.across[q.face][q.edge] = p.face;
-      topo.acrossEdge[q.face][q.edge] = p.edge;
+      const uint32_t p = half[i].index, q = half[i + 1].index;
+      topo.across[p / 3][p % 3] = int32_t(q / 3);
+      topo.acrossEdge[p / 3][p % 3] = int8_t(q % 3);
+      topo.across[q / 3][q % 3] = int32_t(p / 3);
+      topo.acrossEdge[q / 3][q % 3] = int8_t(p % 3);
     } else if (j - i == 1) {
       ++topo.boundaryEdges;
     } else {

@@ -151,7 +151,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   if (!isMeshPath(path))
     throw InputError(path, "", "unknown mesh file extension '" + lowerExtension(path) +
                                    "'; expected .obj, .ply, .off, .stl, .gltf or .glb");
-  const std::string bytes = readAll(path);
+  std::string bytes = readAll(path);
   const std::string ext = lowerExtension(path);
   meshio::FileVertexList fileVertices;
   std::optional<std::string> served;
@@ -181,6 +181,8 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   const unsigned flags = aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_RemoveComponent;
   // From the path, not memory, so a .gltf's external buffers and an .obj's .mtl resolve.
   const aiScene* scene = importer.ReadFile(path, flags);
+  std::string().swap(bytes);  // the file's bytes are assimp's now: not held beside the mesh
+  served.reset();             // (assimp opens the file once)
   if (!scene) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unreadable";
@@ -201,6 +203,7 @@ TriMesh loadMeshFile(const std::string& path, CleanReport* cleanReport) {
   size_t skipped = 0;
   bool uvsComplete = true;
   collect(path, *scene, *scene->mRootNode, aiMatrix4x4(), mesh, skipped, uvsComplete);
+  importer.FreeScene();  // nor assimp's scene
   if (!uvsComplete && !mesh.cornerUvs.empty()) {
     log::debug(path + ": some parts have no texture coordinates; ignoring the file's UVs");
   }
