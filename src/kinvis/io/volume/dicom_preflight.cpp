@@ -221,6 +221,13 @@ class NestedWalk {
           throw InputError(path_, "byte " + std::to_string(pos),
                            "the image's encapsulated pixel data " + tag +
                                " has no items: expected its Basic Offset Table item (FFFE,E000), then the fragments");
+        // After the table, one fragment or more hold the frames (PS3.5 A.4); GDCM asserted
+        // asking for the first of none (fuzz_volume_dicom: a JPEG 2000 codestream as the only
+        // item, which is the table: tests/io/regressions/dicom_pixel_data_table_only_gdcm_assert/).
+        if (image && pixelFragments.size() == 1)
+          throw InputError(path_, "byte " + std::to_string(pos),
+                           "the image's encapsulated pixel data " + tag +
+                               " has its Basic Offset Table item and no fragment after it: expected the compressed frames");
         return delimiterEnd(tag, pos);
       }
       const uint32_t length = u32(b_, pos + 4, big);
