@@ -92,7 +92,7 @@ std::optional<ByteOrderEvidence> byteOrderEvidence(const ScalarVolume& volume) {
     }
   }
   if (asRead.n < 256) return std::nullopt;
-  return ByteOrderEvidence{asRead.value(), other.value(), size_t(asRead.n)};
+  return ByteOrderEvidence{asRead.value(), other.value()};
 }
 
 namespace {

@@ -1,9 +1,9 @@
 #pragma once
 // Whether a volume's samples look read in the wrong byte order. A raw scan from a big-endian
 // machine read with the default --endian little, a VTK legacy file written little-endian (the
-// format is big-endian), or a MetaImage header without BinaryDataByteOrderMSB: each loads without
+// format is big-endian), or a MetaImage header without BinaryDataByteOrderMSB: each loaded without
 // a word as noise spanning the type's range. Real samples vary smoothly from voxel to voxel;
-// the same bytes in the wrong order do not.
+// the same bytes in the wrong order do not, so such a load is now warned about.
 #include <optional>
 #include <string>
 
@@ -19,7 +19,6 @@ namespace kinvis {
 /// need not be (the picture is the same, only the values are scaled).
 struct ByteOrderEvidence {
   double asRead = 0, swapped = 0;  ///< neighbour correlations, -1..1
-  size_t pairs = 0;                ///< pairs compared
 };
 
 /// The evidence for a volume whose samples were stored as 16- or 32-bit integers or 32-bit
